@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# mixtool set-up: installs missing Debian packages, builds, then
+#   ./build.sh report   runs `mixtool report` over datasets/ into reports/
+#   ./build.sh test     builds and runs the whole test suite (what .ci/run calls)
+#   ./build.sh asan     the test suite under AddressSanitizer + UBSan
+#   ./build.sh build    only builds (release)
+set -euo pipefail
+cd "$(dirname "$0")"
+what=${1:-report}
+
+packages=(build-essential cmake ninja-build pkg-config libeigen3-dev libgsl-dev libboost-dev libfmt-dev
+          libcli11-dev catch2 nlohmann-json3-dev gnuplot-nox libbenchmark-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "build.sh: installing Debian packages: ${missing[*]}" >&2
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi
+
+preset=release
+[ "$what" = asan ] && preset=asan
+cmake --preset "$preset" >/dev/null
+cmake --build --preset "$preset" -j "$(nproc)"
+
+case "$what" in
+  build) ;;
+  report) ./build/release/tools/mixtool report datasets -o reports ;;
+  test|asan) ctest --preset "$preset" ;;
+  *) echo "build.sh: unknown target '$what' (report|test|asan|build)" >&2; exit 2 ;;
+esac

@@ -1,0 +1,90 @@
+#pragma once
+// CSV as laboratories export it: header row; ',' ';' or tab delimiter (detected);
+// decimal point or comma; RFC 4180 quoting; UTF-8 BOM; CRLF; blank lines and '#'
+// comment lines skipped. Numeric cells are centred exactly while parsing: each
+// value is stored as offset + deviation, where the deviation from the column's
+// first value is computed on the decimal digits in integer arithmetic, so that
+// data with many constant leading digits (NIST SmLs07-09) keep exact deviations.
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace mix::io {
+
+struct CsvOptions {
+  char delimiter = 0;    // 0 = detect from the header among ',', ';', '\t'
+  char decimal = '.';    // '.' or ','
+};
+
+enum class ColumnKind { numeric, text };
+
+inline constexpr std::uint32_t missing_code = 0xffffffffu;
+
+struct Column {
+  std::string name;
+  ColumnKind kind = ColumnKind::numeric;
+  std::size_t index = 0;  // 0-based field position in the file
+
+  // Numeric columns: value(i) = offset + deviation[i]; NaN deviation = missing cell.
+  double offset = 0.0;
+  std::vector<double> deviation;
+  // First cell of a numeric column that is not a number (the column is unusable).
+  std::optional<std::size_t> bad_row;
+  std::string bad_text;
+  std::size_t bad_count = 0;
+
+  // Text columns: dictionary codes into levels (in order of first appearance).
+  std::vector<std::uint32_t> code;
+  std::vector<std::string> levels;
+
+  std::size_t missing = 0;  // empty / NA / NaN cells
+
+  bool is_numeric() const { return kind == ColumnKind::numeric; }
+  bool is_missing(std::size_t row) const;
+  double value(std::size_t row) const { return offset + deviation[row]; }
+  std::vector<double> values() const;
+  // Text of a cell (text columns) or its shortest round-trip form (numeric).
+  std::string text(std::size_t row) const;
+};
+
+struct Table {
+  std::string source;                 // file name used in messages
+  std::vector<Column> columns;
+  std::vector<std::uint32_t> line;    // 1-based file line of every data row
+  char delimiter = ',';
+
+  std::size_t rows() const { return line.size(); }
+  std::optional<std::size_t> find(std::string_view name) const;
+  // Throws InputError naming the file and listing the columns present.
+  const Column& column(std::string_view name) const;
+  std::size_t column_index(std::string_view name) const;
+  // "file:line:field (column 'name')" for messages.
+  std::string where(std::size_t row, std::size_t col) const;
+  std::vector<std::string> names() const;
+};
+
+Table read_csv(std::string_view text, const std::string& source, const CsvOptions& options = {});
+// path "-" reads standard input.
+Table read_csv_file(const std::string& path, const CsvOptions& options = {});
+std::string read_file(const std::string& path);
+
+// Numeric column or InputError naming the first non-numeric cell.
+const Column& numeric_column(const Table& t, std::string_view name);
+
+// Rows in which none of the given columns is missing. With drop_missing false, the
+// first missing cell is an InputError naming file:line:field; with true, incomplete
+// rows are skipped and their number is returned in *dropped.
+std::vector<std::size_t> complete_rows(const Table& t, const std::vector<std::size_t>& columns,
+                                       bool drop_missing, std::size_t* dropped = nullptr);
+
+// Group codes of a column (text or numeric) over the given rows.
+struct Grouping {
+  std::vector<std::string> levels;     // in order of first appearance
+  std::vector<std::uint32_t> code;     // one per selected row
+};
+Grouping group_codes(const Table& t, std::size_t column, const std::vector<std::size_t>& rows);
+
+}  // namespace mix::io

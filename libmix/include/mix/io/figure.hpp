@@ -1,0 +1,56 @@
+#pragma once
+// Figures through gnuplot: a Figure is plain data (series of x/y points, axis
+// labels with units); write_figure saves the data file and a self-contained
+// gnuplot script beside the image, so a user can restyle any figure, then runs
+// gnuplot for each requested terminal (svg, png via pngcairo, pdf via pdfcairo).
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace mix::io {
+
+struct Series {
+  std::string title;                  // legend entry; empty = no legend entry
+  std::vector<double> x, y;
+  std::vector<double> y_low, y_high;  // optional error bars / interval ends
+  std::vector<std::string> labels;    // optional per-point text labels (style "labels")
+  // gnuplot style: points, lines, linespoints, yerrorbars, xerrorbars, boxes,
+  // labels, filledcurves (y_low..y_high band)
+  std::string style = "linespoints";
+  std::string color;                  // e.g. "#1f77b4"; empty = gnuplot default cycle
+  int point_type = 7;
+  double line_width = 1.5;
+  std::string dash;                   // e.g. "2" for dashed
+};
+
+struct Figure {
+  std::string title;
+  std::string xlabel, ylabel;         // with units, e.g. "Gyrations, N", "%Gmm"
+  bool logx = false, logy = false;
+  std::optional<std::pair<double, double>> xrange, yrange;
+  std::vector<Series> series;
+  std::vector<std::pair<double, std::string>> xtics;  // custom tic labels (categories)
+  std::vector<std::string> extra;     // raw gnuplot lines (arrows, labels, key position)
+  std::string key = "top left";
+  int width = 800, height = 560;
+};
+
+struct FigureFiles {
+  std::filesystem::path script, data;
+  std::vector<std::filesystem::path> images;
+};
+
+// Writes STEM.dat and STEM.gp and renders STEM.<ext> for each format ("svg",
+// "png", "pdf"). Throws IoError when gnuplot is missing or fails.
+FigureFiles write_figure(const Figure& fig, const std::filesystem::path& stem,
+                         const std::vector<std::string>& formats = {"svg"});
+
+// The gnuplot script text for a figure whose data file is `data_name`.
+std::string gnuplot_script(const Figure& fig, const std::string& data_name,
+                           const std::string& default_output);
+
+bool gnuplot_available();
+
+}  // namespace mix::io

@@ -1,0 +1,243 @@
+#include "mix/io/table.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "mix/error.hpp"
+
+namespace mix::io {
+
+Format parse_format(std::string_view name) {
+  if (name == "text" || name == "txt") return Format::text;
+  if (name == "csv") return Format::csv;
+  if (name == "json") return Format::json;
+  if (name == "md" || name == "markdown") return Format::md;
+  if (name == "tex" || name == "latex") return Format::tex;
+  throw InputError(fmt::format("unknown format '{}' (choose text, csv, json, md or tex)", name));
+}
+
+std::string_view format_name(Format f) {
+  switch (f) {
+    case Format::text: return "text";
+    case Format::csv: return "csv";
+    case Format::json: return "json";
+    case Format::md: return "md";
+    case Format::tex: return "tex";
+  }
+  return "text";
+}
+
+namespace {
+std::string nonfinite(double v) {
+  if (std::isnan(v)) return "NaN";
+  return v > 0 ? "Inf" : "-Inf";
+}
+}  // namespace
+
+Cell Cell::fixed(double v, int decimals) {
+  Cell c;
+  c.number = v;
+  c.text = std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : nonfinite(v);
+  if (c.text.size() > 1 && c.text[0] == '-' && c.text.find_first_not_of("-0.") == std::string::npos)
+    c.text.erase(0, 1);  // no "-0.00"
+  return c;
+}
+
+Cell Cell::sig(double v, int significant) {
+  Cell c;
+  c.number = v;
+  c.text = std::isfinite(v) ? fmt::format("{:.{}g}", v, significant) : nonfinite(v);
+  return c;
+}
+
+Cell Cell::sci(double v, int decimals) {
+  Cell c;
+  c.number = v;
+  c.text = std::isfinite(v) ? fmt::format("{:.{}E}", v, decimals) : nonfinite(v);
+  return c;
+}
+
+Cell Cell::integer(long long v) {
+  Cell c;
+  c.number = static_cast<double>(v);
+  c.text = fmt::format("{}", v);
+  return c;
+}
+
+std::string csv_escape(std::string_view s, char delimiter) {
+  if (s.find_first_of(std::string{delimiter, '"', '\n', '\r'}) == std::string_view::npos &&
+      (s.empty() || (s.front() != ' ' && s.back() != ' ' && s.front() != '#')))
+    return std::string(s);
+  std::string out = "\"";
+  for (char ch : s) {
+    if (ch == '"') out += '"';
+    out += ch;
+  }
+  out += '"';
+  return out;
+}
+
+std::string tex_escape(std::string_view s) {
+  std::string out;
+  for (char ch : s) {
+    switch (ch) {
+      case '&': case '%': case '$': case '#': case '_': case '{': case '}':
+        out += '\\';
+        out += ch;
+        break;
+      case '~': out += "\\textasciitilde{}"; break;
+      case '^': out += "\\textasciicircum{}"; break;
+      case '\\': out += "\\textbackslash{}"; break;
+      default: out += ch;
+    }
+  }
+  return out;
+}
+
+std::string md_escape(std::string_view s) {
+  std::string out;
+  for (char ch : s) {
+    if (ch == '|') out += '\\';
+    out += ch;
+  }
+  return out;
+}
+
+nlohmann::json json_number(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  return v;
+}
+
+namespace {
+
+bool looks_numeric(const Cell& c) { return c.number.has_value(); }
+
+// Display width in code points (the tables carry °, ², ± etc.).
+std::size_t width(std::string_view s) {
+  std::size_t n = 0;
+  for (unsigned char ch : s) n += (ch & 0xC0) != 0x80;
+  return n;
+}
+
+void render_text(const TextTable& t, std::ostream& out) {
+  const std::size_t ncol = t.header.size();
+  std::vector<std::size_t> w(ncol, 0);
+  std::vector<bool> numeric(ncol, true);
+  for (std::size_t c = 0; c < ncol; ++c) w[c] = width(t.header[c]);
+  for (const auto& row : t.rows)
+    for (std::size_t c = 0; c < std::min(ncol, row.size()); ++c) {
+      w[c] = std::max(w[c], width(row[c].text));
+      if (!row[c].text.empty() && !looks_numeric(row[c])) numeric[c] = false;
+    }
+  auto pad = [&](const std::string& s, std::size_t c, bool right) {
+    std::string fill(w[c] - std::min(w[c], width(s)), ' ');
+    return right ? fill + s : s + fill;
+  };
+  if (!t.title.empty()) out << t.title << '\n';
+  std::string line;
+  for (std::size_t c = 0; c < ncol; ++c) {
+    line += (c ? "  " : "") + pad(t.header[c], c, numeric[c] && c > 0);
+  }
+  while (!line.empty() && line.back() == ' ') line.pop_back();
+  out << line << '\n';
+  std::size_t total = 0;
+  for (std::size_t c = 0; c < ncol; ++c) total += w[c] + (c ? 2 : 0);
+  out << std::string(total, '-') << '\n';
+  for (const auto& row : t.rows) {
+    line.clear();
+    for (std::size_t c = 0; c < ncol; ++c) {
+      const std::string& s = c < row.size() ? row[c].text : std::string();
+      line += (c ? "  " : "") + pad(s, c, numeric[c] && c > 0);
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    out << line << '\n';
+  }
+  for (const auto& n : t.notes) out << n << '\n';
+}
+
+void render_csv(const TextTable& t, std::ostream& out) {
+  for (std::size_t c = 0; c < t.header.size(); ++c) out << (c ? "," : "") << csv_escape(t.header[c]);
+  out << '\n';
+  for (const auto& row : t.rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      if (c) out << ',';
+      const Cell& cell = row[c];
+      if (cell.number && std::isfinite(*cell.number)) out << fmt::format("{}", *cell.number);
+      else if (cell.number) out << "NA";
+      else out << csv_escape(cell.text);
+    }
+    out << '\n';
+  }
+}
+
+void render_md(const TextTable& t, std::ostream& out) {
+  if (!t.title.empty()) out << "**" << md_escape(t.title) << "**\n\n";
+  out << '|';
+  for (const auto& h : t.header) out << ' ' << md_escape(h) << " |";
+  out << "\n|";
+  for (std::size_t c = 0; c < t.header.size(); ++c) out << (c ? " ---: |" : " --- |");
+  out << '\n';
+  for (const auto& row : t.rows) {
+    out << '|';
+    for (std::size_t c = 0; c < t.header.size(); ++c)
+      out << ' ' << md_escape(c < row.size() ? row[c].text : "") << " |";
+    out << '\n';
+  }
+  if (!t.notes.empty()) {
+    out << '\n';
+    for (const auto& n : t.notes) out << md_escape(n) << "  \n";
+  }
+}
+
+void render_tex(const TextTable& t, std::ostream& out) {
+  out << "\\begin{table}[htbp]\n\\centering\n";
+  if (!t.title.empty()) out << "\\caption{" << tex_escape(t.title) << "}\n";
+  out << "\\begin{tabular}{l" << std::string(t.header.empty() ? 0 : t.header.size() - 1, 'r') << "}\n\\hline\n";
+  for (std::size_t c = 0; c < t.header.size(); ++c) out << (c ? " & " : "") << tex_escape(t.header[c]);
+  out << " \\\\\n\\hline\n";
+  for (const auto& row : t.rows) {
+    for (std::size_t c = 0; c < t.header.size(); ++c)
+      out << (c ? " & " : "") << tex_escape(c < row.size() ? row[c].text : "");
+    out << " \\\\\n";
+  }
+  out << "\\hline\n\\end{tabular}\n";
+  for (const auto& n : t.notes) out << "\\par\\footnotesize " << tex_escape(n) << '\n';
+  out << "\\end{table}\n";
+}
+
+}  // namespace
+
+void render_table(const TextTable& table, Format format, std::ostream& out) {
+  switch (format) {
+    case Format::text: render_text(table, out); break;
+    case Format::csv: render_csv(table, out); break;
+    case Format::md: render_md(table, out); break;
+    case Format::tex: render_tex(table, out); break;
+    case Format::json: out << "[]\n"; break;
+  }
+}
+
+void render(const Document& doc, Format format, std::ostream& out) {
+  if (format == Format::json) {
+    out << doc.json.dump(2) << '\n';
+    return;
+  }
+  if (format == Format::text || format == Format::md)
+    for (const auto& p : doc.preamble) out << (format == Format::md ? md_escape(p) + "  " : p) << '\n';
+  if (!doc.preamble.empty() && (format == Format::text || format == Format::md)) out << '\n';
+  bool first = true;
+  for (const auto& t : doc.tables) {
+    if (!first) out << '\n';
+    first = false;
+    if (format == Format::csv && doc.tables.size() > 1 && !t.title.empty()) out << "# " << t.title << '\n';
+    render_table(t, format, out);
+  }
+  if (format == Format::text || format == Format::md) {
+    if (!doc.notes.empty()) out << '\n';
+    for (const auto& n : doc.notes) out << (format == Format::md ? md_escape(n) + "  " : n) << '\n';
+  }
+}
+
+}  // namespace mix::io

@@ -1,0 +1,36 @@
+find_package(Catch2 2 REQUIRED)
+add_library(mix_catch_main OBJECT catch_main.cpp)
+target_link_libraries(mix_catch_main PUBLIC Catch2::Catch2)
+
+# One executable per test file: tests/<module>/<name>_test.cpp links mix_<module>,
+# tests/<name>_test.cpp links mix_<name>. Files under tests/cli/ also get the
+# mixtool path, since they drive the command line end to end.
+file(GLOB_RECURSE MIX_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(src IN LISTS MIX_TEST_SOURCES)
+  file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
+  get_filename_component(stem ${src} NAME_WE)
+  string(REGEX REPLACE "_test$" "" stem ${stem})
+  get_filename_component(dir ${rel} DIRECTORY)
+  if(dir STREQUAL "")
+    set(module ${stem})
+  else()
+    string(REGEX REPLACE "/.*" "" module ${dir})
+  endif()
+  string(REGEX REPLACE "_test\\.cpp$" "" target ${rel})
+  string(REPLACE "/" "_" target ${target})
+  set(target test_${target})
+  add_executable(${target} ${src} $<TARGET_OBJECTS:mix_catch_main>)
+  if(module STREQUAL "cli")
+    target_link_libraries(${target} PRIVATE Catch2::Catch2 libmix)
+    add_dependencies(${target} mixtool)
+    target_compile_definitions(${target} PRIVATE MIXTOOL_PATH="$<TARGET_FILE:mixtool>")
+  else()
+    target_link_libraries(${target} PRIVATE Catch2::Catch2 mix_${module})
+  endif()
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
+    MIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MIX_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  add_test(NAME ${target} COMMAND ${target})
+  set_tests_properties(${target} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 900)
+endforeach()

@@ -1,0 +1,107 @@
+#include "cli_common.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "mix/error.hpp"
+
+namespace mixtool {
+
+void add_csv_options(CLI::App* cmd, InputOptions& in) {
+  cmd->add_option("--delimiter", in.delimiter, "Field delimiter: ',', ';' or 'tab' (default: detected)");
+  cmd->add_option("--decimal", in.decimal, "Decimal separator: '.' or ','")->capture_default_str();
+  cmd->add_flag("--drop-missing", in.drop_missing,
+                "Skip rows with empty/NA cells in the columns used (count reported on stderr)");
+}
+
+void add_input_options(CLI::App* cmd, InputOptions& in, bool optional_file) {
+  auto* opt = cmd->add_option("file", in.file, "Input CSV file, or - for standard input");
+  if (!optional_file) opt->required();
+  add_csv_options(cmd, in);
+}
+
+void add_output_options(CLI::App* cmd, OutputOptions& out) {
+  cmd->add_option("--format", out.format, "Output format: text, csv, json, md or tex")
+      ->capture_default_str();
+  cmd->add_option("-o,--output", out.output, "Write the output to this file (- = stdout)")
+      ->capture_default_str();
+}
+
+mix::io::CsvOptions csv_options(const InputOptions& in) {
+  mix::io::CsvOptions o;
+  if (in.delimiter.empty()) o.delimiter = 0;
+  else if (in.delimiter == "tab" || in.delimiter == "\\t" || in.delimiter == "\t") o.delimiter = '\t';
+  else if (in.delimiter.size() == 1) o.delimiter = in.delimiter[0];
+  else throw mix::InputError(fmt::format("--delimiter must be one character or 'tab', not '{}'", in.delimiter));
+  if (in.decimal.size() != 1 || (in.decimal[0] != '.' && in.decimal[0] != ','))
+    throw mix::InputError(fmt::format("--decimal must be '.' or ',', not '{}'", in.decimal));
+  o.decimal = in.decimal[0];
+  return o;
+}
+
+mix::io::Table load_table(const std::string& path, const InputOptions& in) {
+  return mix::io::read_csv_file(path, csv_options(in));
+}
+
+mix::io::Table load_table(const InputOptions& in) { return load_table(in.file, in); }
+
+std::vector<std::size_t> usable_rows(const mix::io::Table& t, const std::vector<std::size_t>& columns,
+                                     const InputOptions& in) {
+  std::size_t dropped = 0;
+  auto rows = mix::io::complete_rows(t, columns, in.drop_missing, &dropped);
+  if (dropped) std::cerr << fmt::format("mixtool: {}: dropped {} row(s) with missing values\n", t.source, dropped);
+  if (rows.empty()) throw mix::InputError(fmt::format("{}: no complete rows left to analyse", t.source));
+  return rows;
+}
+
+void emit(const mix::io::Document& doc, const OutputOptions& out) {
+  const auto format = mix::io::parse_format(out.format);
+  if (out.output.empty() || out.output == "-") {
+    mix::io::render(doc, format, std::cout);
+    std::cout.flush();
+    return;
+  }
+  std::ofstream f(out.output);
+  if (!f) throw mix::IoError(fmt::format("{}: cannot write output file", out.output));
+  mix::io::render(doc, format, f);
+}
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    auto b = item.find_first_not_of(' '), e = item.find_last_not_of(' ');
+    if (b != std::string::npos) out.push_back(item.substr(b, e - b + 1));
+  }
+  return out;
+}
+
+bool stderr_is_tty() { return isatty(STDERR_FILENO) == 1; }
+
+namespace {
+int g_exit_code = 0;
+}
+
+void run_guarded(const std::function<void()>& body) {
+  try {
+    body();
+  } catch (const mix::Error& e) {
+    std::cerr << "mixtool: error: " << e.what() << '\n';
+    g_exit_code = static_cast<int>(e.code());
+  } catch (const std::bad_alloc&) {
+    std::cerr << "mixtool: error: out of memory\n";
+    g_exit_code = 1;
+  } catch (const std::exception& e) {
+    std::cerr << "mixtool: error: " << e.what() << '\n';
+    g_exit_code = 1;
+  }
+}
+
+int exit_code() { return g_exit_code; }
+
+}  // namespace mixtool

@@ -1,0 +1,66 @@
+#pragma once
+// What every subcommand shares: reading the input table, the --format/-o output
+// options, progress on stderr, and turning exceptions into one line + exit code.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mix/io/csv.hpp"
+#include "mix/io/table.hpp"
+
+namespace mixtool {
+
+struct InputOptions {
+  std::string file;             // "-" = stdin
+  std::string delimiter;        // "" = detect; ",", ";", "tab"
+  std::string decimal = ".";
+  bool drop_missing = false;
+};
+
+struct OutputOptions {
+  std::string format = "text";
+  std::string output = "-";     // file or "-" for stdout
+};
+
+// Adds the positional FILE (required unless `optional_file`) and the CSV options.
+void add_input_options(CLI::App* cmd, InputOptions& in, bool optional_file = false);
+// --delimiter/--decimal only (for commands with several named input files).
+void add_csv_options(CLI::App* cmd, InputOptions& in);
+void add_output_options(CLI::App* cmd, OutputOptions& out);
+
+mix::io::CsvOptions csv_options(const InputOptions& in);
+mix::io::Table load_table(const InputOptions& in);
+mix::io::Table load_table(const std::string& path, const InputOptions& in);
+
+// Rows complete in `columns`; with --drop-missing the count dropped goes to stderr.
+std::vector<std::size_t> usable_rows(const mix::io::Table& t, const std::vector<std::size_t>& columns,
+                                     const InputOptions& in);
+
+// Renders the document to -o (or stdout) in the chosen format.
+void emit(const mix::io::Document& doc, const OutputOptions& out);
+
+// Splits "a,b,c" (used by list options).
+std::vector<std::string> split_list(const std::string& s);
+
+// True when stderr is a terminal (progress output is shown only then).
+bool stderr_is_tty();
+
+// Registered subcommands: each cmd_*.cpp defines one register function.
+void register_anova(CLI::App& app);
+void register_tukey(CLI::App& app);
+void register_pearson(CLI::App& app);
+void register_volumetrics(CLI::App& app);
+void register_gradation(CLI::App& app);
+void register_blend(CLI::App& app);
+void register_compaction(CLI::App& app);
+void register_mastercurve(CLI::App& app);
+void register_dem(CLI::App& app);
+void register_report(CLI::App& app);
+void register_fit(CLI::App& app);
+
+// Wraps a subcommand body: sets the process exit code from mix::Error codes.
+void run_guarded(const std::function<void()>& body);
+
+}  // namespace mixtool

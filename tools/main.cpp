@@ -1,0 +1,32 @@
+// mixtool: the command line of libmix. Thin: parse, call libmix, print.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "cli_common.hpp"
+
+namespace mixtool {
+int exit_code();
+}
+
+int main(int argc, char** argv) {
+  CLI::App app{"mixtool: asphalt mixture laboratory analysis (volumetrics, compaction, statistics, master curves, DEM)"};
+  app.set_version_flag("--version", "mixtool 0.1.0");
+  app.require_subcommand(1);
+  app.fallthrough();
+  using namespace mixtool;
+  // subcommands (one file each: cmd_*.cpp)
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "mixtool: error: " << e.what() << "\n(run 'mixtool --help' or 'mixtool COMMAND --help')\n";
+    return 2;
+  }
+  return exit_code();
+}
