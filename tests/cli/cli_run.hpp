@@ -1,0 +1,68 @@
+#pragma once
+// Runs the built mixtool end to end for CLI tests: arguments, optional stdin,
+// captured stdout/stderr and the exit code. MIXTOOL_PATH comes from CMake.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+struct CliResult {
+  int code = -1;
+  std::string out, err;
+};
+
+inline std::string cli_slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// Runs `mixtool args...` with the working directory at the source root.
+inline CliResult run_mixtool(const std::vector<std::string>& args, const std::string& stdin_text = "") {
+  char out_name[] = "/tmp/mixtool_out_XXXXXX";
+  char err_name[] = "/tmp/mixtool_err_XXXXXX";
+  char in_name[] = "/tmp/mixtool_in_XXXXXX";
+  int out_fd = mkstemp(out_name), err_fd = mkstemp(err_name), in_fd = mkstemp(in_name);
+  if (write(in_fd, stdin_text.data(), stdin_text.size()) < 0) {}
+  lseek(in_fd, 0, SEEK_SET);
+  CliResult r;
+  pid_t pid = fork();
+  if (pid == 0) {
+    dup2(in_fd, 0);
+    dup2(out_fd, 1);
+    dup2(err_fd, 2);
+    if (chdir(MIX_SOURCE_DIR) != 0) _exit(126);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(MIXTOOL_PATH));
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(MIXTOOL_PATH, argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  close(out_fd);
+  close(err_fd);
+  close(in_fd);
+  r.out = cli_slurp(out_name);
+  r.err = cli_slurp(err_name);
+  std::remove(out_name);
+  std::remove(err_name);
+  std::remove(in_name);
+  return r;
+}
+
+// Writes text to a fresh temporary file and returns its path.
+inline std::string cli_temp_file(const std::string& text, const std::string& suffix = ".csv") {
+  static int counter = 0;
+  std::string path = "/tmp/mixtool_test_" + std::to_string(getpid()) + "_" + std::to_string(counter++) + suffix;
+  std::ofstream(path) << text;
+  return path;
+}
