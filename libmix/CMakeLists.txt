@@ -29,7 +29,7 @@ endfunction()
 
 mix_module(io          SOURCES src/io/*.cpp          DEPS fmt::fmt nlohmann_json::nlohmann_json)
 mix_module(stats       SOURCES src/stats/*.cpp       DEPS Boost::boost Eigen3::Eigen)
-mix_module(fit         SOURCES src/fit.cpp           DEPS GSL::gsl Eigen3::Eigen Boost::boost)
+mix_module(fit         SOURCES src/fit.cpp           DEPS GSL::gsl Eigen3::Eigen Boost::boost fmt::fmt)
 mix_module(volumetrics SOURCES src/volumetrics.cpp   DEPS)
 mix_module(gradation   SOURCES src/gradation.cpp     DEPS Eigen3::Eigen)
 mix_module(compaction  SOURCES src/compaction.cpp    DEPS mix_fit)
