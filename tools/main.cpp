@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   app.fallthrough();
   using namespace mixtool;
   // subcommands (one file each: cmd_*.cpp)
+  register_anova(app);
+  register_pearson(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
