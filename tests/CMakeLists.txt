@@ -25,7 +25,7 @@ foreach(src IN LISTS MIX_TEST_SOURCES)
     add_dependencies(${target} mixtool)
     target_compile_definitions(${target} PRIVATE MIXTOOL_PATH="$<TARGET_FILE:mixtool>")
   else()
-    target_link_libraries(${target} PRIVATE Catch2::Catch2 mix_${module})
+    target_link_libraries(${target} PRIVATE Catch2::Catch2 mix_${module} mix_io)
   endif()
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${target} PRIVATE
