@@ -8,6 +8,7 @@
 
 #include "mix/error.hpp"
 #include "mix/fit.hpp"
+#include "../bench/nist_problems.hpp"
 
 using mix::fit::Vector;
 using mix::fit::Matrix;
@@ -206,4 +207,47 @@ TEST_CASE("general problem with a Jacobian: Rosenbrock", "[fit]") {
   REQUIRE(r.converged);
   CHECK(r.p[0] == Approx(1.0).epsilon(1e-10));
   CHECK(r.p[1] == Approx(1.0).epsilon(1e-10));
+}
+
+// NIST StRD nonlinear regression: all 27 problems from both NIST starts. The models are
+// coded per problem in bench/nist_problems.hpp; data, starts and certified values are
+// read from the .dat files.
+TEST_CASE("NIST StRD NLS suite: LRE >= 4 on every problem and start", "[fit][nist]") {
+  const std::string dir = MIX_SHARED_DIR "/refdata/nist/nls";
+  int solved = 0;
+  for (const auto& name : nist::problem_names()) {
+    const auto d = nist::read_dataset(dir + "/" + name + ".dat", name);
+    for (int s = 0; s < 2; ++s) {
+      const auto out = nist::solve(d, s);
+      INFO(name << " start " << s + 1 << ": " << out.message);
+      CHECK(out.converged);
+      CHECK(out.min_lre >= 4.0);
+      ++solved;
+      // Standard errors and residual sum of squares against the certified ones too,
+      // except for Lanczos1, whose residuals are at rounding level (RSS 1.4e-25): there
+      // both are rounding noise, as NIST notes.
+      if (d.certified_rss < 1e-20) continue;
+      for (std::size_t j = 0; j < d.certified_se.size(); ++j)
+        CHECK(nist::lre(out.result.se[static_cast<Eigen::Index>(j)], d.certified_se[j]) >= 4.0);
+      CHECK(nist::lre(out.result.ssr, d.certified_rss) >= 4.0);
+    }
+  }
+  CHECK(solved == 54);
+}
+
+TEST_CASE("NIST BoxBOD start 1: plain LM without fallback fails loudly, not silently", "[fit][nist]") {
+  const auto d = nist::read_dataset(MIX_SHARED_DIR "/refdata/nist/nls/BoxBOD.dat", "BoxBOD");
+  auto o = nist::options();
+  o.geodesic = false;
+  o.fallback = false;
+  o.throw_on_failure = true;
+  CHECK_THROWS_AS(mix::fit::least_squares(nist::problem_of(d), d.start(0), o), mix::NumericalError);
+  o.throw_on_failure = false;
+  auto r = mix::fit::least_squares(nist::problem_of(d), d.start(0), o);
+  CHECK_FALSE(r.converged);
+  // With the default fallback the same start is solved.
+  o.fallback = true;
+  r = mix::fit::least_squares(nist::problem_of(d), d.start(0), o);
+  CHECK(r.converged);
+  CHECK(nist::lre(r.p[0], d.certified[0]) >= 6);
 }

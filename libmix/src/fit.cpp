@@ -219,7 +219,7 @@ struct Run {
 
 const char* status_text(int status) {
   switch (status) {
-    case GSL_SUCCESS: return "converged";
+    case GSL_SUCCESS: return "GSL reported convergence";
     case GSL_EMAXITER: return "iteration limit reached";
     case GSL_ENOPROG: return "no further progress possible";
     case GSL_EBADFUNC: return "the model returned a non-finite value";
@@ -275,8 +275,37 @@ bool accept_point(Context& c, const Vector& p, double* ssr, std::string* why) {
   return true;
 }
 
-Run solve_from(Context& c, const Vector& start) {
-  const Options& o = *c.options;
+// A few Gauss–Newton steps from an accepted minimum: near the solution they use the
+// gradient, which resolves the parameters better than comparisons of S (S is flat there
+// to rounding). A step is kept only when it stays inside the bounds and S does not grow
+// beyond rounding.
+void polish(Context& c, Vector& p, double& ssr) {
+  const double eps = std::numeric_limits<double>::epsilon();
+  for (int it = 0; it < 4; ++it) {
+    Vector r;
+    c.residuals(p, r);
+    Vector rw = c.sqrtw.cwiseProduct(r);
+    Matrix J;
+    c.jacobian(p, J);
+    Matrix Jw = c.sqrtw.asDiagonal() * J;
+    if (!rw.allFinite() || !Jw.allFinite()) return;
+    auto L = linearise(Jw, c.options->rank_tol);
+    if (L.singular) return;
+    Vector q = p + gauss_newton_step(L, rw);
+    for (Index j = 0; j < c.k; ++j)
+      if (!(q[j] > c.lo[j] && q[j] < c.hi[j])) return;
+    Vector rq;
+    c.residuals(q, rq);
+    const double sq = c.sqrtw.cwiseProduct(rq).squaredNorm();
+    if (!std::isfinite(sq) || sq > ssr * (1.0 + 8.0 * eps)) return;
+    const bool tiny = ((q - p).array().abs() <= 4.0 * eps * p.array().abs()).all();
+    p = q;
+    ssr = std::min(ssr, sq);
+    if (tiny) return;
+  }
+}
+
+Run solve_from(Context& c, const Options& o, const Vector& start) {
   const auto n = static_cast<std::size_t>(c.n), k = static_cast<std::size_t>(c.k);
   gsl_multifit_nlinear_parameters prm = gsl_multifit_nlinear_default_parameters();
   prm.trs = o.geodesic ? gsl_multifit_nlinear_trs_lmaccel : gsl_multifit_nlinear_trs_lm;
@@ -337,6 +366,7 @@ Run solve_from(Context& c, const Vector& start) {
     if (ok || !improved) break;
     gsl_vector_memcpy(u.get(), x);  // restart from the point reached
   }
+  if (run.accepted) polish(c, run.p, run.ssr);
   return run;
 }
 
@@ -415,8 +445,32 @@ Result least_squares(const Problem& pr, const std::vector<Vector>& starts, const
 
   int best = -1;
   std::vector<Run> runs;
+  // Trust-region variants tried, in order, on a start whose run fails.
+  std::vector<Options> variants{options};
+  if (options.fallback) {
+    for (auto [geo, scale] : {std::pair{true, Scale::levenberg}, std::pair{false, Scale::levenberg},
+                              std::pair{!options.geodesic, options.scale}, std::pair{true, Scale::more}}) {
+      Options v = options;
+      v.geodesic = geo;
+      v.scale = scale;
+      bool seen = false;
+      for (const auto& u : variants) seen = seen || (u.geodesic == v.geodesic && u.scale == v.scale);
+      if (!seen) variants.push_back(v);
+    }
+  }
   for (const auto& s : starts) {
-    runs.push_back(solve_from(c, s));
+    Run first;
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      Run r = solve_from(c, variants[v], s);
+      if (v == 0) first = r;
+      else r.iterations += first.iterations;
+      if (r.accepted) {
+        first = r;
+        break;
+      }
+      if (v > 0) first.iterations = r.iterations;
+    }
+    runs.push_back(first);
     const Run& r = runs.back();
     res.start_ssr.push_back(r.accepted ? r.ssr : NAN);
     res.iterations += r.iterations;

@@ -68,6 +68,9 @@ struct Options {
   int max_iterations = 2000;      // per GSL run
   double xtol = 1e-12, gtol = 1e-12, ftol = 0.0;   // GSL driver tolerances
   int restarts = 3;               // re-runs from the converged point while S decreases
+  // When a start fails, retry it with other trust-region settings (geodesic acceleration
+  // on/off, Levenberg or Moré scaling) before giving up on it.
+  bool fallback = true;
   Differences differences = Differences::central;
   double fd_step = 0.0;           // relative FD step; 0 = eps^(1/3) central, eps^(1/2) forward
   double confidence = 0.95;       // level of Result::ci_low/ci_high
