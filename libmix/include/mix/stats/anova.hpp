@@ -1,0 +1,66 @@
+#pragma once
+// One-way analysis of variance from raw observations or from per-group summary
+// statistics, Welch's heteroscedastic ANOVA, and the Brown–Forsythe (median-centred
+// Levene) test for equal variances. The table follows the report's layout (Tables
+// 5.22–5.43): Between Groups, Within Groups, Total with SS, df, MS, F, P-value, F crit.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mix::stats {
+
+struct GroupSummary {
+  std::string name;
+  std::size_t n = 0;
+  double mean = 0.0;
+  double sd = 0.0;  // sample standard deviation (n - 1 denominator)
+};
+
+enum class SdType { sample, population };
+
+struct AnovaTable {
+  std::vector<GroupSummary> groups;
+  double ss_between = 0, ss_within = 0, ss_total = 0;
+  double df_between = 0, df_within = 0, df_total = 0;
+  double ms_between = 0, ms_within = 0;
+  double f = 0, p = 1, f_crit = 0;
+  double alpha = 0.05;
+};
+
+// Raw observations. `group[i]` in 0..names.size()-1 labels values[i]. The values may
+// be deviations from `offset` (as the CSV reader centres them): sums of squares are
+// shift invariant and the group means are reported as offset + mean deviation.
+// Needs at least 2 groups, every group with at least 1 observation, N > k, and a
+// within-group variance that is not zero (InputError otherwise).
+AnovaTable one_way_anova(const std::vector<double>& values, const std::vector<std::uint32_t>& group,
+                         const std::vector<std::string>& names, double alpha = 0.05,
+                         double offset = 0.0);
+
+// From summary statistics (mean, SD, n per group); `sd_type` says whether the SDs
+// were computed with n - 1 (sample) or n (population, spreadsheets' STDEV.P).
+AnovaTable one_way_anova_summary(std::vector<GroupSummary> groups, SdType sd_type,
+                                 double alpha = 0.05);
+
+// Converts a population SD (n denominator) into the sample SD.
+double sample_sd_from_population(double sd_population, std::size_t n);
+
+struct WelchAnova {
+  double f = 0, df1 = 0, df2 = 0, p = 1;
+};
+// Welch (1951) one-way ANOVA for unequal variances; needs n >= 2 and sd > 0 per group.
+WelchAnova welch_anova(const std::vector<GroupSummary>& groups);
+
+struct VarianceTest {
+  double f = 0, df1 = 0, df2 = 0, p = 1;
+};
+// Brown & Forsythe (1974): ANOVA on |x - median of the group|.
+VarianceTest brown_forsythe(const std::vector<double>& values, const std::vector<std::uint32_t>& group,
+                            std::size_t k);
+
+// Per-group n, mean and sample SD from raw data (two-pass, compensated sums).
+std::vector<GroupSummary> summarize_groups(const std::vector<double>& values,
+                                           const std::vector<std::uint32_t>& group,
+                                           const std::vector<std::string>& names, double offset = 0.0);
+
+}  // namespace mix::stats

@@ -1,0 +1,147 @@
+#include "mix/io/roles.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <map>
+#include <set>
+#include <unordered_map>
+
+#include "mix/error.hpp"
+
+namespace mix::io {
+namespace {
+
+std::string lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+bool identifier_name(const std::string& name) {
+  static const std::set<std::string> names = {"id", "replicate", "rep", "specimen", "sample", "run",
+                                              "n", "obs", "observation", "no", "number", "index",
+                                              "row", "specimen_id", "sample_id", "replicate_no"};
+  const std::string l = lower(name);
+  if (names.count(l)) return true;
+  auto ends = [&](const char* suffix) {
+    const std::string s(suffix);
+    return l.size() > s.size() && l.compare(l.size() - s.size(), s.size(), s) == 0;
+  };
+  return ends("_id") || ends("_no") || ends("_number") || l.rfind("replicate", 0) == 0;
+}
+
+}  // namespace
+
+ColumnRoles infer_roles(const Table& t, const RoleRequest& request) {
+  ColumnRoles roles;
+  std::set<std::size_t> used;
+  for (const auto& r : request.reserved) used.insert(t.column_index(r));
+  if (request.group) {
+    roles.group = t.column_index(*request.group);
+  } else {
+    bool found = false;
+    for (std::size_t c = 0; c < t.columns.size() && !found; ++c)
+      if (!t.columns[c].is_numeric() && !used.count(c)) {
+        roles.group = c;
+        found = true;
+      }
+    if (!found)
+      throw InputError(fmt::format("{}: no text column to take as the group; name one with --group", t.source));
+  }
+  used.insert(roles.group);
+
+  // Group code per row.
+  std::vector<std::size_t> all(t.rows());
+  for (std::size_t r = 0; r < t.rows(); ++r) all[r] = r;
+  const std::vector<std::uint32_t> gcode = group_codes(t, roles.group, all).code;
+  const std::set<std::uint32_t> groups_seen(gcode.begin(), gcode.end());
+
+  if (request.by) {
+    for (const auto& b : *request.by) {
+      std::size_t c = t.column_index(b);
+      if (c == roles.group) throw InputError(fmt::format("--by column '{}' is also the group", b));
+      roles.strata.push_back(c);
+      used.insert(c);
+    }
+  }
+  for (const auto& v : request.responses) {
+    std::size_t c = t.column_index(v);
+    if (c == roles.group) throw InputError(fmt::format("--value column '{}' is also the group", v));
+    numeric_column(t, v);
+    roles.responses.push_back(c);
+    used.insert(c);
+  }
+
+  for (std::size_t c = 0; c < t.columns.size(); ++c) {
+    if (used.count(c)) continue;
+    const Column& col = t.columns[c];
+    if (!col.is_numeric()) {
+      if (!request.by) roles.strata.push_back(c);
+      else roles.ignored.emplace_back(c, "text column not in --by");
+      continue;
+    }
+    if (identifier_name(col.name)) {
+      roles.ignored.emplace_back(c, "identifier");
+      continue;
+    }
+    // Distinct values and how they fall in the groups.
+    std::map<double, std::size_t> distinct;
+    std::set<std::pair<std::uint32_t, double>> cell;
+    std::size_t present = 0;
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      if (col.is_missing(r)) continue;
+      ++present;
+      ++distinct[col.deviation[r]];
+      cell.insert({gcode[r], col.deviation[r]});
+    }
+    if (distinct.size() <= 1) {
+      roles.ignored.emplace_back(c, "constant");
+      continue;
+    }
+    const bool few = distinct.size() <= 12 && distinct.size() * 2 <= present;
+    const bool in_every_group = cell.size() == distinct.size() * groups_seen.size();
+    if (few && in_every_group && groups_seen.size() >= 2) {
+      // Consecutive integers 1..m in every group are replicate/specimen numbers.
+      bool seq = true;
+      double expect = 1;
+      for (const auto& kv : distinct) {
+        if (col.offset + kv.first != expect) seq = false;
+        expect += 1;
+      }
+      if (seq) roles.ignored.emplace_back(c, "identifier (1..m in every group)");
+      else if (!request.by) roles.strata.push_back(c);
+      else roles.ignored.emplace_back(c, "factor-like column not in --by");
+      continue;
+    }
+    if (request.responses.empty()) roles.responses.push_back(c);
+    else roles.ignored.emplace_back(c, "not selected");
+  }
+  return roles;
+}
+
+std::vector<Stratum> split_strata(const Table& t, const std::vector<std::size_t>& strata_columns) {
+  std::vector<Stratum> out;
+  std::unordered_map<std::string, std::size_t> index;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    std::string key;
+    for (std::size_t c : strata_columns) {
+      key += t.columns[c].text(r);
+      key += '\x1f';
+    }
+    auto [it, fresh] = index.emplace(key, out.size());
+    if (fresh) {
+      Stratum s;
+      for (std::size_t c : strata_columns) {
+        if (t.columns[c].is_missing(r))
+          throw InputError(fmt::format("{}: missing value in a stratum column", t.where(r, c)));
+        s.values.emplace_back(t.columns[c].name, t.columns[c].text(r));
+      }
+      out.push_back(std::move(s));
+    }
+    out[it->second].rows.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace mix::io

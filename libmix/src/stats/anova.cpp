@@ -1,0 +1,282 @@
+#include "mix/stats/anova.hpp"
+
+#include <boost/math/distributions/fisher_f.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "mix/error.hpp"
+
+namespace mix::stats {
+namespace {
+
+// Neumaier's compensated sum: the sums of squares of ill-conditioned data (NIST
+// SmLs07–09) need more than a plain double accumulation gives.
+struct Sum {
+  double s = 0, c = 0;
+  void add(double x) {
+    double t = s + x;
+    if (std::fabs(s) >= std::fabs(x)) c += (s - t) + x;
+    else c += (x - t) + s;
+    s = t;
+  }
+  double value() const { return s + c; }
+};
+
+double f_upper(double f, double df1, double df2) {
+  if (!std::isfinite(f)) return 0.0;
+  if (f <= 0) return 1.0;
+  boost::math::fisher_f_distribution<double> dist(df1, df2);
+  return boost::math::cdf(boost::math::complement(dist, f));
+}
+
+double f_critical(double alpha, double df1, double df2) {
+  boost::math::fisher_f_distribution<double> dist(df1, df2);
+  return boost::math::quantile(boost::math::complement(dist, alpha));
+}
+
+void check_alpha(double alpha) {
+  if (!(alpha > 0 && alpha < 1))
+    throw InputError(fmt::format("significance level alpha must be between 0 and 1, not {}", alpha));
+}
+
+void finish(AnovaTable& t) {
+  const double k = static_cast<double>(t.groups.size());
+  double n = 0;
+  for (const auto& g : t.groups) n += static_cast<double>(g.n);
+  t.df_between = k - 1;
+  t.df_within = n - k;
+  t.df_total = n - 1;
+  t.ss_total = t.ss_between + t.ss_within;
+  t.ms_between = t.ss_between / t.df_between;
+  t.ms_within = t.ss_within / t.df_within;
+  if (!(t.ms_within > 0)) {
+    bool all_equal = t.ss_between == 0;
+    throw InputError(all_equal
+                         ? std::string("every observation is identical: zero variance, no F test possible")
+                         : std::string("zero variance within every group: the F ratio is infinite; "
+                                       "check for duplicated or constant data"));
+  }
+  t.f = t.ms_between / t.ms_within;
+  t.p = f_upper(t.f, t.df_between, t.df_within);
+  t.f_crit = f_critical(t.alpha, t.df_between, t.df_within);
+}
+
+void check_groups(const std::vector<GroupSummary>& groups) {
+  if (groups.size() < 2)
+    throw InputError(fmt::format("ANOVA needs at least 2 groups, found {}", groups.size()));
+  std::size_t n = 0;
+  for (const auto& g : groups) {
+    if (g.n == 0) throw InputError(fmt::format("group '{}' has no observations", g.name));
+    if (g.n == 1)
+      throw InputError(fmt::format("group '{}' has a single observation: its variance cannot be estimated "
+                                   "(every group needs at least 2)",
+                                   g.name));
+    n += g.n;
+  }
+  if (n <= groups.size())
+    throw InputError(fmt::format(
+        "ANOVA needs more observations ({}) than groups ({}): every group has a single "
+        "observation, so there is no within-group variance",
+        n, groups.size()));
+}
+
+}  // namespace
+
+namespace {
+
+// Per-group count, mean and sum of squared deviations of (centred) values: two
+// passes, the second refining the mean by the mean residual.
+struct GroupMoments {
+  std::vector<std::size_t> n;
+  std::vector<double> mean, ss;
+};
+
+GroupMoments group_moments(const std::vector<double>& values, const std::vector<std::uint32_t>& group,
+                           std::size_t k) {
+  if (values.size() != group.size()) throw InputError("values and group labels differ in length");
+  GroupMoments m;
+  m.n.assign(k, 0);
+  m.mean.assign(k, 0.0);
+  m.ss.assign(k, 0.0);
+  std::vector<Sum> sum(k);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (group[i] >= k) throw InputError("group label out of range");
+    if (!std::isfinite(values[i]))
+      throw InputError(fmt::format("observation {} is not a finite number", i + 1));
+    sum[group[i]].add(values[i]);
+    ++m.n[group[i]];
+  }
+  for (std::size_t g = 0; g < k; ++g) m.mean[g] = m.n[g] ? sum[g].value() / double(m.n[g]) : 0.0;
+  std::vector<Sum> dev(k), sq(k);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const double d = values[i] - m.mean[group[i]];
+    dev[group[i]].add(d);
+    sq[group[i]].add(d * d);
+  }
+  for (std::size_t g = 0; g < k; ++g) {
+    if (!m.n[g]) continue;
+    const double corr = dev[g].value() / double(m.n[g]);
+    m.mean[g] += corr;
+    m.ss[g] = std::max(0.0, sq[g].value() - dev[g].value() * corr);
+  }
+  return m;
+}
+
+std::vector<GroupSummary> summaries(const GroupMoments& m, const std::vector<std::string>& names,
+                                    double offset) {
+  std::vector<GroupSummary> out(names.size());
+  for (std::size_t g = 0; g < names.size(); ++g) {
+    out[g].name = names[g];
+    out[g].n = m.n[g];
+    out[g].mean = offset + m.mean[g];
+    out[g].sd = m.n[g] > 1 ? std::sqrt(m.ss[g] / double(m.n[g] - 1)) : 0.0;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<GroupSummary> summarize_groups(const std::vector<double>& values,
+                                           const std::vector<std::uint32_t>& group,
+                                           const std::vector<std::string>& names, double offset) {
+  return summaries(group_moments(values, group, names.size()), names, offset);
+}
+
+AnovaTable one_way_anova(const std::vector<double>& values, const std::vector<std::uint32_t>& group,
+                         const std::vector<std::string>& names, double alpha, double offset) {
+  check_alpha(alpha);
+  const std::size_t k = names.size();
+  const GroupMoments m = group_moments(values, group, k);
+  AnovaTable t;
+  t.alpha = alpha;
+  t.groups = summaries(m, names, offset);
+  check_groups(t.groups);
+  // Grand mean from the refined group means (centred), refined once more.
+  Sum total_sum, within;
+  double n_total = 0;
+  for (std::size_t g = 0; g < k; ++g) {
+    total_sum.add(double(m.n[g]) * m.mean[g]);
+    n_total += double(m.n[g]);
+    within.add(m.ss[g]);
+  }
+  double grand = total_sum.value() / n_total;
+  Sum grand_corr;
+  for (std::size_t g = 0; g < k; ++g) grand_corr.add(double(m.n[g]) * (m.mean[g] - grand));
+  grand += grand_corr.value() / n_total;
+  Sum between;
+  for (std::size_t g = 0; g < k; ++g) {
+    const double d = m.mean[g] - grand;
+    between.add(double(m.n[g]) * d * d);
+  }
+  t.ss_between = between.value();
+  t.ss_within = within.value();
+  finish(t);
+  return t;
+}
+
+double sample_sd_from_population(double sd_population, std::size_t n) {
+  if (n < 2) return 0.0;
+  return sd_population * std::sqrt(double(n) / double(n - 1));
+}
+
+AnovaTable one_way_anova_summary(std::vector<GroupSummary> groups, SdType sd_type, double alpha) {
+  check_alpha(alpha);
+  check_groups(groups);
+  for (auto& g : groups) {
+    if (!std::isfinite(g.mean)) throw InputError(fmt::format("group '{}': mean is not a finite number", g.name));
+    if (!std::isfinite(g.sd) || g.sd < 0)
+      throw InputError(fmt::format("group '{}': standard deviation must be finite and >= 0, not {}", g.name, g.sd));
+    if (sd_type == SdType::population) g.sd = sample_sd_from_population(g.sd, g.n);
+    if (g.n == 1 && g.sd != 0)
+      throw InputError(fmt::format("group '{}': a single observation cannot have a standard deviation", g.name));
+  }
+  AnovaTable t;
+  t.alpha = alpha;
+  t.groups = groups;
+  double n_total = 0;
+  Sum weighted;
+  for (const auto& g : groups) {
+    n_total += double(g.n);
+    weighted.add(double(g.n) * g.mean);
+  }
+  const double grand = weighted.value() / n_total;
+  Sum between, within;
+  for (const auto& g : groups) {
+    const double d = g.mean - grand;
+    between.add(double(g.n) * d * d);
+    within.add(double(g.n - 1) * g.sd * g.sd);
+  }
+  t.ss_between = between.value();
+  t.ss_within = within.value();
+  finish(t);
+  return t;
+}
+
+WelchAnova welch_anova(const std::vector<GroupSummary>& groups) {
+  check_groups(groups);
+  // Welch (1951): weights w_i = n_i / s_i^2.
+  const double k = double(groups.size());
+  Sum sw, swm;
+  std::vector<double> w;
+  for (const auto& g : groups) {
+    if (g.n < 2) throw InputError(fmt::format("Welch's ANOVA: group '{}' has {} observation(s); it needs at least 2", g.name, g.n));
+    if (!(g.sd > 0)) throw InputError(fmt::format("Welch's ANOVA: group '{}' has zero variance", g.name));
+    w.push_back(double(g.n) / (g.sd * g.sd));
+    sw.add(w.back());
+    swm.add(w.back() * g.mean);
+  }
+  const double W = sw.value();
+  const double mw = swm.value() / W;
+  Sum a, lam;
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    const double d = groups[i].mean - mw;
+    a.add(w[i] * d * d);
+    const double h = 1 - w[i] / W;
+    lam.add(h * h / double(groups[i].n - 1));
+  }
+  const double lambda = lam.value();
+  WelchAnova r;
+  r.df1 = k - 1;
+  r.df2 = (k * k - 1) / (3 * lambda);
+  r.f = (a.value() / (k - 1)) / (1 + 2 * (k - 2) * lambda / (k * k - 1));
+  r.p = f_upper(r.f, r.df1, r.df2);
+  return r;
+}
+
+VarianceTest brown_forsythe(const std::vector<double>& values, const std::vector<std::uint32_t>& group,
+                            std::size_t k) {
+  std::vector<std::vector<double>> by(k);
+  for (std::size_t i = 0; i < values.size(); ++i) by[group[i]].push_back(values[i]);
+  std::vector<double> median(k, 0.0);
+  for (std::size_t g = 0; g < k; ++g) {
+    auto& v = by[g];
+    if (v.empty()) continue;
+    const std::size_t m = v.size() / 2;
+    std::nth_element(v.begin(), v.begin() + m, v.end());
+    double med = v[m];
+    if (v.size() % 2 == 0) med = 0.5 * (med + *std::max_element(v.begin(), v.begin() + m));
+    median[g] = med;
+  }
+  std::vector<double> z(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) z[i] = std::fabs(values[i] - median[group[i]]);
+  std::vector<std::string> names(k);
+  VarianceTest r;
+  try {
+    AnovaTable t = one_way_anova(z, group, names);
+    r.f = t.f;
+    r.df1 = t.df_between;
+    r.df2 = t.df_within;
+    r.p = t.p;
+  } catch (const InputError&) {
+    // Absolute deviations all zero (e.g. two observations per group symmetric
+    // about the median): the test is undefined; report no evidence.
+    r.f = std::numeric_limits<double>::quiet_NaN();
+    r.p = std::numeric_limits<double>::quiet_NaN();
+  }
+  return r;
+}
+
+}  // namespace mix::stats

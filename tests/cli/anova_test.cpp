@@ -1,0 +1,212 @@
+// mixtool anova end to end: the report's Tables 5.22-5.27 from Table 5.15's
+// summaries, and every bad input named in the issue.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <boost/math/distributions/fisher_f.hpp>
+
+#include <cmath>
+#include <map>
+
+#include "cli/cli_run.hpp"
+#include "mix/io/csv.hpp"
+#include "mix/stats/anova.hpp"
+
+namespace {
+
+struct Published {
+  double ss_between, ss_within, df_between, df_within, f, p;
+};
+
+std::map<std::string, Published> published(const std::string& property) {
+  auto t = mix::io::read_csv_file(std::string(MIX_SOURCE_DIR) + "/datasets/anova_published.csv");
+  std::map<std::string, Published> out;
+  const auto& prop = t.column("property");
+  const auto& temp = t.column("temperature_C");
+  const auto& src = t.column("source");
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    if (prop.text(r) != property || t.column("test").text(r) != "bbr_creep") continue;
+    auto& p = out[temp.text(r)];
+    if (src.text(r) == "Between Groups") {
+      p.ss_between = t.column("ss").value(r);
+      p.df_between = t.column("df").value(r);
+      p.f = t.column("f").value(r);
+      p.p = t.column("p_value").value(r);
+    } else if (src.text(r) == "Within Groups") {
+      p.ss_within = t.column("ss").value(r);
+      p.df_within = t.column("df").value(r);
+    }
+  }
+  return out;
+}
+
+// Table 5.15's groups at one temperature, as printed (mean, CV %, n).
+std::vector<mix::stats::GroupSummary> printed_groups(const std::string& mean_col, const std::string& cv_col,
+                                                     double temperature, std::vector<double>& cvs) {
+  auto t = mix::io::read_csv_file(std::string(MIX_SOURCE_DIR) + "/datasets/bbr_creep.csv");
+  std::vector<mix::stats::GroupSummary> g;
+  cvs.clear();
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    if (t.column("temperature_C").value(r) != temperature) continue;
+    mix::stats::GroupSummary s;
+    s.name = t.column("mix").text(r);
+    s.n = static_cast<std::size_t>(t.column("n").value(r));
+    s.mean = t.column(mean_col).value(r);
+    cvs.push_back(t.column(cv_col).value(r));
+    g.push_back(s);
+  }
+  return g;
+}
+
+double f_of(std::vector<mix::stats::GroupSummary> g, const std::vector<double>& cv) {
+  for (std::size_t i = 0; i < g.size(); ++i) g[i].sd = cv[i] / 100 * g[i].mean;
+  return mix::stats::one_way_anova_summary(g, mix::stats::SdType::population).f;
+}
+
+// Worst-case (first-order) change of F when every printed mean moves by half its
+// last digit and every printed CV by 0.5 %: sum over inputs of |dF/dx| * h.
+double f_rounding_bound(const std::vector<mix::stats::GroupSummary>& g, const std::vector<double>& cv,
+                        double mean_half_unit) {
+  double bound = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    auto up = g, down = g;
+    up[i].mean += mean_half_unit;
+    down[i].mean -= mean_half_unit;
+    bound += std::fabs(f_of(up, cv) - f_of(down, cv)) / 2;
+    auto cu = cv, cd = cv;
+    cu[i] += 0.5;
+    cd[i] -= 0.5;
+    bound += std::fabs(f_of(g, cu) - f_of(g, cd)) / 2;
+  }
+  return bound;
+}
+
+void check_property(const std::string& mean_col, const std::string& cv_col, const std::string& property,
+                    double ss_scale, double mean_half_unit) {
+  auto res = run_mixtool({"anova", "datasets/bbr_creep.csv", "--summary", "--mean", mean_col, "--cv", cv_col, "--n",
+                          "n", "--sd-type", "population", "--format", "json"});
+  REQUIRE(res.code == 0);
+  auto j = nlohmann::json::parse(res.out);
+  auto pub = published(property);
+  REQUIRE(j["analyses"].size() == 3);
+  for (const auto& a : j["analyses"]) {
+    const std::string temp = a["strata"]["temperature_C"];
+    INFO(property << " at " << temp << " C");
+    REQUIRE(pub.count(temp));
+    const auto& p = pub[temp];
+    // Degrees of freedom exactly.
+    CHECK(a["between"]["df"].get<double>() == p.df_between);
+    CHECK(a["within"]["df"].get<double>() == p.df_within);
+    // F within the rounding of the printed means and CVs (bound derived above),
+    // plus half a unit of F's own printed digits (3-4 significant).
+    std::vector<double> cv;
+    auto groups = printed_groups(mean_col, cv_col, std::stod(temp), cv);
+    const double f = a["between"]["f"];
+    const double bound = f_rounding_bound(groups, cv, mean_half_unit) + 0.005 * p.f;
+    INFO("F = " << f << ", published " << p.f << ", tolerance " << bound);
+    CHECK(std::fabs(f - p.f) <= bound);
+    // p-value within the image of that F interval.
+    boost::math::fisher_f_distribution<double> fd(p.df_between, p.df_within);
+    const double p_hi = boost::math::cdf(boost::math::complement(fd, std::max(1e-9, p.f - bound)));
+    const double p_lo = boost::math::cdf(boost::math::complement(fd, p.f + bound));
+    const double pv = a["between"]["p"];
+    INFO("p = " << pv << " in [" << p_lo << ", " << p_hi << "]");
+    CHECK(pv >= p_lo);
+    CHECK(pv <= p_hi);
+    // Sums of squares: the report's unit is MPa for stiffness (GPa x 1000).
+    const double ssb = a["between"]["ss"].get<double>() * ss_scale;
+    CHECK(std::fabs(ssb - p.ss_between) / p.ss_between < 0.05);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("anova --summary over Table 5.15 reproduces Tables 5.22-5.24 (BBR creep stiffness)", "[cli][anova][report]") {
+  // Means printed to 0.01 GPa; the report's SS are in MPa^2.
+  check_property("stiffness_60s_GPa_mean", "stiffness_60s_cv_pct", "stiffness_60s", 1e6, 0.005);
+}
+
+TEST_CASE("anova --summary over Table 5.15 reproduces Tables 5.25-5.27 (BBR m-value)", "[cli][anova][report]") {
+  check_property("m_value_60s_mean", "m_value_60s_cv_pct", "m_value_60s", 1.0, 0.0005);
+}
+
+TEST_CASE("anova infers group, strata, responses and identifiers from a tidy file", "[cli][anova]") {
+  std::string csv = "mix,temperature_C,replicate,S_GPa,m\n";
+  const char* mixes[] = {"A", "B", "C"};
+  double base[] = {1.0, 1.5, 2.5};
+  for (int m = 0; m < 3; ++m)
+    for (int t : {0, -12})
+      for (int r = 1; r <= 3; ++r)
+        csv += std::string(mixes[m]) + "," + std::to_string(t) + "," + std::to_string(r) + "," +
+               std::to_string(base[m] - 0.1 * t + 0.05 * r) + "," + std::to_string(0.3 + 0.01 * r + 0.02 * m) + "\n";
+  auto path = cli_temp_file(csv);
+  auto res = run_mixtool({"anova", path});
+  REQUIRE(res.code == 0);
+  CHECK_THAT(res.out, Catch::Contains("group: mix; strata: temperature_C; responses: S_GPa, m"));
+  CHECK_THAT(res.out, Catch::Contains("ignored: replicate (identifier)"));
+  CHECK_THAT(res.out, Catch::Contains("ANOVA: S_GPa, temperature_C = -12"));
+  auto json = run_mixtool({"anova", path, "--format", "json"});
+  auto j = nlohmann::json::parse(json.out);
+  REQUIRE(j["analyses"].size() == 4);
+  // Each stratum: 3 groups x 3 replicates; identical within-group spread 0.05 steps.
+  CHECK(j["analyses"][0]["between"]["df"] == 2);
+  CHECK(j["analyses"][0]["within"]["df"] == 6);
+  CHECK(j["analyses"][0]["within"]["ss"].get<double>() == Approx(3 * 2 * 0.05 * 0.05).epsilon(1e-6));
+  // stdin and csv output
+  auto piped = run_mixtool({"anova", "-", "--value", "S_GPa", "--by", "temperature_C", "--format", "csv"}, csv);
+  REQUIRE(piped.code == 0);
+  CHECK_THAT(piped.out, Catch::StartsWith("response,strata,source,ss,df,ms,f,p_value,f_crit\n"));
+}
+
+TEST_CASE("anova reports bad input with file, line and field, exit code 2", "[cli][anova][errors]") {
+  auto err = [](const std::string& csv, std::vector<std::string> extra = {}) {
+    auto path = cli_temp_file(csv);
+    std::vector<std::string> args = {"anova", path};
+    args.insert(args.end(), extra.begin(), extra.end());
+    auto r = run_mixtool(args);
+    CHECK(r.code == 2);
+    CHECK(r.out.empty());
+    return r.err;
+  };
+  CHECK_THAT(err("g,y\nA,1\nA,2\nB,x\nB,4\nB,5\n"), Catch::Contains(":4:2 (column 'y'): 'x' is not a number"));
+  CHECK_THAT(err("g,y\nA,1\nA,2,3\nB,4\n"), Catch::Contains(":3: 3 fields, but the header has 2 columns"));
+  CHECK_THAT(err("g,y\nA,1\nA,NA\nB,3\nB,4\n"), Catch::Contains(":3:2 (column 'y'): missing value"));
+  CHECK_THAT(err("g,y\nA,1\nA,NaN\nB,3\nB,4\n"), Catch::Contains(":3:2 (column 'y'): missing value"));
+  CHECK_THAT(err("g,y\nA,1\nA,2\nB,3\n"), Catch::Contains("group 'B' has a single observation"));
+  CHECK_THAT(err("g,y\nA,1\nA,1\nB,3\nB,3\n"), Catch::Contains("zero variance"));
+  CHECK_THAT(err("g,y\nA,1\nA,2\n"), Catch::Contains("at least 2 groups"));
+  CHECK_THAT(err("g,y\nA,1\nA,2\nB,3\nB,4\n", {"--value", "z"}), Catch::Contains("no column 'z' (columns: g, y)"));
+  CHECK_THAT(err("g,g\nA,1\n"), Catch::Contains(":1: duplicate column 'g'"));
+  CHECK_THAT(err("g,y\nA,1\nA,2\nB,3\nB,4\n", {"--alpha", "2"}), Catch::Contains("alpha"));
+  // Dropping missing rows instead, with a count on stderr.
+  auto path = cli_temp_file("g,y\nA,1\nA,2\nA,\nB,3\nB,5\n");
+  auto ok = run_mixtool({"anova", path, "--drop-missing"});
+  CHECK(ok.code == 0);
+  CHECK_THAT(ok.err, Catch::Contains("dropped 1 row(s) with missing values"));
+  // Summary input errors.
+  auto s = cli_temp_file("mix,mean,sd,n\nA,1,0.1,6\nB,2,0.1,0\n");
+  auto r = run_mixtool({"anova", s, "--summary", "--mean", "mean", "--sd", "sd", "--n", "n"});
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains(":3:4 (column 'n'): group size must be a whole number >= 1"));
+  auto missing_opt = run_mixtool({"anova", s, "--summary", "--mean", "mean"});
+  CHECK(missing_opt.code == 2);
+  CHECK_THAT(missing_opt.err, Catch::Contains("--summary needs"));
+  auto nofile = run_mixtool({"anova", "/nonexistent.csv"});
+  CHECK(nofile.code == 4);
+  CHECK_THAT(nofile.err, Catch::Contains("/nonexistent.csv: cannot open file"));
+}
+
+TEST_CASE("anova warns when variances differ and prints Welch on request", "[cli][anova]") {
+  std::string csv = "g,y\n";
+  for (double v : {10.0, 10.1, 9.9, 10.05, 9.95, 10.02}) csv += "A," + std::to_string(v) + "\n";
+  for (double v : {5.0, 15.0, 2.0, 18.0, 9.0, 12.0}) csv += "B," + std::to_string(v) + "\n";
+  for (double v : {11.0, 11.2, 10.8, 11.1, 10.9, 11.0}) csv += "C," + std::to_string(v) + "\n";
+  auto r = run_mixtool({"anova", cli_temp_file(csv), "--welch", "--format", "json"});
+  REQUIRE(r.code == 0);
+  auto j = nlohmann::json::parse(r.out);
+  CHECK(j["analyses"][0]["variances_differ"] == true);
+  CHECK(j["analyses"][0]["welch"]["df1"] == 2);
+  auto text = run_mixtool({"anova", cli_temp_file(csv), "--welch"});
+  CHECK_THAT(text.out, Catch::Contains("variances differ significantly"));
+  CHECK_THAT(text.out, Catch::Contains("Welch's ANOVA: F(2,"));
+}

@@ -1,0 +1,111 @@
+#include <catch2/catch.hpp>
+
+#include <boost/math/distributions/fisher_f.hpp>
+#include <boost/math/distributions/students_t.hpp>
+
+#include <cmath>
+#include <map>
+
+#include "mix/error.hpp"
+#include "mix/io/csv.hpp"
+#include "mix/stats/anova.hpp"
+#include "stats/nist_anova.hpp"
+
+using namespace mix::stats;
+
+namespace {
+
+AnovaTable anova_of(const mix::io::Table& t) {
+  std::vector<std::size_t> rows(t.rows());
+  for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = i;
+  auto g = mix::io::group_codes(t, 0, rows);
+  const auto& y = t.columns[1];
+  return one_way_anova(y.deviation, g.code, g.levels, 0.05, y.offset);
+}
+
+}  // namespace
+
+TEST_CASE("NIST StRD ANOVA: all 11 datasets at LRE >= 12 for F and both sums of squares", "[anova][nist]") {
+  const std::string dir = std::string(MIX_SHARED_DIR) + "/refdata/nist/anova/";
+  for (const char* name : {"SiRstv", "SmLs01", "SmLs02", "SmLs03", "AtmWtAg", "SmLs04", "SmLs05", "SmLs06",
+                           "SmLs07", "SmLs08", "SmLs09"}) {
+    auto ref = read_nist_anova(dir + name + ".dat", name);
+    REQUIRE(ref.data.rows() > 0);
+    auto t = anova_of(ref.data);
+    INFO(name << ": SSb " << t.ss_between << " vs " << ref.ss_between << ", SSw " << t.ss_within << " vs "
+              << ref.ss_within << ", F " << t.f << " vs " << ref.f);
+    CHECK(t.df_between == ref.df_between);
+    CHECK(t.df_within == ref.df_within);
+    CHECK(lre(t.ss_between, ref.ss_between) >= 12);
+    CHECK(lre(t.ss_within, ref.ss_within) >= 12);
+    CHECK(lre(t.f, ref.f) >= 12);
+    CHECK(lre(t.ms_between, ref.ms_between) >= 12);
+    CHECK(lre(t.ms_within, ref.ms_within) >= 12);
+    CHECK(lre(t.ss_between / t.ss_total, ref.r_squared) >= 12);
+    CHECK(lre(std::sqrt(t.ms_within), ref.resid_sd) >= 12);
+  }
+}
+
+TEST_CASE("ANOVA from summaries equals ANOVA from the raw data", "[anova]") {
+  // Three groups with hand-checked moments.
+  std::vector<double> y = {4, 5, 6, 7, 8, 9, 1, 2, 3, 4};
+  std::vector<std::uint32_t> g = {0, 0, 0, 1, 1, 1, 2, 2, 2, 2};
+  auto raw = one_way_anova(y, g, {"A", "B", "C"});
+  // Means 5, 8, 2.5; grand 4.9; SSb = 3*0.01 + 3*9.61 + 4*5.76 = 51.9; SSw = 2 + 2 + 5 = 9.
+  CHECK(raw.ss_between == Approx(51.9).epsilon(1e-14));
+  CHECK(raw.ss_within == Approx(9.0).epsilon(1e-14));
+  CHECK(raw.df_between == 2);
+  CHECK(raw.df_within == 7);
+  CHECK(raw.f == Approx((51.9 / 2) / (9.0 / 7)).epsilon(1e-14));
+  boost::math::fisher_f_distribution<double> fd(2, 7);
+  CHECK(raw.p == Approx(boost::math::cdf(boost::math::complement(fd, raw.f))).epsilon(1e-12));
+  CHECK(raw.f_crit == Approx(4.737414).epsilon(1e-6));  // F(0.95; 2, 7), printed tables: 4.74
+
+  auto sum = one_way_anova_summary(raw.groups, SdType::sample);
+  CHECK(sum.ss_between == Approx(raw.ss_between).epsilon(1e-13));
+  CHECK(sum.ss_within == Approx(raw.ss_within).epsilon(1e-13));
+  // Population SDs give the same table once converted.
+  auto pop = raw.groups;
+  for (auto& gs : pop) gs.sd = gs.sd * std::sqrt(double(gs.n - 1) / double(gs.n));
+  auto sum2 = one_way_anova_summary(pop, SdType::population);
+  CHECK(sum2.ss_within == Approx(raw.ss_within).epsilon(1e-13));
+  CHECK(sum2.f == Approx(raw.f).epsilon(1e-13));
+}
+
+TEST_CASE("Welch's ANOVA with two groups is Welch's t test squared", "[anova][welch]") {
+  std::vector<GroupSummary> g = {{"A", 6, 10.0, 1.5}, {"B", 9, 12.5, 3.0}};
+  auto w = welch_anova(g);
+  const double va = 1.5 * 1.5 / 6, vb = 3.0 * 3.0 / 9;
+  const double t = (12.5 - 10.0) / std::sqrt(va + vb);
+  const double df = (va + vb) * (va + vb) / (va * va / 5 + vb * vb / 8);
+  CHECK(w.f == Approx(t * t).epsilon(1e-12));
+  CHECK(w.df1 == 1);
+  CHECK(w.df2 == Approx(df).epsilon(1e-12));
+  boost::math::students_t_distribution<double> td(df);
+  CHECK(w.p == Approx(2 * boost::math::cdf(boost::math::complement(td, t))).epsilon(1e-9));
+}
+
+TEST_CASE("Brown-Forsythe test is the ANOVA of absolute deviations from group medians", "[anova][levene]") {
+  std::vector<double> y = {1, 2, 3, 10, 20, 30, 40, 5, 5, 6};
+  std::vector<std::uint32_t> g = {0, 0, 0, 1, 1, 1, 1, 2, 2, 2};
+  // Medians 2, 25, 5 -> |dev|: 1 0 1 | 15 5 5 15 | 0 0 1
+  std::vector<double> z = {1, 0, 1, 15, 5, 5, 15, 0, 0, 1};
+  auto ref = one_way_anova(z, g, {"a", "b", "c"});
+  auto bf = brown_forsythe(y, g, 3);
+  CHECK(bf.f == Approx(ref.f).epsilon(1e-13));
+  CHECK(bf.p == Approx(ref.p).epsilon(1e-12));
+  CHECK(bf.df1 == 2);
+  CHECK(bf.df2 == 7);
+}
+
+TEST_CASE("bad ANOVA input gives clear errors", "[anova][errors]") {
+  std::vector<double> y = {1, 2, 3};
+  CHECK_THROWS_WITH(one_way_anova(y, {0, 0, 0}, {"A"}), "ANOVA needs at least 2 groups, found 1");
+  CHECK_THROWS_WITH(one_way_anova({1, 2, 3}, {0, 0, 1}, {"A", "B"}),
+                    Catch::Contains("group 'B' has a single observation"));
+  CHECK_THROWS_WITH(one_way_anova({1, 1, 2, 2}, {0, 0, 1, 1}, {"A", "B"}), Catch::Contains("zero variance"));
+  CHECK_THROWS_WITH(one_way_anova({3, 3, 3, 3}, {0, 0, 1, 1}, {"A", "B"}), Catch::Contains("identical"));
+  CHECK_THROWS_WITH(one_way_anova({1, NAN, 2, 3}, {0, 0, 1, 1}, {"A", "B"}), Catch::Contains("not a finite number"));
+  CHECK_THROWS_WITH(one_way_anova({1, 2, 2, 3}, {0, 0, 1, 1}, {"A", "B"}, 1.5), Catch::Contains("alpha"));
+  CHECK_THROWS_AS(welch_anova({{"A", 3, 1.0, 0.0}, {"B", 3, 2.0, 1.0}}), mix::InputError);
+}

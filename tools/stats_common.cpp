@@ -1,0 +1,171 @@
+#include "stats_common.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <set>
+
+#include "mix/error.hpp"
+
+namespace mixtool {
+
+void add_stats_options(CLI::App* cmd, StatsOptions& o) {
+  add_input_options(cmd, o.in);
+  add_output_options(cmd, o.out);
+  cmd->add_option("--group", o.group, "Grouping column (default: the first text column)");
+  cmd->add_option("--value", o.value, "Response column(s), comma-separated (default: every numeric response)");
+  cmd->add_option("--by", o.by, "Strata column(s): one analysis per combination (default: inferred)");
+  cmd->add_option("--alpha", o.alpha, "Significance level")->capture_default_str();
+  cmd->add_flag("--summary", o.summary, "Input holds one row per group: mean, SD or CV, and n");
+  cmd->add_option("--mean", o.mean, "Summary input: column of group means");
+  cmd->add_option("--sd", o.sd, "Summary input: column of standard deviations");
+  cmd->add_option("--cv", o.cv, "Summary input: column of coefficients of variation, %");
+  cmd->add_option("--n", o.n, "Summary input: column of group sizes");
+  cmd->add_option("--sd-type", o.sd_type, "Summary input: SD (or CV) computed as 'sample' (n-1) or 'population' (n)")
+      ->capture_default_str();
+}
+
+std::string strata_label(const Analysis& a) {
+  std::vector<std::string> parts;
+  for (const auto& [k, v] : a.strata) parts.push_back(k + " = " + v);
+  return fmt::format("{}", fmt::join(parts, ", "));
+}
+
+nlohmann::json strata_json(const Analysis& a) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [k, v] : a.strata) j[k] = v;
+  return j;
+}
+
+namespace {
+
+std::string names_of(const mix::io::Table& t, const std::vector<std::size_t>& cols) {
+  std::vector<std::string> n;
+  for (auto c : cols) n.push_back(t.columns[c].name);
+  return n.empty() ? std::string("none") : fmt::format("{}", fmt::join(n, ", "));
+}
+
+void check_group_cells(const mix::io::Table& t, std::size_t group_col, const std::vector<std::size_t>& rows) {
+  for (std::size_t r : rows)
+    if (t.columns[group_col].is_missing(r))
+      throw mix::InputError(fmt::format("{}: missing group label", t.where(r, group_col)));
+}
+
+}  // namespace
+
+Plan plan_analyses(const StatsOptions& o) {
+  Plan plan;
+  plan.table = load_table(o.in);
+  const auto& t = plan.table;
+  mix::io::RoleRequest req;
+  if (!o.group.empty()) req.group = o.group;
+  req.responses = split_list(o.value);
+  if (!o.by.empty()) req.by = split_list(o.by);
+
+  if (o.summary) {
+    if (o.mean.empty() || o.n.empty() || (o.sd.empty() == o.cv.empty()))
+      throw mix::InputError("--summary needs --mean COL, --n COL and exactly one of --sd COL or --cv COL");
+    if (o.sd_type != "sample" && o.sd_type != "population")
+      throw mix::InputError(fmt::format("--sd-type must be 'sample' or 'population', not '{}'", o.sd_type));
+    if (!req.responses.empty()) throw mix::InputError("--value is not used with --summary (use --mean)");
+    req.reserved = {o.mean, o.n, o.sd.empty() ? o.cv : o.sd};
+    // In summary input every other numeric column is a candidate stratum or ignored.
+    plan.roles = mix::io::infer_roles(t, req);
+    // Responses inferred in summary mode are not analysed: move them to ignored.
+    for (auto c : plan.roles.responses) plan.roles.ignored.emplace_back(c, "not used with --summary");
+    plan.roles.responses = {t.column_index(o.mean)};
+  } else {
+    plan.roles = mix::io::infer_roles(t, req);
+  }
+  const auto& roles = plan.roles;
+  if (roles.responses.empty())
+    throw mix::InputError(fmt::format("{}: no numeric response column found (columns: {})", t.source,
+                                      fmt::join(t.names(), ", ")));
+  plan.description.push_back(fmt::format("group: {}; strata: {}; responses: {}", t.columns[roles.group].name,
+                                         names_of(t, roles.strata), names_of(t, roles.responses)));
+  if (!roles.ignored.empty()) {
+    std::vector<std::string> ig;
+    for (const auto& [c, why] : roles.ignored) ig.push_back(fmt::format("{} ({})", t.columns[c].name, why));
+    plan.description.push_back(fmt::format("ignored: {}", fmt::join(ig, ", ")));
+  }
+
+  const auto strata = mix::io::split_strata(t, roles.strata);
+  for (const auto& s : strata) {
+    for (std::size_t resp : roles.responses) {
+      Analysis a;
+      a.response = t.columns[resp].name;
+      a.strata = s.values;
+      if (o.summary) {
+        a.raw = false;
+        const std::size_t mc = t.column_index(o.mean), nc = t.column_index(o.n);
+        const std::size_t sc = t.column_index(o.sd.empty() ? o.cv : o.sd);
+        for (auto c : {mc, nc, sc}) mix::io::numeric_column(t, t.columns[c].name);
+        std::vector<std::size_t> cols = {roles.group, mc, nc, sc};
+        std::size_t dropped = 0;
+        auto all = mix::io::complete_rows(t, cols, o.in.drop_missing, &dropped);
+        std::set<std::size_t> keep(all.begin(), all.end());
+        std::set<std::string> seen;
+        for (std::size_t r : s.rows) {
+          if (!keep.count(r)) continue;
+          mix::stats::GroupSummary g;
+          g.name = t.columns[roles.group].text(r);
+          if (!seen.insert(g.name).second)
+            throw mix::InputError(fmt::format("{}: group '{}' appears twice{}", t.where(r, roles.group), g.name,
+                                              s.values.empty() ? "" : " in the same stratum"));
+          const double nv = t.columns[nc].value(r);
+          if (!(nv >= 1) || nv != std::floor(nv))
+            throw mix::InputError(fmt::format("{}: group size must be a whole number >= 1, not {}", t.where(r, nc), nv));
+          g.n = static_cast<std::size_t>(nv);
+          g.mean = t.columns[mc].value(r);
+          const double spread = t.columns[sc].value(r);
+          if (!(spread >= 0))
+            throw mix::InputError(fmt::format("{}: {} must be >= 0, not {}", t.where(r, sc),
+                                              o.sd.empty() ? "CV" : "SD", spread));
+          g.sd = o.sd.empty() ? spread / 100.0 * std::fabs(g.mean) : spread;
+          a.groups.push_back(g);
+        }
+      } else {
+        std::vector<std::size_t> rows;
+        {
+          std::size_t dropped = 0;
+          auto complete = mix::io::complete_rows(t, {resp}, o.in.drop_missing, &dropped);
+          std::set<std::size_t> ok(complete.begin(), complete.end());
+          for (auto r : s.rows)
+            if (ok.count(r)) rows.push_back(r);
+          if (dropped && &s == &strata.front())
+            std::cerr << fmt::format("mixtool: {}: column '{}': dropped {} row(s) with missing values\n", t.source,
+                                     a.response, dropped);
+        }
+        check_group_cells(t, roles.group, rows);
+        auto g = mix::io::group_codes(t, roles.group, rows);
+        const auto& col = t.columns[resp];
+        a.values.reserve(rows.size());
+        for (auto r : rows) a.values.push_back(col.deviation[r]);
+        a.codes = std::move(g.code);
+        a.offset = col.offset;
+        a.groups = mix::stats::summarize_groups(a.values, a.codes, g.levels, a.offset);
+      }
+      plan.analyses.push_back(std::move(a));
+    }
+  }
+  return plan;
+}
+
+mix::stats::AnovaTable run_anova(const Analysis& a, const StatsOptions& o) {
+  auto where = [&]() {
+    return fmt::format("{}: {}{}", a.response, a.strata.empty() ? "" : strata_label(a) + ": ", "");
+  };
+  try {
+    if (a.raw) {
+      std::vector<std::string> names;
+      for (const auto& g : a.groups) names.push_back(g.name);
+      return mix::stats::one_way_anova(a.values, a.codes, names, o.alpha, a.offset);
+    }
+    return mix::stats::one_way_anova_summary(
+        a.groups, o.sd_type == "population" ? mix::stats::SdType::population : mix::stats::SdType::sample, o.alpha);
+  } catch (const mix::InputError& e) {
+    throw mix::InputError(where() + e.what());
+  }
+}
+
+}  // namespace mixtool
