@@ -1,0 +1,74 @@
+#pragma once
+// Non-contact forces of the fine aggregate matrix (FAM) between coarse aggregates.
+//  - FAM law (Section 3.3): μ(I, Iv) rheology, Eqs 3.7–3.16 with the constants of Eq 4.3,
+//    and the pair forces of Eqs 3.17–3.18;
+//  - Newtonian lubrication of Eqs 3.3–3.4 (Chapter 3 comparison).
+// Forces are written as drags F = −c v; the engine integrates them implicitly per pair,
+// so only the mobility 1/c (finite everywhere, zero where c is unbounded) is returned.
+#include <cmath>
+
+namespace mix::dem {
+
+// μ_eff(I, Iv) = μ1 + (μ2−μ1)/(1 + I0/I) + μ3/(1 + I1/Iv)   (Eq 3.11, constants Eq 4.3)
+// φ = φm / ((1 + αI)(1 + ξ Iv^(0.5+I)))                          (Eq 3.12)
+// The report does not print φm, α, ξ: defaults φm = 0.585 and ξ = 1 are Boyer et al.'s
+// (2011) φ(Iv) fit, α = 1 a dense-flow dilatancy of order one.
+struct FamRheology {
+  double mu1 = 0.265, mu2 = 0.625, i0 = 0.35;  // Eq 4.3: μ1 = 0.265, μ2 − μ1 = 0.36, I0 = 0.35
+  double mu3 = 1.15, i1 = 0.05;                // Eq 4.3
+  double phi_m = 0.585, alpha = 1.0, xi = 1.0;
+};
+
+double mu_collisional(const FamRheology& r, double inertial);                 // μ_c(I), Eq 3.8
+double mu_effective(const FamRheology& r, double inertial, double viscous);   // Eq 3.11 / 4.3
+double solid_fraction(const FamRheology& r, double inertial, double viscous); // Eq 3.12
+// Relative effective viscosities (dimensionless), Eqs 3.13–3.14.
+double eta_eff_t(const FamRheology& r, double inertial, double viscous);
+double eta_eff_n(const FamRheology& r, double inertial, double viscous);
+// Their inverses, finite as Iv → 0 (where the viscosities diverge).
+double inv_eta_eff_t(const FamRheology& r, double inertial, double viscous);
+double inv_eta_eff_n(const FamRheology& r, double inertial, double viscous);
+
+// Inertial and viscous numbers, Eqs 3.7 and 3.9.
+inline double inertial_number(double shear_rate, double d, double pressure, double rho_s) {
+  return shear_rate * d / std::sqrt(pressure / rho_s);
+}
+inline double viscous_number(double eta_f, double shear_rate, double pressure) { return eta_f * shear_rate / pressure; }
+
+// FAM coating thickness, Eq 4.5: t_c = [(1 + 1/φ_vol)^(1/3) − 1] R_a with φ_vol = V_ca/V_FAM.
+double coating_thickness(double phi_vol, double mean_radius);
+
+enum class LubricationModel { none, fam, newtonian };
+
+struct LubricationLaw {
+  LubricationModel model = LubricationModel::fam;
+  double eta_f = 0.25;          // binder viscosity in the simulation (Pa·s), already ÷ k
+  double roughness = 0;         // t (m): below a gap of 2t the force no longer grows (Fig 3.2)
+  double h_max = 0;             // H_max (m): beyond a gap of 2 H_max the force is zero
+  double fluid_volume = 0;      // V (m³): FAM volume of one pair bridge, Eqs 3.3 and 3.17
+  double scale = 1.0;           // calibration multiplier on the FAM stresses
+  double d_mean = 0;            // mean particle diameter for I (m), Eq 3.7
+  double rho_s = 2650;          // particle density for I (kg/m³)
+  FamRheology rheology;
+};
+
+// Mobilities of one pair at surface gap h (m) and relative velocities (m/s), under the
+// local pressure σ (Pa): normal force F_n = −v_n / inv_cn, tangential F_t = −v_t / inv_ct.
+struct PairMobility {
+  double inv_cn = 0, inv_ct = 0;  // s/kg; +inf means no force (out of range)
+  double inertial = 0, viscous = 0;
+  bool active = false;
+};
+PairMobility lubrication_mobility(const LubricationLaw& law, double r_eff, double gap, double v_n,
+                                  double v_t, double pressure);
+
+// Force magnitudes of Eqs 3.17/3.18 (FAM) or 3.3/3.4 (Newtonian) for given velocities,
+// explicit evaluation (for tests and diagnostics): returns {F_n, F_t} opposing v.
+struct PairForce {
+  double normal = 0, tangential = 0;
+};
+PairForce lubrication_force(const LubricationLaw& law, double r_eff, double gap, double v_n, double v_t,
+                            double pressure);
+
+}  // namespace mix::dem
+

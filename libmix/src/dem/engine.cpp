@@ -1,0 +1,660 @@
+#include "mix/dem/engine.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <unordered_map>
+
+#include "mix/error.hpp"
+
+namespace mix::dem {
+
+namespace {
+
+struct V3 {
+  double x, y, z;
+};
+inline V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline V3 operator-(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline V3 operator*(double s, V3 a) { return {s * a.x, s * a.y, s * a.z}; }
+inline double dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline V3 cross(V3 a, V3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+
+// Rotates v by the unit quaternion (w, x, y, z).
+inline V3 rotate(double w, double x, double y, double z, V3 v) {
+  const V3 u{x, y, z};
+  const V3 t = 2.0 * cross(u, v);
+  return v + w * t + cross(u, t);
+}
+
+constexpr int kBuf = 6;    // per-body accumulator: force xyz, torque xyz
+constexpr int kLoad = 8;   // per-thread: bottom, top, cylinder, contacts, Σratio, max ratio, lubricated, pad
+
+}  // namespace
+
+Engine::Engine(const EngineConfig& config) : cfg_(config) {
+  if (!(cfg_.dt > 0)) throw InputError("DEM: time step must be positive");
+  if (cfg_.threads < 1) cfg_.threads = 1;
+  damping_c_ = damping_constant_from_restitution(cfg_.material.restitution);
+}
+
+std::size_t Engine::add_sphere(const std::array<double, 3>& x, double radius) {
+  CompositeGeometry g;
+  g.r1 = radius;
+  g.r2 = 0;
+  const double pi = 3.14159265358979323846;
+  g.volume = 4.0 / 3.0 * pi * radius * radius * radius;
+  g.inertia_axial = g.inertia_transverse = 0.4 * g.volume * radius * radius;
+  return add_composite(x, {1, 0, 0, 0}, g);
+}
+
+std::size_t Engine::add_composite(const std::array<double, 3>& x, const std::array<double, 4>& q,
+                                  const CompositeGeometry& g) {
+  const std::size_t b = mass_.size();
+  const double rho = cfg_.material.density;
+  px_.push_back(x[0]); py_.push_back(x[1]); pz_.push_back(x[2]);
+  for (auto* v : {&vx_, &vy_, &vz_, &lx_, &ly_, &lz_, &wx_, &wy_, &wz_, &tx_, &ty_, &tz_}) v->push_back(0.0);
+  // initial force = weight, so that the first half kick is consistent
+  fx_.push_back(rho * g.volume * cfg_.gravity[0]);
+  fy_.push_back(rho * g.volume * cfg_.gravity[1]);
+  fz_.push_back(rho * g.volume * cfg_.gravity[2]);
+  const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  q0_.push_back(q[0] / qn); q1_.push_back(q[1] / qn); q2_.push_back(q[2] / qn); q3_.push_back(q[3] / qn);
+  mass_.push_back(rho * g.volume);
+  inv_mass_.push_back(1.0 / (rho * g.volume));
+  i_axial_.push_back(rho * g.inertia_axial);
+  i_trans_.push_back(rho * g.inertia_transverse);
+  id_.push_back(std::uint32_t(b));
+  first_sphere_.push_back(std::uint32_t(rad_.size()));
+  nlist_.push_back(0);
+  auto add = [&](double oz, double r) {
+    ox_.push_back(0); oy_.push_back(0); oz_.push_back(oz);
+    rad0_.push_back(r); rad_.push_back(r + offset_);
+    for (auto* v : {&sx_, &sy_, &sz_, &refx_, &refy_, &refz_}) v->push_back(0.0);
+    sbody_.push_back(std::uint32_t(b));
+    sid_.push_back(std::uint32_t(sid_.size()));
+    wall_hist_.push_back({});
+  };
+  if (g.r2 > 0) {
+    add(g.z_main, g.r1);
+    add(g.z_peri, g.r2);
+    nsph_.push_back(2);
+  } else {
+    add(0.0, g.r1);
+    nsph_.push_back(1);
+  }
+  need_rebuild_ = true;
+  return b;
+}
+
+void Engine::set_velocity(std::size_t b, const std::array<double, 3>& v) {
+  vx_[b] = v[0]; vy_[b] = v[1]; vz_[b] = v[2];
+}
+
+void Engine::set_angular_velocity(std::size_t b, const std::array<double, 3>& w) {
+  // L = I ω for the axisymmetric inertia in world axes
+  const V3 a = rotate(q0_[b], q1_[b], q2_[b], q3_[b], {0, 0, 1});
+  const V3 om{w[0], w[1], w[2]};
+  const double wa = dot(om, a);
+  const V3 l = i_trans_[b] * om + (i_axial_[b] - i_trans_[b]) * wa * a;
+  lx_[b] = l.x; ly_[b] = l.y; lz_[b] = l.z;
+  update_omega(b);
+}
+
+void Engine::clear_velocities() {
+  for (std::size_t b = 0; b < bodies(); ++b) {
+    vx_[b] = vy_[b] = vz_[b] = 0;
+    lx_[b] = ly_[b] = lz_[b] = 0;
+    wx_[b] = wy_[b] = wz_[b] = 0;
+  }
+}
+
+void Engine::set_contact_offset(double offset) {
+  offset_ = offset;
+  for (std::size_t s = 0; s < rad_.size(); ++s) rad_[s] = rad0_[s] + offset;
+  need_rebuild_ = true;
+}
+
+double Engine::min_radius() const { return rad0_.empty() ? 0 : *std::min_element(rad0_.begin(), rad0_.end()); }
+double Engine::max_radius() const { return rad0_.empty() ? 0 : *std::max_element(rad0_.begin(), rad0_.end()); }
+
+void Engine::update_omega(std::size_t b) {
+  const double it = i_trans_[b], ia = i_axial_[b];
+  if (ia == it) {
+    wx_[b] = lx_[b] / it; wy_[b] = ly_[b] / it; wz_[b] = lz_[b] / it;
+    return;
+  }
+  // ω = I⁻¹L with I⁻¹ = (1/I_t)(1 − a aᵀ) + (1/I_a) a aᵀ, a the body axis in world axes
+  const V3 a = rotate(q0_[b], q1_[b], q2_[b], q3_[b], {0, 0, 1});
+  const V3 l{lx_[b], ly_[b], lz_[b]};
+  const V3 w = (1.0 / it) * l + ((1.0 / ia - 1.0 / it) * dot(a, l)) * a;
+  wx_[b] = w.x; wy_[b] = w.y; wz_[b] = w.z;
+}
+
+void Engine::update_sphere_positions(std::size_t s0, std::size_t s1) {
+  for (std::size_t s = s0; s < s1; ++s) {
+    const std::size_t b = sbody_[s];
+    if (oz_[s] == 0.0 && ox_[s] == 0.0 && oy_[s] == 0.0) {
+      sx_[s] = px_[b]; sy_[s] = py_[b]; sz_[s] = pz_[b];
+    } else {
+      const V3 o = rotate(q0_[b], q1_[b], q2_[b], q3_[b], {ox_[s], oy_[s], oz_[s]});
+      sx_[s] = px_[b] + o.x; sy_[s] = py_[b] + o.y; sz_[s] = pz_[b] + o.z;
+    }
+  }
+}
+
+void Engine::sort_bodies() {
+  // Spatial sort: bodies ordered by the cell of their centre (z-major), so that pairs
+  // and accumulators touch nearby memory. Spheres follow their bodies.
+  const std::size_t nb = bodies();
+  if (nb < 2) return;
+  double lo[3] = {px_[0], py_[0], pz_[0]}, hi[3] = {px_[0], py_[0], pz_[0]};
+  for (std::size_t b = 0; b < nb; ++b) {
+    lo[0] = std::min(lo[0], px_[b]); hi[0] = std::max(hi[0], px_[b]);
+    lo[1] = std::min(lo[1], py_[b]); hi[1] = std::max(hi[1], py_[b]);
+    lo[2] = std::min(lo[2], pz_[b]); hi[2] = std::max(hi[2], pz_[b]);
+  }
+  const double cell = 2.0 * max_radius() + 1e-12;
+  const long nx = long((hi[0] - lo[0]) / cell) + 1, ny = long((hi[1] - lo[1]) / cell) + 1;
+  std::vector<std::pair<long, std::uint32_t>> key(nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const long ix = long((px_[b] - lo[0]) / cell), iy = long((py_[b] - lo[1]) / cell), iz = long((pz_[b] - lo[2]) / cell);
+    key[b] = {(iz * ny + iy) * nx + ix, std::uint32_t(b)};
+  }
+  std::sort(key.begin(), key.end());
+  bool identity = true;
+  for (std::size_t b = 0; b < nb; ++b) identity = identity && key[b].second == b;
+  if (identity) return;
+  auto permute = [&](auto& v) {
+    auto old = v;
+    for (std::size_t b = 0; b < nb; ++b) v[b] = old[key[b].second];
+  };
+  for (auto* v : {&px_, &py_, &pz_, &vx_, &vy_, &vz_, &fx_, &fy_, &fz_, &lx_, &ly_, &lz_, &wx_, &wy_, &wz_,
+                  &tx_, &ty_, &tz_, &q0_, &q1_, &q2_, &q3_, &mass_, &inv_mass_, &i_axial_, &i_trans_})
+    permute(*v);
+  permute(id_);
+  permute(nsph_);
+  // spheres in the new body order
+  const std::size_t ns = spheres();
+  std::vector<std::uint32_t> order;
+  order.reserve(ns);
+  std::vector<std::uint32_t> first(nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const std::uint32_t ob = key[b].second;
+    first[b] = std::uint32_t(order.size());
+    for (std::uint32_t k = 0; k < nsph_[b]; ++k) order.push_back(first_sphere_[ob] + k);
+  }
+  auto permute_s = [&](auto& v) {
+    auto old = v;
+    for (std::size_t s = 0; s < ns; ++s) v[s] = old[order[s]];
+  };
+  for (auto* v : {&ox_, &oy_, &oz_, &rad_, &rad0_, &sx_, &sy_, &sz_, &refx_, &refy_, &refz_}) permute_s(*v);
+  permute_s(sid_);
+  permute_s(wall_hist_);
+  first_sphere_ = first;
+  for (std::size_t b = 0; b < nb; ++b)
+    for (std::uint32_t k = 0; k < nsph_[b]; ++k) sbody_[first[b] + k] = std::uint32_t(b);
+}
+
+void Engine::rebuild() {
+  const std::size_t ns = spheres();
+  // carry the tangential histories over by stable sphere ids
+  std::unordered_map<std::uint64_t, std::array<double, 3>> hist;
+  for (const auto& p : pairs_)
+    if (p.ht[0] != 0 || p.ht[1] != 0 || p.ht[2] != 0) {
+      const std::uint64_t ia = sid_[p.a], ib = sid_[p.b];
+      hist[(std::min(ia, ib) << 32) | std::max(ia, ib)] = {p.ht[0], p.ht[1], p.ht[2]};
+    }
+  sort_bodies();
+  update_sphere_positions(0, ns);
+  for (std::size_t s = 0; s < ns; ++s)
+    if (!std::isfinite(sx_[s]) || !std::isfinite(sy_[s]) || !std::isfinite(sz_[s]))
+      throw NumericalError("DEM: particle position is not finite (the run diverged; reduce the time step)");
+
+  if (cfg_.skin <= 0) cfg_.skin = 0.3 * min_radius();
+  const auto& law = cfg_.lubrication;
+  const double range = law.model == LubricationModel::none ? 0.0 : 2.0 * law.h_max;
+  double rmax = 0;
+  for (double r : rad_) rmax = std::max(rmax, r);
+  const double cell = 2.0 * rmax + range + cfg_.skin;
+  double lo[3] = {sx_[0], sy_[0], sz_[0]}, hi[3] = {sx_[0], sy_[0], sz_[0]};
+  for (std::size_t s = 0; s < ns; ++s) {
+    lo[0] = std::min(lo[0], sx_[s]); hi[0] = std::max(hi[0], sx_[s]);
+    lo[1] = std::min(lo[1], sy_[s]); hi[1] = std::max(hi[1], sy_[s]);
+    lo[2] = std::min(lo[2], sz_[s]); hi[2] = std::max(hi[2], sz_[s]);
+  }
+  const long n[3] = {long((hi[0] - lo[0]) / cell) + 1, long((hi[1] - lo[1]) / cell) + 1,
+                     long((hi[2] - lo[2]) / cell) + 1};
+  if (double(n[0]) * double(n[1]) * double(n[2]) > 5e7)
+    throw NumericalError("DEM: particles spread over an implausibly large region (escaped the mould)");
+  std::vector<long> head(std::size_t(n[0] * n[1] * n[2]), -1), next(ns, -1), cellof(ns);
+  for (std::size_t s = ns; s-- > 0;) {
+    const long ix = long((sx_[s] - lo[0]) / cell), iy = long((sy_[s] - lo[1]) / cell), iz = long((sz_[s] - lo[2]) / cell);
+    const long c = (iz * n[1] + iy) * n[0] + ix;
+    cellof[s] = c;
+    next[s] = head[std::size_t(c)];
+    head[std::size_t(c)] = long(s);
+  }
+  const Material& m = cfg_.material;
+  const double e_star = effective_youngs(m), g_star = effective_shear(m);
+  pairs_.clear();
+  std::fill(nlist_.begin(), nlist_.end(), 0u);
+  for (std::size_t s = 0; s < ns; ++s) {
+    const long c = cellof[s];
+    const long ix = c % n[0], iy = (c / n[0]) % n[1], iz = c / (n[0] * n[1]);
+    for (long dz = -1; dz <= 1; ++dz)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dx = -1; dx <= 1; ++dx) {
+          const long jx = ix + dx, jy = iy + dy, jz = iz + dz;
+          if (jx < 0 || jy < 0 || jz < 0 || jx >= n[0] || jy >= n[1] || jz >= n[2]) continue;
+          for (long t = head[std::size_t((jz * n[1] + jy) * n[0] + jx)]; t >= 0; t = next[std::size_t(t)]) {
+            const std::size_t u = std::size_t(t);
+            if (u <= s || sbody_[u] == sbody_[s]) continue;
+            const double ddx = sx_[u] - sx_[s], ddy = sy_[u] - sy_[s], ddz = sz_[u] - sz_[s];
+            const double lim = rad_[s] + rad_[u] + range + cfg_.skin;
+            if (ddx * ddx + ddy * ddy + ddz * ddz < lim * lim) {
+              Pair p{};
+              p.a = std::uint32_t(s);
+              p.b = std::uint32_t(u);
+              const std::uint64_t ia = sid_[s], ib = sid_[u];
+              auto it = hist.find((std::min(ia, ib) << 32) | std::max(ia, ib));
+              if (it != hist.end()) { p.ht[0] = it->second[0]; p.ht[1] = it->second[1]; p.ht[2] = it->second[2]; }
+              pairs_.push_back(p);
+              ++nlist_[sbody_[s]];
+              ++nlist_[sbody_[u]];
+            }
+          }
+        }
+  }
+  (void)e_star;
+  (void)g_star;
+  for (std::size_t s = 0; s < ns; ++s) { refx_[s] = sx_[s]; refy_[s] = sy_[s]; refz_[s] = sz_[s]; }
+  partition_pairs();
+  ++rebuilds_;
+  need_rebuild_ = false;
+}
+
+void Engine::partition_pairs() {
+  // contiguous chunks of equal pair count, one per thread (deterministic)
+  const std::size_t t = std::size_t(cfg_.threads);
+  chunk_.assign(t + 1, 0);
+  for (std::size_t k = 0; k <= t; ++k) chunk_[k] = pairs_.size() * k / t;
+}
+
+void Engine::run(std::size_t steps) {
+  const std::size_t nb = bodies(), ns = spheres();
+  if (nb == 0) return;
+  const int nt = cfg_.threads;
+  buf_.assign(std::size_t(nt) * nb * kBuf, 0.0);
+  tload_.assign(std::size_t(nt) * kLoad, 0.0);
+  if (need_rebuild_ || chunk_.size() != std::size_t(nt) + 1) rebuild();
+
+  const double dt = cfg_.dt, hdt = 0.5 * dt;
+  const Material& mat = cfg_.material;
+  const double e_star = effective_youngs(mat), g_star = effective_shear(mat);
+  const double cd = damping_c_;
+  const double mu = mat.friction, mu_w = mat.wall_friction;
+  const auto& law = cfg_.lubrication;
+  const bool lub = law.model != LubricationModel::none;
+  const double lub_range = lub ? 2.0 * law.h_max : 0.0;
+  const double gx = cfg_.gravity[0], gy = cfg_.gravity[1], gz = cfg_.gravity[2];
+
+  for (std::size_t step = 0; step < steps; ++step) {
+    mould_.z_bottom += mould_.v_bottom * dt;
+    mould_.z_top += mould_.v_top * dt;
+    const Mould mo = mould_;
+    const V3 axis{mo.axis[0], mo.axis[1], mo.axis[2]};
+    const V3 pivot{mo.pivot[0], mo.pivot[1], mo.pivot[2]};
+    const V3 omega_m{mo.omega[0], mo.omega[1], mo.omega[2]};
+    double maxd2 = 0.0;
+    bool rebuild_failed = false;
+    std::string rebuild_error;
+
+#pragma omp parallel num_threads(nt)
+    {
+      const int t = omp_get_thread_num();
+      double* mybuf = buf_.data() + std::size_t(t) * nb * kBuf;
+      double* myload = tload_.data() + std::size_t(t) * kLoad;
+
+      // 1. half kick and drift (Eqs 3.5–3.6, velocity Verlet)
+#pragma omp for schedule(static)
+      for (std::size_t b = 0; b < nb; ++b) {
+        const double im = inv_mass_[b];
+        vx_[b] += hdt * fx_[b] * im; vy_[b] += hdt * fy_[b] * im; vz_[b] += hdt * fz_[b] * im;
+        lx_[b] += hdt * tx_[b]; ly_[b] += hdt * ty_[b]; lz_[b] += hdt * tz_[b];
+        update_omega(b);
+        px_[b] += dt * vx_[b]; py_[b] += dt * vy_[b]; pz_[b] += dt * vz_[b];
+        if (nsph_[b] > 1) {
+          const double w2 = wx_[b] * wx_[b] + wy_[b] * wy_[b] + wz_[b] * wz_[b];
+          if (w2 > 0) {
+            const double wn = std::sqrt(w2), ang = 0.5 * wn * dt;
+            const double sa = std::sin(ang) / wn, c = std::cos(ang);
+            const double dw = c, dx = sa * wx_[b], dy = sa * wy_[b], dz = sa * wz_[b];
+            const double a = q0_[b], bq = q1_[b], cq = q2_[b], d = q3_[b];
+            double nw = dw * a - dx * bq - dy * cq - dz * d;
+            double nx = dw * bq + dx * a + dy * d - dz * cq;
+            double ny = dw * cq - dx * d + dy * a + dz * bq;
+            double nz = dw * d + dx * cq - dy * bq + dz * a;
+            const double inv = 1.0 / std::sqrt(nw * nw + nx * nx + ny * ny + nz * nz);
+            q0_[b] = nw * inv; q1_[b] = nx * inv; q2_[b] = ny * inv; q3_[b] = nz * inv;
+          }
+        }
+      }
+
+      // 2. sphere positions; displacement since the last list build
+#pragma omp for schedule(static) reduction(max : maxd2)
+      for (std::size_t s = 0; s < ns; ++s) {
+        update_sphere_positions(s, s + 1);
+        const double dx = sx_[s] - refx_[s], dy = sy_[s] - refy_[s], dz = sz_[s] - refz_[s];
+        double d2 = dx * dx + dy * dy + dz * dz;
+        if (!(d2 == d2)) d2 = std::numeric_limits<double>::infinity();
+        maxd2 = std::max(maxd2, d2);
+      }
+
+#pragma omp single
+      {
+        if (maxd2 > 0.25 * cfg_.skin * cfg_.skin) {
+          try {
+            rebuild();
+          } catch (const std::exception& e) {
+            rebuild_failed = true;
+            rebuild_error = e.what();
+          }
+        }
+      }
+      if (!rebuild_failed) {
+        // 3. contact forces, Eqs 3.1–3.2, into this thread's accumulators
+        std::fill(mybuf, mybuf + nb * kBuf, 0.0);
+        std::fill(myload, myload + kLoad, 0.0);
+        const std::size_t p0 = chunk_[std::size_t(t)], p1 = chunk_[std::size_t(t) + 1];
+        for (std::size_t k = p0; k < p1; ++k) {
+          Pair& p = pairs_[k];
+          const std::size_t a = p.a, b = p.b;
+          const V3 d{sx_[b] - sx_[a], sy_[b] - sy_[a], sz_[b] - sz_[a]};
+          const double d2 = dot(d, d);
+          const double ra = rad_[a], rb = rad_[b], rs = ra + rb;
+          if (d2 >= rs * rs) {
+            p.ht[0] = p.ht[1] = p.ht[2] = 0.0;
+            continue;
+          }
+          const double dist = std::sqrt(d2);
+          const V3 n = (1.0 / dist) * d;
+          const double delta = rs - dist;
+          const std::size_t A = sbody_[a], B = sbody_[b];
+          const V3 c = V3{sx_[a], sy_[a], sz_[a]} + (ra - 0.5 * delta) * n;
+          const V3 ca = c - V3{px_[A], py_[A], pz_[A]}, cb = c - V3{px_[B], py_[B], pz_[B]};
+          const V3 va = V3{vx_[A], vy_[A], vz_[A]} + cross(V3{wx_[A], wy_[A], wz_[A]}, ca);
+          const V3 vb = V3{vx_[B], vy_[B], vz_[B]} + cross(V3{wx_[B], wy_[B], wz_[B]}, cb);
+          const V3 vr = vb - va;
+          const double vn = dot(vr, n);  // < 0 approaching
+          const double rstar = ra * rb / rs;
+          const double mstar = mass_[A] * mass_[B] / (mass_[A] + mass_[B]);
+          const double sr = std::sqrt(rstar), sd = std::sqrt(delta), qd = std::sqrt(sd);
+          const double knc = 4.0 / 3.0 * e_star * sr, ktc = 8.0 * g_star * sr;
+          // Eq 3.1: F_n = k_n δ^1.5 + η_n δ^0.25 (−v_n), repulsive only
+          double fn = knc * delta * sd - cd * std::sqrt(mstar * knc) * qd * vn;
+          if (fn < 0) fn = 0;
+          // Eq 3.2: Mindlin spring on the tangential displacement history, Coulomb cap
+          const V3 vt = vr - vn * n;
+          V3 ht{p.ht[0], p.ht[1], p.ht[2]};
+          const double h2 = dot(ht, ht);
+          if (h2 > 0) {
+            ht = ht - dot(ht, n) * n;  // keep it in the current tangent plane, same length
+            const double h2n = dot(ht, ht);
+            if (h2n > 0) ht = std::sqrt(h2 / h2n) * ht;
+          }
+          ht = ht + dt * vt;
+          const double kt = ktc * sd;
+          V3 ft = (-kt) * ht - (cd * std::sqrt(mstar * ktc) * qd) * vt;
+          const double ft2 = dot(ft, ft), lim = mu * fn;
+          if (ft2 > lim * lim) {
+            ft = (lim / std::sqrt(ft2)) * ft;
+            ht = (-1.0 / kt) * ft;
+          }
+          p.ht[0] = ht.x; p.ht[1] = ht.y; p.ht[2] = ht.z;
+          const V3 fb = fn * n + ft;  // on B; −fb on A
+          const V3 tb = cross(cb, fb), ta = cross(ca, fb);
+          double* ba = mybuf + A * kBuf;
+          double* bb = mybuf + B * kBuf;
+          ba[0] -= fb.x; ba[1] -= fb.y; ba[2] -= fb.z; ba[3] -= ta.x; ba[4] -= ta.y; ba[5] -= ta.z;
+          bb[0] += fb.x; bb[1] += fb.y; bb[2] += fb.z; bb[3] += tb.x; bb[4] += tb.y; bb[5] += tb.z;
+          myload[3] += 1.0;
+          const double ratio = delta / rs;
+          myload[4] += ratio;
+          myload[5] = std::max(myload[5], ratio);
+        }
+
+        // walls: analytic plates and cylinder
+#pragma omp for schedule(static) nowait
+        for (std::size_t s = 0; s < ns; ++s) {
+          const std::size_t B = sbody_[s];
+          const double r = rad_[s];
+          const V3 x{sx_[s], sy_[s], sz_[s]};
+          const V3 P{px_[B], py_[B], pz_[B]};
+          const V3 v{vx_[B], vy_[B], vz_[B]}, w{wx_[B], wy_[B], wz_[B]};
+          const double m = mass_[B];
+          auto wall = [&](int k, V3 n, double delta, V3 c, V3 vw, double* load) {
+            double* h = wall_hist_[s].data() + 3 * k;
+            if (delta <= 0) {
+              h[0] = h[1] = h[2] = 0;
+              return;
+            }
+            const V3 cp = c - P;
+            const V3 vr = v + cross(w, cp) - vw;  // particle relative to wall
+            const double vn = dot(vr, n);       // < 0 approaching (n from wall to particle)
+            const double sr = std::sqrt(r), sd = std::sqrt(delta), qd = std::sqrt(sd);
+            const double knc = 4.0 / 3.0 * e_star * sr, ktc = 8.0 * g_star * sr;
+            double fn = knc * delta * sd - cd * std::sqrt(m * knc) * qd * vn;
+            if (fn < 0) fn = 0;
+            const V3 vt = vr - vn * n;
+            V3 ht{h[0], h[1], h[2]};
+            const double h2 = dot(ht, ht);
+            if (h2 > 0) {
+              ht = ht - dot(ht, n) * n;
+              const double h2n = dot(ht, ht);
+              if (h2n > 0) ht = std::sqrt(h2 / h2n) * ht;
+            }
+            ht = ht + dt * vt;
+            const double kt = ktc * sd;
+            V3 ft = (-kt) * ht - (cd * std::sqrt(m * ktc) * qd) * vt;
+            const double ft2 = dot(ft, ft), lim = mu_w * fn;
+            if (ft2 > lim * lim) {
+              ft = (lim / std::sqrt(ft2)) * ft;
+              ht = (-1.0 / kt) * ft;
+            }
+            h[0] = ht.x; h[1] = ht.y; h[2] = ht.z;
+            const V3 f = fn * n + ft;
+            const V3 tq = cross(cp, f);
+            double* bb = mybuf + B * kBuf;
+            bb[0] += f.x; bb[1] += f.y; bb[2] += f.z; bb[3] += tq.x; bb[4] += tq.y; bb[5] += tq.z;
+            *load += fn;
+          };
+          if (mo.bottom) wall(0, {0, 0, 1}, r - (x.z - mo.z_bottom), {x.x, x.y, mo.z_bottom}, {0, 0, mo.v_bottom}, myload + 0);
+          if (mo.top) wall(1, {0, 0, -1}, r - (mo.z_top - x.z), {x.x, x.y, mo.z_top}, {0, 0, mo.v_top}, myload + 1);
+          if (mo.cylinder) {
+            const V3 rel = x - pivot;
+            const V3 radial = rel - dot(rel, axis) * axis;
+            const double rr = std::sqrt(dot(radial, radial));
+            const double delta = rr + r - mo.radius;
+            if (delta > 0 && rr > 0) {
+              const V3 u = (1.0 / rr) * radial;
+              const V3 c = x + r * u;
+              wall(2, (-1.0) * u, delta, c, cross(omega_m, c - pivot), myload + 2);
+            } else {
+              wall(2, {0, 0, 1}, 0.0, x, {0, 0, 0}, myload + 2);
+            }
+          }
+        }
+      }
+#pragma omp barrier
+      if (!rebuild_failed) {
+        // reduction in thread order (deterministic), gravity, second half kick
+#pragma omp for schedule(static)
+        for (std::size_t b = 0; b < nb; ++b) {
+          double f[kBuf] = {mass_[b] * gx, mass_[b] * gy, mass_[b] * gz, 0, 0, 0};
+          for (int u = 0; u < nt; ++u) {
+            const double* src = buf_.data() + (std::size_t(u) * nb + b) * kBuf;
+            for (int k = 0; k < kBuf; ++k) f[k] += src[k];
+          }
+          fx_[b] = f[0]; fy_[b] = f[1]; fz_[b] = f[2]; tx_[b] = f[3]; ty_[b] = f[4]; tz_[b] = f[5];
+          const double im = inv_mass_[b];
+          vx_[b] += hdt * f[0] * im; vy_[b] += hdt * f[1] * im; vz_[b] += hdt * f[2] * im;
+          lx_[b] += hdt * f[3]; ly_[b] += hdt * f[4]; lz_[b] += hdt * f[5];
+          update_omega(b);
+        }
+        if (lub) {
+          // 4. lubrication (Eqs 3.17–3.18 or 3.3–3.4) as an implicit drag per pair, applied
+          // to the end-of-step velocities: F = m_eff v / (m_eff/c + dt), which equals the
+          // explicit −c v when c dt ≪ m_eff and never more than stops the relative motion
+          // in one step when c dt ≫ m_eff (the FAM damping time m/c reaches ~1e-8 s).
+          // m_eff divides each body's mass among its list neighbours (Jacobi-safe).
+          std::fill(mybuf, mybuf + nb * kBuf, 0.0);
+          const double sigma = cfg_.lubrication_pressure;
+          const std::size_t p0 = chunk_[std::size_t(t)], p1 = chunk_[std::size_t(t) + 1];
+          for (std::size_t k = p0; k < p1; ++k) {
+            const Pair& p = pairs_[k];
+            const std::size_t a = p.a, b = p.b;
+            const V3 d{sx_[b] - sx_[a], sy_[b] - sy_[a], sz_[b] - sz_[a]};
+            const double d2 = dot(d, d);
+            const double ra = rad_[a], rb = rad_[b], lim = ra + rb + lub_range;
+            if (d2 >= lim * lim) continue;
+            const double dist = std::sqrt(d2);
+            const V3 n = (1.0 / dist) * d;
+            const double gap = dist - ra - rb;
+            const std::size_t A = sbody_[a], B = sbody_[b];
+            const V3 c = V3{sx_[a], sy_[a], sz_[a]} + (ra + 0.5 * gap) * n;
+            const V3 ca = c - V3{px_[A], py_[A], pz_[A]}, cb = c - V3{px_[B], py_[B], pz_[B]};
+            const V3 va = V3{vx_[A], vy_[A], vz_[A]} + cross(V3{wx_[A], wy_[A], wz_[A]}, ca);
+            const V3 vb = V3{vx_[B], vy_[B], vz_[B]} + cross(V3{wx_[B], wy_[B], wz_[B]}, cb);
+            const V3 vr = vb - va;
+            const double vn = dot(vr, n);
+            const V3 vt = vr - vn * n;
+            const double vtm = std::sqrt(dot(vt, vt));
+            const double reff = ra * rb / (ra + rb);
+            const PairMobility mob = lubrication_mobility(law, reff, gap, std::fabs(vn), vtm, sigma);
+            if (!mob.active) continue;
+            myload[6] += 1.0;
+            const double ima = inv_mass_[A], imb = inv_mass_[B];
+            const double ja = 1.0 / std::min(i_axial_[A], i_trans_[A]), jb = 1.0 / std::min(i_axial_[B], i_trans_[B]);
+            const V3 can = cross(ca, n), cbn = cross(cb, n);
+            const double na = std::max(1.0, double(nlist_[A])), nbb = std::max(1.0, double(nlist_[B]));
+            const double inv_mn = na * (ima + dot(can, can) * ja) + nbb * (imb + dot(cbn, cbn) * jb);
+            const double inv_mt = na * (ima + dot(ca, ca) * ja) + nbb * (imb + dot(cb, cb) * jb);
+            const double mn = 1.0 / inv_mn, mt = 1.0 / inv_mt;
+            const double gn = std::isfinite(mob.inv_cn) ? mn * dt / (mn * mob.inv_cn + dt) : 0.0;
+            const double gt = std::isfinite(mob.inv_ct) ? mt * dt / (mt * mob.inv_ct + dt) : 0.0;
+            const V3 jbv = (-gn * vn) * n - gt * vt;  // impulse on B
+            const V3 tb = cross(cb, jbv), ta = cross(ca, jbv);
+            double* ba = mybuf + A * kBuf;
+            double* bb = mybuf + B * kBuf;
+            ba[0] -= jbv.x; ba[1] -= jbv.y; ba[2] -= jbv.z; ba[3] -= ta.x; ba[4] -= ta.y; ba[5] -= ta.z;
+            bb[0] += jbv.x; bb[1] += jbv.y; bb[2] += jbv.z; bb[3] += tb.x; bb[4] += tb.y; bb[5] += tb.z;
+          }
+#pragma omp barrier
+#pragma omp for schedule(static)
+          for (std::size_t b = 0; b < nb; ++b) {
+            double j[kBuf] = {0, 0, 0, 0, 0, 0};
+            for (int u = 0; u < nt; ++u) {
+              const double* src = buf_.data() + (std::size_t(u) * nb + b) * kBuf;
+              for (int k = 0; k < kBuf; ++k) j[k] += src[k];
+            }
+            const double im = inv_mass_[b];
+            vx_[b] += j[0] * im; vy_[b] += j[1] * im; vz_[b] += j[2] * im;
+            lx_[b] += j[3]; ly_[b] += j[4]; lz_[b] += j[5];
+            update_omega(b);
+          }
+        }
+      }
+    }  // omp parallel
+    if (rebuild_failed) throw NumericalError(rebuild_error);
+
+    WallLoads wl;
+    ContactStats st;
+    double sum_ratio = 0;
+    for (int u = 0; u < nt; ++u) {
+      const double* l = tload_.data() + std::size_t(u) * kLoad;
+      wl.bottom += l[0];
+      wl.top += l[1];
+      wl.cylinder_radial += l[2];
+      st.contacts += std::size_t(l[3]);
+      sum_ratio += l[4];
+      st.max_overlap_ratio = std::max(st.max_overlap_ratio, l[5]);
+      st.lubricated += std::size_t(l[6]);
+    }
+    st.mean_overlap_ratio = st.contacts ? sum_ratio / double(st.contacts) : 0.0;
+    loads_ = wl;
+    stats_ = st;
+    time_ += dt;
+    ++steps_;
+  }
+}
+
+EnergyBreakdown Engine::energy() const {
+  EnergyBreakdown e;
+  const Material& mat = cfg_.material;
+  const double e_star = effective_youngs(mat);
+  for (std::size_t b = 0; b < bodies(); ++b) {
+    e.kinetic += 0.5 * mass_[b] * (vx_[b] * vx_[b] + vy_[b] * vy_[b] + vz_[b] * vz_[b]);
+    e.rotational += 0.5 * (wx_[b] * lx_[b] + wy_[b] * ly_[b] + wz_[b] * lz_[b]);
+    e.gravitational -= mass_[b] * (cfg_.gravity[0] * px_[b] + cfg_.gravity[1] * py_[b] + cfg_.gravity[2] * pz_[b]);
+  }
+  // Hertz potential 2/5 k_n δ^2.5 for pairs and walls
+  for (const auto& p : pairs_) {
+    const double dx = sx_[p.b] - sx_[p.a], dy = sy_[p.b] - sy_[p.a], dz = sz_[p.b] - sz_[p.a];
+    const double rs = rad_[p.a] + rad_[p.b];
+    const double delta = rs - std::sqrt(dx * dx + dy * dy + dz * dz);
+    if (delta > 0) e.elastic += 0.4 * (4.0 / 3.0 * e_star * std::sqrt(rad_[p.a] * rad_[p.b] / rs)) * std::pow(delta, 2.5);
+  }
+  const V3 axis{mould_.axis[0], mould_.axis[1], mould_.axis[2]};
+  const V3 pivot{mould_.pivot[0], mould_.pivot[1], mould_.pivot[2]};
+  for (std::size_t s = 0; s < spheres(); ++s) {
+    const double r = rad_[s];
+    const double kn = 4.0 / 3.0 * e_star * std::sqrt(r);
+    auto add = [&](double delta) {
+      if (delta > 0) e.elastic += 0.4 * kn * std::pow(delta, 2.5);
+    };
+    if (mould_.bottom) add(r - (sz_[s] - mould_.z_bottom));
+    if (mould_.top) add(r - (mould_.z_top - sz_[s]));
+    if (mould_.cylinder) {
+      const V3 rel = V3{sx_[s], sy_[s], sz_[s]} - pivot;
+      const V3 radial = rel - dot(rel, axis) * axis;
+      add(std::sqrt(dot(radial, radial)) + r - mould_.radius);
+    }
+  }
+  return e;
+}
+
+void Engine::check_health(double vmax) const {
+  const V3 axis{mould_.axis[0], mould_.axis[1], mould_.axis[2]};
+  const V3 pivot{mould_.pivot[0], mould_.pivot[1], mould_.pivot[2]};
+  for (std::size_t s = 0; s < spheres(); ++s) {
+    const V3 x{sx_[s], sy_[s], sz_[s]};
+    if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
+      throw NumericalError(fmt::format("DEM: particle {} has a non-finite position after {} steps (diverged)",
+                                       id_[sbody_[s]], steps_));
+    const double r = rad_[s];
+    bool out = false;
+    if (mould_.cylinder) {
+      const V3 rel = x - pivot;
+      const V3 radial = rel - dot(rel, axis) * axis;
+      out = out || std::sqrt(dot(radial, radial)) > mould_.radius + r;
+    }
+    if (mould_.bottom) out = out || x.z < mould_.z_bottom - r;
+    if (mould_.top) out = out || x.z > mould_.z_top + r;
+    if (out)
+      throw NumericalError(fmt::format("DEM: particle {} escaped the mould after {} steps (unstable run)",
+                                       id_[sbody_[s]], steps_));
+  }
+  for (std::size_t b = 0; b < bodies(); ++b) {
+    const double v2 = vx_[b] * vx_[b] + vy_[b] * vy_[b] + vz_[b] * vz_[b];
+    if (!(v2 <= vmax * vmax))
+      throw NumericalError(fmt::format("DEM: particle {} moves at {:.3g} m/s after {} steps (energy blow-up)",
+                                       id_[b], std::sqrt(v2), steps_));
+  }
+}
+
+}  // namespace mix::dem

@@ -1,0 +1,122 @@
+#include "mix/dem/lubrication.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <numbers>
+
+namespace mix::dem {
+
+namespace {
+constexpr double pi = std::numbers::pi;
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+// ξ Iv^(0.5+I) = (φc − φ)/φ, the dilation that controls Eqs 3.13–3.14.
+double dilation(const FamRheology& r, double inertial, double viscous) {
+  if (viscous <= 0) return 0.0;
+  return r.xi * std::pow(viscous, 0.5 + inertial);
+}
+}  // namespace
+
+double mu_collisional(const FamRheology& r, double inertial) {
+  if (inertial <= 0) return r.mu1;
+  return r.mu1 + (r.mu2 - r.mu1) / (1.0 + r.i0 / inertial);  // Eq 3.8
+}
+
+double mu_effective(const FamRheology& r, double inertial, double viscous) {
+  const double lub = viscous > 0 ? r.mu3 / (1.0 + r.i1 / viscous) : 0.0;
+  return mu_collisional(r, inertial) + lub;  // Eq 3.11 with Eq 4.3
+}
+
+double solid_fraction(const FamRheology& r, double inertial, double viscous) {
+  return r.phi_m / ((1.0 + r.alpha * inertial) * (1.0 + dilation(r, inertial, viscous)));  // Eq 3.12
+}
+
+double eta_eff_n(const FamRheology& r, double inertial, double viscous) {
+  const double x = dilation(r, inertial, viscous);  // (φc−φ)/φ
+  return x > 0 ? 1.0 / (x * x) : inf;               // Eq 3.14: (φ/(φc−φ))²
+}
+
+double eta_eff_t(const FamRheology& r, double inertial, double viscous) {
+  const double x = dilation(r, inertial, viscous);
+  if (x <= 0) return inf;
+  const double phi_c = r.phi_m / (1.0 + r.alpha * inertial);
+  // Eq 3.13: 1 + (5/2) φ (1 − φ/φc)⁻¹ + μc (φ/(φc−φ))², with φ(1 − φ/φc)⁻¹ = φc/x
+  return 1.0 + 2.5 * phi_c / x + mu_collisional(r, inertial) / (x * x);
+}
+
+double inv_eta_eff_n(const FamRheology& r, double inertial, double viscous) {
+  const double x = dilation(r, inertial, viscous);
+  return x * x;
+}
+
+double inv_eta_eff_t(const FamRheology& r, double inertial, double viscous) {
+  const double x = dilation(r, inertial, viscous);
+  const double phi_c = r.phi_m / (1.0 + r.alpha * inertial);
+  return x * x / (x * x + 2.5 * phi_c * x + mu_collisional(r, inertial));
+}
+
+double coating_thickness(double phi_vol, double mean_radius) {
+  return (std::cbrt(1.0 + 1.0 / phi_vol) - 1.0) * mean_radius;  // Eq 4.5
+}
+
+namespace {
+struct Geometry {
+  double h = 0;       // effective gap (roughness cut-off applied)
+  double g = 0;       // 1 − 1/√(1 + V/(π R h²)), Eqs 3.3/3.17
+  double ln_t = 0;    // 8/15 ln(R/h) + 0.9588, Eqs 3.4/3.18
+  bool active = false;
+};
+Geometry geometry(const LubricationLaw& law, double r_eff, double gap) {
+  Geometry o;
+  if (law.model == LubricationModel::none || gap > 2.0 * law.h_max) return o;  // Fig 3.2: zero beyond 2 H_max
+  o.h = std::max(gap, 2.0 * law.roughness);  // Fig 3.2: gap-independent below 2t
+  if (o.h <= 0) o.h = 1e-3 * r_eff;
+  o.g = 1.0 - 1.0 / std::sqrt(1.0 + law.fluid_volume / (pi * r_eff * o.h * o.h));
+  o.ln_t = std::max(8.0 / 15.0 * std::log(r_eff / o.h) + 0.9588, 0.0);
+  o.active = o.g > 0 || o.ln_t > 0;
+  return o;
+}
+}  // namespace
+
+PairMobility lubrication_mobility(const LubricationLaw& law, double r_eff, double gap, double v_n,
+                                  double v_t, double pressure) {
+  PairMobility m;
+  m.inv_cn = m.inv_ct = inf;
+  const Geometry geo = geometry(law, r_eff, gap);
+  if (!geo.active) return m;
+  m.active = true;
+  if (law.model == LubricationModel::newtonian) {
+    // Eq 3.3: c_n = 6π η_f R² g / h;  Eq 3.4: c_t = 6π η_f R [8/15 ln(R/h) + 0.9588]
+    const double cn = 6.0 * pi * law.eta_f * r_eff * r_eff * geo.g / geo.h;
+    const double ct = 6.0 * pi * law.eta_f * r_eff * geo.ln_t;
+    m.inv_cn = cn > 0 ? 1.0 / cn : inf;
+    m.inv_ct = ct > 0 ? 1.0 / ct : inf;
+    return m;
+  }
+  // FAM. Local shear rate of the gap from the relative velocity (the v_rel,n + v_rel,t
+  // of Eq 3.15 is read as its magnitude), then I (Eq 3.7) and Iv (Eq 3.9).
+  const double shear_rate = std::sqrt(v_n * v_n + v_t * v_t) / geo.h;
+  m.inertial = inertial_number(shear_rate, law.d_mean, pressure, law.rho_s);
+  m.viscous = viscous_number(law.eta_f, shear_rate, pressure);
+  const double s = law.scale * law.eta_f;
+  // Eq 3.15 σ_n = η_eff,n η_f v_n/h into Eq 3.17: F_n = 6π R² σ_n g  →  1/c_n
+  const double an = 6.0 * pi * r_eff * r_eff * geo.g * s / geo.h;
+  m.inv_cn = an > 0 ? inv_eta_eff_n(law.rheology, m.inertial, m.viscous) / an : inf;
+  // Eq 3.16 τ = η_eff,t η_f v_t/h into Eq 3.18: F_t = 6π R h τ [..] →  1/c_t
+  const double at = 6.0 * pi * r_eff * geo.ln_t * s;
+  m.inv_ct = at > 0 ? inv_eta_eff_t(law.rheology, m.inertial, m.viscous) / at : inf;
+  return m;
+}
+
+PairForce lubrication_force(const LubricationLaw& law, double r_eff, double gap, double v_n, double v_t,
+                            double pressure) {
+  const auto m = lubrication_mobility(law, r_eff, gap, v_n, v_t, pressure);
+  PairForce f;
+  if (!m.active) return f;
+  // inv_c = 0 only where the relative speed is zero, which makes the force zero too
+  f.normal = (std::isfinite(m.inv_cn) && v_n != 0.0) ? v_n / m.inv_cn : 0.0;
+  f.tangential = (std::isfinite(m.inv_ct) && v_t != 0.0) ? v_t / m.inv_ct : 0.0;
+  return f;
+}
+
+}  // namespace mix::dem
