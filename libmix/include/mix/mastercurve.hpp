@@ -1,0 +1,167 @@
+#pragma once
+// Time–temperature superposition master curves.
+//
+// Dynamic modulus |E*|(T, f): all data of one mixture are shifted to the reduced
+// frequency f_r = f * a_T (log10 a_T(Tref) = 0) and described by
+//   sigmoid  (NCHRP 1-37A, AASHTO R 84):  log|E*| = delta + alpha / (1 + exp(beta + gamma log f_r))
+//   richards (generalised sigmoid, Rowe et al. 2009):
+//            log|E*| = delta + alpha / (1 + lambda exp(beta + gamma log f_r))^(1/lambda)
+// Creep stiffness S(T, t): reduced time t_r = t / a_T and
+//   power       log S = log S60 - m (log t_r - log 60)
+//   polynomial  log S = a0 + a1 L + a2 L^2, L = log t_r - log 60   (AASHTO T 313 form)
+//   cam         log S = log Sg - (w / v) log(1 + (t_r / tau)^v)     (CAM-type creep curve)
+// Shift factors log10 a_T (T in °C, Tr = Tref):
+//   free        one value per tested temperature other than Tref (Tref must be tested)
+//   polynomial  a1 (T - Tr) + a2 (T - Tr)^2
+//   wlf         -C1 (T - Tr) / (C2 + T - Tr)               (Williams, Landel, Ferry 1955)
+//   arrhenius   Ea / (ln(10) R) (1/T_K - 1/Tr_K), Ea in kJ/mol
+//   kaelble     -C1 (T - Tr) / (C2 + |T - Tr|)             (Kaelble 1985)
+// All logarithms are base 10. Every parameter (curve and shift) is fitted at once on
+// the log10 modulus with mix::fit::least_squares; residuals are in log10 units.
+#include <Eigen/Dense>
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace mix::io {
+struct Table;
+}
+
+namespace mix::mastercurve {
+
+enum class Model { sigmoid, richards, power, polynomial, cam };
+enum class Shift { free, polynomial, wlf, arrhenius, kaelble };
+
+Model parse_model(std::string_view name);   // InputError listing the choices
+Shift parse_shift(std::string_view name);
+std::string_view model_name(Model m);
+std::string_view shift_name(Shift s);
+// True for the creep-stiffness models (power, polynomial, cam).
+bool is_creep(Model m);
+
+// One measurement. For |E*| `x` is the loading frequency in Hz, for creep the loading
+// time in s; `modulus` is |E*| or S(t) in the caller's unit (> 0).
+struct Point {
+  double temperature_C = 0.0;
+  double x = 0.0;
+  double modulus = 0.0;
+};
+
+struct Options {
+  Model model = Model::sigmoid;
+  Shift shift = Shift::polynomial;
+  double tref_C = 0.0;
+  double creep_time_s = 60.0;   // time of the reported S and m-value (BBR: 60 s)
+  std::string unit = "GPa";     // unit of Point::modulus (named in parameter units)
+};
+
+// What a prediction needs: enough to save a fit and evaluate it later.
+struct Curve {
+  Model model = Model::sigmoid;
+  Shift shift = Shift::polynomial;
+  double tref_C = 0.0;
+  std::string unit = "GPa";            // unit of the modulus
+  std::vector<std::string> names;      // parameter names, curve parameters first
+  Eigen::VectorXd p;                   // estimates
+  Eigen::MatrixXd covariance;          // of p
+  std::size_t dof = 0;                 // residual degrees of freedom
+  // Free shift factors: the temperature belonging to each shift parameter.
+  std::vector<double> shift_temperatures_C;
+  std::size_t n_curve_parameters() const;
+};
+
+struct Parameter {
+  std::string name;
+  std::string unit;                    // e.g. "log10 GPa", "1/°C", "kJ/mol"
+  double value = 0.0, std_error = 0.0;
+  bool at_bound = false;
+  bool fixed = false;                  // held at a limit the data could not resolve (see Fit::notes)
+};
+
+struct ShiftFactor {
+  double temperature_C = 0.0;
+  double log10_aT = 0.0, std_error = 0.0;  // std_error = 0 at Tref
+  std::size_t points = 0;
+  // Creep only: S and m-value at Options::creep_time_s from the master curve.
+  double stiffness = 0.0, stiffness_se_log10 = 0.0;
+  double m_value = 0.0, m_value_se = 0.0;
+};
+
+struct PointFit {
+  double temperature_C = 0.0, x = 0.0;
+  double log10_aT = 0.0;
+  double reduced_x = 0.0;              // f * a_T (Hz) or t / a_T (s)
+  double measured = 0.0, fitted = 0.0; // modulus, caller's unit
+  double residual_log10 = 0.0;         // log10 measured - log10 fitted
+};
+
+struct Fit {
+  Curve curve;
+  std::vector<Parameter> parameters;
+  std::vector<ShiftFactor> shift_factors;  // tested temperatures, ascending
+  std::vector<PointFit> points;            // input order
+  std::size_t n = 0, k = 0;
+  double ssr = 0.0;                        // sum of squared log10 residuals
+  double se = 0.0;                         // sqrt(ssr / (n - k))
+  double sy = 0.0;                         // sample SD of log10 modulus
+  double se_sy = 0.0, r_squared = 0.0;     // in log10 space (Pellinen & Witczak 2002)
+  int iterations = 0;
+  std::vector<double> start_ssr;           // final S from each automatic start
+  std::vector<std::string> notes;          // parameters held fixed and why
+};
+
+// Fits one curve. `label` (e.g. the mixture) is used in error messages. Throws
+// InputError for unusable data (non-positive values, fewer points than parameters,
+// too few temperatures for the shift model) and NumericalError when no start converges.
+Fit fit_master_curve(const std::vector<Point>& points, const Options& options,
+                     const std::string& label = "data");
+
+// Sum of squared log10 residuals of `p` for these points (for checking the optimum).
+double sum_of_squares(const Curve& curve, const std::vector<Point>& points, const Eigen::VectorXd& p);
+
+// log10 measured - log10 model for every point (the fit's residual vector).
+std::vector<double> residuals_log10(const Curve& curve, const std::vector<Point>& points, const Eigen::VectorXd& p);
+
+// log10 a_T at a temperature; InputError for a free-shift curve at an untested temperature.
+double log10_shift(const Curve& curve, double temperature_C);
+// log10 modulus of the master curve at a reduced frequency/time (log10 of it).
+double log10_master(const Curve& curve, double log10_reduced_x);
+
+struct Prediction {
+  double temperature_C = 0.0, x = 0.0;
+  double log10_aT = 0.0, reduced_x = 0.0;
+  double modulus = 0.0;                 // caller's unit
+  double se_log10 = 0.0;                // standard error of log10 modulus (delta method)
+  double lower = 0.0, upper = 0.0;      // 95 % confidence interval of the mean curve
+  double m_value = 0.0, m_value_se = 0.0;  // creep models only
+};
+
+// |E*| at (T, f) or S at (T, t), with its uncertainty from the parameter covariance.
+Prediction predict(const Curve& curve, double temperature_C, double x);
+
+// ---- tidy tables ------------------------------------------------------------------
+// Columns: temperature_C; frequency_Hz (|E*|) or time_s (creep); the modulus as
+// estar_GPa | estar_MPa | stiffness_GPa | stiffness_MPa; optional mix (one curve per
+// mix, in order of first appearance); other columns (replicate, n, ...) are ignored.
+struct Dataset {
+  std::string mix;                     // "all" without a mix column
+  std::vector<Point> points;
+  std::vector<std::uint32_t> lines;    // file line of each point
+};
+
+struct TableData {
+  bool creep = false;
+  std::string unit;                    // "GPa" or "MPa"
+  std::string modulus_column, x_column;
+  std::vector<Dataset> sets;
+  std::size_t dropped = 0;             // incomplete rows skipped (drop_missing)
+};
+
+// InputError naming file:line:field for missing columns, empty cells (unless
+// drop_missing) and non-positive frequency/time/modulus.
+TableData points_from_table(const io::Table& table, bool drop_missing = false);
+
+}  // namespace mix::mastercurve
