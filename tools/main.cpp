@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   using namespace mixtool;
   // subcommands (one file each: cmd_*.cpp)
   register_anova(app);
+  register_tukey(app);
   register_pearson(app);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,109 @@
+#include "mix/stats/tukey.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "mix/error.hpp"
+#include "mix/stats/distributions.hpp"
+
+namespace mix::stats {
+namespace {
+
+double range_upper_tail(double q, double k, double df) {
+  studentized_range_distribution dist(k, df);
+  return cdf(boost::math::complement(dist, q));
+}
+
+double range_quantile_upper(double alpha, double k, double df) {
+  studentized_range_distribution dist(k, df);
+  return quantile(boost::math::complement(dist, alpha));
+}
+
+void check(const std::vector<GroupSummary>& groups, double alpha) {
+  if (!(alpha > 0 && alpha < 1))
+    throw InputError(fmt::format("significance level alpha must be between 0 and 1, not {}", alpha));
+  if (groups.size() < 2)
+    throw InputError(fmt::format("pairwise comparisons need at least 2 groups, found {}", groups.size()));
+  if (groups.size() > 200)
+    throw InputError(fmt::format("pairwise comparisons support at most 200 groups, found {}", groups.size()));
+  for (const auto& g : groups)
+    if (g.n == 0) throw InputError(fmt::format("group '{}' has no observations", g.name));
+}
+
+}  // namespace
+
+std::string method_name(PairwiseMethod m) { return m == PairwiseMethod::tukey ? "tukey" : "games-howell"; }
+
+PairwiseResult tukey_hsd(const std::vector<GroupSummary>& groups, double ms_within, double df_within,
+                         double alpha) {
+  check(groups, alpha);
+  if (!(ms_within > 0) || !std::isfinite(ms_within))
+    throw InputError("Tukey HSD needs a positive within-groups mean square (zero variance within groups)");
+  if (!(df_within >= 1)) throw InputError("Tukey HSD needs at least 1 error degree of freedom");
+  PairwiseResult r;
+  r.method = PairwiseMethod::tukey;
+  r.alpha = alpha;
+  r.groups = groups;
+  r.mse = ms_within;
+  r.df_error = df_within;
+  const double k = double(groups.size());
+  r.q_crit = range_quantile_upper(alpha, k, df_within);
+  for (std::size_t a = 0; a < groups.size(); ++a)
+    for (std::size_t b = a + 1; b < groups.size(); ++b) {
+      PairComparison c;
+      c.a = a;
+      c.b = b;
+      c.diff = groups[a].mean - groups[b].mean;
+      // Tukey–Kramer: se = sqrt(MSE/2 (1/n_a + 1/n_b)).
+      c.se = std::sqrt(0.5 * ms_within * (1.0 / double(groups[a].n) + 1.0 / double(groups[b].n)));
+      c.q = std::fabs(c.diff) / c.se;
+      c.df = df_within;
+      c.p_adj = range_upper_tail(c.q, k, df_within);
+      c.lwr = c.diff - r.q_crit * c.se;
+      c.upr = c.diff + r.q_crit * c.se;
+      c.significant = c.p_adj < alpha;
+      r.pairs.push_back(c);
+    }
+  return r;
+}
+
+PairwiseResult tukey_hsd(const AnovaTable& anova) {
+  return tukey_hsd(anova.groups, anova.ms_within, anova.df_within, anova.alpha);
+}
+
+PairwiseResult games_howell(const std::vector<GroupSummary>& groups, double alpha) {
+  check(groups, alpha);
+  for (const auto& g : groups) {
+    if (g.n < 2)
+      throw InputError(fmt::format("Games-Howell: group '{}' has {} observation; it needs at least 2", g.name, g.n));
+    if (!(g.sd > 0)) throw InputError(fmt::format("Games-Howell: group '{}' has zero variance", g.name));
+  }
+  PairwiseResult r;
+  r.method = PairwiseMethod::games_howell;
+  r.alpha = alpha;
+  r.groups = groups;
+  const double k = double(groups.size());
+  for (std::size_t a = 0; a < groups.size(); ++a)
+    for (std::size_t b = a + 1; b < groups.size(); ++b) {
+      const double va = groups[a].sd * groups[a].sd / double(groups[a].n);
+      const double vb = groups[b].sd * groups[b].sd / double(groups[b].n);
+      PairComparison c;
+      c.a = a;
+      c.b = b;
+      c.diff = groups[a].mean - groups[b].mean;
+      c.se = std::sqrt(0.5 * (va + vb));
+      // Welch–Satterthwaite df of the pair.
+      c.df = (va + vb) * (va + vb) / (va * va / double(groups[a].n - 1) + vb * vb / double(groups[b].n - 1));
+      c.q = std::fabs(c.diff) / c.se;
+      c.p_adj = range_upper_tail(c.q, k, c.df);
+      const double qc = range_quantile_upper(alpha, k, c.df);
+      c.lwr = c.diff - qc * c.se;
+      c.upr = c.diff + qc * c.se;
+      c.significant = c.p_adj < alpha;
+      r.pairs.push_back(c);
+    }
+  return r;
+}
+
+}  // namespace mix::stats

@@ -1,0 +1,58 @@
+// mixtool tukey end to end.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_run.hpp"
+
+namespace {
+std::string three_groups() {
+  std::string csv = "mix,S_GPa\n";
+  for (double v : {1.0, 1.1, 0.9, 1.05}) csv += "A," + std::to_string(v) + "\n";
+  for (double v : {1.05, 1.15, 0.95, 1.1}) csv += "B," + std::to_string(v) + "\n";
+  for (double v : {3.0, 3.1, 2.9, 3.05}) csv += "C," + std::to_string(v) + "\n";
+  return csv;
+}
+}  // namespace
+
+TEST_CASE("tukey prints pairs and letters; JSON schema", "[cli][tukey]") {
+  auto path = cli_temp_file(three_groups());
+  auto r = run_mixtool({"tukey", path, "--format", "json"});
+  REQUIRE(r.code == 0);
+  auto j = nlohmann::json::parse(r.out);
+  const auto& a = j["analyses"][0];
+  CHECK(a["response"] == "S_GPa");
+  CHECK(a["method"] == "tukey");
+  CHECK(a["alpha"] == 0.05);
+  REQUIRE(a["pairs"].size() == 3);
+  CHECK(a["pairs"][0]["a"] == "A");
+  CHECK(a["pairs"][0]["b"] == "B");
+  CHECK(a["pairs"][0]["diff"].get<double>() == Approx(-0.05));
+  CHECK(a["pairs"][1]["significant"] == true);  // A vs C
+  CHECK(a["letters"]["C"] == "a");
+  CHECK(a["letters"]["A"] == a["letters"]["B"]);
+  CHECK(a["letters"]["A"] != "a");
+  auto gh = run_mixtool({"tukey", path, "--method", "games-howell", "--format", "json"});
+  REQUIRE(gh.code == 0);
+  CHECK(nlohmann::json::parse(gh.out)["analyses"][0]["method"] == "games-howell");
+  auto text = run_mixtool({"tukey", path});
+  CHECK_THAT(text.out, Catch::Contains("A - C"));
+  CHECK_THAT(text.out, Catch::Contains("Letter display"));
+  for (const char* f : {"csv", "md", "tex"}) {
+    auto o = run_mixtool({"tukey", path, "--format", f});
+    CHECK(o.code == 0);
+    CHECK_FALSE(o.out.empty());
+  }
+}
+
+TEST_CASE("tukey bad input", "[cli][tukey][errors]") {
+  auto path = cli_temp_file(three_groups());
+  auto r = run_mixtool({"tukey", path, "--method", "bonferroni"});
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("--method must be 'tukey' or 'games-howell'"));
+  auto one = run_mixtool({"tukey", cli_temp_file("g,y\nA,1\nA,2\nB,3\n")});
+  CHECK(one.code == 2);
+  CHECK_THAT(one.err, Catch::Contains("single observation"));
+  auto fmt = run_mixtool({"tukey", path, "--format", "xml"});
+  CHECK(fmt.code == 2);
+  CHECK_THAT(fmt.err, Catch::Contains("unknown format 'xml'"));
+}
