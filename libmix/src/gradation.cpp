@@ -1,0 +1,398 @@
+#include "mix/gradation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cstdlib>
+#include <cstring>
+#include <cmath>
+#include <numeric>
+
+#include "mix/error.hpp"
+
+namespace mix::gradation {
+namespace {
+
+bool same_size(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::max(a, b)); }
+
+// Superpave sieve series (M 323): the steps NMAS and maximum size move along.
+const double kSuperpaveSeries[] = {63.0, 50.0, 37.5, 25.0, 19.0, 12.5, 9.5, 4.75,
+                                   2.36, 1.18, 0.6,  0.3,  0.15, 0.075};
+// Sieves the Bailey method picks its control sieves from (Vavrik et al. 2002 use
+// the 6.25 mm sieve as the half sieve of 12.5 mm mixtures).
+const double kBaileySeries[] = {50.0, 37.5, 25.0, 19.0, 12.5, 9.5, 6.3, 4.75,
+                                2.36, 1.18, 0.6,  0.3,  0.15, 0.075};
+
+std::string lower_trim(std::string_view s) {
+  std::string out;
+  for (char c : s) out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  auto b = out.find_first_not_of(" \t"), e = out.find_last_not_of(" \t");
+  return b == std::string::npos ? std::string() : out.substr(b, e - b + 1);
+}
+
+std::optional<double> to_number(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  if (s.empty()) return std::nullopt;
+  double v = 0.0;
+  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || p != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
+// "3/4", "1-1/2", "1 1/2", "1.5", "2" -> inches.
+std::optional<double> parse_inches(std::string_view s) {
+  auto slash = s.find('/');
+  if (slash == std::string_view::npos) return to_number(s);
+  std::string_view whole;
+  std::string_view frac = s;
+  auto sep = s.find_first_of("- ");
+  if (sep != std::string_view::npos && sep < slash) {
+    whole = s.substr(0, sep);
+    frac = s.substr(sep + 1);
+    slash = frac.find('/');
+  }
+  auto num = to_number(frac.substr(0, slash)), den = to_number(frac.substr(slash + 1));
+  if (!num || !den || *den <= 0.0) return std::nullopt;
+  double w = 0.0;
+  if (!whole.empty()) {
+    auto wv = to_number(whole);
+    if (!wv) return std::nullopt;
+    w = *wv;
+  }
+  return w + *num / *den;
+}
+
+std::string describe(double size_mm) {
+  for (const auto& s : standard_sieves())
+    if (same_size(s.size_mm, size_mm)) return fmt::format("{} mm ({})", s.size_mm, s.name);
+  return fmt::format("{} mm", size_mm);
+}
+
+}  // namespace
+
+const std::vector<StandardSieve>& standard_sieves() {
+  static const std::vector<StandardSieve> sieves = {
+      {75.0, "3\""},   {63.0, "2-1/2\""}, {50.0, "2\""},  {37.5, "1-1/2\""}, {25.0, "1\""},
+      {19.0, "3/4\""}, {12.5, "1/2\""},   {9.5, "3/8\""}, {6.3, "1/4\""},    {4.75, "#4"},
+      {2.36, "#8"},    {2.0, "#10"},      {1.18, "#16"},  {0.85, "#20"},     {0.6, "#30"},
+      {0.425, "#40"},  {0.3, "#50"},      {0.18, "#80"},  {0.15, "#100"},    {0.075, "#200"}};
+  return sieves;
+}
+
+double parse_sieve(std::string_view text) {
+  const std::string s = lower_trim(text);
+  auto bad = [&]() {
+    return InputError(fmt::format("'{}' is not a sieve (give the opening in mm, e.g. 4.75, or a US designation "
+                                  "such as 3/4\", 1/2in, #4, No. 200)",
+                                  text));
+  };
+  if (s.empty()) throw bad();
+  // Mesh numbers: "#4", "no. 4", "no.4", "no 4".
+  std::string_view rest;
+  if (s[0] == '#') rest = std::string_view(s).substr(1);
+  else if (s.rfind("no.", 0) == 0) rest = std::string_view(s).substr(3);
+  else if (s.rfind("no ", 0) == 0) rest = std::string_view(s).substr(3);
+  if (!rest.empty()) {
+    auto n = to_number(rest);
+    if (!n) throw bad();
+    for (const auto& sv : standard_sieves())
+      if (sv.name[0] == '#' && std::abs(std::atof(sv.name + 1) - *n) < 1e-9) return sv.size_mm;
+    throw InputError(fmt::format("'{}': no standard sieve has mesh number {}", text, *n));
+  }
+  // Inches: 3/4", 3/4in, 3/4 inch.
+  std::string_view sv(s);
+  bool inches = false;
+  for (std::string_view suffix : {std::string_view("\""), std::string_view("inch"), std::string_view("in")}) {
+    if (sv.size() > suffix.size() && sv.substr(sv.size() - suffix.size()) == suffix) {
+      sv.remove_suffix(suffix.size());
+      inches = true;
+      break;
+    }
+  }
+  if (inches) {
+    auto in = parse_inches(sv);
+    if (!in) throw bad();
+    for (const auto& st : standard_sieves()) {
+      if (st.name[0] == '#') continue;
+      auto v = parse_inches(std::string_view(st.name, std::strlen(st.name) - 1));
+      if (v && std::abs(*v - *in) < 1e-9) return st.size_mm;
+    }
+    throw InputError(fmt::format("'{}': {} in is not a standard sieve", text, *in));
+  }
+  double scale = 1.0;
+  for (auto [suffix, f] : {std::pair{std::string_view("mm"), 1.0}, std::pair{std::string_view("\xc2\xb5m"), 1e-3},
+                           std::pair{std::string_view("um"), 1e-3}}) {
+    if (sv.size() > suffix.size() && sv.substr(sv.size() - suffix.size()) == suffix) {
+      sv.remove_suffix(suffix.size());
+      scale = f;
+      break;
+    }
+  }
+  auto v = to_number(sv);
+  if (!v || !(*v > 0.0) || !std::isfinite(*v)) throw bad();
+  return *v * scale;
+}
+
+std::string sieve_label(double size_mm) {
+  for (const auto& s : standard_sieves())
+    if (same_size(s.size_mm, size_mm)) return s.name;
+  return fmt::format("{} mm", size_mm);
+}
+
+std::vector<GradationProblem> check_gradation(const std::vector<double>& size_mm,
+                                              const std::vector<double>& passing, double tolerance) {
+  std::vector<GradationProblem> out;
+  if (size_mm.size() != passing.size()) {
+    out.push_back({0, fmt::format("{} sieve sizes but {} % passing values", size_mm.size(), passing.size())});
+    return out;
+  }
+  if (size_mm.empty()) {
+    out.push_back({0, "no sieves"});
+    return out;
+  }
+  for (std::size_t i = 0; i < size_mm.size(); ++i) {
+    if (!std::isfinite(size_mm[i]) || size_mm[i] <= 0.0)
+      out.push_back({i, fmt::format("sieve size {} mm is not a positive number", size_mm[i])});
+    else if (!std::isfinite(passing[i]) || passing[i] < 0.0 || passing[i] > 100.0)
+      out.push_back({i, fmt::format("{} % passing the {} sieve is outside 0-100 %", passing[i],
+                                    describe(size_mm[i]))});
+  }
+  if (!out.empty()) return out;
+  std::vector<std::size_t> order(size_mm.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return size_mm[a] > size_mm[b]; });
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    const std::size_t big = order[k - 1], small = order[k];
+    if (same_size(size_mm[big], size_mm[small]))
+      out.push_back({small, fmt::format("the {} sieve is listed twice", describe(size_mm[small]))});
+    else if (passing[small] > passing[big] + tolerance)
+      out.push_back({small, fmt::format("{} % passing the {} sieve exceeds {} % passing the larger {} sieve; % "
+                                        "passing cannot increase as the sieve gets smaller",
+                                        passing[small], describe(size_mm[small]), passing[big],
+                                        describe(size_mm[big]))});
+  }
+  return out;
+}
+
+Gradation make_gradation(std::string name, std::vector<double> size_mm, std::vector<double> passing,
+                         double tolerance) {
+  auto problems = check_gradation(size_mm, passing, tolerance);
+  if (!problems.empty()) throw InputError(fmt::format("gradation '{}': {}", name, problems.front().message));
+  std::vector<std::size_t> order(size_mm.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return size_mm[a] > size_mm[b]; });
+  Gradation g;
+  g.name = std::move(name);
+  for (auto i : order) {
+    g.size_mm.push_back(size_mm[i]);
+    g.percent_passing.push_back(passing[i]);
+  }
+  return g;
+}
+
+std::optional<double> passing_at(const Gradation& g, double d) {
+  if (g.size_mm.empty()) return std::nullopt;
+  for (std::size_t i = 0; i < g.size_mm.size(); ++i)
+    if (same_size(g.size_mm[i], d)) return g.percent_passing[i];
+  if (d > g.size_mm.front()) {
+    if (g.percent_passing.front() >= 100.0) return 100.0;
+    return std::nullopt;
+  }
+  if (d < g.size_mm.back()) return std::nullopt;
+  for (std::size_t i = 1; i < g.size_mm.size(); ++i) {
+    if (d > g.size_mm[i]) {
+      // Log-linear between the neighbouring sieves (as on a semi-log gradation chart).
+      const double t = std::log(d / g.size_mm[i]) / std::log(g.size_mm[i - 1] / g.size_mm[i]);
+      return g.percent_passing[i] + t * (g.percent_passing[i - 1] - g.percent_passing[i]);
+    }
+  }
+  return std::nullopt;
+}
+
+double next_larger_sieve(double size_mm) {
+  double best = 0.0;
+  for (double s : kSuperpaveSeries)
+    if (s > size_mm * (1.0 + 1e-6)) best = s;  // the series is decreasing: the last one above wins
+  if (best == 0.0) throw InputError(fmt::format("no Superpave sieve is larger than {} mm", size_mm));
+  return best;
+}
+
+namespace {
+double first_retaining_more_than(const Gradation& g, double pct, const char* what) {
+  for (std::size_t i = 0; i < g.size_mm.size(); ++i)
+    if (100.0 - g.percent_passing[i] > pct) return g.size_mm[i];
+  throw InputError(fmt::format("gradation '{}': no sieve retains more than {} %, so the {} is undefined", g.name,
+                               pct, what));
+}
+}  // namespace
+
+double nominal_maximum_size(const Gradation& g) {
+  return next_larger_sieve(first_retaining_more_than(g, 10.0, "nominal maximum aggregate size"));
+}
+
+double maximum_size(const Gradation& g) { return next_larger_sieve(nominal_maximum_size(g)); }
+
+double nominal_maximum_particle_size(const Gradation& g) {
+  return next_larger_sieve(first_retaining_more_than(g, 15.0, "nominal maximum particle size (Bailey)"));
+}
+
+double max_density_passing(double size_mm, double maximum_size_mm) {
+  if (!(maximum_size_mm > 0.0) || !(size_mm > 0.0))
+    throw InputError(fmt::format("maximum density line: sizes must be positive ({} mm, {} mm)", size_mm,
+                                 maximum_size_mm));
+  if (size_mm >= maximum_size_mm) return 100.0;
+  return 100.0 * std::pow(size_mm / maximum_size_mm, 0.45);
+}
+
+std::vector<ControlPoint> control_points(double nmas) {
+  using P = ControlPoint;
+  const std::optional<double> none;
+  if (same_size(nmas, 37.5))
+    return {P{50.0, 100.0, 100.0}, P{37.5, 90.0, 100.0}, P{25.0, none, 90.0}, P{2.36, 15.0, 41.0},
+            P{0.075, 0.0, 6.0}};
+  if (same_size(nmas, 25.0))
+    return {P{37.5, 100.0, 100.0}, P{25.0, 90.0, 100.0}, P{19.0, none, 90.0}, P{2.36, 19.0, 45.0},
+            P{0.075, 1.0, 7.0}};
+  if (same_size(nmas, 19.0))
+    return {P{25.0, 100.0, 100.0}, P{19.0, 90.0, 100.0}, P{12.5, none, 90.0}, P{2.36, 23.0, 49.0},
+            P{0.075, 2.0, 8.0}};
+  if (same_size(nmas, 12.5))
+    return {P{19.0, 100.0, 100.0}, P{12.5, 90.0, 100.0}, P{9.5, none, 90.0}, P{2.36, 28.0, 58.0},
+            P{0.075, 2.0, 10.0}};
+  if (same_size(nmas, 9.5))
+    return {P{12.5, 100.0, 100.0}, P{9.5, 90.0, 100.0}, P{4.75, none, 90.0}, P{2.36, 32.0, 67.0},
+            P{0.075, 2.0, 10.0}};
+  if (same_size(nmas, 4.75))
+    return {P{12.5, 100.0, 100.0}, P{9.5, 95.0, 100.0}, P{4.75, 90.0, 100.0}, P{1.18, 30.0, 60.0},
+            P{0.075, 6.0, 12.0}};
+  throw InputError(fmt::format("NMAS {} mm has no control points (AASHTO M 323: 37.5, 25, 19, 12.5, 9.5, 4.75 mm)",
+                               nmas));
+}
+
+std::vector<ControlCheck> check_control_points(const Gradation& g, double nmas) {
+  std::vector<ControlCheck> out;
+  for (const auto& p : control_points(nmas)) {
+    ControlCheck c;
+    c.point = p;
+    for (std::size_t i = 0; i < g.size_mm.size(); ++i)
+      if (same_size(g.size_mm[i], p.size_mm)) c.passing = g.percent_passing[i];
+    // A control sieve above the largest listed one passes 100 % when that sieve does.
+    if (!c.passing && !g.size_mm.empty() && p.size_mm > g.size_mm.front() && g.percent_passing.front() >= 100.0)
+      c.passing = 100.0;
+    c.pass = c.passing && (!p.min_pct || *c.passing >= *p.min_pct) && (!p.max_pct || *c.passing <= *p.max_pct);
+    out.push_back(c);
+  }
+  return out;
+}
+
+bool all_pass(const std::vector<ControlCheck>& checks) {
+  return std::all_of(checks.begin(), checks.end(), [](const ControlCheck& c) { return c.pass; });
+}
+
+double closest_standard_sieve(double size_mm) {
+  double best = kBaileySeries[0];
+  for (double s : kBaileySeries)
+    if (std::abs(s - size_mm) < std::abs(best - size_mm)) best = s;
+  return best;
+}
+
+Bailey bailey_ratios(const Gradation& g, std::optional<double> nmps) {
+  Bailey b;
+  b.nmps_mm = nmps ? *nmps : nominal_maximum_particle_size(g);
+  b.half_sieve_mm = closest_standard_sieve(0.5 * b.nmps_mm);
+  b.pcs_mm = closest_standard_sieve(0.22 * b.nmps_mm);
+  b.scs_mm = closest_standard_sieve(0.22 * b.pcs_mm);
+  b.tcs_mm = closest_standard_sieve(0.22 * b.scs_mm);
+  auto at = [&](double d, const char* which) {
+    auto p = passing_at(g, d);
+    if (!p)
+      throw InputError(fmt::format("gradation '{}': the Bailey {} ({}) is outside the sieves given", g.name, which,
+                                   describe(d)));
+    return *p;
+  };
+  const double hs = at(b.half_sieve_mm, "half sieve"), pcs = at(b.pcs_mm, "primary control sieve"),
+               scs = at(b.scs_mm, "secondary control sieve"), tcs = at(b.tcs_mm, "tertiary control sieve");
+  if (hs >= 100.0) throw InputError(fmt::format("gradation '{}': 100 % passes the Bailey half sieve, so the CA "
+                                                "ratio is undefined", g.name));
+  if (pcs <= 0.0 || scs <= 0.0)
+    throw InputError(fmt::format("gradation '{}': nothing passes the Bailey control sieves", g.name));
+  b.ca_ratio = (hs - pcs) / (100.0 - hs);
+  b.fac_ratio = scs / pcs;
+  b.faf_ratio = tcs / scs;
+  return b;
+}
+
+double fineness_modulus(const Gradation& g) {
+  static const double sieves[] = {75.0, 37.5, 19.0, 9.5, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15};
+  double sum = 0.0;
+  for (double d : sieves) {
+    auto p = passing_at(g, d);
+    if (!p)
+      throw InputError(fmt::format("gradation '{}': the fineness modulus needs % passing the {} sieve", g.name,
+                                   describe(d)));
+    sum += 100.0 - *p;
+  }
+  return sum / 100.0;
+}
+
+double surface_area(const Gradation& g) {
+  static const std::pair<double, double> factors[] = {{4.75, 2.0}, {2.36, 4.0}, {1.18, 8.0},  {0.6, 14.0},
+                                                      {0.3, 30.0}, {0.15, 60.0}, {0.075, 160.0}};
+  constexpr double ft2_per_lb = 0.09290304 / 0.45359237;  // m^2/kg
+  double sum = 2.0 * 100.0;  // the whole sample passes the maximum size
+  for (auto [d, f] : factors) {
+    auto p = passing_at(g, d);
+    if (!p)
+      throw InputError(fmt::format("gradation '{}': the surface area needs % passing the {} sieve", g.name,
+                                   describe(d)));
+    sum += f * *p;
+  }
+  return sum / 100.0 * ft2_per_lb;
+}
+
+double film_thickness_um(double pbe_pct, double gb, double sa, double ps_pct) {
+  if (!(pbe_pct >= 0.0 && pbe_pct < 100.0)) throw InputError(fmt::format("Pbe {} % is outside 0-100 %", pbe_pct));
+  if (!(gb >= 0.95 && gb <= 1.15)) throw InputError(fmt::format("Gb {} is outside 0.95-1.15", gb));
+  if (!(sa > 0.0)) throw InputError(fmt::format("surface area {} m2/kg is not positive", sa));
+  if (!(ps_pct > 0.0 && ps_pct <= 100.0)) throw InputError(fmt::format("Ps {} % is outside 0-100 %", ps_pct));
+  return 1000.0 * (pbe_pct / gb) / (sa * ps_pct);
+}
+
+Gradation combine(const std::vector<Gradation>& stockpiles, const std::vector<double>& proportions,
+                  std::string name) {
+  if (stockpiles.empty()) throw InputError("a blend needs at least one stockpile");
+  if (proportions.size() != stockpiles.size())
+    throw InputError(fmt::format("{} proportions given for {} stockpiles", proportions.size(), stockpiles.size()));
+  double total = 0.0;
+  for (std::size_t j = 0; j < proportions.size(); ++j) {
+    if (!std::isfinite(proportions[j]) || proportions[j] < 0.0)
+      throw InputError(fmt::format("proportion {} % of stockpile '{}' is negative", proportions[j],
+                                   stockpiles[j].name));
+    total += proportions[j];
+  }
+  if (std::abs(total - 100.0) > 0.05)
+    throw InputError(fmt::format("the proportions sum to {} %, not 100 %", total));
+  Gradation out;
+  out.name = std::move(name);
+  for (std::size_t i = 0; i < stockpiles.front().size_mm.size(); ++i) {
+    const double d = stockpiles.front().size_mm[i];
+    double sum = 0.0;
+    bool everywhere = true;
+    for (std::size_t j = 0; j < stockpiles.size() && everywhere; ++j) {
+      const auto& s = stockpiles[j];
+      auto it = std::find_if(s.size_mm.begin(), s.size_mm.end(), [&](double x) { return same_size(x, d); });
+      if (it == s.size_mm.end()) everywhere = false;
+      else sum += proportions[j] * s.percent_passing[static_cast<std::size_t>(it - s.size_mm.begin())];
+    }
+    if (!everywhere) continue;
+    out.size_mm.push_back(d);
+    out.percent_passing.push_back(sum / 100.0);
+  }
+  if (out.size_mm.empty()) throw InputError("the stockpiles have no sieve in common");
+  return out;
+}
+
+}  // namespace mix::gradation
