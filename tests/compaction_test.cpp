@@ -1,0 +1,452 @@
+// Gyratory compaction: the report's tables reproduced, the criteria tables against the
+// transcribed datasets, locking points on constructed sequences, indices, models.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "mix/compaction.hpp"
+#include "mix/error.hpp"
+#include "mix/io/csv.hpp"
+
+using namespace mix::compaction;
+
+namespace {
+
+const std::string data_dir = MIX_SOURCE_DIR "/datasets/";
+
+struct Printed {
+  std::vector<double> N, h, pct;
+};
+
+// Specimens of a compaction table (long format), in file order.
+std::map<std::string, Printed> read_compaction(const std::string& file) {
+  auto t = mix::io::read_csv_file(data_dir + file);
+  const auto& sp = t.column("specimen");
+  const auto& n = mix::io::numeric_column(t, "gyration");
+  const auto& h = mix::io::numeric_column(t, "height_mm");
+  const auto& p = mix::io::numeric_column(t, "percent_gmm");
+  std::map<std::string, Printed> out;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    auto& s = out[sp.text(r)];
+    s.N.push_back(n.value(r));
+    s.h.push_back(h.value(r));
+    s.pct.push_back(p.value(r));
+  }
+  return out;
+}
+
+// Gmm and measured Gmb of the lab specimens (Tables 5.5, 5.6, 5.11). Table 5.11 prints
+// "Rep SP5-1" where Table 5.10 prints "Rep. SP5-1".
+std::map<std::string, std::pair<double, double>> read_volumetrics() {
+  std::map<std::string, std::pair<double, double>> out;
+  for (const char* f : {"volumetrics_sp5.csv", "volumetrics_rg3.csv", "volumetrics_rep_sp5.csv"}) {
+    auto t = mix::io::read_csv_file(data_dir + f);
+    const auto& src = t.column("source");
+    const auto& id = t.column("specimen");
+    const auto& gmm = t.column("gmm");
+    const auto& gmb = t.column("gmb");
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      if (src.text(r) != "lab") continue;
+      std::string s = id.text(r);
+      if (s.rfind("Rep SP5", 0) == 0) s = "Rep. SP5" + s.substr(7);
+      out[s] = {gmm.value(r), gmb.value(r)};
+    }
+  }
+  return out;
+}
+
+// Points on Eq. 4.4, optionally with Gaussian noise (a Curve built directly: noise may
+// make the synthetic record dip, which compute_curve would rightly reject).
+Curve eq44_curve(double phi0, double B, double tau0, const std::vector<double>& N, double noise = 0.0,
+                 unsigned seed = 1) {
+  std::mt19937 gen(seed);
+  std::normal_distribution<double> e(0.0, noise);
+  Curve c;
+  c.id = "synthetic";
+  c.N = N;
+  for (double n : N)
+    c.percent_gmm.push_back(100.0 * (1.0 - (1.0 - phi0) / (1.0 + B * std::log1p(n / tau0))) + (noise > 0 ? e(gen) : 0.0));
+  return c;
+}
+
+std::vector<double> lab_gyrations(int nmax) {
+  std::vector<double> N;
+  for (int i = 1; i <= 10; ++i) N.push_back(i);
+  for (int i = 20; i <= nmax; i += 10) N.push_back(i);
+  return N;
+}
+
+Curve height_curve(const std::vector<double>& h, std::vector<double> N = {}) {
+  Specimen s;
+  s.id = "constructed";
+  if (N.empty())
+    for (std::size_t i = 0; i < h.size(); ++i) N.push_back(static_cast<double>(i + 1));
+  s.gyrations = N;
+  s.height_mm = h;
+  s.gmm = 2.5;
+  s.mass_g = 4500;
+  return compute_curve(s);
+}
+
+}  // namespace
+
+TEST_CASE("Tables 5.4 and 5.10: %Gmm recomputed from the heights", "[compaction][report]") {
+  auto vol = read_volumetrics();
+  auto tables = read_compaction("compaction_loose_mixes.csv");
+  for (auto& [id, p] : read_compaction("compaction_rep_sp5.csv")) tables[id] = p;
+  REQUIRE(tables.size() == 6);
+  for (const auto& [id, p] : tables) {
+    INFO("specimen " << id);
+    REQUIRE(vol.count(id));
+    const auto [gmm, gmb] = vol.at(id);
+    // The printed %Gmm are the *estimated* Gmb(N) (Section 5.2: "Gmb = estimated bulk
+    // specific gravity, using sample dimensions and weight") for the 4800 g sample the
+    // section says was quartered, a 150 mm mould and the specimen's Gmm.
+    Specimen s;
+    s.id = id;
+    s.gyrations = p.N;
+    s.height_mm = p.h;
+    s.gmm = gmm;
+    s.mass_g = 4800.0;
+    auto c = compute_curve(s);
+    CHECK_FALSE(c.corrected);
+    // Rep. SP5-2 sits 0.1 above throughout (implied mass 4794-4799 g): allow 0.12 there.
+    const double tol = id == "Rep. SP5-2" ? 0.12 : 0.1;
+    for (std::size_t i = 0; i < p.N.size(); ++i) {
+      INFO("N = " << p.N[i]);
+      CHECK(std::abs(c.percent_gmm[i] - p.pct[i]) <= tol);
+    }
+    // With the measured final Gmb (AASHTO T 312 correction) the final %Gmm is
+    // 100 Gmb/Gmm by construction, and the correction factor is the ratio of measured to
+    // estimated final Gmb. The report's printed %Gmm are not corrected: they are 1.1 to
+    // 2.5 points lower (a finding, kept here so that it is not mistaken for a bug).
+    s.gmb_final = gmb;
+    auto k = compute_curve(s);
+    CHECK(k.corrected);
+    CHECK(k.percent_gmm.back() == Approx(100.0 * gmb / gmm).epsilon(1e-12));
+    CHECK(k.correction_factor == Approx(gmb / c.gmb.back()).epsilon(1e-12));
+    CHECK(k.percent_gmm.back() - p.pct.back() > 1.0);
+    // The mass cancels in the corrected curve.
+    s.mass_g.reset();
+    auto m = compute_curve(s);
+    for (std::size_t i = 0; i < p.N.size(); ++i) CHECK(m.percent_gmm[i] == Approx(k.percent_gmm[i]).epsilon(1e-12));
+    CHECK(std::isnan(m.correction_factor));
+  }
+}
+
+TEST_CASE("criteria tables match datasets/ndesign_*.csv (report Tables 2.1-2.3)", "[compaction][criteria]") {
+  auto num_or_nan = [](const mix::io::Column& c, std::size_t r) { return c.is_missing(r) ? NAN : c.value(r); };
+  auto same = [](double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; };
+  {
+    auto t = mix::io::read_csv_file(data_dir + "ndesign_aashto.csv");
+    const auto& rows = criteria_table(CriteriaTable::aashto);
+    REQUIRE(rows.size() == t.rows());
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      CHECK(rows[r].traffic_text == t.column("traffic_esals_million_text").text(r));
+      CHECK(same(rows[r].esals_min, num_or_nan(t.column("esals_million_min"), r)));
+      CHECK(same(rows[r].esals_max, num_or_nan(t.column("esals_million_max"), r)));
+      CHECK(rows[r].ninitial == t.column("ninitial").value(r));
+      CHECK(rows[r].ndesign == t.column("ndesign").value(r));
+      CHECK(rows[r].nmax == t.column("nmax").value(r));
+    }
+  }
+  {
+    auto t = mix::io::read_csv_file(data_dir + "ndesign_nchrp_9_9.csv");
+    const auto& rows = criteria_table(CriteriaTable::nchrp_9_9);
+    REQUIRE(rows.size() == t.rows());
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      CHECK(rows[r].traffic_text == t.column("traffic_esals_million_text").text(r));
+      CHECK(same(rows[r].esals_min, num_or_nan(t.column("esals_million_min"), r)));
+      CHECK(same(rows[r].esals_max, num_or_nan(t.column("esals_million_max"), r)));
+      CHECK(rows[r].ninitial == t.column("ninitial").value(r));
+      CHECK(rows[r].ndesign == t.column("ndesign").value(r));
+      CHECK(rows[r].nmax == t.column("nmax").value(r));
+      CHECK(rows[r].max_gmm_ninitial == t.column("gmm_at_ninitial_pct_max").value(r));
+      CHECK(rows[r].max_gmm_nmax == 98.0);  // garbled in the text, see compaction.cpp
+    }
+  }
+  {
+    auto t = mix::io::read_csv_file(data_dir + "ndesign_prowell_brown.csv");
+    const auto& rows = criteria_table(CriteriaTable::prowell_brown);
+    REQUIRE(rows.size() == t.rows());
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      CHECK(rows[r].traffic_text == t.column("traffic_20yr_esals_million_text").text(r));
+      CHECK(rows[r].traffic_2yr_text == t.column("traffic_2yr_esals_million_text").text(r));
+      CHECK(same(rows[r].esals_min, num_or_nan(t.column("esals_million_min"), r)));
+      CHECK(same(rows[r].esals_max, num_or_nan(t.column("esals_million_max"), r)));
+      CHECK(same(rows[r].esals_2yr_min, num_or_nan(t.column("esals_2yr_million_min"), r)));
+      CHECK(same(rows[r].esals_2yr_max, num_or_nan(t.column("esals_2yr_million_max"), r)));
+      CHECK(rows[r].ndesign == t.column("ndesign_binder_below_pg76").value(r));
+      const auto& deep = t.column("ndesign_binder_pg76_or_deeper_100mm");
+      CHECK(rows[r].ndesign_pg76_or_deeper == (deep.is_missing(r) ? 0 : deep.value(r)));
+      CHECK(rows[r].ninitial == 0);
+      CHECK(rows[r].nmax == 0);
+    }
+  }
+  // Class boundaries: lower bound inclusive, upper exclusive.
+  CHECK(traffic_level(CriteriaTable::aashto, 0.0).ndesign == 50);
+  CHECK(traffic_level(CriteriaTable::aashto, 0.29).ndesign == 50);
+  CHECK(traffic_level(CriteriaTable::aashto, 0.3).ndesign == 75);
+  CHECK(traffic_level(CriteriaTable::aashto, 3.0).ndesign == 100);
+  CHECK(traffic_level(CriteriaTable::aashto, 30.0).ndesign == 125);
+  CHECK(traffic_level(CriteriaTable::nchrp_9_9, 0.5).ndesign == 70);
+  CHECK(traffic_level(CriteriaTable::prowell_brown, 5.0).ndesign == 80);
+  CHECK(traffic_level(CriteriaTable::prowell_brown, 50.0).ndesign == 100);
+  CHECK_THROWS_AS(traffic_level(CriteriaTable::aashto, -1.0), mix::InputError);
+}
+
+TEST_CASE("criteria checks on a measured curve", "[compaction][criteria]") {
+  auto tables = read_compaction("compaction_loose_mixes.csv");
+  const auto& p = tables.at("SP5-1");
+  Specimen s;
+  s.id = "SP5-1";
+  s.gyrations = p.N;
+  s.height_mm = p.h;
+  s.gmm = 2.431;
+  s.gmb_final = 2.358;  // corrected: 97.0 %Gmm at N = 50
+  auto c = compute_curve(s);
+  CriteriaOptions o;
+  o.traffic_esals_million = 0.2;  // AASHTO < 0.3 M: Ni 6, Nd 50, Nm 75
+  auto k = check_criteria(c, o);
+  REQUIRE(k.ndesign == 50);
+  REQUIRE(k.checks.size() == 4);
+  CHECK(k.checks[0].name == "%Gmm at Ninitial");
+  CHECK(k.checks[0].value == Approx(c.percent_gmm[5]));
+  CHECK(*k.checks[0].pass == (c.percent_gmm[5] <= 91.5));
+  CHECK(k.checks[1].value == Approx(97.0).margin(0.01));
+  CHECK(*k.checks[1].pass);  // 96 +- 1
+  CHECK_FALSE(k.checks[2].pass.has_value());  // Nmax = 75 not compacted
+  CHECK(k.checks[3].name == "Superpave 5: %Gmm at Ndesign");
+  CHECK_FALSE(*k.checks[3].pass);  // 97.0 vs 95 +- 1
+  // Interpolation in log N between recorded gyrations.
+  const double v = percent_gmm_at(c, 15);
+  const double t = (std::log(15.0) - std::log(10.0)) / (std::log(20.0) - std::log(10.0));
+  CHECK(v == Approx(c.percent_gmm[9] + t * (c.percent_gmm[10] - c.percent_gmm[9])));
+  CHECK(std::isnan(percent_gmm_at(c, 60)));
+}
+
+TEST_CASE("Eq. 4.4 with Table 4.2 reaches about 95 % at N = 30, 50, 70, 100", "[compaction][report]") {
+  auto t = mix::io::read_csv_file(data_dir + "compaction_model_params.csv");
+  REQUIRE(t.rows() == 4);
+  const double nominal[] = {30, 50, 70, 100};
+  const double expected[] = {94.34, 94.73, 94.46, 95.47};  // recomputed from the printed parameters
+  auto m = make_model(ModelKind::eq44);
+  for (std::size_t r = 0; r < 4; ++r) {
+    mix::fit::Vector p(3);
+    p << t.column("phi_0").value(r), t.column("b").value(r), t.column("tau_0").value(r);
+    const double g = m.f(nominal[r], p);
+    INFO(t.column("curve").text(r) << ": " << g << " %Gmm at N = " << nominal[r]);
+    CHECK(g == Approx(expected[r]).margin(0.005));
+    // The issue asks for 95 within 0.5; the printed parameters give 94.3-95.5, so N30
+    // (0.66 low) and N70 (0.54 low) miss by that margin. All are within 0.7.
+    CHECK(std::abs(g - 95.0) <= 0.7);
+    // Inverse: the gyrations to 95 %.
+    const double n95 = inverse(ModelKind::eq44, p, 95.0);
+    CHECK(m.f(n95, p) == Approx(95.0).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("fitting Eq. 4.4 to curves generated from Table 4.2 recovers the parameters", "[compaction][fit]") {
+  auto t = mix::io::read_csv_file(data_dir + "compaction_model_params.csv");
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const double phi0 = t.column("phi_0").value(r), B = t.column("b").value(r), tau0 = t.column("tau_0").value(r);
+    const auto N = lab_gyrations(100);
+    INFO(t.column("curve").text(r));
+    // Without noise: exact.
+    auto exact = fit_model(eq44_curve(phi0, B, tau0, N), ModelKind::eq44);
+    REQUIRE(exact.ok);
+    CHECK(exact.result.p[0] == Approx(phi0).epsilon(1e-7));
+    CHECK(exact.result.p[1] == Approx(B).epsilon(1e-6));
+    CHECK(exact.result.p[2] == Approx(tau0).epsilon(1e-6));
+    // With noise (sd 0.1 %Gmm): within three standard errors for a fixed seed (12
+    // checks, each failing with probability 0.3 %), and over 200 replicates the +-1 se
+    // and 95 % interval coverages are near 68 % and 95 %: the standard errors are right.
+    auto noisy = fit_model(eq44_curve(phi0, B, tau0, N, 0.1, 7 + static_cast<unsigned>(r)), ModelKind::eq44);
+    REQUIRE(noisy.ok);
+    const double truth[] = {phi0, B, tau0};
+    for (int j = 0; j < 3; ++j) CHECK(std::abs(noisy.result.p[j] - truth[j]) <= 3.0 * noisy.result.se[j]);
+    if (r == 1) {
+      int within1 = 0, within2 = 0, total = 0;
+      for (unsigned rep = 0; rep < 200; ++rep) {
+        auto f = fit_model(eq44_curve(phi0, B, tau0, N, 0.1, 1000 + rep), ModelKind::eq44);
+        if (!f.ok) continue;
+        for (int j = 0; j < 3; ++j) {
+          const double z = std::abs(f.result.p[j] - truth[j]) / f.result.se[j];
+          within1 += z <= 1.0;
+          within2 += z <= f.result.t_critical;
+          ++total;
+        }
+      }
+      REQUIRE(total >= 570);
+      INFO("coverage: " << within1 / double(total) << " within 1 se, " << within2 / double(total) << " within t se");
+      CHECK(within1 / double(total) == Approx(0.68).margin(0.08));
+      CHECK(within2 / double(total) == Approx(0.95).margin(0.04));
+    }
+  }
+}
+
+TEST_CASE("model comparison and prediction of the gyrations to a target", "[compaction][fit]") {
+  const auto N = lab_gyrations(100);
+  auto c = eq44_curve(0.7585, 4.571, 42.06, N, 0.05, 3);
+  auto fits = fit_models(c, all_models());
+  REQUIRE(fits.size() == 4);
+  const auto& eq = fits[0];
+  REQUIRE(eq.ok);
+  REQUIRE(fits[1].ok);
+  CHECK(eq.result.aic < fits[1].result.aic);  // the generating model beats log-linear
+  double wsum = 0;
+  for (const auto& f : fits)
+    if (f.ok) wsum += f.akaike_weight;
+  CHECK(wsum == Approx(1.0));
+  mix::fit::Vector truth(3);
+  truth << 0.7585, 4.571, 42.06;
+  const double n95 = inverse(ModelKind::eq44, truth, 95.0);
+  auto pr = gyrations_for(eq, 95.0);
+  CHECK(pr.n > 0);
+  CHECK(pr.ci_low < n95);
+  CHECK(pr.ci_high > n95);
+  CHECK(pr.se > 0);
+  // Log-linear: closed form.
+  auto ll = fits[1];
+  CHECK(inverse(ModelKind::loglinear, ll.result.p, 95.0) ==
+        Approx(std::pow(10.0, (95.0 - ll.result.p[0]) / ll.result.p[1])));
+  // A target the model never reaches.
+  auto never = gyrations_for(eq, 100.0);
+  CHECK(std::isnan(never.n));
+  CHECK_FALSE(never.note.empty());
+  // The slope index equals the log-linear k.
+  auto idx = densification_indices(c);
+  CHECK(idx.slope == Approx(ll.result.p[1]).epsilon(1e-8));
+  CHECK(idx.slope_se == Approx(ll.result.se[1]).epsilon(1e-6));
+}
+
+TEST_CASE("locking point: the report's 2-2-3 rule on constructed sequences", "[compaction][locking]") {
+  // Gyrations 1..12: pairs at 5-6 and 7-8, a triple from 9.
+  auto c = height_curve({130.0, 129.5, 129.1, 128.8, 128.6, 128.6, 128.5, 128.5, 128.4, 128.4, 128.4, 128.3});
+  auto lp = locking_point(c);
+  REQUIRE(lp.found);
+  CHECK(lp.n == 9);
+  CHECK(lp.resolution_mm == 0.1);
+  CHECK(lp.percent_gmm == Approx(c.percent_gmm[8]));
+  // The alternatives.
+  CHECK(locking_point(c, {LockingRule::three_equal}).n == 9);
+  CHECK(locking_point(c, {LockingRule::two_equal}).n == 5);
+  LockingOptions rate;
+  rate.rule = LockingRule::rate;
+  rate.rate_mm = 0.25;
+  CHECK(locking_point(c, rate).n == 4);  // 128.8 -> 128.6 is the first drop below 0.25 mm
+
+  // A triple that is not preceded by two pairs does not count; the first one that is does.
+  auto d = height_curve({130.0, 129.0, 128.9, 128.9, 128.9, 128.8, 128.7, 128.7, 128.6, 128.6, 128.5, 128.5, 128.5});
+  CHECK(locking_point(d).n == 11);
+  CHECK(locking_point(d, {LockingRule::three_equal}).n == 3);
+
+  // A run of three before the pairs (1 pair + triple) is not the pattern.
+  auto e = height_curve({130.0, 129.0, 128.9, 128.9, 128.8, 128.8, 128.8});
+  CHECK_FALSE(locking_point(e).found);
+
+  // None found: strictly decreasing heights.
+  auto none = height_curve({130.0, 129.0, 128.2, 127.5, 126.9, 126.4, 126.0, 125.7});
+  auto ln = locking_point(none);
+  CHECK_FALSE(ln.found);
+  CHECK(std::isnan(ln.n));
+  CHECK_FALSE(ln.note.empty());
+
+  // The pattern must be on consecutive gyrations: a gap breaks it.
+  auto gap = height_curve({128.6, 128.6, 128.5, 128.5, 128.4, 128.4, 128.4}, {5, 6, 7, 8, 10, 11, 12});
+  CHECK_FALSE(locking_point(gap).found);
+  auto sparse = height_curve({130.0, 128.0, 127.0}, {10, 20, 30});
+  auto ls = locking_point(sparse);
+  CHECK_FALSE(ls.found);
+  CHECK(ls.note.find("consecutive") != std::string::npos);
+}
+
+TEST_CASE("locking point on heights rounded to 0.1 mm", "[compaction][locking]") {
+  // A sensor at 0.01 mm: no equal heights at that resolution, the 2-2-3 pattern at 0.1.
+  const std::vector<double> raw = {130.02, 129.51, 129.08, 128.83, 128.63, 128.57, 128.52, 128.46,
+                                   128.44, 128.41, 128.36, 128.28};
+  auto c = height_curve(raw);
+  auto fine = locking_point(c);
+  CHECK(fine.resolution_mm == 0.01);
+  CHECK_FALSE(fine.found);
+  LockingOptions o;
+  o.resolution_mm = 0.1;
+  auto coarse = locking_point(c, o);
+  REQUIRE(coarse.found);
+  CHECK(coarse.n == 9);  // 128.6 128.6 | 128.5 128.5 | 128.4 128.4 128.4
+  // The same heights printed at 0.1 mm give the same answer with detection.
+  std::vector<double> rounded;
+  for (double h : raw) rounded.push_back(std::round(h * 10) / 10);
+  CHECK(locking_point(height_curve(rounded)).n == 9);
+  CHECK(detect_resolution({129, 128, 127.5}) == 0.1);
+  CHECK(detect_resolution({129, 128}) == 1.0);
+}
+
+TEST_CASE("densification indices on a curve with a known area", "[compaction][indices]") {
+  // %Gmm = 80 + N on N = 1..20: 92 % at N = 12 and 98 % at N = 18.
+  Specimen s;
+  for (int n = 1; n <= 20; ++n) s.gyrations.push_back(n), s.percent_gmm.push_back(80.0 + n);
+  auto c = compute_curve(s);
+  auto idx = densification_indices(c, 8);
+  CHECK(idx.n92 == Approx(12.0));
+  CHECK(idx.n98 == Approx(18.0));
+  CHECK(idx.cei == Approx(8.0));   // int_8^12 (N + 80 - 88) dN
+  CHECK(idx.cdi == Approx(8.0));   // Ninitial = 8
+  CHECK(idx.tdi == Approx(18.0));  // int_12^18 (N + 80 - 92) dN
+  auto idx7 = densification_indices(c, 7);
+  CHECK(idx7.cdi == Approx(12.5));  // int_7^12 (N - 7) dN
+  // A curve that stops below 98 %: TDI is not available without a model ...
+  Specimen t;
+  for (int n = 1; n <= 14; ++n) t.gyrations.push_back(n), t.percent_gmm.push_back(80.0 + n);
+  auto short_idx = densification_indices(compute_curve(t));
+  CHECK(std::isfinite(short_idx.cei));
+  CHECK(std::isnan(short_idx.tdi));
+  CHECK_FALSE(short_idx.notes.empty());
+  // ... and comes from the fitted curve with one.
+  auto c44 = eq44_curve(0.7585, 4.571, 42.06, lab_gyrations(50));
+  auto m = fit_model(c44, ModelKind::eq44);
+  REQUIRE(m.ok);
+  auto ext = densification_indices(c44, 8, &m);
+  CHECK(ext.extrapolated);
+  CHECK(ext.tdi > 0);
+  CHECK(ext.n98 > 50);
+}
+
+TEST_CASE("bad input is an InputError naming the specimen", "[compaction][input]") {
+  Specimen s;
+  s.id = "X";
+  s.gyrations = {1, 2, 2, 3};
+  s.height_mm = {130, 129, 128, 127};
+  s.gmm = 2.5;
+  s.mass_g = 4500;
+  CHECK_THROWS_WITH(compute_curve(s), Catch::Contains("increase strictly") && Catch::Contains("'X'"));
+  s.gyrations = {1, 2, 3, 4};
+  s.height_mm = {130, 129, 129.5, 127};
+  CHECK_THROWS_WITH(compute_curve(s), Catch::Contains("height grows"));
+  s.height_mm = {130, 129, 128, 127};
+  s.mass_g.reset();
+  CHECK_THROWS_WITH(compute_curve(s), Catch::Contains("mass"));
+  s.mass_g = 4500;
+  s.gmm.reset();
+  CHECK_THROWS_WITH(compute_curve(s), Catch::Contains("Gmm"));
+  s.gmm = 2.5;
+  s.diameter_mm = 0;
+  CHECK_THROWS_WITH(compute_curve(s), Catch::Contains("diameter"));
+  s.diameter_mm = 150;
+  s.gyrations = {1};
+  s.height_mm = {130};
+  CHECK_THROWS_WITH(compute_curve(s), Catch::Contains("at least 2"));
+  Specimen p;
+  p.gyrations = {1, 2, 3};
+  p.percent_gmm = {85, 101, 102};
+  CHECK_THROWS_AS(compute_curve(p), mix::InputError);
+  p.percent_gmm = {85, 84, 86};
+  CHECK_THROWS_AS(compute_curve(p), mix::InputError);
+  CHECK_THROWS_AS(parse_model("nope"), mix::InputError);
+  CHECK_THROWS_AS(parse_locking_rule("nope"), mix::InputError);
+  CHECK_THROWS_AS(parse_criteria("nope"), mix::InputError);
+}
