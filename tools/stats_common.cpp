@@ -103,10 +103,11 @@ Plan plan_analyses(const StatsOptions& o) {
         std::vector<std::size_t> cols = {roles.group, mc, nc, sc};
         std::size_t dropped = 0;
         auto all = mix::io::complete_rows(t, cols, o.in.drop_missing, &dropped);
-        std::set<std::size_t> keep(all.begin(), all.end());
+        std::vector<char> keep(t.rows(), 0);
+        for (auto r : all) keep[r] = 1;
         std::set<std::string> seen;
         for (std::size_t r : s.rows) {
-          if (!keep.count(r)) continue;
+          if (!keep[r]) continue;
           mix::stats::GroupSummary g;
           g.name = t.columns[roles.group].text(r);
           if (!seen.insert(g.name).second)
@@ -129,9 +130,11 @@ Plan plan_analyses(const StatsOptions& o) {
         {
           std::size_t dropped = 0;
           auto complete = mix::io::complete_rows(t, {resp}, o.in.drop_missing, &dropped);
-          std::set<std::size_t> ok(complete.begin(), complete.end());
+          std::vector<char> ok(t.rows(), 0);
+          for (auto r : complete) ok[r] = 1;
+          rows.reserve(s.rows.size());
           for (auto r : s.rows)
-            if (ok.count(r)) rows.push_back(r);
+            if (ok[r]) rows.push_back(r);
           if (dropped && &s == &strata.front())
             std::cerr << fmt::format("mixtool: {}: column '{}': dropped {} row(s) with missing values\n", t.source,
                                      a.response, dropped);

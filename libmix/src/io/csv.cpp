@@ -15,6 +15,11 @@
 #include <sstream>
 #include <unordered_map>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "mix/error.hpp"
 
 namespace mix::io {
@@ -317,6 +322,11 @@ std::string read_file(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw IoError(fmt::format("{}: cannot open file", path));
   std::string s;
+  if (std::fseek(f, 0, SEEK_END) == 0) {
+    const long size = std::ftell(f);
+    if (size > 0) s.reserve(static_cast<std::size_t>(size));
+    std::rewind(f);
+  }
   char buf[1 << 16];
   std::size_t got;
   while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) s.append(buf, got);
@@ -327,6 +337,28 @@ std::string read_file(const std::string& path) {
 }
 
 Table read_csv_file(const std::string& path, const CsvOptions& options) {
+  if (path != "-") {
+    // Map regular files: no copy of a large file into memory.
+    int fd = ::open(path.c_str(), O_RDONLY);
+    if (fd < 0) throw IoError(fmt::format("{}: cannot open file", path));
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+      const std::size_t size = static_cast<std::size_t>(st.st_size);
+      void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+      ::close(fd);
+      if (p != MAP_FAILED) {
+        struct Unmap {
+          void* p;
+          std::size_t n;
+          ~Unmap() { ::munmap(p, n); }
+        } guard{p, size};
+        ::madvise(p, size, MADV_SEQUENTIAL);
+        return read_csv(std::string_view(static_cast<const char*>(p), size), path, options);
+      }
+    } else {
+      ::close(fd);
+    }
+  }
   std::string text = read_file(path);
   return read_csv(text, path == "-" ? std::string("<stdin>") : path, options);
 }

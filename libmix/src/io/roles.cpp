@@ -55,7 +55,15 @@ ColumnRoles infer_roles(const Table& t, const RoleRequest& request) {
   std::vector<std::size_t> all(t.rows());
   for (std::size_t r = 0; r < t.rows(); ++r) all[r] = r;
   const std::vector<std::uint32_t> gcode = group_codes(t, roles.group, all).code;
-  const std::set<std::uint32_t> groups_seen(gcode.begin(), gcode.end());
+  std::size_t groups_seen = 0;
+  {
+    std::vector<char> seen;
+    for (auto g : gcode) {
+      if (g >= seen.size()) seen.resize(g + 1, 0);
+      groups_seen += !seen[g];
+      seen[g] = 1;
+    }
+  }
 
   if (request.by) {
     for (const auto& b : *request.by) {
@@ -85,23 +93,35 @@ ColumnRoles infer_roles(const Table& t, const RoleRequest& request) {
       roles.ignored.emplace_back(c, "identifier");
       continue;
     }
-    // Distinct values and how they fall in the groups.
-    std::map<double, std::size_t> distinct;
-    std::set<std::pair<std::uint32_t, double>> cell;
+    // Distinct values (at most 13 are tracked: more means "not a factor") and
+    // the (group, value) cells they fall in.
+    std::vector<double> distinct_values;
     std::size_t present = 0;
+    bool many = false;
     for (std::size_t r = 0; r < t.rows(); ++r) {
       if (col.is_missing(r)) continue;
       ++present;
-      ++distinct[col.deviation[r]];
-      cell.insert({gcode[r], col.deviation[r]});
+      const double v = col.deviation[r];
+      if (!many && std::find(distinct_values.begin(), distinct_values.end(), v) == distinct_values.end()) {
+        distinct_values.push_back(v);
+        many = distinct_values.size() > 12;
+      }
     }
-    if (distinct.size() <= 1) {
+    std::sort(distinct_values.begin(), distinct_values.end());
+    std::map<double, std::size_t> distinct;
+    std::set<std::pair<std::uint32_t, double>> cell;
+    if (!many) {
+      for (double v : distinct_values) distinct[v] = 0;
+      for (std::size_t r = 0; r < t.rows(); ++r)
+        if (!col.is_missing(r)) cell.insert({gcode[r], col.deviation[r]});
+    }
+    if (!many && distinct_values.size() <= 1) {
       roles.ignored.emplace_back(c, "constant");
       continue;
     }
-    const bool few = distinct.size() <= 12 && distinct.size() * 2 <= present;
-    const bool in_every_group = cell.size() == distinct.size() * groups_seen.size();
-    if (few && in_every_group && groups_seen.size() >= 2) {
+    const bool few = !many && distinct.size() * 2 <= present;
+    const bool in_every_group = cell.size() == distinct.size() * groups_seen;
+    if (few && in_every_group && groups_seen >= 2) {
       // Consecutive integers 1..m in every group are replicate/specimen numbers.
       bool seq = true;
       double expect = 1;
@@ -122,6 +142,12 @@ ColumnRoles infer_roles(const Table& t, const RoleRequest& request) {
 
 std::vector<Stratum> split_strata(const Table& t, const std::vector<std::size_t>& strata_columns) {
   std::vector<Stratum> out;
+  if (strata_columns.empty()) {
+    out.emplace_back();
+    out.back().rows.resize(t.rows());
+    for (std::size_t r = 0; r < t.rows(); ++r) out.back().rows[r] = r;
+    return out;
+  }
   std::unordered_map<std::string, std::size_t> index;
   for (std::size_t r = 0; r < t.rows(); ++r) {
     std::string key;
