@@ -23,6 +23,8 @@ void run(const StatsOptions& o, const std::string& method) {
   doc.json["analyses"] = nlohmann::json::array();
   mix::io::TextTable csv;
   csv.header = {"response", "strata", "method", "a", "b", "diff", "lwr", "upr", "p_adj", "significant"};
+  const auto format = mix::io::parse_format(o.out.format);
+  const bool want_json = format == mix::io::Format::json, want_csv = format == mix::io::Format::csv;
   for (const auto& a : plan.analyses) {
     mix::stats::PairwiseResult r;
     if (method == "tukey") {
@@ -48,14 +50,20 @@ void run(const StatsOptions& o, const std::string& method) {
     for (const auto& p : r.pairs) {
       const auto& ga = r.groups[p.a];
       const auto& gb = r.groups[p.b];
-      pairs.rows.push_back({ga.name + " - " + gb.name, Cell::sig(p.diff, 5), Cell::sig(p.lwr, 5), Cell::sig(p.upr, 5),
-                            Cell::fixed(p.p_adj, 4), p.significant ? "yes" : "no"});
+      if (want_csv) {
+        csv.rows.push_back({a.response, strata, method, ga.name, gb.name, Cell::sig(p.diff, 17), Cell::sig(p.lwr, 17),
+                            Cell::sig(p.upr, 17), Cell::sig(p.p_adj, 17), p.significant ? "true" : "false"});
+        continue;
+      }
+      if (!want_json) {
+        pairs.rows.push_back({ga.name + " - " + gb.name, Cell::sig(p.diff, 5), Cell::sig(p.lwr, 5),
+                              Cell::sig(p.upr, 5), Cell::fixed(p.p_adj, 4), p.significant ? "yes" : "no"});
+        continue;
+      }
       jpairs.push_back({{"a", ga.name}, {"b", gb.name}, {"diff", mix::io::json_number(p.diff)},
                         {"lwr", mix::io::json_number(p.lwr)}, {"upr", mix::io::json_number(p.upr)},
                         {"p_adj", mix::io::json_number(p.p_adj)}, {"significant", p.significant},
                         {"se", mix::io::json_number(p.se)}, {"df", mix::io::json_number(p.df)}});
-      csv.rows.push_back({a.response, strata, method, ga.name, gb.name, Cell::sig(p.diff, 17), Cell::sig(p.lwr, 17),
-                          Cell::sig(p.upr, 17), Cell::sig(p.p_adj, 17), p.significant ? "true" : "false"});
     }
     if (method == "tukey")
       pairs.notes.push_back(fmt::format("MSE = {:.6g} on {:g} df; studentized range q(1-alpha; k = {}, df) = {:.4f}",
@@ -77,7 +85,7 @@ void run(const StatsOptions& o, const std::string& method) {
     doc.tables.push_back(std::move(pairs));
     doc.tables.push_back(std::move(letters));
   }
-  if (mix::io::parse_format(o.out.format) == mix::io::Format::csv) doc.tables = {csv};
+  if (want_csv) doc.tables = {csv};
   emit(doc, o.out);
 }
 
