@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   register_anova(app);
   register_tukey(app);
   register_pearson(app);
+  register_mastercurve(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
