@@ -98,3 +98,11 @@ TEST_CASE("bad input gives errors naming file, line and field", "[csv]") {
   auto t = read_csv("a,b\n1,2\n", "ok.csv");
   CHECK_THROWS_WITH(t.column("c"), "ok.csv: no column 'c' (columns: a, b)");
 }
+
+TEST_CASE("sieve names such as #4 start data lines, not comments", "[csv]") {
+  auto t = read_csv("sieve,passing_pct\n# a comment\n#4,61.2\n#200,5.1\n", "g.csv");
+  REQUIRE(t.rows() == 2);
+  CHECK(t.columns[0].text(0) == "#4");
+  CHECK(t.columns[0].text(1) == "#200");
+  CHECK(t.line[0] == 3);
+}

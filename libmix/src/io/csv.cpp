@@ -30,6 +30,10 @@ __extension__ typedef __int128 int128;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // A decimal number exactly as written: mantissa * 10^exponent.
+bool is_comment_start(std::string_view s) {
+  return !s.empty() && s[0] == '#' && !(s.size() > 1 && s[1] >= '0' && s[1] <= '9');
+}
+
 struct Decimal {
   std::int64_t mantissa = 0;
   int exponent = 0;
@@ -151,11 +155,12 @@ class Scanner {
   bool next(std::vector<std::string_view>& fields, std::uint32_t& line_no) {
     for (;;) {
       if (pos_ >= text_.size()) return false;
-      // Blank lines and '#' comment lines.
+      // Blank lines and '#' comment lines. "#4", "#200" (sieve names) start data
+      // lines, so '#' followed by a digit is not a comment.
       std::size_t p = pos_;
       while (p < text_.size() && (text_[p] == ' ' || text_[p] == '\t')) ++p;
       if (p >= text_.size()) { pos_ = p; return false; }
-      if (text_[p] == '\n' || text_[p] == '\r' || text_[p] == '#') {
+      if (text_[p] == '\n' || text_[p] == '\r' || is_comment_start(text_.substr(p))) {
         std::size_t eol = text_.find('\n', p);
         pos_ = eol == std::string_view::npos ? text_.size() : eol + 1;
         ++line_;
@@ -244,7 +249,7 @@ char detect_delimiter(std::string_view text, char decimal) {
     std::size_t eol = text.find('\n', p);
     if (eol == std::string_view::npos) eol = text.size();
     std::string_view line = trim(text.substr(p, eol - p));
-    if (!line.empty() && line != "\r" && line.front() != '#') {
+    if (!line.empty() && line != "\r" && !is_comment_start(line)) {
       std::size_t comma = 0, semi = 0, tab = 0;
       bool quoted = false;
       for (char c : line) {

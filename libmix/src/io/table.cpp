@@ -68,7 +68,7 @@ Cell Cell::integer(long long v) {
 
 std::string csv_escape(std::string_view s, char delimiter) {
   if (s.find_first_of(std::string{delimiter, '"', '\n', '\r'}) == std::string_view::npos &&
-      (s.empty() || (s.front() != ' ' && s.back() != ' ' && s.front() != '#')))
+      (s.empty() || (s.front() != ' ' && s.back() != ' ' && !(s.front() == '#' && (s.size() < 2 || s[1] < '0' || s[1] > '9')))))
     return std::string(s);
   std::string out = "\"";
   for (char ch : s) {
