@@ -84,6 +84,14 @@ std::string gnuplot_script(const Figure& fig, const std::string& data_name,
       g << (i ? ", " : "") << quote(fig.xtics[i].second) << " " << num(fig.xtics[i].first);
     g << ")\n";
   }
+  if (!fig.ytics.empty()) {
+    g << "set ytics (";
+    for (std::size_t i = 0; i < fig.ytics.size(); ++i)
+      g << (i ? ", " : "") << quote(fig.ytics[i].second) << " " << num(fig.ytics[i].first);
+    g << ")\n";
+  }
+  if (!fig.palette.empty()) g << "set palette " << fig.palette << "\n";
+  if (fig.cbrange) g << "set cbrange [" << num(fig.cbrange->first) << ":" << num(fig.cbrange->second) << "]\n";
   for (const auto& e : fig.extra) g << e << "\n";
   g << "plot ";
   for (std::size_t i = 0; i < fig.series.size(); ++i) {
@@ -96,9 +104,11 @@ std::string gnuplot_script(const Figure& fig, const std::string& data_name,
     if (s.style == "yerrorbars") {
       g << "using 1:2:3:4 with yerrorbars pt " << s.point_type << lc << t;
     } else if (s.style == "xerrorbars") {
-      g << "using 2:1:3:4 with xerrorbars pt " << s.point_type << lc << t;
+      g << "using 1:2:3:4 with xerrorbars pt " << s.point_type << lc << t;
     } else if (s.style == "filledcurves") {
       g << "using 1:3:4 with filledcurves fs transparent solid 0.2 noborder" << lc << t;
+    } else if (s.style == "heatmap") {
+      g << "using 1:2:6 with image" << t;
     } else if (s.style == "labels") {
       g << "using 1:2:5 with labels offset 0,0.8" << lc << t;
     } else if (s.style == "boxes") {
@@ -132,15 +142,15 @@ FigureFiles write_figure(const Figure& fig, const std::filesystem::path& stem,
     for (std::size_t i = 0; i < fig.series.size(); ++i) {
       const Series& s = fig.series[i];
       if (i) d << "\n\n";
-      d << "# series " << i << ": " << s.title << "\n# x y y_low y_high label\n";
+      d << "# series " << i << ": " << s.title << "\n# x y y_low y_high label z\n";
       for (std::size_t k = 0; k < s.x.size(); ++k) {
         double lo = k < s.y_low.size() ? s.y_low[k] : NAN;
         double hi = k < s.y_high.size() ? s.y_high[k] : NAN;
         std::string label = k < s.labels.size() ? quote(s.labels[k]) : std::string("\"\"");
         d << num(s.x[k]) << ' ' << num(k < s.y.size() ? s.y[k] : NAN) << ' ' << num(lo) << ' '
-          << num(hi) << ' ' << label << "\n";
+          << num(hi) << ' ' << label << ' ' << num(k < s.z.size() ? s.z[k] : NAN) << "\n";
       }
-      if (s.x.empty()) d << "NaN NaN NaN NaN \"\"\n";
+      if (s.x.empty()) d << "NaN NaN NaN NaN \"\" NaN\n";
     }
   }
   const std::string default_ext = formats.empty() ? "svg" : formats.front();

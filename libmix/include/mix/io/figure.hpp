@@ -14,10 +14,12 @@ namespace mix::io {
 struct Series {
   std::string title;                  // legend entry; empty = no legend entry
   std::vector<double> x, y;
-  std::vector<double> y_low, y_high;  // optional error bars / interval ends
+  std::vector<double> y_low, y_high;  // optional error bars / interval ends (x interval for xerrorbars)
   std::vector<std::string> labels;    // optional per-point text labels (style "labels")
+  std::vector<double> z;              // cell values for style "heatmap" (x, y = cell centre)
   // gnuplot style: points, lines, linespoints, yerrorbars, xerrorbars, boxes,
-  // labels, filledcurves (y_low..y_high band)
+  // labels, filledcurves (y_low..y_high band), heatmap (x, y, z cells; palette in
+  // Figure::palette)
   std::string style = "linespoints";
   std::string color;                  // e.g. "#1f77b4"; empty = gnuplot default cycle
   int point_type = 7;
@@ -32,6 +34,9 @@ struct Figure {
   std::optional<std::pair<double, double>> xrange, yrange;
   std::vector<Series> series;
   std::vector<std::pair<double, std::string>> xtics;  // custom tic labels (categories)
+  std::vector<std::pair<double, std::string>> ytics;
+  std::string palette;                // e.g. "defined (-1 'blue', 0 'white', 1 'red')"
+  std::optional<std::pair<double, double>> cbrange;
   std::vector<std::string> extra;     // raw gnuplot lines (arrows, labels, key position)
   std::string key = "top left";
   int width = 800, height = 560;
