@@ -289,8 +289,8 @@ void Engine::run(std::size_t steps) {
   const std::size_t nb = bodies(), ns = spheres();
   if (nb == 0) return;
   const int nt = cfg_.threads;
-  buf_.assign(std::size_t(nt) * nb * kBuf, 0.0);
-  tload_.assign(std::size_t(nt) * kLoad, 0.0);
+  if (buf_.size() != std::size_t(nt) * nb * kBuf) buf_.assign(std::size_t(nt) * nb * kBuf, 0.0);
+  if (tload_.size() != std::size_t(nt) * kLoad) tload_.assign(std::size_t(nt) * kLoad, 0.0);
   if (need_rebuild_ || chunk_.size() != std::size_t(nt) + 1) rebuild();
 
   const double dt = cfg_.dt, hdt = 0.5 * dt;
@@ -300,7 +300,6 @@ void Engine::run(std::size_t steps) {
   const double mu = mat.friction, mu_w = mat.wall_friction;
   const auto& law = cfg_.lubrication;
   const bool lub = law.model != LubricationModel::none;
-  const double lub_range = lub ? 2.0 * law.h_max : 0.0;
   const double gx = cfg_.gravity[0], gy = cfg_.gravity[1], gz = cfg_.gravity[2];
 
   for (std::size_t step = 0; step < steps; ++step) {
@@ -507,65 +506,16 @@ void Engine::run(std::size_t steps) {
           update_omega(b);
         }
         if (lub) {
-          // 4. lubrication (Eqs 3.17–3.18 or 3.3–3.4) as an implicit drag per pair, applied
-          // to the end-of-step velocities: F = m_eff v / (m_eff/c + dt), which equals the
-          // explicit −c v when c dt ≪ m_eff and never more than stops the relative motion
-          // in one step when c dt ≫ m_eff (the FAM damping time m/c reaches ~1e-8 s).
-          // m_eff divides each body's mass among its list neighbours (Jacobi-safe).
-          std::fill(mybuf, mybuf + nb * kBuf, 0.0);
-          const double sigma = cfg_.lubrication_pressure;
-          const std::size_t p0 = chunk_[std::size_t(t)], p1 = chunk_[std::size_t(t) + 1];
-          for (std::size_t k = p0; k < p1; ++k) {
-            const Pair& p = pairs_[k];
-            const std::size_t a = p.a, b = p.b;
-            const V3 d{sx_[b] - sx_[a], sy_[b] - sy_[a], sz_[b] - sz_[a]};
-            const double d2 = dot(d, d);
-            const double ra = rad_[a], rb = rad_[b], lim = ra + rb + lub_range;
-            if (d2 >= lim * lim) continue;
-            const double dist = std::sqrt(d2);
-            const V3 n = (1.0 / dist) * d;
-            const double gap = dist - ra - rb;
-            const std::size_t A = sbody_[a], B = sbody_[b];
-            const V3 c = V3{sx_[a], sy_[a], sz_[a]} + (ra + 0.5 * gap) * n;
-            const V3 ca = c - V3{px_[A], py_[A], pz_[A]}, cb = c - V3{px_[B], py_[B], pz_[B]};
-            const V3 va = V3{vx_[A], vy_[A], vz_[A]} + cross(V3{wx_[A], wy_[A], wz_[A]}, ca);
-            const V3 vb = V3{vx_[B], vy_[B], vz_[B]} + cross(V3{wx_[B], wy_[B], wz_[B]}, cb);
-            const V3 vr = vb - va;
-            const double vn = dot(vr, n);
-            const V3 vt = vr - vn * n;
-            const double vtm = std::sqrt(dot(vt, vt));
-            const double reff = ra * rb / (ra + rb);
-            const PairMobility mob = lubrication_mobility(law, reff, gap, std::fabs(vn), vtm, sigma);
-            if (!mob.active) continue;
-            myload[6] += 1.0;
-            const double ima = inv_mass_[A], imb = inv_mass_[B];
-            const double ja = 1.0 / std::min(i_axial_[A], i_trans_[A]), jb = 1.0 / std::min(i_axial_[B], i_trans_[B]);
-            const V3 can = cross(ca, n), cbn = cross(cb, n);
-            const double na = std::max(1.0, double(nlist_[A])), nbb = std::max(1.0, double(nlist_[B]));
-            const double inv_mn = na * (ima + dot(can, can) * ja) + nbb * (imb + dot(cbn, cbn) * jb);
-            const double inv_mt = na * (ima + dot(ca, ca) * ja) + nbb * (imb + dot(cb, cb) * jb);
-            const double mn = 1.0 / inv_mn, mt = 1.0 / inv_mt;
-            const double gn = std::isfinite(mob.inv_cn) ? mn * dt / (mn * mob.inv_cn + dt) : 0.0;
-            const double gt = std::isfinite(mob.inv_ct) ? mt * dt / (mt * mob.inv_ct + dt) : 0.0;
-            const V3 jbv = (-gn * vn) * n - gt * vt;  // impulse on B
-            const V3 tb = cross(cb, jbv), ta = cross(ca, jbv);
-            double* ba = mybuf + A * kBuf;
-            double* bb = mybuf + B * kBuf;
-            ba[0] -= jbv.x; ba[1] -= jbv.y; ba[2] -= jbv.z; ba[3] -= ta.x; ba[4] -= ta.y; ba[5] -= ta.z;
-            bb[0] += jbv.x; bb[1] += jbv.y; bb[2] += jbv.z; bb[3] += tb.x; bb[4] += tb.y; bb[5] += tb.z;
-          }
-#pragma omp barrier
-#pragma omp for schedule(static)
-          for (std::size_t b = 0; b < nb; ++b) {
-            double j[kBuf] = {0, 0, 0, 0, 0, 0};
-            for (int u = 0; u < nt; ++u) {
-              const double* src = buf_.data() + (std::size_t(u) * nb + b) * kBuf;
-              for (int k = 0; k < kBuf; ++k) j[k] += src[k];
+          // 4. lubrication (Eqs 3.17–3.18 or 3.3–3.4), backward Euler on the end-of-step
+          // velocities (which already carry this step's contact forces); see solve_lubrication.
+#pragma omp single
+          {
+            try {
+              solve_lubrication(myload);
+            } catch (const std::exception& e) {
+              rebuild_failed = true;
+              rebuild_error = e.what();
             }
-            const double im = inv_mass_[b];
-            vx_[b] += j[0] * im; vy_[b] += j[1] * im; vz_[b] += j[2] * im;
-            lx_[b] += j[3]; ly_[b] += j[4]; lz_[b] += j[5];
-            update_omega(b);
           }
         }
       }
@@ -590,6 +540,160 @@ void Engine::run(std::size_t steps) {
     stats_ = st;
     time_ += dt;
     ++steps_;
+  }
+}
+
+void Engine::solve_lubrication(double* load) {
+  // The FAM damping time m/c falls to ~1e-8 s ≪ dt, so the drag is integrated implicitly:
+  //   (M/dt + Σ_p J_pᵀ C_p J_p) u = (M/dt) u*,
+  // u = (v, ω) of every body, u* the velocities after the contact kick, J_p the relative
+  // velocity of pair p at its mid-gap point and C_p = c_n n nᵀ + c_t (1 − n nᵀ). For an
+  // isolated pair this gives v/(1 + c dt/m*): the explicit −c v when c dt ≪ m*, and at
+  // most the arrest of the relative motion when c dt ≫ m*, so no cap on c is needed.
+  // The coefficients depend on the gaps only (mean-field shear rate) or are frozen at u*,
+  // so the system is linear and SPD: Jacobi-preconditioned conjugate gradients, warm
+  // started at u*, to a relative residual of 1e-3 (at most 60 iterations). Serial, hence
+  // deterministic.
+  const auto& law = cfg_.lubrication;
+  const double dt = cfg_.dt;
+  const double sigma = cfg_.lubrication_pressure;
+  const double range = 2.0 * law.h_max;
+  struct Active {
+    std::uint32_t A, B;
+    V3 n, ca, cb;
+    double cn, ct;
+  };
+  thread_local std::vector<Active> act;
+  act.clear();
+  for (const auto& p : pairs_) {
+    const std::size_t a = p.a, b = p.b;
+    const V3 d{sx_[b] - sx_[a], sy_[b] - sy_[a], sz_[b] - sz_[a]};
+    const double d2 = dot(d, d);
+    const double ra = rad_[a], rb = rad_[b], lim = ra + rb + range;
+    if (d2 >= lim * lim) continue;
+    const double dist = std::sqrt(d2);
+    const V3 n = (1.0 / dist) * d;
+    const double gap = dist - ra - rb;
+    const std::size_t A = sbody_[a], B = sbody_[b];
+    const V3 c = V3{sx_[a], sy_[a], sz_[a]} + (ra + 0.5 * gap) * n;
+    const V3 ca = c - V3{px_[A], py_[A], pz_[A]}, cb = c - V3{px_[B], py_[B], pz_[B]};
+    double vn = 0, vtm = 0;
+    if (law.shear_rate <= 0) {
+      const V3 va = V3{vx_[A], vy_[A], vz_[A]} + cross(V3{wx_[A], wy_[A], wz_[A]}, ca);
+      const V3 vb = V3{vx_[B], vy_[B], vz_[B]} + cross(V3{wx_[B], wy_[B], wz_[B]}, cb);
+      const V3 vr = vb - va;
+      vn = dot(vr, n);
+      const V3 vt = vr - vn * n;
+      vtm = std::sqrt(dot(vt, vt));
+    }
+    const PairMobility mob = lubrication_mobility(law, ra * rb / (ra + rb), gap, std::fabs(vn), vtm, sigma);
+    if (!mob.active) continue;
+    const double cmax = 1e12;
+    const double cn = std::isfinite(mob.inv_cn) ? (mob.inv_cn > 1.0 / cmax ? 1.0 / mob.inv_cn : cmax) : 0.0;
+    const double ct = std::isfinite(mob.inv_ct) ? (mob.inv_ct > 1.0 / cmax ? 1.0 / mob.inv_ct : cmax) : 0.0;
+    if (cn == 0 && ct == 0) continue;
+    act.push_back({std::uint32_t(A), std::uint32_t(B), n, ca, cb, cn, ct});
+  }
+  load[6] += double(act.size());
+  if (act.empty()) return;
+  const std::size_t nb = bodies(), nd = 6 * nb;
+  thread_local std::vector<double> x, r, z, pv, ap, diag, b;
+  x.assign(nd, 0.0); r.assign(nd, 0.0); z.assign(nd, 0.0); pv.assign(nd, 0.0); ap.assign(nd, 0.0);
+  diag.assign(nd, 0.0); b.assign(nd, 0.0);
+  // world inertia apply: I ω = I_t ω + (I_a − I_t)(a·ω) a
+  std::vector<V3> axis(nb);
+  for (std::size_t i = 0; i < nb; ++i) axis[i] = rotate(q0_[i], q1_[i], q2_[i], q3_[i], {0, 0, 1});
+  auto inertia = [&](std::size_t i, V3 w) {
+    return i_trans_[i] * w + ((i_axial_[i] - i_trans_[i]) * dot(axis[i], w)) * axis[i];
+  };
+  auto apply = [&](const std::vector<double>& u, std::vector<double>& out) {
+    for (std::size_t i = 0; i < nb; ++i) {
+      const double* ui = &u[6 * i];
+      double* o = &out[6 * i];
+      const double m = mass_[i] / dt;
+      o[0] = m * ui[0]; o[1] = m * ui[1]; o[2] = m * ui[2];
+      const V3 iw = inertia(i, {ui[3], ui[4], ui[5]});
+      o[3] = iw.x / dt; o[4] = iw.y / dt; o[5] = iw.z / dt;
+    }
+    for (const auto& q : act) {
+      const double* ua = &u[6 * q.A];
+      const double* ub = &u[6 * q.B];
+      const V3 va = V3{ua[0], ua[1], ua[2]} + cross(V3{ua[3], ua[4], ua[5]}, q.ca);
+      const V3 vb = V3{ub[0], ub[1], ub[2]} + cross(V3{ub[3], ub[4], ub[5]}, q.cb);
+      const V3 vr = vb - va;
+      const double vn = dot(vr, q.n);
+      const V3 f = (q.cn * vn) * q.n + q.ct * (vr - vn * q.n);  // C vr, drag on B is −f
+      const V3 tb = cross(q.cb, f), ta = cross(q.ca, f);
+      double* oa = &out[6 * q.A];
+      double* ob = &out[6 * q.B];
+      oa[0] -= f.x; oa[1] -= f.y; oa[2] -= f.z; oa[3] -= ta.x; oa[4] -= ta.y; oa[5] -= ta.z;
+      ob[0] += f.x; ob[1] += f.y; ob[2] += f.z; ob[3] += tb.x; ob[4] += tb.y; ob[5] += tb.z;
+    }
+  };
+  for (std::size_t i = 0; i < nb; ++i) {
+    double* xi = &x[6 * i];
+    xi[0] = vx_[i]; xi[1] = vy_[i]; xi[2] = vz_[i]; xi[3] = wx_[i]; xi[4] = wy_[i]; xi[5] = wz_[i];
+    const double m = mass_[i] / dt, j = std::min(i_axial_[i], i_trans_[i]) / dt;
+    for (int k = 0; k < 3; ++k) { diag[6 * i + k] = m; diag[6 * i + 3 + k] = j; }
+  }
+  for (const auto& q : act) {
+    const double c = std::max(q.cn, q.ct);
+    for (std::uint32_t body : {q.A, q.B}) {
+      const V3 arm = body == q.A ? q.ca : q.cb;
+      for (int k = 0; k < 3; ++k) diag[6 * body + k] += c;
+      const double rot = q.ct * dot(arm, arm) + (q.cn - q.ct > 0 ? (q.cn - q.ct) * dot(cross(arm, q.n), cross(arm, q.n)) : 0.0);
+      for (int k = 0; k < 3; ++k) diag[6 * body + 3 + k] += rot;
+    }
+  }
+  {
+    // right-hand side b = (M/dt) u*
+    for (std::size_t i = 0; i < nb; ++i) {
+      const double* ui = &x[6 * i];
+      double* o = &b[6 * i];
+      const double m = mass_[i] / dt;
+      o[0] = m * ui[0]; o[1] = m * ui[1]; o[2] = m * ui[2];
+      const V3 iw = inertia(i, {ui[3], ui[4], ui[5]});
+      o[3] = iw.x / dt; o[4] = iw.y / dt; o[5] = iw.z / dt;
+    }
+  }
+  apply(x, ap);
+  double r0 = 0, rz = 0;
+  for (std::size_t k = 0; k < nd; ++k) {
+    r[k] = b[k] - ap[k];
+    z[k] = r[k] / diag[k];
+    pv[k] = z[k];
+    rz += r[k] * z[k];
+    r0 += r[k] * r[k];
+  }
+  const double tol2 = 1e-6 * r0;  // relative residual 1e-3
+  int it = 0;
+  for (double rr = r0; it < 60 && rr > tol2 && rr > 0; ++it) {
+    apply(pv, ap);
+    double pap = 0;
+    for (std::size_t k = 0; k < nd; ++k) pap += pv[k] * ap[k];
+    if (!(pap > 0)) break;
+    const double alpha = rz / pap;
+    double rz_new = 0;
+    rr = 0;
+    for (std::size_t k = 0; k < nd; ++k) {
+      x[k] += alpha * pv[k];
+      r[k] -= alpha * ap[k];
+      z[k] = r[k] / diag[k];
+      rz_new += r[k] * z[k];
+      rr += r[k] * r[k];
+    }
+    const double beta = rz_new / rz;
+    rz = rz_new;
+    for (std::size_t k = 0; k < nd; ++k) pv[k] = z[k] + beta * pv[k];
+  }
+  cg_iterations_ += std::size_t(it);
+  for (std::size_t i = 0; i < nb; ++i) {
+    const double* xi = &x[6 * i];
+    if (!std::isfinite(xi[0]) || !std::isfinite(xi[3])) throw NumericalError("DEM: the implicit lubrication solve diverged");
+    vx_[i] = xi[0]; vy_[i] = xi[1]; vz_[i] = xi[2];
+    const V3 l = inertia(i, {xi[3], xi[4], xi[5]});
+    lx_[i] = l.x; ly_[i] = l.y; lz_[i] = l.z;
+    update_omega(i);
   }
 }
 

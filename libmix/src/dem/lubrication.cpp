@@ -93,9 +93,10 @@ PairMobility lubrication_mobility(const LubricationLaw& law, double r_eff, doubl
     m.inv_ct = ct > 0 ? 1.0 / ct : inf;
     return m;
   }
-  // FAM. Local shear rate of the gap from the relative velocity (the v_rel,n + v_rel,t
-  // of Eq 3.15 is read as its magnitude), then I (Eq 3.7) and Iv (Eq 3.9).
-  const double shear_rate = std::sqrt(v_n * v_n + v_t * v_t) / geo.h;
+  // FAM. Shear rate: the system's (mean field) or, if not given, the gap's own
+  // |v_rel|/h (the v_rel,n + v_rel,t of Eq 3.15 read as a magnitude); then I (Eq 3.7)
+  // and Iv (Eq 3.9) give the effective viscosities of Eqs 3.13–3.14.
+  const double shear_rate = law.shear_rate > 0 ? law.shear_rate : std::sqrt(v_n * v_n + v_t * v_t) / geo.h;
   m.inertial = inertial_number(shear_rate, law.d_mean, pressure, law.rho_s);
   m.viscous = viscous_number(law.eta_f, shear_rate, pressure);
   const double s = law.scale * law.eta_f;

@@ -102,6 +102,7 @@ class Engine {
   double time() const { return time_; }
   std::size_t steps_done() const { return steps_; }
   std::size_t rebuilds() const { return rebuilds_; }
+  std::size_t lubrication_iterations() const { return cg_iterations_; }
   double min_radius() const;
   double max_radius() const;
   double damping_constant() const { return damping_c_; }
@@ -119,12 +120,13 @@ class Engine {
   void update_sphere_positions(std::size_t s0, std::size_t s1);
   void partition_pairs();
   void update_omega(std::size_t b);
+  void solve_lubrication(double* load);
 
   EngineConfig cfg_;
   Mould mould_;
   double damping_c_ = 0;
   double time_ = 0;
-  std::size_t steps_ = 0, rebuilds_ = 0;
+  std::size_t steps_ = 0, rebuilds_ = 0, cg_iterations_ = 0;
   bool need_rebuild_ = true;
 
   // bodies (structure of arrays)

@@ -48,6 +48,10 @@ struct LubricationLaw {
   double fluid_volume = 0;      // V (m³): FAM volume of one pair bridge, Eqs 3.3 and 3.17
   double scale = 1.0;           // calibration multiplier on the FAM stresses
   double d_mean = 0;            // mean particle diameter for I (m), Eq 3.7
+  // Shear rate of the system in I and Iv (1/s). The report's "local shear rate" is taken
+  // as the specimen's (mean field: the gyratory shear rate θ·2π/T_gyr), together with
+  // the confining pressure as the local pressure. 0 = use the gap's own |v_rel|/h.
+  double shear_rate = 0;
   double rho_s = 2650;          // particle density for I (kg/m³)
   FamRheology rheology;
 };

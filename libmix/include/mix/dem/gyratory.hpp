@@ -1,0 +1,115 @@
+#pragma once
+// Gyratory compaction of a candidate gradation (Section 4.6, AASHTO T 312): coarse
+// aggregate generated loose, settled by gravity into the mould with the FAM coating
+// gaps, then compacted by a bottom plate servo-controlled to 600 kPa while the mould
+// axis, tilted 1.25°, precesses at 30 rpm. %Gmm(N) = 100 φ_vf with φ_vf of Eq 4.6.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mix/dem/contact.hpp"
+#include "mix/dem/engine.hpp"
+#include "mix/dem/lubrication.hpp"
+#include "mix/dem/particles.hpp"
+
+namespace mix::dem {
+
+struct MixDesign {
+  Gradation gradation;
+  double pb_pct = 0;   // binder content, % of total mix
+  double gsb = 0;      // aggregate bulk specific gravity
+  double gb = 0;       // binder specific gravity
+  double gmm = 0;      // maximum specific gravity
+  double coarse_cut_mm = 2.36;  // explicit particles are those retained on this sieve
+};
+
+// Volumes per 100 g of mix (cm³): coarse aggregate V_ca = Ps·(1 − P_cut)/Gsb, voidless
+// mix 100/Gmm, FAM V_FAM = 100/Gmm − V_ca (fines + binder, absorption included through Gmm).
+struct MixVolumes {
+  double coarse_fraction_of_aggregate = 0;  // retained on the cut sieve
+  double v_ca = 0, v_fam = 0, v_binder = 0;
+  double phi_vol = 0;  // V_ca / V_FAM (Eq 4.5)
+};
+MixVolumes mix_volumes(const MixDesign& mix);  // throws InputError on impossible inputs
+
+struct GyratorySettings {
+  int gyrations = 50;
+  std::size_t particles = 1000;   // used when diameter_mm == 0
+  double diameter_mm = 0;         // mould diameter; 0 = from the particle count
+  Shape shape = Shape::composite;
+  double shape_ratio = 0.5;       // R2/R1, S = 0.117 (Eq 4.1)
+  double viscosity_cP = 250;      // binder at compaction temperature (Section 4.6.1)
+  LubricationModel lubrication = LubricationModel::fam;
+  double fam_scale = 1.0;         // calibration multiplier on the FAM stresses
+  double roughness_fraction = 0.05;  // roughness t as a fraction of the coating thickness
+  double time_compression = 200;  // k: a 2 s gyration lasts 2/k s; η_f ÷ k keeps Iv
+  double stiffness_reduction = 100;  // E ÷ this
+  double dt_fraction = 0.2;       // dt = fraction × Rayleigh time of the smallest particle
+  double pressure_kPa = 600;
+  double tilt_deg = 1.25;
+  double rpm = 30;
+  double height_ratio = 0.71;     // voidless specimen height / diameter (4.7 kg in 150 mm)
+  Material material;              // full-scale properties; E is divided above
+  std::uint64_t seed = 1;
+  int threads = 1;
+  // Progress (fraction 0..1 of the run, phase name) and per-gyration snapshots.
+  std::function<void(double, const std::string&)> progress;
+  std::function<void(int, const Engine&)> snapshot;
+};
+
+struct GyratoryResult {
+  std::vector<int> gyration;            // 1..N
+  std::vector<double> percent_gmm;      // at the end of each gyration
+  std::vector<double> height_mm;        // plate distance
+  std::vector<double> pressure_kPa;     // mean bottom-plate pressure over the gyration
+  std::vector<double> pressure_rms_kPa; // RMS deviation from the target over the gyration
+  double loose_percent_gmm = 0;         // after settling (coated particles), before load
+  double initial_percent_gmm = 0;       // under 600 kPa, before the first gyration (N = 0)
+  // diagnostics
+  std::size_t particles = 0, spheres = 0;
+  double diameter_mm = 0, d_max_mm = 0, d_mean_mm = 0, coating_mm = 0;
+  double phi_vol = 0;
+  double rayleigh_time_s = 0, dt_s = 0;
+  double inertial_number = 0, viscous_number = 0, mean_overlap_ratio = 0, max_overlap_ratio = 0;
+  double gyration_time_s = 0;           // simulated duration of one gyration
+  std::size_t steps = 0, settle_steps = 0;
+  double wall_seconds = 0;
+};
+
+GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& settings);
+
+// Eq 4.4: φ(N) = 1 − (1 − φ0)/(1 + B ln(1 + N/τ0)), N in gyrations.
+double compaction_model_phi(double phi0, double b, double tau0, double n);
+
+// Root-mean-square difference over the gyrations present in both (N ≥ 1).
+double curve_rmse(const std::vector<int>& n_pred, const std::vector<double>& pred,
+                  const std::vector<int>& n_meas, const std::vector<double>& meas);
+
+// Mean and spread over replicate specimens (seeds seed, seed+1, ...).
+struct ReplicateSummary {
+  std::vector<int> gyration;
+  std::vector<double> mean, stdev, min, max;
+  std::vector<GyratoryResult> runs;
+};
+ReplicateSummary simulate_replicates(const MixDesign& mix, const GyratorySettings& settings, int replicates);
+
+// Calibration (Section 4.5/4.6): Nelder–Mead on up to three parameters against one
+// measured curve, each evaluation the mean of `replicates` specimens.
+struct CalibrationSettings {
+  bool fit_fam_scale = true, fit_friction = true, fit_shape_ratio = false;
+  int max_evaluations = 20;
+  int replicates = 2;
+  std::function<void(int, double, const std::vector<double>&)> on_evaluation;
+};
+struct CalibrationResult {
+  double fam_scale = 1, friction = 0.1, shape_ratio = 0.5;
+  double rmse = 0;
+  int evaluations = 0;
+  ReplicateSummary best;
+  std::vector<std::vector<double>> history;  // per evaluation: params..., rmse
+};
+CalibrationResult calibrate(const MixDesign& mix, const GyratorySettings& start, const std::vector<int>& n_meas,
+                            const std::vector<double>& meas_percent_gmm, const CalibrationSettings& cs);
+
+}  // namespace mix::dem

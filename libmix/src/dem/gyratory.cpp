@@ -1,0 +1,518 @@
+#include "mix/dem/gyratory.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <random>
+
+#include "mix/error.hpp"
+
+namespace mix::dem {
+
+namespace {
+constexpr double pi = std::numbers::pi;
+
+std::array<double, 4> random_quaternion(std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::array<double, 4> q{n(rng), n(rng), n(rng), n(rng)};
+  const double s = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (auto& v : q) v /= s;
+  return q;
+}
+
+// Random sequential placement of bounding spheres in a cylinder column (loose state).
+std::vector<std::array<double, 3>> place_loose(const std::vector<double>& bound_r, double rc, double phi_target,
+                                               std::mt19937_64& rng) {
+  const std::size_t n = bound_r.size();
+  double vol = 0, rmax = 0;
+  for (double r : bound_r) {
+    vol += 4.0 / 3.0 * pi * r * r * r;
+    rmax = std::max(rmax, r);
+  }
+  if (rc <= 1.05 * rmax) throw InputError("DEM: the mould is narrower than the largest particle");
+  double height = vol / (phi_target * pi * rc * rc) + 2 * rmax;
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return bound_r[a] > bound_r[b]; });
+  std::vector<std::array<double, 3>> pos(n);
+  const double cell = 2 * rmax;
+  const long nxy = long(2 * rc / cell) + 1;
+  std::vector<std::vector<std::size_t>> grid;
+  long nz = 0;
+  auto cell_of = [&](const std::array<double, 3>& p) {
+    const long ix = std::clamp(long((p[0] + rc) / cell), 0L, nxy - 1), iy = std::clamp(long((p[1] + rc) / cell), 0L, nxy - 1);
+    const long iz = std::clamp(long(p[2] / cell), 0L, nz - 1);
+    return std::array<long, 3>{ix, iy, iz};
+  };
+  auto regrid = [&](std::size_t placed) {
+    nz = long(height / cell) + 2;
+    grid.assign(std::size_t(nxy * nxy * nz), {});
+    for (std::size_t k = 0; k < placed; ++k) {
+      const auto c = cell_of(pos[order[k]]);
+      grid[std::size_t((c[2] * nxy + c[1]) * nxy + c[0])].push_back(order[k]);
+    }
+  };
+  regrid(0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = order[k];
+    const double r = bound_r[i];
+    bool ok = false;
+    for (int attempt = 0; !ok; ++attempt) {
+      if (attempt > 0 && attempt % 300 == 0) {
+        height *= 1.1;
+        regrid(k);
+      }
+      const double rr = (rc - r) * std::sqrt(u(rng)), th = 2 * pi * u(rng);
+      const std::array<double, 3> p{rr * std::cos(th), rr * std::sin(th), r + (height - 2 * r) * u(rng)};
+      const auto c = cell_of(p);
+      ok = true;
+      for (long dz = -1; dz <= 1 && ok; ++dz)
+        for (long dy = -1; dy <= 1 && ok; ++dy)
+          for (long dx = -1; dx <= 1 && ok; ++dx) {
+            const long jx = c[0] + dx, jy = c[1] + dy, jz = c[2] + dz;
+            if (jx < 0 || jy < 0 || jz < 0 || jx >= nxy || jy >= nxy || jz >= nz) continue;
+            for (std::size_t j : grid[std::size_t((jz * nxy + jy) * nxy + jx)]) {
+              const double ddx = p[0] - pos[j][0], ddy = p[1] - pos[j][1], ddz = p[2] - pos[j][2];
+              const double lim = r + bound_r[j];
+              if (ddx * ddx + ddy * ddy + ddz * ddz < lim * lim) {
+                ok = false;
+                break;
+              }
+            }
+          }
+      if (ok) {
+        pos[i] = p;
+        grid[std::size_t((c[2] * nxy + c[1]) * nxy + c[0])].push_back(i);
+      }
+    }
+  }
+  return pos;
+}
+
+double max_speed(const Engine& e) {
+  double v2 = 0;
+  for (std::size_t b = 0; b < e.bodies(); ++b) {
+    const auto v = e.velocity(b);
+    v2 = std::max(v2, v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  }
+  return std::sqrt(v2);
+}
+
+double top_of_bed(const Engine& e) {
+  double z = -1e300;
+  for (std::size_t s = 0; s < e.spheres(); ++s) z = std::max(z, e.sphere_position(s)[2] + e.sphere_radius(s));
+  return z;
+}
+}  // namespace
+
+MixVolumes mix_volumes(const MixDesign& mix) {
+  if (!(mix.pb_pct > 0 && mix.pb_pct < 20)) throw InputError(fmt::format("--pb {} %: binder content must be in (0, 20) % of the mix", mix.pb_pct));
+  if (!(mix.gsb > 1.5 && mix.gsb < 4)) throw InputError(fmt::format("--gsb {}: aggregate bulk specific gravity must be in (1.5, 4)", mix.gsb));
+  if (!(mix.gb > 0.8 && mix.gb < 1.3)) throw InputError(fmt::format("--gb {}: binder specific gravity must be in (0.8, 1.3)", mix.gb));
+  if (!(mix.gmm > 1.5 && mix.gmm < 4)) throw InputError(fmt::format("--gmm {}: maximum specific gravity must be in (1.5, 4)", mix.gmm));
+  MixVolumes v;
+  const double passing = percent_passing_at(mix.gradation, mix.coarse_cut_mm);
+  v.coarse_fraction_of_aggregate = 1.0 - passing / 100.0;
+  const double ps = 100.0 - mix.pb_pct;
+  v.v_ca = ps * v.coarse_fraction_of_aggregate / mix.gsb;
+  v.v_fam = 100.0 / mix.gmm - v.v_ca;
+  v.v_binder = mix.pb_pct / mix.gb;
+  if (v.v_ca <= 0) throw InputError("DEM: the gradation has no coarse aggregate above the cut sieve");
+  if (v.v_fam <= 0)
+    throw InputError(fmt::format("DEM: Gmm {} leaves no volume for the FAM (100/Gmm = {:.2f} cm³ < V_ca = {:.2f} cm³ per 100 g)",
+                                 mix.gmm, 100.0 / mix.gmm, v.v_ca));
+  v.phi_vol = v.v_ca / v.v_fam;
+  return v;
+}
+
+double compaction_model_phi(double phi0, double b, double tau0, double n) {
+  return 1.0 - (1.0 - phi0) / (1.0 + b * std::log(1.0 + n / tau0));  // Eq 4.4
+}
+
+double curve_rmse(const std::vector<int>& n_pred, const std::vector<double>& pred, const std::vector<int>& n_meas,
+                  const std::vector<double>& meas) {
+  double s = 0;
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n_meas.size(); ++i)
+    for (std::size_t j = 0; j < n_pred.size(); ++j)
+      if (n_pred[j] == n_meas[i] && n_meas[i] >= 1) {
+        s += (pred[j] - meas[i]) * (pred[j] - meas[i]);
+        ++k;
+      }
+  if (k == 0) throw InputError("no gyration of the measured curve is in the prediction");
+  return std::sqrt(s / double(k));
+}
+
+GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& st) {
+  const auto t_start = std::chrono::steady_clock::now();
+  if (st.gyrations < 1 || st.gyrations > 1000) throw InputError(fmt::format("--gyrations {}: need 1..1000", st.gyrations));
+  if (!(st.time_compression >= 1)) throw InputError("time compression factor must be >= 1");
+  if (!(st.stiffness_reduction >= 1)) throw InputError("stiffness reduction must be >= 1");
+  if (!(st.viscosity_cP > 0)) throw InputError("--viscosity-cP must be positive");
+  if (!(st.shape_ratio > 0 && st.shape_ratio <= 1)) throw InputError("shape ratio R2/R1 must be in (0, 1]");
+  if (!(st.dt_fraction > 0 && st.dt_fraction <= 0.3)) throw InputError("time step fraction of t_R must be in (0, 0.3]");
+  const MixVolumes vol = mix_volumes(mix);
+  const auto classes = coarse_size_classes(mix.gradation, mix.coarse_cut_mm);
+  const double npv = particles_per_volume(classes);
+
+  GyratoryResult res;
+  res.phi_vol = vol.phi_vol;
+  double dmould = 0;
+  std::size_t n = 0;
+  const double k_vol = pi / 4.0 * st.height_ratio;  // voidless volume = k D³
+  if (st.diameter_mm > 0) {
+    dmould = st.diameter_mm * 1e-3;
+    const double v_ca = k_vol * dmould * dmould * dmould * vol.phi_vol / (1.0 + vol.phi_vol);
+    n = std::size_t(std::llround(v_ca * npv));
+  } else {
+    n = st.particles;
+    const double v_ca = double(n) / npv;
+    dmould = std::cbrt(v_ca * (1.0 + vol.phi_vol) / vol.phi_vol / k_vol);
+  }
+  if (n < 20) throw InputError(fmt::format("DEM: only {} particles; use at least 20 (or a larger mould)", n));
+  if (n > 400000) throw InputError(fmt::format("DEM: {} particles is beyond this engine's intended size", n));
+
+  std::mt19937_64 rng(st.seed);
+  const auto diam = sample_diameters(classes, n, rng);
+  double v_ca = 0, dsum = 0, dmin = 1e9, dmax = 0;
+  for (double d : diam) {
+    v_ca += pi / 6.0 * d * d * d;
+    dsum += d;
+    dmin = std::min(dmin, d);
+    dmax = std::max(dmax, d);
+  }
+  const double v_fam = v_ca / vol.phi_vol;
+  const double d_mean = dsum / double(n);
+  const double coating = coating_thickness(vol.phi_vol, 0.5 * d_mean);  // Eq 4.5, R_a = mean radius
+  res.particles = n;
+  res.diameter_mm = dmould * 1e3;
+  res.d_max_mm = dmax * 1e3;
+  res.d_mean_mm = d_mean * 1e3;
+  res.coating_mm = coating * 1e3;
+
+  Material mat = st.material;
+  mat.youngs /= st.stiffness_reduction;
+  res.rayleigh_time_s = rayleigh_time(0.5 * dmin, mat);
+  const double dt = st.dt_fraction * res.rayleigh_time_s;
+  res.dt_s = dt;
+  const double t_gyr = 60.0 / st.rpm / st.time_compression;
+  res.gyration_time_s = t_gyr;
+  const double p_target = st.pressure_kPa * 1e3;
+  const double theta = st.tilt_deg * pi / 180.0;
+  const double eta_f = st.viscosity_cP * 1e-3 / st.time_compression;
+  const double shear_rate = theta * 2.0 * pi / t_gyr;  // gyratory shear rate
+  res.inertial_number = inertial_number(shear_rate, d_mean, p_target, mat.density);
+  res.viscous_number = viscous_number(eta_f, shear_rate, p_target);
+
+  EngineConfig cfg;
+  cfg.material = mat;
+  cfg.dt = dt;
+  cfg.threads = st.threads;
+  cfg.lubrication.model = LubricationModel::none;
+  cfg.skin = 0.15 * dmin;
+  Engine eng(cfg);
+  // bodies
+  std::vector<double> bound;
+  std::vector<CompositeGeometry> geo;
+  for (double d : diam) {
+    if (st.shape == Shape::composite) {
+      const auto g = composite_for_diameter(d, st.shape_ratio);
+      geo.push_back(g);
+      bound.push_back(std::max(std::fabs(g.z_main) + g.r1, std::fabs(g.z_peri) + g.r2) + coating);
+    } else {
+      bound.push_back(0.5 * d + coating);
+    }
+  }
+  const double rc = 0.5 * dmould;
+  auto pos = place_loose(bound, rc, 0.40, rng);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (st.shape == Shape::composite) eng.add_composite(pos[i], random_quaternion(rng), geo[i]);
+    else eng.add_sphere(pos[i], 0.5 * diam[i]);
+  }
+  res.spheres = eng.spheres();
+
+  // --- specimen preparation: gravity settling with the coating gaps (Section 4.6.2)
+  Mould& mo = eng.mould();
+  mo.cylinder = true;
+  mo.radius = rc;
+  mo.bottom = true;
+  mo.top = false;
+  mo.z_bottom = 0;
+  eng.set_contact_offset(coating);
+  double h_col = 0;
+  for (const auto& p : pos) h_col = std::max(h_col, p[2]);
+  // settling under 10 g (preparation only; the packing of a deposit does not depend on g
+  // when contacts are this stiff), back to 1 g for compaction
+  const double g0 = 98.1;
+  eng.config().gravity = {0, 0, -g0};
+  const double t_fall = std::sqrt(2.0 * h_col / g0);
+  const double v_tol = 0.02 * std::sqrt(g0 * d_mean);
+  const std::size_t chunk = 250;
+  const std::size_t max_settle = std::size_t(6.0 * t_fall / dt) + 10 * chunk;
+  const double total_est = double(max_settle) * 0.4 + double(st.gyrations + 1) * t_gyr / dt;
+  std::size_t settle = 0;
+  int quiet = 0;
+  while (settle < max_settle) {
+    eng.run(chunk);
+    settle += chunk;
+    eng.check_health(50.0);
+    if (st.progress) st.progress(double(settle) / total_est, "settling");
+    if (eng.time() > t_fall && max_speed(eng) < v_tol) {
+      if (++quiet >= 2) break;
+    } else {
+      quiet = 0;
+    }
+  }
+  if (settle >= max_settle)
+    throw NumericalError(fmt::format("DEM: the specimen did not settle within {:.3g} s of simulated time", eng.time()));
+  res.settle_steps = settle;
+
+  // --- compaction
+  eng.clear_velocities();
+  eng.config().gravity = {0, 0, -9.81};
+  const double z_top = top_of_bed(eng);  // coated bed top
+  eng.set_contact_offset(0.0);
+  mo.top = true;
+  mo.z_top = z_top;
+  mo.v_top = 0;
+  double v_fam_check = v_fam;
+  (void)v_fam_check;
+  auto percent_gmm = [&](double tilt) {
+    const double a0 = pi * rc * rc / std::cos(tilt);  // horizontal section of the tilted mould
+    return 100.0 * (v_ca + v_fam) / (a0 * (mo.z_top - mo.z_bottom));  // Eq 4.6
+  };
+  res.loose_percent_gmm = percent_gmm(0.0);
+
+  LubricationLaw& law = eng.config().lubrication;
+  law.model = st.lubrication;
+  law.eta_f = eta_f;
+  law.h_max = coating;                      // force vanishes beyond 2 t_c (Section 3.3)
+  law.roughness = st.roughness_fraction * coating;
+  law.fluid_volume = v_fam / (3.0 * double(n));  // ~6 bridges per particle, each shared by two
+  law.scale = st.fam_scale;
+  law.d_mean = d_mean;
+  law.rho_s = mat.density;
+  law.shear_rate = shear_rate;
+
+  double plate_mass = 0;
+  for (std::size_t b = 0; b < eng.bodies(); ++b) plate_mass += eng.mass(b);
+  const double area = pi * rc * rc;
+  const double c_plate = 2.0 * plate_mass * 20.0 / t_gyr;  // relaxation in ~t_gyr/20
+  double v_plate = 0;
+  const double t_ramp = 0.25 * t_gyr, t_hold = 0.25 * t_gyr, t_tilt = 0.5 * t_gyr;
+  const double t0 = eng.time();
+  const std::size_t steps_pre = std::size_t((t_ramp + t_hold + t_tilt) / dt);
+  const std::size_t steps_gyr = std::size_t(std::ceil(t_gyr / dt));
+  double psi = 0;
+  std::size_t done = 0;
+  const std::size_t total_steps = steps_pre + steps_gyr * std::size_t(st.gyrations);
+  double p_sum = 0, p_sq = 0, ov_sum = 0, ov_max = 0;
+  std::size_t p_cnt = 0, ov_cnt = 0;
+  int gyr = 0;
+  std::size_t in_gyr = 0;
+  for (; done < total_steps; ++done) {
+    const double t = eng.time() - t0;
+    const double p_now = p_target * std::min(1.0, t / t_ramp);
+    double tilt = 0;
+    if (t > t_ramp + t_hold) {
+      tilt = theta * std::min(1.0, (t - t_ramp - t_hold) / t_tilt);
+      psi += 2.0 * pi * dt / t_gyr;
+    }
+    const std::array<double, 3> axis{std::sin(tilt) * std::cos(psi), std::sin(tilt) * std::sin(psi), std::cos(tilt)};
+    // precession without spin: Ω = a × da/dt
+    const double dpsi = (t > t_ramp + t_hold) ? 2.0 * pi / t_gyr : 0.0;
+    const std::array<double, 3> adot{-std::sin(tilt) * std::sin(psi) * dpsi, std::sin(tilt) * std::cos(psi) * dpsi, 0.0};
+    mo.axis = axis;
+    mo.omega = {axis[1] * adot[2] - axis[2] * adot[1], axis[2] * adot[0] - axis[0] * adot[2],
+                axis[0] * adot[1] - axis[1] * adot[0]};
+    mo.pivot = {0.0, 0.0, 0.5 * (mo.z_bottom + mo.z_top)};
+    eng.config().lubrication_pressure = std::max(p_now, 1e3);
+    eng.run(1);
+    // servo: plate of the specimen's mass, driven by (p A − load), viscous relaxation
+    const double load = eng.loads().bottom;
+    v_plate = (v_plate + dt * (p_now * area - load) / plate_mass) / (1.0 + c_plate * dt / plate_mass);
+    mo.v_bottom = v_plate;
+    if (done == steps_pre) res.initial_percent_gmm = percent_gmm(tilt);
+    if (done >= steps_pre) {
+      const double pm = load / area;
+      p_sum += pm;
+      p_sq += (pm - p_target) * (pm - p_target);
+      ++p_cnt;
+      if (done % 20 == 0) {
+        const auto cs = eng.contact_stats();
+        if (cs.contacts) {
+          ov_sum += cs.mean_overlap_ratio;
+          ov_max = std::max(ov_max, cs.max_overlap_ratio);
+          ++ov_cnt;
+        }
+      }
+      if (++in_gyr == steps_gyr) {
+        ++gyr;
+        in_gyr = 0;
+        res.gyration.push_back(gyr);
+        res.percent_gmm.push_back(percent_gmm(tilt));
+        res.height_mm.push_back((mo.z_top - mo.z_bottom) * 1e3);
+        res.pressure_kPa.push_back(p_sum / double(p_cnt) * 1e-3);
+        res.pressure_rms_kPa.push_back(std::sqrt(p_sq / double(p_cnt)) * 1e-3);
+        p_sum = p_sq = 0;
+        p_cnt = 0;
+        if (st.snapshot) st.snapshot(gyr, eng);
+      }
+    }
+    if (done % 500 == 0) {
+      eng.check_health(50.0);
+      if (st.progress) st.progress((double(max_settle) * 0.4 + double(done)) / total_est, "compaction");
+    }
+  }
+  eng.check_health(50.0);
+  for (double g : res.percent_gmm)
+    if (!std::isfinite(g) || g <= 0 || g > 130)
+      throw NumericalError(fmt::format("DEM: implausible %Gmm {:.3g} (the run diverged)", g));
+  res.mean_overlap_ratio = ov_cnt ? ov_sum / double(ov_cnt) : 0.0;
+  res.max_overlap_ratio = ov_max;
+  res.steps = eng.steps_done();
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return res;
+}
+
+ReplicateSummary simulate_replicates(const MixDesign& mix, const GyratorySettings& settings, int replicates) {
+  if (replicates < 1) throw InputError("--replicates must be at least 1");
+  ReplicateSummary s;
+  for (int r = 0; r < replicates; ++r) {
+    GyratorySettings st = settings;
+    st.seed = settings.seed + std::uint64_t(r);
+    if (settings.progress)
+      st.progress = [&, r](double f, const std::string& phase) {
+        settings.progress((double(r) + std::min(f, 1.0)) / double(replicates), phase);
+      };
+    s.runs.push_back(simulate_gyratory(mix, st));
+  }
+  const auto& first = s.runs.front();
+  s.gyration = first.gyration;
+  const std::size_t m = first.gyration.size();
+  for (std::size_t i = 0; i < m; ++i) {
+    double sum = 0, sq = 0, lo = 1e300, hi = -1e300;
+    for (const auto& run : s.runs) {
+      sum += run.percent_gmm[i];
+      lo = std::min(lo, run.percent_gmm[i]);
+      hi = std::max(hi, run.percent_gmm[i]);
+    }
+    const double mean = sum / double(replicates);
+    for (const auto& run : s.runs) sq += (run.percent_gmm[i] - mean) * (run.percent_gmm[i] - mean);
+    s.mean.push_back(mean);
+    s.stdev.push_back(replicates > 1 ? std::sqrt(sq / double(replicates - 1)) : 0.0);
+    s.min.push_back(lo);
+    s.max.push_back(hi);
+  }
+  return s;
+}
+
+CalibrationResult calibrate(const MixDesign& mix, const GyratorySettings& start, const std::vector<int>& n_meas,
+                            const std::vector<double>& meas, const CalibrationSettings& cs) {
+  // Parameters in unconstrained coordinates: log(fam_scale), log(μ), logit(R2/R1).
+  std::vector<int> which;
+  if (cs.fit_fam_scale) which.push_back(0);
+  if (cs.fit_friction) which.push_back(1);
+  if (cs.fit_shape_ratio) which.push_back(2);
+  if (which.empty()) throw InputError("calibrate: choose at least one parameter to fit");
+  auto to_settings = [&](const std::vector<double>& x) {
+    GyratorySettings s = start;
+    for (std::size_t i = 0; i < which.size(); ++i) {
+      if (which[i] == 0) s.fam_scale = std::exp(x[i]);
+      if (which[i] == 1) s.material.friction = std::clamp(std::exp(x[i]), 0.005, 1.0);
+      if (which[i] == 2) s.shape_ratio = std::clamp(1.0 / (1.0 + std::exp(-x[i])), 0.05, 1.0);
+    }
+    return s;
+  };
+  CalibrationResult out;
+  double best = 1e300;
+  auto objective = [&](const std::vector<double>& x) {
+    const auto s = to_settings(x);
+    double rmse = 1e3;
+    ReplicateSummary rs;
+    try {
+      rs = simulate_replicates(mix, s, cs.replicates);
+      rmse = curve_rmse(rs.gyration, rs.mean, n_meas, meas);
+    } catch (const NumericalError&) {
+      rmse = 1e3;  // a diverged specimen is a bad point, not a crash
+    }
+    ++out.evaluations;
+    std::vector<double> row{s.fam_scale, s.material.friction, s.shape_ratio, rmse};
+    out.history.push_back(row);
+    if (cs.on_evaluation) cs.on_evaluation(out.evaluations, rmse, row);
+    if (rmse < best) {
+      best = rmse;
+      out.fam_scale = s.fam_scale;
+      out.friction = s.material.friction;
+      out.shape_ratio = s.shape_ratio;
+      out.rmse = rmse;
+      out.best = rs;
+    }
+    return rmse;
+  };
+  const std::size_t d = which.size();
+  std::vector<double> x0;
+  for (int w : which) {
+    if (w == 0) x0.push_back(std::log(start.fam_scale));
+    if (w == 1) x0.push_back(std::log(start.material.friction));
+    if (w == 2) x0.push_back(std::log(start.shape_ratio / (1.0 - std::min(start.shape_ratio, 0.999))));
+  }
+  // Nelder–Mead (standard coefficients 1, 2, 0.5, 0.5)
+  std::vector<std::vector<double>> simplex{x0};
+  for (std::size_t i = 0; i < d; ++i) {
+    auto x = x0;
+    x[i] += 0.5;
+    simplex.push_back(x);
+  }
+  std::vector<double> f;
+  for (const auto& x : simplex) f.push_back(objective(x));
+  while (out.evaluations < cs.max_evaluations) {
+    std::vector<std::size_t> idx(d + 1);
+    std::iota(idx.begin(), idx.end(), 0);
+    std::sort(idx.begin(), idx.end(), [&](auto a, auto b) { return f[a] < f[b]; });
+    const std::size_t hi = idx[d], lo = idx[0], second = idx[d - 1];
+    std::vector<double> c(d, 0.0);
+    for (std::size_t k = 0; k < d; ++k)
+      if (idx[k] != hi)
+        for (std::size_t j = 0; j < d; ++j) c[j] += simplex[idx[k]][j] / double(d);
+    if (d == 1) c = simplex[lo];
+    auto along = [&](double t) {
+      std::vector<double> x(d);
+      for (std::size_t j = 0; j < d; ++j) x[j] = c[j] + t * (simplex[hi][j] - c[j]);
+      return x;
+    };
+    const auto xr = along(-1.0);
+    const double fr = objective(xr);
+    if (fr < f[lo]) {
+      if (out.evaluations >= cs.max_evaluations) { simplex[hi] = xr; f[hi] = fr; break; }
+      const auto xe = along(-2.0);
+      const double fe = objective(xe);
+      if (fe < fr) { simplex[hi] = xe; f[hi] = fe; } else { simplex[hi] = xr; f[hi] = fr; }
+    } else if (fr < f[second]) {
+      simplex[hi] = xr;
+      f[hi] = fr;
+    } else {
+      if (out.evaluations >= cs.max_evaluations) break;
+      const auto xc = along(fr < f[hi] ? -0.5 : 0.5);
+      const double fc = objective(xc);
+      if (fc < std::min(fr, f[hi])) {
+        simplex[hi] = xc;
+        f[hi] = fc;
+      } else {
+        for (std::size_t k = 1; k <= d && out.evaluations < cs.max_evaluations; ++k) {
+          const std::size_t i = idx[k];
+          for (std::size_t j = 0; j < d; ++j) simplex[i][j] = simplex[lo][j] + 0.5 * (simplex[i][j] - simplex[lo][j]);
+          f[i] = objective(simplex[i]);
+        }
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace mix::dem
