@@ -106,3 +106,17 @@ TEST_CASE("sieve names such as #4 start data lines, not comments", "[csv]") {
   CHECK(t.columns[0].text(1) == "#200");
   CHECK(t.line[0] == 3);
 }
+
+TEST_CASE("value() reads back the double nearest the decimal text", "[csv]") {
+  auto t = read_csv("f,table\n25,5.22\n0.01,5.23\n0.05,5.24\n1e-3,5.3\n", "v.csv");
+  const auto& f = t.columns[0];
+  CHECK(f.value(1) == 0.01);
+  CHECK(f.value(2) == 0.05);
+  CHECK(f.value(3) == 0.001);
+  CHECK(t.columns[1].value(1) == 5.23);
+  CHECK(t.columns[1].text(1) == "5.23");
+  // Exactness of the deviations is kept for ill-conditioned data.
+  auto big = read_csv("y\n1000000000000.4\n1000000000000.3\n", "b.csv");
+  CHECK(big.columns[0].value(1) == 1000000000000.3);
+  CHECK(big.columns[0].deviation[1] == -0.1);
+}

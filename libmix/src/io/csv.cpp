@@ -283,9 +283,19 @@ bool Column::is_missing(std::size_t row) const {
   return is_numeric() ? std::isnan(deviation[row]) : code[row] == missing_code;
 }
 
+double Column::value(std::size_t row) const {
+  const double x = offset + deviation[row];
+  if (decimals < 0 || decimals > 22 || !std::isfinite(x)) return x;
+  // The cell is an integer m over 10^decimals: recover m exactly and divide once
+  // (correctly rounded) while m fits a double's 53-bit significand.
+  const double scaled = x * kPow10[decimals];
+  if (!(std::fabs(scaled) < 4503599627370496.0)) return x;
+  return std::nearbyint(scaled) / kPow10[decimals];
+}
+
 std::vector<double> Column::values() const {
   std::vector<double> v(deviation.size());
-  for (std::size_t i = 0; i < v.size(); ++i) v[i] = offset + deviation[i];
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = value(i);
   return v;
 }
 
@@ -460,6 +470,8 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
           c.deviation.push_back(kNaN);
           continue;
         }
+        if (overflow) c.decimals = -1;
+        else if (c.decimals >= 0 && -d.exponent > c.decimals) c.decimals = -d.exponent;
         auto& ref = reference[ci];
         if (!ref) {
           ref = d;

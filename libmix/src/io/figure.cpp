@@ -17,6 +17,18 @@ std::string quote(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
     if (c == '"' || c == '\\') out += '\\';
+    // Enhanced text would make "a_b" a subscript: write "a\\_b" for a literal '_'.
+    if (c == '_') out += "\\\\";
+    out += c;
+  }
+  return out + "\"";
+}
+
+// File names inside the script must stay literal.
+std::string quote_path(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
     out += c;
   }
   return out + "\"";
@@ -61,7 +73,7 @@ std::string gnuplot_script(const Figure& fig, const std::string& data_name,
   std::ostringstream g;
   g << "# gnuplot script written by mixtool; data in " << data_name << "\n"
     << "# Render another format with: gnuplot -e \"outfile='name.png'\" this.gp\n"
-    << "if (!exists(\"outfile\")) outfile = " << quote(default_output) << "\n"
+    << "if (!exists(\"outfile\")) outfile = " << quote_path(default_output) << "\n"
     << "ext = outfile[strlen(outfile)-2:strlen(outfile)]\n"
     << "if (ext eq \"png\") {\n  set terminal pngcairo size " << fig.width << "," << fig.height
     << " enhanced font \"Sans,11\"\n"
@@ -97,7 +109,7 @@ std::string gnuplot_script(const Figure& fig, const std::string& data_name,
   for (std::size_t i = 0; i < fig.series.size(); ++i) {
     const Series& s = fig.series[i];
     if (i) g << ", \\\n     ";
-    g << quote(data_name) << " index " << i << " ";
+    g << quote_path(data_name) << " index " << i << " ";
     std::string lc = s.color.empty() ? std::string() : " lc rgb " + quote(s.color);
     std::string dt = s.dash.empty() ? std::string() : " dt " + s.dash;
     std::string t = s.title.empty() ? std::string(" notitle") : " title " + quote(s.title);

@@ -29,7 +29,10 @@ struct Column {
   std::size_t index = 0;  // 0-based field position in the file
 
   // Numeric columns: value(i) = offset + deviation[i]; NaN deviation = missing cell.
+  // value() rounds that sum back to the column's decimal places, so that "0.01"
+  // reads back as the double nearest 0.01 (what from_chars would give).
   double offset = 0.0;
+  int decimals = 0;          // most digits after the decimal point in any cell; -1 = unknown
   std::vector<double> deviation;
   // First cell of a numeric column that is not a number (the column is unusable).
   std::optional<std::size_t> bad_row;
@@ -44,7 +47,7 @@ struct Column {
 
   bool is_numeric() const { return kind == ColumnKind::numeric; }
   bool is_missing(std::size_t row) const;
-  double value(std::size_t row) const { return offset + deviation[row]; }
+  double value(std::size_t row) const;
   std::vector<double> values() const;
   // Text of a cell (text columns) or its shortest round-trip form (numeric).
   std::string text(std::size_t row) const;
