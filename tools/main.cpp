@@ -16,10 +16,16 @@ int main(int argc, char** argv) {
   app.fallthrough();
   using namespace mixtool;
   // subcommands (one file each: cmd_*.cpp)
+  register_volumetrics(app);
+  register_gradation(app);
+  register_blend(app);
   register_anova(app);
   register_tukey(app);
   register_pearson(app);
+  register_compaction(app);
   register_mastercurve(app);
+  register_dem(app);
+  register_report(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

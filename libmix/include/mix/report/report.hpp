@@ -1,0 +1,61 @@
+#pragma once
+// `mixtool report`: every analysis of libmix run over the shipped datasets and
+// written as one readable report — reports/index.html (self-contained, figures
+// inlined) and reports/report.md, with every table as CSV under tables/ and every
+// figure as SVG + PNG + the gnuplot script and data that drew it under figures/.
+// Every number comes from the library at run time; nothing is pasted.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mix/io/figure.hpp"
+#include "mix/io/table.hpp"
+
+namespace mix::report {
+
+struct ReportOptions {
+  std::filesystem::path datasets = "datasets";
+  std::filesystem::path out = "reports";
+  std::vector<std::string> only;        // section ids; empty = all
+  bool html = true, markdown = true;
+  bool png = true;                      // also render PNG beside every SVG
+};
+
+struct Block {
+  enum class Kind { heading, paragraph, table, figure };
+  Kind kind = Kind::paragraph;
+  std::string text;                     // heading / paragraph / caption
+  io::TextTable table;
+  std::string id;                       // file stem of a table CSV or figure
+  std::filesystem::path svg, png;       // figures
+  std::size_t series = 0;               // plotted series (figures)
+};
+
+struct Section {
+  std::string id, title;
+  std::vector<Block> blocks;
+  bool failed = false;
+  std::string error;
+};
+
+struct Report {
+  std::vector<Section> sections;
+  std::vector<std::filesystem::path> files;  // everything written
+  bool ok() const;
+};
+
+using Progress = std::function<void(const std::string&)>;
+
+// Section ids in report order: statistics, mix-design, compaction, mastercurves, dem.
+std::vector<std::string> section_ids();
+
+// Builds the sections (a failing section is marked and the rest still run) and
+// writes the outputs. Throws only for an unusable output directory.
+Report build_report(const ReportOptions& options, const Progress& progress = {});
+
+// Writers, exposed for tests.
+std::string render_markdown(const Report& report);
+std::string render_html(const Report& report);
+
+}  // namespace mix::report

@@ -1,0 +1,48 @@
+#pragma once
+// What every report section shares: where the datasets are, where outputs go, and
+// a writer that saves each table as CSV and each figure through gnuplot as it is
+// added to the section.
+#include <filesystem>
+#include <string>
+
+#include "mix/io/csv.hpp"
+#include "mix/report/report.hpp"
+
+namespace mix::report::detail {
+
+struct Context {
+  std::filesystem::path datasets, out;
+  bool png = true;
+  Progress progress;
+  std::vector<std::filesystem::path>* files = nullptr;
+};
+
+class SectionWriter {
+ public:
+  SectionWriter(Section& section, const Context& context) : s_(section), c_(context) {}
+  void heading(const std::string& text);
+  void paragraph(const std::string& text);
+  // Saves tables/<id>.csv (full precision) and adds the table to the section.
+  void table(io::TextTable table, const std::string& id);
+  // Renders figures/<id>.svg (+ .png, .gp, .dat) and adds it to the section.
+  void figure(const io::Figure& fig, const std::string& id, const std::string& caption);
+  void progress(const std::string& what) const {
+    if (c_.progress) c_.progress(what);
+  }
+  // Reads datasets/<name>; errors name the file.
+  io::Table dataset(const std::string& name) const;
+  const Context& context() const { return c_; }
+
+ private:
+  Section& s_;
+  const Context& c_;
+};
+
+// The sections, one source file each.
+void statistics_section(SectionWriter& w);
+void mix_design_section(SectionWriter& w);
+void compaction_section(SectionWriter& w);
+void mastercurves_section(SectionWriter& w);
+void dem_section(SectionWriter& w);
+
+}  // namespace mix::report::detail
