@@ -10,6 +10,8 @@ what=${1:-report}
 
 packages=(build-essential cmake ninja-build pkg-config libeigen3-dev libgsl-dev libboost-dev libfmt-dev
           libcli11-dev catch2 nlohmann-json3-dev gnuplot-nox libbenchmark-dev)
+# The test suite opens the report in headless Chromium.
+[ "$what" = test ] && packages+=(chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

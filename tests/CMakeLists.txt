@@ -34,3 +34,8 @@ foreach(src IN LISTS MIX_TEST_SOURCES)
   add_test(NAME ${target} COMMAND ${target})
   set_tests_properties(${target} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 900)
 endforeach()
+
+# The report's HTML in headless Chromium (console errors, non-blank screenshot).
+add_test(NAME report_html_chromium
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/html_check.sh $<TARGET_FILE:mixtool> ${PROJECT_SOURCE_DIR})
+set_tests_properties(report_html_chromium PROPERTIES TIMEOUT 600)

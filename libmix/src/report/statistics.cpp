@@ -380,7 +380,7 @@ void correlation_block(SectionWriter& w, double temperature, const std::string& 
   mat.title = fmt::format("Pearson r at {} C (lower triangle; mechanical pairs over the {} mixtures with BBR data, "
                           "volumetric pairs over all {})",
                           T, bbr_mixes.size(), all_mixes.size());
-  mat.header = {""};
+  mat.header = {"variable"};
   for (const auto& v : vars) mat.header.push_back(v.name);
   io::TextTable cmp;
   cmp.title = fmt::format("Recomputed against printed coefficients, Table {}", table_id);
