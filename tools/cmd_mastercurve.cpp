@@ -27,7 +27,7 @@ struct MasterOptions {
   InputOptions in;
   OutputOptions out;
   std::optional<double> tref;
-  std::string shift = "polynomial";
+  std::string shift;  // default: polynomial, or free for a single temperature
   std::string model;  // default by data kind
   std::string mixes;
   bool residuals = false;
@@ -198,7 +198,7 @@ std::vector<std::filesystem::path> write_figures(const std::vector<std::pair<std
   all.xlabel = xlab;
   all.ylabel = ylab;
   all.logx = all.logy = true;
-  all.key = creep ? "top right" : "bottom right";
+  all.key = creep ? "top right" : "top left";
   std::size_t idx = 0;
   for (const auto& [mix, f] : fits) {
     double lo = INFINITY, hi = 0.0;
@@ -393,7 +393,6 @@ void run(const MasterOptions& o) {
   if (mc::is_creep(fo.model) != creep)
     throw mix::InputError(fmt::format("{}: --model {} is for {} data, but the file has a {} column", table.source, o.model,
                                       creep ? "|E*|" : "creep", data.x_column));
-  fo.shift = mc::parse_shift(o.shift);
   fo.unit = data.unit;
   fo.creep_time_s = o.creep_time;
   if (!(o.creep_time > 0)) throw mix::InputError("--creep-time must be positive");
@@ -411,6 +410,8 @@ void run(const MasterOptions& o) {
   std::set<double> temps;
   for (const auto& s : sets)
     for (const auto& p : s.points) temps.insert(p.temperature_C);
+  // One temperature: nothing to shift unless a model is asked for.
+  fo.shift = o.shift.empty() ? (temps.size() == 1 ? mc::Shift::free : mc::Shift::polynomial) : mc::parse_shift(o.shift);
   if (o.tref) fo.tref_C = *o.tref;
   else if (temps.size() == 1) fo.tref_C = *temps.begin();
   else throw mix::InputError(fmt::format("{}: --tref is required: the data have {} test temperatures", table.source, temps.size()));
@@ -548,7 +549,8 @@ void register_mastercurve(CLI::App& app) {
   add_input_options(cmd, o->in);
   add_output_options(cmd, o->out);
   cmd->add_option("--tref", o->tref, "Reference temperature, °C (log10 a_T(Tref) = 0); required with several temperatures");
-  cmd->add_option("--shift", o->shift, "Shift factors: free, polynomial, wlf, arrhenius or kaelble")->capture_default_str();
+  cmd->add_option("--shift", o->shift,
+                  "Shift factors: free, polynomial, wlf, arrhenius or kaelble (default polynomial; free for one temperature)");
   cmd->add_option("--model", o->model,
                   "Curve: sigmoid or richards for |E*| (default sigmoid); power, polynomial or cam for creep (default power)");
   cmd->add_option("--mix", o->mixes, "Only these mixes, comma-separated (default: every mix in the file)");

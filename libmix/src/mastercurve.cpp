@@ -202,9 +202,9 @@ std::string temperature_text(double t) { return fmt::format("{:g}", t); }
 
 double shift_value(const Curve& cv, const double* s, double T) {
   const double d = T - cv.tref_C;
+  if (d == 0.0) return 0.0;  // log10 aT(Tref) = 0 exactly (no -0)
   switch (cv.shift) {
     case Shift::free: {
-      if (d == 0.0) return 0.0;
       for (std::size_t j = 0; j < cv.shift_temperatures_C.size(); ++j)
         if (cv.shift_temperatures_C[j] == T) return s[j];
       std::string known = temperature_text(cv.tref_C);
