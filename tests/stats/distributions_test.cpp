@@ -68,27 +68,53 @@ Real panels(const F& f, Real lo, Real hi, Real h) {
   return sum;
 }
 
-// W_k(x) and U_k(x) for infinite df by composite Gauss-Legendre in z. U is
-// integrated directly where it is the smaller tail, else taken as 1 - W.
-range_pair range_ref(ld x, ld k) {
+// W_k(x) and U_k(x) for infinite df by composite Gauss-Legendre in z (15-point
+// rule on fixed panels of width 0.5 from z = -9), with Phi(z) and phi(z) at the
+// nodes computed once per k. W sums the nodes on [-9, 9.5] where its integrand's
+// bound k phi Phi^(k-1) exceeds 1e-40; U is summed directly (all nodes up to
+// z = 9.5 + x/2, the integrand's peak being near x/2) where it is the smaller
+// tail, else taken as 1 - W.
+struct range_ref {
   using G = boost::math::quadrature::gauss<ld, 15>;
-  if (x <= 0) return {0, 1};
-  const ld c = 1 / std::sqrt(2 * M_PIl);
-  auto w_integrand = [&](ld z) {
-    const ld d = Phi_ld(z) - Phi_ld(z - x);
-    return d > 0 ? k * c * std::exp(-z * z / 2) * std::pow(d, k - 1) : 0.0L;
-  };
-  auto u_integrand = [&](ld z) {
-    const ld pz = Phi_ld(z);
-    if (pz <= 0) return 0.0L;
-    const ld r = Phi_ld(z - x) / pz;
-    return k * c * std::exp(-z * z / 2) * std::pow(pz, k - 1) * -std::expm1((k - 1) * std::log1p(-r));
-  };
-  const ld w = panels<ld, G>(w_integrand, -9.0L, 9.5L, 0.5L);
-  if (w < 0.5L) return {w, 1 - w};
-  const ld u = panels<ld, G>(u_integrand, -9.0L, 9.5L + x / 2, 0.5L);
-  return {1 - u, u};
-}
+  ld k;
+  std::vector<ld> z, weight_phi, Phi, Phi_pow;  // nodes, k * weight * phi(z), Phi(z), Phi(z)^(k-1)
+
+  explicit range_ref(ld kk) : k(kk) {
+    const ld c = 1 / std::sqrt(2 * M_PIl);
+    const auto& a = G::abscissa();
+    const auto& w = G::weights();
+    for (ld lo = -9; lo < 30; lo += 0.5L) {
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        for (int sign : {-1, 1}) {
+          if (i == 0 && sign == 1) continue;  // the centre node once
+          const ld zz = lo + 0.25L + sign * 0.25L * a[i];
+          z.push_back(zz);
+          weight_phi.push_back(k * 0.25L * w[i] * c * std::exp(-zz * zz / 2));
+          Phi.push_back(Phi_ld(zz));
+          Phi_pow.push_back(std::pow(Phi.back(), k - 1));
+        }
+      }
+    }
+  }
+
+  range_pair operator()(ld x) const {
+    if (x <= 0) return {0, 1};
+    if (x > 40) return {1, 0};  // U < 1e-150: below anything tested here
+    ld w = 0;
+    for (std::size_t i = 0; i < z.size() && z[i] < 9.5L; ++i) {
+      if (weight_phi[i] * Phi_pow[i] < 1e-40L) continue;
+      const ld d = Phi[i] - Phi_ld(z[i] - x);
+      if (d > 0) w += weight_phi[i] * std::pow(d, k - 1);
+    }
+    if (w < 0.5L) return {w, 1 - w};
+    ld u = 0;
+    for (std::size_t i = 0; i < z.size() && z[i] < 9.5L + x / 2; ++i) {
+      const ld r = Phi_ld(z[i] - x) / Phi[i];
+      u += weight_phi[i] * Phi_pow[i] * -std::expm1((k - 1) * std::log1p(-r));
+    }
+    return {1 - u, u};
+  }
+};
 
 // log of the density of s = sqrt(chi2_df / df).
 ld log_chi_density(ld s, ld df) {
@@ -110,6 +136,7 @@ range_pair tukey_ref(ld q, ld k, ld df) {
     if (s > 0 && s < s_max) mesh.insert(s);
   }
   const std::vector<ld> b(mesh.begin(), mesh.end());
+  const range_ref range(k);
   range_pair out{0, 0};
   ld total = 0;  // the quadrature of f itself, to normalise (lgamma(df/2) loses digits at df = 1e6)
   auto add = [&](ld s, ld weight) {
@@ -120,7 +147,7 @@ range_pair tukey_ref(ld q, ld k, ld df) {
       out.upper += weight * std::exp(lf);
       return;
     }
-    const auto r = range_ref(q * s, k);
+    const auto r = range(q * s);
     out.lower += weight * std::exp(lf) * r.lower;
     out.upper += weight * std::exp(lf) * r.upper;
   };
