@@ -112,8 +112,7 @@ TEST_CASE("Tables 5.7 x 5.8 reproduce Table 5.9's Rep. SP5 combined gradation wi
 }
 
 TEST_CASE("NMAS, maximum size and NMPS of the SP5 gradations", "[gradation]") {
-  // All 10 sieves of Table 5.3 are read (the "#4" cells are quoted so that the CSV
-  // reader does not take those lines for comments).
+  // All 10 sieves of Table 5.3 are read (lines starting "#4," are data, not comments).
   REQUIRE(dataset("indiana_sp5_mix_design.csv").rows() == 10);
   const auto indiana = gradations(dataset("indiana_sp5_mix_design.csv"), "").at("all");
   const auto both = gradations(dataset("sp5_gradations.csv"), "blend");
@@ -171,6 +170,11 @@ TEST_CASE("M 323 control points", "[gradation]") {
   CHECK_FALSE(rep[0].pass);
   CHECK(*rep[0].passing == 98.9);
   for (std::size_t i = 1; i < rep.size(); ++i) CHECK(rep[i].pass);
+  // Limits are judged on % passing to 0.1 %: 89.96 on 9.5 mm rounds to 90.0 and passes,
+  // 89.94 rounds to 89.9 and fails.
+  CHECK(g::check_control_points(g::make_gradation("a", {12.5, 9.5, 2.36, 0.075}, {100, 89.96, 40, 5}), 9.5)[1].pass);
+  CHECK_FALSE(
+      g::check_control_points(g::make_gradation("b", {12.5, 9.5, 2.36, 0.075}, {100, 89.94, 40, 5}), 9.5)[1].pass);
 }
 
 TEST_CASE("Bailey method sieves and ratios", "[gradation]") {

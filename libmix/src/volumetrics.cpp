@@ -157,7 +157,11 @@ Volumetrics analyse(const SpecimenInput& in, const Tolerances& tol) {
 
   const bool gse_computable = v.gmm.known() && v.pb_pct.known() && v.gb.known();
   if (gse_computable) v.gse_from_gmm = effective_specific_gravity(v.gmm.value, v.pb_pct.value, v.gb.value);
-  if (in.gse) {
+  if (in.gse && in.gse_from_gmm_first && v.gse_from_gmm) {
+    v.gse = computed(*v.gse_from_gmm);
+    if (std::abs(*v.gse_from_gmm - *in.gse) > tol.gravity)
+      v.discrepancies.push_back({"gse", *in.gse, *v.gse_from_gmm, "Gmm, Pb, Gb"});
+  } else if (in.gse) {
     v.gse = Quantity{*in.gse, Origin::input};
     if (v.gse_from_gmm && std::abs(*v.gse_from_gmm - *in.gse) > tol.gravity)
       v.discrepancies.push_back({"gse", *in.gse, *v.gse_from_gmm, "Gmm, Pb, Gb"});

@@ -190,15 +190,16 @@ TEST_CASE("control-point band: least violation, then closest to the band midpoin
   const auto published = b::evaluate(piles, band, {11, 12, 39, 38});
   CHECK(r.weighted_sse <= published.weighted_sse + 1e-9);
   // No stockpile passes 100 % on 12.5 mm (Table 5.7: 96.54-99.92), so no blend meets that
-  // control point. The least-squares trade-off then leaves the others met or missed by
-  // less than 0.1 % (0.075 mm: 1.98 % for the 2 % minimum).
+  // control point. The least-squares trade-off leaves the others met or missed by less
+  // than 0.05 %, which passes at the 0.1 % reporting precision.
   const auto checks = g::check_control_points(r.combined, 9.5);
   CHECK_FALSE(checks[0].pass);
   CHECK(*checks[0].passing > 99.0);
   for (std::size_t i = 1; i < checks.size(); ++i) {
     const auto& c = checks[i];
-    CHECK(*c.passing >= c.point.min_pct.value_or(0.0) - 0.1);
-    CHECK(*c.passing <= c.point.max_pct.value_or(100.0) + 0.1);
+    CHECK(*c.passing >= c.point.min_pct.value_or(0.0) - 0.05);
+    CHECK(*c.passing <= c.point.max_pct.value_or(100.0) + 0.05);
+    CHECK(c.pass);
   }
   CHECK(r.weighted_sse > 0.0);
   // The objective optimised is V + eps M (V the band violation, M the squared distances

@@ -5,10 +5,15 @@
 // (ASTM C125) and the Hveem surface-area factors with the film thickness they give
 // (Asphalt Institute MS-2). Sizes are sieve openings in mm; passing is cumulative %.
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
+
+namespace mix::io {
+struct Table;
+}
 
 namespace mix::gradation {
 
@@ -80,6 +85,7 @@ struct ControlCheck {
   std::optional<double> passing;   // nothing when the sieve is not in the gradation
   bool pass = false;
 };
+// % passing is compared with the limits after rounding to 0.1 % (reporting precision).
 std::vector<ControlCheck> check_control_points(const Gradation& g, double nmas_mm);
 bool all_pass(const std::vector<ControlCheck>& checks);
 
@@ -112,5 +118,20 @@ double film_thickness_um(double pbe_pct, double gb, double surface_area_m2_per_k
 // lists. Proportions are % and must be >= 0 and sum to 100 (within 0.05).
 Gradation combine(const std::vector<Gradation>& stockpiles, const std::vector<double>& proportions_pct,
                   std::string name = "blend");
+
+// ---- Gradations from a table read by mix::io (CLI-facing) --------------------------
+// Long format: a sieve column (`sieve_mm` in mm, or `sieve` with names such as #4 or
+// 1/2in), `percent_passing`, and a group column (`stockpile`, `blend`, `gradation`,
+// `mix`, `name`; or `group_column`) when the file holds several gradations; optional
+// `weight` (per sieve) and `gsb`, `gsa` (per stockpile) columns. Wide format (no
+// `percent_passing` column): a sieve column and one numeric column per gradation.
+// Errors name file:line:field.
+struct GradationSet {
+  std::vector<Gradation> gradations;
+  std::vector<std::vector<double>> weights;   // per gradation, sieve order; empty without `weight`
+  std::vector<std::optional<double>> gsb, gsa;
+  std::vector<std::uint32_t> first_line;      // file line of each gradation's first row
+};
+GradationSet gradations_from_table(const io::Table& t, const std::string& group_column = {});
 
 }  // namespace mix::gradation

@@ -57,6 +57,9 @@ struct SpecimenInput {
   // Values stated by the laboratory (e.g. a printed table): used where the inputs do
   // not determine the quantity, and compared with the computed value where they do.
   std::optional<double> ps_pct, pba_pct, pbe_pct, va_pct, vma_pct, vfa_pct;
+  // A given Gse is used as measured; with this set, Gse comes from Gmm, Pb and Gb
+  // whenever they are known and the given value is only compared with it.
+  bool gse_from_gmm_first = false;
 };
 
 // A stated value that disagrees with the value computed from the inputs.

@@ -1,0 +1,317 @@
+// mixtool gradation FILE: NMAS/NMPS, M 323 control points, the 0.45-power maximum
+// density line, Bailey ratios, fineness modulus, surface area (and film thickness),
+// and a 0.45-power gradation chart through gnuplot.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <optional>
+
+#include "cli_common.hpp"
+#include "mix/error.hpp"
+#include "mix/gradation.hpp"
+#include "mix/io/figure.hpp"
+
+namespace mixtool {
+namespace {
+
+namespace gr = mix::gradation;
+using mix::io::Cell;
+
+struct Options {
+  InputOptions in;
+  OutputOptions out;
+  std::string group;
+  std::optional<double> nmas, pbe, pb, gb;
+  std::string figure;
+  std::string figure_formats = "svg";
+};
+
+bool same(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::max(a, b)); }
+
+std::string size_text(double d) { return fmt::format("{:g}", d); }
+
+struct Analysis {
+  gr::Gradation g;
+  std::optional<double> nmas, max_size, nmps, fm, sa, film;
+  double control_nmas = 0.0;
+  std::vector<gr::ControlCheck> control;
+  std::optional<gr::Bailey> bailey;
+  std::vector<std::string> notes;
+};
+
+// Runs f; an InputError becomes a note and an empty value.
+template <class F>
+auto attempt(Analysis& a, const char* what, F f) -> std::optional<decltype(f())> {
+  try {
+    return f();
+  } catch (const mix::InputError& e) {
+    a.notes.push_back(fmt::format("{}: {} not computed: {}", a.g.name, what, e.what()));
+    return std::nullopt;
+  }
+}
+
+nlohmann::json opt_json(const std::optional<double>& v) { return v ? mix::io::json_number(*v) : nlohmann::json(); }
+
+void run(const Options& o) {
+  const std::string text = mix::io::read_file(o.in.file);
+  const std::string source = o.in.file == "-" ? std::string("<stdin>") : o.in.file;
+  const auto t = mix::io::read_csv(text, source, csv_options(o.in));
+  const auto set = gr::gradations_from_table(t, o.group);
+  if (o.nmas) gr::control_points(*o.nmas);  // validates --nmas
+  if (o.pbe && !o.gb) throw mix::InputError("--pbe needs --gb (binder specific gravity) for the film thickness");
+
+  std::vector<Analysis> all;
+  for (const auto& g : set.gradations) {
+    Analysis a;
+    a.g = g;
+    a.nmas = attempt(a, "NMAS", [&] { return gr::nominal_maximum_size(g); });
+    a.max_size = attempt(a, "maximum size", [&] { return gr::maximum_size(g); });
+    a.nmps = attempt(a, "NMPS", [&] { return gr::nominal_maximum_particle_size(g); });
+    a.control_nmas = o.nmas ? *o.nmas : a.nmas.value_or(0.0);
+    if (a.control_nmas > 0.0) {
+      auto c = attempt(a, "control points", [&] { return gr::check_control_points(g, a.control_nmas); });
+      if (c) a.control = *c;
+    }
+    a.bailey = attempt(a, "Bailey ratios", [&] { return gr::bailey_ratios(g); });
+    a.fm = attempt(a, "fineness modulus", [&] { return gr::fineness_modulus(g); });
+    a.sa = attempt(a, "surface area", [&] { return gr::surface_area(g); });
+    if (o.pbe && a.sa) {
+      const double ps = o.pb ? 100.0 - *o.pb : 100.0 - *o.pbe;
+      a.film = gr::film_thickness_um(*o.pbe, *o.gb, *a.sa, ps);
+    }
+    all.push_back(std::move(a));
+  }
+
+  // Maximum size for the maximum density line: from --nmas, else the first gradation.
+  std::optional<double> mdl_size;
+  if (o.nmas) mdl_size = gr::next_larger_sieve(*o.nmas);
+  else if (all.front().max_size) mdl_size = all.front().max_size;
+  const double control_nmas = all.front().control_nmas;
+  std::vector<gr::ControlPoint> points;
+  if (control_nmas > 0.0) points = gr::control_points(control_nmas);
+
+  // Union of sieves (gradations and control points), largest first.
+  std::vector<double> sieves;
+  auto add = [&](double d) {
+    if (std::none_of(sieves.begin(), sieves.end(), [&](double s) { return same(s, d); })) sieves.push_back(d);
+  };
+  for (const auto& a : all)
+    for (double d : a.g.size_mm) add(d);
+  for (const auto& p : points) add(p.size_mm);
+  std::sort(sieves.begin(), sieves.end(), std::greater<>());
+
+  mix::io::Document doc;
+  mix::io::TextTable gt;
+  gt.title = fmt::format("Gradation, % passing ({})", t.source);
+  gt.id = "gradation";
+  gt.header = {"Sieve", "Size, mm"};
+  for (const auto& a : all) gt.header.push_back(a.g.name + ", %");
+  if (mdl_size) gt.header.push_back(fmt::format("Max density line (D = {:g} mm), %", *mdl_size));
+  if (!points.empty()) {
+    gt.header.push_back(fmt::format("Control min ({:g} mm NMAS), %", control_nmas));
+    gt.header.push_back("Control max, %");
+  }
+  for (double d : sieves) {
+    std::vector<Cell> row{Cell(gr::sieve_label(d)), Cell::sig(d, 4)};
+    row[1].text = size_text(d);
+    for (const auto& a : all) {
+      auto it = std::find_if(a.g.size_mm.begin(), a.g.size_mm.end(), [&](double s) { return same(s, d); });
+      row.push_back(it == a.g.size_mm.end()
+                        ? Cell("-")
+                        : Cell::fixed(a.g.percent_passing[static_cast<std::size_t>(it - a.g.size_mm.begin())], 1));
+    }
+    if (mdl_size) row.push_back(Cell::fixed(gr::max_density_passing(d, *mdl_size), 1));
+    if (!points.empty()) {
+      auto it = std::find_if(points.begin(), points.end(), [&](const gr::ControlPoint& p) { return same(p.size_mm, d); });
+      if (it == points.end()) {
+        row.push_back(Cell(""));
+        row.push_back(Cell(""));
+      } else {
+        row.push_back(it->min_pct ? Cell::fixed(*it->min_pct, 0) : Cell(""));
+        row.push_back(it->max_pct ? Cell::fixed(*it->max_pct, 0) : Cell(""));
+      }
+    }
+    gt.rows.push_back(std::move(row));
+  }
+  doc.tables.push_back(std::move(gt));
+
+  // Properties, one column per gradation.
+  mix::io::TextTable pt;
+  pt.title = "Gradation properties";
+  pt.id = "gradation_properties";
+  pt.header = {"Property"};
+  for (const auto& a : all) pt.header.push_back(a.g.name);
+  auto prop = [&](const std::string& label, const std::function<Cell(const Analysis&)>& f) {
+    std::vector<Cell> row{Cell(label)};
+    for (const auto& a : all) row.push_back(f(a));
+    pt.rows.push_back(std::move(row));
+  };
+  auto opt_cell = [](const std::optional<double>& v, int dec) { return v ? Cell::fixed(*v, dec) : Cell("-"); };
+  auto size_cell = [](const std::optional<double>& v) {
+    if (!v) return Cell("-");
+    Cell c = Cell::sig(*v, 4);
+    c.text = size_text(*v);
+    return c;
+  };
+  prop("NMAS (Superpave), mm", [&](const Analysis& a) { return size_cell(a.nmas); });
+  prop("Maximum size (Superpave), mm", [&](const Analysis& a) { return size_cell(a.max_size); });
+  prop("NMPS (Bailey), mm", [&](const Analysis& a) { return size_cell(a.nmps); });
+  prop("Control points (M 323)", [&](const Analysis& a) {
+    if (a.control.empty()) return Cell("-");
+    std::string failed;
+    for (const auto& c : a.control)
+      if (!c.pass) failed += (failed.empty() ? "" : " ") + size_text(c.point.size_mm);
+    return Cell(failed.empty() ? fmt::format("pass ({:g} mm)", a.control_nmas)
+                               : fmt::format("FAIL at {} mm ({:g} mm NMAS)", failed, a.control_nmas));
+  });
+  prop("Bailey CA ratio", [&](const Analysis& a) { return a.bailey ? Cell::fixed(a.bailey->ca_ratio, 2) : Cell("-"); });
+  prop("Bailey FAc ratio", [&](const Analysis& a) { return a.bailey ? Cell::fixed(a.bailey->fac_ratio, 2) : Cell("-"); });
+  prop("Bailey FAf ratio", [&](const Analysis& a) { return a.bailey ? Cell::fixed(a.bailey->faf_ratio, 2) : Cell("-"); });
+  prop("Bailey HS/PCS/SCS/TCS, mm", [&](const Analysis& a) {
+    return a.bailey ? Cell(fmt::format("{:g}/{:g}/{:g}/{:g}", a.bailey->half_sieve_mm, a.bailey->pcs_mm,
+                                       a.bailey->scs_mm, a.bailey->tcs_mm))
+                    : Cell("-");
+  });
+  prop("Fineness modulus", [&](const Analysis& a) { return opt_cell(a.fm, 2); });
+  prop("Surface area, m2/kg", [&](const Analysis& a) { return opt_cell(a.sa, 2); });
+  prop("P0.075, %", [&](const Analysis& a) { return opt_cell(gr::passing_at(a.g, 0.075), 1); });
+  if (o.pbe) prop("Film thickness, um", [&](const Analysis& a) { return opt_cell(a.film, 1); });
+  for (const auto& a : all)
+    for (const auto& n : a.notes) pt.notes.push_back(n);
+  doc.tables.push_back(std::move(pt));
+
+  // The 0.45-power chart.
+  nlohmann::json fig_json;
+  if (!o.figure.empty()) {
+    mix::io::Figure fig;
+    fig.title = "Gradation chart (0.45 power)";
+    fig.xlabel = "Sieve size, mm (axis scaled to size^{0.45})";
+    fig.ylabel = "Percent passing, %";
+    fig.yrange = std::pair{0.0, 100.0};
+    const double top = mdl_size ? *mdl_size : sieves.front();
+    fig.xrange = std::pair{0.0, std::pow(std::max(top, sieves.front()), 0.45) * 1.03};
+    for (double d : sieves) fig.xtics.emplace_back(std::pow(d, 0.45), size_text(d));
+    fig.extra.push_back("set xtics rotate by -60");
+    fig.key = "bottom right";
+    if (mdl_size) {
+      mix::io::Series s;
+      s.title = fmt::format("Maximum density line (D = {:g} mm)", *mdl_size);
+      s.style = "lines";
+      s.dash = "2";
+      s.color = "#555555";
+      s.x = {0.0, std::pow(*mdl_size, 0.45)};
+      s.y = {0.0, 100.0};
+      fig.series.push_back(std::move(s));
+    }
+    if (!points.empty()) {
+      // Two-sided bands as bars; single limits (100, "90 max") as marks.
+      mix::io::Series bands, marks;
+      bands.title = fmt::format("M 323 control points ({:g} mm NMAS)", control_nmas);
+      bands.style = "yerrorbars";
+      bands.color = marks.color = "#d62728";
+      bands.point_type = 0;
+      marks.style = "points";
+      marks.point_type = 2;
+      for (const auto& p : points) {
+        const double x = std::pow(p.size_mm, 0.45);
+        if (p.min_pct && p.max_pct && *p.min_pct < *p.max_pct) {
+          bands.x.push_back(x);
+          bands.y.push_back(0.5 * (*p.min_pct + *p.max_pct));
+          bands.y_low.push_back(*p.min_pct);
+          bands.y_high.push_back(*p.max_pct);
+        } else {
+          marks.x.push_back(x);
+          marks.y.push_back(p.max_pct ? *p.max_pct : *p.min_pct);
+        }
+      }
+      fig.series.push_back(std::move(bands));
+      fig.series.push_back(std::move(marks));
+    }
+    for (const auto& a : all) {
+      mix::io::Series s;
+      s.title = a.g.name;
+      for (std::size_t i = 0; i < a.g.size_mm.size(); ++i) {
+        s.x.push_back(std::pow(a.g.size_mm[i], 0.45));
+        s.y.push_back(a.g.percent_passing[i]);
+      }
+      fig.series.push_back(std::move(s));
+    }
+    std::filesystem::path stem(o.figure);
+    if (stem.has_extension()) stem.replace_extension();
+    const auto files = mix::io::write_figure(fig, stem, split_list(o.figure_formats));
+    doc.notes.push_back(fmt::format("Figure: {} (gnuplot script {}, data {})",
+                                    files.images.empty() ? std::string("-") : files.images.front().string(),
+                                    files.script.string(), files.data.string()));
+    nlohmann::json images = nlohmann::json::array();
+    for (const auto& p : files.images) images.push_back(p.string());
+    fig_json = {{"images", images}, {"script", files.script.string()}, {"data", files.data.string()}};
+  }
+
+  nlohmann::json js = nlohmann::json::array();
+  for (const auto& a : all) {
+    nlohmann::json cps = nlohmann::json::array();
+    for (const auto& c : a.control)
+      cps.push_back({{"size_mm", c.point.size_mm},
+                     {"min_pct", opt_json(c.point.min_pct)},
+                     {"max_pct", opt_json(c.point.max_pct)},
+                     {"passing_pct", opt_json(c.passing)},
+                     {"pass", c.pass}});
+    nlohmann::json mdl = nlohmann::json::array();
+    for (double d : a.g.size_mm) mdl.push_back(mdl_size ? mix::io::json_number(gr::max_density_passing(d, *mdl_size))
+                                                        : nlohmann::json());
+    nlohmann::json bailey;
+    if (a.bailey)
+      bailey = {{"nmps_mm", a.bailey->nmps_mm},     {"half_sieve_mm", a.bailey->half_sieve_mm},
+                {"pcs_mm", a.bailey->pcs_mm},       {"scs_mm", a.bailey->scs_mm},
+                {"tcs_mm", a.bailey->tcs_mm},       {"ca_ratio", a.bailey->ca_ratio},
+                {"fac_ratio", a.bailey->fac_ratio}, {"faf_ratio", a.bailey->faf_ratio}};
+    js.push_back({{"name", a.g.name},
+                  {"sieves_mm", a.g.size_mm},
+                  {"percent_passing", a.g.percent_passing},
+                  {"nmas_mm", opt_json(a.nmas)},
+                  {"maximum_size_mm", opt_json(a.max_size)},
+                  {"nmps_mm", opt_json(a.nmps)},
+                  {"control_nmas_mm", a.control_nmas > 0 ? nlohmann::json(a.control_nmas) : nlohmann::json()},
+                  {"control_points", cps},
+                  {"control_points_pass", a.control.empty() ? nlohmann::json() : nlohmann::json(gr::all_pass(a.control))},
+                  {"max_density_line_pct", mdl},
+                  {"bailey", bailey},
+                  {"fineness_modulus", opt_json(a.fm)},
+                  {"surface_area_m2_per_kg", opt_json(a.sa)},
+                  {"p0075_pct", opt_json(gr::passing_at(a.g, 0.075))},
+                  {"film_thickness_um", opt_json(a.film)},
+                  {"notes", a.notes}});
+  }
+  doc.json = {{"command", "gradation"},
+              {"source", t.source},
+              {"max_density_size_mm", opt_json(mdl_size)},
+              {"gradations", js},
+              {"figure", fig_json}};
+  emit(doc, o.out);
+}
+
+}  // namespace
+
+void register_gradation(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand(
+      "gradation",
+      "NMAS/NMPS, M 323 control points, 0.45-power maximum density line, Bailey ratios, fineness modulus, surface "
+      "area and film thickness of one or more gradations; optional 0.45-power chart (gnuplot)");
+  add_input_options(cmd, o->in);
+  add_output_options(cmd, o->out);
+  cmd->add_option("--group", o->group, "Column naming the gradation of each row (default: stockpile, blend, ...)");
+  cmd->add_option("--nmas", o->nmas, "NMAS, mm, for the control points and maximum density line (default: computed)");
+  cmd->add_option("--figure", o->figure, "Write the 0.45-power chart to this path (STEM.svg, STEM.gp, STEM.dat)");
+  cmd->add_option("--figure-format", o->figure_formats, "Chart formats: svg, png, pdf (comma list)")
+      ->capture_default_str();
+  cmd->add_option("--pbe", o->pbe, "Effective binder content, % of mix, for the film thickness");
+  cmd->add_option("--pb", o->pb, "Binder content, % of mix (Ps = 100 - Pb in the film thickness; default Pbe)");
+  cmd->add_option("--gb", o->gb, "Binder specific gravity for the film thickness");
+  cmd->callback([o] { run_guarded([o] { run(*o); }); });
+}
+
+}  // namespace mixtool
