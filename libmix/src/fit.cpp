@@ -228,7 +228,7 @@ const char* status_text(int status) {
 }
 
 bool near_bound(double p, double lo, double hi) {
-  auto close = [](double a, double b) { return std::abs(a - b) <= 1e-8 * std::max(1.0, std::abs(b)); };
+  auto close = [](double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::abs(b)); };
   return (std::isfinite(lo) && close(p, lo)) || (std::isfinite(hi) && close(p, hi));
 }
 
@@ -254,17 +254,36 @@ bool accept_point(Context& c, const Vector& p, double* ssr, std::string* why) {
     *why = "the Jacobian is singular at the solution";
     return false;
   }
-  Vector delta = gauss_newton_step(L, rw);
   const Index dof = c.n - c.k;
   Vector se = Vector::Zero(c.k);
   if (dof > 0) se = (inverse_normal(L).diagonal() * (*ssr / static_cast<double>(dof))).cwiseSqrt();
-  for (Index j = 0; j < c.k; ++j) {
-    if (near_bound(p[j], c.lo[j], c.hi[j])) {
-      const bool outward = (std::isfinite(c.lo[j]) && std::abs(p[j] - c.lo[j]) < std::abs(p[j] - c.hi[j]))
-                               ? delta[j] < 0
-                               : delta[j] > 0;
-      if (outward) continue;
+  // Gauss–Newton step over the free parameters; a parameter on a bound whose step points
+  // out of the feasible region is held there (its bound is active) and the step of the
+  // others recomputed without it (the Karush–Kuhn–Tucker check of a bounded minimum).
+  std::vector<bool> active(static_cast<std::size_t>(c.k), false);
+  Vector delta = gauss_newton_step(L, rw);
+  for (Index round = 0; round < c.k; ++round) {
+    bool changed = false;
+    for (Index j = 0; j < c.k; ++j) {
+      if (active[static_cast<std::size_t>(j)] || !near_bound(p[j], c.lo[j], c.hi[j])) continue;
+      const bool at_lower = std::isfinite(c.lo[j]) && std::abs(p[j] - c.lo[j]) < std::abs(p[j] - c.hi[j]);
+      if (at_lower ? delta[j] < 0 : delta[j] > 0) active[static_cast<std::size_t>(j)] = changed = true;
     }
+    if (!changed) break;
+    std::vector<Index> free;
+    for (Index j = 0; j < c.k; ++j)
+      if (!active[static_cast<std::size_t>(j)]) free.push_back(j);
+    delta.setZero();
+    if (free.empty()) break;
+    Matrix Jf(c.n, static_cast<Index>(free.size()));
+    for (std::size_t q = 0; q < free.size(); ++q) Jf.col(static_cast<Index>(q)) = Jw.col(free[q]);
+    auto Lf = linearise(Jf, c.options->rank_tol);
+    if (Lf.singular) break;
+    Vector df = gauss_newton_step(Lf, rw);
+    for (std::size_t q = 0; q < free.size(); ++q) delta[free[q]] = df[static_cast<Index>(q)];
+  }
+  for (Index j = 0; j < c.k; ++j) {
+    if (active[static_cast<std::size_t>(j)]) continue;
     const double a = std::abs(delta[j]);
     if (!(a <= c.options->accept_rel * std::abs(p[j]) || a <= c.options->accept_se * se[j] || a == 0.0)) {
       *why = fmt::format("the solution is not a minimum (the Gauss-Newton step for '{}' is {:.3g})",
@@ -479,8 +498,13 @@ Result least_squares(const Problem& pr, const std::vector<Vector>& starts, const
   res.evaluations = c.evaluations;
   if (best < 0) {
     std::string why;
-    for (std::size_t i = 0; i < runs.size(); ++i)
-      why += fmt::format("{}start {}: {}", i ? "; " : "", i + 1, runs[i].message.empty() ? "failed" : runs[i].message);
+    bool all_same = runs.size() > 1;
+    for (const auto& r : runs) all_same = all_same && r.message == runs.front().message;
+    if (all_same)
+      why = fmt::format("all {} starts: {}", runs.size(), runs.front().message.empty() ? "failed" : runs.front().message);
+    else
+      for (std::size_t i = 0; i < runs.size(); ++i)
+        why += fmt::format("{}start {}: {}", i ? "; " : "", i + 1, runs[i].message.empty() ? "failed" : runs[i].message);
     if (options.throw_on_failure) throw NumericalError("the fit did not converge (" + why + ")");
     // Best of the failed runs, flagged.
     for (std::size_t i = 0; i < runs.size(); ++i)

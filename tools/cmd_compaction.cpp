@@ -1,0 +1,535 @@
+// mixtool compaction: gyratory compaction curves — %Gmm(N) from heights, Superpave
+// criteria, locking point, densification indices, curve models and the gyrations to a
+// target density, plus a compaction-curve figure.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <optional>
+
+#include "cli_common.hpp"
+#include "mix/compaction.hpp"
+#include "mix/error.hpp"
+#include "mix/io/figure.hpp"
+
+namespace mixtool {
+namespace {
+
+using mix::io::Cell;
+namespace cp = mix::compaction;
+
+struct CompactionOptions {
+  InputOptions in;
+  OutputOptions out;
+  std::string gmm, gmb_final, mass_g, diameter_mm;
+  bool use_percent = false;
+  std::optional<int> ndes, nini, nmax;
+  std::optional<double> traffic;
+  std::string criteria = "aashto";
+  double tolerance = 1.0;
+  std::string models = "all";
+  std::string targets = "95";
+  std::string locking = "pine";
+  double resolution = 0.0;
+  double locking_rate = 0.05;
+  std::string specimen;
+  std::string figure;
+  bool no_figure = false;
+  std::string figure_formats = "svg";
+};
+
+// "2.431" (every specimen) or "SP5-1=2.431,SP5-2=2.431" (per specimen).
+struct PerSpecimen {
+  std::optional<double> all;
+  std::map<std::string, double> by_id;
+  std::string option;
+
+  std::optional<double> get(const std::string& id) const {
+    auto it = by_id.find(id);
+    if (it != by_id.end()) return it->second;
+    return all;
+  }
+};
+
+double parse_number(const std::string& text, const std::string& option) {
+  try {
+    std::size_t used = 0;
+    double v = std::stod(text, &used);
+    if (used != text.size()) throw std::invalid_argument("");
+    return v;
+  } catch (const std::exception&) {
+    throw mix::InputError(fmt::format("{}: '{}' is not a number", option, text));
+  }
+}
+
+PerSpecimen parse_per_specimen(const std::string& text, const std::string& option) {
+  PerSpecimen p;
+  p.option = option;
+  if (text.empty()) return p;
+  for (const auto& item : split_list(text)) {
+    auto eq = item.rfind('=');
+    if (eq == std::string::npos) {
+      if (p.all) throw mix::InputError(fmt::format("{}: give one value, or ID=value pairs", option));
+      p.all = parse_number(item, option);
+    } else {
+      p.by_id[item.substr(0, eq)] = parse_number(item.substr(eq + 1), option);
+    }
+  }
+  return p;
+}
+
+std::optional<std::size_t> find_any(const mix::io::Table& t, std::initializer_list<const char*> names) {
+  for (const char* n : names)
+    if (auto i = t.find(n)) return i;
+  return std::nullopt;
+}
+
+struct Loaded {
+  std::string source;
+  std::vector<cp::Specimen> specimens;
+  bool heights = false;
+};
+
+Loaded load(const CompactionOptions& o) {
+  auto t = load_table(o.in);
+  Loaded L;
+  L.source = t.source;
+  auto n_col = find_any(t, {"N", "n", "gyration", "gyrations", "gyration_number"});
+  if (!n_col)
+    throw mix::InputError(fmt::format("{}: no gyration column (expected 'N' or 'gyration'; columns: {})", t.source,
+                                      fmt::join(t.names(), ", ")));
+  auto h_col = find_any(t, {"height_mm", "height", "h_mm"});
+  auto p_col = find_any(t, {"percent_gmm", "%Gmm", "pct_gmm", "gmm_pct"});
+  if (o.use_percent && !p_col)
+    throw mix::InputError(fmt::format("{}: --use-percent-gmm but no 'percent_gmm' column", t.source));
+  if (!h_col && !p_col)
+    throw mix::InputError(fmt::format("{}: neither a 'height_mm' nor a 'percent_gmm' column (columns: {})", t.source,
+                                      fmt::join(t.names(), ", ")));
+  const bool heights = h_col && !o.use_percent;
+  L.heights = heights;
+  const std::size_t value_col = heights ? *h_col : *p_col;
+  auto s_col = find_any(t, {"specimen", "specimen_id", "sample"});
+  auto mass_col = find_any(t, {"mass_g", "mass"});
+  auto diam_col = find_any(t, {"diameter_mm", "diameter"});
+  auto gmb_col = find_any(t, {"gmb_final", "gmb"});
+  auto gmm_col = find_any(t, {"gmm"});
+  for (auto c : {std::optional<std::size_t>(*n_col), std::optional<std::size_t>(value_col), mass_col, diam_col,
+                 gmb_col, gmm_col})
+    if (c) mix::io::numeric_column(t, t.columns[*c].name);
+  std::vector<std::size_t> needed{*n_col, value_col};
+  auto rows = usable_rows(t, needed, o.in);
+  std::vector<std::string> ids;
+  std::vector<std::uint32_t> code(rows.size(), 0);
+  if (s_col) {
+    auto g = mix::io::group_codes(t, *s_col, rows);
+    ids = g.levels;
+    code = g.code;
+  } else {
+    std::string stem = o.in.file == "-" ? "specimen" : std::filesystem::path(o.in.file).stem().string();
+    ids = {stem};
+  }
+  const auto gmm = parse_per_specimen(o.gmm, "--gmm"), gmb = parse_per_specimen(o.gmb_final, "--gmb-final");
+  const auto mass = parse_per_specimen(o.mass_g, "--mass-g"), diam = parse_per_specimen(o.diameter_mm, "--diameter-mm");
+  for (const auto* p : {&gmm, &gmb, &mass, &diam})
+    for (const auto& [id, v] : p->by_id)
+      if (std::find(ids.begin(), ids.end(), id) == ids.end())
+        throw mix::InputError(fmt::format("{}: no specimen '{}' in {} (specimens: {})", p->option, id, t.source,
+                                          fmt::join(ids, ", ")));
+  std::vector<cp::Specimen> specimens(ids.size());
+  // A per-specimen value from a column: constant within the specimen.
+  auto column_value = [&](std::optional<std::size_t> col, std::size_t row, cp::Specimen& s, std::optional<double>& slot,
+                          const char* what) {
+    if (!col) return;
+    const auto& c = t.columns[*col];
+    if (c.is_missing(row)) return;
+    const double v = c.value(row);
+    if (slot && *slot != v)
+      throw mix::InputError(fmt::format("{}: {} changes within specimen '{}' ({} and {})", t.where(row, *col), what,
+                                        s.id, *slot, v));
+    slot = v;
+  };
+  std::vector<std::optional<double>> col_mass(ids.size()), col_diam(ids.size()), col_gmb(ids.size()), col_gmm(ids.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const std::size_t r = rows[k];
+    auto& s = specimens[code[k]];
+    s.id = ids[code[k]];
+    s.gyrations.push_back(t.columns[*n_col].value(r));
+    (heights ? s.height_mm : s.percent_gmm).push_back(t.columns[value_col].value(r));
+    column_value(mass_col, r, s, col_mass[code[k]], "mass");
+    column_value(diam_col, r, s, col_diam[code[k]], "diameter");
+    column_value(gmb_col, r, s, col_gmb[code[k]], "Gmb");
+    column_value(gmm_col, r, s, col_gmm[code[k]], "Gmm");
+  }
+  for (std::size_t i = 0; i < specimens.size(); ++i) {
+    auto& s = specimens[i];
+    s.id = ids[i];
+    auto pick = [&](const PerSpecimen& opt, const std::optional<double>& col) {
+      auto v = opt.get(s.id);
+      return v ? v : col;
+    };
+    if (diam_col && !col_diam[i] && !diam.get(s.id) && heights)
+      throw mix::InputError(fmt::format("{}: specimen '{}' has no value in the '{}' column (give it, or --diameter-mm)",
+                                        t.source, s.id, t.columns[*diam_col].name));
+    if (mass_col && !col_mass[i] && !mass.get(s.id) && heights && !pick(gmb, col_gmb[i]))
+      throw mix::InputError(fmt::format("{}: specimen '{}' has no value in the '{}' column (give it, --mass-g or "
+                                        "--gmb-final)",
+                                        t.source, s.id, t.columns[*mass_col].name));
+    s.mass_g = pick(mass, col_mass[i]);
+    s.gmb_final = pick(gmb, col_gmb[i]);
+    s.gmm = pick(gmm, col_gmm[i]);
+    if (auto d = pick(diam, col_diam[i])) s.diameter_mm = *d;
+  }
+  if (!o.specimen.empty()) {
+    auto keep = split_list(o.specimen);
+    std::vector<cp::Specimen> sel;
+    for (const auto& id : keep) {
+      auto it = std::find_if(specimens.begin(), specimens.end(), [&](const cp::Specimen& s) { return s.id == id; });
+      if (it == specimens.end())
+        throw mix::InputError(fmt::format("--specimen: no specimen '{}' in {} (specimens: {})", id, t.source,
+                                          fmt::join(ids, ", ")));
+      sel.push_back(*it);
+    }
+    specimens = sel;
+  }
+  L.specimens = specimens;
+  return L;
+}
+
+nlohmann::json jnum(double v) { return mix::io::json_number(v); }
+
+Cell opt_fixed(double v, int d) { return std::isfinite(v) ? Cell::fixed(v, d) : Cell("-"); }
+
+std::string pm(double v, double se, int sig = 4) {
+  if (!std::isfinite(v)) return "-";
+  if (!std::isfinite(se)) return fmt::format("{:.{}g}", v, sig);
+  return fmt::format("{:.{}g} ± {:.2g}", v, sig, se);
+}
+
+void run(const CompactionOptions& o) {
+  auto L = load(o);
+  cp::CriteriaOptions co;
+  co.table = cp::parse_criteria(o.criteria);
+  co.traffic_esals_million = o.traffic;
+  co.ndesign = o.ndes;
+  co.ninitial = o.nini;
+  co.nmax = o.nmax;
+  co.ndesign_tolerance = o.tolerance;
+  if (o.ndes && *o.ndes < 1) throw mix::InputError("--ndes must be >= 1");
+  cp::LockingOptions lo;
+  lo.rule = cp::parse_locking_rule(o.locking);
+  lo.resolution_mm = o.resolution;
+  lo.rate_mm = o.locking_rate;
+  if (o.resolution < 0) throw mix::InputError("--height-resolution must be >= 0 (0 = detect)");
+  std::vector<cp::ModelKind> kinds;
+  for (const auto& m : split_list(o.models)) {
+    if (m == "all") {
+      for (auto k : cp::all_models())
+        if (std::find(kinds.begin(), kinds.end(), k) == kinds.end()) kinds.push_back(k);
+    } else {
+      auto k = cp::parse_model(m);
+      if (std::find(kinds.begin(), kinds.end(), k) == kinds.end()) kinds.push_back(k);
+    }
+  }
+  if (kinds.empty()) throw mix::InputError("--model: no model named");
+  std::vector<double> targets;
+  for (const auto& s : split_list(o.targets)) {
+    const double v = parse_number(s, "--target");
+    if (!(v > 0 && v < 100)) throw mix::InputError(fmt::format("--target {} is not a %Gmm in (0, 100)", s));
+    targets.push_back(v);
+  }
+
+  mix::io::Document doc;
+  doc.preamble.push_back(fmt::format("mixtool compaction: {} ({} specimen{})", L.source, L.specimens.size(),
+                                     L.specimens.size() == 1 ? "" : "s"));
+  mix::io::TextTable points, checks, locking, indices, fits, params, preds;
+  points.title = "%Gmm by gyration";
+  points.id = "compaction_points";
+  points.header = {"Specimen", "N", "Height, mm", "Gmb", "%Gmm"};
+  checks.id = "compaction_criteria";
+  checks.header = {"Specimen", "Check", "N", "%Gmm", "Requirement", "Result"};
+  locking.title = fmt::format("Locking point (rule: {})", cp::locking_rule_name(lo.rule));
+  locking.id = "compaction_locking_point";
+  locking.header = {"Specimen", "N", "%Gmm", "Resolution, mm", "Note"};
+  indices.title = "Densification indices (areas in %Gmm x gyrations) and slope per log10 N";
+  indices.id = "compaction_indices";
+  indices.header = {"Specimen", "N at 92 %", "N at 98 %", "CDI", "CEI", "TDI", "Slope", "Slope SE"};
+  fits.title = "Model fits (%Gmm); dAIC and weights within each specimen";
+  fits.id = "compaction_fits";
+  fits.header = {"Specimen", "Model", "Parameters (± SE)", "RMSE", "R²", "AIC", "BIC", "dAIC", "Weight"};
+  params.title = "Model parameters with 95 % confidence intervals";
+  params.id = "compaction_parameters";
+  params.header = {"Specimen", "Model", "Parameter", "Estimate", "SE", "CI low", "CI high"};
+  preds.title = "Gyrations to reach the target %Gmm (95 % interval from the delta method on ln N)";
+  preds.id = "compaction_predictions";
+  preds.header = {"Specimen", "Model", "Target %Gmm", "N", "SE", "CI low", "CI high", "Note"};
+
+  nlohmann::json jspecimens = nlohmann::json::array();
+  mix::io::Figure fig;
+  fig.title = "Gyratory compaction curve";
+  fig.xlabel = "Gyrations, N";
+  fig.ylabel = "%Gmm";
+  fig.logx = true;
+  fig.key = "bottom right";
+  const char* palette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+  std::vector<int> ndes_seen;
+  double nmax_plot = 1;
+  cp::Criteria last_criteria;
+  std::vector<std::string> notes;
+
+  for (std::size_t si = 0; si < L.specimens.size(); ++si) {
+    const auto& s = L.specimens[si];
+    cp::Curve c;
+    try {
+      c = cp::compute_curve(s);
+    } catch (const mix::InputError& e) {
+      throw mix::InputError(fmt::format("{}: {}", L.source, e.what()));
+    }
+    nlohmann::json js;
+    js["id"] = s.id;
+    js["basis"] = c.basis;
+    js["correction_factor"] = jnum(c.correction_factor);
+    nlohmann::json jp = nlohmann::json::array();
+    for (std::size_t i = 0; i < c.N.size(); ++i) {
+      const double h = c.height_mm.empty() ? NAN : c.height_mm[i];
+      const double g = c.gmb.empty() ? NAN : c.gmb[i];
+      points.rows.push_back({s.id, Cell::sig(c.N[i], 6), opt_fixed(h, 1), opt_fixed(g, 3), Cell::fixed(c.percent_gmm[i], 2)});
+      jp.push_back({{"N", c.N[i]}, {"height_mm", jnum(h)}, {"gmb", jnum(g)}, {"percent_gmm", c.percent_gmm[i]}});
+    }
+    js["points"] = jp;
+    doc.preamble.push_back(fmt::format("{}: {}{}", s.id, c.basis,
+                                       std::isfinite(c.correction_factor)
+                                           ? fmt::format(" (correction factor {:.4f})", c.correction_factor)
+                                           : ""));
+
+    // Criteria.
+    auto k = cp::check_criteria(c, co);
+    last_criteria = k;
+    nlohmann::json jc = nlohmann::json::array();
+    for (const auto& ch : k.checks) {
+      std::string result = ch.pass ? (*ch.pass ? "pass" : "FAIL") : "not in the data";
+      checks.rows.push_back({s.id, ch.name, Cell::integer(static_cast<long long>(ch.n)),
+                             std::isfinite(ch.value) ? Cell::fixed(ch.value, 2) : Cell("-"), ch.requirement,
+                             result + (ch.interpolated ? " (interpolated)" : "")});
+      jc.push_back({{"name", ch.name}, {"n", ch.n}, {"percent_gmm", jnum(ch.value)}, {"requirement", ch.requirement},
+                    {"pass", ch.pass ? nlohmann::json(*ch.pass) : nlohmann::json(nullptr)},
+                    {"interpolated", ch.interpolated}});
+    }
+    js["checks"] = jc;
+    if (std::find(ndes_seen.begin(), ndes_seen.end(), k.ndesign) == ndes_seen.end()) ndes_seen.push_back(k.ndesign);
+
+    // Locking point.
+    auto lp = cp::locking_point(c, lo);
+    locking.rows.push_back({s.id, lp.found ? Cell::sig(lp.n, 6) : Cell("none"), opt_fixed(lp.percent_gmm, 2),
+                            std::isfinite(lp.resolution_mm) ? Cell::sig(lp.resolution_mm, 3) : Cell("-"), lp.note});
+    js["locking_point"] = {{"rule", lp.rule}, {"found", lp.found}, {"n", jnum(lp.n)}, {"percent_gmm", jnum(lp.percent_gmm)},
+                           {"resolution_mm", jnum(lp.resolution_mm)}, {"note", lp.note}};
+
+    // Models.
+    auto fitted = cp::fit_models(c, kinds);
+    const cp::ModelFit* best = nullptr;
+    for (const auto& f : fitted)
+      if (f.ok && (!best || f.result.aic < best->result.aic)) best = &f;
+    nlohmann::json jm = nlohmann::json::array();
+    for (const auto& f : fitted) {
+      nlohmann::json jf{{"model", cp::model_name(f.kind)}, {"ok", f.ok}, {"message", f.ok ? "" : f.message}};
+      if (!f.ok) {
+        fits.rows.push_back({s.id, cp::model_name(f.kind), "failed: " + f.message, "", "", "", "", "", ""});
+        jm.push_back(jf);
+        continue;
+      }
+      const auto& r = f.result;
+      std::string ptxt;
+      nlohmann::json jpar = nlohmann::json::array();
+      for (std::size_t j = 0; j < r.names.size(); ++j) {
+        const auto J = static_cast<Eigen::Index>(j);
+        ptxt += fmt::format("{}{} = {}{}", j ? ", " : "", r.names[j], pm(r.p[J], r.se[J]), r.at_bound[j] ? " (at bound)" : "");
+        params.rows.push_back({s.id, cp::model_name(f.kind), r.names[j], Cell::sig(r.p[J], 6), Cell::sig(r.se[J], 3),
+                               Cell::sig(r.ci_low[J], 6), Cell::sig(r.ci_high[J], 6)});
+        jpar.push_back({{"name", r.names[j]}, {"estimate", jnum(r.p[J])}, {"se", jnum(r.se[J])},
+                        {"ci_low", jnum(r.ci_low[J])}, {"ci_high", jnum(r.ci_high[J])}, {"at_bound", r.at_bound[j]}});
+      }
+      fits.rows.push_back({s.id, cp::model_name(f.kind), ptxt, Cell::sig(r.rmse, 3), Cell::fixed(r.r2, 5),
+                           Cell::fixed(r.aic, 2), Cell::fixed(r.bic, 2), Cell::fixed(f.delta_aic, 2),
+                           Cell::fixed(f.akaike_weight, 3)});
+      nlohmann::json corr = nlohmann::json::array();
+      for (Eigen::Index i = 0; i < r.correlation.rows(); ++i) {
+        nlohmann::json row = nlohmann::json::array();
+        for (Eigen::Index j = 0; j < r.correlation.cols(); ++j) row.push_back(jnum(r.correlation(i, j)));
+        corr.push_back(row);
+      }
+      jf.update({{"parameters", jpar}, {"rmse", jnum(r.rmse)}, {"r2", jnum(r.r2)}, {"aic", jnum(r.aic)},
+                 {"bic", jnum(r.bic)}, {"delta_aic", jnum(f.delta_aic)}, {"akaike_weight", jnum(f.akaike_weight)},
+                 {"n", r.n}, {"dof", r.dof}, {"sigma", jnum(r.sigma)}, {"correlation", corr}});
+      jm.push_back(jf);
+    }
+    js["models"] = jm;
+
+    // Indices (a model extends the curve where the data stop: the best by AIC).
+    auto idx = cp::densification_indices(c, k.ninitial > 0 ? k.ninitial : 8, best);
+    indices.rows.push_back({s.id, opt_fixed(idx.n92, 1), opt_fixed(idx.n98, 1), opt_fixed(idx.cdi, 1),
+                            opt_fixed(idx.cei, 1), opt_fixed(idx.tdi, 1), Cell::fixed(idx.slope, 3),
+                            opt_fixed(idx.slope_se, 3)});
+    for (const auto& n : idx.notes) notes.push_back(fmt::format("{}: {}", s.id, n));
+    js["indices"] = {{"cdi", jnum(idx.cdi)}, {"cei", jnum(idx.cei)}, {"tdi", jnum(idx.tdi)}, {"n92", jnum(idx.n92)},
+                     {"n98", jnum(idx.n98)}, {"extrapolated", idx.extrapolated}, {"slope", jnum(idx.slope)},
+                     {"slope_se", jnum(idx.slope_se)}, {"intercept", jnum(idx.intercept)}, {"notes", idx.notes}};
+
+    // Predictions.
+    nlohmann::json jpr = nlohmann::json::array();
+    for (const auto& f : fitted) {
+      if (!f.ok) continue;
+      for (double target : targets) {
+        auto pr = cp::gyrations_for(f, target);
+        std::string note = pr.note;
+        if (std::isfinite(pr.n) && pr.n > c.N.back())
+          note = (note.empty() ? "" : note + "; ") + fmt::format("beyond the data (N <= {:g})", c.N.back());
+        preds.rows.push_back({s.id, cp::model_name(f.kind), Cell::sig(target, 4), opt_fixed(pr.n, 1), opt_fixed(pr.se, 1),
+                              opt_fixed(pr.ci_low, 1), opt_fixed(pr.ci_high, 1), note});
+        jpr.push_back({{"model", cp::model_name(f.kind)}, {"target", target}, {"n", jnum(pr.n)}, {"se", jnum(pr.se)},
+                       {"ci_low", jnum(pr.ci_low)}, {"ci_high", jnum(pr.ci_high)}, {"note", note}});
+      }
+    }
+    js["predictions"] = jpr;
+    jspecimens.push_back(js);
+
+    // Figure series.
+    const std::string color = palette[si % 8];
+    mix::io::Series pts;
+    pts.title = s.id;
+    pts.x = c.N;
+    pts.y = c.percent_gmm;
+    pts.style = "points";
+    pts.color = color;
+    pts.point_type = 7 + 2 * static_cast<int>(si % 4);
+    fig.series.push_back(pts);
+    nmax_plot = std::max(nmax_plot, c.N.back());
+    const std::vector<const cp::ModelFit*> drawn =
+        kinds.size() == 1 ? std::vector<const cp::ModelFit*>{fitted.front().ok ? &fitted.front() : nullptr}
+                          : std::vector<const cp::ModelFit*>{best};
+    for (const auto* f : drawn) {
+      if (!f) continue;
+      mix::io::Series line;
+      line.title = fmt::format("{} {}", s.id, cp::model_name(f->kind));
+      line.style = "lines";
+      line.color = color;
+      for (int i = 0; i <= 200; ++i) {
+        const double n = std::exp(std::log(c.N.front()) + (std::log(c.N.back()) - std::log(c.N.front())) * i / 200.0);
+        line.x.push_back(n);
+        line.y.push_back(f->predict(n));
+      }
+      fig.series.push_back(line);
+    }
+    if (lp.found) {
+      mix::io::Series m;
+      m.title = si == 0 ? "locking point" : "";
+      m.x = {lp.n};
+      m.y = {lp.percent_gmm};
+      m.style = "points";
+      m.color = "#000000";
+      m.point_type = 6;
+      m.line_width = 2.5;
+      fig.series.push_back(m);
+    }
+  }
+
+  const auto& lvl = last_criteria.level;
+  checks.title = fmt::format("Superpave criteria ({}, design traffic {} million ESALs; Ninitial {}, Ndesign {}, Nmaximum {})",
+                             last_criteria.table, lvl.traffic_text, last_criteria.ninitial, last_criteria.ndesign,
+                             last_criteria.nmax ? std::to_string(last_criteria.nmax) : std::string("-"));
+  if (!last_criteria.note.empty()) checks.notes.push_back(last_criteria.note);
+  checks.notes.push_back("%Gmm between recorded gyrations is interpolated in log N; Superpave 5 targets 95.0 %Gmm "
+                         "(5 % air voids) at Ndesign.");
+  indices.notes.push_back("CDI: Ninitial to 92 %Gmm; CEI: N = 8 to 92 %Gmm; TDI: 92 to 98 %Gmm; areas above the "
+                          "start of each interval (see docs/json.md).");
+  for (int n : ndes_seen)
+    fig.extra.push_back(fmt::format("set arrow from {0},graph 0 to {0},graph 1 nohead dt 2 lc rgb \"#555555\"\n"
+                                    "set label \"N_{{des}} = {0}\" at {0},graph 0.96 right offset -0.5,0 font \",10\"",
+                                    n));
+  for (double t : targets)
+    fig.extra.push_back(fmt::format("set arrow from graph 0,first {0} to graph 1,first {0} nohead dt 3 lc rgb \"#999999\"", t));
+
+  doc.tables = {points, checks, locking, indices, fits, params, preds};
+  doc.notes = notes;
+  doc.json = {{"source", L.source},
+              {"input", L.heights ? "heights" : "percent_gmm"},
+              {"criteria",
+               {{"table", last_criteria.table}, {"traffic", lvl.traffic_text}, {"note", last_criteria.note},
+                {"ninitial", last_criteria.ninitial}, {"ndesign", last_criteria.ndesign}, {"nmax", last_criteria.nmax},
+                {"tolerance", o.tolerance}}},
+              {"locking_rule", cp::locking_rule_name(lo.rule)},
+              {"specimens", jspecimens}};
+
+  // Figure: beside -o when given, else in the current directory.
+  std::optional<mix::io::FigureFiles> files;
+  std::filesystem::path stem;
+  if (!o.no_figure) {
+    if (!o.figure.empty()) {
+      stem = o.figure;
+    } else {
+      std::string base = o.in.file == "-" ? "compaction" : std::filesystem::path(o.in.file).stem().string() + "_compaction";
+      std::filesystem::path dir = (o.out.output.empty() || o.out.output == "-")
+                                      ? std::filesystem::path(".")
+                                      : std::filesystem::path(o.out.output).parent_path();
+      stem = dir / base;
+    }
+    std::vector<std::string> formats = split_list(o.figure_formats);
+    for (const auto& f : formats)
+      if (f != "svg" && f != "png" && f != "pdf")
+        throw mix::InputError(fmt::format("--figure-format: '{}' is not svg, png or pdf", f));
+    fig.xrange = std::pair{0.8, nmax_plot * 1.25};
+    files = mix::io::write_figure(fig, stem, formats);
+    nlohmann::json imgs = nlohmann::json::array();
+    for (const auto& p : files->images) imgs.push_back(p.string());
+    doc.json["figure"] = {{"script", files->script.string()}, {"data", files->data.string()}, {"images", imgs}};
+    std::string list;
+    for (const auto& p : files->images) list += (list.empty() ? "" : ", ") + p.string();
+    doc.notes.push_back(fmt::format("figure: {} (gnuplot script {})", list, files->script.string()));
+  } else {
+    doc.json["figure"] = nullptr;
+  }
+  emit(doc, o.out);
+}
+
+}  // namespace
+
+void register_compaction(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "compaction",
+      "Gyratory compaction curves: %Gmm(N), Superpave criteria, locking point, CDI/CEI/TDI, model fits, N to a target");
+  auto o = std::make_shared<CompactionOptions>();
+  add_input_options(cmd, o->in);
+  add_output_options(cmd, o->out);
+  cmd->add_option("--gmm", o->gmm, "Theoretical maximum specific gravity: one value or ID=value,... per specimen");
+  cmd->add_option("--gmb-final", o->gmb_final,
+                  "Measured bulk specific gravity after compaction (corrects Gmb(N), AASHTO T 312): value or ID=value,...");
+  cmd->add_option("--mass-g", o->mass_g, "Specimen mass in g: value or ID=value,...");
+  cmd->add_option("--diameter-mm", o->diameter_mm, "Mould diameter in mm (default 150): value or ID=value,...");
+  cmd->add_flag("--use-percent-gmm", o->use_percent, "Use the percent_gmm column even when heights are present");
+  cmd->add_option("--ndes", o->ndes, "Design gyrations (default: from the criteria table and traffic)");
+  cmd->add_option("--ninitial", o->nini, "Initial gyrations (default: from the table)");
+  cmd->add_option("--nmax", o->nmax, "Maximum gyrations (default: from the table)");
+  cmd->add_option("--traffic-esals", o->traffic, "Design traffic, million ESALs (selects the criteria row)");
+  cmd->add_option("--criteria", o->criteria, "Criteria table: aashto (Table 2.2), nchrp-9-9 (2.1), prowell-brown (2.3)")
+      ->capture_default_str();
+  cmd->add_option("--tolerance", o->tolerance, "Allowed |%Gmm - target| at Ndesign")->capture_default_str();
+  cmd->add_option("--model", o->models, "Curve models: eq44, loglinear, kww, invlog or all (comma list)")
+      ->capture_default_str();
+  cmd->add_option("--target", o->targets, "Target %Gmm for the predicted gyrations (comma list)")->capture_default_str();
+  cmd->add_option("--locking", o->locking, "Locking-point rule: pine (2-2-3, report 2.3), three, two or rate")
+      ->capture_default_str();
+  cmd->add_option("--height-resolution", o->resolution, "Height resolution for the locking point, mm (0 = detect)")
+      ->capture_default_str();
+  cmd->add_option("--locking-rate", o->locking_rate, "Height change per gyration for --locking rate, mm")
+      ->capture_default_str();
+  cmd->add_option("--specimen", o->specimen, "Only these specimens (comma list)");
+  cmd->add_option("--figure", o->figure, "Figure file stem (default: INPUT_compaction beside -o, or here)");
+  cmd->add_flag("--no-figure", o->no_figure, "Do not write the compaction-curve figure");
+  cmd->add_option("--figure-format", o->figure_formats, "Figure formats: svg, png, pdf (comma list)")
+      ->capture_default_str();
+  cmd->callback([o] { run_guarded([&] { run(*o); }); });
+}
+
+}  // namespace mixtool
