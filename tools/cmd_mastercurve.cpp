@@ -2,6 +2,7 @@
 // polynomial, CAM) master curves by time-temperature superposition, one per mix;
 // figures through gnuplot; --save / --predict for a saved fit.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -416,8 +417,18 @@ void run(const MasterOptions& o) {
   else if (temps.size() == 1) fo.tref_C = *temps.begin();
   else throw mix::InputError(fmt::format("{}: --tref is required: the data have {} test temperatures", table.source, temps.size()));
 
+  // A curve the data cannot support (NumericalError) does not stop the others: the
+  // rest are printed and the command then fails with exit code 3 naming it.
   std::vector<std::pair<std::string, mc::Fit>> fits;
-  for (const auto& s : sets) fits.emplace_back(s.mix, mc::fit_master_curve(s.points, fo, s.mix));
+  std::vector<std::string> failed;
+  for (const auto& s : sets) {
+    try {
+      fits.emplace_back(s.mix, mc::fit_master_curve(s.points, fo, s.mix));
+    } catch (const mix::NumericalError& e) {
+      failed.push_back(e.what());
+    }
+  }
+  if (fits.empty()) throw mix::NumericalError(failed.size() == 1 ? failed.front() : fmt::format("no curve could be fitted: {}", fmt::join(failed, "; ")));
 
   // ---- document ----
   mix::io::Document doc;
@@ -536,7 +547,15 @@ void run(const MasterOptions& o) {
     doc.json["figures"] = nlohmann::json::array();
     for (const auto& f : files) doc.json["figures"].push_back(f.string());
   }
+  for (const auto& f : failed) doc.notes.push_back("Not fitted: " + f);
   emit(doc, o.out);
+  if (!failed.empty())
+  {
+    std::vector<std::string> names;
+    for (const auto& f : failed) names.push_back(f.substr(0, f.find(':')));
+    throw mix::NumericalError(fmt::format("{} of {} curves could not be fitted ({}); the reasons are in the notes",
+                                          failed.size(), sets.size(), fmt::join(names, ", ")));
+  }
 }
 
 }  // namespace

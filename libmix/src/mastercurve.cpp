@@ -957,8 +957,11 @@ Fit fit_master_curve(const std::vector<Point>& points, const Options& options, c
     if (!r.converged) why = r.message;
   }
   if (used_plan.empty())
-    throw NumericalError(fmt::format("{}: {} curve with {} shift factors: the fit did not converge ({})", label,
-                                     model_name(options.model), shift_name(options.shift), why));
+    throw NumericalError(fmt::format("{}: {} curve with {} shift factors: the fit did not converge ({}){}", label,
+                                     model_name(options.model), shift_name(options.shift), why,
+                                     options.model == Model::richards
+                                         ? "; the data may not determine the Richards lambda, try the sigmoid"
+                                         : ""));
   Fit out;
   if (sig && used_plan[0])
     out.notes.push_back(fmt::format("delta held at {:.4g} ({} decades below the lowest measured modulus): the data "
