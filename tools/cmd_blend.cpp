@@ -257,10 +257,14 @@ void run(const Options& o) {
             [](const Evaluated& e) { return Cell::fixed(e.result.weighted_sse, 3); });
   if (nmas)
     add_row(fmt::format("Control points ({:g} mm NMAS)", *nmas), [](const Evaluated& e) {
-      std::string failed;
-      for (const auto& c : e.control)
-        if (!c.pass) failed += (failed.empty() ? "" : " ") + fmt::format("{:g}", c.point.size_mm);
-      return Cell(failed.empty() ? std::string("pass") : "FAIL at " + failed + " mm");
+      std::string failed, unlisted;
+      for (const auto& c : e.control) {
+        if (!c.passing) unlisted += (unlisted.empty() ? "" : " ") + fmt::format("{:g}", c.point.size_mm);
+        else if (!c.pass) failed += (failed.empty() ? "" : " ") + fmt::format("{:g}", c.point.size_mm);
+      }
+      std::string text = failed.empty() ? std::string("pass") : "FAIL at " + failed + " mm";
+      if (!unlisted.empty()) text += "; not listed: " + unlisted + " mm";
+      return Cell(text);
     });
   if (std::any_of(blends.begin(), blends.end(), [](const Evaluated& e) { return e.gsb.has_value(); }))
     add_row("Combined Gsb", [](const Evaluated& e) { return e.gsb ? Cell::fixed(*e.gsb, 3) : Cell("-"); });

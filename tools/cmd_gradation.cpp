@@ -161,11 +161,15 @@ void run(const Options& o) {
   prop("NMPS (Bailey), mm", [&](const Analysis& a) { return size_cell(a.nmps); });
   prop("Control points (M 323)", [&](const Analysis& a) {
     if (a.control.empty()) return Cell("-");
-    std::string failed;
-    for (const auto& c : a.control)
-      if (!c.pass) failed += (failed.empty() ? "" : " ") + size_text(c.point.size_mm);
-    return Cell(failed.empty() ? fmt::format("pass ({:g} mm)", a.control_nmas)
-                               : fmt::format("FAIL at {} mm ({:g} mm NMAS)", failed, a.control_nmas));
+    std::string failed, unlisted;
+    for (const auto& c : a.control) {
+      if (!c.passing) unlisted += (unlisted.empty() ? "" : " ") + size_text(c.point.size_mm);
+      else if (!c.pass) failed += (failed.empty() ? "" : " ") + size_text(c.point.size_mm);
+    }
+    std::string text = failed.empty() ? fmt::format("pass ({:g} mm)", a.control_nmas)
+                                      : fmt::format("FAIL at {} mm ({:g} mm NMAS)", failed, a.control_nmas);
+    if (!unlisted.empty()) text += "; not listed: " + unlisted + " mm";
+    return Cell(text);
   });
   prop("Bailey CA ratio", [&](const Analysis& a) { return a.bailey ? Cell::fixed(a.bailey->ca_ratio, 2) : Cell("-"); });
   prop("Bailey FAc ratio", [&](const Analysis& a) { return a.bailey ? Cell::fixed(a.bailey->fac_ratio, 2) : Cell("-"); });

@@ -93,6 +93,10 @@ TEST_CASE("blend: bounds, weights, the control-point band and combined Gsb", "[c
   const auto jg = json::parse(g.out)["blends"][0];
   CHECK(jg["combined_gsb"].get<double>() == Approx(2.6962963).margin(1e-7));
   CHECK(jg["combined_pct"][1].get<double>() == Approx(60.0));
+  // Control sieves the stockpiles do not list are named, not failed (NMAS 9.5: 9.5, 2.36 mm).
+  auto gt = run_mixtool({"blend", piles, "--proportions", "50,50"});
+  REQUIRE(gt.code == 0);
+  CHECK(gt.out.find("pass; not listed: 9.5 2.36 mm") != std::string::npos);
   // Weights from the target file: with a share b of B, minimise
   // (30 + 60 b - 40)^2 + 1000 (2 + 8 b - 8)^2  ->  b = 97200 / 135200.
   const auto target = cli_temp_file("sieve_mm,percent_passing,weight\n12.5,100,1\n4.75,40,1\n0.075,8,1000\n");
