@@ -255,6 +255,45 @@ struct range_table {
     return (halve0 ? 0.5 * c[0] : c[0]) + t * b1 - b2;
   }
 
+  // L(x_i) for a batch of n <= 32 points: the Clenshaw recurrences of the points
+  // run interleaved (independent chains instead of one latency-bound chain).
+  void eval_batch(const double* x, const double* lx, double* L, int n) const {
+    int piece[32];
+    double t[32], b1[32], b2[32];
+    int m_fast = 0;
+    for (int i = 0; i < n; ++i) {
+      if (x[i] > 0 && x[i] < x_max) {
+        int p = static_cast<int>(x[i] / width);
+        if (p >= pieces) p = pieces - 1;
+        piece[i] = p * degree;
+        t[i] = 2 * (x[i] - p * width) / width - 1;
+        ++m_fast;
+      } else {
+        piece[i] = -1;
+        t[i] = 0;
+      }
+      b1[i] = b2[i] = 0;
+    }
+    if (m_fast > 0) {
+      for (int m = degree - 1; m >= 1; --m) {
+        for (int i = 0; i < n; ++i) {
+          const double c = piece[i] >= 0 ? c0[piece[i] + m] : 0.0;
+          const double b0 = c + 2 * t[i] * b1[i] - b2[i];
+          b2[i] = b1[i];
+          b1[i] = b0;
+        }
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      if (piece[i] >= 0) {
+        L[i] = c0[piece[i]] + t[i] * b1[i] - b2[i] + (k - 1) * lx[i];
+      } else {
+        double A, B;
+        eval(x[i], lx[i], L[i], A, B, false);
+      }
+    }
+  }
+
   // L = log(W/U), A = x dL/dx, B = x^2 d2L/dx2.
   void eval(double x, double& L, double& A, double& B, bool derivs) const {
     eval(x, std::log(x), L, A, B, derivs);
@@ -283,11 +322,22 @@ struct range_table {
     if (p >= pieces) p = pieces - 1;
     const double t = 2 * (x - p * width) / width - 1;
     const int n = degree;
-    L = clenshaw(&c0[p * n], n, t, false) + (k - 1) * lx;
-    if (derivs) {
-      A = x * clenshaw(&c1[p * n], n, t, true) + (k - 1);
-      B = x * x * clenshaw(&c2[p * n], n, t, true) - (k - 1);
+    if (!derivs) {
+      L = clenshaw(&c0[p * n], n, t, false) + (k - 1) * lx;
+      return;
     }
+    // The three recurrences interleaved (independent dependency chains).
+    const double *g0 = &c0[p * n], *g1 = &c1[p * n], *g2 = &c2[p * n];
+    double a1 = 0, a2 = 0, d1 = 0, d2 = 0, e1 = 0, e2 = 0;
+    for (int m = n - 1; m >= 1; --m) {
+      const double a0 = g0[m] + 2 * t * a1 - a2;
+      const double d0 = g1[m] + 2 * t * d1 - d2;
+      const double e0 = g2[m] + 2 * t * e1 - e2;
+      a2 = a1, a1 = a0, d2 = d1, d1 = d0, e2 = e1, e1 = e0;
+    }
+    L = g0[0] + t * a1 - a2 + (k - 1) * lx;
+    A = x * (0.5 * g1[0] + t * d1 - d2) + (k - 1);
+    B = x * x * (0.5 * g2[0] + t * e1 - e2) - (k - 1);
   }
 };
 
@@ -333,17 +383,25 @@ struct outer_integrand {
     return -kInf;
   }
 
-  // exp(psi(u) - ref), with as few transcendental calls as possible (hot path).
-  double scaled(double u, double ref) const {
-    if (part == Part::density) return std::exp(value(u) - ref);
-    const double lx = log_q + u;
-    double L = 0, A = 1, B = 0;
-    table.eval(std::exp(lx), lx, L, A, B, false);
-    const double a = log_h0 - ref - 0.5 * nu * expm1_minus_x(2 * u);
-    // U = 1/(1+e^L) = e^-L/(1+e^-L), W = 1/(1+e^-L) = e^L/(1+e^L): the form with
-    // the decaying exponential keeps exp(a + log F) from overflowing.
-    if (part == Part::lower) L = -L;
-    return L > 0 ? std::exp(a - L) / (1 + std::exp(-L)) : std::exp(a) / (1 + std::exp(L));
+  // out[i] = exp(psi(u[i]) - ref) for n <= 32 points (the hot path).
+  void scaled_batch(const double* u, double ref, double* out, int n) const {
+    if (part == Part::density) {
+      for (int i = 0; i < n; ++i) out[i] = std::exp(value(u[i]) - ref);
+      return;
+    }
+    double lx[32], x[32], L[32];
+    for (int i = 0; i < n; ++i) {
+      lx[i] = log_q + u[i];
+      x[i] = std::exp(lx[i]);
+    }
+    table.eval_batch(x, lx, L, n);
+    for (int i = 0; i < n; ++i) {
+      const double a = log_h0 - ref - 0.5 * nu * expm1_minus_x(2 * u[i]);
+      const double l = part == Part::lower ? -L[i] : L[i];
+      // U = 1/(1+e^L) = e^-L/(1+e^-L) (and W likewise with -L): the form with the
+      // decaying exponential keeps exp(a + log F) from overflowing.
+      out[i] = l > 0 ? std::exp(a - l) / (1 + std::exp(-l)) : std::exp(a) / (1 + std::exp(l));
+    }
   }
 
   // Value and first two u-derivatives.
@@ -458,8 +516,11 @@ double log_outer_integral(const outer_integrand& f) {
       const double w = width / parts;
       for (int m = 0; m < parts; ++m) {
         const double mid = u_mode + dir * (t_prev + (m + 0.5) * w);
+        double uu[kOuterNodes], val[kOuterNodes];
+        for (unsigned i = 0; i < kOuterNodes; ++i) uu[i] = mid + 0.5 * w * rule.x[i];
+        f.scaled_batch(uu, p_mode, val, kOuterNodes);
         double s = 0;
-        for (unsigned i = 0; i < kOuterNodes; ++i) s += rule.w[i] * f.scaled(mid + 0.5 * w * rule.x[i], p_mode);
+        for (unsigned i = 0; i < kOuterNodes; ++i) s += rule.w[i] * val[i];
         sum += 0.5 * w * s;
       }
       t_prev = t;
