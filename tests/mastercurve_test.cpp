@@ -243,7 +243,7 @@ TEST_CASE("Synthetic sigmoid + WLF data: parameters recovered within standard er
   CHECK(std::abs(std::log10(at_ref.modulus / true_ref)) < 3.0 * at_ref.se_log10);
 }
 
-TEST_CASE("Synthetic sigmoid + Arrhenius and polynomial shifts, Richards curve", "[mastercurve][synthetic]") {
+TEST_CASE("Synthetic sigmoid + Arrhenius, polynomial and Kaelble shifts, Richards curve", "[mastercurve][synthetic]") {
   {
     const Curve truth = make_curve(Model::sigmoid, Shift::arrhenius, 20.0, {"delta", "alpha", "beta", "gamma", "Ea"},
                                    {1.2, 3.2, -1.1, -0.5, 190.0});
@@ -260,6 +260,16 @@ TEST_CASE("Synthetic sigmoid + Arrhenius and polynomial shifts, Richards curve",
     const auto f = fit_master_curve(pts, opts(Model::sigmoid, Shift::polynomial, 20.0), "polynomial");
     check_recovered(f, truth);
     check_true_minimum(f, pts, 13);
+  }
+  {
+    // Kaelble with temperatures at two distances from Tref (identifiable).
+    const Curve truth = make_curve(Model::sigmoid, Shift::kaelble, 20.0, {"delta", "alpha", "beta", "gamma", "C1", "C2"},
+                                   {1.2, 3.2, -1.0, -0.5, 14.0, 60.0});
+    const auto pts = synthetic(truth, {-10, 5, 20, 35, 50}, {25, 10, 5, 1, 0.5, 0.1}, 0.01, 31);
+    const auto f = fit_master_curve(pts, opts(Model::sigmoid, Shift::kaelble, 20.0), "kaelble");
+    CHECK(f.notes.empty());
+    check_recovered(f, truth);
+    check_true_minimum(f, pts, 37);
   }
   {
     // Asymmetric sigmoid (lambda = 0.4), seven temperatures spanning the whole curve.
