@@ -241,10 +241,15 @@ TEST_CASE("finite df against an independent 2-D quadrature", "[distributions][tu
       {3, 10, 3.877}, {10, 60, 4.646}, {3, 1, 2.0},      {4, 2, 30.0},   {20, 5, 1.5},
       {150, 750, 5.8}, {150, 750, 8.5}, {200, 1e6, 6.0}, {200, 3, 20.0},
   };
+  double worst_abs = 0, worst_rel = 0, worst_q = 0;
   for (const auto& pt : points) {
     const auto ref = tukey_ref(pt.q, pt.k, pt.df);
     const studentized_range_distribution dist(pt.k, pt.df);
     const double lower = cdf(dist, pt.q), upper = cdf(complement(dist, pt.q));
+    worst_abs = std::max({worst_abs, std::fabs(lower - static_cast<double>(ref.lower)),
+                          std::fabs(upper - static_cast<double>(ref.upper))});
+    worst_rel = std::max(worst_rel, rel_err(upper, static_cast<double>(ref.upper)));
+    worst_q = std::max(worst_q, rel_err(quantile(complement(dist, static_cast<double>(ref.upper))), pt.q));
     INFO("k = " << pt.k << ", df = " << pt.df << ", q = " << pt.q << ": reference lower "
                 << static_cast<double>(ref.lower) << ", upper " << static_cast<double>(ref.upper) << "; got "
                 << lower << ", " << upper);
@@ -256,6 +261,8 @@ TEST_CASE("finite df against an independent 2-D quadrature", "[distributions][tu
     CHECK(rel_err(quantile(complement(dist, p_ref)), pt.q) <= 1e-8);
     if (ref.lower < 0.5) CHECK(rel_err(quantile(dist, static_cast<double>(ref.lower)), pt.q) <= 1e-8);
   }
+  WARN("finite df: worst abs error " << worst_abs << ", worst relative error of the upper tail " << worst_rel
+                                     << ", worst relative error of the quantile " << worst_q);
 }
 
 TEST_CASE("published critical values q_alpha(k, df)", "[distributions][tukey]") {
