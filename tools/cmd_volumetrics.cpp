@@ -133,6 +133,12 @@ Cell quantity_cell(const vol::Quantity& q, int decimals) {
   return c;
 }
 
+// Gmm at the estimated binder content, Gse held constant (MS-2).
+std::optional<double> estimate_gmm(const vol::Volumetrics& v, const vol::Estimate& e) {
+  if (!v.gse.known() || !v.gb.known()) return std::nullopt;
+  return vol::max_specific_gravity(v.gse.value, e.pb_pct, v.gb.value);
+}
+
 void run(const Options& o) {
   if (o.gse_source != "given" && o.gse_source != "gmm")
     throw mix::InputError(fmt::format("--gse-source must be 'given' or 'gmm', not '{}'", o.gse_source));
@@ -300,15 +306,17 @@ void run(const Options& o) {
     mix::io::TextTable et;
     et.title = fmt::format("Estimated at Va = {} % (MS-2 relations) and regressed air voids", *o.target_va);
     et.id = "volumetrics_estimate";
-    et.header = {"Specimen", "Pb est, %", "VMA est, %", "VFA est, %", "Pbe est, %", "DP est", "Regressed Pb, %",
-                 "Added binder, %"};
+    et.header = {"Specimen",   "Pb est, %", "Gmm at Pb est", "VMA est, %",      "VFA est, %",
+                 "Pbe est, %", "DP est",    "Regressed Pb, %", "Added binder, %"};
     for (const auto& s : specimens) {
       if (!s.estimate) {
-        et.rows.push_back({Cell(s.v.name), "-", "-", "-", "-", "-", "-", "-"});
+        et.rows.push_back({Cell(s.v.name), "-", "-", "-", "-", "-", "-", "-", "-"});
         continue;
       }
       const auto& e = *s.estimate;
-      et.rows.push_back({Cell(s.v.name), Cell::fixed(e.pb_pct, 2), Cell::fixed(e.vma_pct, 2), Cell::fixed(e.vfa_pct, 2),
+      const auto gmm = estimate_gmm(s.v, e);
+      et.rows.push_back({Cell(s.v.name), Cell::fixed(e.pb_pct, 2), gmm ? Cell::fixed(*gmm, 3) : Cell("-"),
+                         Cell::fixed(e.vma_pct, 2), Cell::fixed(e.vfa_pct, 2),
                          e.pbe_pct ? Cell::fixed(*e.pbe_pct, 2) : Cell("-"),
                          e.dust_proportion ? Cell::fixed(*e.dust_proportion, 2) : Cell("-"),
                          s.regressed ? Cell::fixed(s.regressed->pb_pct, 2) : Cell("-"),
@@ -350,6 +358,7 @@ void run(const Options& o) {
       const auto& e = *s.estimate;
       auto opt = [](const std::optional<double>& v) { return v ? mix::io::json_number(*v) : nlohmann::json(); };
       j["estimate"] = {{"target_va_pct", e.target_va_pct},      {"pb_pct", e.pb_pct},
+                       {"gmm", opt(estimate_gmm(s.v, e))},
                        {"vma_pct", e.vma_pct},                  {"vfa_pct", e.vfa_pct},
                        {"pbe_pct", opt(e.pbe_pct)},             {"dust_proportion", opt(e.dust_proportion)},
                        {"percent_gmm_nini", opt(e.percent_gmm_nini)}};

@@ -114,6 +114,11 @@ TEST_CASE("volumetrics: ERRATA 5, Table 5.11 disagrees with its inputs and the o
   CHECK(dp_checked);
   // MS-2 estimate at 5 % from the trial at 4.513 %: Pb = 5.7 + 0.4 (4.513 - 5).
   CHECK((*s)["estimate"]["pb_pct"].get<double>() == Approx(5.7 + 0.4 * (4.51278 - 5.0)).margin(1e-4));
+  // Gmm at that binder content with Gse 2.756 held constant: 100 / (Ps/Gse + Pb/Gb).
+  const double pb = (*s)["estimate"]["pb_pct"];
+  CHECK((*s)["estimate"]["gmm"].get<double>() == Approx(100.0 / ((100 - pb) / 2.756 + pb / 1.03)).epsilon(1e-12));
+  // Less binder than the trial's 5.7 %: a higher Gmm than at 5.7 % with the same Gse.
+  CHECK((*s)["estimate"]["gmm"].get<double>() > 100.0 / (94.3 / 2.756 + 5.7 / 1.03));
   auto t = run_mixtool({"volumetrics", "datasets/volumetrics_rep_sp5.csv"});
   REQUIRE(t.code == 0);
   CHECK(t.out.find("Rep SP5-1: pbe_pct stated 5.54 but 5.234 from Pb - Pba Ps/100") != std::string::npos);
