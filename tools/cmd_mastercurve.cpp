@@ -87,12 +87,7 @@ nlohmann::json saved_json(const std::vector<Named>& curves, bool creep) {
 }
 
 std::vector<Named> load_saved(const std::string& path) {
-  std::string text;
-  try {
-    text = mix::io::read_file(path);
-  } catch (const mix::Error&) {
-    throw;
-  }
+  const std::string text = mix::io::read_file(path);
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
@@ -155,10 +150,8 @@ std::vector<Named> load_saved(const std::string& path) {
   }
 }
 
-bool looks_like_json(const std::string& path) {
-  if (path.size() >= 5 && path.substr(path.size() - 5) == ".json") return true;
-  return false;
-}
+// A saved fit is recognised by its extension (FILE.json); anything else is a CSV.
+bool looks_like_json(const std::string& path) { return path.size() >= 5 && path.substr(path.size() - 5) == ".json"; }
 
 // ---- figures -----------------------------------------------------------------------
 

@@ -482,7 +482,7 @@ fit::Problem make_problem(const Curve& cv, const Data& d) {
   pr.jacobian = [&cv, &d](const Vector& p, Matrix& J) {
     const std::size_t nc = curve_size(cv.model), k = cv.names.size();
     J.resize(static_cast<Index>(d.n()), static_cast<Index>(k));
-    std::array<double, 8> gc{}, gs{};
+    std::array<double, 8> gc{};
     const double sign = is_creep(cv.model) ? -1.0 : 1.0;
     for (std::size_t i = 0; i < d.n(); ++i) {
       const double* s = p.data() + nc;
@@ -497,7 +497,6 @@ fit::Problem make_problem(const Curve& cv, const Data& d) {
         for (std::size_t j = nc; j < k; ++j) J(row, static_cast<Index>(j)) = -dX * sign * g[j - nc];
       }
     }
-    (void)gs;
   };
   shift_bounds(cv, d, pr.lower, pr.upper);
   return pr;

@@ -103,7 +103,7 @@ struct Fit {
   std::vector<Parameter> parameters;
   std::vector<ShiftFactor> shift_factors;  // tested temperatures, ascending
   std::vector<PointFit> points;            // input order
-  std::size_t n = 0, k = 0;
+  std::size_t n = 0, k = 0;                // points; estimated parameters (held ones excluded)
   double ssr = 0.0;                        // sum of squared log10 residuals
   double se = 0.0;                         // sqrt(ssr / (n - k))
   double sy = 0.0;                         // sample SD of log10 modulus
