@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
         fmt::print(", N={} {:.2f}", r.gyration[i], r.percent_gmm[i]);
     fmt::print("\n  pressure over the last gyration: mean {:.1f} kPa, rms deviation {:.1f} kPa\n",
                r.pressure_kPa.back(), r.pressure_rms_kPa.back());
+    fmt::print("  implicit lubrication: {:.1f} CG iterations per step\n", r.lubrication_iterations);
     fmt::print("  wall time {:.2f} s, {:.3g} particle-steps/s\n", r.wall_seconds, ps);
   } catch (const std::exception& e) {
     fmt::print(stderr, "dem-gyratory: {}\n", e.what());

@@ -319,13 +319,31 @@ void Engine::run(std::size_t steps) {
       double* mybuf = buf_.data() + std::size_t(t) * nb * kBuf;
       double* myload = tload_.data() + std::size_t(t) * kLoad;
 
-      // 1. half kick and drift (Eqs 3.5–3.6, velocity Verlet)
+      // 1. half kick (Eqs 3.5–3.6, velocity Verlet)
 #pragma omp for schedule(static)
       for (std::size_t b = 0; b < nb; ++b) {
         const double im = inv_mass_[b];
         vx_[b] += hdt * fx_[b] * im; vy_[b] += hdt * fy_[b] * im; vz_[b] += hdt * fz_[b] * im;
         lx_[b] += hdt * tx_[b]; ly_[b] += hdt * ty_[b]; lz_[b] += hdt * tz_[b];
         update_omega(b);
+      }
+      if (lub) {
+        // lubrication (Eqs 3.17–3.18 or 3.3–3.4), backward Euler on the kicked velocities,
+        // before the drift: the positions then move only with velocities the stiff FAM
+        // drag has acted on (see solve_lubrication)
+#pragma omp single
+        {
+          try {
+            solve_lubrication();
+          } catch (const std::exception& e) {
+            rebuild_failed = true;
+            rebuild_error = e.what();
+          }
+        }
+      }
+      // drift
+#pragma omp for schedule(static)
+      for (std::size_t b = 0; b < nb; ++b) {
         px_[b] += dt * vx_[b]; py_[b] += dt * vy_[b]; pz_[b] += dt * vz_[b];
         if (nsph_[b] > 1) {
           const double w2 = wx_[b] * wx_[b] + wy_[b] * wy_[b] + wz_[b] * wz_[b];
@@ -505,19 +523,6 @@ void Engine::run(std::size_t steps) {
           lx_[b] += hdt * f[3]; ly_[b] += hdt * f[4]; lz_[b] += hdt * f[5];
           update_omega(b);
         }
-        if (lub) {
-          // 4. lubrication (Eqs 3.17–3.18 or 3.3–3.4), backward Euler on the end-of-step
-          // velocities (which already carry this step's contact forces); see solve_lubrication.
-#pragma omp single
-          {
-            try {
-              solve_lubrication(myload);
-            } catch (const std::exception& e) {
-              rebuild_failed = true;
-              rebuild_error = e.what();
-            }
-          }
-        }
       }
     }  // omp parallel
     if (rebuild_failed) throw NumericalError(rebuild_error);
@@ -533,9 +538,9 @@ void Engine::run(std::size_t steps) {
       st.contacts += std::size_t(l[3]);
       sum_ratio += l[4];
       st.max_overlap_ratio = std::max(st.max_overlap_ratio, l[5]);
-      st.lubricated += std::size_t(l[6]);
     }
     st.mean_overlap_ratio = st.contacts ? sum_ratio / double(st.contacts) : 0.0;
+    st.lubricated = lub ? lubricated_count_ : 0;
     loads_ = wl;
     stats_ = st;
     time_ += dt;
@@ -543,7 +548,7 @@ void Engine::run(std::size_t steps) {
   }
 }
 
-void Engine::solve_lubrication(double* load) {
+void Engine::solve_lubrication() {
   // The FAM damping time m/c falls to ~1e-8 s ≪ dt, so the drag is integrated implicitly:
   //   (M/dt + Σ_p J_pᵀ C_p J_p) u = (M/dt) u*,
   // u = (v, ω) of every body, u* the velocities after the contact kick, J_p the relative
@@ -552,7 +557,7 @@ void Engine::solve_lubrication(double* load) {
   // most the arrest of the relative motion when c dt ≫ m*, so no cap on c is needed.
   // The coefficients depend on the gaps only (mean-field shear rate) or are frozen at u*,
   // so the system is linear and SPD: Jacobi-preconditioned conjugate gradients, warm
-  // started at u*, to a relative residual of 1e-3 (at most 60 iterations). Serial, hence
+  // started at u*, to a relative residual `lubrication_tolerance`. Serial, hence
   // deterministic.
   const auto& law = cfg_.lubrication;
   const double dt = cfg_.dt;
@@ -561,7 +566,7 @@ void Engine::solve_lubrication(double* load) {
   struct Active {
     std::uint32_t A, B;
     V3 n, ca, cb;
-    double cn, ct;
+    double cn, ct, cr;
   };
   thread_local std::vector<Active> act;
   act.clear();
@@ -592,9 +597,13 @@ void Engine::solve_lubrication(double* load) {
     const double cn = std::isfinite(mob.inv_cn) ? (mob.inv_cn > 1.0 / cmax ? 1.0 / mob.inv_cn : cmax) : 0.0;
     const double ct = std::isfinite(mob.inv_ct) ? (mob.inv_ct > 1.0 / cmax ? 1.0 / mob.inv_ct : cmax) : 0.0;
     if (cn == 0 && ct == 0) continue;
-    act.push_back({std::uint32_t(A), std::uint32_t(B), n, ca, cb, cn, ct});
+    // Relative rotation shears the FAM bridge too (not in Eqs 3.17–3.18, which act at
+    // one point): a film of radius a, a² = 2 R_eff h, resists with torque c_t a² Δω.
+    const double heff = std::max(gap, 2.0 * law.roughness);
+    const double cr = law.rolling ? ct * 2.0 * (ra * rb / (ra + rb)) * heff : 0.0;
+    act.push_back({std::uint32_t(A), std::uint32_t(B), n, ca, cb, cn, ct, cr});
   }
-  load[6] += double(act.size());
+  lubricated_count_ = act.size();
   if (act.empty()) return;
   const std::size_t nb = bodies(), nd = 6 * nb;
   thread_local std::vector<double> x, r, z, pv, ap, diag, b;
@@ -623,7 +632,8 @@ void Engine::solve_lubrication(double* load) {
       const V3 vr = vb - va;
       const double vn = dot(vr, q.n);
       const V3 f = (q.cn * vn) * q.n + q.ct * (vr - vn * q.n);  // C vr, drag on B is −f
-      const V3 tb = cross(q.cb, f), ta = cross(q.ca, f);
+      const V3 dw = q.cr * (V3{ub[3], ub[4], ub[5]} - V3{ua[3], ua[4], ua[5]});  // rolling/twisting
+      const V3 tb = cross(q.cb, f) + dw, ta = cross(q.ca, f) + dw;
       double* oa = &out[6 * q.A];
       double* ob = &out[6 * q.B];
       oa[0] -= f.x; oa[1] -= f.y; oa[2] -= f.z; oa[3] -= ta.x; oa[4] -= ta.y; oa[5] -= ta.z;
@@ -641,7 +651,7 @@ void Engine::solve_lubrication(double* load) {
     for (std::uint32_t body : {q.A, q.B}) {
       const V3 arm = body == q.A ? q.ca : q.cb;
       for (int k = 0; k < 3; ++k) diag[6 * body + k] += c;
-      const double rot = q.ct * dot(arm, arm) + (q.cn - q.ct > 0 ? (q.cn - q.ct) * dot(cross(arm, q.n), cross(arm, q.n)) : 0.0);
+      const double rot = q.cr + q.ct * dot(arm, arm) + (q.cn - q.ct > 0 ? (q.cn - q.ct) * dot(cross(arm, q.n), cross(arm, q.n)) : 0.0);
       for (int k = 0; k < 3; ++k) diag[6 * body + 3 + k] += rot;
     }
   }
@@ -665,9 +675,9 @@ void Engine::solve_lubrication(double* load) {
     rz += r[k] * z[k];
     r0 += r[k] * r[k];
   }
-  const double tol2 = 1e-6 * r0;  // relative residual 1e-3
+  const double tol2 = cfg_.lubrication_tolerance * cfg_.lubrication_tolerance * r0;
   int it = 0;
-  for (double rr = r0; it < 60 && rr > tol2 && rr > 0; ++it) {
+  for (double rr = r0; it < cfg_.lubrication_max_iterations && rr > tol2 && rr > 0; ++it) {
     apply(pv, ap);
     double pap = 0;
     for (std::size_t k = 0; k < nd; ++k) pap += pv[k] * ap[k];

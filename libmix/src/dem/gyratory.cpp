@@ -302,7 +302,8 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   double plate_mass = 0;
   for (std::size_t b = 0; b < eng.bodies(); ++b) plate_mass += eng.mass(b);
   const double area = pi * rc * rc;
-  const double c_plate = 2.0 * plate_mass * 20.0 / t_gyr;  // relaxation in ~t_gyr/20
+  // light viscous relaxation (time ~ t_gyr/2): its share c·v of the load stays < 1 %
+  const double c_plate = 4.0 * plate_mass / t_gyr;
   double v_plate = 0;
   const double t_ramp = 0.25 * t_gyr, t_hold = 0.25 * t_gyr, t_tilt = 0.5 * t_gyr;
   const double t0 = eng.time();
@@ -376,6 +377,7 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   res.mean_overlap_ratio = ov_cnt ? ov_sum / double(ov_cnt) : 0.0;
   res.max_overlap_ratio = ov_max;
   res.steps = eng.steps_done();
+  res.lubrication_iterations = double(eng.lubrication_iterations()) / double(std::max<std::size_t>(1, res.steps - res.settle_steps));
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return res;
 }

@@ -37,6 +37,8 @@ struct EngineConfig {
   double dt = 1e-6;                    // s
   double skin = 0;                     // Verlet skin (m); 0 = 0.3 × smallest radius
   int threads = 1;
+  double lubrication_tolerance = 1e-2;   // CG relative residual of the implicit solve
+  int lubrication_max_iterations = 40;
 };
 
 // Loads the particles exert on the walls during the last step (N); plates: along −z
@@ -120,13 +122,13 @@ class Engine {
   void update_sphere_positions(std::size_t s0, std::size_t s1);
   void partition_pairs();
   void update_omega(std::size_t b);
-  void solve_lubrication(double* load);
+  void solve_lubrication();
 
   EngineConfig cfg_;
   Mould mould_;
   double damping_c_ = 0;
   double time_ = 0;
-  std::size_t steps_ = 0, rebuilds_ = 0, cg_iterations_ = 0;
+  std::size_t steps_ = 0, rebuilds_ = 0, cg_iterations_ = 0, lubricated_count_ = 0;
   bool need_rebuild_ = true;
 
   // bodies (structure of arrays)

@@ -43,7 +43,7 @@ struct GyratorySettings {
   LubricationModel lubrication = LubricationModel::fam;
   double fam_scale = 1.0;         // calibration multiplier on the FAM stresses
   double roughness_fraction = 0.05;  // roughness t as a fraction of the coating thickness
-  double time_compression = 200;  // k: a 2 s gyration lasts 2/k s; η_f ÷ k keeps Iv
+  double time_compression = 400;  // k: a 2 s gyration lasts 2/k s; η_f ÷ k keeps Iv
   double stiffness_reduction = 100;  // E ÷ this
   double dt_fraction = 0.2;       // dt = fraction × Rayleigh time of the smallest particle
   double pressure_kPa = 600;
@@ -74,6 +74,7 @@ struct GyratoryResult {
   double inertial_number = 0, viscous_number = 0, mean_overlap_ratio = 0, max_overlap_ratio = 0;
   double gyration_time_s = 0;           // simulated duration of one gyration
   std::size_t steps = 0, settle_steps = 0;
+  double lubrication_iterations = 0;    // mean conjugate-gradient iterations per step
   double wall_seconds = 0;
 };
 

@@ -52,6 +52,9 @@ struct LubricationLaw {
   // as the specimen's (mean field: the gyratory shear rate θ·2π/T_gyr), together with
   // the confining pressure as the local pressure. 0 = use the gap's own |v_rel|/h.
   double shear_rate = 0;
+  // Resist relative rotation of a bonded pair by the bridge's shear (an addition to the
+  // report's point forces; without it loose bonded packings collapse by rolling).
+  bool rolling = true;
   double rho_s = 2650;          // particle density for I (kg/m³)
   FamRheology rheology;
 };

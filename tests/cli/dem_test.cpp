@@ -1,0 +1,60 @@
+// mixtool dem end to end: a tiny prediction on the shipped datasets, and bad inputs.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_run.hpp"
+
+namespace {
+std::vector<std::string> base() {
+  return {"dem", "predict", "--gradation", "datasets/sp5_gradations.csv", "--blend", "rep_sp5", "--pb", "5.7",
+          "--gsb", "2.72", "--gb", "1.03", "--gmm", "2.504"};
+}
+}  // namespace
+
+TEST_CASE("dem predict runs end to end and reports the RMSE against Table 5.10", "[cli][dem]") {
+  auto args = base();
+  for (const char* a : {"--gyrations", "2", "--particles", "60", "--replicates", "1", "--threads", "1", "--shape", "sphere",
+                        "--measured", "datasets/compaction_rep_sp5.csv", "--format", "json"})
+    args.push_back(a);
+  const auto r = run_mixtool(args);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["curve"].size() == 2);
+  CHECK(j["curve"][0]["gyration"] == 1);
+  // measured mean of Rep. SP5-1/-2 at N = 1 (Table 5.10): (80.1 + 81.1)/2
+  CHECK(j["curve"][0]["measured_percent_gmm"].get<double>() == Approx(80.6).epsilon(1e-9));
+  const double g1 = j["curve"][0]["percent_gmm_mean"].get<double>();
+  CHECK(g1 > 50.0);
+  CHECK(g1 < 100.0);
+  CHECK(j["rmse_percent_gmm"].get<double>() >= 0.0);
+  CHECK(j["diagnostics"]["particles"] == 60);
+}
+
+TEST_CASE("dem predict rejects bad inputs with exit code 2", "[cli][dem]") {
+  auto a = base();
+  a.push_back("--shape");
+  a.push_back("cube");
+  auto r = run_mixtool(a);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--shape") != std::string::npos);
+
+  auto b = base();
+  b[3] = "datasets/sp5_gradations.csv";
+  b.erase(b.begin() + 4, b.begin() + 6);  // no --blend with two blends in the file
+  r = run_mixtool(b);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--blend") != std::string::npos);
+
+  auto c = base();
+  c[c.size() - 1] = "9.0";  // Gmm
+  r = run_mixtool(c);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--gmm") != std::string::npos);
+
+  auto d = base();
+  for (const char* x : {"--measured-model", "datasets/compaction_model_params.csv", "--curve", "Cat9:N1"}) d.push_back(x);
+  r = run_mixtool(d);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("Cat3:N50") != std::string::npos);
+}

@@ -1,0 +1,157 @@
+// Gyratory compaction driver: packing of a settled deposit, servo pressure, %Gmm
+// bookkeeping, determinism, Eq 4.4 and input errors. Small specimens keep this fast.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <array>
+#include <random>
+#include <vector>
+
+#include "mix/dem/engine.hpp"
+#include "mix/dem/gyratory.hpp"
+#include "mix/error.hpp"
+
+using namespace mix::dem;
+constexpr double pi = std::numbers::pi;
+
+namespace {
+MixDesign indiana_n50() {  // Table 5.3 gradation, Table 4.1 Cat 3 N50 volumetrics
+  MixDesign mix;
+  mix.gradation.sieve_mm = {12.5, 9.5, 6.3, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075};
+  mix.gradation.percent_passing = {100.0, 95.6, 71.7, 60.1, 38.1, 24.6, 16.1, 9.5, 5.3, 4.0};
+  mix.pb_pct = 6.0;
+  mix.gsb = 2.692;
+  mix.gb = 1.03;
+  mix.gmm = 2.537;
+  return mix;
+}
+GyratorySettings small(int gyrations) {
+  GyratorySettings s;
+  s.particles = 80;
+  s.gyrations = gyrations;
+  s.shape = Shape::sphere;
+  s.threads = 1;
+  return s;
+}
+}  // namespace
+
+TEST_CASE("Eq 4.4 with Table 4.2 Cat3:N50 reaches about 95 % at N = 50 (Section 4.6.1)", "[dem][gyratory]") {
+  const double phi50 = compaction_model_phi(0.7585, 4.571, 42.06, 50);
+  CHECK(phi50 == Approx(1 - 0.2415 / (1 + 4.571 * std::log(1 + 50 / 42.06))).epsilon(1e-12));
+  CHECK(phi50 == Approx(0.95).margin(0.005));
+  CHECK(compaction_model_phi(0.7585, 4.571, 42.06, 0) == Approx(0.7585).epsilon(1e-12));
+}
+
+TEST_CASE("gravity-settled monodisperse frictionless spheres pack at 0.62-0.64", "[dem][gyratory]") {
+  Material m;
+  m.youngs = 29e9 / 100;
+  m.friction = 0.0;
+  m.wall_friction = 0.0;
+  m.restitution = 0.2;
+  const double r = 1e-3, rc = 10e-3;
+  EngineConfig cfg;
+  cfg.material = m;
+  cfg.gravity = {0, 0, -245.0};  // 25 g: faster deposit, overlaps stay below 0.1 % of d
+  cfg.dt = 0.2 * rayleigh_time(r, m);
+  cfg.lubrication.model = LubricationModel::none;
+  cfg.threads = 2;
+  Engine eng(cfg);
+  eng.mould().radius = rc;
+  // random (not lattice) loose deposit: random sequential addition at φ ≈ 0.25, so that
+  // the settled bed is amorphous (a lattice start would crystallise towards 0.74)
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ur(0, 1);
+  const std::size_t n = 1100;
+  const double height = n * 4.0 / 3.0 * pi * r * r * r / (0.25 * pi * rc * rc);
+  std::vector<std::array<double, 3>> pos;
+  while (pos.size() < n) {
+    const double rr = (rc - r) * std::sqrt(ur(rng)), th = 2 * pi * ur(rng);
+    const std::array<double, 3> p{rr * std::cos(th), rr * std::sin(th), r + (height - 2 * r) * ur(rng)};
+    bool ok = true;
+    for (const auto& q : pos)
+      if ((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]) < 4.2 * r * r) {
+        ok = false;
+        break;
+      }
+    if (ok) pos.push_back(p);
+  }
+  for (const auto& p : pos) eng.add_sphere(p, r);
+  double vmax = 1;
+  for (int k = 0; k < 300 && (k < 10 || vmax > 0.01 * std::sqrt(245.0 * 2 * r)); ++k) {
+    eng.run(500);
+    vmax = 0;
+    for (std::size_t b = 0; b < eng.bodies(); ++b) {
+      const auto v = eng.velocity(b);
+      vmax = std::max(vmax, std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
+    }
+  }
+  REQUIRE(vmax < 0.01 * std::sqrt(245.0 * 2 * r));
+  double top = 0;
+  for (std::size_t s = 0; s < eng.spheres(); ++s) top = std::max(top, eng.sphere_position(s)[2]);
+  // bulk region away from the wall, floor and free surface (3 diameters)
+  const double rin = rc - 6 * r, z0 = 6 * r, z1 = top - 6 * r;
+  REQUIRE(z1 > z0 + 4 * r);
+  std::size_t inside = 0, total = 200000;
+  for (std::size_t i = 0; i < total; ++i) {
+    const double rr = rin * std::sqrt(ur(rng)), th = 2 * pi * ur(rng), z = z0 + (z1 - z0) * ur(rng);
+    const double x = rr * std::cos(th), y = rr * std::sin(th);
+    for (std::size_t s = 0; s < eng.spheres(); ++s) {
+      const auto p = eng.sphere_position(s);
+      if ((p[0] - x) * (p[0] - x) + (p[1] - y) * (p[1] - y) + (p[2] - z) * (p[2] - z) < r * r) {
+        ++inside;
+        break;
+      }
+    }
+  }
+  const double phi = double(inside) / double(total);
+  INFO("bulk packing fraction " << phi << " after " << eng.steps_done() << " steps");
+  CHECK(phi >= 0.62);
+  CHECK(phi <= 0.64);
+}
+
+TEST_CASE("servo holds 600 kPa within 2 % over a gyration", "[dem][gyratory]") {
+  auto s = small(2);
+  const auto r = simulate_gyratory(indiana_n50(), s);
+  REQUIRE(r.gyration.size() == 2);
+  for (double p : r.pressure_kPa) CHECK(p == Approx(600.0).epsilon(0.02));
+  // %Gmm bookkeeping: settled loose < loaded < after gyrating, all below 100
+  CHECK(r.loose_percent_gmm < r.initial_percent_gmm);
+  CHECK(r.initial_percent_gmm < r.percent_gmm[0]);
+  CHECK(r.percent_gmm[0] <= r.percent_gmm[1] + 0.05);
+  // Eq 4.6 from the reported height: (V_ca + V_FAM) / (A0 h) with the mould diameter
+  CHECK(r.particles == 80);
+  CHECK(r.inertial_number < 1e-2);
+  CHECK(r.mean_overlap_ratio < 0.03);
+}
+
+TEST_CASE("same seed and thread count give the same curve; seeds differ", "[dem][gyratory]") {
+  auto s = small(1);
+  s.threads = 2;
+  s.shape = Shape::composite;
+  const auto a = simulate_gyratory(indiana_n50(), s);
+  const auto b = simulate_gyratory(indiana_n50(), s);
+  REQUIRE(a.percent_gmm.size() == 1);
+  CHECK(a.percent_gmm[0] == b.percent_gmm[0]);  // bitwise
+  CHECK(a.initial_percent_gmm == b.initial_percent_gmm);
+  s.seed = 2;
+  const auto c = simulate_gyratory(indiana_n50(), s);
+  CHECK(c.percent_gmm[0] != a.percent_gmm[0]);
+}
+
+TEST_CASE("bad inputs are rejected with a message", "[dem][gyratory]") {
+  auto mix = indiana_n50();
+  auto s = small(1);
+  s.gyrations = 0;
+  CHECK_THROWS_AS(simulate_gyratory(mix, s), mix::InputError);
+  s = small(1);
+  s.particles = 5;
+  CHECK_THROWS_WITH(simulate_gyratory(mix, s), Catch::Contains("particles"));
+  mix.pb_pct = 30;
+  CHECK_THROWS_WITH(simulate_gyratory(mix, small(1)), Catch::Contains("--pb"));
+}
+
+TEST_CASE("curve RMSE over common gyrations", "[dem][gyratory]") {
+  CHECK(curve_rmse({1, 2, 3}, {80, 82, 84}, {1, 3, 5}, {81, 83, 90}) == Approx(1.0).epsilon(1e-12));
+  CHECK_THROWS(curve_rmse({1}, {80}, {2}, {81}));
+}

@@ -1,0 +1,450 @@
+// mixtool dem: the embedded DEM engine — predict the gyratory compaction curve of a
+// candidate gradation (report Chapters 3–4) and calibrate its parameters on one curve.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include "cli_common.hpp"
+#include "mix/dem/gyratory.hpp"
+#include "mix/error.hpp"
+
+namespace mixtool {
+namespace {
+
+using mix::io::Cell;
+namespace dem = mix::dem;
+
+struct DemOptions {
+  InputOptions in;
+  OutputOptions out;
+  std::string gradation, blend;
+  double pb = 0, gsb = 0, gb = 0, gmm = 0, cut_mm = 2.36;
+  int gyrations = 100;
+  std::size_t particles = 1000;
+  double diameter_mm = 0;
+  std::string shape = "composite";
+  double shape_ratio = 0.5;
+  double viscosity_cp = 250;
+  std::string lubrication = "fam";
+  double fam_scale = 1.0, friction = 0.1, wall_friction = 0.1, restitution = 0.2;
+  double time_compression = 400, stiffness_reduction = 100, dt_fraction = 0.2;
+  std::uint64_t seed = 1;
+  int replicates = 3;
+  int threads = 2;
+  std::string vtk;
+  std::string measured, measured_model, curve;
+  // calibrate
+  std::string fit = "fam_scale,friction";
+  int max_evaluations = 12;
+};
+
+dem::Gradation load_gradation(const DemOptions& o) {
+  const auto t = load_table(o.gradation, o.in);
+  const auto& sieve = mix::io::numeric_column(t, "sieve_mm");
+  const auto& pass = mix::io::numeric_column(t, "percent_passing");
+  std::vector<std::size_t> rows;
+  if (auto bc = t.find("blend")) {
+    const auto& col = t.columns[*bc];
+    std::vector<std::string> names;
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      const auto name = col.text(r);
+      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+    }
+    std::string pick = o.blend;
+    if (pick.empty()) {
+      if (names.size() > 1)
+        throw mix::InputError(fmt::format("{}: several blends ({}); choose one with --blend", t.source, fmt::join(names, ", ")));
+      pick = names.front();
+    }
+    for (std::size_t r = 0; r < t.rows(); ++r)
+      if (col.text(r) == pick) rows.push_back(r);
+    if (rows.empty())
+      throw mix::InputError(fmt::format("{}: no blend '{}' (have {})", t.source, pick, fmt::join(names, ", ")));
+  } else {
+    if (!o.blend.empty()) throw mix::InputError(fmt::format("{}: --blend given but the file has no 'blend' column", t.source));
+    for (std::size_t r = 0; r < t.rows(); ++r) rows.push_back(r);
+  }
+  dem::Gradation g;
+  for (std::size_t r : rows) {
+    if (sieve.is_missing(r) || pass.is_missing(r))
+      throw mix::InputError(fmt::format("{}: missing sieve or percent passing", t.where(r, sieve.index)));
+    g.sieve_mm.push_back(sieve.value(r));
+    g.percent_passing.push_back(pass.value(r));
+  }
+  return g;
+}
+
+struct Measured {
+  std::vector<int> n;
+  std::vector<double> percent_gmm;
+  std::string label;
+};
+
+// gyration,percent_gmm[,specimen] (specimens averaged per gyration), or Eq 4.4 parameters
+// (curve,phi_0,b,tau_0) with --curve NAME evaluated at N = 1..gyrations.
+Measured load_measured(const DemOptions& o, int gyrations) {
+  Measured m;
+  if (!o.measured.empty()) {
+    const auto t = load_table(o.measured, o.in);
+    const auto& g = mix::io::numeric_column(t, "gyration");
+    const auto& p = mix::io::numeric_column(t, "percent_gmm");
+    std::map<int, std::pair<double, int>> acc;
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      if (g.is_missing(r) || p.is_missing(r)) throw mix::InputError(fmt::format("{}: missing value", t.where(r, p.index)));
+      auto& a = acc[int(std::lround(g.value(r)))];
+      a.first += p.value(r);
+      a.second += 1;
+    }
+    for (const auto& [n, a] : acc) {
+      m.n.push_back(n);
+      m.percent_gmm.push_back(a.first / a.second);
+    }
+    m.label = t.source;
+  } else if (!o.measured_model.empty()) {
+    const auto t = load_table(o.measured_model, o.in);
+    const auto& name = t.column("curve");
+    const auto& phi0 = mix::io::numeric_column(t, "phi_0");
+    const auto& b = mix::io::numeric_column(t, "b");
+    const auto& tau = mix::io::numeric_column(t, "tau_0");
+    std::vector<std::string> names;
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      names.push_back(name.text(r));
+      if (name.text(r) != o.curve) continue;
+      for (int n = 1; n <= gyrations; ++n) {
+        m.n.push_back(n);
+        m.percent_gmm.push_back(100.0 * dem::compaction_model_phi(phi0.value(r), b.value(r), tau.value(r), n));
+      }
+      m.label = fmt::format("{} {} (Eq 4.4)", t.source, o.curve);
+    }
+    if (m.n.empty())
+      throw mix::InputError(fmt::format("{}: no curve '{}' (use --curve with one of: {})", t.source, o.curve, fmt::join(names, ", ")));
+  }
+  return m;
+}
+
+dem::GyratorySettings settings_from(const DemOptions& o) {
+  dem::GyratorySettings s;
+  s.gyrations = o.gyrations;
+  s.particles = o.particles;
+  s.diameter_mm = o.diameter_mm;
+  if (o.shape == "sphere") s.shape = dem::Shape::sphere;
+  else if (o.shape == "composite") s.shape = dem::Shape::composite;
+  else throw mix::InputError(fmt::format("--shape '{}': use sphere or composite", o.shape));
+  if (o.lubrication == "fam") s.lubrication = dem::LubricationModel::fam;
+  else if (o.lubrication == "newtonian") s.lubrication = dem::LubricationModel::newtonian;
+  else if (o.lubrication == "none") s.lubrication = dem::LubricationModel::none;
+  else throw mix::InputError(fmt::format("--lubrication '{}': use fam, newtonian or none", o.lubrication));
+  s.shape_ratio = o.shape_ratio;
+  s.viscosity_cP = o.viscosity_cp;
+  s.fam_scale = o.fam_scale;
+  if (!(o.fam_scale > 0)) throw mix::InputError("--fam-scale must be positive");
+  if (!(o.friction >= 0 && o.friction <= 2)) throw mix::InputError("--friction must be in [0, 2]");
+  s.material.friction = o.friction;
+  s.material.wall_friction = o.wall_friction;
+  s.material.restitution = o.restitution;
+  s.time_compression = o.time_compression;
+  s.stiffness_reduction = o.stiffness_reduction;
+  s.dt_fraction = o.dt_fraction;
+  s.seed = o.seed;
+  if (o.threads < 1 || o.threads > 64) throw mix::InputError("--threads must be 1..64");
+  s.threads = o.threads;
+  if (o.particles < 20 && o.diameter_mm <= 0) throw mix::InputError("--particles must be at least 20");
+  return s;
+}
+
+dem::MixDesign mix_from(const DemOptions& o) {
+  dem::MixDesign mix;
+  mix.gradation = load_gradation(o);
+  mix.pb_pct = o.pb;
+  mix.gsb = o.gsb;
+  mix.gb = o.gb;
+  mix.gmm = o.gmm;
+  mix.coarse_cut_mm = o.cut_mm;
+  dem::mix_volumes(mix);  // validates
+  return mix;
+}
+
+// Progress with ETA on stderr (terminals only).
+std::function<void(double, const std::string&)> progress_printer() {
+  if (!stderr_is_tty()) return {};
+  auto t0 = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+  return [t0](double f, const std::string& phase) {
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - *t0).count();
+    const double eta = f > 0.01 ? el * (1 - f) / f : 0;
+    std::cerr << fmt::format("\rmixtool dem: {:5.1f} % ({}), {:.0f} s elapsed, ETA {:.0f} s   ", 100 * std::min(f, 1.0), phase, el, eta)
+              << std::flush;
+  };
+}
+
+// ParaView snapshot: one VTP (PolyData) file of sphere centres with radius and body id.
+void write_vtp(const std::filesystem::path& path, const dem::Engine& e) {
+  std::ofstream f(path);
+  if (!f) throw mix::IoError(fmt::format("{}: cannot write VTK snapshot", path.string()));
+  const std::size_t n = e.spheres();
+  f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n";
+  f << fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\">\n<Points>\n", n, n);
+  f << "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (std::size_t s = 0; s < n; ++s) {
+    const auto p = e.sphere_position(s);
+    f << fmt::format("{:.6e} {:.6e} {:.6e}\n", p[0], p[1], p[2]);
+  }
+  f << "</DataArray>\n</Points>\n<PointData Scalars=\"radius\">\n<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n";
+  for (std::size_t s = 0; s < n; ++s) f << fmt::format("{:.6e}\n", e.sphere_radius(s));
+  f << "</DataArray>\n<DataArray type=\"Int64\" Name=\"particle\" format=\"ascii\">\n";
+  for (std::size_t s = 0; s < n; ++s) f << e.body_id(e.sphere_body(s)) << "\n";
+  f << "</DataArray>\n</PointData>\n<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (std::size_t s = 0; s < n; ++s) f << s << "\n";
+  f << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t s = 0; s < n; ++s) f << s + 1 << "\n";
+  f << "</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+}
+
+void add_diagnostics(mix::io::Document& doc, const dem::GyratoryResult& r, const dem::GyratorySettings& s) {
+  doc.preamble.push_back(fmt::format(
+      "specimen: {} {} particles ({} spheres) retained on {} mm, mould D = {:.1f} mm ({:.1f} d_max, d_max = {:.2f} mm), "
+      "mean d = {:.2f} mm, FAM coating t_c = {:.3f} mm (Eq 4.5, V_ca/V_FAM = {:.3f})",
+      r.particles, s.shape == dem::Shape::composite ? "composite" : "spherical", r.spheres, 2.36, r.diameter_mm,
+      r.diameter_mm / r.d_max_mm, r.d_max_mm, r.d_mean_mm, r.coating_mm, r.phi_vol));
+  doc.preamble.push_back(fmt::format(
+      "numerics: dt = {:.3g} s = {} t_R (t_R = {:.3g} s, E/{:g}), time compression k = {:g} (one gyration = {:.3g} s), "
+      "{} steps ({} settling)",
+      r.dt_s, s.dt_fraction, r.rayleigh_time_s, s.stiffness_reduction, s.time_compression, r.gyration_time_s, r.steps,
+      r.settle_steps));
+  doc.preamble.push_back(fmt::format(
+      "quasi-static check: inertial number I = {:.2e}, viscous number Iv = {:.2e}, mean overlap = {:.2f} % of d "
+      "(max {:.1f} %), {:.1f} CG iterations/step",
+      r.inertial_number, r.viscous_number, 100 * r.mean_overlap_ratio, 100 * r.max_overlap_ratio, r.lubrication_iterations));
+}
+
+void run_predict(const DemOptions& o) {
+  const auto mix = mix_from(o);
+  auto s = settings_from(o);
+  const Measured meas = load_measured(o, o.gyrations);
+  s.progress = progress_printer();
+  int rep_index = 0;
+  if (!o.vtk.empty()) {
+    std::filesystem::create_directories(o.vtk);
+    s.snapshot = [&](int gyr, const dem::Engine& e) {
+      write_vtp(std::filesystem::path(o.vtk) / fmt::format("specimen{}_N{:03d}.vtp", rep_index, gyr), e);
+    };
+  }
+  dem::ReplicateSummary rs;
+  for (int r = 0; r < o.replicates; ++r) {
+    rep_index = r + 1;
+    auto one = s;
+    one.seed = s.seed + std::uint64_t(r);
+    if (s.progress)
+      one.progress = [&, r](double f, const std::string& ph) { s.progress((r + std::min(f, 1.0)) / o.replicates, ph); };
+    rs.runs.push_back(dem::simulate_gyratory(mix, one));
+  }
+  if (s.progress) std::cerr << "\n";
+  {  // summary over replicates
+    const auto& first = rs.runs.front();
+    rs.gyration = first.gyration;
+    for (std::size_t i = 0; i < rs.gyration.size(); ++i) {
+      double sum = 0, sq = 0, lo = 1e300, hi = -1e300;
+      for (const auto& run : rs.runs) {
+        sum += run.percent_gmm[i];
+        lo = std::min(lo, run.percent_gmm[i]);
+        hi = std::max(hi, run.percent_gmm[i]);
+      }
+      const double mean = sum / rs.runs.size();
+      for (const auto& run : rs.runs) sq += (run.percent_gmm[i] - mean) * (run.percent_gmm[i] - mean);
+      rs.mean.push_back(mean);
+      rs.stdev.push_back(rs.runs.size() > 1 ? std::sqrt(sq / (rs.runs.size() - 1)) : 0.0);
+      rs.min.push_back(lo);
+      rs.max.push_back(hi);
+    }
+  }
+  double wall = 0, init = 0, loose = 0;
+  for (const auto& run : rs.runs) {
+    wall += run.wall_seconds;
+    init += run.initial_percent_gmm / rs.runs.size();
+    loose += run.loose_percent_gmm / rs.runs.size();
+  }
+
+  mix::io::Document doc;
+  doc.preamble.push_back(fmt::format("mixtool dem predict: {} (Pb {} %, Gsb {}, Gb {}, Gmm {}), {} replicate(s), seeds {}..{}",
+                                     o.gradation, o.pb, o.gsb, o.gb, o.gmm, o.replicates, o.seed, o.seed + o.replicates - 1));
+  add_diagnostics(doc, rs.runs.front(), s);
+  doc.preamble.push_back(fmt::format("loose (settled, coated) {:.2f} %Gmm; under {:g} kPa before gyrating (N = 0) {:.2f} %Gmm; "
+                                     "wall time {:.1f} s",
+                                     loose, 600.0, init, wall));
+  mix::io::TextTable t;
+  t.title = "Predicted gyratory compaction curve (%Gmm = 100 φ_vf, Eq 4.6)";
+  t.id = "dem_curve";
+  t.header = {"Gyration N", "%Gmm mean", "%Gmm SD", "%Gmm min", "%Gmm max", "Height mm", "Pressure kPa"};
+  std::map<int, double> mmap;
+  for (std::size_t i = 0; i < meas.n.size(); ++i) mmap[meas.n[i]] = meas.percent_gmm[i];
+  if (!meas.n.empty()) {
+    t.header.push_back("Measured %Gmm");
+    t.header.push_back("Difference %Gmm");
+  }
+  nlohmann::json jc = nlohmann::json::array();
+  for (std::size_t i = 0; i < rs.gyration.size(); ++i) {
+    double h = 0, p = 0;
+    for (const auto& run : rs.runs) {
+      h += run.height_mm[i] / rs.runs.size();
+      p += run.pressure_kPa[i] / rs.runs.size();
+    }
+    std::vector<Cell> row{Cell::integer(rs.gyration[i]), Cell::fixed(rs.mean[i], 2), Cell::fixed(rs.stdev[i], 2),
+                          Cell::fixed(rs.min[i], 2), Cell::fixed(rs.max[i], 2), Cell::fixed(h, 2), Cell::fixed(p, 1)};
+    nlohmann::json jr{{"gyration", rs.gyration[i]}, {"percent_gmm_mean", mix::io::json_number(rs.mean[i])},
+                      {"percent_gmm_sd", mix::io::json_number(rs.stdev[i])}, {"percent_gmm_min", rs.min[i]},
+                      {"percent_gmm_max", rs.max[i]}, {"height_mm", h}, {"pressure_kPa", p}};
+    if (!meas.n.empty()) {
+      auto it = mmap.find(rs.gyration[i]);
+      if (it != mmap.end()) {
+        row.push_back(Cell::fixed(it->second, 2));
+        row.push_back(Cell::fixed(rs.mean[i] - it->second, 2));
+        jr["measured_percent_gmm"] = it->second;
+      } else {
+        row.push_back(Cell::blank());
+        row.push_back(Cell::blank());
+      }
+    }
+    t.rows.push_back(row);
+    jc.push_back(jr);
+  }
+  doc.json["curve"] = jc;
+  doc.json["initial_percent_gmm"] = init;
+  doc.json["loose_percent_gmm"] = loose;
+  const auto& f = rs.runs.front();
+  doc.json["diagnostics"] = {{"particles", f.particles}, {"spheres", f.spheres}, {"diameter_mm", f.diameter_mm},
+                             {"d_max_mm", f.d_max_mm}, {"coating_mm", f.coating_mm}, {"dt_s", f.dt_s},
+                             {"rayleigh_time_s", f.rayleigh_time_s}, {"inertial_number", f.inertial_number},
+                             {"viscous_number", f.viscous_number}, {"mean_overlap_ratio", f.mean_overlap_ratio},
+                             {"steps", f.steps}, {"wall_seconds", wall}, {"replicates", o.replicates}, {"seed", o.seed}};
+  if (!meas.n.empty()) {
+    const double rmse = dem::curve_rmse(rs.gyration, rs.mean, meas.n, meas.percent_gmm);
+    doc.json["measured"] = meas.label;
+    doc.json["rmse_percent_gmm"] = rmse;
+    t.notes.push_back(fmt::format("RMSE against {} over the common gyrations: {:.2f} %Gmm", meas.label, rmse));
+  }
+  doc.tables.push_back(t);
+  emit(doc, o.out);
+}
+
+void run_calibrate(const DemOptions& o) {
+  const auto mix = mix_from(o);
+  auto s = settings_from(o);
+  const Measured meas = load_measured(o, o.gyrations);
+  if (meas.n.empty()) throw mix::InputError("dem calibrate needs a measured curve: --measured FILE or --measured-model FILE --curve NAME");
+  dem::CalibrationSettings cs;
+  cs.fit_fam_scale = cs.fit_friction = cs.fit_shape_ratio = false;
+  for (const auto& p : split_list(o.fit)) {
+    if (p == "fam_scale") cs.fit_fam_scale = true;
+    else if (p == "friction") cs.fit_friction = true;
+    else if (p == "shape_ratio") cs.fit_shape_ratio = true;
+    else throw mix::InputError(fmt::format("--fit '{}': choose among fam_scale, friction, shape_ratio", p));
+  }
+  cs.max_evaluations = o.max_evaluations;
+  cs.replicates = o.replicates;
+  cs.on_evaluation = [](int k, double rmse, const std::vector<double>& row) {
+    std::cerr << fmt::format("mixtool dem calibrate: evaluation {}: fam_scale {:.4g}, friction {:.4g}, shape ratio {:.3g} -> RMSE {:.3f} %Gmm\n",
+                             k, row[0], row[1], row[2], rmse);
+  };
+  const auto res = dem::calibrate(mix, s, meas.n, meas.percent_gmm, cs);
+  mix::io::Document doc;
+  doc.preamble.push_back(fmt::format("mixtool dem calibrate: {} against {}, {} evaluations × {} replicate(s), Nelder–Mead",
+                                     o.gradation, meas.label, res.evaluations, o.replicates));
+  mix::io::TextTable best;
+  best.title = "Calibrated parameters";
+  best.header = {"Parameter", "Value"};
+  best.rows.push_back({"fam_scale", Cell::sig(res.fam_scale, 4)});
+  best.rows.push_back({"friction", Cell::sig(res.friction, 4)});
+  best.rows.push_back({"shape_ratio R2/R1", Cell::sig(res.shape_ratio, 4)});
+  best.rows.push_back({"RMSE %Gmm", Cell::fixed(res.rmse, 3)});
+  mix::io::TextTable hist;
+  hist.title = "Evaluations";
+  hist.header = {"Evaluation", "fam_scale", "friction", "shape_ratio", "RMSE %Gmm"};
+  nlohmann::json jh = nlohmann::json::array();
+  for (std::size_t i = 0; i < res.history.size(); ++i) {
+    const auto& h = res.history[i];
+    hist.rows.push_back({Cell::integer(long(i + 1)), Cell::sig(h[0], 4), Cell::sig(h[1], 4), Cell::sig(h[2], 3), Cell::fixed(h[3], 3)});
+    jh.push_back({{"fam_scale", h[0]}, {"friction", h[1]}, {"shape_ratio", h[2]}, {"rmse_percent_gmm", h[3]}});
+  }
+  mix::io::TextTable curve;
+  curve.title = "Best curve";
+  curve.header = {"Gyration N", "%Gmm mean", "Measured %Gmm"};
+  std::map<int, double> mmap;
+  for (std::size_t i = 0; i < meas.n.size(); ++i) mmap[meas.n[i]] = meas.percent_gmm[i];
+  for (std::size_t i = 0; i < res.best.gyration.size(); ++i) {
+    const auto it = mmap.find(res.best.gyration[i]);
+    curve.rows.push_back({Cell::integer(res.best.gyration[i]), Cell::fixed(res.best.mean[i], 2),
+                          it != mmap.end() ? Cell::fixed(it->second, 2) : Cell::blank()});
+  }
+  doc.tables = {best, hist, curve};
+  doc.notes.push_back(fmt::format("Predict another mix with: --fam-scale {:.4g} --friction {:.4g} --shape-ratio {:.4g}",
+                                  res.fam_scale, res.friction, res.shape_ratio));
+  doc.json = {{"fam_scale", res.fam_scale}, {"friction", res.friction}, {"shape_ratio", res.shape_ratio},
+              {"rmse_percent_gmm", res.rmse}, {"evaluations", res.evaluations}, {"history", jh},
+              {"measured", meas.label}};
+  emit(doc, o.out);
+}
+
+void add_common(CLI::App* cmd, DemOptions& o) {
+  add_csv_options(cmd, o.in);
+  add_output_options(cmd, o.out);
+  cmd->add_option("--gradation", o.gradation, "Gradation CSV: sieve_mm, percent_passing [, blend]")->required();
+  cmd->add_option("--blend", o.blend, "Blend to use when the gradation file has a 'blend' column");
+  cmd->add_option("--pb", o.pb, "Binder content, % of total mix")->required();
+  cmd->add_option("--gsb", o.gsb, "Aggregate bulk specific gravity")->required();
+  cmd->add_option("--gb", o.gb, "Binder specific gravity")->required();
+  cmd->add_option("--gmm", o.gmm, "Maximum specific gravity")->required();
+  cmd->add_option("--cut-mm", o.cut_mm, "Sieve separating explicit coarse particles from the FAM, mm")->capture_default_str();
+  cmd->add_option("--gyrations", o.gyrations, "Number of gyrations")->capture_default_str();
+  auto* np = cmd->add_option("--particles", o.particles, "Number of coarse particles (sets the mould diameter)")->capture_default_str();
+  auto* nd = cmd->add_option("--diameter-mm", o.diameter_mm, "Mould diameter, mm (sets the particle count; 150 = full size)");
+  np->excludes(nd);
+  cmd->add_option("--shape", o.shape, "Particle shape: composite (Section 4.3.1) or sphere")->capture_default_str();
+  cmd->add_option("--shape-ratio", o.shape_ratio, "Composite R2/R1 (0.5 gives S = 0.117, Eq 4.1)")->capture_default_str();
+  cmd->add_option("--viscosity-cP", o.viscosity_cp, "Binder viscosity at compaction temperature, cP")->capture_default_str();
+  cmd->add_option("--lubrication", o.lubrication, "Non-contact law: fam (Eqs 3.11-3.18), newtonian (3.3-3.4) or none")
+      ->capture_default_str();
+  cmd->add_option("--fam-scale", o.fam_scale, "Multiplier on the FAM stresses (calibration parameter)")->capture_default_str();
+  cmd->add_option("--friction", o.friction, "Particle-particle friction coefficient")->capture_default_str();
+  cmd->add_option("--wall-friction", o.wall_friction, "Particle-wall friction coefficient")->capture_default_str();
+  cmd->add_option("--restitution", o.restitution, "Coefficient of restitution")->capture_default_str();
+  cmd->add_option("--time-compression", o.time_compression, "Time compression factor k (viscosity divided by k)")
+      ->capture_default_str();
+  cmd->add_option("--stiffness-reduction", o.stiffness_reduction, "Young's modulus divided by this")->capture_default_str();
+  cmd->add_option("--dt-fraction", o.dt_fraction, "Time step as a fraction of the Rayleigh time")->capture_default_str();
+  cmd->add_option("--seed", o.seed, "Random seed of the first specimen")->capture_default_str();
+  cmd->add_option("--replicates", o.replicates, "Random specimens (seeds seed, seed+1, ...)")->capture_default_str();
+  cmd->add_option("--threads", o.threads, "OpenMP threads")->capture_default_str();
+  cmd->add_option("--measured", o.measured, "Measured curve CSV: gyration, percent_gmm [, specimen] (averaged)");
+  cmd->add_option("--measured-model", o.measured_model, "Eq 4.4 parameters CSV: curve, phi_0, b, tau_0 (with --curve)");
+  cmd->add_option("--curve", o.curve, "Curve name in --measured-model, e.g. Cat3:N50");
+}
+
+}  // namespace
+
+void register_dem(CLI::App& app) {
+  auto* dem_cmd = app.add_subcommand("dem", "Discrete element model of gyratory compaction: predict, calibrate");
+  dem_cmd->require_subcommand(1);
+  auto po = std::make_shared<DemOptions>();
+  auto* predict = dem_cmd->add_subcommand("predict", "Predict the gyratory compaction curve %Gmm(N) of a gradation");
+  add_common(predict, *po);
+  predict->add_option("--vtk", po->vtk, "Directory for per-gyration VTP particle snapshots (ParaView)");
+  predict->callback([po] { run_guarded([&] { run_predict(*po); }); });
+
+  auto co = std::make_shared<DemOptions>();
+  co->gyrations = 50;
+  co->particles = 300;
+  co->replicates = 2;
+  auto* cal = dem_cmd->add_subcommand("calibrate", "Fit up to three DEM parameters to one measured compaction curve");
+  add_common(cal, *co);
+  cal->add_option("--fit", co->fit, "Parameters to fit: fam_scale, friction, shape_ratio (comma list)")->capture_default_str();
+  cal->add_option("--max-evaluations", co->max_evaluations, "Budget of DEM evaluations (each = replicates specimens)")
+      ->capture_default_str();
+  cal->callback([co] { run_guarded([&] { run_calibrate(*co); }); });
+}
+
+}  // namespace mixtool
