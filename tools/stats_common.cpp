@@ -46,6 +46,7 @@ std::string names_of(const mix::io::Table& t, const std::vector<std::size_t>& co
 }
 
 void check_group_cells(const mix::io::Table& t, std::size_t group_col, const std::vector<std::size_t>& rows) {
+  if (t.columns[group_col].missing == 0) return;
   for (std::size_t r : rows)
     if (t.columns[group_col].is_missing(r))
       throw mix::InputError(fmt::format("{}: missing group label", t.where(r, group_col)));
@@ -126,12 +127,16 @@ Plan plan_analyses(const StatsOptions& o) {
           a.groups.push_back(g);
         }
       } else {
+        const auto& col = t.columns[resp];
+        const bool complete = col.missing == 0 && !col.bad_row;
         std::vector<std::size_t> rows;
-        {
+        if (complete) {
+          if (col.bad_row) mix::io::numeric_column(t, col.name);
+        } else {
           std::size_t dropped = 0;
-          auto complete = mix::io::complete_rows(t, {resp}, o.in.drop_missing, &dropped);
+          auto ok_rows = mix::io::complete_rows(t, {resp}, o.in.drop_missing, &dropped);
           std::vector<char> ok(t.rows(), 0);
-          for (auto r : complete) ok[r] = 1;
+          for (auto r : ok_rows) ok[r] = 1;
           rows.reserve(s.rows.size());
           for (auto r : s.rows)
             if (ok[r]) rows.push_back(r);
@@ -139,11 +144,11 @@ Plan plan_analyses(const StatsOptions& o) {
             std::cerr << fmt::format("mixtool: {}: column '{}': dropped {} row(s) with missing values\n", t.source,
                                      a.response, dropped);
         }
-        check_group_cells(t, roles.group, rows);
-        auto g = mix::io::group_codes(t, roles.group, rows);
-        const auto& col = t.columns[resp];
-        a.values.reserve(rows.size());
-        for (auto r : rows) a.values.push_back(col.deviation[r]);
+        const std::vector<std::size_t>& used = complete ? s.rows : rows;
+        check_group_cells(t, roles.group, used);
+        auto g = mix::io::group_codes(t, roles.group, used);
+        a.values.reserve(used.size());
+        for (auto r : used) a.values.push_back(col.deviation[r]);
         a.codes = std::move(g.code);
         a.offset = col.offset;
         a.groups = mix::stats::summarize_groups(a.values, a.codes, g.levels, a.offset);

@@ -549,6 +549,13 @@ Grouping group_codes(const Table& t, std::size_t column, const std::vector<std::
   const Column& c = t.columns[column];
   Grouping g;
   g.code.reserve(rows.size());
+  if (!c.is_numeric() && c.missing == 0 && rows.size() == t.rows() &&
+      (rows.empty() || (rows.front() == 0 && rows.back() == t.rows() - 1))) {
+    // All rows in order: the reader's codes already number levels by first appearance.
+    g.levels = c.levels;
+    g.code = c.code;
+    return g;
+  }
   if (!c.is_numeric()) {
     // Renumber in order of first appearance among the selected rows.
     std::vector<std::uint32_t> remap(c.levels.size(), missing_code);

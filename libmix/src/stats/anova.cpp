@@ -249,23 +249,50 @@ WelchAnova welch_anova(const std::vector<GroupSummary>& groups) {
 VarianceTest brown_forsythe(const std::vector<double>& values, const std::vector<std::uint32_t>& group,
                             std::size_t k) {
   std::vector<std::vector<double>> by(k);
+  {
+    std::vector<std::size_t> count(k, 0);
+    for (auto g : group) ++count[g];
+    for (std::size_t g = 0; g < k; ++g) by[g].reserve(count[g]);
+  }
   for (std::size_t i = 0; i < values.size(); ++i) by[group[i]].push_back(values[i]);
-  std::vector<double> median(k, 0.0);
+  // Per group: median, then n, mean and SS of |x - median|; the ANOVA of those
+  // absolute deviations is the test.
+  AnovaTable t;
+  t.alpha = 0.05;
+  t.groups.resize(k);
+  Sum weighted;
+  double n_total = 0;
+  std::vector<double> mean(k, 0.0);
+  Sum within;
   for (std::size_t g = 0; g < k; ++g) {
     auto& v = by[g];
+    t.groups[g].n = v.size();
     if (v.empty()) continue;
     const std::size_t m = v.size() / 2;
-    std::nth_element(v.begin(), v.begin() + m, v.end());
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), v.end());
     double med = v[m];
-    if (v.size() % 2 == 0) med = 0.5 * (med + *std::max_element(v.begin(), v.begin() + m));
-    median[g] = med;
+    if (v.size() % 2 == 0) med = 0.5 * (med + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m)));
+    Sum s;
+    for (double& x : v) {
+      x = std::fabs(x - med);
+      s.add(x);
+    }
+    mean[g] = s.value() / double(v.size());
+    Sum ss;
+    for (double x : v) ss.add((x - mean[g]) * (x - mean[g]));
+    within.add(ss.value());
+    weighted.add(double(v.size()) * mean[g]);
+    n_total += double(v.size());
   }
-  std::vector<double> z(values.size());
-  for (std::size_t i = 0; i < values.size(); ++i) z[i] = std::fabs(values[i] - median[group[i]]);
-  std::vector<std::string> names(k);
   VarianceTest r;
+  const double grand = weighted.value() / n_total;
+  Sum between;
+  for (std::size_t g = 0; g < k; ++g) between.add(double(by[g].size()) * (mean[g] - grand) * (mean[g] - grand));
+  t.ss_between = between.value();
+  t.ss_within = within.value();
   try {
-    AnovaTable t = one_way_anova(z, group, names);
+    check_groups(t.groups);
+    finish(t);
     r.f = t.f;
     r.df1 = t.df_between;
     r.df2 = t.df_within;
