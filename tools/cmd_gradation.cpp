@@ -24,7 +24,7 @@ struct Options {
   InputOptions in;
   OutputOptions out;
   std::string group;
-  std::optional<double> nmas, pbe, pb, gb;
+  std::optional<double> nmas, nmps, pbe, pb, gb;
   std::string figure;
   std::string figure_formats = "svg";
 };
@@ -75,7 +75,7 @@ void run(const Options& o) {
       auto c = attempt(a, "control points", [&] { return gr::check_control_points(g, a.control_nmas); });
       if (c) a.control = *c;
     }
-    a.bailey = attempt(a, "Bailey ratios", [&] { return gr::bailey_ratios(g); });
+    a.bailey = attempt(a, "Bailey ratios", [&] { return gr::bailey_ratios(g, o.nmps); });
     a.fm = attempt(a, "fineness modulus", [&] { return gr::fineness_modulus(g); });
     a.sa = attempt(a, "surface area", [&] { return gr::surface_area(g); });
     if (o.pbe && a.sa) {
@@ -309,6 +309,8 @@ void register_gradation(CLI::App& app) {
   add_output_options(cmd, o->out);
   cmd->add_option("--group", o->group, "Column naming the gradation of each row (default: stockpile, blend, ...)");
   cmd->add_option("--nmas", o->nmas, "NMAS, mm, for the control points and maximum density line (default: computed)");
+  cmd->add_option("--nmps", o->nmps,
+                  "NMPS, mm, for the Bailey control sieves (default: one sieve above the first to retain > 15 %)");
   cmd->add_option("--figure", o->figure, "Write the 0.45-power chart to this path (STEM.svg, STEM.gp, STEM.dat)");
   cmd->add_option("--figure-format", o->figure_formats, "Chart formats: svg, png, pdf (comma list)")
       ->capture_default_str();

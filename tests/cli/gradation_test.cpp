@@ -52,6 +52,16 @@ TEST_CASE("gradation: Table 5.9, NMAS, control points and Bailey ratios", "[cli]
   CHECK(t.out.find("Film thickness, um            12.3") != std::string::npos);
 }
 
+TEST_CASE("gradation: --nmps chooses the Bailey control sieves", "[cli][gradation]") {
+  // NMPS 12.5 mm: half sieve 6.3 mm, PCS 2.36 mm; Table 5.3: CA = (71.7 - 38.1) / (100 - 71.7).
+  auto r = run_mixtool({"gradation", "datasets/indiana_sp5_mix_design.csv", "--nmps", "12.5", "--format", "json"});
+  REQUIRE(r.code == 0);
+  const auto b = json::parse(r.out)["gradations"][0]["bailey"];
+  CHECK(b["half_sieve_mm"] == 6.3);
+  CHECK(b["pcs_mm"] == 2.36);
+  CHECK(b["ca_ratio"].get<double>() == Approx(33.6 / 28.3));
+}
+
 TEST_CASE("gradation: the 0.45-power chart with its gnuplot script and data", "[cli][gradation]") {
   const std::string dir = "/tmp/mixtool_gradation_fig_" + std::to_string(getpid());
   auto r = run_mixtool({"gradation", "datasets/sp5_gradations.csv", "--figure", dir + "/sp5.svg"});
