@@ -74,7 +74,8 @@ void mastercurves_section(SectionWriter& w) {
         row.push_back(Cell::fixed(fit.se_sy, 3));
         if (shift == mc::Shift::polynomial) chosen = fit;
       } catch (const Error& e) {
-        row.push_back(Cell("no fit"));
+        row.push_back(Cell("not identifiable"));
+        models.notes.push_back(fmt::format("{}, {} shift: {}", set.mix, mc::shift_name(shift), e.what()));
         if (shift == mc::Shift::polynomial) throw;
       }
     }
