@@ -367,6 +367,7 @@ TEST_CASE("pdf is the derivative of the cdf", "[distributions][tukey]") {
 TEST_CASE("bad parameters are input errors", "[distributions][tukey]") {
   CHECK_THROWS_AS(studentized_range_distribution(1, 10), mix::InputError);
   CHECK_THROWS_AS(studentized_range_distribution(201, 10), mix::InputError);
+  CHECK_THROWS_AS(studentized_range_distribution(2.5, 10), mix::InputError);
   CHECK_THROWS_AS(studentized_range_distribution(3, 0.5), mix::InputError);
   CHECK_THROWS_AS(studentized_range_distribution(3, std::nan("")), mix::InputError);
   CHECK_THROWS_WITH(studentized_range_distribution(1, 10), Catch::Contains("number of means"));

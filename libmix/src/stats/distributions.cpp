@@ -451,15 +451,19 @@ double log_outer_integral(const outer_integrand& f) {
   //    bracket [lo, hi] known so far, with expanding steps while unbracketed.
   //    The mode is only the centre of the panel layout: 1% of a Laplace scale
   //    is precise enough.
-  double lo = -kInf, hi = kInf, u = 0, step = scale;
-  for (int it = 0;; ++it) {
-    if (it == 200) throw NumericalError("studentized range: integrand mode not found");
+  double lo = -kInf, hi = kInf, u = 0, step = scale, dx_old = kInf;
+  double best_u = 0, best_p = -kInf, best_d2 = 0;
+  for (int it = 0; it < 200; ++it) {
     f.derivs(u, p, d1, d2);
-    if (!std::isfinite(p)) return -kInf;
+    if (!std::isfinite(p) && it == 0) return -kInf;
+    if (p > best_p) best_u = u, best_p = p, best_d2 = d2;
     if (d1 > 0) lo = std::max(lo, u); else hi = std::min(hi, u);
     if (d2 < 0 && std::fabs(d1) / std::sqrt(-d2) < 1e-2) break;
+    if (hi - lo < 1e-14 * (1 + std::fabs(u))) break;
     double next = d2 < 0 ? u - d1 / d2 : kInf;
-    if (!(next > lo && next < hi)) {
+    // Newton unless it leaves the bracket or does not at least halve the step
+    // before last (rtsafe, Numerical Recipes 9.4); bisect or expand otherwise.
+    if (!(next > lo && next < hi) || std::fabs(next - u) > 0.5 * dx_old) {
       if (std::isfinite(lo) && std::isfinite(hi)) {
         next = 0.5 * (lo + hi);
       } else {
@@ -467,9 +471,11 @@ double log_outer_integral(const outer_integrand& f) {
         step *= 2;
       }
     }
-    if (hi - lo < 1e-14 * (1 + std::fabs(u))) break;
+    dx_old = std::isfinite(lo) && std::isfinite(hi) ? std::fabs(next - u) : kInf;
     u = next;
   }
+  if (!(p >= best_p)) u = best_u, p = best_p, d2 = best_d2;  // the highest point seen
+  if (!std::isfinite(p)) return -kInf;
   const double u_mode = u, p_mode = p;
   const double sigma_mode = d2 < 0 ? 1 / std::sqrt(-d2) : scale;
 
@@ -561,8 +567,11 @@ double solve_quantile(const studentized_range_distribution& dist, double p, bool
 }  // namespace
 
 studentized_range_distribution::studentized_range_distribution(double k, double df) : k_(k), df_(df) {
-  if (!(k >= 2 && k <= 200))
-    throw InputError("studentized range: number of means k must be in [2, 200], got " + std::to_string(k));
+  // Integer k only: for fractional k, D(z)^(k-1) has branch points near the real
+  // axis and the trapezoidal rule in z loses its exponential convergence.
+  if (!(k >= 2 && k <= 200 && k == std::floor(k)))
+    throw InputError("studentized range: number of means k must be an integer in [2, 200], got " +
+                     std::to_string(k));
   if (!(df >= 1))
     throw InputError("studentized range: degrees of freedom must be >= 1, got " + std::to_string(df));
   log_h0_ = std::isfinite(df) ? log_h_constant(df) : 0.0;

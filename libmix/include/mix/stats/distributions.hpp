@@ -12,8 +12,8 @@
 //   double p_adj   = cdf(complement(dist, q));      // upper tail, Tukey's adjusted p
 //   double q_crit  = quantile(complement(dist, 0.05));
 //
-// k (number of means) may be any real number in [2, 200]; df any real >= 1, or
-// std::numeric_limits<double>::infinity().
+// k (number of means) is an integer in [2, 200]; df any real >= 1 (fractional df
+// as in Games-Howell), or std::numeric_limits<double>::infinity().
 //
 // Algorithm (derivation in distributions.cpp):
 //  1. For infinite df the range distribution W_k(x) = P(R <= x) is
@@ -58,7 +58,7 @@ struct range_table;  // W_k(x) for infinite df, see distributions.cpp
 
 class studentized_range_distribution {
  public:
-  // Throws mix::InputError for k outside [2, 200] or df < 1 (or NaN).
+  // Throws mix::InputError for k not an integer in [2, 200], or df < 1 (or NaN).
   studentized_range_distribution(double k, double df);
 
   double number_of_means() const { return k_; }
