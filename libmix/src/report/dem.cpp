@@ -1,11 +1,168 @@
-// Report section: dem (not yet written; the section is reported as failed).
+// Report section: the DEM prediction of the gyratory compaction curve for the dataset
+// gradations that have a measured curve — Rep. SP5 (Table 5.9 gradation, Table 5.11
+// volumetrics, Table 5.10 curve) and Indiana SP5 Cat 3 N50 (Table 5.3 gradation,
+// Table 4.1 volumetrics, Eq 4.4 with Table 4.2's parameters).
+#include <fmt/format.h>
+
+#include <cmath>
+#include <map>
+
+#include "mix/dem/gyratory.hpp"
 #include "mix/error.hpp"
+#include "mix/gradation.hpp"
 #include "section.hpp"
 
 namespace mix::report::detail {
+namespace {
 
-void dem_section(SectionWriter&) {
-  throw Error("this section is not generated yet", ExitCode::failure);
+using io::Cell;
+
+// A small specimen keeps the whole report to minutes on two cores; `mixtool dem
+// predict` runs larger ones (up to the full 150 mm mould).
+constexpr std::size_t kParticles = 150;
+constexpr int kGyrations = 20;
+
+dem::Gradation dem_gradation(const gradation::Gradation& g) {
+  dem::Gradation d;
+  d.sieve_mm = g.size_mm;
+  d.percent_passing = g.percent_passing;
+  return d;
+}
+
+struct Case {
+  std::string name, source;
+  dem::MixDesign mix;
+  std::vector<int> n_meas;
+  std::vector<double> meas;
+  std::string measured_label;
+};
+
+}  // namespace
+
+void dem_section(SectionWriter& w) {
+  std::vector<Case> cases;
+  {
+    Case c;
+    c.name = "Rep. SP5 (UMDSP5)";
+    c.source = "gradation Table 5.9 (rep_sp5), volumetrics Table 5.11 (Pb 5.7 %, Gsb 2.72, Gb 1.03, Gmm 2.504)";
+    const auto set = gradation::gradations_from_table(w.dataset("sp5_gradations.csv"), "blend");
+    for (const auto& g : set.gradations)
+      if (g.name == "rep_sp5") c.mix.gradation = dem_gradation(g);
+    if (c.mix.gradation.sieve_mm.empty()) throw InputError("sp5_gradations.csv: no rep_sp5 blend");
+    c.mix.pb_pct = 5.7;
+    c.mix.gsb = 2.72;
+    c.mix.gb = 1.03;
+    c.mix.gmm = 2.504;
+    // Measured: the mean of the two Table 5.10 specimens (printed, uncorrected %Gmm).
+    const auto t = w.dataset("compaction_rep_sp5.csv");
+    std::map<int, std::pair<double, int>> acc;
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      auto& a = acc[static_cast<int>(t.column("gyration").value(r))];
+      a.first += t.column("percent_gmm").value(r);
+      a.second += 1;
+    }
+    for (const auto& [n, a] : acc)
+      if (n <= kGyrations) {
+        c.n_meas.push_back(n);
+        c.meas.push_back(a.first / a.second);
+      }
+    c.measured_label = "Table 5.10 (mean of 2 specimens)";
+    cases.push_back(c);
+  }
+  {
+    Case c;
+    c.name = "Indiana SP5 Cat 3 N50";
+    c.source = "gradation Table 5.3, volumetrics Table 4.1 (Cat3 9.5 mm N50), measured curve Eq 4.4 with Table 4.2";
+    const auto set = gradation::gradations_from_table(w.dataset("indiana_sp5_mix_design.csv"));
+    c.mix.gradation = dem_gradation(set.gradations.at(0));
+    const auto d = w.dataset("indiana_sp5_designs.csv");
+    bool found = false;
+    for (std::size_t r = 0; r < d.rows(); ++r)
+      if (d.column("design").text(r) == "Cat3_9.5mm_N50") {
+        c.mix.pb_pct = d.column("binder_content_pct").value(r);
+        c.mix.gsb = d.column("gsb").value(r);
+        c.mix.gmm = d.column("gmm").value(r);
+        found = true;
+      }
+    if (!found) throw InputError("indiana_sp5_designs.csv: no design Cat3_9.5mm_N50");
+    c.mix.gb = 1.03;  // Table 4.1 gives no Gb; the value of Tables 5.5-5.11
+    const auto p = w.dataset("compaction_model_params.csv");
+    for (std::size_t r = 0; r < p.rows(); ++r)
+      if (p.column("curve").text(r) == "Cat3:N50")
+        for (int n = 1; n <= kGyrations; ++n) {
+          c.n_meas.push_back(n);
+          c.meas.push_back(100 * dem::compaction_model_phi(p.column("phi_0").value(r), p.column("b").value(r),
+                                                          p.column("tau_0").value(r), n));
+        }
+    c.measured_label = "Eq 4.4, Table 4.2 Cat3:N50";
+    cases.push_back(c);
+  }
+
+  w.paragraph(fmt::format(
+      "The embedded DEM (report Chapters 3-4: Hertz-Mindlin contacts, FAM lubrication with the mu(I, Iv) "
+      "rheology, composite particles, gyratory mould tilted 1.25 degrees at 30 rpm under 600 kPa) predicts the "
+      "compaction curve of each dataset gradation that has a measured curve. Nothing is calibrated here: the run "
+      "uses the default parameters (mu = 0.1, e = 0.2, FAM scale 1, 250 cP), and `mixtool dem calibrate` fits them "
+      "on Indiana Cat 3 N50 only, as the report does. To keep the report to minutes each prediction is one "
+      "specimen of {} coarse particles over {} gyrations; `mixtool dem predict` runs larger specimens and "
+      "replicates. The measured Table 5.10 %Gmm are the printed, uncorrected values (see the compaction "
+      "section), which lie 1-2.5 %Gmm below the corrected densities.",
+      kParticles, kGyrations));
+  io::TextTable summary;
+  summary.title = "DEM predictions against the measured curves";
+  summary.header = {"Mixture", "Inputs", "Particles", "Mould D, mm", "Initial %Gmm (N = 0)", "Predicted %Gmm at the last gyration",
+                    "Measured %Gmm at the last gyration", "RMSE over N = 1-20, %Gmm", "Inertial number I", "Viscous number Iv",
+                    "Mean overlap, % of d", "Wall time, s"};
+  for (const auto& c : cases) {
+    w.progress(fmt::format("DEM: {} ({} particles, {} gyrations)", c.name, kParticles, kGyrations));
+    dem::GyratorySettings s;
+    s.gyrations = kGyrations;
+    s.particles = kParticles;
+    s.threads = 2;
+    s.seed = 1;
+    const std::string name = c.name;
+    const auto* prog = &w;
+    s.progress = [prog, name](double f, const std::string& phase) {
+      prog->progress(fmt::format("DEM {}: {} {:.0f}%", name, phase, 100 * f));
+    };
+    const auto r = dem::simulate_gyratory(c.mix, s);
+    // A packing denser than voidless mix is not physical: never report it as a prediction.
+    for (std::size_t i = 0; i < r.percent_gmm.size(); ++i)
+      if (!(r.percent_gmm[i] <= 100.0))
+        throw NumericalError(fmt::format("{}: the DEM run reached {:.1f} %Gmm at N = {} (above 100 %Gmm is not "
+                                         "physical); the prediction is withheld",
+                                         c.name, r.percent_gmm[i], r.gyration[i]));
+    const double rmse = dem::curve_rmse(r.gyration, r.percent_gmm, c.n_meas, c.meas);
+    summary.rows.push_back({c.name, c.source, Cell::integer((long long)r.particles), Cell::fixed(r.diameter_mm, 1),
+                            Cell::fixed(r.initial_percent_gmm, 2), Cell::fixed(r.percent_gmm.back(), 2),
+                            Cell::fixed(c.meas.back(), 2), Cell::fixed(rmse, 2), Cell::sci(r.inertial_number, 1),
+                            Cell::sci(r.viscous_number, 1), Cell::fixed(100 * r.mean_overlap_ratio, 2),
+                            Cell::fixed(r.wall_seconds, 1)});
+    io::Figure f;
+    f.title = fmt::format("{}: DEM-predicted and measured gyratory compaction", c.name);
+    f.xlabel = "Gyrations, N";
+    f.ylabel = "%Gmm";
+    f.key = "bottom right";
+    io::Series pred, meas;
+    pred.title = fmt::format("DEM ({} particles, D = {:.0f} mm)", r.particles, r.diameter_mm);
+    pred.style = "linespoints";
+    pred.color = "#d62728";
+    for (std::size_t i = 0; i < r.gyration.size(); ++i) {
+      pred.x.push_back(r.gyration[i]);
+      pred.y.push_back(r.percent_gmm[i]);
+    }
+    meas.title = c.measured_label;
+    meas.style = "points";
+    meas.color = "#1f77b4";
+    for (std::size_t i = 0; i < c.n_meas.size(); ++i) {
+      meas.x.push_back(c.n_meas[i]);
+      meas.y.push_back(c.meas[i]);
+    }
+    f.series = {pred, meas};
+    const std::string id = c.name.find("Rep") != std::string::npos ? "dem_rep_sp5" : "dem_indiana_cat3_n50";
+    w.figure(f, id, fmt::format("{}: DEM prediction against {} (RMSE {:.2f} %Gmm)", c.name, c.measured_label, rmse));
+  }
+  w.table(summary, "dem_predictions");
 }
 
 }  // namespace mix::report::detail
