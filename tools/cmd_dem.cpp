@@ -313,6 +313,16 @@ void run_predict(const DemOptions& o) {
     jc.push_back(jr);
   }
   doc.json["curve"] = jc;
+  // φ_vf > 1 means the coarse skeleton has squeezed out more FAM volume than exists: the
+  // pair lubrication law does not conserve the FAM volume (README, "What is not reached").
+  for (std::size_t i = 0; i < rs.gyration.size(); ++i)
+    if (rs.mean[i] > 100.0) {
+      t.notes.push_back(fmt::format("warning: the predicted mean exceeds 100 %Gmm from gyration {} on: the FAM volume is not "
+                                    "conserved by the pair model, the curve beyond is not physical",
+                                    rs.gyration[i]));
+      doc.json["exceeds_100_percent_at"] = rs.gyration[i];
+      break;
+    }
   doc.json["initial_percent_gmm"] = init;
   doc.json["loose_percent_gmm"] = loose;
   const auto& f = rs.runs.front();
