@@ -202,6 +202,7 @@ struct range_table {
 
   double k = 2;
   double log_kk1 = 0;            // log(k (k - 1))
+  double x_median = 1;           // W(x_median) = 1/2
   std::vector<double> c0, c1, c2;  // G, dG/dx, d2G/dx2 coefficients, piece-major
 
   explicit range_table(double kk) : k(kk), log_kk1(std::log(kk * (kk - 1))) {
@@ -234,6 +235,15 @@ struct range_table {
       derivative(&c1[p * n], &c2[p * n], n);
       c[0] *= 0.5;  // store c0 halved so that evaluation is a plain sum
     }
+    // Median of the range (L = 0), by bisection: a starting point for the mode search.
+    double lo = 0, hi = x_max;
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      double L, A, B;
+      eval(mid, L, A, B, false);
+      (L < 0 ? lo : hi) = mid;
+    }
+    x_median = 0.5 * (lo + hi);
   }
 
   // d/dx of sum' c_m T_m(t), t = 2(x-a)/width - 1, in the same (sum') convention
@@ -307,14 +317,24 @@ struct range_table {
       return;
     }
     if (x >= x_max) {
-      // U = k(k-1) Phi(-y), y = x/sqrt 2; lambda = phi(y)/Phi(-y).
+      // U = k(k-1) Phi(-y), y = x/sqrt 2 >= 16.9, with Phi(-y) = phi(y)/y * S,
+      // S = sum_j (-1)^j (2j-1)!! y^-2j (12 terms: < 1e-18 at y = 16.9). The
+      // hazard lambda = phi(y)/Phi(-y) = y/S, and lambda - y = y (1-S)/S is
+      // formed from the series without cancellation.
       const double y = x * kSqrtHalf;
-      const double lu = log_kk1 + log_Phi(-y);
+      const double t2 = 1 / (y * y);
+      double term = 1, one_minus_s = 0;
+      for (int j = 1; j <= 12; ++j) {
+        term *= -(2.0 * j - 1) * t2;
+        one_minus_s -= term;
+      }
+      const double S = 1 - one_minus_s;
+      const double lu = log_kk1 + log_phi(y) - std::log(y) + std::log(S);
       L = std::log1p(-std::exp(lu)) - lu;
       if (derivs) {
-        const double lam = std::exp(log_phi(y) - log_Phi(-y));
+        const double lam = y / S;
         A = y * lam;
-        B = y * y * lam * (lam - y);
+        B = y * y * lam * (y * one_minus_s / S);
       }
       return;
     }
@@ -451,7 +471,11 @@ double log_outer_integral(const outer_integrand& f) {
   //    bracket [lo, hi] known so far, with expanding steps while unbracketed.
   //    The mode is only the centre of the panel layout: 1% of a Laplace scale
   //    is precise enough.
-  double lo = -kInf, hi = kInf, u = 0, step = scale, dx_old = kInf;
+  // Start at u = 0, except for the upper tail at large q, whose mode lies where
+  // h's left tail meets the fall of U, near q e^u ~ max(median range, sqrt(2 df)).
+  double u = 0;
+  if (f.part == Part::upper) u = std::min(0.0, std::log(std::max(f.table.x_median, std::sqrt(2 * f.nu))) - f.log_q);
+  double lo = -kInf, hi = kInf, step = scale, dx_old = kInf;
   double best_u = 0, best_p = -kInf, best_d2 = 0;
   for (int it = 0; it < 200; ++it) {
     f.derivs(u, p, d1, d2);
@@ -518,7 +542,8 @@ double log_outer_integral(const outer_integrand& f) {
       // that strip outside its Bernstein ellipse of parameter rho = 2.4
       // (error ~ rho^-40 < 1e-15).
       const double u_far = std::max(u_mode + dir * t_prev, u_mode + dir * t);
-      if (f.log_q + u_far > std::log(2.0)) parts = std::max(parts, static_cast<int>(std::ceil(width / 1.2)));
+      if (f.log_q + u_far > std::log(2.0))
+        parts = std::max(parts, static_cast<int>(std::min(64.0, std::ceil(width / 1.2))));
       const double w = width / parts;
       for (int m = 0; m < parts; ++m) {
         const double mid = u_mode + dir * (t_prev + (m + 0.5) * w);
