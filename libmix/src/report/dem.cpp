@@ -106,7 +106,9 @@ void dem_section(SectionWriter& w) {
       "on Indiana Cat 3 N50 only, as the report does. To keep the report to minutes each prediction is one "
       "specimen of {} coarse particles over {} gyrations; `mixtool dem predict` runs larger specimens and "
       "replicates. The measured Table 5.10 %Gmm are the printed, uncorrected values (see the compaction "
-      "section), which lie 1-2.5 %Gmm below the corrected densities.",
+      "section), which lie 1-2.5 %Gmm below the corrected densities. The DEM is not yet validated: nothing in "
+      "the model conserves the FAM volume yet, so the predicted curves keep densifying past the measured ones "
+      "(RMSE below); read them as diagnostics of the engine, not as design predictions.",
       kParticles, kGyrations));
   io::TextTable summary;
   summary.title = "DEM predictions against the measured curves";
