@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <set>
 #include <vector>
 
@@ -326,6 +327,35 @@ TEST_CASE("invariants: monotone, complementary, quantile inverts cdf", "[distrib
   CHECK(mix::stats::ptukey_upper(4.0, 6, 33) == cdf(complement(studentized_range_distribution(6, 33), 4.0)));
   CHECK(mix::stats::ptukey(4.0, 6, 33) == cdf(studentized_range_distribution(6, 33), 4.0));
   CHECK(rel_err(mix::stats::qtukey(0.95, 6, 33), mix::stats::qtukey_upper(0.05, 6, 33)) <= 1e-12);
+}
+
+TEST_CASE("random stress: extreme q and df stay consistent", "[distributions][tukey]") {
+  // Seeded random (k, df, q) over q in [1e-300, 1e300] and df in [1, 1e7] (some
+  // infinite): probabilities in [0, 1], the two tails adding up to one, and
+  // quantiles returning their probability, with no failure anywhere.
+  std::mt19937_64 rng(20261212);
+  std::uniform_real_distribution<double> unit(0, 1);
+  const double ks[] = {2, 7, 50, 200};
+  double worst = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const double k = ks[i % 4];
+    const double df = unit(rng) < 0.05 ? kInf : std::exp(unit(rng) * std::log(1e7));
+    const double q = std::exp((unit(rng) * 600 - 300) * std::log(10.0));
+    const studentized_range_distribution dist(k, df);
+    const double lo = cdf(dist, q), up = cdf(complement(dist, q));
+    INFO("k = " << k << ", df = " << df << ", q = " << q);
+    REQUIRE(lo >= 0);
+    REQUIRE(up <= 1);
+    REQUIRE(std::fabs(lo + up - 1) <= 1e-12);
+    worst = std::max(worst, std::fabs(lo + up - 1));
+    if (i % 10 == 0) {
+      const double p = std::exp(unit(rng) * std::log(1e-300));
+      const double qp = quantile(complement(dist, p));
+      INFO("p = " << p << ", quantile " << qp);
+      CHECK(rel_err(cdf(complement(dist, qp)), p) <= 1e-8);
+    }
+  }
+  WARN("random stress: worst |P + (1 - P) - 1| = " << worst);
 }
 
 TEST_CASE("tiny upper tails keep relative accuracy", "[distributions][tukey]") {
