@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <regex>
+#include <stdexcept>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@ struct NistAnova {
 
 inline NistAnova read_nist_anova(const std::string& path, const std::string& name) {
   std::ifstream f(path);
+  if (!f) throw std::runtime_error(path + ": NIST reference file not found (shared/ must sit beside the repository)");
   std::string line;
   std::vector<std::string> lines;
   while (std::getline(f, line)) {
