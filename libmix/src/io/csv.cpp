@@ -359,7 +359,7 @@ Table read_csv_file(const std::string& path, const CsvOptions& options) {
     struct stat st {};
     if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
       const std::size_t size = static_cast<std::size_t>(st.st_size);
-      void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+      void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
       ::close(fd);
       if (p != MAP_FAILED) {
         struct Unmap {
