@@ -1,0 +1,20 @@
+# gnuplot script written by mixtool; data in dem_rep_sp5.dat
+# Render another format with: gnuplot -e "outfile='name.png'" this.gp
+if (!exists("outfile")) outfile = "dem_rep_sp5.svg"
+ext = outfile[strlen(outfile)-2:strlen(outfile)]
+if (ext eq "png") {
+  set terminal pngcairo size 800,560 enhanced font "Sans,11"
+} else { if (ext eq "pdf") {
+  set terminal pdfcairo size 8in,5.6in enhanced font "Sans,9"
+} else {
+  set terminal svg size 800,560 enhanced font "Sans,12" background "white"
+} }
+set output outfile
+set encoding utf8
+set title "Rep. SP5 (UMDSP5): DEM-predicted and measured gyratory compaction"
+set xlabel "Gyrations, N"
+set ylabel "%Gmm"
+set grid lc rgb "#dddddd"
+set key bottom right box opaque
+plot "dem_rep_sp5.dat" index 0 using 1:2 with linespoints lw 1.5 pt 7 lc rgb "#d62728" title "DEM (150 particles, D = 32 mm)", \
+     "dem_rep_sp5.dat" index 1 using 1:2 with points pt 7 ps 1.1 lc rgb "#1f77b4" title "Table 5.10 (mean of 2 specimens)"
