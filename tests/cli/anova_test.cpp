@@ -175,6 +175,7 @@ TEST_CASE("anova reports bad input with file, line and field, exit code 2", "[cl
   CHECK_THAT(err("g,y\nA,1\nA,2\nB,3\n"), Catch::Contains("group 'B' has a single observation"));
   CHECK_THAT(err("g,y\nA,1\nA,1\nB,3\nB,3\n"), Catch::Contains("zero variance"));
   CHECK_THAT(err("g,y\nA,1\nA,2\n"), Catch::Contains("at least 2 groups"));
+  CHECK_THAT(err("g,y\nA,1\nA,2\n,3\nB,4\nB,5\n"), Catch::Contains(":4:1 (column 'g'): missing group label"));
   CHECK_THAT(err("g,y\nA,1\nA,2\nB,3\nB,4\n", {"--value", "z"}), Catch::Contains("no column 'z' (columns: g, y)"));
   CHECK_THAT(err("g,g\nA,1\n"), Catch::Contains(":1: duplicate column 'g'"));
   CHECK_THAT(err("g,y\nA,1\nA,2\nB,3\nB,4\n", {"--alpha", "2"}), Catch::Contains("alpha"));

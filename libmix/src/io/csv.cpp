@@ -561,6 +561,7 @@ Grouping group_codes(const Table& t, std::size_t column, const std::vector<std::
     std::vector<std::uint32_t> remap(c.levels.size(), missing_code);
     for (std::size_t r : rows) {
       std::uint32_t k = c.code[r];
+      if (k == missing_code) throw InputError(fmt::format("{}: missing group label", t.where(r, column)));
       if (remap[k] == missing_code) {
         remap[k] = static_cast<std::uint32_t>(g.levels.size());
         g.levels.push_back(c.levels[k]);
@@ -571,6 +572,7 @@ Grouping group_codes(const Table& t, std::size_t column, const std::vector<std::
   }
   std::unordered_map<double, std::uint32_t> seen;
   for (std::size_t r : rows) {
+    if (c.is_missing(r)) throw InputError(fmt::format("{}: missing group label", t.where(r, column)));
     double v = c.value(r);
     auto [it, fresh] = seen.emplace(v, static_cast<std::uint32_t>(g.levels.size()));
     if (fresh) g.levels.push_back(fmt::format("{}", v));

@@ -52,13 +52,20 @@ ColumnRoles infer_roles(const Table& t, const RoleRequest& request) {
   used.insert(roles.group);
 
   // Group code per row.
-  std::vector<std::size_t> all(t.rows());
-  for (std::size_t r = 0; r < t.rows(); ++r) all[r] = r;
-  const std::vector<std::uint32_t> gcode = group_codes(t, roles.group, all).code;
+  // A text group column's own codes serve as they are (missing cells share one code).
+  std::vector<std::uint32_t> computed;
+  const Column& gcol = t.columns[roles.group];
+  if (gcol.is_numeric()) {
+    std::vector<std::size_t> all(t.rows());
+    for (std::size_t r = 0; r < t.rows(); ++r) all[r] = r;
+    computed = group_codes(t, roles.group, all).code;
+  }
+  const std::vector<std::uint32_t>& gcode = gcol.is_numeric() ? computed : gcol.code;
   std::size_t groups_seen = 0;
   {
     std::vector<char> seen;
     for (auto g : gcode) {
+      if (g == missing_code) continue;
       if (g >= seen.size()) seen.resize(g + 1, 0);
       groups_seen += !seen[g];
       seen[g] = 1;
@@ -144,8 +151,8 @@ std::vector<Stratum> split_strata(const Table& t, const std::vector<std::size_t>
   std::vector<Stratum> out;
   if (strata_columns.empty()) {
     out.emplace_back();
-    out.back().rows.resize(t.rows());
-    for (std::size_t r = 0; r < t.rows(); ++r) out.back().rows[r] = r;
+    out.back().rows.reserve(t.rows());
+    for (std::size_t r = 0; r < t.rows(); ++r) out.back().rows.push_back(r);
     return out;
   }
   std::unordered_map<std::string, std::size_t> index;
