@@ -1,6 +1,10 @@
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
 
 #include "mix/error.hpp"
@@ -119,4 +123,131 @@ TEST_CASE("value() reads back the double nearest the decimal text", "[csv]") {
   auto big = read_csv("y\n1000000000000.4\n1000000000000.3\n", "b.csv");
   CHECK(big.columns[0].value(1) == 1000000000000.3);
   CHECK(big.columns[0].deviation[1] == -0.1);
+}
+
+namespace {
+
+// Every cell, bit for bit, and every per-column fact of two parses.
+void require_same(const mix::io::Table& a, const mix::io::Table& b) {
+  REQUIRE(a.rows() == b.rows());
+  REQUIRE(a.columns.size() == b.columns.size());
+  CHECK(a.line == b.line);
+  for (std::size_t ci = 0; ci < a.columns.size(); ++ci) {
+    const auto& x = a.columns[ci];
+    const auto& y = b.columns[ci];
+    INFO("column " << x.name);
+    REQUIRE(x.kind == y.kind);
+    CHECK(std::memcmp(&x.offset, &y.offset, sizeof(double)) == 0);
+    CHECK(x.decimals == y.decimals);
+    CHECK(x.missing == y.missing);
+    CHECK(x.bad_row == y.bad_row);
+    CHECK(x.bad_text == y.bad_text);
+    CHECK(x.bad_count == y.bad_count);
+    CHECK(x.levels == y.levels);
+    CHECK(x.code == y.code);
+    REQUIRE(x.deviation.size() == y.deviation.size());
+    CHECK(std::memcmp(x.deviation.data(), y.deviation.data(), x.deviation.size() * sizeof(double)) == 0);
+  }
+}
+
+// A lab export of `rows` rows with comment and blank lines, CRLF endings, missing
+// cells, numbers with 0-6 decimals, exponents and 13 constant leading digits, and
+// group levels that first appear late in the file.
+std::string generated_csv(std::size_t rows, std::uint32_t seed) {
+  std::string s = "# generated\nmix,temperature_C,stiffness_GPa,big,note\n";
+  std::uint32_t x = seed;
+  auto next = [&] { return x = x * 1664525u + 1013904223u; };  // Numerical Recipes LCG
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::uint32_t u = next();
+    const std::size_t levels = r < rows / 2 ? 30 : 45;  // 15 levels only in the later half
+    s += 'M';
+    s += std::to_string(next() % levels);
+    s += ',';
+    s += std::to_string(static_cast<int>(u % 3) * 12 - 12);
+    s += ',';
+    if (u % 997 == 0) s += "NA";
+    else if (u % 991 == 0) s += "";
+    else if (u % 13 == 0) s += fmt::format("{}e-3", next() % 9000);
+    else s += fmt::format("{}.{}", next() % 100, next() % 1000000);
+    s += fmt::format(",1000000000000.{}", next() % 10);
+    s += u % 5 == 0 ? ",x" : ",";
+    s += u % 7 == 0 ? "\r\n" : "\n";
+    if (u % 1009 == 0) s += "# a comment\n";
+    if (u % 1013 == 0) s += "\n  \n";
+  }
+  return s;
+}
+
+mix::io::CsvOptions with_threads(unsigned threads, std::size_t min_bytes = std::size_t(4) << 20) {
+  mix::io::CsvOptions o;
+  o.threads = threads;
+  o.parallel_min_bytes = min_bytes;
+  return o;
+}
+
+std::string error_of(const std::string& text, const mix::io::CsvOptions& o) {
+  try {
+    auto t = read_csv(text, "big.csv", o);
+    for (const auto& c : t.columns)
+      if (c.is_numeric()) mix::io::numeric_column(t, c.name);
+  } catch (const mix::InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST_CASE("a large file parsed on several threads equals the one-pass parse, cell for cell", "[csv]") {
+  const std::string text = generated_csv(200000, 1);
+  REQUIRE(text.size() > (std::size_t(4) << 20));  // above the default split threshold
+  const auto serial = read_csv(text, "big.csv", with_threads(1));
+  CHECK(serial.parse_chunks == 1);
+  CHECK(serial.columns[0].levels.size() == 45);
+  CHECK(serial.columns[2].missing > 0);
+  for (unsigned threads : {2u, 3u, 8u}) {
+    INFO(threads << " threads");
+    const auto parallel = read_csv(text, "big.csv", with_threads(threads));
+    CHECK(parallel.parse_chunks == threads);
+    require_same(serial, parallel);
+  }
+  // The automatic choice gives the same table whatever it picks.
+  require_same(serial, read_csv(text, "big.csv"));
+}
+
+TEST_CASE("a parallel parse splits anywhere: small inputs cut into more stretches than lines", "[csv]") {
+  for (std::uint32_t seed = 1; seed <= 20; ++seed) {
+    const std::string text = generated_csv(seed % 7 + 1, seed);
+    const auto serial = read_csv(text, "small.csv", with_threads(1));
+    for (unsigned threads : {2u, 5u, 16u}) require_same(serial, read_csv(text, "small.csv", with_threads(threads, 0)));
+  }
+}
+
+TEST_CASE("errors in a later stretch of a parallel parse name the exact line", "[csv]") {
+  const std::string good = generated_csv(200000, 2);
+  const auto lines = static_cast<std::size_t>(std::count(good.begin(), good.end(), '\n'));
+  // A short row near the end of the file, in the last stretch.
+  const std::string short_row = good + "M1,0\n" + "M2,0,1.5,1000000000000.1,\n";
+  const std::string expected_short = fmt::format("big.csv:{}: 2 fields, but the header has 5 columns", lines + 1);
+  CHECK(error_of(short_row, with_threads(1)) == expected_short);
+  CHECK(error_of(short_row, with_threads(2)) == expected_short);
+  CHECK(error_of(short_row, with_threads(3)) == expected_short);
+  // A cell that is not a number in the later stretch: the row kept, the line exact.
+  const std::string bad_cell = good + "M3,0,1.5x,1000000000000.1,\n";
+  const std::string expected_bad = fmt::format("big.csv:{}:3 (column 'stiffness_GPa'): '1.5x' is not a number", lines + 1);
+  CHECK(error_of(bad_cell, with_threads(1)) == expected_bad);
+  CHECK(error_of(bad_cell, with_threads(2)) == expected_bad);
+  // With a bad cell in each stretch, the first is reported.
+  const std::string two_bad = "mix,temperature_C,stiffness_GPa,big,note\nM0,0,oops,1000000000000.1,\n" +
+                              good.substr(good.find('\n', good.find('\n') + 1) + 1) + "M3,0,1.5x,1000000000000.1,\n";
+  CHECK(error_of(two_bad, with_threads(2)) == "big.csv:2:3 (column 'stiffness_GPa'): 'oops' is not a number");
+  require_same(read_csv(two_bad, "big.csv", with_threads(1)), read_csv(two_bad, "big.csv", with_threads(2)));
+}
+
+TEST_CASE("a quote anywhere keeps the one-pass parse (quoted fields may span lines)", "[csv]") {
+  const std::string text = generated_csv(200000, 3) + "\"M\n1\",0,1.5,1000000000000.1,\n";
+  const auto t = read_csv(text, "big.csv", with_threads(2));
+  CHECK(t.parse_chunks == 1);
+  CHECK(t.columns[0].text(t.rows() - 1) == "M\n1");
+  require_same(read_csv(text, "big.csv", with_threads(1)), t);
 }

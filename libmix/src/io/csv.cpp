@@ -5,14 +5,20 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <cstdio>
 #include <deque>
+#include <exception>
 #include <fstream>
 #include <iostream>
 #include <iterator>
 #include <limits>
+#include <memory>
 #include <sstream>
+#include <thread>
 #include <unordered_map>
 
 #include <fcntl.h>
@@ -21,6 +27,7 @@
 #include <unistd.h>
 
 #include "mix/error.hpp"
+#include "mix/io/memory.hpp"
 
 namespace mix::io {
 namespace {
@@ -150,6 +157,13 @@ class Scanner {
  public:
   Scanner(std::string_view text, const std::string& source, char delimiter)
       : text_(text), source_(source), delim_(delimiter) {}
+  // Scans text[pos, end) with line numbers counted from `line`.
+  Scanner(std::string_view text, const std::string& source, char delimiter, std::size_t pos,
+          std::uint32_t line)
+      : text_(text), source_(source), delim_(delimiter), pos_(pos), line_(line) {}
+
+  std::size_t pos() const { return pos_; }
+  std::uint32_t line() const { return line_; }  // line number of the next unread line
 
   // Next non-blank, non-comment record; false at end of input.
   bool next(std::vector<std::string_view>& fields, std::uint32_t& line_no) {
@@ -277,6 +291,133 @@ struct Hash {
   std::size_t operator()(std::string_view s) const noexcept { return std::hash<std::string_view>{}(s); }
 };
 
+using Dict = std::unordered_map<std::string, std::uint32_t, Hash, std::equal_to<>>;
+
+// The records of one stretch of the data: column arrays (row numbers in bad_row
+// and line numbers relative to the stretch when it is not the first), the text
+// columns' dictionaries, and each numeric column's centring reference.
+struct Chunk {
+  std::vector<Column> columns;
+  std::vector<std::uint32_t> line;
+  std::vector<Dict> dict;
+  std::vector<std::optional<Decimal>> reference;
+  std::uint32_t end_line = 0;  // the scanner's line number after the stretch
+};
+
+void reserve_rows(Chunk& c, std::size_t rows) {
+  for (auto& col : c.columns) {
+    if (col.is_numeric()) reserve_huge(col.deviation, rows);
+    else reserve_huge(col.code, rows);
+  }
+  reserve_huge(c.line, rows);
+}
+
+// Parses every record `scan` yields into `out`.
+void parse_records(Scanner& scan, Chunk& out, const std::string& source, char decimal) {
+  const std::size_t ncol = out.columns.size();
+  std::vector<std::string_view> fields;
+  std::uint32_t line_no = 0;
+  std::vector<std::uint32_t> last_code(ncol, missing_code);
+  Decimal d;
+  bool overflow;
+  while (scan.next(fields, line_no)) {
+    if (fields.size() != ncol) {
+      // A lone trailing delimiter (Excel) is tolerated when the extra field is empty.
+      if (!(fields.size() == ncol + 1 && trim(fields.back()).empty()))
+        throw InputError(fmt::format("{}:{}: {} fields, but the header has {} columns", source,
+                                     line_no, fields.size(), ncol));
+    }
+    const std::size_t row = out.line.size();
+    out.line.push_back(line_no);
+    for (std::size_t ci = 0; ci < ncol; ++ci) {
+      Column& c = out.columns[ci];
+      std::string_view s = trim(fields[ci]);
+      if (is_missing_token(s)) {
+        ++c.missing;
+        if (c.is_numeric()) c.deviation.push_back(kNaN);
+        else c.code.push_back(missing_code);
+        continue;
+      }
+      if (c.is_numeric()) {
+        if (!parse_decimal(s, decimal, d, overflow)) {
+          if (!c.bad_row) {
+            c.bad_row = row;
+            c.bad_text = std::string(s);
+          }
+          ++c.bad_count;
+          c.deviation.push_back(kNaN);
+          continue;
+        }
+        if (overflow) c.decimals = -1;
+        else if (c.decimals >= 0 && -d.exponent > c.decimals) c.decimals = -d.exponent;
+        auto& ref = out.reference[ci];
+        if (!ref) {
+          ref = d;
+          c.offset = to_double(s, decimal);
+          c.deviation.push_back(0.0);
+          continue;
+        }
+        std::optional<double> dev;
+        if (!overflow) dev = exact_difference(d, *ref);
+        c.deviation.push_back(dev ? *dev : to_double(s, decimal) - c.offset);
+      } else {
+        if (last_code[ci] != missing_code && c.levels[last_code[ci]] == s) {
+          c.code.push_back(last_code[ci]);
+          continue;
+        }
+        auto& m = out.dict[ci];
+        auto it = m.find(s);
+        std::uint32_t code;
+        if (it == m.end()) {
+          code = static_cast<std::uint32_t>(c.levels.size());
+          c.levels.emplace_back(s);
+          m.emplace(std::string(s), code);
+        } else {
+          code = it->second;
+        }
+        last_code[ci] = code;
+        c.code.push_back(code);
+      }
+    }
+  }
+  out.end_line = scan.line();
+}
+
+// Appends a later stretch to `into`: rows and bad_row shifted, line numbers shifted
+// by line_offset, text codes renumbered into `into`'s levels (first appearance in
+// the whole file), so that the result is what one pass over both would give.
+void append_chunk(Chunk& into, Chunk& part, std::uint32_t line_offset) {
+  const std::size_t base = into.line.size();
+  for (std::uint32_t l : part.line) into.line.push_back(l + line_offset);
+  for (std::size_t ci = 0; ci < into.columns.size(); ++ci) {
+    Column& c = into.columns[ci];
+    Column& p = part.columns[ci];
+    c.missing += p.missing;
+    if (c.is_numeric()) {
+      if (!c.bad_row && p.bad_row) {
+        c.bad_row = base + *p.bad_row;
+        c.bad_text = std::move(p.bad_text);
+      }
+      c.bad_count += p.bad_count;
+      c.decimals = (c.decimals < 0 || p.decimals < 0) ? -1 : std::max(c.decimals, p.decimals);
+      c.deviation.insert(c.deviation.end(), p.deviation.begin(), p.deviation.end());
+    } else {
+      std::vector<std::uint32_t> remap(p.levels.size());
+      for (std::size_t k = 0; k < p.levels.size(); ++k) {
+        auto it = into.dict[ci].find(p.levels[k]);
+        if (it != into.dict[ci].end()) {
+          remap[k] = it->second;
+        } else {
+          remap[k] = static_cast<std::uint32_t>(c.levels.size());
+          c.levels.push_back(p.levels[k]);
+          into.dict[ci].emplace(p.levels[k], remap[k]);
+        }
+      }
+      for (std::uint32_t k : p.code) c.code.push_back(k == missing_code ? missing_code : remap[k]);
+    }
+  }
+}
+
 }  // namespace
 
 bool Column::is_missing(std::size_t row) const {
@@ -353,25 +494,36 @@ std::string read_file(const std::string& path) {
 
 Table read_csv_file(const std::string& path, const CsvOptions& options) {
   if (path != "-") {
-    // Map regular files: no copy of a large file into memory.
-    int fd = ::open(path.c_str(), O_RDONLY);
+    // Regular files are read whole into a buffer on huge pages: on the machines this
+    // was timed on, that (about 7 ms for 27 MB) beats a MAP_POPULATE mapping, whose
+    // pages still cost about 17 ms at first touch.
+    int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) throw IoError(fmt::format("{}: cannot open file", path));
+    struct Close {
+      int fd;
+      ~Close() { ::close(fd); }
+    } closer{fd};
     struct stat st {};
     if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
       const std::size_t size = static_cast<std::size_t>(st.st_size);
-      void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
-      ::close(fd);
-      if (p != MAP_FAILED) {
-        struct Unmap {
-          void* p;
-          std::size_t n;
-          ~Unmap() { ::munmap(p, n); }
-        } guard{p, size};
-        ::madvise(p, size, MADV_SEQUENTIAL);
-        return read_csv(std::string_view(static_cast<const char*>(p), size), path, options);
+      constexpr std::size_t huge = std::size_t(1) << 21;
+      const std::size_t capacity = (size + huge - 1) / huge * huge;
+      struct Free {
+        void operator()(char* p) const { std::free(p); }
+      };
+      std::unique_ptr<char, Free> buf(static_cast<char*>(
+          size >= 2 * huge ? std::aligned_alloc(huge, capacity) : std::malloc(size)));
+      if (!buf) throw IoError(fmt::format("{}: not enough memory to read the file", path));
+      advise_huge_pages(buf.get(), size >= 2 * huge ? capacity : 0);
+      std::size_t got = 0;
+      while (got < size) {
+        const ssize_t r = ::read(fd, buf.get() + got, size - got);
+        if (r < 0 && errno == EINTR) continue;
+        if (r < 0) throw IoError(fmt::format("{}: read error", path));
+        if (r == 0) break;
+        got += static_cast<std::size_t>(r);
       }
-    } else {
-      ::close(fd);
+      return read_csv(std::string_view(buf.get(), got), path, options);
     }
   }
   std::string text = read_file(path);
@@ -414,10 +566,16 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
   }
   const std::size_t ncol = t.columns.size();
 
-  // Pass 1: decide each column's kind from the first rows.
+  // Pass 1: decide each column's kind from the first rows, and take each numeric
+  // column's centring reference from its first number (every stretch of a parallel
+  // parse must centre on the same one).
+  Chunk main;
+  main.reference.resize(ncol);
+  main.dict.resize(ncol);
   {
     Scanner probe = scan;
     std::vector<std::size_t> numeric(ncol, 0), present(ncol, 0);
+    std::vector<double> first(ncol, 0.0);
     Decimal d;
     bool overflow;
     for (int r = 0; r < 2000 && probe.next(fields, line_no); ++r) {
@@ -425,83 +583,103 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
         std::string_view s = trim(fields[c]);
         if (is_missing_token(s)) continue;
         ++present[c];
-        numeric[c] += parse_decimal(s, options.decimal, d, overflow);
+        const bool number = parse_decimal(s, options.decimal, d, overflow);
+        numeric[c] += number;
+        if (number && !main.reference[c]) {
+          main.reference[c] = d;
+          first[c] = to_double(s, options.decimal);
+        }
       }
     }
-    for (std::size_t c = 0; c < ncol; ++c)
-      t.columns[c].kind = (present[c] == 0 || 2 * numeric[c] > present[c]) ? ColumnKind::numeric
-                                                                            : ColumnKind::text;
+    for (std::size_t c = 0; c < ncol; ++c) {
+      Column& col = t.columns[c];
+      col.kind = (present[c] == 0 || 2 * numeric[c] > present[c]) ? ColumnKind::numeric : ColumnKind::text;
+      if (col.is_numeric()) col.offset = main.reference[c] ? first[c] : 0.0;
+      else main.reference[c].reset();
+    }
   }
+  main.columns = std::move(t.columns);
+  const std::vector<Column> blank = main.columns;  // metadata only, no cells yet
 
-  // Pass 2: parse everything.
-  std::vector<std::optional<Decimal>> reference(ncol);
-  std::vector<std::unordered_map<std::string, std::uint32_t, Hash, std::equal_to<>>> dict(ncol);
-  std::vector<std::uint32_t> last_code(ncol, missing_code);
-  std::size_t reserve = std::max<std::size_t>(16, text.size() / std::max<std::size_t>(1, 6 * ncol));
-  for (auto& c : t.columns) (c.is_numeric() ? c.deviation.reserve(reserve) : c.code.reserve(reserve));
-  t.line.reserve(reserve);
-  Decimal d;
-  bool overflow;
-  while (scan.next(fields, line_no)) {
-    if (fields.size() != ncol) {
-      // A lone trailing delimiter (Excel) is tolerated when the extra field is empty.
-      if (!(fields.size() == ncol + 1 && trim(fields.back()).empty()))
-        throw InputError(fmt::format("{}:{}: {} fields, but the header has {} columns", source,
-                                     line_no, fields.size(), ncol));
+  // Pass 2: parse everything, in `nchunk` stretches split at line starts on as many
+  // threads when the data is large, holds no quote (a quoted field may span lines)
+  // and every numeric column's reference is known.
+  const std::size_t data_begin = scan.pos(), data_bytes = text.size() - data_begin;
+  std::size_t nchunk = 1;
+  if (options.threads != 1 && data_bytes >= options.parallel_min_bytes && data_bytes > 0) {
+    const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
+    nchunk = options.threads ? options.threads
+                             : std::min<std::size_t>({hw, 8, std::max<std::size_t>(1, data_bytes >> 20)});
+    bool references = true;
+    for (std::size_t c = 0; c < ncol; ++c)
+      if (main.columns[c].is_numeric() && !main.reference[c]) references = false;
+    if (!references || std::memchr(text.data() + data_begin, '"', data_bytes) != nullptr) nchunk = 1;
+  }
+  const std::size_t estimate = std::max<std::size_t>(16, text.size() / std::max<std::size_t>(1, 6 * ncol));
+  if (nchunk > 1) {
+    std::vector<std::size_t> bound(nchunk + 1);
+    bound[0] = data_begin;
+    bound[nchunk] = text.size();
+    for (std::size_t i = 1; i < nchunk; ++i) {
+      const std::size_t nl = text.find('\n', std::max(bound[i - 1], data_begin + data_bytes * i / nchunk));
+      bound[i] = nl == std::string_view::npos ? text.size() : nl + 1;
     }
-    const std::size_t row = t.line.size();
-    t.line.push_back(line_no);
-    for (std::size_t ci = 0; ci < ncol; ++ci) {
-      Column& c = t.columns[ci];
-      std::string_view s = trim(fields[ci]);
-      if (is_missing_token(s)) {
-        ++c.missing;
-        if (c.is_numeric()) c.deviation.push_back(kNaN);
-        else c.code.push_back(missing_code);
-        continue;
+    std::vector<Chunk> part(nchunk - 1);
+    std::vector<std::exception_ptr> error(nchunk);
+    std::vector<std::thread> pool;
+    auto work = [&](std::size_t i) {
+      try {
+        Chunk& out = i == 0 ? main : part[i - 1];
+        if (i > 0) {
+          out.columns = blank;
+          out.reference = main.reference;
+          out.dict.resize(ncol);
+        }
+        reserve_rows(out, i == 0 ? estimate
+                                 : std::max<std::size_t>(16, (bound[i + 1] - bound[i]) /
+                                                                 std::max<std::size_t>(1, 6 * ncol)));
+        // Later stretches count lines from 1; append_chunk shifts them.
+        Scanner s(text.substr(0, bound[i + 1]), source, t.delimiter, bound[i], i == 0 ? scan.line() : 1);
+        parse_records(s, out, source, options.decimal);
+      } catch (...) {
+        error[i] = std::current_exception();
       }
-      if (c.is_numeric()) {
-        if (!parse_decimal(s, options.decimal, d, overflow)) {
-          if (!c.bad_row) {
-            c.bad_row = row;
-            c.bad_text = std::string(s);
-          }
-          ++c.bad_count;
-          c.deviation.push_back(kNaN);
-          continue;
-        }
-        if (overflow) c.decimals = -1;
-        else if (c.decimals >= 0 && -d.exponent > c.decimals) c.decimals = -d.exponent;
-        auto& ref = reference[ci];
-        if (!ref) {
-          ref = d;
-          c.offset = to_double(s, options.decimal);
-          c.deviation.push_back(0.0);
-          continue;
-        }
-        std::optional<double> dev;
-        if (!overflow) dev = exact_difference(d, *ref);
-        c.deviation.push_back(dev ? *dev : to_double(s, options.decimal) - c.offset);
-      } else {
-        if (last_code[ci] != missing_code && c.levels[last_code[ci]] == s) {
-          c.code.push_back(last_code[ci]);
-          continue;
-        }
-        auto& m = dict[ci];
-        auto it = m.find(s);
-        std::uint32_t code;
-        if (it == m.end()) {
-          code = static_cast<std::uint32_t>(c.levels.size());
-          c.levels.emplace_back(s);
-          m.emplace(std::string(s), code);
-        } else {
-          code = it->second;
-        }
-        last_code[ci] = code;
-        c.code.push_back(code);
+    };
+    try {
+      for (std::size_t i = 1; i < nchunk; ++i) pool.emplace_back(work, i);
+    } catch (...) {
+      error[0] = std::current_exception();  // no thread: parse serially below
+    }
+    if (!error[0]) work(0);
+    for (auto& th : pool) th.join();
+    bool ok = std::none_of(error.begin(), error.end(), [](const auto& e) { return bool(e); });
+    if (ok) {
+      std::size_t rows = main.line.size();
+      for (const auto& c : part) rows += c.line.size();
+      reserve_rows(main, rows);
+      std::uint32_t end_line = main.end_line;
+      for (auto& c : part) {
+        append_chunk(main, c, end_line - 1);
+        end_line = c.end_line + (end_line - 1);
+        c = Chunk();
       }
+    } else {
+      // Any error: parse again in one pass, which reports the first error with its line.
+      Chunk serial;
+      serial.columns = blank;
+      serial.reference = std::move(main.reference);
+      serial.dict.resize(ncol);
+      main = std::move(serial);
+      nchunk = 1;
     }
   }
+  if (nchunk == 1) {
+    reserve_rows(main, estimate);
+    parse_records(scan, main, source, options.decimal);
+  }
+  t.columns = std::move(main.columns);
+  t.line = std::move(main.line);
+  t.parse_chunks = nchunk;
   if (t.rows() == 0) throw InputError(fmt::format("{}: header but no data rows", source));
   return t;
 }

@@ -17,6 +17,12 @@ namespace mix::io {
 struct CsvOptions {
   char delimiter = 0;    // 0 = detect from the header among ',', ';', '\t'
   char decimal = '.';    // '.' or ','
+  // Parse threads: 0 = automatic (up to one per core, at most 8, about 1 MiB of data
+  // each), 1 = one pass. The result is the same either way; a parallel parse is only
+  // tried when the data after the header is at least parallel_min_bytes and holds
+  // no quote character.
+  unsigned threads = 0;
+  std::size_t parallel_min_bytes = std::size_t(4) << 20;
 };
 
 enum class ColumnKind { numeric, text };
@@ -58,6 +64,7 @@ struct Table {
   std::vector<Column> columns;
   std::vector<std::uint32_t> line;    // 1-based file line of every data row
   char delimiter = ',';
+  std::size_t parse_chunks = 1;       // stretches the data was parsed in (1 = one pass)
 
   std::size_t rows() const { return line.size(); }
   std::optional<std::size_t> find(std::string_view name) const;
