@@ -90,7 +90,20 @@ Plan plan_analyses(const StatsOptions& o) {
     plan.description.push_back(fmt::format("ignored: {}", fmt::join(ig, ", ")));
   }
 
-  const auto strata = mix::io::split_strata(t, roles.strata);
+  // No strata: one analysis over all rows, without a list of row numbers.
+  std::vector<mix::io::Stratum> strata;
+  if (roles.strata.empty()) strata.emplace_back();
+  else strata = mix::io::split_strata(t, roles.strata);
+  const bool all_rows = roles.strata.empty();
+  std::vector<std::size_t> every_row;  // made only when a subset of all rows needs it
+  auto rows_of = [&](const mix::io::Stratum& s) -> const std::vector<std::size_t>& {
+    if (!all_rows) return s.rows;
+    if (every_row.empty()) {
+      every_row.resize(t.rows());
+      for (std::size_t r = 0; r < t.rows(); ++r) every_row[r] = r;
+    }
+    return every_row;
+  };
   for (const auto& s : strata) {
     for (std::size_t resp : roles.responses) {
       Analysis a;
@@ -107,7 +120,7 @@ Plan plan_analyses(const StatsOptions& o) {
         std::vector<char> keep(t.rows(), 0);
         for (auto r : all) keep[r] = 1;
         std::set<std::string> seen;
-        for (std::size_t r : s.rows) {
+        for (std::size_t r : rows_of(s)) {
           if (!keep[r]) continue;
           mix::stats::GroupSummary g;
           g.name = t.columns[roles.group].text(r);
@@ -128,30 +141,49 @@ Plan plan_analyses(const StatsOptions& o) {
         }
       } else {
         const auto& col = t.columns[resp];
+        const auto& gcol = t.columns[roles.group];
         const bool complete = col.missing == 0 && !col.bad_row;
-        std::vector<std::size_t> rows;
-        if (complete) {
-          if (col.bad_row) mix::io::numeric_column(t, col.name);
-        } else {
-          std::size_t dropped = 0;
-          auto ok_rows = mix::io::complete_rows(t, {resp}, o.in.drop_missing, &dropped);
-          std::vector<char> ok(t.rows(), 0);
-          for (auto r : ok_rows) ok[r] = 1;
-          rows.reserve(s.rows.size());
-          for (auto r : s.rows)
-            if (ok[r]) rows.push_back(r);
-          if (dropped && &s == &strata.front())
-            std::cerr << fmt::format("mixtool: {}: column '{}': dropped {} row(s) with missing values\n", t.source,
-                                     a.response, dropped);
-        }
-        const std::vector<std::size_t>& used = complete ? s.rows : rows;
-        check_group_cells(t, roles.group, used);
-        auto g = mix::io::group_codes(t, roles.group, used);
-        a.values.reserve(used.size());
-        for (auto r : used) a.values.push_back(col.deviation[r]);
-        a.codes = std::move(g.code);
         a.offset = col.offset;
-        a.groups = mix::stats::summarize_groups(a.values, a.codes, g.levels, a.offset);
+        std::vector<std::string> levels;
+        if (complete && all_rows && !gcol.is_numeric() && gcol.missing == 0) {
+          // The common case: every row, in order; the reader's group codes number the
+          // levels by first appearance already. No copies.
+          a.values = col.deviation;
+          a.codes = gcol.code;
+          levels = gcol.levels;
+        } else {
+          std::vector<std::size_t> rows;
+          if (!complete) {
+            std::size_t dropped = 0;
+            auto ok_rows = mix::io::complete_rows(t, {resp}, o.in.drop_missing, &dropped);
+            std::vector<char> ok(t.rows(), 0);
+            for (auto r : ok_rows) ok[r] = 1;
+            const auto& candidates = rows_of(s);
+            rows.reserve(candidates.size());
+            for (auto r : candidates)
+              if (ok[r]) rows.push_back(r);
+            if (dropped && &s == &strata.front())
+              std::cerr << fmt::format("mixtool: {}: column '{}': dropped {} row(s) with missing values\n", t.source,
+                                       a.response, dropped);
+          }
+          const std::vector<std::size_t>& used = complete ? rows_of(s) : rows;
+          check_group_cells(t, roles.group, used);
+          auto g = mix::io::group_codes(t, roles.group, used);
+          a.own_values.reserve(used.size());
+          for (auto r : used) a.own_values.push_back(col.deviation[r]);
+          a.own_codes = std::move(g.code);
+          a.values = a.own_values;
+          a.codes = a.own_codes;
+          levels = std::move(g.levels);
+        }
+        // The ANOVA now (its group summaries are the analysis's); when it cannot be
+        // computed, run_anova repeats it and reports why.
+        try {
+          a.anova = mix::stats::one_way_anova(a.values, a.codes, levels, o.alpha, a.offset);
+          a.groups = a.anova->groups;
+        } catch (const mix::InputError&) {
+          a.groups = mix::stats::summarize_groups(a.values, a.codes, levels, a.offset);
+        }
       }
       plan.analyses.push_back(std::move(a));
     }
@@ -165,6 +197,7 @@ mix::stats::AnovaTable run_anova(const Analysis& a, const StatsOptions& o) {
   };
   try {
     if (a.raw) {
+      if (a.anova) return *a.anova;
       std::vector<std::string> names;
       for (const auto& g : a.groups) names.push_back(g.name);
       return mix::stats::one_way_anova(a.values, a.codes, names, o.alpha, a.offset);

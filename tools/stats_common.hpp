@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -28,11 +29,23 @@ struct Analysis {
   std::string response;                                       // column name
   std::vector<std::pair<std::string, std::string>> strata;    // column, value
   std::vector<mix::stats::GroupSummary> groups;
-  // Raw input only: centred values and group codes (for Brown–Forsythe).
-  std::vector<double> values;
-  std::vector<std::uint32_t> codes;
+  // Raw input only: centred values and group codes (for Brown–Forsythe). When every
+  // row is used (no missing cells, no strata) they view the table's own columns;
+  // otherwise they view own_values / own_codes. Moving an Analysis keeps them
+  // valid (vector buffers move); it is not copyable.
+  std::span<const double> values;
+  std::span<const std::uint32_t> codes;
+  std::vector<double> own_values;
+  std::vector<std::uint32_t> own_codes;
   double offset = 0;
   bool raw = true;
+  std::optional<mix::stats::AnovaTable> anova;  // computed while planning (raw input)
+
+  Analysis() = default;
+  Analysis(Analysis&&) = default;
+  Analysis& operator=(Analysis&&) = default;
+  Analysis(const Analysis&) = delete;
+  Analysis& operator=(const Analysis&) = delete;
 };
 
 struct Plan {

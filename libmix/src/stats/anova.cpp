@@ -6,8 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <span>
 
 #include "mix/error.hpp"
+#include "mix/io/memory.hpp"
 
 namespace mix::stats {
 namespace {
@@ -94,7 +97,7 @@ struct GroupMoments {
   std::vector<double> mean, ss;
 };
 
-GroupMoments group_moments(const std::vector<double>& values, const std::vector<std::uint32_t>& group,
+GroupMoments group_moments(std::span<const double> values, std::span<const std::uint32_t> group,
                            std::size_t k) {
   if (values.size() != group.size()) throw InputError("values and group labels differ in length");
   GroupMoments m;
@@ -139,13 +142,13 @@ std::vector<GroupSummary> summaries(const GroupMoments& m, const std::vector<std
 
 }  // namespace
 
-std::vector<GroupSummary> summarize_groups(const std::vector<double>& values,
-                                           const std::vector<std::uint32_t>& group,
+std::vector<GroupSummary> summarize_groups(std::span<const double> values,
+                                           std::span<const std::uint32_t> group,
                                            const std::vector<std::string>& names, double offset) {
   return summaries(group_moments(values, group, names.size()), names, offset);
 }
 
-AnovaTable one_way_anova(const std::vector<double>& values, const std::vector<std::uint32_t>& group,
+AnovaTable one_way_anova(std::span<const double> values, std::span<const std::uint32_t> group,
                          const std::vector<std::string>& names, double alpha, double offset) {
   check_alpha(alpha);
   const std::size_t k = names.size();
@@ -246,15 +249,26 @@ WelchAnova welch_anova(const std::vector<GroupSummary>& groups) {
   return r;
 }
 
-VarianceTest brown_forsythe(const std::vector<double>& values, const std::vector<std::uint32_t>& group,
+VarianceTest brown_forsythe(std::span<const double> values, std::span<const std::uint32_t> group,
                             std::size_t k) {
-  std::vector<std::vector<double>> by(k);
-  {
-    std::vector<std::size_t> count(k, 0);
-    for (auto g : group) ++count[g];
-    for (std::size_t g = 0; g < k; ++g) by[g].reserve(count[g]);
+  if (values.size() != group.size()) throw InputError("values and group labels differ in length");
+  // The values sorted by group into one array (a counting sort that keeps the input
+  // order within each group), so that each group's median is an nth_element of its
+  // slice; one allocation instead of one vector per group.
+  std::vector<std::size_t> start(k + 1, 0);
+  for (auto g : group) {
+    if (g >= k) throw InputError("group label out of range");
+    ++start[g + 1];
   }
-  for (std::size_t i = 0; i < values.size(); ++i) by[group[i]].push_back(values[i]);
+  for (std::size_t g = 0; g < k; ++g) start[g + 1] += start[g];
+  std::unique_ptr<double[]> sorted(new double[values.size()]);  // not zero-filled: every slot is written
+  io::advise_huge_pages(sorted.get(), values.size() * sizeof(double));
+  {
+    std::vector<std::size_t> next(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < values.size(); ++i) sorted[next[group[i]]++] = values[i];
+  }
+  std::vector<std::span<double>> by(k);
+  for (std::size_t g = 0; g < k; ++g) by[g] = std::span<double>(sorted.get() + start[g], start[g + 1] - start[g]);
   // Per group: median, then n, mean and SS of |x - median|; the ANOVA of those
   // absolute deviations is the test.
   AnovaTable t;

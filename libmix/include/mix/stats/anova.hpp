@@ -5,6 +5,7 @@
 // 5.22–5.43): Between Groups, Within Groups, Total with SS, df, MS, F, P-value, F crit.
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -33,9 +34,15 @@ struct AnovaTable {
 // shift invariant and the group means are reported as offset + mean deviation.
 // Needs at least 2 groups, every group with at least 1 observation, N > k, and a
 // within-group variance that is not zero (InputError otherwise).
-AnovaTable one_way_anova(const std::vector<double>& values, const std::vector<std::uint32_t>& group,
+AnovaTable one_way_anova(std::span<const double> values, std::span<const std::uint32_t> group,
                          const std::vector<std::string>& names, double alpha = 0.05,
                          double offset = 0.0);
+inline AnovaTable one_way_anova(const std::vector<double>& values, const std::vector<std::uint32_t>& group,
+                                const std::vector<std::string>& names, double alpha = 0.05,
+                                double offset = 0.0) {
+  return one_way_anova(std::span<const double>(values), std::span<const std::uint32_t>(group), names, alpha,
+                       offset);
+}
 
 // From summary statistics (mean, SD, n per group); `sd_type` says whether the SDs
 // were computed with n - 1 (sample) or n (population, spreadsheets' STDEV.P).
@@ -55,12 +62,21 @@ struct VarianceTest {
   double f = 0, df1 = 0, df2 = 0, p = 1;
 };
 // Brown & Forsythe (1974): ANOVA on |x - median of the group|.
-VarianceTest brown_forsythe(const std::vector<double>& values, const std::vector<std::uint32_t>& group,
+VarianceTest brown_forsythe(std::span<const double> values, std::span<const std::uint32_t> group,
                             std::size_t k);
+inline VarianceTest brown_forsythe(const std::vector<double>& values, const std::vector<std::uint32_t>& group,
+                                   std::size_t k) {
+  return brown_forsythe(std::span<const double>(values), std::span<const std::uint32_t>(group), k);
+}
 
 // Per-group n, mean and sample SD from raw data (two-pass, compensated sums).
-std::vector<GroupSummary> summarize_groups(const std::vector<double>& values,
-                                           const std::vector<std::uint32_t>& group,
+std::vector<GroupSummary> summarize_groups(std::span<const double> values,
+                                           std::span<const std::uint32_t> group,
                                            const std::vector<std::string>& names, double offset = 0.0);
+inline std::vector<GroupSummary> summarize_groups(const std::vector<double>& values,
+                                                  const std::vector<std::uint32_t>& group,
+                                                  const std::vector<std::string>& names, double offset = 0.0) {
+  return summarize_groups(std::span<const double>(values), std::span<const std::uint32_t>(group), names, offset);
+}
 
 }  // namespace mix::stats
