@@ -49,7 +49,9 @@ struct Decimal {
 enum class Parsed { number, missing, text };
 
 bool is_missing_token(std::string_view s) {
-  return s.empty() || s == "NA" || s == "na" || s == "N/A" || s == "n/a" || s == "NaN" ||
+  if (s.empty()) return true;
+  if (s[0] != 'N' && s[0] != 'n' && s[0] != '#') return false;  // what every token below starts with
+  return s == "NA" || s == "na" || s == "N/A" || s == "n/a" || s == "NaN" ||
          s == "nan" || s == "NAN" || s == "#N/A";
 }
 
@@ -293,6 +295,28 @@ struct Hash {
 
 using Dict = std::unordered_map<std::string, std::uint32_t, Hash, std::equal_to<>>;
 
+// Codes of a text column's levels by a hash of their text, in front of the
+// dictionary: a group column cycles through a few levels, and a slot hit costs a
+// short hash and one compare.
+struct LevelCache {
+  static constexpr std::size_t slots = 256;
+  std::array<std::uint32_t, slots> code;
+  LevelCache() { code.fill(missing_code); }
+  static std::size_t slot(std::string_view s) {
+    std::uint32_t h = 2166136261u;  // FNV-1a (Fowler, Noll, Vo)
+    for (unsigned char ch : s) h = (h ^ ch) * 16777619u;
+    return (h ^ (h >> 16)) & (slots - 1);
+  }
+};
+
+bool same_text(const std::string& a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  if (b.size() > 16) return std::memcmp(a.data(), b.data(), b.size()) == 0;
+  for (std::size_t i = 0; i < b.size(); ++i)
+    if (a[i] != b[i]) return false;
+  return true;
+}
+
 // The records of one stretch of the data: column arrays (row numbers in bad_row
 // and line numbers relative to the stretch when it is not the first), the text
 // columns' dictionaries, and each numeric column's centring reference.
@@ -317,7 +341,7 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
   const std::size_t ncol = out.columns.size();
   std::vector<std::string_view> fields;
   std::uint32_t line_no = 0;
-  std::vector<std::uint32_t> last_code(ncol, missing_code);
+  std::vector<LevelCache> cache(ncol);
   Decimal d;
   bool overflow;
   while (scan.next(fields, line_no)) {
@@ -361,8 +385,9 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
         if (!overflow) dev = exact_difference(d, *ref);
         c.deviation.push_back(dev ? *dev : to_double(s, decimal) - c.offset);
       } else {
-        if (last_code[ci] != missing_code && c.levels[last_code[ci]] == s) {
-          c.code.push_back(last_code[ci]);
+        std::uint32_t& cached = cache[ci].code[LevelCache::slot(s)];
+        if (cached != missing_code && same_text(c.levels[cached], s)) {
+          c.code.push_back(cached);
           continue;
         }
         auto& m = out.dict[ci];
@@ -375,7 +400,7 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
         } else {
           code = it->second;
         }
-        last_code[ci] = code;
+        cached = code;
         c.code.push_back(code);
       }
     }
