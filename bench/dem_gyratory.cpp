@@ -2,7 +2,7 @@
 // gradation (Table 5.3) and prints particle-steps per second and wall time.
 //   dem-gyratory [particles=1000] [gyrations=100] [shape=composite|sphere] [threads=2]
 //                [lubrication=fam|newtonian|none] [diameter_mm=0] [fam_scale=1]
-//                [roughness_fraction=0.05]
+//                [roughness_fraction=0.05] [air_dilation=0]
 #include <fmt/format.h>
 
 #include <chrono>
@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   const double diameter = argc > 6 ? std::atof(argv[6]) : 0.0;
   const double fam_scale = argc > 7 ? std::atof(argv[7]) : 1.0;
   const double roughness = argc > 8 ? std::atof(argv[8]) : 0.05;
+  const double air = argc > 9 ? std::atof(argv[9]) : 0.0;
 
   MixDesign mix;
   mix.gradation.sieve_mm = {12.5, 9.5, 6.3, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075};
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   st.threads = threads;
   st.fam_scale = fam_scale;
   st.roughness_fraction = roughness;
+  st.air_dilation = air;
   st.lubrication = lub == "none" ? LubricationModel::none
                    : lub == "newtonian" ? LubricationModel::newtonian : LubricationModel::fam;
   try {

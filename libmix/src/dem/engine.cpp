@@ -331,13 +331,11 @@ void Engine::run(std::size_t steps) {
         // lubrication (Eqs 3.17–3.18 or 3.3–3.4), backward Euler on the kicked velocities,
         // before the drift: the positions then move only with velocities the stiff FAM
         // drag has acted on (see solve_lubrication)
+        if (!solve_lubrication(t)) {
 #pragma omp single
-        {
-          try {
-            solve_lubrication();
-          } catch (const std::exception& e) {
+          {
             rebuild_failed = true;
-            rebuild_error = e.what();
+            rebuild_error = "DEM: the implicit lubrication solve diverged";
           }
         }
       }
@@ -548,7 +546,7 @@ void Engine::run(std::size_t steps) {
   }
 }
 
-void Engine::solve_lubrication() {
+bool Engine::solve_lubrication(int thread) {
   // The FAM damping time m/c falls to ~1e-8 s ≪ dt, so the drag is integrated implicitly:
   //   (M/dt + Σ_p J_pᵀ C_p J_p) u = (M/dt) u*,
   // u = (v, ω) of every body, u* the velocities after the contact kick, J_p the relative
@@ -557,20 +555,32 @@ void Engine::solve_lubrication() {
   // most the arrest of the relative motion when c dt ≫ m*, so no cap on c is needed.
   // The coefficients depend on the gaps only (mean-field shear rate) or are frozen at u*,
   // so the system is linear and SPD: Jacobi-preconditioned conjugate gradients, warm
-  // started at u*, to a relative residual `lubrication_tolerance`. Serial, hence
-  // deterministic.
+  // started at u*, to a relative residual `lubrication_tolerance`. Every thread assembles
+  // the pairs of its own chunk and applies them into its own accumulator; sums are
+  // combined in thread order, so the result depends only on the thread count.
   const auto& law = cfg_.lubrication;
   const double dt = cfg_.dt;
   const double sigma = cfg_.lubrication_pressure;
   const double range = 2.0 * law.h_max;
-  struct Active {
-    std::uint32_t A, B;
-    V3 n, ca, cb;
-    double cn, ct, cr;
-  };
-  thread_local std::vector<Active> act;
+  const int nt = cfg_.threads;
+  const std::size_t nb = bodies(), nd = 6 * nb;
+  const bool mean_field = law.shear_rate > 0 && law.model == LubricationModel::fam;
+  const FamState fam = mean_field ? fam_state(law, law.shear_rate, sigma) : FamState{};
+
+#pragma omp single
+  {
+    lub_.resize(std::size_t(nt));
+    for (auto* v : {&cg_x_, &cg_r_, &cg_z_, &cg_p_, &cg_diag_, &cg_b_}) v->resize(nd);
+    cg_axis_.resize(3 * nb);
+    cg_buf_.resize(std::size_t(nt) * nd);
+    cg_red_.assign(std::size_t(nt) * 4, 0.0);
+  }
+  // 1. active pairs of this thread's chunk
+  auto& act = lub_[std::size_t(thread)];
   act.clear();
-  for (const auto& p : pairs_) {
+  const std::size_t p0 = chunk_[std::size_t(thread)], p1 = chunk_[std::size_t(thread) + 1];
+  for (std::size_t k = p0; k < p1; ++k) {
+    const Pair& p = pairs_[k];
     const std::size_t a = p.a, b = p.b;
     const V3 d{sx_[b] - sx_[a], sy_[b] - sy_[a], sz_[b] - sz_[a]};
     const double d2 = dot(d, d);
@@ -582,16 +592,18 @@ void Engine::solve_lubrication() {
     const std::size_t A = sbody_[a], B = sbody_[b];
     const V3 c = V3{sx_[a], sy_[a], sz_[a]} + (ra + 0.5 * gap) * n;
     const V3 ca = c - V3{px_[A], py_[A], pz_[A]}, cb = c - V3{px_[B], py_[B], pz_[B]};
-    double vn = 0, vtm = 0;
-    if (law.shear_rate <= 0) {
+    const double reff = ra * rb / (ra + rb);
+    PairMobility mob;
+    if (mean_field) {
+      mob = lubrication_mobility(law, reff, gap, fam);
+    } else {
       const V3 va = V3{vx_[A], vy_[A], vz_[A]} + cross(V3{wx_[A], wy_[A], wz_[A]}, ca);
       const V3 vb = V3{vx_[B], vy_[B], vz_[B]} + cross(V3{wx_[B], wy_[B], wz_[B]}, cb);
       const V3 vr = vb - va;
-      vn = dot(vr, n);
+      const double vn = dot(vr, n);
       const V3 vt = vr - vn * n;
-      vtm = std::sqrt(dot(vt, vt));
+      mob = lubrication_mobility(law, reff, gap, std::fabs(vn), std::sqrt(dot(vt, vt)), sigma);
     }
-    const PairMobility mob = lubrication_mobility(law, ra * rb / (ra + rb), gap, std::fabs(vn), vtm, sigma);
     if (!mob.active) continue;
     const double cmax = 1e12;
     const double cn = std::isfinite(mob.inv_cn) ? (mob.inv_cn > 1.0 / cmax ? 1.0 / mob.inv_cn : cmax) : 0.0;
@@ -600,111 +612,180 @@ void Engine::solve_lubrication() {
     // Relative rotation shears the FAM bridge too (not in Eqs 3.17–3.18, which act at
     // one point): a film of radius a, a² = 2 R_eff h, resists with torque c_t a² Δω.
     const double heff = std::max(gap, 2.0 * law.roughness);
-    const double cr = law.rolling ? ct * 2.0 * (ra * rb / (ra + rb)) * heff : 0.0;
-    act.push_back({std::uint32_t(A), std::uint32_t(B), n, ca, cb, cn, ct, cr});
+    const double cr = law.rolling ? ct * 2.0 * reff * heff : 0.0;
+    act.push_back({std::uint32_t(A), std::uint32_t(B), {n.x, n.y, n.z}, {ca.x, ca.y, ca.z}, {cb.x, cb.y, cb.z}, cn, ct, cr});
   }
-  lubricated_count_ = act.size();
-  if (act.empty()) return;
-  const std::size_t nb = bodies(), nd = 6 * nb;
-  thread_local std::vector<double> x, r, z, pv, ap, diag, b;
-  x.assign(nd, 0.0); r.assign(nd, 0.0); z.assign(nd, 0.0); pv.assign(nd, 0.0); ap.assign(nd, 0.0);
-  diag.assign(nd, 0.0); b.assign(nd, 0.0);
-  // world inertia apply: I ω = I_t ω + (I_a − I_t)(a·ω) a
-  std::vector<V3> axis(nb);
-  for (std::size_t i = 0; i < nb; ++i) axis[i] = rotate(q0_[i], q1_[i], q2_[i], q3_[i], {0, 0, 1});
-  auto inertia = [&](std::size_t i, V3 w) {
-    return i_trans_[i] * w + ((i_axial_[i] - i_trans_[i]) * dot(axis[i], w)) * axis[i];
+  double* buf = cg_buf_.data() + std::size_t(thread) * nd;
+  double* red = cg_red_.data() + std::size_t(thread) * 4;
+  auto reduce = [&](int k) {  // identical on every thread: sum of the partials in thread order
+    double s = 0;
+    for (int u = 0; u < nt; ++u) s += cg_red_[std::size_t(u) * 4 + std::size_t(k)];
+    return s;
   };
-  auto apply = [&](const std::vector<double>& u, std::vector<double>& out) {
-    for (std::size_t i = 0; i < nb; ++i) {
-      const double* ui = &u[6 * i];
-      double* o = &out[6 * i];
-      const double m = mass_[i] / dt;
-      o[0] = m * ui[0]; o[1] = m * ui[1]; o[2] = m * ui[2];
-      const V3 iw = inertia(i, {ui[3], ui[4], ui[5]});
-      o[3] = iw.x / dt; o[4] = iw.y / dt; o[5] = iw.z / dt;
-    }
+  auto inertia = [&](std::size_t i, V3 w) {  // world inertia: I_t ω + (I_a − I_t)(a·ω) a
+    const V3 a{cg_axis_[3 * i], cg_axis_[3 * i + 1], cg_axis_[3 * i + 2]};
+    return i_trans_[i] * w + ((i_axial_[i] - i_trans_[i]) * dot(a, w)) * a;
+  };
+  // Pair part of the operator on u, into this thread's accumulator.
+  auto apply_pairs = [&](const std::vector<double>& u) {
+    std::fill(buf, buf + nd, 0.0);
     for (const auto& q : act) {
       const double* ua = &u[6 * q.A];
       const double* ub = &u[6 * q.B];
-      const V3 va = V3{ua[0], ua[1], ua[2]} + cross(V3{ua[3], ua[4], ua[5]}, q.ca);
-      const V3 vb = V3{ub[0], ub[1], ub[2]} + cross(V3{ub[3], ub[4], ub[5]}, q.cb);
-      const V3 vr = vb - va;
-      const double vn = dot(vr, q.n);
-      const V3 f = (q.cn * vn) * q.n + q.ct * (vr - vn * q.n);  // C vr, drag on B is −f
-      const V3 dw = q.cr * (V3{ub[3], ub[4], ub[5]} - V3{ua[3], ua[4], ua[5]});  // rolling/twisting
-      const V3 tb = cross(q.cb, f) + dw, ta = cross(q.ca, f) + dw;
-      double* oa = &out[6 * q.A];
-      double* ob = &out[6 * q.B];
+      const V3 n{q.n[0], q.n[1], q.n[2]}, ca{q.ca[0], q.ca[1], q.ca[2]}, cb{q.cb[0], q.cb[1], q.cb[2]};
+      const V3 wa{ua[3], ua[4], ua[5]}, wb{ub[3], ub[4], ub[5]};
+      const V3 vr = (V3{ub[0], ub[1], ub[2]} + cross(wb, cb)) - (V3{ua[0], ua[1], ua[2]} + cross(wa, ca));
+      const double vn = dot(vr, n);
+      const V3 f = (q.cn * vn) * n + q.ct * (vr - vn * n);  // C vr, drag on B is −f
+      const V3 dw = q.cr * (wb - wa);                        // rolling/twisting
+      const V3 tb = cross(cb, f) + dw, ta = cross(ca, f) + dw;
+      double* oa = buf + 6 * q.A;
+      double* ob = buf + 6 * q.B;
       oa[0] -= f.x; oa[1] -= f.y; oa[2] -= f.z; oa[3] -= ta.x; oa[4] -= ta.y; oa[5] -= ta.z;
       ob[0] += f.x; ob[1] += f.y; ob[2] += f.z; ob[3] += tb.x; ob[4] += tb.y; ob[5] += tb.z;
     }
   };
-  for (std::size_t i = 0; i < nb; ++i) {
-    double* xi = &x[6 * i];
-    xi[0] = vx_[i]; xi[1] = vy_[i]; xi[2] = vz_[i]; xi[3] = wx_[i]; xi[4] = wy_[i]; xi[5] = wz_[i];
-    const double m = mass_[i] / dt, j = std::min(i_axial_[i], i_trans_[i]) / dt;
-    for (int k = 0; k < 3; ++k) { diag[6 * i + k] = m; diag[6 * i + 3 + k] = j; }
-  }
+  // out_i = (M/dt) u_i + Σ_threads buf_i  (after a barrier)
+  auto body_apply = [&](std::size_t i, const double* ui, double* o) {
+    const double m = mass_[i] / dt;
+    o[0] = m * ui[0]; o[1] = m * ui[1]; o[2] = m * ui[2];
+    const V3 iw = inertia(i, {ui[3], ui[4], ui[5]});
+    o[3] = iw.x / dt; o[4] = iw.y / dt; o[5] = iw.z / dt;
+  };
+
+  // 2. diagonal of the preconditioner (pair part) into the accumulators
+  std::fill(buf, buf + nd, 0.0);
   for (const auto& q : act) {
     const double c = std::max(q.cn, q.ct);
-    for (std::uint32_t body : {q.A, q.B}) {
-      const V3 arm = body == q.A ? q.ca : q.cb;
-      for (int k = 0; k < 3; ++k) diag[6 * body + k] += c;
-      const double rot = q.cr + q.ct * dot(arm, arm) + (q.cn - q.ct > 0 ? (q.cn - q.ct) * dot(cross(arm, q.n), cross(arm, q.n)) : 0.0);
-      for (int k = 0; k < 3; ++k) diag[6 * body + 3 + k] += rot;
+    for (int side = 0; side < 2; ++side) {
+      const std::uint32_t body = side == 0 ? q.A : q.B;
+      const V3 arm = side == 0 ? V3{q.ca[0], q.ca[1], q.ca[2]} : V3{q.cb[0], q.cb[1], q.cb[2]};
+      const V3 an = cross(arm, V3{q.n[0], q.n[1], q.n[2]});
+      const double rot = q.cr + q.ct * dot(arm, arm) + (q.cn > q.ct ? (q.cn - q.ct) * dot(an, an) : 0.0);
+      for (int k = 0; k < 3; ++k) { buf[6 * body + k] += c; buf[6 * body + 3 + k] += rot; }
     }
   }
-  {
-    // right-hand side b = (M/dt) u*
-    for (std::size_t i = 0; i < nb; ++i) {
-      const double* ui = &x[6 * i];
-      double* o = &b[6 * i];
-      const double m = mass_[i] / dt;
-      o[0] = m * ui[0]; o[1] = m * ui[1]; o[2] = m * ui[2];
-      const V3 iw = inertia(i, {ui[3], ui[4], ui[5]});
-      o[3] = iw.x / dt; o[4] = iw.y / dt; o[5] = iw.z / dt;
+  red[0] = double(act.size());
+  red[2] = 0;
+#pragma omp barrier
+  const std::size_t active_total = std::size_t(reduce(0));
+  if (active_total == 0) {
+#pragma omp single
+    lubricated_count_ = 0;
+    return true;
+  }
+  // 3. x = u*, b = (M/dt) u*, diag; axis per body
+#pragma omp for schedule(static)
+  for (std::size_t i = 0; i < nb; ++i) {
+    const V3 a = rotate(q0_[i], q1_[i], q2_[i], q3_[i], {0, 0, 1});
+    cg_axis_[3 * i] = a.x; cg_axis_[3 * i + 1] = a.y; cg_axis_[3 * i + 2] = a.z;
+    // b = (M/dt) u*; warm start at the velocities before this step's two half kicks,
+    // x0 = u* − dt M⁻¹F (the previous solution, as both half kicks use the same F):
+    // then r0 = F − C x0 is the force imbalance, and the tolerance is taken relative to
+    // the kick's force |F| rather than to |C u*|, which would leave a creep set by the
+    // tolerance instead of by the drag when c dt ≫ m.
+    double us[6] = {vx_[i], vy_[i], vz_[i], wx_[i], wy_[i], wz_[i]};
+    body_apply(i, us, &cg_b_[6 * i]);
+    double* xi = &cg_x_[6 * i];
+    const double im = inv_mass_[i];
+    xi[0] = us[0] - dt * fx_[i] * im; xi[1] = us[1] - dt * fy_[i] * im; xi[2] = us[2] - dt * fz_[i] * im;
+    {
+      // ω0 = I⁻¹ (L* − dt τ)
+      const V3 l0{lx_[i] - dt * tx_[i], ly_[i] - dt * ty_[i], lz_[i] - dt * tz_[i]};
+      const double it = i_trans_[i], ia = i_axial_[i];
+      const V3 w0 = (1.0 / it) * l0 + ((1.0 / ia - 1.0 / it) * dot(a, l0)) * a;
+      xi[3] = w0.x; xi[4] = w0.y; xi[5] = w0.z;
+    }
+    red[2] += fx_[i] * fx_[i] + fy_[i] * fy_[i] + fz_[i] * fz_[i] + tx_[i] * tx_[i] + ty_[i] * ty_[i] + tz_[i] * tz_[i];
+    const double m = mass_[i] / dt, j = std::min(i_axial_[i], i_trans_[i]) / dt;
+    for (int k = 0; k < 6; ++k) {
+      double d = k < 3 ? m : j;
+      for (int u = 0; u < nt; ++u) d += cg_buf_[std::size_t(u) * nd + 6 * i + std::size_t(k)];
+      cg_diag_[6 * i + std::size_t(k)] = d;
+    }
+  }  // implicit barrier
+  // 4. r = b − A x, z = D⁻¹ r, p = z
+  apply_pairs(cg_x_);
+  red[0] = red[1] = 0;
+#pragma omp barrier
+#pragma omp for schedule(static)
+  for (std::size_t i = 0; i < nb; ++i) {
+    double o[6];
+    body_apply(i, &cg_x_[6 * i], o);
+    for (std::size_t k = 0; k < 6; ++k) {
+      double ax = o[k];
+      for (int u = 0; u < nt; ++u) ax += cg_buf_[std::size_t(u) * nd + 6 * i + k];
+      const std::size_t j = 6 * i + k;
+      cg_r_[j] = cg_b_[j] - ax;
+      cg_z_[j] = cg_r_[j] / cg_diag_[j];
+      cg_p_[j] = cg_z_[j];
+      red[0] += cg_r_[j] * cg_z_[j];
+      red[1] += cg_r_[j] * cg_r_[j];
     }
   }
-  apply(x, ap);
-  double r0 = 0, rz = 0;
-  for (std::size_t k = 0; k < nd; ++k) {
-    r[k] = b[k] - ap[k];
-    z[k] = r[k] / diag[k];
-    pv[k] = z[k];
-    rz += r[k] * z[k];
-    r0 += r[k] * r[k];
-  }
-  const double tol2 = cfg_.lubrication_tolerance * cfg_.lubrication_tolerance * r0;
+  double rz = reduce(0), rr = reduce(1);
+  const double tol2 = cfg_.lubrication_tolerance * cfg_.lubrication_tolerance * (reduce(2) > 0 ? reduce(2) : rr);
   int it = 0;
-  for (double rr = r0; it < cfg_.lubrication_max_iterations && rr > tol2 && rr > 0; ++it) {
-    apply(pv, ap);
-    double pap = 0;
-    for (std::size_t k = 0; k < nd; ++k) pap += pv[k] * ap[k];
+  while (it < cfg_.lubrication_max_iterations && rr > tol2 && rr > 0) {
+    // ap = A p, kept in the accumulators; pAp
+#pragma omp barrier
+    apply_pairs(cg_p_);
+    red[0] = 0;
+#pragma omp barrier
+    // cg_z_ temporarily holds A p
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < nb; ++i) {
+      double o[6];
+      body_apply(i, &cg_p_[6 * i], o);
+      for (std::size_t k = 0; k < 6; ++k) {
+        double ap = o[k];
+        for (int u = 0; u < nt; ++u) ap += cg_buf_[std::size_t(u) * nd + 6 * i + k];
+        cg_z_[6 * i + k] = ap;
+        red[0] += cg_p_[6 * i + k] * ap;
+      }
+    }
+    const double pap = reduce(0);
     if (!(pap > 0)) break;
     const double alpha = rz / pap;
-    double rz_new = 0;
-    rr = 0;
-    for (std::size_t k = 0; k < nd; ++k) {
-      x[k] += alpha * pv[k];
-      r[k] -= alpha * ap[k];
-      z[k] = r[k] / diag[k];
-      rz_new += r[k] * z[k];
-      rr += r[k] * r[k];
+#pragma omp barrier
+    red[0] = red[1] = 0;
+#pragma omp for schedule(static)
+    for (std::size_t j = 0; j < nd; ++j) {
+      cg_x_[j] += alpha * cg_p_[j];
+      cg_r_[j] -= alpha * cg_z_[j];
+      cg_z_[j] = cg_r_[j] / cg_diag_[j];
+      red[0] += cg_r_[j] * cg_z_[j];
+      red[1] += cg_r_[j] * cg_r_[j];
     }
+    const double rz_new = reduce(0);
+    rr = reduce(1);
     const double beta = rz_new / rz;
     rz = rz_new;
-    for (std::size_t k = 0; k < nd; ++k) pv[k] = z[k] + beta * pv[k];
+#pragma omp for schedule(static)
+    for (std::size_t j = 0; j < nd; ++j) cg_p_[j] = cg_z_[j] + beta * cg_p_[j];
+    ++it;
   }
-  cg_iterations_ += std::size_t(it);
+  // 5. velocities and angular momenta from the solution
+#pragma omp barrier
+  red[0] = 0;
+#pragma omp for schedule(static)
   for (std::size_t i = 0; i < nb; ++i) {
-    const double* xi = &x[6 * i];
-    if (!std::isfinite(xi[0]) || !std::isfinite(xi[3])) throw NumericalError("DEM: the implicit lubrication solve diverged");
+    const double* xi = &cg_x_[6 * i];
+    if (!std::isfinite(xi[0]) || !std::isfinite(xi[1]) || !std::isfinite(xi[2]) || !std::isfinite(xi[3]) ||
+        !std::isfinite(xi[4]) || !std::isfinite(xi[5]))
+      red[0] = 1;
     vx_[i] = xi[0]; vy_[i] = xi[1]; vz_[i] = xi[2];
     const V3 l = inertia(i, {xi[3], xi[4], xi[5]});
     lx_[i] = l.x; ly_[i] = l.y; lz_[i] = l.z;
     update_omega(i);
   }
+  const bool finite = reduce(0) == 0;
+#pragma omp single
+  {
+    cg_iterations_ += std::size_t(it);
+    lubricated_count_ = active_total;
+  }
+  return finite;
 }
 
 EnergyBreakdown Engine::energy() const {

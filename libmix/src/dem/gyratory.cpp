@@ -154,6 +154,7 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   if (!(st.time_compression >= 1)) throw InputError("time compression factor must be >= 1");
   if (!(st.stiffness_reduction >= 1)) throw InputError("stiffness reduction must be >= 1");
   if (!(st.viscosity_cP > 0)) throw InputError("--viscosity-cP must be positive");
+  if (!(st.air_dilation >= 0)) throw InputError("--air-dilation must be >= 0");
   if (!(st.shape_ratio > 0 && st.shape_ratio <= 1)) throw InputError("shape ratio R2/R1 must be in (0, 1]");
   if (!(st.dt_fraction > 0 && st.dt_fraction <= 0.3)) throw InputError("time step fraction of t_R must be in (0, 0.3]");
   const MixVolumes vol = mix_volumes(mix);
@@ -333,6 +334,9 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
                 axis[0] * adot[1] - axis[1] * adot[0]};
     mo.pivot = {0.0, 0.0, 0.5 * (mo.z_bottom + mo.z_top)};
     eng.config().lubrication_pressure = std::max(p_now, 1e3);
+    // FAM air dilation from the current specimen volume (Eq 4.6 volumes)
+    const double v_air = pi * rc * rc / std::cos(tilt) * (mo.z_top - mo.z_bottom) - (v_ca + v_fam);
+    law.air_dilation = st.air_dilation * std::max(v_air, 0.0) / v_fam;
     eng.run(1);
     // servo: plate of the specimen's mass, driven by (p A − load), viscous relaxation
     const double load = eng.loads().bottom;

@@ -10,12 +10,13 @@ namespace {
 constexpr double pi = std::numbers::pi;
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-// ξ Iv^(0.5+I) = (φc − φ)/φ, the dilation that controls Eqs 3.13–3.14.
-double dilation(const FamRheology& r, double inertial, double viscous) {
-  if (viscous <= 0) return 0.0;
-  return r.xi * std::pow(viscous, 0.5 + inertial);
-}
 }  // namespace
+
+double fam_dilation(const FamRheology& r, double inertial, double viscous, double x_air) {
+  const double flow = viscous > 0 ? r.xi * std::pow(viscous, 0.5 + inertial) : 0.0;  // Eq 3.12
+  const double air = std::max(x_air, 0.0);
+  return flow + air + flow * air;
+}
 
 double mu_collisional(const FamRheology& r, double inertial) {
   if (inertial <= 0) return r.mu1;
@@ -28,29 +29,29 @@ double mu_effective(const FamRheology& r, double inertial, double viscous) {
 }
 
 double solid_fraction(const FamRheology& r, double inertial, double viscous) {
-  return r.phi_m / ((1.0 + r.alpha * inertial) * (1.0 + dilation(r, inertial, viscous)));  // Eq 3.12
+  return r.phi_m / ((1.0 + r.alpha * inertial) * (1.0 + fam_dilation(r, inertial, viscous)));  // Eq 3.12
 }
 
-double eta_eff_n(const FamRheology& r, double inertial, double viscous) {
-  const double x = dilation(r, inertial, viscous);  // (φc−φ)/φ
+double eta_eff_n(const FamRheology& r, double inertial, double viscous, double x_air) {
+  const double x = fam_dilation(r, inertial, viscous, x_air);  // (φc−φ)/φ
   return x > 0 ? 1.0 / (x * x) : inf;               // Eq 3.14: (φ/(φc−φ))²
 }
 
-double eta_eff_t(const FamRheology& r, double inertial, double viscous) {
-  const double x = dilation(r, inertial, viscous);
+double eta_eff_t(const FamRheology& r, double inertial, double viscous, double x_air) {
+  const double x = fam_dilation(r, inertial, viscous, x_air);
   if (x <= 0) return inf;
   const double phi_c = r.phi_m / (1.0 + r.alpha * inertial);
   // Eq 3.13: 1 + (5/2) φ (1 − φ/φc)⁻¹ + μc (φ/(φc−φ))², with φ(1 − φ/φc)⁻¹ = φc/x
   return 1.0 + 2.5 * phi_c / x + mu_collisional(r, inertial) / (x * x);
 }
 
-double inv_eta_eff_n(const FamRheology& r, double inertial, double viscous) {
-  const double x = dilation(r, inertial, viscous);
+double inv_eta_eff_n(const FamRheology& r, double inertial, double viscous, double x_air) {
+  const double x = fam_dilation(r, inertial, viscous, x_air);
   return x * x;
 }
 
-double inv_eta_eff_t(const FamRheology& r, double inertial, double viscous) {
-  const double x = dilation(r, inertial, viscous);
+double inv_eta_eff_t(const FamRheology& r, double inertial, double viscous, double x_air) {
+  const double x = fam_dilation(r, inertial, viscous, x_air);
   const double phi_c = r.phi_m / (1.0 + r.alpha * inertial);
   return x * x / (x * x + 2.5 * phi_c * x + mu_collisional(r, inertial));
 }
@@ -78,6 +79,38 @@ Geometry geometry(const LubricationLaw& law, double r_eff, double gap) {
 }
 }  // namespace
 
+FamState fam_state(const LubricationLaw& law, double shear_rate, double pressure) {
+  FamState f;
+  f.inertial = inertial_number(shear_rate, law.d_mean, pressure, law.rho_s);  // Eq 3.7
+  f.viscous = viscous_number(law.eta_f, shear_rate, pressure);              // Eq 3.9
+  f.inv_eta_n = inv_eta_eff_n(law.rheology, f.inertial, f.viscous, law.air_dilation);
+  f.inv_eta_t = inv_eta_eff_t(law.rheology, f.inertial, f.viscous, law.air_dilation);
+  return f;
+}
+
+namespace {
+PairMobility fam_mobility(const LubricationLaw& law, double r_eff, const Geometry& geo, const FamState& fam) {
+  PairMobility m;
+  m.active = true;
+  m.inertial = fam.inertial;
+  m.viscous = fam.viscous;
+  const double s = law.scale * law.eta_f;
+  // Eq 3.15 σ_n = η_eff,n η_f v_n/h into Eq 3.17: F_n = 6π R² σ_n g  →  1/c_n
+  const double an = 6.0 * pi * r_eff * r_eff * geo.g * s / geo.h;
+  m.inv_cn = an > 0 ? fam.inv_eta_n / an : inf;
+  // Eq 3.16 τ = η_eff,t η_f v_t/h into Eq 3.18: F_t = 6π R h τ [..] →  1/c_t
+  const double at = 6.0 * pi * r_eff * geo.ln_t * s;
+  m.inv_ct = at > 0 ? fam.inv_eta_t / at : inf;
+  return m;
+}
+}  // namespace
+
+PairMobility lubrication_mobility(const LubricationLaw& law, double r_eff, double gap, const FamState& fam) {
+  const Geometry geo = geometry(law, r_eff, gap);
+  if (!geo.active || law.model != LubricationModel::fam) return lubrication_mobility(law, r_eff, gap, 0.0, 0.0, 1.0);
+  return fam_mobility(law, r_eff, geo, fam);
+}
+
 PairMobility lubrication_mobility(const LubricationLaw& law, double r_eff, double gap, double v_n,
                                   double v_t, double pressure) {
   PairMobility m;
@@ -97,16 +130,7 @@ PairMobility lubrication_mobility(const LubricationLaw& law, double r_eff, doubl
   // |v_rel|/h (the v_rel,n + v_rel,t of Eq 3.15 read as a magnitude); then I (Eq 3.7)
   // and Iv (Eq 3.9) give the effective viscosities of Eqs 3.13–3.14.
   const double shear_rate = law.shear_rate > 0 ? law.shear_rate : std::sqrt(v_n * v_n + v_t * v_t) / geo.h;
-  m.inertial = inertial_number(shear_rate, law.d_mean, pressure, law.rho_s);
-  m.viscous = viscous_number(law.eta_f, shear_rate, pressure);
-  const double s = law.scale * law.eta_f;
-  // Eq 3.15 σ_n = η_eff,n η_f v_n/h into Eq 3.17: F_n = 6π R² σ_n g  →  1/c_n
-  const double an = 6.0 * pi * r_eff * r_eff * geo.g * s / geo.h;
-  m.inv_cn = an > 0 ? inv_eta_eff_n(law.rheology, m.inertial, m.viscous) / an : inf;
-  // Eq 3.16 τ = η_eff,t η_f v_t/h into Eq 3.18: F_t = 6π R h τ [..] →  1/c_t
-  const double at = 6.0 * pi * r_eff * geo.ln_t * s;
-  m.inv_ct = at > 0 ? inv_eta_eff_t(law.rheology, m.inertial, m.viscous) / at : inf;
-  return m;
+  return fam_mobility(law, r_eff, geo, fam_state(law, shear_rate, pressure));
 }
 
 PairForce lubrication_force(const LubricationLaw& law, double r_eff, double gap, double v_n, double v_t,

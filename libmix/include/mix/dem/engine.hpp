@@ -122,7 +122,9 @@ class Engine {
   void update_sphere_positions(std::size_t s0, std::size_t s1);
   void partition_pairs();
   void update_omega(std::size_t b);
-  void solve_lubrication();
+  // Called by every thread of the step's parallel region (barriers inside); returns
+  // false when the solve produced non-finite velocities.
+  bool solve_lubrication(int thread);
 
   EngineConfig cfg_;
   Mould mould_;
@@ -142,6 +144,17 @@ class Engine {
   std::vector<std::uint32_t> sbody_, sid_;
   std::vector<std::array<double, 9>> wall_hist_;  // bottom, top, cylinder
   double offset_ = 0.0;
+
+  struct LubPair {  // one lubricated pair of the implicit solve
+    std::uint32_t A, B;  // bodies
+    double n[3], ca[3], cb[3];
+    double cn, ct, cr;
+  };
+  std::vector<std::vector<LubPair>> lub_;  // per thread, from that thread's pair chunk
+  std::vector<double> cg_x_, cg_r_, cg_z_, cg_p_, cg_diag_, cg_b_, cg_axis_;
+  std::vector<double> cg_buf_;  // per-thread body accumulators of the operator (6 per body)
+  std::vector<double> cg_red_;  // per-thread partial sums (deterministic reductions)
+  int cg_it_ = 0;
 
   std::vector<Pair> pairs_;
   std::vector<std::size_t> chunk_;        // pair range per thread

@@ -42,6 +42,9 @@ struct GyratorySettings {
   double viscosity_cP = 250;      // binder at compaction temperature (Section 4.6.1)
   LubricationModel lubrication = LubricationModel::fam;
   double fam_scale = 1.0;         // calibration multiplier on the FAM stresses
+  // β of the FAM air dilation x_air = β V_air/V_FAM (volume conservation: the air voids
+  // are in the FAM, which jams as they close); 0 = the report's flow-only dilation.
+  double air_dilation = 0.0;
   double roughness_fraction = 0.05;  // roughness t as a fraction of the coating thickness
   double time_compression = 400;  // k: a 2 s gyration lasts 2/k s; η_f ÷ k keeps Iv
   double stiffness_reduction = 100;  // E ÷ this

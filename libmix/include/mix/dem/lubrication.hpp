@@ -22,12 +22,16 @@ struct FamRheology {
 double mu_collisional(const FamRheology& r, double inertial);                 // μ_c(I), Eq 3.8
 double mu_effective(const FamRheology& r, double inertial, double viscous);   // Eq 3.11 / 4.3
 double solid_fraction(const FamRheology& r, double inertial, double viscous); // Eq 3.12
-// Relative effective viscosities (dimensionless), Eqs 3.13–3.14.
-double eta_eff_t(const FamRheology& r, double inertial, double viscous);
-double eta_eff_n(const FamRheology& r, double inertial, double viscous);
+// Dilation x = (φc − φ)/φ of the FAM. Flow alone (Eq 3.12): x = ξ Iv^(0.5+I). Air voids
+// in the FAM dilate it further by x_air; the two combine like the factors of Eq 3.12,
+// 1 + x = (1 + ξ Iv^(0.5+I))(1 + x_air).
+double fam_dilation(const FamRheology& r, double inertial, double viscous, double x_air = 0.0);
+// Relative effective viscosities (dimensionless), Eqs 3.13–3.14, at FAM air dilation x_air.
+double eta_eff_t(const FamRheology& r, double inertial, double viscous, double x_air = 0.0);
+double eta_eff_n(const FamRheology& r, double inertial, double viscous, double x_air = 0.0);
 // Their inverses, finite as Iv → 0 (where the viscosities diverge).
-double inv_eta_eff_t(const FamRheology& r, double inertial, double viscous);
-double inv_eta_eff_n(const FamRheology& r, double inertial, double viscous);
+double inv_eta_eff_t(const FamRheology& r, double inertial, double viscous, double x_air = 0.0);
+double inv_eta_eff_n(const FamRheology& r, double inertial, double viscous, double x_air = 0.0);
 
 // Inertial and viscous numbers, Eqs 3.7 and 3.9.
 inline double inertial_number(double shear_rate, double d, double pressure, double rho_s) {
@@ -56,8 +60,20 @@ struct LubricationLaw {
   // report's point forces; without it loose bonded packings collapse by rolling).
   bool rolling = true;
   double rho_s = 2650;          // particle density for I (kg/m³)
+  // Air-void dilation of the FAM, x_air = β V_air / V_FAM, set by the driver from the
+  // specimen height (volume conservation of the FAM: all air voids are in the FAM, so
+  // the FAM approaches its jammed state, and its viscosities diverge, as V_air → 0).
+  double air_dilation = 0;
   FamRheology rheology;
 };
+
+// Eqs 3.13–3.14 depend on the pair only through the gap when the shear rate is the
+// system's: the inverse relative viscosities are then one pair of numbers per step.
+struct FamState {
+  double inv_eta_n = 0, inv_eta_t = 0;  // 1/η_eff,n and 1/η_eff,t
+  double inertial = 0, viscous = 0;
+};
+FamState fam_state(const LubricationLaw& law, double shear_rate, double pressure);
 
 // Mobilities of one pair at surface gap h (m) and relative velocities (m/s), under the
 // local pressure σ (Pa): normal force F_n = −v_n / inv_cn, tangential F_t = −v_t / inv_ct.
@@ -68,6 +84,8 @@ struct PairMobility {
 };
 PairMobility lubrication_mobility(const LubricationLaw& law, double r_eff, double gap, double v_n,
                                   double v_t, double pressure);
+// The same with the FAM state precomputed (law.shear_rate > 0, one state per step).
+PairMobility lubrication_mobility(const LubricationLaw& law, double r_eff, double gap, const FamState& fam);
 
 // Force magnitudes of Eqs 3.17/3.18 (FAM) or 3.3/3.4 (Newtonian) for given velocities,
 // explicit evaluation (for tests and diagnostics): returns {F_n, F_t} opposing v.
