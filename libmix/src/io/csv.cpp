@@ -66,42 +66,41 @@ std::string_view trim(std::string_view s) {
 // falls back to a correctly rounded double parse).
 bool parse_decimal(std::string_view s, char decimal, Decimal& out, bool& overflow) {
   overflow = false;
-  std::size_t i = 0, n = s.size();
+  std::size_t i = 0;
+  const std::size_t n = s.size();
   bool negative = false;
   if (i < n && (s[i] == '+' || s[i] == '-')) negative = s[i++] == '-';
+  auto digit = [&](std::size_t k) { return static_cast<unsigned>(s[k] - '0') < 10u; };
   std::int64_t mant = 0;
   int digits = 0, exp = 0;
-  bool any = false;
-  while (i < n && s[i] >= '0' && s[i] <= '9') {
-    any = true;
-    if (mant != 0 || s[i] != '0') {
+  // Integer part: leading zeros are not significant digits.
+  const std::size_t int_begin = i;
+  while (i < n && s[i] == '0') ++i;
+  for (; i < n && digit(i); ++i) {
+    if (digits < 18) {
+      mant = mant * 10 + (s[i] - '0');
+      ++digits;
+    } else {
+      overflow = true;
+      ++exp;
+    }
+  }
+  bool any = i > int_begin;
+  if (i < n && s[i] == decimal) {
+    ++i;
+    const std::size_t frac_begin = i;
+    if (mant == 0)
+      for (; i < n && s[i] == '0'; ++i) --exp;  // leading zeros after the point
+    for (; i < n && digit(i); ++i) {
       if (digits < 18) {
         mant = mant * 10 + (s[i] - '0');
         ++digits;
+        --exp;
       } else {
         overflow = true;
-        ++exp;
       }
     }
-    ++i;
-  }
-  if (i < n && s[i] == decimal) {
-    ++i;
-    while (i < n && s[i] >= '0' && s[i] <= '9') {
-      any = true;
-      if (mant != 0 || s[i] != '0') {
-        if (digits < 18) {
-          mant = mant * 10 + (s[i] - '0');
-          ++digits;
-          --exp;
-        } else {
-          overflow = true;
-        }
-      } else {
-        --exp;  // leading zeros after the point
-      }
-      ++i;
-    }
+    any = any || i > frac_begin;
   }
   if (!any) return false;
   if (i < n && (s[i] == 'e' || s[i] == 'E')) {
@@ -146,8 +145,14 @@ std::optional<double> exact_difference(const Decimal& a, const Decimal& b) {
   int lo = std::min(a.exponent, b.exponent);
   int da = a.exponent - lo, db = b.exponent - lo;
   if (da > 18 || db > 18) return std::nullopt;
-  int128 diff = int128(a.mantissa) * pow10_int(da) - int128(b.mantissa) * pow10_int(db);
-  double d = static_cast<double>(diff);
+  double d;
+  std::int64_t small;
+  if (da == 0 && db == 0 && !__builtin_sub_overflow(a.mantissa, b.mantissa, &small)) {
+    d = static_cast<double>(small);  // the common case (same decimals), rounded as the 128-bit path would
+  } else {
+    const int128 diff = int128(a.mantissa) * pow10_int(da) - int128(b.mantissa) * pow10_int(db);
+    d = static_cast<double>(diff);
+  }
   if (lo == 0) return d;
   if (lo > 0) return lo <= 22 ? d * kPow10[lo] : d * std::pow(10.0, lo);
   return -lo <= 22 ? d / kPow10[-lo] : d / std::pow(10.0, -lo);
