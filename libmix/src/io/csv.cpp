@@ -169,6 +169,8 @@ class Scanner {
           std::uint32_t line)
       : text_(text), source_(source), delim_(delimiter), pos_(pos), line_(line) {}
 
+  // The text holds no quote character: records are split on a faster path.
+  void set_plain(bool plain) { plain_ = plain; }
   std::size_t pos() const { return pos_; }
   std::uint32_t line() const { return line_; }  // line number of the next unread line
 
@@ -192,6 +194,28 @@ class Scanner {
     line_no = line_;
     fields.clear();
     scratch_used_ = 0;
+    if (plain_) {
+      // No quote in the text: the record is the line, split at every delimiter, each
+      // field without a '\r' before its end (as the general loop below does).
+      const char* const base = text_.data();
+      const char* const end = base + text_.size();
+      const char* p = base + pos_;
+      const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+      if (!eol) eol = end;
+      auto field = [&](const char* b, const char* e) {
+        if (e > b && e[-1] == '\r') --e;
+        fields.emplace_back(b, static_cast<std::size_t>(e - b));
+      };
+      for (const char* q = p; q < eol; ++q)
+        if (*q == delim_) {
+          field(p, q);
+          p = q + 1;
+        }
+      field(p, eol);
+      pos_ = eol < end ? static_cast<std::size_t>(eol - base) + 1 : text_.size();
+      ++line_;
+      return true;
+    }
     for (;;) {
       std::size_t p = pos_;
       // Skip spaces before a quote.
@@ -261,6 +285,7 @@ class Scanner {
   std::uint32_t line_ = 1;
   std::deque<std::string> scratch_;  // a deque: growing it never moves the strings fields point into
   std::size_t scratch_used_ = 0;
+  bool plain_ = false;
 };
 
 char detect_delimiter(std::string_view text, char decimal) {
@@ -635,6 +660,7 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
   // threads when the data is large, holds no quote (a quoted field may span lines)
   // and every numeric column's reference is known.
   const std::size_t data_begin = scan.pos(), data_bytes = text.size() - data_begin;
+  const bool unquoted = std::memchr(text.data() + data_begin, '"', data_bytes) == nullptr;
   std::size_t nchunk = 1;
   if (options.threads != 1 && data_bytes >= options.parallel_min_bytes && data_bytes > 0) {
     const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
@@ -643,7 +669,7 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
     bool references = true;
     for (std::size_t c = 0; c < ncol; ++c)
       if (main.columns[c].is_numeric() && !main.reference[c]) references = false;
-    if (!references || std::memchr(text.data() + data_begin, '"', data_bytes) != nullptr) nchunk = 1;
+    if (!references || !unquoted) nchunk = 1;
   }
   const std::size_t estimate = std::max<std::size_t>(16, text.size() / std::max<std::size_t>(1, 6 * ncol));
   if (nchunk > 1) {
@@ -670,6 +696,7 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
                                                                  std::max<std::size_t>(1, 6 * ncol)));
         // Later stretches count lines from 1; append_chunk shifts them.
         Scanner s(text.substr(0, bound[i + 1]), source, t.delimiter, bound[i], i == 0 ? scan.line() : 1);
+        s.set_plain(true);
         parse_records(s, out, source, options.decimal);
       } catch (...) {
         error[i] = std::current_exception();
@@ -705,6 +732,7 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
   }
   if (nchunk == 1) {
     reserve_rows(main, estimate);
+    scan.set_plain(unquoted);
     parse_records(scan, main, source, options.decimal);
   }
   t.columns = std::move(main.columns);
