@@ -15,16 +15,15 @@ if [ ! -s "$work/b.csv" ]; then
   awk 'BEGIN{srand(7); print "mix,replicate,stiffness_GPa";
        for(g=0;g<150;g++) for(r=1;r<=6;r++) printf "G%03d,%d,%.5f\n", g, r, 5+0.02*g+0.3*(rand()+rand()+rand()-1.5)}' > "$work/b.csv"
 fi
-run() {  # best of 5 wall times, and peak memory
-  local best=999 mem=0
-  for _ in 1 2 3 4 5; do
-    local out
-    out=$( { /usr/bin/time -f "%e %M" "$@" > /dev/null; } 2>&1 | tail -1)
-    local t=${out% *} m=${out#* }
-    best=$(awk -v a="$t" -v b="$best" 'BEGIN{print (a<b)?a:b}')
-    mem=$m
+run() {  # median and best of 7 wall times, median CPU (user + sys), peak memory
+  local times=()
+  for _ in 1 2 3 4 5 6 7; do
+    times+=("$( { /usr/bin/time -f "%e %U %S %M" "$@" > /dev/null; } 2>&1 | tail -1)")
   done
-  printf '%-60s best wall %6.3f s   peak RSS %6d KB\n' "$*" "$best" "$mem"
+  printf '%s\n' "${times[@]}" | sort -n | awk -v cmd="$*" '{w[NR]=$1; u[NR]=$2; s[NR]=$3; m[NR]=$4}
+    END {k = int((NR + 1) / 2);
+         printf "%-56s median wall %5.3f s (best %5.3f)  user %4.2f + sys %4.2f s  peak RSS %6d KB\n",
+                cmd, w[k], w[1], u[k], s[k], m[k]}'
 }
 run "$mixtool" anova "$work/a.csv"
 run "$mixtool" tukey "$work/a.csv"
