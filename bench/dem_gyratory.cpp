@@ -1,8 +1,8 @@
 // dem-gyratory: times the DEM engine on a gyratory specimen of the Indiana SP5 Cat 3
 // gradation (Table 5.3) and prints particle-steps per second and wall time.
 //   dem-gyratory [particles=1000] [gyrations=100] [shape=composite|sphere] [threads=2]
-//                [lubrication=fam|newtonian|none] [diameter_mm=0] [fam_scale=1]
-//                [roughness_fraction=0.05] [air_dilation=0]
+//                [lubrication=fam|newtonian|none] [diameter_mm=0] [fam_scale=2e6]
+//                [roughness_fraction=0.05] [air_dilation=1]
 #include <fmt/format.h>
 
 #include <chrono>
@@ -19,9 +19,9 @@ int main(int argc, char** argv) {
   const int threads = argc > 4 ? std::atoi(argv[4]) : 2;
   const std::string lub = argc > 5 ? argv[5] : "fam";
   const double diameter = argc > 6 ? std::atof(argv[6]) : 0.0;
-  const double fam_scale = argc > 7 ? std::atof(argv[7]) : 1.0;
+  const double fam_scale = argc > 7 ? std::atof(argv[7]) : 2e6;
   const double roughness = argc > 8 ? std::atof(argv[8]) : 0.05;
-  const double air = argc > 9 ? std::atof(argv[9]) : 0.0;
+  const double air = argc > 9 ? std::atof(argv[9]) : 1.0;
 
   MixDesign mix;
   mix.gradation.sieve_mm = {12.5, 9.5, 6.3, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075};
@@ -57,7 +57,12 @@ int main(int argc, char** argv) {
     fmt::print("\n  pressure over the last gyration: mean {:.1f} kPa, rms deviation {:.1f} kPa\n",
                r.pressure_kPa.back(), r.pressure_rms_kPa.back());
     fmt::print("  implicit lubrication: {:.1f} CG iterations per step\n", r.lubrication_iterations);
-    fmt::print("  wall time {:.2f} s, {:.3g} particle-steps/s\n", r.wall_seconds, ps);
+    const double tc = r.wall_seconds - r.settle_wall_seconds;
+    const double psc = double(r.particles) * double(r.steps - r.settle_steps) / tc;
+    fmt::print("  {} neighbour-list builds, {:.2f} contacts per particle during compaction\n", r.rebuilds,
+               r.contacts_per_particle);
+    fmt::print("  wall time {:.2f} s ({:.2f} s preparation, {:.2f} s compaction), {:.3g} particle-steps/s overall, "
+               "{:.3g} during compaction\n", r.wall_seconds, r.settle_wall_seconds, tc, ps, psc);
   } catch (const std::exception& e) {
     fmt::print(stderr, "dem-gyratory: {}\n", e.what());
     return 1;

@@ -32,7 +32,8 @@ struct DemOptions {
   double shape_ratio = 0.5;
   double viscosity_cp = 250;
   std::string lubrication = "fam";
-  double fam_scale = 1.0, friction = 0.1, wall_friction = 0.1, restitution = 0.2;
+  double air_dilation = 1.0;
+  double fam_scale = 2e6, friction = 0.1, wall_friction = 0.1, restitution = 0.2;
   double time_compression = 400, stiffness_reduction = 100, dt_fraction = 0.2;
   std::uint64_t seed = 1;
   int replicates = 3;
@@ -143,6 +144,7 @@ dem::GyratorySettings settings_from(const DemOptions& o) {
   s.shape_ratio = o.shape_ratio;
   s.viscosity_cP = o.viscosity_cp;
   s.fam_scale = o.fam_scale;
+  s.air_dilation = o.air_dilation;
   if (!(o.fam_scale > 0)) throw mix::InputError("--fam-scale must be positive");
   if (!(o.friction >= 0 && o.friction <= 2)) throw mix::InputError("--friction must be in [0, 2]");
   s.material.friction = o.friction;
@@ -419,6 +421,9 @@ void add_common(CLI::App* cmd, DemOptions& o) {
   cmd->add_option("--lubrication", o.lubrication, "Non-contact law: fam (Eqs 3.11-3.18), newtonian (3.3-3.4) or none")
       ->capture_default_str();
   cmd->add_option("--fam-scale", o.fam_scale, "Multiplier on the FAM stresses (calibration parameter)")->capture_default_str();
+  cmd->add_option("--air-dilation", o.air_dilation,
+                  "FAM air dilation x_air = beta V_air/V_FAM (FAM volume conservation); 0 = flow dilation only")
+      ->capture_default_str();
   cmd->add_option("--friction", o.friction, "Particle-particle friction coefficient")->capture_default_str();
   cmd->add_option("--wall-friction", o.wall_friction, "Particle-wall friction coefficient")->capture_default_str();
   cmd->add_option("--restitution", o.restitution, "Coefficient of restitution")->capture_default_str();

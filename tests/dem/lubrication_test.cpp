@@ -163,8 +163,51 @@ TEST_CASE("implicit lubrication: explicit-rate accuracy and stiff-rate stability
   const double s1 = sliding_decay(50, 1, &ct, &m, &dt, &k);
   const double s3 = sliding_decay(50, 3, &ct, &m, &dt, &k);
   CHECK(s1 > 0);
-  // the conjugate-gradient tolerance (1e-3 of the initial residual) leaves ~1e-4 v0
+  // without forces the solve stops at tol² = 1e-4 of its first residual: ~1e-4 v0 left
   CHECK(s1 == Approx(1.0 / (1.0 + k * 50.0)).margin(2e-4));
   CHECK(s3 >= 0);
   CHECK(s3 < s1);
+}
+
+TEST_CASE("implicit lubrication: a stiff squeeze under a steady load moves at F/c_n", "[dem][lubrication]") {
+  // Sphere B rests on sphere A through a Newtonian film, A on the bottom plate; gravity
+  // pushes B into the film. With c_n dt/m = 1000 the drag is far stiffer than the step,
+  // yet the quasi-steady approach speed must be the physical m g/c_n — not a creep set
+  // by the solver's tolerance (which an iteration started from the kicked velocity and
+  // stopped relative to its own first residual produced, at any viscosity).
+  const double r = 2e-3, h = 0.2e-3, dt = 1e-6;
+  Material mat;
+  mat.youngs /= 100;
+  const double m = mat.density * 4.0 / 3.0 * pi * r * r * r;
+  LubricationLaw law;
+  law.model = LubricationModel::newtonian;
+  law.h_max = 0.5e-3;
+  law.roughness = 1e-6;
+  law.fluid_volume = 1e-9;
+  const double reff = 0.5 * r;
+  const double g_v = 1.0 - 1.0 / std::sqrt(1.0 + law.fluid_volume / (pi * reff * h * h));
+  for (double stiffness : {1000.0, 10.0}) {
+    const double cn = stiffness * m / dt;
+    law.eta_f = cn * h / (6 * pi * reff * reff * g_v);  // Eq 3.3 coefficient = cn
+    EngineConfig cfg;
+    cfg.material = mat;
+    cfg.dt = dt;
+    cfg.lubrication = law;
+    Engine eng(cfg);
+    eng.mould().cylinder = eng.mould().top = false;
+    eng.mould().bottom = true;
+    eng.mould().z_bottom = 0;
+    eng.add_sphere({0, 0, r}, r);
+    eng.add_sphere({0, 0, 3 * r + h}, r);
+    // the speed from the displacement (the velocities held between steps carry half a
+    // kick of the unbalanced contact and gravity forces, which the drag then absorbs)
+    auto gap = [&] { return std::fabs(eng.position(1)[2] - eng.position(0)[2]); };
+    eng.run(2000);  // A's wall contact rings down; B creeps
+    const double g0 = gap();
+    eng.run(2000);
+    const double speed = (gap() - g0) / (2000 * dt);
+    const double c_now = 6 * pi * law.eta_f * reff * reff * g_v / h;  // gap has not moved measurably
+    INFO("c dt/m = " << stiffness << ", approach speed " << speed);
+    CHECK(speed == Approx(-m * 9.81 / c_now).epsilon(0.03));
+  }
 }

@@ -3,6 +3,9 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -260,6 +263,14 @@ void Engine::rebuild() {
               Pair p{};
               p.a = std::uint32_t(s);
               p.b = std::uint32_t(u);
+              {
+                const double sr = std::sqrt(rad_[s] * rad_[u] / (rad_[s] + rad_[u]));
+                const double ma = mass_[sbody_[s]], mb = mass_[sbody_[u]], mstar = ma * mb / (ma + mb);
+                p.kn = 4.0 / 3.0 * e_star * sr;
+                p.kt = 8.0 * g_star * sr;
+                p.dn = damping_c_ * std::sqrt(mstar * p.kn);
+                p.dt = damping_c_ * std::sqrt(mstar * p.kt);
+              }
               const std::uint64_t ia = sid_[s], ib = sid_[u];
               auto it = hist.find((std::min(ia, ib) << 32) | std::max(ia, ib));
               if (it != hist.end()) { p.ht[0] = it->second[0]; p.ht[1] = it->second[1]; p.ht[2] = it->second[2]; }
@@ -270,8 +281,6 @@ void Engine::rebuild() {
           }
         }
   }
-  (void)e_star;
-  (void)g_star;
   for (std::size_t s = 0; s < ns; ++s) { refx_[s] = sx_[s]; refy_[s] = sy_[s]; refz_[s] = sz_[s]; }
   partition_pairs();
   ++rebuilds_;
@@ -406,12 +415,9 @@ void Engine::run(std::size_t steps) {
           const V3 vb = V3{vx_[B], vy_[B], vz_[B]} + cross(V3{wx_[B], wy_[B], wz_[B]}, cb);
           const V3 vr = vb - va;
           const double vn = dot(vr, n);  // < 0 approaching
-          const double rstar = ra * rb / rs;
-          const double mstar = mass_[A] * mass_[B] / (mass_[A] + mass_[B]);
-          const double sr = std::sqrt(rstar), sd = std::sqrt(delta), qd = std::sqrt(sd);
-          const double knc = 4.0 / 3.0 * e_star * sr, ktc = 8.0 * g_star * sr;
+          const double sd = std::sqrt(delta), qd = std::sqrt(sd);
           // Eq 3.1: F_n = k_n δ^1.5 + η_n δ^0.25 (−v_n), repulsive only
-          double fn = knc * delta * sd - cd * std::sqrt(mstar * knc) * qd * vn;
+          double fn = p.kn * delta * sd - p.dn * qd * vn;
           if (fn < 0) fn = 0;
           // Eq 3.2: Mindlin spring on the tangential displacement history, Coulomb cap
           const V3 vt = vr - vn * n;
@@ -423,8 +429,8 @@ void Engine::run(std::size_t steps) {
             if (h2n > 0) ht = std::sqrt(h2 / h2n) * ht;
           }
           ht = ht + dt * vt;
-          const double kt = ktc * sd;
-          V3 ft = (-kt) * ht - (cd * std::sqrt(mstar * ktc) * qd) * vt;
+          const double kt = p.kt * sd;
+          V3 ft = (-kt) * ht - (p.dt * qd) * vt;
           const double ft2 = dot(ft, ft), lim = mu * fn;
           if (ft2 > lim * lim) {
             ft = (lim / std::sqrt(ft2)) * ft;
@@ -570,7 +576,9 @@ bool Engine::solve_lubrication(int thread) {
 #pragma omp single
   {
     lub_.resize(std::size_t(nt));
-    for (auto* v : {&cg_x_, &cg_r_, &cg_z_, &cg_p_, &cg_diag_, &cg_b_}) v->resize(nd);
+    for (auto* v : {&cg_x_, &cg_r_, &cg_z_, &cg_p_, &cg_b_}) v->resize(nd);
+    cg_blk_.resize(std::size_t(nt) * nb * 36);
+    cg_pinv_.resize(nb * 36);
     cg_axis_.resize(3 * nb);
     cg_buf_.resize(std::size_t(nt) * nd);
     cg_red_.assign(std::size_t(nt) * 4, 0.0);
@@ -653,16 +661,34 @@ bool Engine::solve_lubrication(int thread) {
     o[3] = iw.x / dt; o[4] = iw.y / dt; o[5] = iw.z / dt;
   };
 
-  // 2. diagonal of the preconditioner (pair part) into the accumulators
-  std::fill(buf, buf + nd, 0.0);
+  auto precondition = [&](std::size_t i) {  // z_i = P_i⁻¹ r_i
+    const Eigen::Map<const Eigen::Matrix<double, 6, 6>> pinv(cg_pinv_.data() + i * 36);
+    const Eigen::Map<const Eigen::Matrix<double, 6, 1>> r(&cg_r_[6 * i]);
+    Eigen::Map<Eigen::Matrix<double, 6, 1>> z(&cg_z_[6 * i]);
+    z.noalias() = pinv * r;
+  };
+
+  // 2. block-Jacobi preconditioner: the 6×6 diagonal block of every body, J_Aᵀ C J_A
+  // with J_A = [−1, [c_A]×] (the body's share of the relative velocity), plus the
+  // rolling term and M/dt; accumulated per thread from this thread's pairs.
+  double* blk = cg_blk_.data() + std::size_t(thread) * nb * 36;
+  std::fill(blk, blk + nb * 36, 0.0);
   for (const auto& q : act) {
-    const double c = std::max(q.cn, q.ct);
+    Eigen::Matrix3d c = q.ct * Eigen::Matrix3d::Identity();
+    const Eigen::Vector3d n(q.n[0], q.n[1], q.n[2]);
+    c += (q.cn - q.ct) * n * n.transpose();
     for (int side = 0; side < 2; ++side) {
       const std::uint32_t body = side == 0 ? q.A : q.B;
-      const V3 arm = side == 0 ? V3{q.ca[0], q.ca[1], q.ca[2]} : V3{q.cb[0], q.cb[1], q.cb[2]};
-      const V3 an = cross(arm, V3{q.n[0], q.n[1], q.n[2]});
-      const double rot = q.cr + q.ct * dot(arm, arm) + (q.cn > q.ct ? (q.cn - q.ct) * dot(an, an) : 0.0);
-      for (int k = 0; k < 3; ++k) { buf[6 * body + k] += c; buf[6 * body + 3 + k] += rot; }
+      const double* arm = side == 0 ? q.ca : q.cb;
+      Eigen::Matrix3d x;  // [arm]×
+      x << 0, -arm[2], arm[1], arm[2], 0, -arm[0], -arm[1], arm[0], 0;
+      Eigen::Map<Eigen::Matrix<double, 6, 6>> b(blk + std::size_t(body) * 36);
+      // J = [s·1, −s·[arm]×] with s = −1 for A, +1 for B; the sign cancels in JᵀCJ
+      b.topLeftCorner<3, 3>() += c;
+      b.topRightCorner<3, 3>() -= c * x;
+      b.bottomLeftCorner<3, 3>() += x * c;
+      b.bottomRightCorner<3, 3>() -= x * c * x;
+      b.bottomRightCorner<3, 3>().diagonal().array() += q.cr;
     }
   }
   red[0] = double(act.size());
@@ -697,12 +723,13 @@ bool Engine::solve_lubrication(int thread) {
       xi[3] = w0.x; xi[4] = w0.y; xi[5] = w0.z;
     }
     red[2] += fx_[i] * fx_[i] + fy_[i] * fy_[i] + fz_[i] * fz_[i] + tx_[i] * tx_[i] + ty_[i] * ty_[i] + tz_[i] * tz_[i];
-    const double m = mass_[i] / dt, j = std::min(i_axial_[i], i_trans_[i]) / dt;
-    for (int k = 0; k < 6; ++k) {
-      double d = k < 3 ? m : j;
-      for (int u = 0; u < nt; ++u) d += cg_buf_[std::size_t(u) * nd + 6 * i + std::size_t(k)];
-      cg_diag_[6 * i + std::size_t(k)] = d;
-    }
+    Eigen::Matrix<double, 6, 6> b = Eigen::Matrix<double, 6, 6>::Zero();
+    for (int u = 0; u < nt; ++u) b += Eigen::Map<const Eigen::Matrix<double, 6, 6>>(cg_blk_.data() + (std::size_t(u) * nb + i) * 36);
+    b.topLeftCorner<3, 3>().diagonal().array() += mass_[i] / dt;
+    const Eigen::Vector3d ax(a.x, a.y, a.z);
+    b.bottomRightCorner<3, 3>() += (i_trans_[i] * Eigen::Matrix3d::Identity() + (i_axial_[i] - i_trans_[i]) * ax * ax.transpose()) / dt;
+    Eigen::Map<Eigen::Matrix<double, 6, 6>> pinv(cg_pinv_.data() + i * 36);
+    pinv = b.llt().solve(Eigen::Matrix<double, 6, 6>::Identity());
   }  // implicit barrier
   // 4. r = b − A x, z = D⁻¹ r, p = z
   apply_pairs(cg_x_);
@@ -717,14 +744,20 @@ bool Engine::solve_lubrication(int thread) {
       for (int u = 0; u < nt; ++u) ax += cg_buf_[std::size_t(u) * nd + 6 * i + k];
       const std::size_t j = 6 * i + k;
       cg_r_[j] = cg_b_[j] - ax;
-      cg_z_[j] = cg_r_[j] / cg_diag_[j];
+      red[1] += cg_r_[j] * cg_r_[j];
+    }
+    precondition(i);
+    for (std::size_t k = 0; k < 6; ++k) {
+      const std::size_t j = 6 * i + k;
       cg_p_[j] = cg_z_[j];
       red[0] += cg_r_[j] * cg_z_[j];
-      red[1] += cg_r_[j] * cg_r_[j];
     }
   }
   double rz = reduce(0), rr = reduce(1);
-  const double tol2 = cfg_.lubrication_tolerance * cfg_.lubrication_tolerance * (reduce(2) > 0 ? reduce(2) : rr);
+  // ‖r‖ ≤ tol (‖F‖ + tol ‖r0‖): relative to the kick's forces, or, without forces (a
+  // free decay), tol² of the first residual
+  const double tol = cfg_.lubrication_tolerance;
+  const double tol2 = tol * tol * (reduce(2) + tol * tol * rr);
   int it = 0;
   while (it < cfg_.lubrication_max_iterations && rr > tol2 && rr > 0) {
     // ap = A p, kept in the accumulators; pAp
@@ -750,12 +783,14 @@ bool Engine::solve_lubrication(int thread) {
 #pragma omp barrier
     red[0] = red[1] = 0;
 #pragma omp for schedule(static)
-    for (std::size_t j = 0; j < nd; ++j) {
-      cg_x_[j] += alpha * cg_p_[j];
-      cg_r_[j] -= alpha * cg_z_[j];
-      cg_z_[j] = cg_r_[j] / cg_diag_[j];
-      red[0] += cg_r_[j] * cg_z_[j];
-      red[1] += cg_r_[j] * cg_r_[j];
+    for (std::size_t i = 0; i < nb; ++i) {
+      for (std::size_t j = 6 * i; j < 6 * i + 6; ++j) {
+        cg_x_[j] += alpha * cg_p_[j];
+        cg_r_[j] -= alpha * cg_z_[j];
+        red[1] += cg_r_[j] * cg_r_[j];
+      }
+      precondition(i);
+      for (std::size_t j = 6 * i; j < 6 * i + 6; ++j) red[0] += cg_r_[j] * cg_z_[j];
     }
     const double rz_new = reduce(0);
     rr = reduce(1);

@@ -196,8 +196,14 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   res.d_mean_mm = d_mean * 1e3;
   res.coating_mm = coating * 1e3;
 
+  // Compaction numerics (stiffness reduction, step) are the user's; the specimen is
+  // prepared with fixed ones (E/100, 0.2 t_R), so that a convergence study compacts
+  // the same loose specimen.
   Material mat = st.material;
   mat.youngs /= st.stiffness_reduction;
+  Material mat_prep = st.material;
+  mat_prep.youngs /= 100.0;
+  const double dt_prep = 0.2 * rayleigh_time(0.5 * dmin, mat_prep);
   res.rayleigh_time_s = rayleigh_time(0.5 * dmin, mat);
   const double dt = st.dt_fraction * res.rayleigh_time_s;
   res.dt_s = dt;
@@ -211,8 +217,8 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   res.viscous_number = viscous_number(eta_f, shear_rate, p_target);
 
   EngineConfig cfg;
-  cfg.material = mat;
-  cfg.dt = dt;
+  cfg.material = mat_prep;
+  cfg.dt = dt_prep;
   cfg.threads = st.threads;
   cfg.lubrication.model = LubricationModel::none;
   cfg.skin = 0.15 * dmin;
@@ -254,7 +260,7 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   const double t_fall = std::sqrt(2.0 * h_col / g0);
   const double v_tol = 0.02 * std::sqrt(g0 * d_mean);
   const std::size_t chunk = 250;
-  const std::size_t max_settle = std::size_t(6.0 * t_fall / dt) + 10 * chunk;
+  const std::size_t max_settle = std::size_t(6.0 * t_fall / dt_prep) + 10 * chunk;
   const double total_est = double(max_settle) * 0.4 + double(st.gyrations + 1) * t_gyr / dt;
   std::size_t settle = 0;
   int quiet = 0;
@@ -272,10 +278,13 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   if (settle >= max_settle)
     throw NumericalError(fmt::format("DEM: the specimen did not settle within {:.3g} s of simulated time", eng.time()));
   res.settle_steps = settle;
+  res.settle_wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 
   // --- compaction
   eng.clear_velocities();
   eng.config().gravity = {0, 0, -9.81};
+  eng.config().material = mat;  // pair constants follow at the list rebuild below
+  eng.config().dt = dt;
   const double z_top = top_of_bed(eng);  // coated bed top
   eng.set_contact_offset(0.0);
   mo.top = true;
@@ -313,7 +322,8 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   double psi = 0;
   std::size_t done = 0;
   const std::size_t total_steps = steps_pre + steps_gyr * std::size_t(st.gyrations);
-  double p_sum = 0, p_sq = 0, ov_sum = 0, ov_max = 0;
+  double p_sum = 0, p_sq = 0, ov_sum = 0, ov_max = 0, cpp_sum = 0;
+  std::size_t cpp_cnt = 0;
   std::size_t p_cnt = 0, ov_cnt = 0;
   int gyr = 0;
   std::size_t in_gyr = 0;
@@ -350,6 +360,8 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
       ++p_cnt;
       if (done % 20 == 0) {
         const auto cs = eng.contact_stats();
+        cpp_sum += 2.0 * double(cs.contacts) / double(eng.bodies());
+        ++cpp_cnt;
         if (cs.contacts) {
           ov_sum += cs.mean_overlap_ratio;
           ov_max = std::max(ov_max, cs.max_overlap_ratio);
@@ -383,6 +395,8 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   res.steps = eng.steps_done();
   res.lubrication_iterations = double(eng.lubrication_iterations()) / double(std::max<std::size_t>(1, res.steps - res.settle_steps));
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  res.rebuilds = eng.rebuilds();
+  res.contacts_per_particle = cpp_cnt ? cpp_sum / double(cpp_cnt) : 0.0;
   return res;
 }
 

@@ -116,6 +116,9 @@ class Engine {
   struct Pair {
     std::uint32_t a, b;  // sphere indices, a < b
     double ht[3];        // Mindlin tangential displacement history
+    // per-pair constants of Eqs 3.1–3.2, set at the list build: k_n = 4/3 E* √R*,
+    // k_t = 8 G* √R*, and the damping prefactors c √(m* k)
+    double kn, kt, dn, dt;
   };
   void rebuild();
   void sort_bodies();
@@ -151,7 +154,9 @@ class Engine {
     double cn, ct, cr;
   };
   std::vector<std::vector<LubPair>> lub_;  // per thread, from that thread's pair chunk
-  std::vector<double> cg_x_, cg_r_, cg_z_, cg_p_, cg_diag_, cg_b_, cg_axis_;
+  std::vector<double> cg_x_, cg_r_, cg_z_, cg_p_, cg_b_, cg_axis_;
+  std::vector<double> cg_blk_;  // per-thread 6×6 diagonal blocks of the pair operator
+  std::vector<double> cg_pinv_; // per body: inverse of its 6×6 block (block-Jacobi preconditioner)
   std::vector<double> cg_buf_;  // per-thread body accumulators of the operator (6 per body)
   std::vector<double> cg_red_;  // per-thread partial sums (deterministic reductions)
   int cg_it_ = 0;

@@ -41,10 +41,10 @@ struct GyratorySettings {
   double shape_ratio = 0.5;       // R2/R1, S = 0.117 (Eq 4.1)
   double viscosity_cP = 250;      // binder at compaction temperature (Section 4.6.1)
   LubricationModel lubrication = LubricationModel::fam;
-  double fam_scale = 1.0;         // calibration multiplier on the FAM stresses
+  double fam_scale = 2e6;         // calibration multiplier on the FAM stresses (calibrated, see README)
   // β of the FAM air dilation x_air = β V_air/V_FAM (volume conservation: the air voids
   // are in the FAM, which jams as they close); 0 = the report's flow-only dilation.
-  double air_dilation = 0.0;
+  double air_dilation = 1.0;
   double roughness_fraction = 0.05;  // roughness t as a fraction of the coating thickness
   double time_compression = 400;  // k: a 2 s gyration lasts 2/k s; η_f ÷ k keeps Iv
   double stiffness_reduction = 100;  // E ÷ this
@@ -79,6 +79,9 @@ struct GyratoryResult {
   std::size_t steps = 0, settle_steps = 0;
   double lubrication_iterations = 0;    // mean conjugate-gradient iterations per step
   double wall_seconds = 0;
+  double settle_wall_seconds = 0;       // of which specimen preparation (generation + settling)
+  std::size_t rebuilds = 0;             // neighbour-list builds
+  double contacts_per_particle = 0;     // mean over the compaction (particle–particle sphere contacts × 2 / bodies)
 };
 
 GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& settings);
