@@ -158,3 +158,39 @@ TEST_CASE("curve RMSE over common gyrations", "[dem][gyratory]") {
   CHECK(curve_rmse({1, 2, 3}, {80, 82, 84}, {1, 3, 5}, {81, 83, 90}) == Approx(1.0).epsilon(1e-12));
   CHECK_THROWS(curve_rmse({1}, {80}, {2}, {81}));
 }
+
+TEST_CASE("FAM volume conservation: the curve stays below 100 %Gmm and decelerates", "[dem][gyratory]") {
+  auto s = small(24);
+  const auto r = simulate_gyratory(indiana_n50(), s);
+  REQUIRE(r.percent_gmm.size() == 24);
+  double first = 0, last = 0;  // mean gain per gyration over N = 1..12 and 13..24
+  for (std::size_t i = 0; i < 24; ++i) {
+    CHECK(r.percent_gmm[i] < 100.0);
+    if (i > 0) (i < 12 ? first : last) += r.percent_gmm[i] - r.percent_gmm[i - 1];
+  }
+  CHECK(last < 0.7 * first);
+}
+
+TEST_CASE("Newtonian lubrication: the curve is insensitive to viscosity (report Fig 3.6)", "[dem][gyratory]") {
+  // Section 3.2: with the simple lubrication law of Eqs 3.3–3.4 the simulated compaction
+  // hardly changes over 250–12 500 cP, unlike the laboratory (the reason for the FAM law)
+  auto s = small(6);
+  s.lubrication = LubricationModel::newtonian;
+  s.viscosity_cP = 250;
+  const auto lo = simulate_gyratory(indiana_n50(), s);
+  s.viscosity_cP = 12500;
+  const auto hi = simulate_gyratory(indiana_n50(), s);
+  // the FAM law over a 50× range of its stress scale moves the curve by much more
+  s.lubrication = LubricationModel::fam;
+  s.viscosity_cP = 250;
+  const auto fam_lo = simulate_gyratory(indiana_n50(), s);
+  s.fam_scale *= 50;
+  const auto fam_hi = simulate_gyratory(indiana_n50(), s);
+  const double newtonian_change = std::fabs(hi.percent_gmm.back() - lo.percent_gmm.back());
+  const double fam_change = std::fabs(fam_hi.percent_gmm.back() - fam_lo.percent_gmm.back());
+  INFO("Newtonian 250 -> 12500 cP: " << lo.percent_gmm.back() << " -> " << hi.percent_gmm.back()
+       << "; FAM x50: " << fam_lo.percent_gmm.back() << " -> " << fam_hi.percent_gmm.back());
+  CHECK(newtonian_change < 1.0);
+  CHECK(fam_change > 3.0 * newtonian_change);
+  CHECK(fam_change > 2.0);
+}
