@@ -5,13 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <memory>
-#include <optional>
 #include <span>
-#include <system_error>
-#include <thread>
 
 #include "mix/error.hpp"
 #include "mix/io/memory.hpp"
@@ -267,78 +263,45 @@ VarianceTest brown_forsythe(std::span<const double> values, std::span<const std:
   for (std::size_t g = 0; g < k; ++g) start[g + 1] += start[g];
   std::unique_ptr<double[]> sorted(new double[values.size()]);  // not zero-filled: every slot is written
   io::advise_huge_pages(sorted.get(), values.size() * sizeof(double));
-  // Per group: median, then mean and SS of |x - median|; the ANOVA of those absolute
-  // deviations is the test. Groups [g0, g1) gather their values and reduce them.
-  std::vector<double> mean(k, 0.0), ss(k, 0.0);
-  auto reduce = [&](std::size_t g0, std::size_t g1) {
-    std::vector<std::size_t> next(start.begin() + static_cast<std::ptrdiff_t>(g0),
-                                  start.begin() + static_cast<std::ptrdiff_t>(g1));
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      const std::size_t g = group[i];
-      if (g >= g0 && g < g1) sorted[next[g - g0]++] = values[i];
-    }
-    for (std::size_t g = g0; g < g1; ++g) {
-      const std::span<double> v(sorted.get() + start[g], start[g + 1] - start[g]);
-      if (v.empty()) continue;
-      const std::size_t m = v.size() / 2;
-      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), v.end());
-      double med = v[m];
-      if (v.size() % 2 == 0) med = 0.5 * (med + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m)));
-      Sum sum;
-      for (double& x : v) {
-        x = std::fabs(x - med);
-        sum.add(x);
-      }
-      mean[g] = sum.value() / double(v.size());
-      Sum sq;
-      for (double x : v) sq.add((x - mean[g]) * (x - mean[g]));
-      ss[g] = sq.value();
-    }
-  };
-  // Large inputs: the groups holding the second half of the values on a second
-  // thread (each group is reduced exactly as on one thread).
-  std::size_t split = k;
-  if (values.size() >= (std::size_t(1) << 20) && k >= 2 && std::thread::hardware_concurrency() > 1) {
-    split = 1;
-    while (split < k - 1 && start[split] < values.size() / 2) ++split;
+  {
+    std::vector<std::size_t> next(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < values.size(); ++i) sorted[next[group[i]]++] = values[i];
   }
-  std::exception_ptr failed;
-  std::optional<std::thread> helper;
-  if (split < k) {
-    try {
-      helper.emplace([&] {
-        try {
-          reduce(split, k);
-        } catch (...) {
-          failed = std::current_exception();
-        }
-      });
-    } catch (const std::system_error&) {
-      split = k;  // no thread: all groups here
-    }
-  }
-  reduce(0, split);
-  if (helper) helper->join();
-  if (failed) std::rethrow_exception(failed);
-
+  std::vector<std::span<double>> by(k);
+  for (std::size_t g = 0; g < k; ++g) by[g] = std::span<double>(sorted.get() + start[g], start[g + 1] - start[g]);
+  // Per group: median, then n, mean and SS of |x - median|; the ANOVA of those
+  // absolute deviations is the test.
   AnovaTable t;
   t.alpha = 0.05;
   t.groups.resize(k);
-  Sum weighted, within;
+  Sum weighted;
   double n_total = 0;
+  std::vector<double> mean(k, 0.0);
+  Sum within;
   for (std::size_t g = 0; g < k; ++g) {
-    const std::size_t n = start[g + 1] - start[g];
-    t.groups[g].n = n;
-    if (n == 0) continue;
-    within.add(ss[g]);
-    weighted.add(double(n) * mean[g]);
-    n_total += double(n);
+    auto& v = by[g];
+    t.groups[g].n = v.size();
+    if (v.empty()) continue;
+    const std::size_t m = v.size() / 2;
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), v.end());
+    double med = v[m];
+    if (v.size() % 2 == 0) med = 0.5 * (med + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m)));
+    Sum s;
+    for (double& x : v) {
+      x = std::fabs(x - med);
+      s.add(x);
+    }
+    mean[g] = s.value() / double(v.size());
+    Sum ss;
+    for (double x : v) ss.add((x - mean[g]) * (x - mean[g]));
+    within.add(ss.value());
+    weighted.add(double(v.size()) * mean[g]);
+    n_total += double(v.size());
   }
   VarianceTest r;
   const double grand = weighted.value() / n_total;
   Sum between;
-  for (std::size_t g = 0; g < k; ++g)
-    between.add(double(start[g + 1] - start[g]) * (mean[g] - grand) * (mean[g] - grand));
+  for (std::size_t g = 0; g < k; ++g) between.add(double(by[g].size()) * (mean[g] - grand) * (mean[g] - grand));
   t.ss_between = between.value();
   t.ss_within = within.value();
   try {
