@@ -10,7 +10,6 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <unordered_map>
 
 #include "mix/error.hpp"
 
@@ -206,13 +205,21 @@ void Engine::sort_bodies() {
 void Engine::rebuild() {
   const std::size_t ns = spheres();
   // carry the tangential histories over by stable sphere ids
-  std::unordered_map<std::uint64_t, std::array<double, 3>> hist;
+  // (sorted by the pair key of stable ids; looked up by binary search)
+  struct Hist {
+    std::uint64_t key;
+    double h[3];
+  };
+  std::vector<Hist> hist;
   for (const auto& p : pairs_)
     if (p.ht[0] != 0 || p.ht[1] != 0 || p.ht[2] != 0) {
       const std::uint64_t ia = sid_[p.a], ib = sid_[p.b];
-      hist[(std::min(ia, ib) << 32) | std::max(ia, ib)] = {p.ht[0], p.ht[1], p.ht[2]};
+      hist.push_back({(std::min(ia, ib) << 32) | std::max(ia, ib), {p.ht[0], p.ht[1], p.ht[2]}});
     }
-  sort_bodies();
+  std::sort(hist.begin(), hist.end(), [](const Hist& x, const Hist& y) { return x.key < y.key; });
+  // spatial sort at every 8th build: the order decays slowly, and sorting costs a copy
+  // of every array
+  if (rebuilds_ % 8 == 0) sort_bodies();
   update_sphere_positions(0, ns);
   for (std::size_t s = 0; s < ns; ++s)
     if (!std::isfinite(sx_[s]) || !std::isfinite(sy_[s]) || !std::isfinite(sz_[s]))
@@ -272,8 +279,10 @@ void Engine::rebuild() {
                 p.dt = damping_c_ * std::sqrt(mstar * p.kt);
               }
               const std::uint64_t ia = sid_[s], ib = sid_[u];
-              auto it = hist.find((std::min(ia, ib) << 32) | std::max(ia, ib));
-              if (it != hist.end()) { p.ht[0] = it->second[0]; p.ht[1] = it->second[1]; p.ht[2] = it->second[2]; }
+              const std::uint64_t key = (std::min(ia, ib) << 32) | std::max(ia, ib);
+              auto it = std::lower_bound(hist.begin(), hist.end(), key,
+                                         [](const Hist& x, std::uint64_t k) { return x.key < k; });
+              if (it != hist.end() && it->key == key) { p.ht[0] = it->h[0]; p.ht[1] = it->h[1]; p.ht[2] = it->h[2]; }
               pairs_.push_back(p);
               ++nlist_[sbody_[s]];
               ++nlist_[sbody_[u]];
@@ -577,6 +586,7 @@ bool Engine::solve_lubrication(int thread) {
   {
     lub_.resize(std::size_t(nt));
     for (auto* v : {&cg_x_, &cg_r_, &cg_z_, &cg_p_, &cg_b_}) v->resize(nd);
+    if (cg_pinv_.size() != nb * 36) pinv_valid_ = false;
     cg_blk_.resize(std::size_t(nt) * nb * 36);
     cg_pinv_.resize(nb * 36);
     cg_axis_.resize(3 * nb);
@@ -671,9 +681,13 @@ bool Engine::solve_lubrication(int thread) {
   // 2. block-Jacobi preconditioner: the 6×6 diagonal block of every body, J_Aᵀ C J_A
   // with J_A = [−1, [c_A]×] (the body's share of the relative velocity), plus the
   // rolling term and M/dt; accumulated per thread from this thread's pairs.
+  // The preconditioner only has to be SPD and close: it is refactored every 8 steps
+  // and after every list rebuild (the pairs and the body order change there).
+  const bool refactor = !pinv_valid_ || rebuilds_ != pinv_rebuild_ || steps_ >= pinv_step_ + 8;
   double* blk = cg_blk_.data() + std::size_t(thread) * nb * 36;
-  std::fill(blk, blk + nb * 36, 0.0);
+  if (refactor) std::fill(blk, blk + nb * 36, 0.0);
   for (const auto& q : act) {
+    if (!refactor) break;
     Eigen::Matrix3d c = q.ct * Eigen::Matrix3d::Identity();
     const Eigen::Vector3d n(q.n[0], q.n[1], q.n[2]);
     c += (q.cn - q.ct) * n * n.transpose();
@@ -723,6 +737,7 @@ bool Engine::solve_lubrication(int thread) {
       xi[3] = w0.x; xi[4] = w0.y; xi[5] = w0.z;
     }
     red[2] += fx_[i] * fx_[i] + fy_[i] * fy_[i] + fz_[i] * fz_[i] + tx_[i] * tx_[i] + ty_[i] * ty_[i] + tz_[i] * tz_[i];
+    if (!refactor) continue;
     Eigen::Matrix<double, 6, 6> b = Eigen::Matrix<double, 6, 6>::Zero();
     for (int u = 0; u < nt; ++u) b += Eigen::Map<const Eigen::Matrix<double, 6, 6>>(cg_blk_.data() + (std::size_t(u) * nb + i) * 36);
     b.topLeftCorner<3, 3>().diagonal().array() += mass_[i] / dt;
@@ -819,6 +834,11 @@ bool Engine::solve_lubrication(int thread) {
   {
     cg_iterations_ += std::size_t(it);
     lubricated_count_ = active_total;
+    if (refactor) {
+      pinv_valid_ = true;
+      pinv_rebuild_ = rebuilds_;
+      pinv_step_ = steps_;
+    }
   }
   return finite;
 }

@@ -159,7 +159,8 @@ class Engine {
   std::vector<double> cg_pinv_; // per body: inverse of its 6×6 block (block-Jacobi preconditioner)
   std::vector<double> cg_buf_;  // per-thread body accumulators of the operator (6 per body)
   std::vector<double> cg_red_;  // per-thread partial sums (deterministic reductions)
-  int cg_it_ = 0;
+  std::size_t pinv_step_ = 0, pinv_rebuild_ = 0;  // when the preconditioner was last factored
+  bool pinv_valid_ = false;
 
   std::vector<Pair> pairs_;
   std::vector<std::size_t> chunk_;        // pair range per thread
