@@ -146,7 +146,8 @@ void require_same(const mix::io::Table& a, const mix::io::Table& b) {
     CHECK(x.levels == y.levels);
     CHECK(x.code == y.code);
     REQUIRE(x.deviation.size() == y.deviation.size());
-    CHECK(std::memcmp(x.deviation.data(), y.deviation.data(), x.deviation.size() * sizeof(double)) == 0);
+    if (!x.deviation.empty())
+      CHECK(std::memcmp(x.deviation.data(), y.deviation.data(), x.deviation.size() * sizeof(double)) == 0);
   }
 }
 
