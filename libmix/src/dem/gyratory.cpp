@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -101,6 +102,15 @@ double max_speed(const Engine& e) {
     v2 = std::max(v2, v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
   }
   return std::sqrt(v2);
+}
+
+double rms_speed(const Engine& e) {
+  double v2 = 0;
+  for (std::size_t b = 0; b < e.bodies(); ++b) {
+    const auto v = e.velocity(b);
+    v2 += v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  }
+  return std::sqrt(v2 / double(std::max<std::size_t>(1, e.bodies())));
 }
 
 double top_of_bed(const Engine& e) {
@@ -260,7 +270,7 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   const double t_fall = std::sqrt(2.0 * h_col / g0);
   const double v_tol = 0.02 * std::sqrt(g0 * d_mean);
   const std::size_t chunk = 250;
-  const std::size_t max_settle = std::size_t(6.0 * t_fall / dt_prep) + 10 * chunk;
+  const std::size_t max_settle = std::size_t(12.0 * t_fall / dt_prep) + 10 * chunk;
   const double total_est = double(max_settle) * 0.4 + double(st.gyrations + 1) * t_gyr / dt;
   std::size_t settle = 0;
   int quiet = 0;
@@ -269,7 +279,11 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
     settle += chunk;
     eng.check_health(50.0);
     if (st.progress) st.progress(double(settle) / total_est, "settling");
-    if (eng.time() > t_fall && max_speed(eng) < v_tol) {
+    // Settled: every particle slower than v_tol; or, after 3 fall times, the RMS speed
+    // below 2 v_tol — a few frictional spheres can keep rolling on the bed's surface (no
+    // rolling resistance) without changing the packing, and compaction starts from rest.
+    const double t_now = eng.time();
+    if (t_now > t_fall && (max_speed(eng) < v_tol || (t_now > 3.0 * t_fall && rms_speed(eng) < 2.0 * v_tol))) {
       if (++quiet >= 2) break;
     } else {
       quiet = 0;

@@ -19,8 +19,9 @@ using io::Cell;
 
 // A small specimen keeps the whole report to minutes on two cores; `mixtool dem
 // predict` runs larger ones (up to the full 150 mm mould).
-constexpr std::size_t kParticles = 150;
-constexpr int kGyrations = 20;
+constexpr std::size_t kParticles = 300;
+constexpr int kGyrations = 50;
+constexpr int kReplicates = 2;
 
 dem::Gradation dem_gradation(const gradation::Gradation& g) {
   dem::Gradation d;
@@ -98,23 +99,23 @@ void dem_section(SectionWriter& w) {
     cases.push_back(c);
   }
 
+  const dem::GyratorySettings defaults;
   w.paragraph(fmt::format(
       "The embedded DEM (report Chapters 3-4: Hertz-Mindlin contacts, FAM lubrication with the mu(I, Iv) "
       "rheology, composite particles, gyratory mould tilted 1.25 degrees at 30 rpm under 600 kPa) predicts the "
-      "compaction curve of each dataset gradation that has a measured curve. Nothing is calibrated here: the run "
-      "uses the default parameters (mu = 0.1, e = 0.2, FAM scale 1, 250 cP), and `mixtool dem calibrate` fits them "
-      "on Indiana Cat 3 N50 only, as the report does. To keep the report to minutes each prediction is one "
-      "specimen of {} coarse particles over {} gyrations; `mixtool dem predict` runs larger specimens and "
-      "replicates. The measured Table 5.10 %Gmm are the printed, uncorrected values (see the compaction "
-      "section), which lie 1-2.5 %Gmm below the corrected densities. The DEM is not yet validated: nothing in "
-      "the model conserves the FAM volume yet, so the predicted curves keep densifying past the measured ones "
-      "(RMSE below); read them as diagnostics of the engine, not as design predictions.",
-      kParticles, kGyrations));
+      "compaction curve of each dataset gradation that has a measured curve. The FAM conserves its volume: the "
+      "air voids are taken to be in the FAM and dilate it (x_air = V_air/V_FAM in Eqs 3.12-3.14), so the FAM "
+      "jams and the curve flattens as the air voids close. The parameters are the defaults, which are the "
+      "calibration on Indiana Cat 3 N50 only (FAM scale {:.3g}, mu = {:.3g}; e = 0.2, 250 cP), as the report "
+      "calibrates on its Indiana mixes; Rep. SP5 is then a prediction, not a fit. Each curve is the mean of {} "
+      "specimens of {} coarse particles over {} gyrations. The measured Table 5.10 %Gmm are the printed, "
+      "uncorrected values (see the compaction section), which lie 1-2.5 %Gmm below the corrected densities.",
+      defaults.fam_scale, defaults.material.friction, kReplicates, kParticles, kGyrations));
   io::TextTable summary;
   summary.title = "DEM predictions against the measured curves";
   summary.header = {"Mixture", "Inputs", "Particles", "Mould D, mm", "Initial %Gmm (N = 0)", "Predicted %Gmm at the last gyration",
-                    "Measured %Gmm at the last gyration", "RMSE over N = 1-20, %Gmm", "Inertial number I", "Viscous number Iv",
-                    "Mean overlap, % of d", "Wall time, s"};
+                    "Measured %Gmm at the last gyration", "RMSE over N = 1-50, %Gmm", "Inertial number I", "Viscous number Iv",
+                    "Mean overlap, % of d", "Wall time (all specimens), s"};
   for (const auto& c : cases) {
     w.progress(fmt::format("DEM: {} ({} particles, {} gyrations)", c.name, kParticles, kGyrations));
     dem::GyratorySettings s;
@@ -127,31 +128,34 @@ void dem_section(SectionWriter& w) {
     s.progress = [prog, name](double f, const std::string& phase) {
       prog->progress(fmt::format("DEM {}: {} {:.0f}%", name, phase, 100 * f));
     };
-    const auto r = dem::simulate_gyratory(c.mix, s);
+    const auto rs = dem::simulate_replicates(c.mix, s, kReplicates);
+    const auto& r = rs.runs.front();
     // A packing denser than voidless mix is not physical: never report it as a prediction.
-    for (std::size_t i = 0; i < r.percent_gmm.size(); ++i)
-      if (!(r.percent_gmm[i] <= 100.0))
+    for (std::size_t i = 0; i < rs.mean.size(); ++i)
+      if (!(rs.mean[i] <= 100.0))
         throw NumericalError(fmt::format("{}: the DEM run reached {:.1f} %Gmm at N = {} (above 100 %Gmm is not "
                                          "physical); the prediction is withheld",
-                                         c.name, r.percent_gmm[i], r.gyration[i]));
-    const double rmse = dem::curve_rmse(r.gyration, r.percent_gmm, c.n_meas, c.meas);
+                                         c.name, rs.mean[i], rs.gyration[i]));
+    double wall = 0;
+    for (const auto& run : rs.runs) wall += run.wall_seconds;
+    const double rmse = dem::curve_rmse(rs.gyration, rs.mean, c.n_meas, c.meas);
     summary.rows.push_back({c.name, c.source, Cell::integer((long long)r.particles), Cell::fixed(r.diameter_mm, 1),
-                            Cell::fixed(r.initial_percent_gmm, 2), Cell::fixed(r.percent_gmm.back(), 2),
+                            Cell::fixed(r.initial_percent_gmm, 2), Cell::fixed(rs.mean.back(), 2),
                             Cell::fixed(c.meas.back(), 2), Cell::fixed(rmse, 2), Cell::sci(r.inertial_number, 1),
                             Cell::sci(r.viscous_number, 1), Cell::fixed(100 * r.mean_overlap_ratio, 2),
-                            Cell::fixed(r.wall_seconds, 1)});
+                            Cell::fixed(wall, 1)});
     io::Figure f;
     f.title = fmt::format("{}: DEM-predicted and measured gyratory compaction", c.name);
     f.xlabel = "Gyrations, N";
     f.ylabel = "%Gmm";
     f.key = "bottom right";
     io::Series pred, meas;
-    pred.title = fmt::format("DEM ({} particles, D = {:.0f} mm)", r.particles, r.diameter_mm);
+    pred.title = fmt::format("DEM, mean of {} specimens ({} particles, D = {:.0f} mm)", kReplicates, r.particles, r.diameter_mm);
     pred.style = "linespoints";
     pred.color = "#d62728";
-    for (std::size_t i = 0; i < r.gyration.size(); ++i) {
-      pred.x.push_back(r.gyration[i]);
-      pred.y.push_back(r.percent_gmm[i]);
+    for (std::size_t i = 0; i < rs.gyration.size(); ++i) {
+      pred.x.push_back(rs.gyration[i]);
+      pred.y.push_back(rs.mean[i]);
     }
     meas.title = c.measured_label;
     meas.style = "points";
