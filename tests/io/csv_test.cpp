@@ -218,9 +218,18 @@ TEST_CASE("a large file parsed on several threads equals the one-pass parse, cel
 
 TEST_CASE("a parallel parse splits anywhere: small inputs cut into more stretches than lines", "[csv]") {
   for (std::uint32_t seed = 1; seed <= 20; ++seed) {
-    const std::string text = generated_csv(seed % 7 + 1, seed);
+    std::string text = generated_csv(seed % 7 + 1, seed);
+    if (seed % 2 == 0) text.pop_back();  // no line break after the last record
     const auto serial = read_csv(text, "small.csv", with_threads(1));
-    for (unsigned threads : {2u, 5u, 16u}) require_same(serial, read_csv(text, "small.csv", with_threads(threads, 0)));
+    for (unsigned threads : {2u, 5u, 16u}) {
+      const auto parallel = read_csv(text, "small.csv", with_threads(threads, 0));
+      // One pass only when a numeric column has no number to centre on (all empty).
+      bool centred = true;
+      for (const auto& c : serial.columns)
+        if (c.is_numeric() && c.missing + c.bad_count == serial.rows()) centred = false;
+      CHECK(parallel.parse_chunks == (centred ? threads : 1));
+      require_same(serial, parallel);
+    }
   }
 }
 

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <barrier>
 #include <charconv>
 #include <cerrno>
 #include <cmath>
@@ -18,6 +20,7 @@
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 #include <unordered_map>
 
@@ -356,6 +359,16 @@ struct Chunk {
   std::vector<Dict> dict;
   std::vector<std::optional<Decimal>> reference;
   std::uint32_t end_line = 0;  // the scanner's line number after the stretch
+  std::size_t rows = 0;
+};
+
+// Where a stretch of a parallel parse writes its cells: row r at index base + r of
+// the table's own arrays (already sized), at most `capacity` rows.
+struct Slots {
+  std::vector<double*> deviation;      // per column, null for text columns
+  std::vector<std::uint32_t*> code;    // per column, null for numeric columns
+  std::uint32_t* line = nullptr;
+  std::size_t base = 0, capacity = 0;
 };
 
 void reserve_rows(Chunk& c, std::size_t rows) {
@@ -366,14 +379,54 @@ void reserve_rows(Chunk& c, std::size_t rows) {
   reserve_huge(c.line, rows);
 }
 
-// Parses every record `scan` yields into `out`.
-void parse_records(Scanner& scan, Chunk& out, const std::string& source, char decimal) {
+// '\n' bytes in [b, e), eight at a time (exact zero-byte count of x ^ 0x0a..0a).
+std::size_t count_newlines(const char* b, const char* e) {
+  std::size_t n = 0;
+  constexpr std::uint64_t nl = 0x0a0a0a0a0a0a0a0aull, low7 = 0x7f7f7f7f7f7f7f7full;
+  for (; e - b >= 8; b += 8) {
+    std::uint64_t v;
+    std::memcpy(&v, b, 8);
+    v ^= nl;
+    const std::uint64_t t = ~(((v & low7) + low7) | v | low7);  // 0x80 where a byte of v is 0
+    n += static_cast<std::size_t>(__builtin_popcountll(t));
+  }
+  for (; b < e; ++b) n += *b == '\n';
+  return n;
+}
+
+// Marks [p, p + bytes) to be faulted in now (MADV_POPULATE_WRITE, Linux 5.14), so
+// that each thread of a parallel parse takes the page faults of its own slice.
+void populate(const void* p, std::size_t bytes) {
+#ifdef MADV_POPULATE_WRITE
+  if (bytes == 0) return;
+  const std::uintptr_t page = 4096;
+  const auto b = reinterpret_cast<std::uintptr_t>(p) & ~(page - 1);
+  const auto e = (reinterpret_cast<std::uintptr_t>(p) + bytes + page - 1) & ~(page - 1);
+  ::madvise(reinterpret_cast<void*>(b), e - b, MADV_POPULATE_WRITE);  // best effort
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+// Parses every record `scan` yields into `out` (its arrays, or `slots` when given).
+void parse_records(Scanner& scan, Chunk& out, const std::string& source, char decimal,
+                   const Slots* slots = nullptr) {
   const std::size_t ncol = out.columns.size();
   std::vector<std::string_view> fields;
   std::uint32_t line_no = 0;
   std::vector<LevelCache> cache(ncol);
   Decimal d;
   bool overflow;
+  std::size_t row = 0;
+  auto put_deviation = [&](Column& c, std::size_t ci, double v) {
+    if (slots) slots->deviation[ci][slots->base + row] = v;
+    else c.deviation.push_back(v);
+  };
+  auto put_code = [&](Column& c, std::size_t ci, std::uint32_t k) {
+    if (slots) slots->code[ci][slots->base + row] = k;
+    else c.code.push_back(k);
+  };
   while (scan.next(fields, line_no)) {
     if (fields.size() != ncol) {
       // A lone trailing delimiter (Excel) is tolerated when the extra field is empty.
@@ -381,15 +434,19 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
         throw InputError(fmt::format("{}:{}: {} fields, but the header has {} columns", source,
                                      line_no, fields.size(), ncol));
     }
-    const std::size_t row = out.line.size();
-    out.line.push_back(line_no);
+    if (slots) {
+      if (row >= slots->capacity) throw std::logic_error("csv: more records than lines in a stretch");
+      slots->line[slots->base + row] = line_no;
+    } else {
+      out.line.push_back(line_no);
+    }
     for (std::size_t ci = 0; ci < ncol; ++ci) {
       Column& c = out.columns[ci];
       std::string_view s = trim(fields[ci]);
       if (is_missing_token(s)) {
         ++c.missing;
-        if (c.is_numeric()) c.deviation.push_back(kNaN);
-        else c.code.push_back(missing_code);
+        if (c.is_numeric()) put_deviation(c, ci, kNaN);
+        else put_code(c, ci, missing_code);
         continue;
       }
       if (c.is_numeric()) {
@@ -399,7 +456,7 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
             c.bad_text = std::string(s);
           }
           ++c.bad_count;
-          c.deviation.push_back(kNaN);
+          put_deviation(c, ci, kNaN);
           continue;
         }
         if (overflow) c.decimals = -1;
@@ -408,16 +465,16 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
         if (!ref) {
           ref = d;
           c.offset = to_double(s, decimal);
-          c.deviation.push_back(0.0);
+          put_deviation(c, ci, 0.0);
           continue;
         }
         std::optional<double> dev;
         if (!overflow) dev = exact_difference(d, *ref);
-        c.deviation.push_back(dev ? *dev : to_double(s, decimal) - c.offset);
+        put_deviation(c, ci, dev ? *dev : to_double(s, decimal) - c.offset);
       } else {
         std::uint32_t& cached = cache[ci].code[LevelCache::slot(s)];
         if (cached != missing_code && same_text(c.levels[cached], s)) {
-          c.code.push_back(cached);
+          put_code(c, ci, cached);
           continue;
         }
         auto& m = out.dict[ci];
@@ -431,19 +488,19 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
           code = it->second;
         }
         cached = code;
-        c.code.push_back(code);
+        put_code(c, ci, code);
       }
     }
+    ++row;
   }
   out.end_line = scan.line();
+  out.rows = row;
 }
 
-// Appends a later stretch to `into`: rows and bad_row shifted, line numbers shifted
-// by line_offset, text codes renumbered into `into`'s levels (first appearance in
-// the whole file), so that the result is what one pass over both would give.
-void append_chunk(Chunk& into, Chunk& part, std::uint32_t line_offset) {
-  const std::size_t base = into.line.size();
-  for (std::uint32_t l : part.line) into.line.push_back(l + line_offset);
+// Folds the facts of a later stretch (whose cells are already in place, from row
+// `base` of `into`'s arrays) into `into`: counts, the first bad cell, decimals, and
+// its text codes renumbered into `into`'s levels (first appearance in the file).
+void merge_stretch(Chunk& into, Chunk& part, std::size_t base) {
   for (std::size_t ci = 0; ci < into.columns.size(); ++ci) {
     Column& c = into.columns[ci];
     Column& p = part.columns[ci];
@@ -455,21 +512,25 @@ void append_chunk(Chunk& into, Chunk& part, std::uint32_t line_offset) {
       }
       c.bad_count += p.bad_count;
       c.decimals = (c.decimals < 0 || p.decimals < 0) ? -1 : std::max(c.decimals, p.decimals);
-      c.deviation.insert(c.deviation.end(), p.deviation.begin(), p.deviation.end());
-    } else {
-      std::vector<std::uint32_t> remap(p.levels.size());
-      for (std::size_t k = 0; k < p.levels.size(); ++k) {
-        auto it = into.dict[ci].find(p.levels[k]);
-        if (it != into.dict[ci].end()) {
-          remap[k] = it->second;
-        } else {
-          remap[k] = static_cast<std::uint32_t>(c.levels.size());
-          c.levels.push_back(p.levels[k]);
-          into.dict[ci].emplace(p.levels[k], remap[k]);
-        }
-      }
-      for (std::uint32_t k : p.code) c.code.push_back(k == missing_code ? missing_code : remap[k]);
+      continue;
     }
+    std::vector<std::uint32_t> remap(p.levels.size());
+    bool identity = true;
+    for (std::size_t k = 0; k < p.levels.size(); ++k) {
+      auto it = into.dict[ci].find(p.levels[k]);
+      if (it != into.dict[ci].end()) {
+        remap[k] = it->second;
+      } else {
+        remap[k] = static_cast<std::uint32_t>(c.levels.size());
+        c.levels.push_back(p.levels[k]);
+        into.dict[ci].emplace(p.levels[k], remap[k]);
+      }
+      identity = identity && remap[k] == k;
+    }
+    if (identity) continue;
+    std::uint32_t* code = c.code.data() + base;
+    for (std::size_t r = 0; r < part.rows; ++r)
+      if (code[r] != missing_code) code[r] = remap[code[r]];
   }
 }
 
@@ -673,6 +734,10 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
   }
   const std::size_t estimate = std::max<std::size_t>(16, text.size() / std::max<std::size_t>(1, 6 * ncol));
   if (nchunk > 1) {
+    // Stretches [bound[i], bound[i+1]) start at line starts. Each thread counts the
+    // lines of its stretch (a bound on its records: no quotes); the table's arrays
+    // are then sized once, each thread faults in and fills its own slice, and the
+    // slices are closed up where comment or blank lines left gaps.
     std::vector<std::size_t> bound(nchunk + 1);
     bound[0] = data_begin;
     bound[nchunk] = text.size();
@@ -680,46 +745,120 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
       const std::size_t nl = text.find('\n', std::max(bound[i - 1], data_begin + data_bytes * i / nchunk));
       bound[i] = nl == std::string_view::npos ? text.size() : nl + 1;
     }
-    std::vector<Chunk> part(nchunk - 1);
+    std::vector<std::size_t> newlines(nchunk), base(nchunk + 1, 0);
+    std::vector<Chunk> part(nchunk);
+    std::vector<Slots> slots(nchunk);
     std::vector<std::exception_ptr> error(nchunk);
-    std::vector<std::thread> pool;
+    std::atomic<bool> failed{false};
+    std::barrier sync(static_cast<std::ptrdiff_t>(nchunk));
+    auto slice = [&](std::size_t i, const void* data, std::size_t size) {
+      populate(static_cast<const char*>(data) + base[i] * size, (base[i + 1] - base[i]) * size);
+    };
     auto work = [&](std::size_t i) {
-      try {
-        Chunk& out = i == 0 ? main : part[i - 1];
-        if (i > 0) {
-          out.columns = blank;
-          out.reference = main.reference;
-          out.dict.resize(ncol);
+      newlines[i] = count_newlines(text.data() + bound[i], text.data() + bound[i + 1]);
+      sync.arrive_and_wait();  // every count known
+      if (i == 0) {
+        try {
+          for (std::size_t k = 0; k < nchunk; ++k) {
+            // A last record without a line break ends the text.
+            const bool open_end = bound[k + 1] == text.size() && bound[k + 1] > bound[k] && text.back() != '\n';
+            base[k + 1] = base[k] + newlines[k] + (open_end ? 1 : 0);
+          }
+          reserve_rows(main, base[nchunk]);
+        } catch (...) {
+          error[0] = std::current_exception();
+          failed = true;
         }
-        reserve_rows(out, i == 0 ? estimate
-                                 : std::max<std::size_t>(16, (bound[i + 1] - bound[i]) /
-                                                                 std::max<std::size_t>(1, 6 * ncol)));
-        // Later stretches count lines from 1; append_chunk shifts them.
-        Scanner s(text.substr(0, bound[i + 1]), source, t.delimiter, bound[i], i == 0 ? scan.line() : 1);
-        s.set_plain(true);
-        parse_records(s, out, source, options.decimal);
+      }
+      sync.arrive_and_wait();  // storage reserved, not touched
+      if (!failed) {
+        for (const auto& c : main.columns)
+          c.is_numeric() ? slice(i, c.deviation.data(), sizeof(double)) : slice(i, c.code.data(), sizeof(std::uint32_t));
+        slice(i, main.line.data(), sizeof(std::uint32_t));
+      }
+      sync.arrive_and_wait();  // pages faulted in, each slice by its thread
+      if (i == 0 && !failed) {
+        try {
+          for (auto& c : main.columns) c.is_numeric() ? c.deviation.resize(base[nchunk]) : c.code.resize(base[nchunk]);
+          main.line.resize(base[nchunk]);
+        } catch (...) {
+          error[0] = std::current_exception();
+          failed = true;
+        }
+      }
+      sync.arrive_and_wait();  // arrays sized
+      if (failed) return;
+      try {
+        Chunk& out = part[i];
+        out.columns = blank;
+        out.reference = main.reference;
+        out.dict.resize(ncol);
+        Slots& sl = slots[i];
+        sl.base = base[i];
+        sl.capacity = base[i + 1] - base[i];
+        sl.line = main.line.data();
+        sl.deviation.assign(ncol, nullptr);
+        sl.code.assign(ncol, nullptr);
+        for (std::size_t c = 0; c < ncol; ++c) {
+          if (main.columns[c].is_numeric()) sl.deviation[c] = main.columns[c].deviation.data();
+          else sl.code[c] = main.columns[c].code.data();
+        }
+        // Line numbers: the stretch's first line is 1 + the newlines before it.
+        std::size_t before = scan.line();
+        for (std::size_t k = 0; k < i; ++k) before += newlines[k];
+        Scanner sc(text.substr(0, bound[i + 1]), source, t.delimiter, bound[i], static_cast<std::uint32_t>(before));
+        sc.set_plain(true);
+        parse_records(sc, out, source, options.decimal, &sl);
       } catch (...) {
         error[i] = std::current_exception();
       }
     };
-    try {
-      for (std::size_t i = 1; i < nchunk; ++i) pool.emplace_back(work, i);
-    } catch (...) {
-      error[0] = std::current_exception();  // no thread: parse serially below
-    }
-    if (!error[0]) work(0);
-    for (auto& th : pool) th.join();
-    bool ok = std::none_of(error.begin(), error.end(), [](const auto& e) { return bool(e); });
-    if (ok) {
-      std::size_t rows = main.line.size();
-      for (const auto& c : part) rows += c.line.size();
-      reserve_rows(main, rows);
-      std::uint32_t end_line = main.end_line;
-      for (auto& c : part) {
-        append_chunk(main, c, end_line - 1);
-        end_line = c.end_line + (end_line - 1);
-        c = Chunk();
+    std::vector<std::thread> pool;
+    for (std::size_t i = 1; i < nchunk; ++i) {
+      try {
+        pool.emplace_back(work, i);
+      } catch (...) {
+        failed = true;          // no thread: parse serially below
+        sync.arrive_and_drop();  // stand in for the missing participant
       }
+    }
+    work(0);
+    for (auto& th : pool) th.join();
+    const bool ok = !failed && std::none_of(error.begin(), error.end(), [](const auto& e) { return bool(e); });
+    if (ok) {
+      // Stretch 0 is the table's start; later ones close up their gaps and fold in.
+      std::size_t rows = 0;
+      for (std::size_t i = 0; i < nchunk; ++i) {
+        if (rows != base[i]) {  // move the stretch down onto the end of the previous one
+          const std::size_t n = part[i].rows;
+          for (auto& c : main.columns) {
+            if (c.is_numeric()) std::copy_n(c.deviation.begin() + base[i], n, c.deviation.begin() + rows);
+            else std::copy_n(c.code.begin() + base[i], n, c.code.begin() + rows);
+          }
+          std::copy_n(main.line.begin() + base[i], n, main.line.begin() + rows);
+        }
+        if (i == 0) {
+          // Its facts are the table's: move them in, keeping the arrays.
+          for (std::size_t c = 0; c < ncol; ++c) {
+            Column& dst = main.columns[c];
+            Column& src = part[0].columns[c];
+            dst.offset = src.offset;
+            dst.decimals = src.decimals;
+            dst.bad_row = src.bad_row;
+            dst.bad_text = std::move(src.bad_text);
+            dst.bad_count = src.bad_count;
+            dst.levels = std::move(src.levels);
+            dst.missing = src.missing;
+          }
+          main.dict = std::move(part[0].dict);
+        } else {
+          merge_stretch(main, part[i], rows);
+        }
+        rows += part[i].rows;
+        part[i] = Chunk();
+      }
+      for (auto& c : main.columns) c.is_numeric() ? c.deviation.resize(rows) : c.code.resize(rows);
+      main.line.resize(rows);
     } else {
       // Any error: parse again in one pass, which reports the first error with its line.
       Chunk serial;
