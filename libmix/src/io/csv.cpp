@@ -611,7 +611,7 @@ std::string read_file(const std::string& path) {
 Table read_csv_file(const std::string& path, const CsvOptions& options) {
   if (path != "-") {
     // Regular files are read whole into a buffer on huge pages: on the machines this
-    // was timed on, that (about 7 ms for 27 MB) beats a MAP_POPULATE mapping, whose
+    // was timed on, that (about 7 ms for 26 MB) beats a MAP_POPULATE mapping, whose
     // pages still cost about 17 ms at first touch.
     int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) throw IoError(fmt::format("{}: cannot open file", path));
