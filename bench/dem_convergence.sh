@@ -5,6 +5,7 @@
 # dt/t_R halved in turn; the script prints the largest and the RMS change of the mean
 # predicted %Gmm over N = 1..GYRATIONS. Target: < 0.3 %Gmm.
 # Usage: bench/dem_convergence.sh [mixtool] [particles=300] [gyrations=50] [replicates=2] [threads=2]
+# Base numerics from the environment (defaults = mixtool's): K=400 SR=100 DTF=0.3
 set -euo pipefail
 mixtool=${1:-build/release/tools/mixtool}
 particles=${2:-300}
@@ -25,10 +26,14 @@ run() {  # name, extra options...
   t1=$(date +%s.%N)
   awk -v a="$t0" -v b="$t1" -v n="$name $*" 'BEGIN { printf "%-44s %7.1f s\n", n, b - a }'
 }
-run base
-run half_k --time-compression 200
-run half_stiffness_reduction --stiffness-reduction 50
-run half_dt --dt-fraction 0.1
+K=${K:-400}
+SR=${SR:-100}
+DTF=${DTF:-0.3}
+half() { awk -v x="$1" 'BEGIN { print x / 2 }'; }
+run base --time-compression "$K" --stiffness-reduction "$SR" --dt-fraction "$DTF"
+run half_k --time-compression "$(half "$K")" --stiffness-reduction "$SR" --dt-fraction "$DTF"
+run half_stiffness_reduction --time-compression "$K" --stiffness-reduction "$(half "$SR")" --dt-fraction "$DTF"
+run half_dt --time-compression "$K" --stiffness-reduction "$SR" --dt-fraction "$(half "$DTF")"
 for v in half_k half_stiffness_reduction half_dt; do
   # column 2 is the mean %Gmm over the replicates
   paste -d, "$work/base.csv" "$work/$v.csv" | awk -F, -v name="$v" '

@@ -33,8 +33,8 @@ struct DemOptions {
   double viscosity_cp = 250;
   std::string lubrication = "fam";
   double air_dilation = 1.0;
-  double fam_scale = 2e6, friction = 0.1, wall_friction = 0.1, restitution = 0.2;
-  double time_compression = 400, stiffness_reduction = 100, dt_fraction = 0.2;
+  double fam_scale = 2e6, friction = 0.165, wall_friction = 0.1, restitution = 0.2;
+  double time_compression = 400, stiffness_reduction = 100, dt_fraction = 0.3;
   std::uint64_t seed = 1;
   int replicates = 3;
   int threads = 2;

@@ -231,7 +231,7 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   cfg.dt = dt_prep;
   cfg.threads = st.threads;
   cfg.lubrication.model = LubricationModel::none;
-  cfg.skin = 0.15 * dmin;
+  cfg.skin = 0.5 * dmin;  // measured: 15 % faster than 0.15 d_min (fewer list builds), 0.9 slower again
   Engine eng(cfg);
   // bodies
   std::vector<double> bound;

@@ -48,12 +48,14 @@ struct GyratorySettings {
   double roughness_fraction = 0.05;  // roughness t as a fraction of the coating thickness
   double time_compression = 400;  // k: a 2 s gyration lasts 2/k s; η_f ÷ k keeps Iv
   double stiffness_reduction = 100;  // E ÷ this
-  double dt_fraction = 0.2;       // dt = fraction × Rayleigh time of the smallest particle
+  double dt_fraction = 0.3;       // dt = fraction × Rayleigh time of the smallest particle
   double pressure_kPa = 600;
   double tilt_deg = 1.25;
   double rpm = 30;
   double height_ratio = 0.71;     // voidless specimen height / diameter (4.7 kg in 150 mm)
-  Material material;              // full-scale properties; E is divided above
+  // full-scale properties (E is divided above); μ = 0.165 is the Cat 3 N50 calibration
+  // (README), against the report's 0.1 of Section 4.6.2
+  Material material{2650.0, 29e9, 0.20, 0.2, 0.165, 0.1};
   std::uint64_t seed = 1;
   int threads = 1;
   // Progress (fraction 0..1 of the run, phase name) and per-gyration snapshots.
