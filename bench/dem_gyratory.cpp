@@ -46,8 +46,8 @@ int main(int argc, char** argv) {
     const double ps = double(r.particles) * double(r.steps) / r.wall_seconds;
     fmt::print("dem-gyratory: {} {} particles ({} spheres), D = {:.1f} mm, {} gyrations, {} thread(s), lubrication {}\n",
                r.particles, shape, r.spheres, r.diameter_mm, gyrations, threads, lub);
-    fmt::print("  dt = {:.3g} s (0.2 t_R, t_R = {:.3g} s), {} steps ({} settling), one gyration = {:.3g} s simulated\n",
-               r.dt_s, r.rayleigh_time_s, r.steps, r.settle_steps, r.gyration_time_s);
+    fmt::print("  dt = {:.3g} s ({:.2g} t_R, t_R = {:.3g} s), {} steps ({} settling), one gyration = {:.3g} s simulated\n",
+               r.dt_s, r.dt_s / r.rayleigh_time_s, r.rayleigh_time_s, r.steps, r.settle_steps, r.gyration_time_s);
     fmt::print("  I = {:.2e}, Iv = {:.2e}, mean overlap/d = {:.3f} %, max {:.2f} %\n", r.inertial_number,
                r.viscous_number, 100 * r.mean_overlap_ratio, 100 * r.max_overlap_ratio);
     fmt::print("  %Gmm: loose {:.2f}, N=0 {:.2f}", r.loose_percent_gmm, r.initial_percent_gmm);

@@ -4,9 +4,11 @@
 // Table 4.1 volumetrics, Eq 4.4 with Table 4.2's parameters).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
+#include "mix/compaction.hpp"
 #include "mix/dem/gyratory.hpp"
 #include "mix/error.hpp"
 #include "mix/gradation.hpp"
@@ -36,6 +38,9 @@ struct Case {
   std::vector<int> n_meas;
   std::vector<double> meas;
   std::string measured_label;
+  // The same specimens with the AASHTO T 312 / R 35 correction to their measured Gmb
+  // (empty when the measurement is a model curve).
+  std::vector<double> meas_corrected;
 };
 
 }  // namespace
@@ -68,6 +73,39 @@ void dem_section(SectionWriter& w) {
         c.meas.push_back(a.first / a.second);
       }
     c.measured_label = "Table 5.10 (mean of 2 specimens)";
+    // Corrected: %Gmm(N) = 100 Gmb_measured h_final / (h(N) Gmm) per specimen (Table 5.11 Gmb)
+    const auto vol = w.dataset("volumetrics_rep_sp5.csv");
+    std::map<std::string, double> gmb;
+    for (std::size_t r = 0; r < vol.rows(); ++r) {
+      std::string id = vol.column("specimen").text(r);
+      id.erase(std::remove(id.begin(), id.end(), '.'), id.end());
+      gmb[id] = vol.column("gmb").value(r);
+    }
+    std::map<std::string, compaction::Specimen> specimens;
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      const std::string name = t.column("specimen").text(r);
+      auto& sp = specimens[name];
+      sp.id = name;
+      sp.gyrations.push_back(t.column("gyration").value(r));
+      sp.height_mm.push_back(t.column("height_mm").value(r));
+    }
+    std::map<int, std::pair<double, int>> corr;
+    for (auto& [name, sp] : specimens) {
+      std::string id = name;
+      id.erase(std::remove(id.begin(), id.end(), '.'), id.end());
+      const auto g = gmb.find(id);
+      if (g == gmb.end()) throw InputError(fmt::format("volumetrics_rep_sp5.csv: no Gmb for specimen '{}'", name));
+      sp.gmm = c.mix.gmm;
+      sp.gmb_final = g->second;
+      sp.mass_g = 4800.0;  // Section 5.2
+      const auto curve = compaction::compute_curve(sp);
+      for (std::size_t i = 0; i < curve.N.size(); ++i) {
+        auto& a = corr[static_cast<int>(curve.N[i])];
+        a.first += curve.percent_gmm[i];
+        a.second += 1;
+      }
+    }
+    for (int n : c.n_meas) c.meas_corrected.push_back(corr.at(n).first / corr.at(n).second);
     cases.push_back(c);
   }
   {
@@ -114,7 +152,8 @@ void dem_section(SectionWriter& w) {
   io::TextTable summary;
   summary.title = "DEM predictions against the measured curves";
   summary.header = {"Mixture", "Inputs", "Particles", "Mould D, mm", "Initial %Gmm (N = 0)", "Predicted %Gmm at the last gyration",
-                    "Measured %Gmm at the last gyration", "RMSE over N = 1-50, %Gmm", "Inertial number I", "Viscous number Iv",
+                    "Measured %Gmm at the last gyration", "RMSE over N = 1-50, %Gmm",
+                    "RMSE against the T 312-corrected measurement, %Gmm", "Inertial number I", "Viscous number Iv",
                     "Mean overlap, % of d", "Wall time (all specimens), s"};
   for (const auto& c : cases) {
     w.progress(fmt::format("DEM: {} ({} particles, {} gyrations)", c.name, kParticles, kGyrations));
@@ -139,9 +178,13 @@ void dem_section(SectionWriter& w) {
     double wall = 0;
     for (const auto& run : rs.runs) wall += run.wall_seconds;
     const double rmse = dem::curve_rmse(rs.gyration, rs.mean, c.n_meas, c.meas);
+    const double rmse_corrected =
+        c.meas_corrected.empty() ? NAN : dem::curve_rmse(rs.gyration, rs.mean, c.n_meas, c.meas_corrected);
     summary.rows.push_back({c.name, c.source, Cell::integer((long long)r.particles), Cell::fixed(r.diameter_mm, 1),
                             Cell::fixed(r.initial_percent_gmm, 2), Cell::fixed(rs.mean.back(), 2),
-                            Cell::fixed(c.meas.back(), 2), Cell::fixed(rmse, 2), Cell::sci(r.inertial_number, 1),
+                            Cell::fixed(c.meas.back(), 2), Cell::fixed(rmse, 2),
+                            c.meas_corrected.empty() ? Cell("-") : Cell::fixed(rmse_corrected, 2),
+                            Cell::sci(r.inertial_number, 1),
                             Cell::sci(r.viscous_number, 1), Cell::fixed(100 * r.mean_overlap_ratio, 2),
                             Cell::fixed(wall, 1)});
     io::Figure f;
@@ -165,6 +208,15 @@ void dem_section(SectionWriter& w) {
       meas.y.push_back(c.meas[i]);
     }
     f.series = {pred, meas};
+    if (!c.meas_corrected.empty()) {
+      io::Series corr;
+      corr.title = "the same, corrected to the measured Gmb (AASHTO T 312)";
+      corr.style = "points";
+      corr.color = "#2ca02c";
+      corr.x = meas.x;
+      corr.y = c.meas_corrected;
+      f.series.push_back(corr);
+    }
     const std::string id = c.name.find("Rep") != std::string::npos ? "dem_rep_sp5" : "dem_indiana_cat3_n50";
     w.figure(f, id, fmt::format("{}: DEM prediction against {} (RMSE {:.2f} %Gmm)", c.name, c.measured_label, rmse));
   }
