@@ -671,6 +671,12 @@ bool Engine::solve_lubrication(int thread) {
     o[3] = iw.x / dt; o[4] = iw.y / dt; o[5] = iw.z / dt;
   };
 
+  // (A u)_i after apply_pairs(u) and a barrier: the body's own term plus every thread's pairs
+  auto operator_row = [&](std::size_t i, const std::vector<double>& u, double* out) {
+    body_apply(i, &u[6 * i], out);
+    for (std::size_t k = 0; k < 6; ++k)
+      for (int t = 0; t < nt; ++t) out[k] += cg_buf_[std::size_t(t) * nd + 6 * i + k];
+  };
   auto precondition = [&](std::size_t i) {  // z_i = P_i⁻¹ r_i
     const Eigen::Map<const Eigen::Matrix<double, 6, 6>> pinv(cg_pinv_.data() + i * 36);
     const Eigen::Map<const Eigen::Matrix<double, 6, 1>> r(&cg_r_[6 * i]);
@@ -752,13 +758,11 @@ bool Engine::solve_lubrication(int thread) {
 #pragma omp barrier
 #pragma omp for schedule(static)
   for (std::size_t i = 0; i < nb; ++i) {
-    double o[6];
-    body_apply(i, &cg_x_[6 * i], o);
+    double ax[6];
+    operator_row(i, cg_x_, ax);
     for (std::size_t k = 0; k < 6; ++k) {
-      double ax = o[k];
-      for (int u = 0; u < nt; ++u) ax += cg_buf_[std::size_t(u) * nd + 6 * i + k];
       const std::size_t j = 6 * i + k;
-      cg_r_[j] = cg_b_[j] - ax;
+      cg_r_[j] = cg_b_[j] - ax[k];
       red[1] += cg_r_[j] * cg_r_[j];
     }
     precondition(i);
@@ -783,14 +787,8 @@ bool Engine::solve_lubrication(int thread) {
     // cg_z_ temporarily holds A p
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < nb; ++i) {
-      double o[6];
-      body_apply(i, &cg_p_[6 * i], o);
-      for (std::size_t k = 0; k < 6; ++k) {
-        double ap = o[k];
-        for (int u = 0; u < nt; ++u) ap += cg_buf_[std::size_t(u) * nd + 6 * i + k];
-        cg_z_[6 * i + k] = ap;
-        red[0] += cg_p_[6 * i + k] * ap;
-      }
+      operator_row(i, cg_p_, &cg_z_[6 * i]);
+      for (std::size_t k = 0; k < 6; ++k) red[0] += cg_p_[6 * i + k] * cg_z_[6 * i + k];
     }
     const double pap = reduce(0);
     if (!(pap > 0)) break;
