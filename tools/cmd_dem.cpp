@@ -315,12 +315,14 @@ void run_predict(const DemOptions& o) {
     jc.push_back(jr);
   }
   doc.json["curve"] = jc;
-  // φ_vf > 1 means the coarse skeleton has squeezed out more FAM volume than exists: the
-  // pair lubrication law does not conserve the FAM volume (README, "What is not reached").
+  // φ_vf > 1 means the coarse skeleton has squeezed out more FAM volume than exists: only
+  // the FAM air dilation conserves the FAM volume; without it (--air-dilation 0, or the
+  // Newtonian / no lubrication) the pair forces alone do not.
   for (std::size_t i = 0; i < rs.gyration.size(); ++i)
     if (rs.mean[i] > 100.0) {
       t.notes.push_back(fmt::format("warning: the predicted mean exceeds 100 %Gmm from gyration {} on: the FAM volume is not "
-                                    "conserved by the pair model, the curve beyond is not physical",
+                                    "conserved with these settings (FAM air dilation off, or a non-FAM law), the curve "
+                                    "beyond is not physical",
                                     rs.gyration[i]));
       doc.json["exceeds_100_percent_at"] = rs.gyration[i];
       break;

@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -34,7 +35,8 @@ inline V3 rotate(double w, double x, double y, double z, V3 v) {
 }
 
 constexpr int kBuf = 6;    // per-body accumulator: force xyz, torque xyz
-constexpr int kLoad = 8;   // per-thread: bottom, top, cylinder, contacts, Σratio, max ratio, lubricated, pad
+constexpr int kLoad = 8;
+constexpr int kRed = 10;   // CG partial sums per thread: r·z or pAp, r·r, |F|², −, Zᵀr (6)   // per-thread: bottom, top, cylinder, contacts, Σratio, max ratio, lubricated, pad
 
 }  // namespace
 
@@ -591,7 +593,7 @@ bool Engine::solve_lubrication(int thread) {
     cg_pinv_.resize(nb * 36);
     cg_axis_.resize(3 * nb);
     cg_buf_.resize(std::size_t(nt) * nd);
-    cg_red_.assign(std::size_t(nt) * 4, 0.0);
+    cg_red_.assign(std::size_t(nt) * kRed, 0.0);
   }
   // 1. active pairs of this thread's chunk
   auto& act = lub_[std::size_t(thread)];
@@ -634,10 +636,10 @@ bool Engine::solve_lubrication(int thread) {
     act.push_back({std::uint32_t(A), std::uint32_t(B), {n.x, n.y, n.z}, {ca.x, ca.y, ca.z}, {cb.x, cb.y, cb.z}, cn, ct, cr});
   }
   double* buf = cg_buf_.data() + std::size_t(thread) * nd;
-  double* red = cg_red_.data() + std::size_t(thread) * 4;
+  double* red = cg_red_.data() + std::size_t(thread) * kRed;
   auto reduce = [&](int k) {  // identical on every thread: sum of the partials in thread order
     double s = 0;
-    for (int u = 0; u < nt; ++u) s += cg_red_[std::size_t(u) * 4 + std::size_t(k)];
+    for (int u = 0; u < nt; ++u) s += cg_red_[std::size_t(u) * kRed + std::size_t(k)];
     return s;
   };
   auto inertia = [&](std::size_t i, V3 w) {  // world inertia: I_t ω + (I_a − I_t)(a·ω) a
@@ -752,9 +754,50 @@ bool Engine::solve_lubrication(int thread) {
     Eigen::Map<Eigen::Matrix<double, 6, 6>> pinv(cg_pinv_.data() + i * 36);
     pinv = b.llt().solve(Eigen::Matrix<double, 6, 6>::Identity());
   }  // implicit barrier
-  // 4. r = b − A x, z = D⁻¹ r, p = z
+  // Coarse correction (two-level additive preconditioner P⁻¹ = B⁻¹ + Z A_c⁻¹ Zᵀ): Z spans
+  // the six rigid motions of the whole specimen, which the pair drag cannot resist (no
+  // relative velocity anywhere) and block-Jacobi scales by ~1/c instead of dt/m — the
+  // slowest modes once c dt ≫ m. With the origin at the centre of mass, A_c = Zᵀ(M/dt)Z
+  // is diag(M_tot, I_tot)/dt. Every thread computes it, in the same order.
+  double com[3] = {0, 0, 0}, m_tot = 0;
+  for (std::size_t i = 0; i < nb; ++i) {
+    com[0] += mass_[i] * px_[i]; com[1] += mass_[i] * py_[i]; com[2] += mass_[i] * pz_[i];
+    m_tot += mass_[i];
+  }
+  for (double& c : com) c /= m_tot;
+  Eigen::Matrix3d i_tot = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < nb; ++i) {
+    const Eigen::Vector3d d(px_[i] - com[0], py_[i] - com[1], pz_[i] - com[2]);
+    const Eigen::Vector3d ax(cg_axis_[3 * i], cg_axis_[3 * i + 1], cg_axis_[3 * i + 2]);
+    i_tot += i_trans_[i] * Eigen::Matrix3d::Identity() + (i_axial_[i] - i_trans_[i]) * ax * ax.transpose();
+    i_tot += mass_[i] * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+  }
+  const Eigen::Matrix3d i_tot_inv = i_tot.inverse();
+  auto coarse_gather = [&](std::size_t i) {  // this body's share of Zᵀ r into red[4..9]
+    const double* ri = &cg_r_[6 * i];
+    const V3 d{px_[i] - com[0], py_[i] - com[1], pz_[i] - com[2]};
+    const V3 t = cross(d, V3{ri[0], ri[1], ri[2]});
+    red[4] += ri[0]; red[5] += ri[1]; red[6] += ri[2];
+    red[7] += t.x + ri[3]; red[8] += t.y + ri[4]; red[9] += t.z + ri[5];
+  };
+  V3 y_t{0, 0, 0}, y_r{0, 0, 0};
+  auto coarse_solve = [&] {  // y = A_c⁻¹ Zᵀ r (after a barrier)
+    y_t = (dt / m_tot) * V3{reduce(4), reduce(5), reduce(6)};
+    const Eigen::Vector3d yr = dt * (i_tot_inv * Eigen::Vector3d(reduce(7), reduce(8), reduce(9)));
+    y_r = {yr[0], yr[1], yr[2]};
+  };
+  auto coarse_add = [&](std::size_t i) {  // z_i += (Z y)_i
+    const V3 d{px_[i] - com[0], py_[i] - com[1], pz_[i] - com[2]};
+    const V3 v = y_t + cross(y_r, d);
+    double* zi = &cg_z_[6 * i];
+    zi[0] += v.x; zi[1] += v.y; zi[2] += v.z; zi[3] += y_r.x; zi[4] += y_r.y; zi[5] += y_r.z;
+  };
+  auto zero_coarse = [&] { for (int k = 4; k < 10; ++k) red[k] = 0; };
+
+  // 4. r = b − A x, z = P⁻¹ r, p = z
   apply_pairs(cg_x_);
   red[0] = red[1] = 0;
+  zero_coarse();
 #pragma omp barrier
 #pragma omp for schedule(static)
   for (std::size_t i = 0; i < nb; ++i) {
@@ -765,7 +808,13 @@ bool Engine::solve_lubrication(int thread) {
       cg_r_[j] = cg_b_[j] - ax[k];
       red[1] += cg_r_[j] * cg_r_[j];
     }
+    coarse_gather(i);
+  }  // implicit barrier
+  coarse_solve();
+#pragma omp for schedule(static)
+  for (std::size_t i = 0; i < nb; ++i) {
     precondition(i);
+    coarse_add(i);
     for (std::size_t k = 0; k < 6; ++k) {
       const std::size_t j = 6 * i + k;
       cg_p_[j] = cg_z_[j];
@@ -795,6 +844,7 @@ bool Engine::solve_lubrication(int thread) {
     const double alpha = rz / pap;
 #pragma omp barrier
     red[0] = red[1] = 0;
+    zero_coarse();
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < nb; ++i) {
       for (std::size_t j = 6 * i; j < 6 * i + 6; ++j) {
@@ -802,7 +852,13 @@ bool Engine::solve_lubrication(int thread) {
         cg_r_[j] -= alpha * cg_z_[j];
         red[1] += cg_r_[j] * cg_r_[j];
       }
+      coarse_gather(i);
+    }  // implicit barrier
+    coarse_solve();
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < nb; ++i) {
       precondition(i);
+      coarse_add(i);
       for (std::size_t j = 6 * i; j < 6 * i + 6; ++j) red[0] += cg_r_[j] * cg_z_[j];
     }
     const double rz_new = reduce(0);
