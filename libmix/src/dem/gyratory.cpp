@@ -326,8 +326,12 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   double plate_mass = 0;
   for (std::size_t b = 0; b < eng.bodies(); ++b) plate_mass += eng.mass(b);
   const double area = pi * rc * rc;
-  // light viscous relaxation (time ~ t_gyr/2): its share c·v of the load stays < 1 %
-  const double c_plate = 4.0 * plate_mass / t_gyr;
+  // light viscous relaxation (time ~ t_gyr/4). Its share c·v of the load grows like D²
+  // (plate mass ∝ D³, plate speed ∝ D): < 1 % up to D ≈ 60 mm, 10–15 % at 150 mm, so
+  // beyond 60 mm c is scaled by (60 mm / D)² to keep that share (the specimen's FAM
+  // damps the plate there anyway).
+  const double c_scale = std::min(1.0, (0.060 / dmould) * (0.060 / dmould));
+  const double c_plate = 4.0 * plate_mass / t_gyr * c_scale;
   double v_plate = 0;
   const double t_ramp = 0.25 * t_gyr, t_hold = 0.25 * t_gyr, t_tilt = 0.5 * t_gyr;
   const double t0 = eng.time();
