@@ -689,9 +689,9 @@ bool Engine::solve_lubrication(int thread) {
   // 2. block-Jacobi preconditioner: the 6×6 diagonal block of every body, J_Aᵀ C J_A
   // with J_A = [−1, [c_A]×] (the body's share of the relative velocity), plus the
   // rolling term and M/dt; accumulated per thread from this thread's pairs.
-  // The preconditioner only has to be SPD and close: it is refactored every 8 steps
+  // The preconditioner only has to be SPD and close: it is refactored every 32 steps
   // and after every list rebuild (the pairs and the body order change there).
-  const bool refactor = !pinv_valid_ || rebuilds_ != pinv_rebuild_ || steps_ >= pinv_step_ + 8;
+  const bool refactor = !pinv_valid_ || rebuilds_ != pinv_rebuild_ || steps_ >= pinv_step_ + 32;
   double* blk = cg_blk_.data() + std::size_t(thread) * nb * 36;
   if (refactor) std::fill(blk, blk + nb * 36, 0.0);
   for (const auto& q : act) {
@@ -758,21 +758,32 @@ bool Engine::solve_lubrication(int thread) {
   // the six rigid motions of the whole specimen, which the pair drag cannot resist (no
   // relative velocity anywhere) and block-Jacobi scales by ~1/c instead of dt/m — the
   // slowest modes once c dt ≫ m. With the origin at the centre of mass, A_c = Zᵀ(M/dt)Z
-  // is diag(M_tot, I_tot)/dt. Every thread computes it, in the same order.
-  double com[3] = {0, 0, 0}, m_tot = 0;
-  for (std::size_t i = 0; i < nb; ++i) {
-    com[0] += mass_[i] * px_[i]; com[1] += mass_[i] * py_[i]; com[2] += mass_[i] * pz_[i];
-    m_tot += mass_[i];
+  // is diag(M_tot, I_tot)/dt; like the blocks it is refreshed with the preconditioner
+  // (a slightly stale A_c is still SPD, so still a valid preconditioner).
+  if (refactor) {
+#pragma omp single
+    {
+      double c[3] = {0, 0, 0}, mt = 0;
+      for (std::size_t i = 0; i < nb; ++i) {
+        c[0] += mass_[i] * px_[i]; c[1] += mass_[i] * py_[i]; c[2] += mass_[i] * pz_[i];
+        mt += mass_[i];
+      }
+      for (double& v : c) v /= mt;
+      Eigen::Matrix3d it = Eigen::Matrix3d::Zero();
+      for (std::size_t i = 0; i < nb; ++i) {
+        const Eigen::Vector3d d(px_[i] - c[0], py_[i] - c[1], pz_[i] - c[2]);
+        const Eigen::Vector3d ax(cg_axis_[3 * i], cg_axis_[3 * i + 1], cg_axis_[3 * i + 2]);
+        it += i_trans_[i] * Eigen::Matrix3d::Identity() + (i_axial_[i] - i_trans_[i]) * ax * ax.transpose();
+        it += mass_[i] * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+      }
+      Eigen::Map<Eigen::Matrix3d> iinv(coarse_iinv_);
+      iinv = it.inverse();
+      for (int k = 0; k < 3; ++k) coarse_com_[k] = c[k];
+      coarse_mtot_ = mt;
+    }  // implicit barrier
   }
-  for (double& c : com) c /= m_tot;
-  Eigen::Matrix3d i_tot = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < nb; ++i) {
-    const Eigen::Vector3d d(px_[i] - com[0], py_[i] - com[1], pz_[i] - com[2]);
-    const Eigen::Vector3d ax(cg_axis_[3 * i], cg_axis_[3 * i + 1], cg_axis_[3 * i + 2]);
-    i_tot += i_trans_[i] * Eigen::Matrix3d::Identity() + (i_axial_[i] - i_trans_[i]) * ax * ax.transpose();
-    i_tot += mass_[i] * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
-  }
-  const Eigen::Matrix3d i_tot_inv = i_tot.inverse();
+  const double com[3] = {coarse_com_[0], coarse_com_[1], coarse_com_[2]}, m_tot = coarse_mtot_;
+  const Eigen::Map<const Eigen::Matrix3d> i_tot_inv(coarse_iinv_);
   auto coarse_gather = [&](std::size_t i) {  // this body's share of Zᵀ r into red[4..9]
     const double* ri = &cg_r_[6 * i];
     const V3 d{px_[i] - com[0], py_[i] - com[1], pz_[i] - com[2]};

@@ -161,6 +161,7 @@ class Engine {
   std::vector<double> cg_red_;  // per-thread partial sums (deterministic reductions)
   std::size_t pinv_step_ = 0, pinv_rebuild_ = 0;  // when the preconditioner was last factored
   bool pinv_valid_ = false;
+  double coarse_com_[3] = {0, 0, 0}, coarse_mtot_ = 0, coarse_iinv_[9] = {};  // coarse space, refactored with pinv
 
   std::vector<Pair> pairs_;
   std::vector<std::size_t> chunk_;        // pair range per thread
