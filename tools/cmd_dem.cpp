@@ -26,7 +26,7 @@ struct DemOptions {
   std::string gradation, blend;
   double pb = 0, gsb = 0, gb = 0, gmm = 0, cut_mm = 2.36;
   int gyrations = 100;
-  std::size_t particles = 1000;
+  std::size_t particles = 300;  // the size the defaults were calibrated at
   double diameter_mm = 0;
   std::string shape = "composite";
   double shape_ratio = 0.5;

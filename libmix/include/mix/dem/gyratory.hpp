@@ -35,7 +35,7 @@ MixVolumes mix_volumes(const MixDesign& mix);  // throws InputError on impossibl
 
 struct GyratorySettings {
   int gyrations = 50;
-  std::size_t particles = 1000;   // used when diameter_mm == 0
+  std::size_t particles = 300;    // used when diameter_mm == 0; the calibration's size (README)
   double diameter_mm = 0;         // mould diameter; 0 = from the particle count
   Shape shape = Shape::composite;
   double shape_ratio = 0.5;       // R2/R1, S = 0.117 (Eq 4.1)
