@@ -4,10 +4,8 @@
 // and, with --target-va, the MS-2 estimates and the regressed-air-voids binder.
 #include <fmt/format.h>
 
-#include <cctype>
 #include <cmath>
 #include <iostream>
-#include <map>
 #include <optional>
 
 #include "cli_common.hpp"
@@ -29,65 +27,21 @@ struct Options {
   std::string gse_source = "given";
 };
 
-bool iequals(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
-  return true;
-}
-
-// Column names accepted for each input (the datasets' names first).
-const std::vector<std::pair<std::string, std::vector<std::string>>>& aliases() {
-  static const std::vector<std::pair<std::string, std::vector<std::string>>> a = {
-      {"gmm", {"gmm"}},
-      {"gmb", {"gmb"}},
-      {"gb", {"gb"}},
-      {"pb_pct", {"pb_pct", "pb", "binder_content_pct", "ac_pct"}},
-      {"gsb", {"gsb"}},
-      {"gse", {"gse"}},
-      {"p0075_pct", {"p0075_pct", "p200_pct", "p200", "passing_0075_pct", "dust_pct"}},
-      {"ps_pct", {"ps_pct", "ps"}},
-      {"pba_pct", {"pba_pct", "pba"}},
-      {"pbe_pct", {"pbe_pct", "pbe"}},
-      {"vtm_pct", {"vtm_pct", "va_pct", "air_voids_pct", "vtm", "va"}},
-      {"vma_pct", {"vma_pct", "vma"}},
-      {"vfa_pct", {"vfa_pct", "vfa"}},
-      {"nmas_mm", {"nmas_mm", "nmas"}},
-      {"traffic_million_esals", {"traffic_million_esals", "esals_million"}},
-  };
-  return a;
-}
-
 struct Columns {
-  std::map<std::string, std::size_t> index;  // canonical field -> column
-  std::vector<std::size_t> name_cols;        // specimen name, in order of preference
+  vol::ColumnMap index;                // canonical field -> column (vol::column_aliases)
+  std::vector<std::size_t> name_cols;  // specimen name, in order of preference
 };
 
 Columns map_columns(const mix::io::Table& t) {
   Columns c;
-  for (const auto& [field, names] : aliases())
-    for (const auto& n : names) {
-      bool found = false;
-      for (std::size_t i = 0; i < t.columns.size() && !found; ++i)
-        if (iequals(t.columns[i].name, n)) {
-          mix::io::numeric_column(t, t.columns[i].name);  // a non-numeric cell is an error here
-          c.index[field] = i;
-          found = true;
-        }
-      if (found) break;
-    }
+  c.index = vol::map_columns(t);
+  // A non-numeric cell in a volumetric column is an error here (fields in alias order).
+  for (const auto& [field, names] : vol::column_aliases())
+    if (auto it = c.index.find(field); it != c.index.end()) mix::io::numeric_column(t, t.columns[it->second].name);
   for (const char* n : {"specimen", "sample", "id", "name", "design", "mix", "source"})
     for (std::size_t i = 0; i < t.columns.size(); ++i)
-      if (iequals(t.columns[i].name, n)) c.name_cols.push_back(i);
+      if (mix::io::iequals(t.columns[i].name, n)) c.name_cols.push_back(i);
   return c;
-}
-
-std::optional<double> cell_value(const mix::io::Table& t, const Columns& c, const std::string& field, std::size_t r) {
-  auto it = c.index.find(field);
-  if (it == c.index.end()) return std::nullopt;
-  const auto& col = t.columns[it->second];
-  if (col.is_missing(r)) return std::nullopt;
-  return col.value(r);
 }
 
 std::string specimen_name(const mix::io::Table& t, const Columns& c, std::size_t r) {
@@ -166,22 +120,8 @@ void run(const Options& o) {
   std::vector<std::string> skipped_notes;
 
   for (std::size_t r = 0; r < t.rows(); ++r) {
-    vol::SpecimenInput in;
+    vol::SpecimenInput in = vol::specimen_input(t, cols.index, r);
     in.name = specimen_name(t, cols, r);
-    auto value = [&](const char* f) { return cell_value(t, cols, f, r); };
-    in.gmm = value("gmm");
-    in.gmb = value("gmb");
-    in.gb = value("gb");
-    in.pb_pct = value("pb_pct");
-    in.gsb = value("gsb");
-    in.gse = value("gse");
-    in.p0075_pct = value("p0075_pct");
-    in.ps_pct = value("ps_pct");
-    in.pba_pct = value("pba_pct");
-    in.pbe_pct = value("pbe_pct");
-    in.va_pct = value("vtm_pct");
-    in.vma_pct = value("vma_pct");
-    in.vfa_pct = value("vfa_pct");
     in.gse_from_gmm_first = o.gse_source == "gmm";
     // Defaults from the command line fill only the rows without a value.
     if (!in.gb && o.gb) in.gb = o.gb;
@@ -212,9 +152,13 @@ void run(const Options& o) {
       throw mix::InputError(fmt::format("{}:{}: specimen '{}': nothing can be computed from the values given "
                                         "(e.g. give Gmm and Gmb for the air voids, or Gmb, Gsb and Pb for VMA)",
                                         t.source, t.line[r], in.name));
-    const auto nmas = cell_value(t, cols, "nmas_mm", r) ? cell_value(t, cols, "nmas_mm", r) : o.nmas;
-    const auto traffic =
-        cell_value(t, cols, "traffic_million_esals", r) ? cell_value(t, cols, "traffic_million_esals", r) : o.traffic;
+    // The row's value, else the command line's.
+    auto row_or = [&](const char* field, const std::optional<double>& fallback) {
+      const auto v = vol::cell_value(t, cols.index, field, r);
+      return v ? v : fallback;
+    };
+    const auto nmas = row_or("nmas_mm", o.nmas);
+    const auto traffic = row_or("traffic_million_esals", o.traffic);
     s.criteria = vol::check_criteria(s.v, nmas, traffic);
     if (o.target_va && s.v.pb_pct.known() && s.v.va_pct.known() && s.v.vma_pct.known()) {
       vol::Trial trial;

@@ -402,17 +402,10 @@ Gradation combine(const std::vector<Gradation>& stockpiles, const std::vector<do
 
 namespace {
 
-bool iequals(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
-  return true;
-}
-
 std::optional<std::size_t> find_column(const io::Table& t, std::initializer_list<const char*> names) {
   for (const char* n : names)
     for (std::size_t c = 0; c < t.columns.size(); ++c)
-      if (iequals(t.columns[c].name, n)) return c;
+      if (io::iequals(t.columns[c].name, n)) return c;
   return std::nullopt;
 }
 

@@ -6,6 +6,7 @@
 #include <array>
 #include <atomic>
 #include <barrier>
+#include <cctype>
 #include <charconv>
 #include <cerrno>
 #include <cmath>
@@ -879,6 +880,13 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
   t.parse_chunks = nchunk;
   if (t.rows() == 0) throw InputError(fmt::format("{}: header but no data rows", source));
   return t;
+}
+
+bool iequals(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+  return true;
 }
 
 const Column& numeric_column(const Table& t, std::string_view name) {

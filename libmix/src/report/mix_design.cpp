@@ -19,12 +19,6 @@ using io::Cell;
 namespace vol = mix::volumetrics;
 namespace gr = mix::gradation;
 
-std::optional<double> cell(const io::Table& t, const char* col, std::size_t r) {
-  auto i = t.find(col);
-  if (!i || !t.columns[*i].is_numeric() || t.columns[*i].is_missing(r)) return std::nullopt;
-  return t.columns[*i].value(r);
-}
-
 struct VolumetricsFile {
   const char* file;
   const char* label;
@@ -35,24 +29,14 @@ struct VolumetricsFile {
 
 void volumetrics_block(SectionWriter& w, const VolumetricsFile& vf, std::optional<double> p0075) {
   const auto t = w.dataset(vf.file);
+  const auto columns = vol::map_columns(t);
   std::vector<vol::Volumetrics> results;
   for (std::size_t r = 0; r < t.rows(); ++r) {
     if (t.column("source").text(r) != vf.source) continue;
-    vol::SpecimenInput in;
+    // Gmm, Gmb, Gb, Pb, Gsb, and the printed derived values, which are checked against
+    // what their inputs give.
+    vol::SpecimenInput in = vol::specimen_input(t, columns, r);
     in.name = t.column("specimen").text(r);
-    in.gmm = cell(t, "gmm", r);
-    in.gmb = cell(t, "gmb", r);
-    in.gb = cell(t, "gb", r);
-    in.pb_pct = cell(t, "pb_pct", r);
-    in.gsb = cell(t, "gsb", r);
-    // The printed derived values are checked against what their inputs give.
-    in.gse = cell(t, "gse", r);
-    in.ps_pct = cell(t, "ps_pct", r);
-    in.pba_pct = cell(t, "pba_pct", r);
-    in.pbe_pct = cell(t, "pbe_pct", r);
-    in.va_pct = cell(t, "vtm_pct", r);
-    in.vma_pct = cell(t, "vma_pct", r);
-    in.vfa_pct = cell(t, "vfa_pct", r);
     in.p0075_pct = p0075;
     results.push_back(vol::analyse(in));
   }

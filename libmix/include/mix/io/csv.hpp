@@ -81,6 +81,9 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
 Table read_csv_file(const std::string& path, const CsvOptions& options = {});
 std::string read_file(const std::string& path);
 
+// Column names as the commands match them: equal without regard to ASCII case.
+bool iequals(std::string_view a, std::string_view b);
+
 // Numeric column or InputError naming the first non-numeric cell.
 const Column& numeric_column(const Table& t, std::string_view name);
 
