@@ -31,6 +31,15 @@ void add_output_options(CLI::App* cmd, OutputOptions& out) {
       ->capture_default_str();
 }
 
+CLI::App* add_table_command(CLI::App& app, const std::string& name, const std::string& description,
+                            InputOptions& in, OutputOptions& out, std::function<void()> body) {
+  auto* cmd = app.add_subcommand(name, description);
+  add_input_options(cmd, in);
+  add_output_options(cmd, out);
+  cmd->callback([body = std::move(body)] { run_guarded(body); });
+  return cmd;
+}
+
 mix::io::CsvOptions csv_options(const InputOptions& in) {
   mix::io::CsvOptions o;
   if (in.delimiter.empty()) o.delimiter = 0;

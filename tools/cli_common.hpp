@@ -30,6 +30,12 @@ void add_input_options(CLI::App* cmd, InputOptions& in, bool optional_file = fal
 void add_csv_options(CLI::App* cmd, InputOptions& in);
 void add_output_options(CLI::App* cmd, OutputOptions& out);
 
+// A subcommand that reads one table and writes a Document: adds `name` to `app` with
+// the positional FILE, the CSV options and --format/-o (its own options follow), and
+// runs `body` through run_guarded when the subcommand is chosen.
+CLI::App* add_table_command(CLI::App& app, const std::string& name, const std::string& description,
+                            InputOptions& in, OutputOptions& out, std::function<void()> body);
+
 mix::io::CsvOptions csv_options(const InputOptions& in);
 mix::io::Table load_table(const InputOptions& in);
 mix::io::Table load_table(const std::string& path, const InputOptions& in);

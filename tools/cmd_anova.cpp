@@ -26,11 +26,7 @@ nlohmann::json anova_json(const Analysis& a, const mix::stats::AnovaTable& t) {
 
 void run(const StatsOptions& o, bool welch) {
   Plan plan = plan_analyses(o);
-  mix::io::Document doc;
-  doc.preamble.push_back(fmt::format("mixtool anova: {}", plan.table.source));
-  for (const auto& d : plan.description) doc.preamble.push_back(d);
-  doc.json["source"] = plan.table.source;
-  doc.json["analyses"] = nlohmann::json::array();
+  mix::io::Document doc = plan_document("anova", plan);
   // CSV is one long table: one row per analysis and source of variation.
   mix::io::TextTable csv;
   csv.header = {"response", "strata", "source", "ss", "df", "ms", "f", "p_value", "f_crit"};
@@ -90,12 +86,12 @@ void run(const StatsOptions& o, bool welch) {
 }  // namespace
 
 void register_anova(CLI::App& app) {
-  auto* cmd = app.add_subcommand("anova", "One-way ANOVA per response (and stratum), as in the report's Tables 5.22-5.43");
   auto o = std::make_shared<StatsOptions>();
   auto welch = std::make_shared<bool>(false);
+  auto* cmd = add_table_command(app, "anova", "One-way ANOVA per response (and stratum), as in the report's Tables 5.22-5.43",
+                                o->in, o->out, [o, welch] { run(*o, *welch); });
   add_stats_options(cmd, *o);
   cmd->add_flag("--welch", *welch, "Also print Welch's ANOVA for unequal variances");
-  cmd->callback([o, welch] { run_guarded([&] { run(*o, *welch); }); });
 }
 
 }  // namespace mixtool

@@ -324,12 +324,11 @@ void run(const Options& o) {
 
 void register_blend(CLI::App& app) {
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand(
-      "blend",
+  auto* cmd = add_table_command(
+      app, "blend",
       "Combined gradation of stockpiles: check --proportions, or optimise them towards --target FILE or the M 323 "
-      "--band by constrained least squares");
-  add_input_options(cmd, o->in);
-  add_output_options(cmd, o->out);
+      "--band by constrained least squares",
+      o->in, o->out, [o] { run(*o); });
   cmd->add_option("--group", o->group, "Column naming the stockpile of each row (default: stockpile, ...)");
   cmd->add_option("--proportions", o->proportions, "Proportions to check, % in file order, e.g. 11,12,39,38");
   cmd->add_option("--target", o->target, "Target gradation CSV (sieve/sieve_mm, percent_passing[, weight])");
@@ -338,7 +337,6 @@ void register_blend(CLI::App& app) {
   cmd->add_option("--nmas", o->nmas, "NMAS, mm, for the control points (default: NMAS of the blend)");
   cmd->add_option("--bounds", o->bounds, "Per-stockpile bounds, % : NAME:LOW:HIGH,... (e.g. rock_fines:20:50)");
   cmd->add_option("--weights", o->weights, "Per-sieve weights SIEVE:WEIGHT,... (e.g. 0.075:4,#8:2)");
-  cmd->callback([o] { run_guarded([o] { run(*o); }); });
 }
 
 }  // namespace mixtool

@@ -496,12 +496,11 @@ void run(const CompactionOptions& o) {
 }  // namespace
 
 void register_compaction(CLI::App& app) {
-  auto* cmd = app.add_subcommand(
-      "compaction",
-      "Gyratory compaction curves: %Gmm(N), Superpave criteria, locking point, CDI/CEI/TDI, model fits, N to a target");
   auto o = std::make_shared<CompactionOptions>();
-  add_input_options(cmd, o->in);
-  add_output_options(cmd, o->out);
+  auto* cmd = add_table_command(
+      app, "compaction",
+      "Gyratory compaction curves: %Gmm(N), Superpave criteria, locking point, CDI/CEI/TDI, model fits, N to a target",
+      o->in, o->out, [o] { run(*o); });
   cmd->add_option("--gmm", o->gmm, "Theoretical maximum specific gravity: one value or ID=value,... per specimen");
   cmd->add_option("--gmb-final", o->gmb_final,
                   "Measured bulk specific gravity after compaction (corrects Gmb(N), AASHTO T 312): value or ID=value,...");
@@ -529,7 +528,6 @@ void register_compaction(CLI::App& app) {
   cmd->add_flag("--no-figure", o->no_figure, "Do not write the compaction-curve figure");
   cmd->add_option("--figure-format", o->figure_formats, "Figure formats: svg, png, pdf (comma list)")
       ->capture_default_str();
-  cmd->callback([o] { run_guarded([&] { run(*o); }); });
 }
 
 }  // namespace mixtool

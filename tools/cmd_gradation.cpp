@@ -301,12 +301,11 @@ void run(const Options& o) {
 
 void register_gradation(CLI::App& app) {
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand(
-      "gradation",
+  auto* cmd = add_table_command(
+      app, "gradation",
       "NMAS/NMPS, M 323 control points, 0.45-power maximum density line, Bailey ratios, fineness modulus, surface "
-      "area and film thickness of one or more gradations; optional 0.45-power chart (gnuplot)");
-  add_input_options(cmd, o->in);
-  add_output_options(cmd, o->out);
+      "area and film thickness of one or more gradations; optional 0.45-power chart (gnuplot)",
+      o->in, o->out, [o] { run(*o); });
   cmd->add_option("--group", o->group, "Column naming the gradation of each row (default: stockpile, blend, ...)");
   cmd->add_option("--nmas", o->nmas, "NMAS, mm, for the control points and maximum density line (default: computed)");
   cmd->add_option("--nmps", o->nmps,
@@ -317,7 +316,6 @@ void register_gradation(CLI::App& app) {
   cmd->add_option("--pbe", o->pbe, "Effective binder content, % of mix, for the film thickness");
   cmd->add_option("--pb", o->pb, "Binder content, % of mix (Ps = 100 - Pb in the film thickness; default Pbe)");
   cmd->add_option("--gb", o->gb, "Binder specific gravity for the film thickness");
-  cmd->callback([o] { run_guarded([o] { run(*o); }); });
 }
 
 }  // namespace mixtool

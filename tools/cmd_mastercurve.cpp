@@ -554,12 +554,11 @@ void run(const MasterOptions& o) {
 }  // namespace
 
 void register_mastercurve(CLI::App& app) {
-  auto* cmd = app.add_subcommand(
-      "mastercurve",
-      "|E*| (sigmoid, Richards) or creep-stiffness (power, polynomial, CAM) master curves by time-temperature superposition");
   auto o = std::make_shared<MasterOptions>();
-  add_input_options(cmd, o->in);
-  add_output_options(cmd, o->out);
+  auto* cmd = add_table_command(
+      app, "mastercurve",
+      "|E*| (sigmoid, Richards) or creep-stiffness (power, polynomial, CAM) master curves by time-temperature superposition",
+      o->in, o->out, [o] { run(*o); });
   cmd->add_option("--tref", o->tref, "Reference temperature, °C (log10 a_T(Tref) = 0); required with several temperatures");
   cmd->add_option("--shift", o->shift,
                   "Shift factors: free, polynomial, wlf, arrhenius or kaelble (default polynomial; free for one temperature)");
@@ -574,7 +573,6 @@ void register_mastercurve(CLI::App& app) {
                   "Evaluate at T,f (°C, Hz; creep: T,t in s); repeatable. FILE may be a fit saved with --save")
       ->allow_extra_args(false);
   cmd->add_option("--creep-time", o->creep_time, "Creep: time of the reported stiffness and m-value, s")->capture_default_str();
-  cmd->callback([o] { run_guarded([&] { run(*o); }); });
 }
 
 }  // namespace mixtool

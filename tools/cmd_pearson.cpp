@@ -106,13 +106,12 @@ void run(const PearsonOptions& o) {
 }  // namespace
 
 void register_pearson(CLI::App& app) {
-  auto* cmd = app.add_subcommand("pearson", "Correlation matrix with n and two-sided p for every pair (as Tables 5.44-5.45)");
   auto o = std::make_shared<PearsonOptions>();
-  add_input_options(cmd, o->in);
-  add_output_options(cmd, o->out);
+  auto* cmd = add_table_command(app, "pearson",
+                                "Correlation matrix with n and two-sided p for every pair (as Tables 5.44-5.45)", o->in,
+                                o->out, [o] { run(*o); });
   cmd->add_option("--columns", o->columns, "Numeric columns to correlate, comma-separated (default: all numeric)");
   cmd->add_flag("--spearman", o->spearman, "Spearman rank correlation instead of Pearson");
-  cmd->callback([o] { run_guarded([&] { run(*o); }); });
 }
 
 }  // namespace mixtool

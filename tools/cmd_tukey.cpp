@@ -16,11 +16,7 @@ void run(const StatsOptions& o, const std::string& method) {
   if (method != "tukey" && method != "games-howell")
     throw mix::InputError(fmt::format("--method must be 'tukey' or 'games-howell', not '{}'", method));
   Plan plan = plan_analyses(o);
-  mix::io::Document doc;
-  doc.preamble.push_back(fmt::format("mixtool tukey: {}", plan.table.source));
-  for (const auto& d : plan.description) doc.preamble.push_back(d);
-  doc.json["source"] = plan.table.source;
-  doc.json["analyses"] = nlohmann::json::array();
+  mix::io::Document doc = plan_document("tukey", plan);
   mix::io::TextTable csv;
   csv.header = {"response", "strata", "method", "a", "b", "diff", "lwr", "upr", "p_adj", "significant"};
   const auto format = mix::io::parse_format(o.out.format);
@@ -92,12 +88,12 @@ void run(const StatsOptions& o, const std::string& method) {
 }  // namespace
 
 void register_tukey(CLI::App& app) {
-  auto* cmd = app.add_subcommand("tukey", "All-pairs comparisons (Tukey HSD / Games-Howell) with compact letter display");
   auto o = std::make_shared<StatsOptions>();
   auto method = std::make_shared<std::string>("tukey");
+  auto* cmd = add_table_command(app, "tukey", "All-pairs comparisons (Tukey HSD / Games-Howell) with compact letter display",
+                                o->in, o->out, [o, method] { run(*o, *method); });
   add_stats_options(cmd, *o);
   cmd->add_option("--method", *method, "tukey (Tukey-Kramer) or games-howell")->capture_default_str();
-  cmd->callback([o, method] { run_guarded([&] { run(*o, *method); }); });
 }
 
 }  // namespace mixtool

@@ -324,12 +324,11 @@ void run(const Options& o) {
 
 void register_volumetrics(CLI::App& app) {
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand(
-      "volumetrics",
+  auto* cmd = add_table_command(
+      app, "volumetrics",
       "Volumetric properties per specimen (Gse, Pba, Pbe, VTM, VMA, VFA, %Gmm, dust proportion) from any sufficient "
-      "subset of gmm, gmb, gb, pb_pct, gsb, gse, p200_pct; printed like the report's Table 5.5");
-  add_input_options(cmd, o->in);
-  add_output_options(cmd, o->out);
+      "subset of gmm, gmb, gb, pb_pct, gsb, gse, p200_pct; printed like the report's Table 5.5",
+      o->in, o->out, [o] { run(*o); });
   cmd->add_option("--gb", o->gb, "Binder specific gravity for rows without a gb value");
   cmd->add_option("--gsb", o->gsb, "Aggregate bulk specific gravity for rows without a gsb value");
   cmd->add_option("--p200", o->p0075, "Aggregate passing 0.075 mm, % (for the dust proportion), for rows without one");
@@ -345,7 +344,6 @@ void register_volumetrics(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--layout", o->layout, "columns: one column per specimen (Table 5.5); rows: one row per specimen")
       ->capture_default_str();
-  cmd->callback([o] { run_guarded([o] { run(*o); }); });
 }
 
 }  // namespace mixtool

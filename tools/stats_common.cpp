@@ -10,8 +10,6 @@
 namespace mixtool {
 
 void add_stats_options(CLI::App* cmd, StatsOptions& o) {
-  add_input_options(cmd, o.in);
-  add_output_options(cmd, o.out);
   cmd->add_option("--group", o.group, "Grouping column (default: the first text column)");
   cmd->add_option("--value", o.value, "Response column(s), comma-separated (default: every numeric response)");
   cmd->add_option("--by", o.by, "Strata column(s): one analysis per combination (default: inferred)");
@@ -189,6 +187,15 @@ Plan plan_analyses(const StatsOptions& o) {
     }
   }
   return plan;
+}
+
+mix::io::Document plan_document(const std::string& command, const Plan& plan) {
+  mix::io::Document doc;
+  doc.preamble.push_back(fmt::format("mixtool {}: {}", command, plan.table.source));
+  for (const auto& d : plan.description) doc.preamble.push_back(d);
+  doc.json["source"] = plan.table.source;
+  doc.json["analyses"] = nlohmann::json::array();
+  return doc;
 }
 
 mix::stats::AnovaTable run_anova(const Analysis& a, const StatsOptions& o) {

@@ -23,6 +23,8 @@ struct StatsOptions {
   std::string mean, sd, cv, n, sd_type = "sample";
 };
 
+// The column selectors and summary-input options, after add_table_command's FILE,
+// CSV and output options.
 void add_stats_options(CLI::App* cmd, StatsOptions& o);
 
 struct Analysis {
@@ -56,6 +58,9 @@ struct Plan {
 };
 
 Plan plan_analyses(const StatsOptions& o);
+// The document both commands fill: "mixtool COMMAND: FILE" and the plan's description
+// before the tables; JSON with the source and an empty "analyses" array.
+mix::io::Document plan_document(const std::string& command, const Plan& plan);
 // ANOVA of one analysis (raw or summary).
 mix::stats::AnovaTable run_anova(const Analysis& a, const StatsOptions& o);
 std::string strata_label(const Analysis& a);
