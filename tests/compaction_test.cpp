@@ -141,30 +141,27 @@ TEST_CASE("Tables 5.4 and 5.10: %Gmm recomputed from the heights", "[compaction]
 TEST_CASE("criteria tables match datasets/ndesign_*.csv (report Tables 2.1-2.3)", "[compaction][criteria]") {
   auto num_or_nan = [](const mix::io::Column& c, std::size_t r) { return c.is_missing(r) ? NAN : c.value(r); };
   auto same = [](double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; };
+  // The columns Tables 2.1 and 2.2 share: traffic class and Ninitial, Ndesign, Nmaximum.
+  auto check_gyrations = [&](const TrafficLevel& row, const mix::io::Table& t, std::size_t r) {
+    CHECK(row.traffic_text == t.column("traffic_esals_million_text").text(r));
+    CHECK(same(row.esals_min, num_or_nan(t.column("esals_million_min"), r)));
+    CHECK(same(row.esals_max, num_or_nan(t.column("esals_million_max"), r)));
+    CHECK(row.ninitial == t.column("ninitial").value(r));
+    CHECK(row.ndesign == t.column("ndesign").value(r));
+    CHECK(row.nmax == t.column("nmax").value(r));
+  };
   {
     auto t = mix::io::read_csv_file(data_dir + "ndesign_aashto.csv");
     const auto& rows = criteria_table(CriteriaTable::aashto);
     REQUIRE(rows.size() == t.rows());
-    for (std::size_t r = 0; r < t.rows(); ++r) {
-      CHECK(rows[r].traffic_text == t.column("traffic_esals_million_text").text(r));
-      CHECK(same(rows[r].esals_min, num_or_nan(t.column("esals_million_min"), r)));
-      CHECK(same(rows[r].esals_max, num_or_nan(t.column("esals_million_max"), r)));
-      CHECK(rows[r].ninitial == t.column("ninitial").value(r));
-      CHECK(rows[r].ndesign == t.column("ndesign").value(r));
-      CHECK(rows[r].nmax == t.column("nmax").value(r));
-    }
+    for (std::size_t r = 0; r < t.rows(); ++r) check_gyrations(rows[r], t, r);
   }
   {
     auto t = mix::io::read_csv_file(data_dir + "ndesign_nchrp_9_9.csv");
     const auto& rows = criteria_table(CriteriaTable::nchrp_9_9);
     REQUIRE(rows.size() == t.rows());
     for (std::size_t r = 0; r < t.rows(); ++r) {
-      CHECK(rows[r].traffic_text == t.column("traffic_esals_million_text").text(r));
-      CHECK(same(rows[r].esals_min, num_or_nan(t.column("esals_million_min"), r)));
-      CHECK(same(rows[r].esals_max, num_or_nan(t.column("esals_million_max"), r)));
-      CHECK(rows[r].ninitial == t.column("ninitial").value(r));
-      CHECK(rows[r].ndesign == t.column("ndesign").value(r));
-      CHECK(rows[r].nmax == t.column("nmax").value(r));
+      check_gyrations(rows[r], t, r);
       CHECK(rows[r].max_gmm_ninitial == t.column("gmm_at_ninitial_pct_max").value(r));
       CHECK(rows[r].max_gmm_nmax == 98.0);  // garbled in the text, see compaction.cpp
     }

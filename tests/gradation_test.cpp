@@ -10,26 +10,11 @@
 #include "mix/gradation.hpp"
 #include "mix/io/csv.hpp"
 
+#include "gradation/long_tables.hpp"
+
 namespace g = mix::gradation;
 
 namespace {
-
-mix::io::Table dataset(const std::string& name) {
-  return mix::io::read_csv_file(std::string(MIX_SOURCE_DIR) + "/datasets/" + name);
-}
-
-// Gradations of a long table grouped by `group` (empty: one gradation).
-std::map<std::string, g::Gradation> gradations(const mix::io::Table& t, const std::string& group) {
-  std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> parts;
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    const std::string key = group.empty() ? std::string("all") : t.column(group).text(r);
-    parts[key].first.push_back(t.column("sieve_mm").value(r));
-    parts[key].second.push_back(t.column("percent_passing").value(r));
-  }
-  std::map<std::string, g::Gradation> out;
-  for (auto& [k, v] : parts) out.emplace(k, g::make_gradation(k, v.first, v.second));
-  return out;
-}
 
 const std::vector<std::string> kStockpiles = {"half_inch_ca", "half_inch_taconite", "rock_fines", "natural_sand"};
 

@@ -1,9 +1,11 @@
 #pragma once
 // Runs the built mixtool end to end for CLI tests: arguments, optional stdin,
 // captured stdout/stderr and the exit code. MIXTOOL_PATH comes from CMake.
+#include <catch2/catch.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -65,4 +67,19 @@ inline std::string cli_temp_file(const std::string& text, const std::string& suf
   std::string path = "/tmp/mixtool_test_" + std::to_string(getpid()) + "_" + std::to_string(counter++) + suffix;
   std::ofstream(path) << text;
   return path;
+}
+
+// Runs `mixtool COMMAND FILE extra...` with `csv` in a temporary FILE, which the command
+// must reject as bad input: exit code 2 and a message starting "mixtool: error: FILE".
+// Returns the message after FILE (":line:field (column ...): ...").
+inline std::string cli_input_error(const std::string& command, const std::string& csv,
+                                   const std::vector<std::string>& extra = {}) {
+  const auto path = cli_temp_file(csv);
+  std::vector<std::string> args{command, path};
+  args.insert(args.end(), extra.begin(), extra.end());
+  auto r = run_mixtool(args);
+  CHECK(r.code == 2);
+  const std::string prefix = "mixtool: error: " + path;
+  CHECK(r.err.rfind(prefix, 0) == 0);
+  return r.err.substr(std::min(r.err.size(), prefix.size()));
 }

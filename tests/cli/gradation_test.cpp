@@ -82,15 +82,8 @@ TEST_CASE("gradation: the 0.45-power chart with its gnuplot script and data", "[
 }
 
 TEST_CASE("gradation: bad inputs give exit code 2 naming file, line and field", "[cli][gradation]") {
-  auto err = [](const std::string& csv, std::vector<std::string> extra = {}) {
-    const auto path = cli_temp_file(csv);
-    std::vector<std::string> args{"gradation", path};
-    args.insert(args.end(), extra.begin(), extra.end());
-    auto r = run_mixtool(args);
-    CHECK(r.code == 2);
-    const std::string prefix = "mixtool: error: " + path;
-    CHECK(r.err.rfind(prefix, 0) == 0);
-    return r.err.substr(std::min(r.err.size(), prefix.size()));
+  auto err = [](const std::string& csv, const std::vector<std::string>& extra = {}) {
+    return cli_input_error("gradation", csv, extra);
   };
   CHECK(err("blend,sieve_mm,percent_passing\nA,12.5,100\nA,4.75,40\nA,2.36,45\n") ==
         ":4:3 (column 'percent_passing'): gradation 'A': 45 % passing the 2.36 mm (#8) sieve exceeds 40 % passing "

@@ -145,15 +145,8 @@ TEST_CASE("volumetrics: Table 4.1 VFA from the stated VMA and Va, with M 323 cri
 }
 
 TEST_CASE("volumetrics: bad inputs give exit code 2 naming file, line and field", "[cli][volumetrics]") {
-  auto err = [](const std::string& csv, std::vector<std::string> extra = {}) {
-    const auto path = cli_temp_file(csv);
-    std::vector<std::string> args{"volumetrics", path};
-    args.insert(args.end(), extra.begin(), extra.end());
-    auto r = run_mixtool(args);
-    CHECK(r.code == 2);
-    const std::string prefix = "mixtool: error: " + path;
-    CHECK(r.err.rfind(prefix, 0) == 0);
-    return r.err.substr(std::min(r.err.size(), prefix.size()));
+  auto err = [](const std::string& csv, const std::vector<std::string>& extra = {}) {
+    return cli_input_error("volumetrics", csv, extra);
   };
   const std::string head = "specimen,gmm,gmb,gb,pb_pct,gsb\n";
   CHECK(err(head + "A,2.5,2.4,1.03,101,2.65\n") ==

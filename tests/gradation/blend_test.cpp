@@ -12,23 +12,12 @@
 #include "mix/error.hpp"
 #include "mix/io/csv.hpp"
 
+#include "gradation/long_tables.hpp"
+
 namespace b = mix::blend;
 namespace g = mix::gradation;
 
 namespace {
-
-std::map<std::string, g::Gradation> gradations(const std::string& file, const std::string& group) {
-  const auto t = mix::io::read_csv_file(std::string(MIX_SOURCE_DIR) + "/datasets/" + file);
-  std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> parts;
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    const std::string key = group.empty() ? std::string("all") : t.column(group).text(r);
-    parts[key].first.push_back(t.column("sieve_mm").value(r));
-    parts[key].second.push_back(t.column("percent_passing").value(r));
-  }
-  std::map<std::string, g::Gradation> out;
-  for (auto& [k, v] : parts) out.emplace(k, g::make_gradation(k, v.first, v.second));
-  return out;
-}
 
 // Index of a sieve in a gradation, sizes compared to 1e-9 mm (the CSV values carry
 // their decimal digits exactly, but 2.36 read from a file need not equal the literal).
@@ -39,7 +28,7 @@ std::size_t sieve_index(const g::Gradation& c, double size_mm) {
 }
 
 std::vector<g::Gradation> table_5_7() {
-  auto m = gradations("stockpile_gradations.csv", "stockpile");
+  auto m = gradations(dataset("stockpile_gradations.csv"), "stockpile");
   return {m.at("half_inch_ca"), m.at("half_inch_taconite"), m.at("rock_fines"), m.at("natural_sand")};
 }
 
@@ -129,7 +118,7 @@ TEST_CASE("a target that is itself a blend is recovered exactly", "[blend]") {
 TEST_CASE("Rep. SP5: optimised blend at least as close to Indiana's SP5 as the published 11/12/39/38",
           "[blend]") {
   const auto piles = table_5_7();
-  const auto indiana = gradations("indiana_sp5_mix_design.csv", "").at("all");
+  const auto indiana = gradations(dataset("indiana_sp5_mix_design.csv"), "").at("all");
   const auto targets = b::point_targets(indiana);
   const auto published = b::evaluate(piles, targets, {11, 12, 39, 38});
   // The 6.3 mm sieve of Table 5.3 is not in Table 5.7: 9 sieves compared.
@@ -163,7 +152,7 @@ TEST_CASE("Rep. SP5: optimised blend at least as close to Indiana's SP5 as the p
 
 TEST_CASE("bounds are respected and the solution is optimal within them", "[blend]") {
   const auto piles = table_5_7();
-  const auto indiana = gradations("indiana_sp5_mix_design.csv", "").at("all");
+  const auto indiana = gradations(dataset("indiana_sp5_mix_design.csv"), "").at("all");
   std::vector<b::Bounds> bounds = {{5, 20}, {5, 20}, {0, 60}, {20, 50}};
   const auto r = b::optimise(piles, b::point_targets(indiana), bounds);
   for (std::size_t j = 0; j < 4; ++j) {
