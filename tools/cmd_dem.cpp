@@ -211,7 +211,7 @@ void add_diagnostics(mix::io::Document& doc, const dem::GyratoryResult& r, const
   doc.preamble.push_back(fmt::format(
       "specimen: {} {} particles ({} spheres) retained on {} mm, mould D = {:.1f} mm ({:.1f} d_max, d_max = {:.2f} mm), "
       "mean d = {:.2f} mm, FAM coating t_c = {:.3f} mm (Eq 4.5, V_ca/V_FAM = {:.3f})",
-      r.particles, s.shape == dem::Shape::composite ? "composite" : "spherical", r.spheres, 2.36, r.diameter_mm,
+      r.particles, s.shape == dem::Shape::composite ? "composite" : "spherical", r.spheres, r.coarse_cut_mm, r.diameter_mm,
       r.diameter_mm / r.d_max_mm, r.d_max_mm, r.d_mean_mm, r.coating_mm, r.phi_vol));
   doc.preamble.push_back(fmt::format(
       "numerics: dt = {:.3g} s = {} t_R (t_R = {:.3g} s, E/{:g}), time compression k = {:g} (one gyration = {:.3g} s), "

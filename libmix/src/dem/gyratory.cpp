@@ -205,6 +205,7 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   res.d_max_mm = dmax * 1e3;
   res.d_mean_mm = d_mean * 1e3;
   res.coating_mm = coating * 1e3;
+  res.coarse_cut_mm = mix.coarse_cut_mm;
 
   // Compaction numerics (stiffness reduction, step) are the user's; the specimen is
   // prepared with fixed ones (E/100, 0.2 t_R), so that a convergence study compacts

@@ -74,6 +74,7 @@ struct GyratoryResult {
   // diagnostics
   std::size_t particles = 0, spheres = 0;
   double diameter_mm = 0, d_max_mm = 0, d_mean_mm = 0, coating_mm = 0;
+  double coarse_cut_mm = 0;             // explicit particles are those retained on this sieve
   double phi_vol = 0;
   double rayleigh_time_s = 0, dt_s = 0;
   double inertial_number = 0, viscous_number = 0, mean_overlap_ratio = 0, max_overlap_ratio = 0;
