@@ -7,6 +7,10 @@
 #include <Eigen/LU>
 #include <Eigen/Core>
 
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -32,6 +36,73 @@ inline V3 rotate(double w, double x, double y, double z, V3 v) {
   const V3 u{x, y, z};
   const V3 t = 2.0 * cross(u, v);
   return v + w * t + cross(u, t);
+}
+
+// Lanes: the touching pairs are evaluated kLanes at a time with GCC/Clang vector
+// extensions (SSE2 pairs by default, AVX quadruples when the build enables AVX), so that
+// the square roots and divisions of neighbouring contacts overlap.
+#if defined(__AVX__)
+constexpr int kLanes = 4;
+#else
+constexpr int kLanes = 2;
+#endif
+typedef double VD __attribute__((vector_size(8 * kLanes)));
+typedef std::int64_t VM __attribute__((vector_size(8 * kLanes)));  // lane masks (−1 / 0)
+
+inline VD vsqrt(VD x) {
+#if defined(__AVX__)
+  return _mm256_sqrt_pd(x);
+#elif defined(__SSE2__)
+  return _mm_sqrt_pd(x);
+#else
+  for (int l = 0; l < kLanes; ++l) x[l] = std::sqrt(x[l]);
+  return x;
+#endif
+}
+inline VD vsel(VM m, VD a, VD b) { return m ? a : b; }
+
+struct V3L {  // a 3-vector per lane
+  VD x, y, z;
+};
+inline V3L operator+(const V3L& a, const V3L& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline V3L operator-(const V3L& a, const V3L& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline V3L operator*(VD s, const V3L& a) { return {s * a.x, s * a.y, s * a.z}; }
+inline V3L operator*(double s, const V3L& a) { return {s * a.x, s * a.y, s * a.z}; }
+inline VD dot(const V3L& a, const V3L& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline V3L cross(const V3L& a, const V3L& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline V3L vsel(VM m, const V3L& a, const V3L& b) { return {m ? a.x : b.x, m ? a.y : b.y, m ? a.z : b.z}; }
+
+// Eqs 3.1–3.2 on kLanes contacts: n from the partner (or wall) to the body that receives
+// +f, overlap δ, vr the velocity of that body's contact point relative to the partner,
+// the per-contact constants k_n, c_n, k_t, c_t (δ-free parts) and the previous tangential
+// history h0 (zero for a new contact). Returns F_n; the new history and the tangential
+// force in ht, ft.
+inline VD lane_contact(const V3L& n, VD delta, const V3L& vr, VD kn, VD cn, VD kt0, VD ct0, const V3L& h0,
+                       double mu, double dt, V3L& ht, V3L& ft) {
+  const VD vn = dot(vr, n);  // < 0 approaching
+  const VD sd = vsqrt(delta), qd = vsqrt(sd);
+  // Eq 3.1: F_n = k_n δ^1.5 + η_n δ^0.25 (−v_n), repulsive only
+  VD fn = kn * delta * sd - cn * qd * vn;
+  fn = vsel(fn < 0.0, VD{}, fn);
+  // Eq 3.2: Mindlin spring on the history, turned into the current tangent plane at its
+  // length, advanced by dt v_t; dashpot; Coulomb cap mu F_n, the history then set to the
+  // spring displacement of the capped force
+  const V3L vt = vr - vn * n;
+  const VD h2 = dot(h0, h0);
+  const V3L hp = h0 - dot(h0, n) * n;
+  const VD h2n = dot(hp, hp);
+  const VD rescale = vsel((h2 > 0.0) & (h2n > 0.0), vsqrt(h2 / h2n), VD{} + 1.0);
+  ht = rescale * hp + dt * vt;
+  const VD kt = kt0 * sd;
+  ft = (-kt) * ht - (ct0 * qd) * vt;
+  const VD ft2 = dot(ft, ft), lim = mu * fn;
+  const VM slide = ft2 > lim * lim;
+  const VD w = 1.0 / (vsqrt(ft2) * kt);  // lim/|ft| = lim k_t w
+  ht = vsel(slide, (-lim * w) * ft, ht);
+  ft = vsel(slide, lim * kt * w, VD{} + 1.0) * ft;
+  return fn;
 }
 
 constexpr int kBuf = 6;    // per-body accumulator: force xyz, torque xyz
@@ -72,6 +143,7 @@ std::size_t Engine::add_composite(const std::array<double, 3>& x, const std::arr
   inv_mass_.push_back(1.0 / (rho * g.volume));
   i_axial_.push_back(rho * g.inertia_axial);
   i_trans_.push_back(rho * g.inertia_transverse);
+  inv_iso_.push_back(g.inertia_axial == g.inertia_transverse ? 1.0 / (rho * g.inertia_transverse) : 0.0);
   id_.push_back(std::uint32_t(b));
   first_sphere_.push_back(std::uint32_t(rad_.size()));
   nlist_.push_back(0);
@@ -82,6 +154,7 @@ std::size_t Engine::add_composite(const std::array<double, 3>& x, const std::arr
     sbody_.push_back(std::uint32_t(b));
     sid_.push_back(std::uint32_t(sid_.size()));
     wall_hist_.push_back({});
+    wtouch_.push_back(0);
   };
   if (g.r2 > 0) {
     add(g.z_main, g.r1);
@@ -178,7 +251,7 @@ void Engine::sort_bodies() {
     for (std::size_t b = 0; b < nb; ++b) v[b] = old[key[b].second];
   };
   for (auto* v : {&px_, &py_, &pz_, &vx_, &vy_, &vz_, &fx_, &fy_, &fz_, &lx_, &ly_, &lz_, &wx_, &wy_, &wz_,
-                  &tx_, &ty_, &tz_, &q0_, &q1_, &q2_, &q3_, &mass_, &inv_mass_, &i_axial_, &i_trans_})
+                  &tx_, &ty_, &tz_, &q0_, &q1_, &q2_, &q3_, &mass_, &inv_mass_, &i_axial_, &i_trans_, &inv_iso_})
     permute(*v);
   permute(id_);
   permute(nsph_);
@@ -199,6 +272,7 @@ void Engine::sort_bodies() {
   for (auto* v : {&ox_, &oy_, &oz_, &rad_, &rad0_, &sx_, &sy_, &sz_, &refx_, &refy_, &refz_}) permute_s(*v);
   permute_s(sid_);
   permute_s(wall_hist_);
+  permute_s(wtouch_);
   first_sphere_ = first;
   for (std::size_t b = 0; b < nb; ++b)
     for (std::uint32_t k = 0; k < nsph_[b]; ++k) sbody_[first[b] + k] = std::uint32_t(b);
@@ -206,19 +280,26 @@ void Engine::sort_bodies() {
 
 void Engine::rebuild() {
   const std::size_t ns = spheres();
-  // carry the tangential histories over by stable sphere ids
-  // (sorted by the pair key of stable ids; looked up by binary search)
-  struct Hist {
-    std::uint64_t key;
-    double h[3];
-  };
-  std::vector<Hist> hist;
-  for (const auto& p : pairs_)
-    if (p.ht[0] != 0 || p.ht[1] != 0 || p.ht[2] != 0) {
-      const std::uint64_t ia = sid_[p.a], ib = sid_[p.b];
-      hist.push_back({(std::min(ia, ib) << 32) | std::max(ia, ib), {p.ht[0], p.ht[1], p.ht[2]}});
-    }
-  std::sort(hist.begin(), hist.end(), [](const Hist& x, const Hist& y) { return x.key < y.key; });
+  // carry the tangential histories of touching pairs over by stable sphere ids: bucketed
+  // by the smaller id (counting sort), then found among that sphere's few entries
+  std::vector<std::uint32_t> hstart(ns + 1, 0), hkey, hsrc;
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    if (touch_[k]) ++hstart[std::min(sid_[pairs_[k].a], sid_[pairs_[k].b]) + 1];
+  for (std::size_t s = 0; s < ns; ++s) hstart[s + 1] += hstart[s];
+  hkey.resize(hstart[ns]);
+  hsrc.resize(hstart[ns]);
+  {
+    std::vector<std::uint32_t> fill(hstart.begin(), hstart.end() - 1);
+    for (std::size_t k = 0; k < pairs_.size(); ++k)
+      if (touch_[k]) {
+        const std::uint32_t ia = sid_[pairs_[k].a], ib = sid_[pairs_[k].b];
+        const std::uint32_t f = fill[std::min(ia, ib)]++;
+        hkey[f] = std::max(ia, ib);
+        hsrc[f] = std::uint32_t(k);
+      }
+  }
+  const std::vector<PairData> old = std::move(pdata_);
+  pdata_.clear();
   // spatial sort at every 8th build: the order decays slowly, and sorting costs a copy
   // of every array
   if (rebuilds_ % 8 == 0) sort_bodies();
@@ -230,72 +311,157 @@ void Engine::rebuild() {
   if (cfg_.skin <= 0) cfg_.skin = 0.3 * min_radius();
   const auto& law = cfg_.lubrication;
   const double range = law.model == LubricationModel::none ? 0.0 : 2.0 * law.h_max;
-  double rmax = 0;
-  for (double r : rad_) rmax = std::max(rmax, r);
-  const double cell = 2.0 * rmax + range + cfg_.skin;
+  const double pad = range + cfg_.skin;
+  double rmax = 0, rsum = 0;
+  for (double r : rad_) { rmax = std::max(rmax, r); rsum += r; }
   double lo[3] = {sx_[0], sy_[0], sz_[0]}, hi[3] = {sx_[0], sy_[0], sz_[0]};
   for (std::size_t s = 0; s < ns; ++s) {
     lo[0] = std::min(lo[0], sx_[s]); hi[0] = std::max(hi[0], sx_[s]);
     lo[1] = std::min(lo[1], sy_[s]); hi[1] = std::max(hi[1], sy_[s]);
     lo[2] = std::min(lo[2], sz_[s]); hi[2] = std::max(hi[2], sz_[s]);
   }
+  {
+    const double coarse = 2.0 * rmax + pad;
+    double cells = 1;
+    for (int k = 0; k < 3; ++k) cells *= std::floor((hi[k] - lo[k]) / coarse) + 1;
+    if (cells > 5e7) throw NumericalError("DEM: particles spread over an implausibly large region (escaped the mould)");
+  }
+  // Each pair is found once, from its larger sphere (order: radius, then index), which
+  // searches the cells within 2 r + range + skin of its centre. Cells are sized for the
+  // mean sphere, so that polydisperse packings do not scan large cells.
+  double cell = 2.0 * rsum / double(ns) + pad;
+  {
+    const double vol = (hi[0] - lo[0] + cell) * (hi[1] - lo[1] + cell) * (hi[2] - lo[2] + cell);
+    cell = std::max(cell, std::cbrt(vol / (4.0 * double(ns))));  // at most ~4 cells per sphere
+  }
   const long n[3] = {long((hi[0] - lo[0]) / cell) + 1, long((hi[1] - lo[1]) / cell) + 1,
                      long((hi[2] - lo[2]) / cell) + 1};
-  if (double(n[0]) * double(n[1]) * double(n[2]) > 5e7)
-    throw NumericalError("DEM: particles spread over an implausibly large region (escaped the mould)");
-  std::vector<long> head(std::size_t(n[0] * n[1] * n[2]), -1), next(ns, -1), cellof(ns);
-  for (std::size_t s = ns; s-- > 0;) {
-    const long ix = long((sx_[s] - lo[0]) / cell), iy = long((sy_[s] - lo[1]) / cell), iz = long((sz_[s] - lo[2]) / cell);
-    const long c = (iz * n[1] + iy) * n[0] + ix;
-    cellof[s] = c;
-    next[s] = head[std::size_t(c)];
-    head[std::size_t(c)] = long(s);
+  const std::size_t ncell = std::size_t(n[0] * n[1] * n[2]);
+  std::vector<std::uint32_t> start(ncell + 1, 0), item(ns), cellof(ns);
+  auto cell_index = [&](double x, int k) { return std::clamp(long((x - lo[k]) / cell), 0L, n[k] - 1); };
+  for (std::size_t s = 0; s < ns; ++s) {
+    const long c = (cell_index(sz_[s], 2) * n[1] + cell_index(sy_[s], 1)) * n[0] + cell_index(sx_[s], 0);
+    cellof[s] = std::uint32_t(c);
+    ++start[std::size_t(c) + 1];
   }
+  for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t s = 0; s < ns; ++s) item[fill[cellof[s]]++] = std::uint32_t(s);
+  }
+  // by (radius, index) within each cell, so that a search stops at the first larger sphere
+  auto before = [&](std::uint32_t u, std::uint32_t s) { return rad_[u] < rad_[s] || (rad_[u] == rad_[s] && u < s); };
+  for (std::size_t c = 0; c < ncell; ++c)
+    std::sort(item.begin() + start[c], item.begin() + start[c + 1], before);
+  std::vector<SphHot> cpos(ns);
+  for (std::size_t i = 0; i < ns; ++i) cpos[i] = {sx_[item[i]], sy_[item[i]], sz_[item[i]], rad_[item[i]]};
+
   const Material& m = cfg_.material;
   const double e_star = effective_youngs(m), g_star = effective_shear(m);
   pairs_.clear();
+  touch_.clear();
   std::fill(nlist_.begin(), nlist_.end(), 0u);
   for (std::size_t s = 0; s < ns; ++s) {
-    const long c = cellof[s];
-    const long ix = c % n[0], iy = (c / n[0]) % n[1], iz = c / (n[0] * n[1]);
-    for (long dz = -1; dz <= 1; ++dz)
-      for (long dy = -1; dy <= 1; ++dy)
-        for (long dx = -1; dx <= 1; ++dx) {
-          const long jx = ix + dx, jy = iy + dy, jz = iz + dz;
-          if (jx < 0 || jy < 0 || jz < 0 || jx >= n[0] || jy >= n[1] || jz >= n[2]) continue;
-          for (long t = head[std::size_t((jz * n[1] + jy) * n[0] + jx)]; t >= 0; t = next[std::size_t(t)]) {
-            const std::size_t u = std::size_t(t);
-            if (u <= s || sbody_[u] == sbody_[s]) continue;
-            const double ddx = sx_[u] - sx_[s], ddy = sy_[u] - sy_[s], ddz = sz_[u] - sz_[s];
-            const double lim = rad_[s] + rad_[u] + range + cfg_.skin;
-            if (ddx * ddx + ddy * ddy + ddz * ddz < lim * lim) {
-              Pair p{};
-              p.a = std::uint32_t(s);
-              p.b = std::uint32_t(u);
-              {
-                const double sr = std::sqrt(rad_[s] * rad_[u] / (rad_[s] + rad_[u]));
-                const double ma = mass_[sbody_[s]], mb = mass_[sbody_[u]], mstar = ma * mb / (ma + mb);
-                p.kn = 4.0 / 3.0 * e_star * sr;
-                p.kt = 8.0 * g_star * sr;
-                p.dn = damping_c_ * std::sqrt(mstar * p.kn);
-                p.dt = damping_c_ * std::sqrt(mstar * p.kt);
-              }
-              const std::uint64_t ia = sid_[s], ib = sid_[u];
-              const std::uint64_t key = (std::min(ia, ib) << 32) | std::max(ia, ib);
-              auto it = std::lower_bound(hist.begin(), hist.end(), key,
-                                         [](const Hist& x, std::uint64_t k) { return x.key < k; });
-              if (it != hist.end() && it->key == key) { p.ht[0] = it->h[0]; p.ht[1] = it->h[1]; p.ht[2] = it->h[2]; }
-              pairs_.push_back(p);
-              ++nlist_[sbody_[s]];
-              ++nlist_[sbody_[u]];
+    const double xs = sx_[s], ys = sy_[s], zs = sz_[s], rs = rad_[s], reach = 2.0 * rs + pad;
+    const long x0 = cell_index(xs - reach, 0), x1 = cell_index(xs + reach, 0);
+    const long y0 = cell_index(ys - reach, 1), y1 = cell_index(ys + reach, 1);
+    const long z0 = cell_index(zs - reach, 2), z1 = cell_index(zs + reach, 2);
+    for (long jz = z0; jz <= z1; ++jz)
+      for (long jy = y0; jy <= y1; ++jy)
+        for (long jx = x0; jx <= x1; ++jx) {
+          const std::size_t c = std::size_t((jz * n[1] + jy) * n[0] + jx);
+          for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
+            const std::uint32_t u = item[i];
+            const SphHot& q = cpos[i];
+            if (q.r > rs || (q.r == rs && u >= s)) break;
+            const double ddx = q.x - xs, ddy = q.y - ys, ddz = q.z - zs;
+            const double lim = rs + q.r + pad;
+            if (ddx * ddx + ddy * ddy + ddz * ddz >= lim * lim || sbody_[u] == sbody_[s]) continue;
+            const std::uint32_t pa = std::min(std::uint32_t(s), u), pb = std::max(std::uint32_t(s), u);
+            pairs_.push_back({pa, pb});
+            PairData p{};
+            {
+              const double sr = std::sqrt(rad_[pa] * rad_[pb] / (rad_[pa] + rad_[pb]));
+              const double ma = mass_[sbody_[pa]], mb = mass_[sbody_[pb]], mstar = ma * mb / (ma + mb);
+              p.kn = 4.0 / 3.0 * e_star * sr;
+              p.kt = 8.0 * g_star * sr;
+              p.dn = damping_c_ * std::sqrt(mstar * p.kn);
+              p.dt = damping_c_ * std::sqrt(mstar * p.kt);
             }
+            const std::uint32_t ia = sid_[s], ib = sid_[u], key_lo = std::min(ia, ib), key_hi = std::max(ia, ib);
+            std::uint8_t carried = 0;
+            for (std::uint32_t h = hstart[key_lo]; h < hstart[key_lo + 1]; ++h)
+              if (hkey[h] == key_hi) {
+                const PairData& o = old[hsrc[h]];
+                p.ht[0] = o.ht[0]; p.ht[1] = o.ht[1]; p.ht[2] = o.ht[2];
+                carried = 1;
+                break;
+              }
+            pdata_.push_back(p);
+            touch_.push_back(carried);
+            ++nlist_[sbody_[s]];
+            ++nlist_[sbody_[u]];
           }
         }
   }
+  {
+    // by (a, b) (two stable counting sorts): pairs of a spatially sorted list then touch
+    // nearby memory in order, and equal-count chunks share the threads' work evenly
+    std::vector<Pair> sp(pairs_.size());
+    std::vector<PairData> sd(pairs_.size());
+    std::vector<std::uint8_t> st(pairs_.size());
+    std::vector<std::uint32_t> at(ns + 1);
+    for (int pass = 0; pass < 2; ++pass) {
+      auto key = [&](const Pair& p) { return pass == 0 ? p.b : p.a; };
+      std::fill(at.begin(), at.end(), 0u);
+      for (const Pair& p : pairs_) ++at[key(p) + 1];
+      for (std::size_t s = 0; s < ns; ++s) at[s + 1] += at[s];
+      for (std::size_t k = 0; k < pairs_.size(); ++k) {
+        const std::uint32_t j = at[key(pairs_[k])]++;
+        sp[j] = pairs_[k];
+        sd[j] = pdata_[k];
+        st[j] = touch_[k];
+      }
+      pairs_.swap(sp);
+      pdata_.swap(sd);
+      touch_.swap(st);
+    }
+  }
   for (std::size_t s = 0; s < ns; ++s) { refx_[s] = sx_[s]; refy_[s] = sy_[s]; refz_[s] = sz_[s]; }
+  refresh_hot(0, ns);
+  refresh_wall_constants();
   partition_pairs();
   ++rebuilds_;
   need_rebuild_ = false;
+}
+
+void Engine::refresh_hot(std::size_t s0, std::size_t s1) {
+  sph_.resize(spheres());
+  aux_.resize(spheres());
+  bhot_.resize(bodies());
+  for (std::size_t s = s0; s < s1; ++s) {
+    const std::uint32_t b = sbody_[s];
+    sph_[s] = {sx_[s], sy_[s], sz_[s], rad_[s]};
+    aux_[s] = {sx_[s] - px_[b], sy_[s] - py_[b], sz_[s] - pz_[b], b};
+  }
+  for (std::size_t b = 0; b < bodies(); ++b) bhot_[b] = {{vx_[b], vy_[b], vz_[b]}, {wx_[b], wy_[b], wz_[b]}};
+}
+
+void Engine::refresh_wall_constants() {
+  const Material& m = cfg_.material;
+  const double e_star = effective_youngs(m), g_star = effective_shear(m), cd = damping_c_;
+  wconst_.resize(spheres());
+  for (std::size_t s = 0; s < spheres(); ++s) {
+    const double sr = std::sqrt(rad_[s]), mb = mass_[sbody_[s]];
+    WallConst& w = wconst_[s];
+    w.kn = 4.0 / 3.0 * e_star * sr;
+    w.kt = 8.0 * g_star * sr;
+    w.dn = cd * std::sqrt(mb * w.kn);
+    w.dt = cd * std::sqrt(mb * w.kt);
+  }
+  wconst_key_[0] = e_star;
+  wconst_key_[1] = g_star;
+  wconst_key_[2] = cd;
 }
 
 void Engine::partition_pairs() {
@@ -303,263 +469,440 @@ void Engine::partition_pairs() {
   const std::size_t t = std::size_t(cfg_.threads);
   chunk_.assign(t + 1, 0);
   for (std::size_t k = 0; k <= t; ++k) chunk_[k] = pairs_.size() * k / t;
+  cidx_.resize(t);
+  whits_.resize(t);
+  for (std::size_t k = 0; k < t; ++k) cidx_[k].resize(chunk_[k + 1] - chunk_[k]);
 }
 
+// Shared by the threads of one step.
+struct Engine::StepState {
+  Mould mo;
+  double axis[3], pivot[3], omega[3];
+  bool failed = false;
+  std::string error;
+};
+
 void Engine::run(std::size_t steps) {
-  const std::size_t nb = bodies(), ns = spheres();
+  const std::size_t nb = bodies();
   if (nb == 0) return;
   const int nt = cfg_.threads;
   if (buf_.size() != std::size_t(nt) * nb * kBuf) buf_.assign(std::size_t(nt) * nb * kBuf, 0.0);
   if (tload_.size() != std::size_t(nt) * kLoad) tload_.assign(std::size_t(nt) * kLoad, 0.0);
+  if (tmax_.size() != std::size_t(nt) * kLoad) tmax_.assign(std::size_t(nt) * kLoad, 0.0);
   if (need_rebuild_ || chunk_.size() != std::size_t(nt) + 1) rebuild();
+  {
+    const Material& mat = cfg_.material;
+    if (effective_youngs(mat) != wconst_key_[0] || effective_shear(mat) != wconst_key_[1] ||
+        damping_c_ != wconst_key_[2])
+      refresh_wall_constants();
+  }
+  const bool lub = cfg_.lubrication.model != LubricationModel::none;
 
-  const double dt = cfg_.dt, hdt = 0.5 * dt;
-  const Material& mat = cfg_.material;
-  const double e_star = effective_youngs(mat), g_star = effective_shear(mat);
-  const double cd = damping_c_;
-  const double mu = mat.friction, mu_w = mat.wall_friction;
-  const auto& law = cfg_.lubrication;
-  const bool lub = law.model != LubricationModel::none;
-  const double gx = cfg_.gravity[0], gy = cfg_.gravity[1], gz = cfg_.gravity[2];
-
-  for (std::size_t step = 0; step < steps; ++step) {
-    mould_.z_bottom += mould_.v_bottom * dt;
-    mould_.z_top += mould_.v_top * dt;
-    const Mould mo = mould_;
-    const V3 axis{mo.axis[0], mo.axis[1], mo.axis[2]};
-    const V3 pivot{mo.pivot[0], mo.pivot[1], mo.pivot[2]};
-    const V3 omega_m{mo.omega[0], mo.omega[1], mo.omega[2]};
-    double maxd2 = 0.0;
-    bool rebuild_failed = false;
-    std::string rebuild_error;
-
+  for (std::size_t k = 0; k < steps; ++k) {
+    mould_.z_bottom += mould_.v_bottom * cfg_.dt;
+    mould_.z_top += mould_.v_top * cfg_.dt;
+    StepState st;
+    st.mo = mould_;
+    for (int i = 0; i < 3; ++i) {
+      st.axis[i] = mould_.axis[i];
+      st.pivot[i] = mould_.pivot[i];
+      st.omega[i] = mould_.omega[i];
+    }
+    if (nt == 1) {
+      step(0, st);  // the same code without a parallel region (orphaned worksharing)
+    } else {
 #pragma omp parallel num_threads(nt)
-    {
-      const int t = omp_get_thread_num();
-      double* mybuf = buf_.data() + std::size_t(t) * nb * kBuf;
-      double* myload = tload_.data() + std::size_t(t) * kLoad;
-
-      // 1. half kick (Eqs 3.5–3.6, velocity Verlet)
-#pragma omp for schedule(static)
-      for (std::size_t b = 0; b < nb; ++b) {
-        const double im = inv_mass_[b];
-        vx_[b] += hdt * fx_[b] * im; vy_[b] += hdt * fy_[b] * im; vz_[b] += hdt * fz_[b] * im;
-        lx_[b] += hdt * tx_[b]; ly_[b] += hdt * ty_[b]; lz_[b] += hdt * tz_[b];
-        update_omega(b);
-      }
-      if (lub) {
-        // lubrication (Eqs 3.17–3.18 or 3.3–3.4), backward Euler on the kicked velocities,
-        // before the drift: the positions then move only with velocities the stiff FAM
-        // drag has acted on (see solve_lubrication)
-        if (!solve_lubrication(t)) {
-#pragma omp single
-          {
-            rebuild_failed = true;
-            rebuild_error = "DEM: the implicit lubrication solve diverged";
-          }
-        }
-      }
-      // drift
-#pragma omp for schedule(static)
-      for (std::size_t b = 0; b < nb; ++b) {
-        px_[b] += dt * vx_[b]; py_[b] += dt * vy_[b]; pz_[b] += dt * vz_[b];
-        if (nsph_[b] > 1) {
-          const double w2 = wx_[b] * wx_[b] + wy_[b] * wy_[b] + wz_[b] * wz_[b];
-          if (w2 > 0) {
-            const double wn = std::sqrt(w2), ang = 0.5 * wn * dt;
-            const double sa = std::sin(ang) / wn, c = std::cos(ang);
-            const double dw = c, dx = sa * wx_[b], dy = sa * wy_[b], dz = sa * wz_[b];
-            const double a = q0_[b], bq = q1_[b], cq = q2_[b], d = q3_[b];
-            double nw = dw * a - dx * bq - dy * cq - dz * d;
-            double nx = dw * bq + dx * a + dy * d - dz * cq;
-            double ny = dw * cq - dx * d + dy * a + dz * bq;
-            double nz = dw * d + dx * cq - dy * bq + dz * a;
-            const double inv = 1.0 / std::sqrt(nw * nw + nx * nx + ny * ny + nz * nz);
-            q0_[b] = nw * inv; q1_[b] = nx * inv; q2_[b] = ny * inv; q3_[b] = nz * inv;
-          }
-        }
-      }
-
-      // 2. sphere positions; displacement since the last list build
-#pragma omp for schedule(static) reduction(max : maxd2)
-      for (std::size_t s = 0; s < ns; ++s) {
-        update_sphere_positions(s, s + 1);
-        const double dx = sx_[s] - refx_[s], dy = sy_[s] - refy_[s], dz = sz_[s] - refz_[s];
-        double d2 = dx * dx + dy * dy + dz * dz;
-        if (!(d2 == d2)) d2 = std::numeric_limits<double>::infinity();
-        maxd2 = std::max(maxd2, d2);
-      }
-
-#pragma omp single
-      {
-        if (maxd2 > 0.25 * cfg_.skin * cfg_.skin) {
-          try {
-            rebuild();
-          } catch (const std::exception& e) {
-            rebuild_failed = true;
-            rebuild_error = e.what();
-          }
-        }
-      }
-      if (!rebuild_failed) {
-        // 3. contact forces, Eqs 3.1–3.2, into this thread's accumulators
-        std::fill(mybuf, mybuf + nb * kBuf, 0.0);
-        std::fill(myload, myload + kLoad, 0.0);
-        const std::size_t p0 = chunk_[std::size_t(t)], p1 = chunk_[std::size_t(t) + 1];
-        for (std::size_t k = p0; k < p1; ++k) {
-          Pair& p = pairs_[k];
-          const std::size_t a = p.a, b = p.b;
-          const V3 d{sx_[b] - sx_[a], sy_[b] - sy_[a], sz_[b] - sz_[a]};
-          const double d2 = dot(d, d);
-          const double ra = rad_[a], rb = rad_[b], rs = ra + rb;
-          if (d2 >= rs * rs) {
-            p.ht[0] = p.ht[1] = p.ht[2] = 0.0;
-            continue;
-          }
-          const double dist = std::sqrt(d2);
-          const V3 n = (1.0 / dist) * d;
-          const double delta = rs - dist;
-          const std::size_t A = sbody_[a], B = sbody_[b];
-          const V3 c = V3{sx_[a], sy_[a], sz_[a]} + (ra - 0.5 * delta) * n;
-          const V3 ca = c - V3{px_[A], py_[A], pz_[A]}, cb = c - V3{px_[B], py_[B], pz_[B]};
-          const V3 va = V3{vx_[A], vy_[A], vz_[A]} + cross(V3{wx_[A], wy_[A], wz_[A]}, ca);
-          const V3 vb = V3{vx_[B], vy_[B], vz_[B]} + cross(V3{wx_[B], wy_[B], wz_[B]}, cb);
-          const V3 vr = vb - va;
-          const double vn = dot(vr, n);  // < 0 approaching
-          const double sd = std::sqrt(delta), qd = std::sqrt(sd);
-          // Eq 3.1: F_n = k_n δ^1.5 + η_n δ^0.25 (−v_n), repulsive only
-          double fn = p.kn * delta * sd - p.dn * qd * vn;
-          if (fn < 0) fn = 0;
-          // Eq 3.2: Mindlin spring on the tangential displacement history, Coulomb cap
-          const V3 vt = vr - vn * n;
-          V3 ht{p.ht[0], p.ht[1], p.ht[2]};
-          const double h2 = dot(ht, ht);
-          if (h2 > 0) {
-            ht = ht - dot(ht, n) * n;  // keep it in the current tangent plane, same length
-            const double h2n = dot(ht, ht);
-            if (h2n > 0) ht = std::sqrt(h2 / h2n) * ht;
-          }
-          ht = ht + dt * vt;
-          const double kt = p.kt * sd;
-          V3 ft = (-kt) * ht - (p.dt * qd) * vt;
-          const double ft2 = dot(ft, ft), lim = mu * fn;
-          if (ft2 > lim * lim) {
-            ft = (lim / std::sqrt(ft2)) * ft;
-            ht = (-1.0 / kt) * ft;
-          }
-          p.ht[0] = ht.x; p.ht[1] = ht.y; p.ht[2] = ht.z;
-          const V3 fb = fn * n + ft;  // on B; −fb on A
-          const V3 tb = cross(cb, fb), ta = cross(ca, fb);
-          double* ba = mybuf + A * kBuf;
-          double* bb = mybuf + B * kBuf;
-          ba[0] -= fb.x; ba[1] -= fb.y; ba[2] -= fb.z; ba[3] -= ta.x; ba[4] -= ta.y; ba[5] -= ta.z;
-          bb[0] += fb.x; bb[1] += fb.y; bb[2] += fb.z; bb[3] += tb.x; bb[4] += tb.y; bb[5] += tb.z;
-          myload[3] += 1.0;
-          const double ratio = delta / rs;
-          myload[4] += ratio;
-          myload[5] = std::max(myload[5], ratio);
-        }
-
-        // walls: analytic plates and cylinder
-#pragma omp for schedule(static) nowait
-        for (std::size_t s = 0; s < ns; ++s) {
-          const std::size_t B = sbody_[s];
-          const double r = rad_[s];
-          const V3 x{sx_[s], sy_[s], sz_[s]};
-          const V3 P{px_[B], py_[B], pz_[B]};
-          const V3 v{vx_[B], vy_[B], vz_[B]}, w{wx_[B], wy_[B], wz_[B]};
-          const double m = mass_[B];
-          auto wall = [&](int k, V3 n, double delta, V3 c, V3 vw, double* load) {
-            double* h = wall_hist_[s].data() + 3 * k;
-            if (delta <= 0) {
-              h[0] = h[1] = h[2] = 0;
-              return;
-            }
-            const V3 cp = c - P;
-            const V3 vr = v + cross(w, cp) - vw;  // particle relative to wall
-            const double vn = dot(vr, n);       // < 0 approaching (n from wall to particle)
-            const double sr = std::sqrt(r), sd = std::sqrt(delta), qd = std::sqrt(sd);
-            const double knc = 4.0 / 3.0 * e_star * sr, ktc = 8.0 * g_star * sr;
-            double fn = knc * delta * sd - cd * std::sqrt(m * knc) * qd * vn;
-            if (fn < 0) fn = 0;
-            const V3 vt = vr - vn * n;
-            V3 ht{h[0], h[1], h[2]};
-            const double h2 = dot(ht, ht);
-            if (h2 > 0) {
-              ht = ht - dot(ht, n) * n;
-              const double h2n = dot(ht, ht);
-              if (h2n > 0) ht = std::sqrt(h2 / h2n) * ht;
-            }
-            ht = ht + dt * vt;
-            const double kt = ktc * sd;
-            V3 ft = (-kt) * ht - (cd * std::sqrt(m * ktc) * qd) * vt;
-            const double ft2 = dot(ft, ft), lim = mu_w * fn;
-            if (ft2 > lim * lim) {
-              ft = (lim / std::sqrt(ft2)) * ft;
-              ht = (-1.0 / kt) * ft;
-            }
-            h[0] = ht.x; h[1] = ht.y; h[2] = ht.z;
-            const V3 f = fn * n + ft;
-            const V3 tq = cross(cp, f);
-            double* bb = mybuf + B * kBuf;
-            bb[0] += f.x; bb[1] += f.y; bb[2] += f.z; bb[3] += tq.x; bb[4] += tq.y; bb[5] += tq.z;
-            *load += fn;
-          };
-          if (mo.bottom) wall(0, {0, 0, 1}, r - (x.z - mo.z_bottom), {x.x, x.y, mo.z_bottom}, {0, 0, mo.v_bottom}, myload + 0);
-          if (mo.top) wall(1, {0, 0, -1}, r - (mo.z_top - x.z), {x.x, x.y, mo.z_top}, {0, 0, mo.v_top}, myload + 1);
-          if (mo.cylinder) {
-            const V3 rel = x - pivot;
-            const V3 radial = rel - dot(rel, axis) * axis;
-            const double rr = std::sqrt(dot(radial, radial));
-            const double delta = rr + r - mo.radius;
-            if (delta > 0 && rr > 0) {
-              const V3 u = (1.0 / rr) * radial;
-              const V3 c = x + r * u;
-              wall(2, (-1.0) * u, delta, c, cross(omega_m, c - pivot), myload + 2);
-            } else {
-              wall(2, {0, 0, 1}, 0.0, x, {0, 0, 0}, myload + 2);
-            }
-          }
-        }
-      }
-#pragma omp barrier
-      if (!rebuild_failed) {
-        // reduction in thread order (deterministic), gravity, second half kick
-#pragma omp for schedule(static)
-        for (std::size_t b = 0; b < nb; ++b) {
-          double f[kBuf] = {mass_[b] * gx, mass_[b] * gy, mass_[b] * gz, 0, 0, 0};
-          for (int u = 0; u < nt; ++u) {
-            const double* src = buf_.data() + (std::size_t(u) * nb + b) * kBuf;
-            for (int k = 0; k < kBuf; ++k) f[k] += src[k];
-          }
-          fx_[b] = f[0]; fy_[b] = f[1]; fz_[b] = f[2]; tx_[b] = f[3]; ty_[b] = f[4]; tz_[b] = f[5];
-          const double im = inv_mass_[b];
-          vx_[b] += hdt * f[0] * im; vy_[b] += hdt * f[1] * im; vz_[b] += hdt * f[2] * im;
-          lx_[b] += hdt * f[3]; ly_[b] += hdt * f[4]; lz_[b] += hdt * f[5];
-          update_omega(b);
-        }
-      }
-    }  // omp parallel
-    if (rebuild_failed) throw NumericalError(rebuild_error);
+      step(omp_get_thread_num(), st);
+    }
+    if (st.failed) {
+      std::fill(buf_.begin(), buf_.end(), 0.0);  // the reduction that clears them did not run
+      throw NumericalError(st.error);
+    }
 
     WallLoads wl;
-    ContactStats st;
+    ContactStats cs;
     double sum_ratio = 0;
     for (int u = 0; u < nt; ++u) {
       const double* l = tload_.data() + std::size_t(u) * kLoad;
       wl.bottom += l[0];
       wl.top += l[1];
       wl.cylinder_radial += l[2];
-      st.contacts += std::size_t(l[3]);
+      cs.contacts += std::size_t(l[3]);
       sum_ratio += l[4];
-      st.max_overlap_ratio = std::max(st.max_overlap_ratio, l[5]);
+      cs.max_overlap_ratio = std::max(cs.max_overlap_ratio, l[5]);
     }
-    st.mean_overlap_ratio = st.contacts ? sum_ratio / double(st.contacts) : 0.0;
-    st.lubricated = lub ? lubricated_count_ : 0;
+    cs.mean_overlap_ratio = cs.contacts ? sum_ratio / double(cs.contacts) : 0.0;
+    cs.lubricated = lub ? lubricated_count_ : 0;
     loads_ = wl;
-    stats_ = st;
-    time_ += dt;
+    stats_ = cs;
+    time_ += cfg_.dt;
     ++steps_;
+  }
+}
+
+// One velocity-Verlet step, run by every thread of the team (or by the caller alone).
+void Engine::step(int t, StepState& st) {
+  const std::size_t nb = bodies(), ns = spheres();
+  const bool single = ns == nb;  // every body one sphere: sphere i is body i
+  const int nt = cfg_.threads;
+  const double dt = cfg_.dt, hdt = 0.5 * dt;
+  const double gx = cfg_.gravity[0], gy = cfg_.gravity[1], gz = cfg_.gravity[2];
+  double* const mybuf = buf_.data() + std::size_t(t) * nb * kBuf;
+  double* const myload = tload_.data() + std::size_t(t) * kLoad;
+  double *const vx = vx_.data(), *const vy = vy_.data(), *const vz = vz_.data();
+  double *const lx = lx_.data(), *const ly = ly_.data(), *const lz = lz_.data();
+  double *const wx = wx_.data(), *const wy = wy_.data(), *const wz = wz_.data();
+  double *const px = px_.data(), *const py = py_.data(), *const pz = pz_.data();
+  double *const fx = fx_.data(), *const fy = fy_.data(), *const fz = fz_.data();
+  double *const tx = tx_.data(), *const ty = ty_.data(), *const tz = tz_.data();
+  const double *const inv_m = inv_mass_.data(), *const inv_iso = inv_iso_.data();
+  auto omega = [&](std::size_t b) {
+    if (const double inv = inv_iso[b]; inv > 0) {  // isotropic: ω = L / I
+      wx[b] = lx[b] * inv; wy[b] = ly[b] * inv; wz[b] = lz[b] * inv;
+    } else {
+      update_omega(b);
+    }
+  };
+
+  // 1. half kick (Eqs 3.5–3.6, velocity Verlet)
+#pragma omp for schedule(static)
+  for (std::size_t b = 0; b < nb; ++b) {
+    const double im = inv_m[b];
+    vx[b] += hdt * fx[b] * im; vy[b] += hdt * fy[b] * im; vz[b] += hdt * fz[b] * im;
+    lx[b] += hdt * tx[b]; ly[b] += hdt * ty[b]; lz[b] += hdt * tz[b];
+    omega(b);
+  }
+  if (cfg_.lubrication.model != LubricationModel::none) {
+    // lubrication (Eqs 3.17–3.18 or 3.3–3.4), backward Euler on the kicked velocities,
+    // before the drift: the positions then move only with velocities the stiff FAM
+    // drag has acted on (see solve_lubrication)
+    if (!solve_lubrication(t)) {
+#pragma omp single
+      {
+        st.failed = true;
+        st.error = "DEM: the implicit lubrication solve diverged";
+      }
+    }
+  }
+  // drift; single-sphere bodies also place their sphere. Displacements since the list build.
+  double maxd2 = 0.0;
+  double *const sx = sx_.data(), *const sy = sy_.data(), *const sz = sz_.data();
+  const double *const rx = refx_.data(), *const ry = refy_.data(), *const rz = refz_.data();
+  SphHot* const sph = sph_.data();
+  BodyHot* const bhot = bhot_.data();
+#pragma omp for schedule(static) nowait
+  for (std::size_t b = 0; b < nb; ++b) {
+    px[b] += dt * vx[b]; py[b] += dt * vy[b]; pz[b] += dt * vz[b];
+    if (nsph_[b] > 1) {
+      const double w2 = wx[b] * wx[b] + wy[b] * wy[b] + wz[b] * wz[b];
+      if (w2 > 0) {
+        const double wn = std::sqrt(w2), ang = 0.5 * wn * dt;
+        const double sa = std::sin(ang) / wn, c = std::cos(ang);
+        const double dw = c, dx = sa * wx[b], dy = sa * wy[b], dz = sa * wz[b];
+        const double a = q0_[b], bq = q1_[b], cq = q2_[b], d = q3_[b];
+        double nw = dw * a - dx * bq - dy * cq - dz * d;
+        double nx = dw * bq + dx * a + dy * d - dz * cq;
+        double ny = dw * cq - dx * d + dy * a + dz * bq;
+        double nz = dw * d + dx * cq - dy * bq + dz * a;
+        const double inv = 1.0 / std::sqrt(nw * nw + nx * nx + ny * ny + nz * nz);
+        q0_[b] = nw * inv; q1_[b] = nx * inv; q2_[b] = ny * inv; q3_[b] = nz * inv;
+      }
+    }
+    bhot[b] = {{vx[b], vy[b], vz[b]}, {wx[b], wy[b], wz[b]}};
+    if (single) {
+      sx[b] = px[b]; sy[b] = py[b]; sz[b] = pz[b];
+      sph[b] = {px[b], py[b], pz[b], rad_[b]};
+      const double dx = px[b] - rx[b], dy = py[b] - ry[b], dz = pz[b] - rz[b];
+      double d2 = dx * dx + dy * dy + dz * dz;
+      if (!(d2 == d2)) d2 = std::numeric_limits<double>::infinity();
+      maxd2 = maxd2 < d2 ? d2 : maxd2;
+    }
+  }
+  if (!single) {
+#pragma omp barrier
+#pragma omp for schedule(static) nowait
+    for (std::size_t s = 0; s < ns; ++s) {
+      const std::size_t b = sbody_[s];
+      SphAux& o = aux_[s];
+      if (oz_[s] == 0.0 && ox_[s] == 0.0 && oy_[s] == 0.0) {
+        o.ox = o.oy = o.oz = 0.0;
+      } else {
+        const V3 r = rotate(q0_[b], q1_[b], q2_[b], q3_[b], {ox_[s], oy_[s], oz_[s]});
+        o.ox = r.x; o.oy = r.y; o.oz = r.z;
+      }
+      sx[s] = px[b] + o.ox; sy[s] = py[b] + o.oy; sz[s] = pz[b] + o.oz;
+      sph[s] = {sx[s], sy[s], sz[s], rad_[s]};
+      const double dx = sx[s] - rx[s], dy = sy[s] - ry[s], dz = sz[s] - rz[s];
+      double d2 = dx * dx + dy * dy + dz * dz;
+      if (!(d2 == d2)) d2 = std::numeric_limits<double>::infinity();
+      maxd2 = maxd2 < d2 ? d2 : maxd2;
+    }
+  }
+  tmax_[std::size_t(t) * kLoad] = maxd2;
+#pragma omp barrier
+#pragma omp single
+  {
+    double m2 = 0.0;
+    for (int u = 0; u < nt; ++u) m2 = std::max(m2, tmax_[std::size_t(u) * kLoad]);
+    if (m2 > 0.25 * cfg_.skin * cfg_.skin && !st.failed) {
+      try {
+        rebuild();
+      } catch (const std::exception& e) {
+        st.failed = true;
+        st.error = e.what();
+      }
+    }
+  }
+  if (!st.failed) {
+    // 3. contact forces, Eqs 3.1–3.2, into this thread's accumulators
+    // (one thread: the accumulators were zeroed by the previous step's reduction; several:
+    // each clears its own, so that no cache line of it is written by another thread)
+    if (nt > 1) std::fill(mybuf, mybuf + nb * kBuf, 0.0);
+    std::fill(myload, myload + kLoad, 0.0);
+    if (single) {
+      pair_forces<true>(t, mybuf, myload);
+      wall_forces<true>(t, mybuf, myload, st);
+    } else {
+      pair_forces<false>(t, mybuf, myload);
+      wall_forces<false>(t, mybuf, myload, st);
+    }
+  }
+#pragma omp barrier
+  if (!st.failed) {
+    // reduction in thread order (deterministic), gravity, second half kick
+    const double* const mass = mass_.data();
+    double* const buf = buf_.data();
+#pragma omp for schedule(static)
+    for (std::size_t b = 0; b < nb; ++b) {
+      double f[kBuf] = {mass[b] * gx, mass[b] * gy, mass[b] * gz, 0, 0, 0};
+      if (nt == 1) {
+        double* src = buf + b * kBuf;
+        for (int k = 0; k < kBuf; ++k) {
+          f[k] += src[k];
+          src[k] = 0.0;  // ready for the next step
+        }
+      } else {
+        for (int u = 0; u < nt; ++u) {
+          const double* src = buf + (std::size_t(u) * nb + b) * kBuf;
+          for (int k = 0; k < kBuf; ++k) f[k] += src[k];
+        }
+      }
+      fx[b] = f[0]; fy[b] = f[1]; fz[b] = f[2]; tx[b] = f[3]; ty[b] = f[4]; tz[b] = f[5];
+      const double im = inv_m[b];
+      vx[b] += hdt * f[0] * im; vy[b] += hdt * f[1] * im; vz[b] += hdt * f[2] * im;
+      lx[b] += hdt * f[3]; ly[b] += hdt * f[4]; lz[b] += hdt * f[5];
+      omega(b);
+    }
+  }
+}
+
+namespace {
+// kLanes values, one per lane: VD r = lanes([&](int l) { return ...; })
+template <class F>
+inline VD lanes(F f) {
+  VD r;
+  for (int l = 0; l < kLanes; ++l) r[l] = f(l);
+  return r;
+}
+}  // namespace
+
+// Sphere–sphere contacts of this thread's pair chunk: a cheap overlap test over the list,
+// then Eqs 3.1–3.2 on the touching pairs, kLanes at a time. Single: every body is one
+// sphere (zero offsets from the body centre, body index = sphere index).
+template <bool Single>
+void Engine::pair_forces(int t, double* buf, double* load) {
+  const double dt = cfg_.dt, mu = cfg_.material.friction;
+  const std::size_t p0 = chunk_[std::size_t(t)], p1 = chunk_[std::size_t(t) + 1];
+  const Pair* const pr = pairs_.data();
+  const SphHot* const sp = sph_.data();
+  const BodyHot* const bh = bhot_.data();
+  const SphAux* const aux = aux_.data();
+  PairData* const pd = pdata_.data();
+  std::uint8_t* const touch = touch_.data();
+  std::uint32_t* const cl = cidx_[std::size_t(t)].data();
+  std::size_t nc = 0;
+  for (std::size_t k = p0; k < p1; ++k) {
+    const SphHot& a = sp[pr[k].a];
+    const SphHot& b = sp[pr[k].b];
+    const double dx = b.x - a.x, dy = b.y - a.y, dz = b.z - a.z, rs = a.r + b.r;
+    const bool in = dx * dx + dy * dy + dz * dz < rs * rs;
+    cl[nc] = std::uint32_t(k);
+    nc += in;
+    touch[k] &= std::uint8_t(in);  // a pair that separates forgets its history
+  }
+  double count = 0, sum_ratio = 0, max_ratio = load[5];
+  for (std::size_t i = 0; i < nc; i += kLanes) {
+    const std::size_t m = std::min<std::size_t>(kLanes, nc - i);  // live lanes; the rest repeat the last
+    std::size_t kk[kLanes], ia[kLanes], ib[kLanes], A[kLanes], B[kLanes];
+    for (int l = 0; l < kLanes; ++l) {
+      kk[l] = cl[i + std::min<std::size_t>(std::size_t(l), m - 1)];
+      ia[l] = pr[kk[l]].a;
+      ib[l] = pr[kk[l]].b;
+      A[l] = Single ? ia[l] : aux[ia[l]].body;
+      B[l] = Single ? ib[l] : aux[ib[l]].body;
+    }
+    const V3L d{lanes([&](int l) { return sp[ib[l]].x - sp[ia[l]].x; }),
+                lanes([&](int l) { return sp[ib[l]].y - sp[ia[l]].y; }),
+                lanes([&](int l) { return sp[ib[l]].z - sp[ia[l]].z; })};
+    const VD ra = lanes([&](int l) { return sp[ia[l]].r; }), rb = lanes([&](int l) { return sp[ib[l]].r; });
+    const VD rs = ra + rb;
+    const VD dist = vsqrt(dot(d, d));
+    const V3L n = (1.0 / dist) * d;
+    const VD delta = rs - dist;
+    // lever arms from the body centres to the contact point, which lies δ/2 inside each sphere
+    const VD arm_a = ra - 0.5 * delta, arm_b = 0.5 * delta - rb;
+    const V3L wa{lanes([&](int l) { return bh[A[l]].w[0]; }), lanes([&](int l) { return bh[A[l]].w[1]; }),
+                 lanes([&](int l) { return bh[A[l]].w[2]; })};
+    const V3L wb{lanes([&](int l) { return bh[B[l]].w[0]; }), lanes([&](int l) { return bh[B[l]].w[1]; }),
+                 lanes([&](int l) { return bh[B[l]].w[2]; })};
+    const V3L dv{lanes([&](int l) { return bh[B[l]].v[0] - bh[A[l]].v[0]; }),
+                 lanes([&](int l) { return bh[B[l]].v[1] - bh[A[l]].v[1]; }),
+                 lanes([&](int l) { return bh[B[l]].v[2] - bh[A[l]].v[2]; })};
+    V3L ca, cb, vr;
+    if (Single) {
+      vr = dv + cross(arm_b * wb - arm_a * wa, n);  // ω_B × c_B − ω_A × c_A with c ∥ n
+    } else {
+      ca = arm_a * n + V3L{lanes([&](int l) { return aux[ia[l]].ox; }), lanes([&](int l) { return aux[ia[l]].oy; }),
+                           lanes([&](int l) { return aux[ia[l]].oz; })};
+      cb = arm_b * n + V3L{lanes([&](int l) { return aux[ib[l]].ox; }), lanes([&](int l) { return aux[ib[l]].oy; }),
+                           lanes([&](int l) { return aux[ib[l]].oz; })};
+      vr = dv + (cross(wb, cb) - cross(wa, ca));
+    }
+    // a pair that was not touching starts from a zero history
+    const V3L h0{lanes([&](int l) { return touch[kk[l]] ? pd[kk[l]].ht[0] : 0.0; }),
+                 lanes([&](int l) { return touch[kk[l]] ? pd[kk[l]].ht[1] : 0.0; }),
+                 lanes([&](int l) { return touch[kk[l]] ? pd[kk[l]].ht[2] : 0.0; })};
+    V3L ht, ft;
+    const VD fn = lane_contact(n, delta, vr, lanes([&](int l) { return pd[kk[l]].kn; }),
+                               lanes([&](int l) { return pd[kk[l]].dn; }), lanes([&](int l) { return pd[kk[l]].kt; }),
+                               lanes([&](int l) { return pd[kk[l]].dt; }), h0, mu, dt, ht, ft);
+    const V3L fb = fn * n + ft;  // on B; −fb on A
+    V3L ta, tb;
+    if (Single) {
+      const V3L nf = cross(n, fb);
+      ta = arm_a * nf;
+      tb = arm_b * nf;
+    } else {
+      ta = cross(ca, fb);
+      tb = cross(cb, fb);
+    }
+    const VD ratio = delta / rs;
+    for (std::size_t l = 0; l < m; ++l) {
+      const std::size_t k = kk[l];
+      touch[k] = 1;
+      pd[k].ht[0] = ht.x[l]; pd[k].ht[1] = ht.y[l]; pd[k].ht[2] = ht.z[l];
+      double* ba = buf + A[l] * kBuf;
+      double* bb = buf + B[l] * kBuf;
+      ba[0] -= fb.x[l]; ba[1] -= fb.y[l]; ba[2] -= fb.z[l]; ba[3] -= ta.x[l]; ba[4] -= ta.y[l]; ba[5] -= ta.z[l];
+      bb[0] += fb.x[l]; bb[1] += fb.y[l]; bb[2] += fb.z[l]; bb[3] += tb.x[l]; bb[4] += tb.y[l]; bb[5] += tb.z[l];
+      count += 1.0;
+      sum_ratio += ratio[l];
+      max_ratio = std::max(max_ratio, ratio[l]);
+    }
+  }
+  load[3] += count;
+  load[4] += sum_ratio;
+  load[5] = max_ratio;
+}
+
+// Analytic walls: the two plates and the cylinder, each with its own Mindlin history.
+// The spheres of this thread's share are tested (most touch no wall), the contacts
+// listed, then evaluated kLanes at a time in list order.
+template <bool Single>
+void Engine::wall_forces(int t, double* buf, double* load, const StepState& st) {
+  const Mould& mo = st.mo;
+  const double dt = cfg_.dt, mu_w = cfg_.material.wall_friction;
+  const V3 axis{st.axis[0], st.axis[1], st.axis[2]}, pivot{st.pivot[0], st.pivot[1], st.pivot[2]};
+  const V3 omega_m{st.omega[0], st.omega[1], st.omega[2]};
+  const std::uint8_t enabled = std::uint8_t((mo.bottom ? 1 : 0) | (mo.top ? 2 : 0) | (mo.cylinder ? 4 : 0));
+  const std::size_t ns = spheres();
+  std::vector<WallHit>& hits = whits_[std::size_t(t)];
+  if (hits.size() < 3 * ns) hits.resize(3 * ns);
+  WallHit* const hit = hits.data();
+  std::size_t nh = 0;
+  // n from wall to particle; arm = contact point − sphere centre; vw the wall's velocity there
+  auto add = [&](std::uint32_t s, int k, bool had, V3 n, double delta, V3 arm, V3 vw) {
+    hit[nh++] = {s, std::uint32_t(k), had, {n.x, n.y, n.z}, delta, {arm.x, arm.y, arm.z}, {vw.x, vw.y, vw.z}};
+  };
+#pragma omp for schedule(static) nowait
+  for (std::size_t s = 0; s < ns; ++s) {
+    const SphHot& x = sph_[s];
+    const double r = x.r;
+    const std::uint8_t was = wtouch_[s];
+    std::uint8_t now = 0;
+    if (mo.bottom) {
+      const double delta = r - (x.z - mo.z_bottom);
+      if (delta > 0) {
+        add(std::uint32_t(s), 0, was & 1, {0, 0, 1}, delta, {0, 0, mo.z_bottom - x.z}, {0, 0, mo.v_bottom});
+        now |= 1;
+      }
+    }
+    if (mo.top) {
+      const double delta = r - (mo.z_top - x.z);
+      if (delta > 0) {
+        add(std::uint32_t(s), 1, was & 2, {0, 0, -1}, delta, {0, 0, mo.z_top - x.z}, {0, 0, mo.v_top});
+        now |= 2;
+      }
+    }
+    if (mo.cylinder) {
+      const V3 rel = V3{x.x, x.y, x.z} - pivot;
+      const V3 radial = rel - dot(rel, axis) * axis;
+      const double rr2 = dot(radial, radial), gap = mo.radius - r;
+      // cheap rejection well inside the wall; the exact test below decides otherwise
+      if (gap <= 0 || rr2 > gap * gap * (1.0 - 1e-9)) {
+        const double rr = std::sqrt(rr2);
+        const double delta = rr + r - mo.radius;
+        if (delta > 0 && rr > 0) {
+          const V3 u = (1.0 / rr) * radial;
+          const V3 c = V3{x.x, x.y, x.z} + r * u;
+          add(std::uint32_t(s), 2, was & 4, (-1.0) * u, delta, r * u, cross(omega_m, c - pivot));
+          now |= 4;
+        }
+      }
+    }
+    if (now != (was & enabled)) wtouch_[s] = std::uint8_t((was & ~enabled) | now);
+  }
+  const BodyHot* const bh = bhot_.data();
+  const SphAux* const aux = aux_.data();
+  const WallConst* const wc = wconst_.data();
+  for (std::size_t i = 0; i < nh; i += kLanes) {
+    const std::size_t m = std::min<std::size_t>(kLanes, nh - i);
+    const WallHit* h[kLanes];
+    std::size_t S[kLanes], B[kLanes];
+    for (int l = 0; l < kLanes; ++l) {
+      h[l] = hit + i + std::min<std::size_t>(std::size_t(l), m - 1);
+      S[l] = h[l]->s;
+      B[l] = Single ? S[l] : aux[S[l]].body;
+    }
+    const V3L n{lanes([&](int l) { return h[l]->n[0]; }), lanes([&](int l) { return h[l]->n[1]; }),
+                lanes([&](int l) { return h[l]->n[2]; })};
+    V3L arm{lanes([&](int l) { return h[l]->arm[0]; }), lanes([&](int l) { return h[l]->arm[1]; }),
+            lanes([&](int l) { return h[l]->arm[2]; })};
+    if (!Single)
+      arm = arm + V3L{lanes([&](int l) { return aux[S[l]].ox; }), lanes([&](int l) { return aux[S[l]].oy; }),
+                      lanes([&](int l) { return aux[S[l]].oz; })};
+    const V3L w{lanes([&](int l) { return bh[B[l]].w[0]; }), lanes([&](int l) { return bh[B[l]].w[1]; }),
+                lanes([&](int l) { return bh[B[l]].w[2]; })};
+    const V3L vr = V3L{lanes([&](int l) { return bh[B[l]].v[0] - h[l]->vw[0]; }),
+                       lanes([&](int l) { return bh[B[l]].v[1] - h[l]->vw[1]; }),
+                       lanes([&](int l) { return bh[B[l]].v[2] - h[l]->vw[2]; })} +
+                   cross(w, arm);  // particle relative to the wall
+    const V3L h0{lanes([&](int l) { return h[l]->had ? wall_hist_[S[l]][3 * h[l]->k] : 0.0; }),
+                 lanes([&](int l) { return h[l]->had ? wall_hist_[S[l]][3 * h[l]->k + 1] : 0.0; }),
+                 lanes([&](int l) { return h[l]->had ? wall_hist_[S[l]][3 * h[l]->k + 2] : 0.0; })};
+    V3L ht, ft;
+    const VD fn = lane_contact(n, lanes([&](int l) { return h[l]->delta; }), vr, lanes([&](int l) { return wc[S[l]].kn; }),
+                               lanes([&](int l) { return wc[S[l]].dn; }), lanes([&](int l) { return wc[S[l]].kt; }),
+                               lanes([&](int l) { return wc[S[l]].dt; }), h0, mu_w, dt, ht, ft);
+    const V3L f = fn * n + ft;
+    const V3L tq = cross(arm, f);
+    for (std::size_t l = 0; l < m; ++l) {
+      double* hh = wall_hist_[S[l]].data() + 3 * h[l]->k;
+      hh[0] = ht.x[l]; hh[1] = ht.y[l]; hh[2] = ht.z[l];
+      double* bb = buf + B[l] * kBuf;
+      bb[0] += f.x[l]; bb[1] += f.y[l]; bb[2] += f.z[l]; bb[3] += tq.x[l]; bb[4] += tq.y[l]; bb[5] += tq.z[l];
+      load[h[l]->k] += fn[l];
+    }
   }
 }
 

@@ -115,16 +115,45 @@ class Engine {
  private:
   struct Pair {
     std::uint32_t a, b;  // sphere indices, a < b
-    double ht[3];        // Mindlin tangential displacement history
+  };
+  struct alignas(64) PairData {
+    double ht[3];  // Mindlin tangential displacement history (valid while touch_ is set)
     // per-pair constants of Eqs 3.1–3.2, set at the list build: k_n = 4/3 E* √R*,
     // k_t = 8 G* √R*, and the damping prefactors c √(m* k)
     double kn, kt, dn, dt;
   };
+  // hot copies for the contact loops, refreshed every step (the SoA arrays stay the state)
+  struct alignas(32) SphHot {
+    double x, y, z, r;
+  };
+  struct alignas(32) SphAux {  // composites: centre minus body centre (world axes), body
+    double ox, oy, oz;
+    std::uint32_t body;
+  };
+  struct alignas(64) BodyHot {
+    double v[3], w[3];
+  };
+  struct WallConst {  // per sphere, Eqs 3.1–3.2 against a flat wall (R* = r, m* = body mass)
+    double kn, kt, dn, dt;
+  };
+  struct WallHit {  // one sphere–wall contact of this step (wall k: bottom, top, cylinder)
+    std::uint32_t s, k;
+    bool had;        // touching at the last evaluation: its history carries on
+    double n[3], delta, arm[3], vw[3];
+  };
+  struct StepState;
   void rebuild();
   void sort_bodies();
   void update_sphere_positions(std::size_t s0, std::size_t s1);
+  void refresh_hot(std::size_t s0, std::size_t s1);
+  void refresh_wall_constants();
   void partition_pairs();
   void update_omega(std::size_t b);
+  void step(int thread, StepState& st);
+  template <bool Single>
+  void pair_forces(int thread, double* buf, double* load);
+  template <bool Single>
+  void wall_forces(int thread, double* buf, double* load, const StepState& st);
   // Called by every thread of the step's parallel region (barriers inside); returns
   // false when the solve produced non-finite velocities.
   bool solve_lubrication(int thread);
@@ -141,6 +170,7 @@ class Engine {
   std::vector<double> lx_, ly_, lz_, wx_, wy_, wz_, tx_, ty_, tz_;  // angular momentum, ω, torque
   std::vector<double> q0_, q1_, q2_, q3_;
   std::vector<double> mass_, inv_mass_, i_axial_, i_trans_;
+  std::vector<double> inv_iso_;  // 1/I of isotropic bodies (I_axial = I_trans), else 0
   std::vector<std::uint32_t> id_, first_sphere_, nsph_, nlist_;
   // spheres
   std::vector<double> ox_, oy_, oz_, rad_, rad0_, sx_, sy_, sz_, refx_, refy_, refz_;
@@ -164,6 +194,17 @@ class Engine {
   double coarse_com_[3] = {0, 0, 0}, coarse_mtot_ = 0, coarse_iinv_[9] = {};  // coarse space, refactored with pinv
 
   std::vector<Pair> pairs_;
+  std::vector<PairData> pdata_;
+  std::vector<std::uint8_t> touch_;       // pair in contact at its last evaluation
+  std::vector<std::vector<std::uint32_t>> cidx_;  // per thread: this step's touching pairs
+  std::vector<std::vector<WallHit>> whits_;       // per thread: this step's wall contacts
+  std::vector<SphHot> sph_;
+  std::vector<SphAux> aux_;
+  std::vector<BodyHot> bhot_;
+  std::vector<WallConst> wconst_;
+  std::vector<std::uint8_t> wtouch_;      // per sphere: bit k = wall k touched at the last evaluation
+  double wconst_key_[3] = {-1, -1, -1};   // E*, G*, c the wall constants were made with
+  std::vector<double> tmax_;              // per-thread maximum displacement² since the build
   std::vector<std::size_t> chunk_;        // pair range per thread
   std::vector<double> buf_;               // per-thread body accumulators (6 per body)
   std::vector<double> tload_;             // per-thread wall loads and stats
