@@ -38,6 +38,7 @@ struct DemOptions {
   std::uint64_t seed = 1;
   int replicates = 3;
   int threads = 2;
+  std::string extrapolate_from;  // particle counts of the moulds of a 1/D extrapolation
   std::string vtk;
   std::string measured, measured_model, curve;
   // calibrate
@@ -157,6 +158,26 @@ dem::GyratorySettings settings_from(const DemOptions& o) {
   if (o.threads < 1 || o.threads > 64) throw mix::InputError("--threads must be 1..64");
   s.threads = o.threads;
   if (o.particles < 20 && o.diameter_mm <= 0) throw mix::InputError("--particles must be at least 20");
+  if (!o.extrapolate_from.empty()) {
+    for (const auto& item : split_list(o.extrapolate_from)) {
+      std::size_t used = 0;
+      long v = 0;
+      try {
+        v = std::stol(item, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != item.size() || v < 20 || v > 400000)
+        throw mix::InputError(fmt::format("--extrapolate-from '{}': particle counts 20..400000, e.g. 300,1000", item));
+      s.extrapolation.particles.push_back(std::size_t(v));
+    }
+    auto& ps = s.extrapolation.particles;
+    std::sort(ps.begin(), ps.end());
+    if (ps.size() < 2 || std::adjacent_find(ps.begin(), ps.end()) != ps.end())
+      throw mix::InputError("--extrapolate-from: give two or more different particle counts, e.g. 300,1000");
+    s.extrapolation.target_diameter_mm = o.diameter_mm > 0 ? o.diameter_mm : 150.0;
+    s.diameter_mm = 0;
+  }
   return s;
 }
 
@@ -207,12 +228,16 @@ void write_vtp(const std::filesystem::path& path, const dem::Engine& e) {
   f << "</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
 }
 
-void add_diagnostics(mix::io::Document& doc, const dem::GyratoryResult& r, const dem::GyratorySettings& s) {
-  doc.preamble.push_back(fmt::format(
-      "specimen: {} {} particles ({} spheres) retained on {} mm, mould D = {:.1f} mm ({:.1f} d_max, d_max = {:.2f} mm), "
+std::string specimen_line(const dem::GyratoryResult& r, const dem::GyratorySettings& s) {
+  return fmt::format(
+      "{} {} particles ({} spheres) retained on {} mm, mould D = {:.1f} mm ({:.1f} d_max, d_max = {:.2f} mm), "
       "mean d = {:.2f} mm, FAM coating t_c = {:.3f} mm (Eq 4.5, V_ca/V_FAM = {:.3f})",
       r.particles, s.shape == dem::Shape::composite ? "composite" : "spherical", r.spheres, r.coarse_cut_mm, r.diameter_mm,
-      r.diameter_mm / r.d_max_mm, r.d_max_mm, r.d_mean_mm, r.coating_mm, r.phi_vol));
+      r.diameter_mm / r.d_max_mm, r.d_max_mm, r.d_mean_mm, r.coating_mm, r.phi_vol);
+}
+
+// r: a simulated specimen (with extrapolation, the largest mould of the first replicate)
+void add_diagnostics(mix::io::Document& doc, const dem::GyratoryResult& r, const dem::GyratorySettings& s) {
   doc.preamble.push_back(fmt::format(
       "numerics: dt = {:.3g} s = {} t_R (t_R = {:.3g} s, E/{:g}), time compression k = {:g} (one gyration = {:.3g} s), "
       "{} steps ({} settling)",
@@ -229,41 +254,16 @@ void run_predict(const DemOptions& o) {
   auto s = settings_from(o);
   const Measured meas = load_measured(o, o.gyrations);
   s.progress = progress_printer();
-  int rep_index = 0;
+  int rep_index = 0;  // counts specimens (each mould of an extrapolation is one)
   if (!o.vtk.empty()) {
     std::filesystem::create_directories(o.vtk);
     s.snapshot = [&](int gyr, const dem::Engine& e) {
+      if (gyr == 1) ++rep_index;
       write_vtp(std::filesystem::path(o.vtk) / fmt::format("specimen{}_N{:03d}.vtp", rep_index, gyr), e);
     };
   }
-  dem::ReplicateSummary rs;
-  for (int r = 0; r < o.replicates; ++r) {
-    rep_index = r + 1;
-    auto one = s;
-    one.seed = s.seed + std::uint64_t(r);
-    if (s.progress)
-      one.progress = [&, r](double f, const std::string& ph) { s.progress((r + std::min(f, 1.0)) / o.replicates, ph); };
-    rs.runs.push_back(dem::simulate_gyratory(mix, one));
-  }
+  const dem::ReplicateSummary rs = dem::simulate_replicates(mix, s, o.replicates);
   if (s.progress) std::cerr << "\n";
-  {  // summary over replicates
-    const auto& first = rs.runs.front();
-    rs.gyration = first.gyration;
-    for (std::size_t i = 0; i < rs.gyration.size(); ++i) {
-      double sum = 0, sq = 0, lo = 1e300, hi = -1e300;
-      for (const auto& run : rs.runs) {
-        sum += run.percent_gmm[i];
-        lo = std::min(lo, run.percent_gmm[i]);
-        hi = std::max(hi, run.percent_gmm[i]);
-      }
-      const double mean = sum / rs.runs.size();
-      for (const auto& run : rs.runs) sq += (run.percent_gmm[i] - mean) * (run.percent_gmm[i] - mean);
-      rs.mean.push_back(mean);
-      rs.stdev.push_back(rs.runs.size() > 1 ? std::sqrt(sq / (rs.runs.size() - 1)) : 0.0);
-      rs.min.push_back(lo);
-      rs.max.push_back(hi);
-    }
-  }
   double wall = 0, init = 0, loose = 0;
   for (const auto& run : rs.runs) {
     wall += run.wall_seconds;
@@ -274,7 +274,24 @@ void run_predict(const DemOptions& o) {
   mix::io::Document doc;
   doc.preamble.push_back(fmt::format("mixtool dem predict: {} (Pb {} %, Gsb {}, Gb {}, Gmm {}), {} replicate(s), seeds {}..{}",
                                      o.gradation, o.pb, o.gsb, o.gb, o.gmm, o.replicates, o.seed, o.seed + o.replicates - 1));
-  add_diagnostics(doc, rs.runs.front(), s);
+  const std::size_t nmould = s.extrapolation.particles.size();
+  if (nmould == 0) {
+    doc.preamble.push_back("specimen: " + specimen_line(rs.runs.front(), s));
+    add_diagnostics(doc, rs.runs.front(), s);
+  } else {
+    std::vector<std::string> ds;
+    for (std::size_t k = 0; k < nmould; ++k) {
+      doc.preamble.push_back(fmt::format("mould {}: {}", k + 1, specimen_line(rs.mould_runs[k], s)));
+      ds.push_back(fmt::format("{:.1f}", rs.mould_runs[k].diameter_mm));
+    }
+    const auto largest = std::max_element(rs.mould_runs.begin(), rs.mould_runs.begin() + long(nmould),
+                                          [](const auto& a, const auto& b) { return a.diameter_mm < b.diameter_mm; });
+    doc.preamble.push_back(fmt::format(
+        "mould-size extrapolation: per gyration and specimen seed, φ(D) = φ∞ − c/D (Fig 3.4) fitted to D = {} mm, "
+        "evaluated at D = {:g} mm (~{} particles); numerics of the largest mould:",
+        fmt::join(ds, " / "), s.extrapolation.target_diameter_mm, rs.runs.front().particles));
+    add_diagnostics(doc, *largest, s);
+  }
   doc.preamble.push_back(fmt::format("loose (settled, coated) {:.2f} %Gmm; under {:g} kPa before gyrating (N = 0) {:.2f} %Gmm; "
                                      "wall time {:.1f} s",
                                      loose, 600.0, init, wall));
@@ -284,6 +301,14 @@ void run_predict(const DemOptions& o) {
   t.header = {"Gyration N", "%Gmm mean", "%Gmm SD", "%Gmm min", "%Gmm max", "Height mm", "Pressure kPa"};
   std::map<int, double> mmap;
   for (std::size_t i = 0; i < meas.n.size(); ++i) mmap[meas.n[i]] = meas.percent_gmm[i];
+  // with extrapolation: each mould's mean over the replicates, the data of the 1/D fit
+  std::vector<std::vector<double>> mould_mean(nmould, std::vector<double>(rs.gyration.size(), 0.0));
+  for (std::size_t k = 0; k < nmould; ++k) {
+    t.header.push_back(fmt::format("%Gmm D={:.0f}", rs.mould_runs[k].diameter_mm));
+    for (int r = 0; r < o.replicates; ++r)
+      for (std::size_t i = 0; i < rs.gyration.size(); ++i)
+        mould_mean[k][i] += rs.mould_runs[std::size_t(r) * nmould + k].percent_gmm[i] / o.replicates;
+  }
   if (!meas.n.empty()) {
     t.header.push_back("Measured %Gmm");
     t.header.push_back("Difference %Gmm");
@@ -300,6 +325,14 @@ void run_predict(const DemOptions& o) {
     nlohmann::json jr{{"gyration", rs.gyration[i]}, {"percent_gmm_mean", mix::io::json_number(rs.mean[i])},
                       {"percent_gmm_sd", mix::io::json_number(rs.stdev[i])}, {"percent_gmm_min", rs.min[i]},
                       {"percent_gmm_max", rs.max[i]}, {"height_mm", h}, {"pressure_kPa", p}};
+    if (nmould > 0) {
+      nlohmann::json jm = nlohmann::json::array();
+      for (std::size_t k = 0; k < nmould; ++k) {
+        row.push_back(Cell::fixed(mould_mean[k][i], 2));
+        jm.push_back({{"diameter_mm", rs.mould_runs[k].diameter_mm}, {"percent_gmm_mean", mould_mean[k][i]}});
+      }
+      jr["moulds"] = jm;
+    }
     if (!meas.n.empty()) {
       auto it = mmap.find(rs.gyration[i]);
       if (it != mmap.end()) {
@@ -417,6 +450,10 @@ void add_common(CLI::App* cmd, DemOptions& o) {
   auto* np = cmd->add_option("--particles", o.particles, "Number of coarse particles (sets the mould diameter)")->capture_default_str();
   auto* nd = cmd->add_option("--diameter-mm", o.diameter_mm, "Mould diameter, mm (sets the particle count; 150 = full size)");
   np->excludes(nd);
+  cmd->add_option("--extrapolate-from", o.extrapolate_from,
+                  "Mould-size extrapolation: particle counts of two or more small moulds (e.g. 300,1000) whose curves "
+                  "are extrapolated in 1/D to --diameter-mm (default 150)")
+      ->excludes(np);
   cmd->add_option("--shape", o.shape, "Particle shape: composite (Section 4.3.1) or sphere")->capture_default_str();
   cmd->add_option("--shape-ratio", o.shape_ratio, "Composite R2/R1 (0.5 gives S = 0.117, Eq 4.1)")->capture_default_str();
   cmd->add_option("--viscosity-cP", o.viscosity_cp, "Binder viscosity at compaction temperature, cP")->capture_default_str();

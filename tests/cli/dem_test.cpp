@@ -58,3 +58,42 @@ TEST_CASE("dem predict rejects bad inputs with exit code 2", "[cli][dem]") {
   CHECK(r.code == 2);
   CHECK(r.err.find("Cat3:N50") != std::string::npos);
 }
+
+TEST_CASE("dem predict --extrapolate-from: the 1/D law from two moulds to --diameter-mm", "[cli][dem]") {
+  auto args = base();
+  for (const char* a : {"--gyrations", "2", "--extrapolate-from", "80,40", "--diameter-mm", "150", "--replicates", "1",
+                        "--threads", "1", "--shape", "sphere", "--format", "json"})
+    args.push_back(a);
+  const auto r = run_mixtool(args);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["curve"].size() == 2);
+  CHECK(j["diagnostics"]["diameter_mm"].get<double>() == 150.0);
+  for (const auto& row : j["curve"]) {
+    const auto& m = row["moulds"];
+    REQUIRE(m.size() == 2);
+    const double d1 = m[0]["diameter_mm"], d2 = m[1]["diameter_mm"];
+    const double g1 = m[0]["percent_gmm_mean"], g2 = m[1]["percent_gmm_mean"];
+    CHECK(d1 < d2);  // the counts are sorted: 40 particles, then 80
+    // the straight line through (1/D, %Gmm) of the two moulds, at 1/150 mm
+    const double at150 = g2 + (g2 - g1) / (1 / d1 - 1 / d2) * (1 / d2 - 1 / 150.0);
+    CHECK(row["percent_gmm_mean"].get<double>() == Approx(at150).epsilon(1e-12));
+  }
+  args.back() = "text";  // --format json -> text
+  const auto t = run_mixtool(args);
+  CHECK(t.out.find("mould-size extrapolation") != std::string::npos);
+  CHECK(t.out.find("evaluated at D = 150 mm") != std::string::npos);
+
+  for (const char* bad : {"300", "300,300", "300,abc", "10,300"}) {
+    auto b = base();
+    for (const char* a : {"--gyrations", "1", "--extrapolate-from", bad}) b.push_back(a);
+    const auto e = run_mixtool(b);
+    INFO(bad);
+    CHECK(e.code == 2);
+    CHECK(e.err.find("--extrapolate-from") != std::string::npos);
+  }
+  auto both = base();
+  for (const char* a : {"--extrapolate-from", "40,80", "--particles", "100"}) both.push_back(a);
+  CHECK(run_mixtool(both).code != 0);
+}

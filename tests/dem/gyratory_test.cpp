@@ -206,3 +206,53 @@ TEST_CASE("Newtonian lubrication: the curve is insensitive to viscosity (report 
   CHECK(fam_change > 3.0 * newtonian_change);
   CHECK(fam_change > 2.0);
 }
+
+TEST_CASE("mould-size extrapolation recovers an exact 1/D law (Fig 3.4)", "[dem][gyratory]") {
+  // three moulds whose curves follow φ(D) = A(N) − c(N)/D exactly
+  auto specimen = [](double d_mm) {
+    GyratoryResult r;
+    r.diameter_mm = d_mm;
+    r.particles = std::size_t(std::llround(300 * std::pow(d_mm / 40.0, 3)));
+    r.loose_percent_gmm = 75.0 - 400.0 / d_mm;
+    r.initial_percent_gmm = 86.0 - 300.0 / d_mm;
+    for (int n = 1; n <= 3; ++n) {
+      const double g = 88.0 + n - (250.0 - 20.0 * n) / d_mm;
+      r.gyration.push_back(n);
+      r.percent_gmm.push_back(g);
+      r.height_mm.push_back(0.71 * d_mm * 100.0 / g);  // voidless height 0.71 D
+      r.pressure_kPa.push_back(600.0 + n);
+      r.pressure_rms_kPa.push_back(double(n));
+    }
+    r.wall_seconds = d_mm / 10.0;
+    r.steps = 1000;
+    return r;
+  };
+  const std::vector<GyratoryResult> runs{specimen(40), specimen(60), specimen(80)};
+  const auto e = extrapolate_in_diameter(runs, 150);
+  REQUIRE(e.percent_gmm.size() == 3);
+  for (int n = 1; n <= 3; ++n) {
+    const double g = 88.0 + n - (250.0 - 20.0 * n) / 150.0;
+    CHECK(e.percent_gmm[std::size_t(n - 1)] == Approx(g).epsilon(1e-12));
+    CHECK(e.height_mm[std::size_t(n - 1)] == Approx(0.71 * 150.0 * 100.0 / g).epsilon(1e-12));
+    CHECK(e.pressure_kPa[std::size_t(n - 1)] == Approx(600.0 + n));
+  }
+  CHECK(e.loose_percent_gmm == Approx(75.0 - 400.0 / 150.0).epsilon(1e-12));
+  CHECK(e.initial_percent_gmm == Approx(86.0 - 300.0 / 150.0).epsilon(1e-12));
+  CHECK(e.diameter_mm == 150.0);
+  CHECK(e.particles == std::size_t(std::llround(300 * std::pow(150.0 / 40.0, 3))));
+  CHECK(e.wall_seconds == Approx(18.0));
+  CHECK(e.steps == 3000);
+  // a noisy third mould: least squares, not interpolation through two points
+  auto noisy = runs;
+  noisy[1].percent_gmm[0] += 0.3;
+  const auto f = extrapolate_in_diameter(noisy, 150);
+  CHECK(f.percent_gmm[0] != Approx(e.percent_gmm[0]).epsilon(1e-6));
+  CHECK(std::fabs(f.percent_gmm[0] - e.percent_gmm[0]) < 0.3);
+
+  CHECK_THROWS_WITH(extrapolate_in_diameter({runs[0]}, 150), Catch::Contains("two moulds"));
+  CHECK_THROWS_WITH(extrapolate_in_diameter({runs[0], runs[0]}, 150), Catch::Contains("differ"));
+  CHECK_THROWS_WITH(extrapolate_in_diameter(runs, 0), Catch::Contains("target"));
+  auto shorter = runs;
+  shorter[2].gyration.pop_back();
+  CHECK_THROWS_WITH(extrapolate_in_diameter(shorter, 150), Catch::Contains("different gyrations"));
+}

@@ -419,35 +419,122 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   return res;
 }
 
-ReplicateSummary simulate_replicates(const MixDesign& mix, const GyratorySettings& settings, int replicates) {
-  if (replicates < 1) throw InputError("--replicates must be at least 1");
-  ReplicateSummary s;
-  for (int r = 0; r < replicates; ++r) {
-    GyratorySettings st = settings;
-    st.seed = settings.seed + std::uint64_t(r);
-    if (settings.progress)
-      st.progress = [&, r](double f, const std::string& phase) {
-        settings.progress((double(r) + std::min(f, 1.0)) / double(replicates), phase);
-      };
-    s.runs.push_back(simulate_gyratory(mix, st));
+GyratoryResult extrapolate_in_diameter(const std::vector<GyratoryResult>& runs, double target_diameter_mm) {
+  if (runs.size() < 2) throw InputError("mould extrapolation needs specimens in at least two moulds");
+  if (!(target_diameter_mm > 0)) throw InputError("mould extrapolation: the target diameter must be positive");
+  const GyratoryResult* large = &runs.front();
+  double xbar = 0;
+  for (const auto& r : runs) {
+    if (r.gyration != runs.front().gyration) throw InputError("mould extrapolation: the specimens have different gyrations");
+    if (!(r.diameter_mm > 0)) throw InputError("mould extrapolation: a specimen has no mould diameter");
+    if (r.diameter_mm > large->diameter_mm) large = &r;
+    xbar += 1.0 / r.diameter_mm / double(runs.size());
   }
+  double sxx = 0;
+  for (const auto& r : runs) sxx += (1.0 / r.diameter_mm - xbar) * (1.0 / r.diameter_mm - xbar);
+  if (!(sxx > 0)) throw InputError("mould extrapolation: the moulds must differ in diameter");
+  const double x_target = 1.0 / target_diameter_mm;
+  // least squares of y on x = 1/D, evaluated at x_target: φ(D) = φ∞ − c/D (Fig 3.4)
+  auto at_target = [&](auto value) {
+    double ybar = 0, sxy = 0;
+    for (const auto& r : runs) ybar += value(r) / double(runs.size());
+    for (const auto& r : runs) sxy += (1.0 / r.diameter_mm - xbar) * (value(r) - ybar);
+    return ybar + sxy / sxx * (x_target - xbar);
+  };
+  GyratoryResult o = *large;  // diagnostics of the largest mould, costs summed below
+  o.diameter_mm = target_diameter_mm;
+  o.particles = std::size_t(std::llround(double(large->particles) * std::pow(target_diameter_mm / large->diameter_mm, 3)));
+  o.spheres = 0;
+  o.loose_percent_gmm = at_target([](const GyratoryResult& r) { return r.loose_percent_gmm; });
+  o.initial_percent_gmm = at_target([](const GyratoryResult& r) { return r.initial_percent_gmm; });
+  o.steps = o.settle_steps = 0;
+  o.wall_seconds = o.settle_wall_seconds = 0;
+  o.mean_overlap_ratio = o.max_overlap_ratio = 0;
+  for (const auto& r : runs) {
+    o.steps += r.steps;
+    o.settle_steps += r.settle_steps;
+    o.wall_seconds += r.wall_seconds;
+    o.settle_wall_seconds += r.settle_wall_seconds;
+    o.mean_overlap_ratio += r.mean_overlap_ratio / double(runs.size());
+    o.max_overlap_ratio = std::max(o.max_overlap_ratio, r.max_overlap_ratio);
+  }
+  for (std::size_t i = 0; i < o.gyration.size(); ++i) {
+    o.percent_gmm[i] = at_target([i](const GyratoryResult& r) { return r.percent_gmm[i]; });
+    // the voidless height is a fixed fraction of D, so h ∝ D/φ
+    o.height_mm[i] = large->height_mm[i] * (target_diameter_mm / large->diameter_mm) * (large->percent_gmm[i] / o.percent_gmm[i]);
+    double p = 0, prms = 0;
+    for (const auto& r : runs) {
+      p += r.pressure_kPa[i] / double(runs.size());
+      prms = std::max(prms, r.pressure_rms_kPa[i]);
+    }
+    o.pressure_kPa[i] = p;
+    o.pressure_rms_kPa[i] = prms;
+  }
+  return o;
+}
+
+void summarise_replicates(ReplicateSummary& s) {
+  if (s.runs.empty()) throw InputError("no replicate specimens");
   const auto& first = s.runs.front();
   s.gyration = first.gyration;
-  const std::size_t m = first.gyration.size();
-  for (std::size_t i = 0; i < m; ++i) {
+  s.mean.clear();
+  s.stdev.clear();
+  s.min.clear();
+  s.max.clear();
+  const double n = double(s.runs.size());
+  for (std::size_t i = 0; i < first.gyration.size(); ++i) {
     double sum = 0, sq = 0, lo = 1e300, hi = -1e300;
     for (const auto& run : s.runs) {
       sum += run.percent_gmm[i];
       lo = std::min(lo, run.percent_gmm[i]);
       hi = std::max(hi, run.percent_gmm[i]);
     }
-    const double mean = sum / double(replicates);
+    const double mean = sum / n;
     for (const auto& run : s.runs) sq += (run.percent_gmm[i] - mean) * (run.percent_gmm[i] - mean);
     s.mean.push_back(mean);
-    s.stdev.push_back(replicates > 1 ? std::sqrt(sq / double(replicates - 1)) : 0.0);
+    s.stdev.push_back(s.runs.size() > 1 ? std::sqrt(sq / (n - 1)) : 0.0);
     s.min.push_back(lo);
     s.max.push_back(hi);
   }
+}
+
+ReplicateSummary simulate_replicates(const MixDesign& mix, const GyratorySettings& settings, int replicates) {
+  if (replicates < 1) throw InputError("--replicates must be at least 1");
+  const auto& ex = settings.extrapolation.particles;
+  if (ex.size() == 1) throw InputError("mould extrapolation needs at least two mould sizes");
+  ReplicateSummary s;
+  // progress weight of each mould ~ its particle count
+  double work = 0;
+  for (std::size_t p : ex) work += double(p);
+  for (int r = 0; r < replicates; ++r) {
+    GyratorySettings st = settings;
+    st.seed = settings.seed + std::uint64_t(r);
+    if (ex.empty()) {
+      if (settings.progress)
+        st.progress = [&, r](double f, const std::string& phase) {
+          settings.progress((double(r) + std::min(f, 1.0)) / double(replicates), phase);
+        };
+      s.runs.push_back(simulate_gyratory(mix, st));
+      continue;
+    }
+    std::vector<GyratoryResult> moulds;
+    double done = 0;
+    for (std::size_t p : ex) {
+      GyratorySettings sm = st;
+      sm.particles = p;
+      sm.diameter_mm = 0;
+      if (settings.progress)
+        sm.progress = [&, r, done, p](double f, const std::string& phase) {
+          settings.progress((double(r) + (done + std::min(f, 1.0) * double(p)) / work) / double(replicates),
+                            fmt::format("{} ({} particles)", phase, p));
+        };
+      moulds.push_back(simulate_gyratory(mix, sm));
+      done += double(p);
+    }
+    s.runs.push_back(extrapolate_in_diameter(moulds, settings.extrapolation.target_diameter_mm));
+    s.mould_runs.insert(s.mould_runs.end(), moulds.begin(), moulds.end());
+  }
+  summarise_replicates(s);
   return s;
 }
 

@@ -33,6 +33,14 @@ struct MixVolumes {
 };
 MixVolumes mix_volumes(const MixDesign& mix);  // throws InputError on impossible inputs
 
+// Mould-size extrapolation (report Fig 3.4; README): a wall layer of fixed thickness makes
+// φ(D) = φ∞ − c/D, so the same seed's specimens in two or more small moulds (particle
+// counts) are fitted per gyration by least squares in 1/D and evaluated at the target D.
+struct MouldExtrapolation {
+  std::vector<std::size_t> particles;  // mould sizes as particle counts; empty = one mould, no extrapolation
+  double target_diameter_mm = 150;
+};
+
 struct GyratorySettings {
   int gyrations = 50;
   std::size_t particles = 300;    // used when diameter_mm == 0; the calibration's size (README)
@@ -58,6 +66,7 @@ struct GyratorySettings {
   Material material{2650.0, 29e9, 0.20, 0.2, 0.165, 0.1};
   std::uint64_t seed = 1;
   int threads = 1;
+  MouldExtrapolation extrapolation;  // used by simulate_replicates (and so by calibrate)
   // Progress (fraction 0..1 of the run, phase name) and per-gyration snapshots.
   std::function<void(double, const std::string&)> progress;
   std::function<void(int, const Engine&)> snapshot;
@@ -89,6 +98,11 @@ struct GyratoryResult {
 
 GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& settings);
 
+// The 1/D law fitted per gyration (and to the loose and N = 0 densities) across `runs`,
+// specimens of one mix in different moulds, evaluated at target_diameter_mm. Heights are
+// scaled from the largest mould (h ∝ D/φ), pressures averaged, run costs summed.
+GyratoryResult extrapolate_in_diameter(const std::vector<GyratoryResult>& runs, double target_diameter_mm);
+
 // Eq 4.4: φ(N) = 1 − (1 − φ0)/(1 + B ln(1 + N/τ0)), N in gyrations.
 double compaction_model_phi(double phi0, double b, double tau0, double n);
 
@@ -100,8 +114,11 @@ double curve_rmse(const std::vector<int>& n_pred, const std::vector<double>& pre
 struct ReplicateSummary {
   std::vector<int> gyration;
   std::vector<double> mean, stdev, min, max;
-  std::vector<GyratoryResult> runs;
+  std::vector<GyratoryResult> runs;         // one per replicate (extrapolated when settings.extrapolation is set)
+  std::vector<GyratoryResult> mould_runs;   // with extrapolation: replicate-major, one per mould size
 };
+// The replicate curves summarised; pure (no I/O), shared by predict and calibrate.
+void summarise_replicates(ReplicateSummary& s);
 ReplicateSummary simulate_replicates(const MixDesign& mix, const GyratorySettings& settings, int replicates);
 
 // Calibration (Section 4.5/4.6): Nelder–Mead on up to three parameters against one
