@@ -106,8 +106,11 @@ inline VD lane_contact(const V3L& n, VD delta, const V3L& vr, VD kn, VD cn, VD k
 }
 
 constexpr int kBuf = 6;    // per-body accumulator: force xyz, torque xyz
-constexpr int kLoad = 8;
-constexpr int kRed = 10;   // CG partial sums per thread: r·z or pAp, r·r, |F|², −, Zᵀr (6)   // per-thread: bottom, top, cylinder, contacts, Σratio, max ratio, lubricated, pad
+constexpr int kLoad = 8;   // per-thread: bottom, top, cylinder, contacts, Σratio, max ratio, lubricated, pad
+// CG partial sums per thread, each quantity in its own slot so that a thread can clear its
+// slot while others still read the last sums (fewer barriers); padded to two cache lines
+constexpr int kRed = 16;   // active pairs, r·r, |F|², pAp, Zᵀr (6), r·z, non-finite flag
+constexpr int kRedActive = 0, kRedRR = 1, kRedF = 2, kRedPAP = 3, kRedZr = 4, kRedRZ = 10, kRedBad = 11;
 
 }  // namespace
 
@@ -497,6 +500,17 @@ void Engine::run(std::size_t steps) {
       refresh_wall_constants();
   }
   const bool lub = cfg_.lubrication.model != LubricationModel::none;
+  if (lub) {  // work arrays of the implicit lubrication solve, sized outside the parallel region
+    const std::size_t nd = 6 * nb;
+    lub_.resize(std::size_t(nt));
+    for (auto* v : {&cg_x_, &cg_r_, &cg_z_, &cg_p_, &cg_b_}) v->resize(nd);
+    if (cg_pinv_.size() != nb * 36) pinv_valid_ = false;
+    cg_blk_.resize(std::size_t(nt) * nb * 36);
+    cg_pinv_.resize(nb * 36);
+    cg_axis_.resize(3 * nb);
+    cg_buf_.resize(std::size_t(nt) * nd);
+    cg_red_.resize(std::size_t(nt) * kRed);
+  }
 
   for (std::size_t k = 0; k < steps; ++k) {
     mould_.z_bottom += mould_.v_bottom * cfg_.dt;
@@ -564,8 +578,9 @@ void Engine::step(int t, StepState& st) {
     }
   };
 
-  // 1. half kick (Eqs 3.5–3.6, velocity Verlet)
-#pragma omp for schedule(static)
+  // 1. half kick (Eqs 3.5–3.6, velocity Verlet). No barrier: the drift below and the
+  // lubrication solve's per-body loops use the same static partition of the bodies.
+#pragma omp for schedule(static) nowait
   for (std::size_t b = 0; b < nb; ++b) {
     const double im = inv_m[b];
     vx[b] += hdt * fx[b] * im; vy[b] += hdt * fy[b] * im; vz[b] += hdt * fz[b] * im;
@@ -640,16 +655,19 @@ void Engine::step(int t, StepState& st) {
   }
   tmax_[std::size_t(t) * kLoad] = maxd2;
 #pragma omp barrier
-#pragma omp single
   {
+    // every thread finds the same maximum, so all or none enter the single
     double m2 = 0.0;
     for (int u = 0; u < nt; ++u) m2 = std::max(m2, tmax_[std::size_t(u) * kLoad]);
     if (m2 > 0.25 * cfg_.skin * cfg_.skin && !st.failed) {
-      try {
-        rebuild();
-      } catch (const std::exception& e) {
-        st.failed = true;
-        st.error = e.what();
+#pragma omp single
+      {
+        try {
+          rebuild();
+        } catch (const std::exception& e) {
+          st.failed = true;
+          st.error = e.what();
+        }
       }
     }
   }
@@ -669,10 +687,11 @@ void Engine::step(int t, StepState& st) {
   }
 #pragma omp barrier
   if (!st.failed) {
-    // reduction in thread order (deterministic), gravity, second half kick
+    // reduction in thread order (deterministic), gravity, second half kick; the end of
+    // the parallel region is the barrier
     const double* const mass = mass_.data();
     double* const buf = buf_.data();
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (std::size_t b = 0; b < nb; ++b) {
       double f[kBuf] = {mass[b] * gx, mass[b] * gy, mass[b] * gz, 0, 0, 0};
       if (nt == 1) {
@@ -927,16 +946,10 @@ bool Engine::solve_lubrication(int thread) {
   const bool mean_field = law.shear_rate > 0 && law.model == LubricationModel::fam;
   const FamState fam = mean_field ? fam_state(law, law.shear_rate, sigma) : FamState{};
 
-#pragma omp single
-  {
-    lub_.resize(std::size_t(nt));
-    for (auto* v : {&cg_x_, &cg_r_, &cg_z_, &cg_p_, &cg_b_}) v->resize(nd);
-    if (cg_pinv_.size() != nb * 36) pinv_valid_ = false;
-    cg_blk_.resize(std::size_t(nt) * nb * 36);
-    cg_pinv_.resize(nb * 36);
-    cg_axis_.resize(3 * nb);
-    cg_buf_.resize(std::size_t(nt) * nd);
-    cg_red_.assign(std::size_t(nt) * kRed, 0.0);
+  // the half kick before this ran without a barrier; the velocities of other threads'
+  // bodies are read only by the velocity-dependent law
+  if (!mean_field) {
+#pragma omp barrier
   }
   // 1. active pairs of this thread's chunk
   auto& act = lub_[std::size_t(thread)];
@@ -1056,10 +1069,10 @@ bool Engine::solve_lubrication(int thread) {
       b.bottomRightCorner<3, 3>().diagonal().array() += q.cr;
     }
   }
-  red[0] = double(act.size());
-  red[2] = 0;
+  red[kRedActive] = double(act.size());
+  red[kRedF] = 0;
 #pragma omp barrier
-  const std::size_t active_total = std::size_t(reduce(0));
+  const std::size_t active_total = std::size_t(reduce(kRedActive));
   if (active_total == 0) {
 #pragma omp single
     lubricated_count_ = 0;
@@ -1087,7 +1100,7 @@ bool Engine::solve_lubrication(int thread) {
       const V3 w0 = (1.0 / it) * l0 + ((1.0 / ia - 1.0 / it) * dot(a, l0)) * a;
       xi[3] = w0.x; xi[4] = w0.y; xi[5] = w0.z;
     }
-    red[2] += fx_[i] * fx_[i] + fy_[i] * fy_[i] + fz_[i] * fz_[i] + tx_[i] * tx_[i] + ty_[i] * ty_[i] + tz_[i] * tz_[i];
+    red[kRedF] += fx_[i] * fx_[i] + fy_[i] * fy_[i] + fz_[i] * fz_[i] + tx_[i] * tx_[i] + ty_[i] * ty_[i] + tz_[i] * tz_[i];
     if (!refactor) continue;
     Eigen::Matrix<double, 6, 6> b = Eigen::Matrix<double, 6, 6>::Zero();
     for (int u = 0; u < nt; ++u) b += Eigen::Map<const Eigen::Matrix<double, 6, 6>>(cg_blk_.data() + (std::size_t(u) * nb + i) * 36);
@@ -1131,13 +1144,15 @@ bool Engine::solve_lubrication(int thread) {
     const double* ri = &cg_r_[6 * i];
     const V3 d{px_[i] - com[0], py_[i] - com[1], pz_[i] - com[2]};
     const V3 t = cross(d, V3{ri[0], ri[1], ri[2]});
-    red[4] += ri[0]; red[5] += ri[1]; red[6] += ri[2];
-    red[7] += t.x + ri[3]; red[8] += t.y + ri[4]; red[9] += t.z + ri[5];
+    double* z = red + kRedZr;
+    z[0] += ri[0]; z[1] += ri[1]; z[2] += ri[2];
+    z[3] += t.x + ri[3]; z[4] += t.y + ri[4]; z[5] += t.z + ri[5];
   };
   V3 y_t{0, 0, 0}, y_r{0, 0, 0};
   auto coarse_solve = [&] {  // y = A_c⁻¹ Zᵀ r (after a barrier)
-    y_t = (dt / m_tot) * V3{reduce(4), reduce(5), reduce(6)};
-    const Eigen::Vector3d yr = dt * (i_tot_inv * Eigen::Vector3d(reduce(7), reduce(8), reduce(9)));
+    y_t = (dt / m_tot) * V3{reduce(kRedZr), reduce(kRedZr + 1), reduce(kRedZr + 2)};
+    const Eigen::Vector3d yr =
+        dt * (i_tot_inv * Eigen::Vector3d(reduce(kRedZr + 3), reduce(kRedZr + 4), reduce(kRedZr + 5)));
     y_r = {yr[0], yr[1], yr[2]};
   };
   auto coarse_add = [&](std::size_t i) {  // z_i += (Z y)_i
@@ -1146,11 +1161,11 @@ bool Engine::solve_lubrication(int thread) {
     double* zi = &cg_z_[6 * i];
     zi[0] += v.x; zi[1] += v.y; zi[2] += v.z; zi[3] += y_r.x; zi[4] += y_r.y; zi[5] += y_r.z;
   };
-  auto zero_coarse = [&] { for (int k = 4; k < 10; ++k) red[k] = 0; };
+  auto zero_coarse = [&] { for (int k = kRedZr; k < kRedZr + 6; ++k) red[k] = 0; };
 
   // 4. r = b − A x, z = P⁻¹ r, p = z
   apply_pairs(cg_x_);
-  red[0] = red[1] = 0;
+  red[kRedRZ] = red[kRedRR] = 0;
   zero_coarse();
 #pragma omp barrier
 #pragma omp for schedule(static)
@@ -1160,7 +1175,7 @@ bool Engine::solve_lubrication(int thread) {
     for (std::size_t k = 0; k < 6; ++k) {
       const std::size_t j = 6 * i + k;
       cg_r_[j] = cg_b_[j] - ax[k];
-      red[1] += cg_r_[j] * cg_r_[j];
+      red[kRedRR] += cg_r_[j] * cg_r_[j];
     }
     coarse_gather(i);
   }  // implicit barrier
@@ -1172,73 +1187,74 @@ bool Engine::solve_lubrication(int thread) {
     for (std::size_t k = 0; k < 6; ++k) {
       const std::size_t j = 6 * i + k;
       cg_p_[j] = cg_z_[j];
-      red[0] += cg_r_[j] * cg_z_[j];
+      red[kRedRZ] += cg_r_[j] * cg_z_[j];
     }
   }
-  double rz = reduce(0), rr = reduce(1);
+  double rz = reduce(kRedRZ), rr = reduce(kRedRR);
   // ‖r‖ ≤ tol (‖F‖ + tol ‖r0‖): relative to the kick's forces, or, without forces (a
   // free decay), tol² of the first residual
   const double tol = cfg_.lubrication_tolerance;
-  const double tol2 = tol * tol * (reduce(2) + tol * tol * rr);
+  const double tol2 = tol * tol * (reduce(kRedF) + tol * tol * rr);
   int it = 0;
+  // Barriers: the loops' implicit ones only, plus one after apply_pairs. Each slot of red
+  // is cleared by its thread after the barrier that follows every thread's last read of it.
   while (it < cfg_.lubrication_max_iterations && rr > tol2 && rr > 0) {
-    // ap = A p, kept in the accumulators; pAp
-#pragma omp barrier
+    // ap = A p, kept in the accumulators; pAp (p is complete: the last loop's barrier)
     apply_pairs(cg_p_);
-    red[0] = 0;
+    red[kRedPAP] = 0;
 #pragma omp barrier
     // cg_z_ temporarily holds A p
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < nb; ++i) {
       operator_row(i, cg_p_, &cg_z_[6 * i]);
-      for (std::size_t k = 0; k < 6; ++k) red[0] += cg_p_[6 * i + k] * cg_z_[6 * i + k];
+      for (std::size_t k = 0; k < 6; ++k) red[kRedPAP] += cg_p_[6 * i + k] * cg_z_[6 * i + k];
     }
-    const double pap = reduce(0);
+    const double pap = reduce(kRedPAP);
     if (!(pap > 0)) break;
     const double alpha = rz / pap;
-#pragma omp barrier
-    red[0] = red[1] = 0;
+    red[kRedRR] = 0;
     zero_coarse();
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < nb; ++i) {
       for (std::size_t j = 6 * i; j < 6 * i + 6; ++j) {
         cg_x_[j] += alpha * cg_p_[j];
         cg_r_[j] -= alpha * cg_z_[j];
-        red[1] += cg_r_[j] * cg_r_[j];
+        red[kRedRR] += cg_r_[j] * cg_r_[j];
       }
       coarse_gather(i);
     }  // implicit barrier
     coarse_solve();
+    red[kRedRZ] = 0;
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < nb; ++i) {
       precondition(i);
       coarse_add(i);
-      for (std::size_t j = 6 * i; j < 6 * i + 6; ++j) red[0] += cg_r_[j] * cg_z_[j];
+      for (std::size_t j = 6 * i; j < 6 * i + 6; ++j) red[kRedRZ] += cg_r_[j] * cg_z_[j];
     }
-    const double rz_new = reduce(0);
-    rr = reduce(1);
+    const double rz_new = reduce(kRedRZ);
+    rr = reduce(kRedRR);
     const double beta = rz_new / rz;
     rz = rz_new;
 #pragma omp for schedule(static)
     for (std::size_t j = 0; j < nd; ++j) cg_p_[j] = cg_z_[j] + beta * cg_p_[j];
     ++it;
   }
-  // 5. velocities and angular momenta from the solution
-#pragma omp barrier
-  red[0] = 0;
+  // 5. velocities and angular momenta from the solution (each thread its own bodies: the
+  // same static partition wrote their x)
+  red[kRedBad] = 0;
 #pragma omp for schedule(static)
   for (std::size_t i = 0; i < nb; ++i) {
     const double* xi = &cg_x_[6 * i];
     if (!std::isfinite(xi[0]) || !std::isfinite(xi[1]) || !std::isfinite(xi[2]) || !std::isfinite(xi[3]) ||
         !std::isfinite(xi[4]) || !std::isfinite(xi[5]))
-      red[0] = 1;
+      red[kRedBad] = 1;
     vx_[i] = xi[0]; vy_[i] = xi[1]; vz_[i] = xi[2];
     const V3 l = inertia(i, {xi[3], xi[4], xi[5]});
     lx_[i] = l.x; ly_[i] = l.y; lz_[i] = l.z;
     update_omega(i);
   }
-  const bool finite = reduce(0) == 0;
-#pragma omp single
+  const bool finite = reduce(kRedBad) == 0;
+#pragma omp single nowait
   {
     cg_iterations_ += std::size_t(it);
     lubricated_count_ = active_total;
