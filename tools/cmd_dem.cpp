@@ -158,7 +158,7 @@ dem::GyratorySettings settings_from(const DemOptions& o) {
   if (o.threads < 1 || o.threads > 64) throw mix::InputError("--threads must be 1..64");
   s.threads = o.threads;
   if (o.particles < 20 && o.diameter_mm <= 0) throw mix::InputError("--particles must be at least 20");
-  if (!o.extrapolate_from.empty()) {
+  if (!o.extrapolate_from.empty() && o.extrapolate_from != "none") {
     for (const auto& item : split_list(o.extrapolate_from)) {
       std::size_t used = 0;
       long v = 0;
@@ -452,7 +452,8 @@ void add_common(CLI::App* cmd, DemOptions& o) {
   np->excludes(nd);
   cmd->add_option("--extrapolate-from", o.extrapolate_from,
                   "Mould-size extrapolation: particle counts of two or more small moulds (e.g. 300,1000) whose curves "
-                  "are extrapolated in 1/D to --diameter-mm (default 150)")
+                  "are extrapolated in 1/D to --diameter-mm (default 150); none = simulate that mould itself")
+      ->capture_default_str()
       ->excludes(np);
   cmd->add_option("--shape", o.shape, "Particle shape: composite (Section 4.3.1) or sphere")->capture_default_str();
   cmd->add_option("--shape-ratio", o.shape_ratio, "Composite R2/R1 (0.5 gives S = 0.117, Eq 4.1)")->capture_default_str();
@@ -487,7 +488,10 @@ void register_dem(CLI::App& app) {
   auto* predict = dem_cmd->add_subcommand("predict", "Predict the gyratory compaction curve %Gmm(N) of a gradation");
   add_common(predict, *po);
   predict->add_option("--vtk", po->vtk, "Directory for per-gyration VTP particle snapshots (ParaView)");
-  predict->callback([po] { run_guarded([&] { run_predict(*po); }); });
+  predict->callback([po, predict] {
+    if (predict->get_option("--particles")->count() > 0) po->extrapolate_from = "none";  // one mould of that size
+    run_guarded([&] { run_predict(*po); });
+  });
 
   auto co = std::make_shared<DemOptions>();
   co->gyrations = 50;
@@ -498,7 +502,10 @@ void register_dem(CLI::App& app) {
   cal->add_option("--fit", co->fit, "Parameters to fit: fam_scale, friction, shape_ratio (comma list)")->capture_default_str();
   cal->add_option("--max-evaluations", co->max_evaluations, "Budget of DEM evaluations (each = replicates specimens)")
       ->capture_default_str();
-  cal->callback([co] { run_guarded([&] { run_calibrate(*co); }); });
+  cal->callback([co, cal] {
+    if (cal->get_option("--particles")->count() > 0) co->extrapolate_from = "none";
+    run_guarded([&] { run_calibrate(*co); });
+  });
 }
 
 }  // namespace mixtool
