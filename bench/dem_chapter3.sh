@@ -13,15 +13,9 @@ here=$(cd "$(dirname "$0")" && pwd)
 common=(dem predict --gradation "$here/chapter3_uniform_gradation.csv" --cut-mm 1.6 --pb 5 --gsb 2.65 --gb 1.03
         --gmm 2.4567 --gyrations "$gyrations" --shape sphere --lubrication newtonian --replicates 1
         --threads "$threads" --format csv)
-row() {  # label, options...
-  local label=$1
-  shift
-  local t0 t1 out
-  t0=$(date +%s.%N)
-  out=$("$mixtool" "${common[@]}" "$@" 2>/dev/null | awk -F, 'NR > 1 { printf " %.2f", $2 }')
-  t1=$(date +%s.%N)
-  awk -v l="$label" -v o="$out" -v a="$t0" -v b="$t1" 'BEGIN { printf "%-22s%s   (%.0f s)\n", l, o, b - a }'
-}
+here=${here:-$(cd "$(dirname "$0")" && pwd)}
+# shellcheck source=dem_rows.sh
+source "$here/dem_rows.sh"
 echo "Fig 3.4: %Gmm at N = 1..$gyrations by chamber size (mu = 0.165)"
 for k in $sizes; do
   row "D = $k d_max" --diameter-mm "$(awk -v k="$k" 'BEGIN { print k * 2.4 }')"

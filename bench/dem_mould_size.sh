@@ -13,15 +13,9 @@ threads=${3:-1}
 full=${4:-1}
 common=(dem predict --gradation datasets/sp5_gradations.csv --blend rep_sp5 --pb 5.7 --gsb 2.72 --gb 1.03
         --gmm 2.504 --gyrations "$gyrations" --threads "$threads" --format csv)
-row() {  # label, options...
-  local label=$1
-  shift
-  local t0 t1 out
-  t0=$(date +%s.%N)
-  out=$("$mixtool" "${common[@]}" "$@" 2>/dev/null | awk -F, 'NR > 1 { printf " %.2f", $2 }')
-  t1=$(date +%s.%N)
-  awk -v l="$label" -v o="$out" -v a="$t0" -v b="$t1" 'BEGIN { printf "%-26s%s   (%.0f s)\n", l, o, b - a }'
-}
+here=${here:-$(cd "$(dirname "$0")" && pwd)}
+# shellcheck source=dem_rows.sh
+source "$here/dem_rows.sh"
 echo "%Gmm at N = 1..$gyrations"
 for n in 300 1000 2000 4000; do
   for seed in 1 2 3; do

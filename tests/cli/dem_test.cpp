@@ -5,21 +5,25 @@
 #include "cli/cli_run.hpp"
 
 namespace {
-std::vector<std::string> base() {
-  return {"dem", "predict", "--gradation", "datasets/sp5_gradations.csv", "--blend", "rep_sp5", "--pb", "5.7",
-          "--gsb", "2.72", "--gb", "1.03", "--gmm", "2.504"};
+// dem predict on Rep. SP5 (Table 5.9 gradation, Table 5.11 volumetrics), then `extra`
+std::vector<std::string> base(std::initializer_list<const char*> extra = {}) {
+  std::vector<std::string> a{"dem", "predict", "--gradation", "datasets/sp5_gradations.csv", "--blend", "rep_sp5",
+                             "--pb", "5.7", "--gsb", "2.72", "--gb", "1.03", "--gmm", "2.504"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+// runs a command that must succeed and print JSON
+nlohmann::json run_json(const std::vector<std::string>& args) {
+  const auto r = run_mixtool(args);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  return nlohmann::json::parse(r.out);
 }
 }  // namespace
 
 TEST_CASE("dem predict runs end to end and reports the RMSE against Table 5.10", "[cli][dem]") {
-  auto args = base();
-  for (const char* a : {"--gyrations", "2", "--particles", "60", "--replicates", "1", "--threads", "1", "--shape", "sphere",
-                        "--measured", "datasets/compaction_rep_sp5.csv", "--format", "json"})
-    args.push_back(a);
-  const auto r = run_mixtool(args);
-  INFO(r.err);
-  REQUIRE(r.code == 0);
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j = run_json(base({"--gyrations", "2", "--particles", "60", "--replicates", "1", "--threads", "1", "--shape",
+                                "sphere", "--measured", "datasets/compaction_rep_sp5.csv", "--format", "json"}));
   REQUIRE(j["curve"].size() == 2);
   CHECK(j["curve"][0]["gyration"] == 1);
   // measured mean of Rep. SP5-1/-2 at N = 1 (Table 5.10): (80.1 + 81.1)/2
@@ -60,14 +64,9 @@ TEST_CASE("dem predict rejects bad inputs with exit code 2", "[cli][dem]") {
 }
 
 TEST_CASE("dem predict --extrapolate-from: the 1/D law from two moulds to --diameter-mm", "[cli][dem]") {
-  auto args = base();
-  for (const char* a : {"--gyrations", "2", "--extrapolate-from", "80,40", "--diameter-mm", "150", "--replicates", "1",
-                        "--threads", "1", "--shape", "sphere", "--format", "json"})
-    args.push_back(a);
-  const auto r = run_mixtool(args);
-  INFO(r.err);
-  REQUIRE(r.code == 0);
-  const auto j = nlohmann::json::parse(r.out);
+  auto args = base({"--gyrations", "2", "--extrapolate-from", "80,40", "--diameter-mm", "150", "--replicates", "1",
+                    "--threads", "1", "--shape", "sphere", "--format", "json"});
+  const auto j = run_json(args);
   REQUIRE(j["curve"].size() == 2);
   CHECK(j["diagnostics"]["diameter_mm"].get<double>() == 150.0);
   for (const auto& row : j["curve"]) {
@@ -86,14 +85,10 @@ TEST_CASE("dem predict --extrapolate-from: the 1/D law from two moulds to --diam
   CHECK(t.out.find("evaluated at D = 150 mm") != std::string::npos);
 
   for (const char* bad : {"300", "300,300", "300,abc", "10,300"}) {
-    auto b = base();
-    for (const char* a : {"--gyrations", "1", "--extrapolate-from", bad}) b.push_back(a);
-    const auto e = run_mixtool(b);
+    const auto e = run_mixtool(base({"--gyrations", "1", "--extrapolate-from", bad}));
     INFO(bad);
     CHECK(e.code == 2);
     CHECK(e.err.find("--extrapolate-from") != std::string::npos);
   }
-  auto both = base();
-  for (const char* a : {"--extrapolate-from", "40,80", "--particles", "100"}) both.push_back(a);
-  CHECK(run_mixtool(both).code != 0);
+  CHECK(run_mixtool(base({"--extrapolate-from", "40,80", "--particles", "100"})).code != 0);
 }
