@@ -39,6 +39,7 @@ struct DemOptions {
   int replicates = 3;
   int threads = 2;
   std::string extrapolate_from;  // particle counts of the moulds of a 1/D extrapolation
+  bool full_size = false;        // the 150 mm route with its own calibration
   std::string vtk;
   std::string measured, measured_model, curve;
   // calibrate
@@ -240,9 +241,9 @@ std::string specimen_line(const dem::GyratoryResult& r, const dem::GyratorySetti
 void add_diagnostics(mix::io::Document& doc, const dem::GyratoryResult& r, const dem::GyratorySettings& s) {
   doc.preamble.push_back(fmt::format(
       "numerics: dt = {:.3g} s = {} t_R (t_R = {:.3g} s, E/{:g}), time compression k = {:g} (one gyration = {:.3g} s), "
-      "{} steps ({} settling)",
+      "{} steps ({} settling); FAM scale {:.4g}, friction {:.4g}",
       r.dt_s, s.dt_fraction, r.rayleigh_time_s, s.stiffness_reduction, s.time_compression, r.gyration_time_s, r.steps,
-      r.settle_steps));
+      r.settle_steps, s.fam_scale, s.material.friction));
   doc.preamble.push_back(fmt::format(
       "quasi-static check: inertial number I = {:.2e}, viscous number Iv = {:.2e}, mean overlap = {:.2f} % of d "
       "(max {:.1f} %), {:.1f} CG iterations/step",
@@ -367,7 +368,8 @@ void run_predict(const DemOptions& o) {
                              {"d_max_mm", f.d_max_mm}, {"coating_mm", f.coating_mm}, {"dt_s", f.dt_s},
                              {"rayleigh_time_s", f.rayleigh_time_s}, {"inertial_number", f.inertial_number},
                              {"viscous_number", f.viscous_number}, {"mean_overlap_ratio", f.mean_overlap_ratio},
-                             {"steps", f.steps}, {"wall_seconds", wall}, {"replicates", o.replicates}, {"seed", o.seed}};
+                             {"steps", f.steps}, {"wall_seconds", wall}, {"replicates", o.replicates}, {"seed", o.seed},
+                             {"fam_scale", s.fam_scale}, {"friction", s.material.friction}};
   if (!meas.n.empty()) {
     const double rmse = dem::curve_rmse(rs.gyration, rs.mean, meas.n, meas.percent_gmm);
     doc.json["measured"] = meas.label;
@@ -436,6 +438,18 @@ void run_calibrate(const DemOptions& o) {
   emit(doc, o.out);
 }
 
+// --full-size: the library's full-size settings for every option not given explicitly
+void apply_full_size(DemOptions& o, CLI::App* cmd) {
+  if (!o.full_size) return;
+  const auto f = dem::full_size_settings();
+  auto unset = [&](const char* name) { return cmd->get_option(name)->count() == 0; };
+  if (unset("--extrapolate-from"))
+    o.extrapolate_from = fmt::format("{}", fmt::join(f.extrapolation.particles, ","));
+  if (unset("--diameter-mm")) o.diameter_mm = f.extrapolation.target_diameter_mm;
+  if (unset("--fam-scale")) o.fam_scale = f.fam_scale;
+  if (unset("--friction")) o.friction = f.material.friction;
+}
+
 void add_common(CLI::App* cmd, DemOptions& o) {
   add_csv_options(cmd, o.in);
   add_output_options(cmd, o.out);
@@ -454,6 +468,10 @@ void add_common(CLI::App* cmd, DemOptions& o) {
                   "Mould-size extrapolation: particle counts of two or more small moulds (e.g. 300,1000) whose curves "
                   "are extrapolated in 1/D to --diameter-mm (default 150); none = simulate that mould itself")
       ->capture_default_str()
+      ->excludes(np);
+  cmd->add_flag("--full-size", o.full_size,
+                "Predict the 150 mm specimen: --extrapolate-from 300,2000 --diameter-mm 150 with the full-size "
+                "calibration (--fam-scale 3.758e6 --friction 0.3111); options given explicitly win")
       ->excludes(np);
   cmd->add_option("--shape", o.shape, "Particle shape: composite (Section 4.3.1) or sphere")->capture_default_str();
   cmd->add_option("--shape-ratio", o.shape_ratio, "Composite R2/R1 (0.5 gives S = 0.117, Eq 4.1)")->capture_default_str();
@@ -489,6 +507,7 @@ void register_dem(CLI::App& app) {
   add_common(predict, *po);
   predict->add_option("--vtk", po->vtk, "Directory for per-gyration VTP particle snapshots (ParaView)");
   predict->callback([po, predict] {
+    apply_full_size(*po, predict);
     if (predict->get_option("--particles")->count() > 0) po->extrapolate_from = "none";  // one mould of that size
     run_guarded([&] { run_predict(*po); });
   });
@@ -503,6 +522,7 @@ void register_dem(CLI::App& app) {
   cal->add_option("--max-evaluations", co->max_evaluations, "Budget of DEM evaluations (each = replicates specimens)")
       ->capture_default_str();
   cal->callback([co, cal] {
+    apply_full_size(*co, cal);
     if (cal->get_option("--particles")->count() > 0) co->extrapolate_from = "none";
     run_guarded([&] { run_calibrate(*co); });
   });

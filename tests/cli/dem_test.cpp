@@ -92,3 +92,22 @@ TEST_CASE("dem predict --extrapolate-from: the 1/D law from two moulds to --diam
   }
   CHECK(run_mixtool(base({"--extrapolate-from", "40,80", "--particles", "100"})).code != 0);
 }
+
+TEST_CASE("dem predict --full-size: 150 mm by extrapolation with the full-size calibration", "[cli][dem]") {
+  // tiny moulds instead of the 300/2000 particles of the real route, to keep this fast
+  auto j = run_json(base({"--gyrations", "1", "--full-size", "--extrapolate-from", "40,80", "--replicates", "1",
+                          "--threads", "1", "--shape", "sphere", "--format", "json"}));
+  CHECK(j["diagnostics"]["diameter_mm"].get<double>() == 150.0);
+  CHECK(j["diagnostics"]["fam_scale"].get<double>() == Approx(3.758e6));
+  CHECK(j["diagnostics"]["friction"].get<double>() == Approx(0.3111));
+  CHECK(j["curve"][0]["moulds"].size() == 2);
+  // an option given explicitly wins over the full-size setting
+  j = run_json(base({"--gyrations", "1", "--full-size", "--extrapolate-from", "40,80", "--friction", "0.2",
+                     "--diameter-mm", "100", "--replicates", "1", "--threads", "1", "--shape", "sphere", "--format",
+                     "json"}));
+  CHECK(j["diagnostics"]["friction"].get<double>() == Approx(0.2));
+  CHECK(j["diagnostics"]["diameter_mm"].get<double>() == 100.0);
+  CHECK(j["diagnostics"]["fam_scale"].get<double>() == Approx(3.758e6));
+  // one mould of a given size is not the full-size route
+  CHECK(run_mixtool(base({"--full-size", "--particles", "100"})).code != 0);
+}

@@ -419,6 +419,17 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   return res;
 }
 
+GyratorySettings full_size_settings(GyratorySettings base) {
+  base.extrapolation.particles = {300, 2000};
+  base.extrapolation.target_diameter_mm = 150;
+  base.diameter_mm = 0;
+  // `mixtool dem calibrate … --extrapolate-from 300,2000 --replicates 2 --fam-scale 4e6
+  // --friction 0.25 --max-evaluations 10` on Cat 3 N50: RMSE 0.58 %Gmm (README)
+  base.fam_scale = 3.758e6;
+  base.material.friction = 0.3111;
+  return base;
+}
+
 GyratoryResult extrapolate_in_diameter(const std::vector<GyratoryResult>& runs, double target_diameter_mm) {
   if (runs.size() < 2) throw InputError("mould extrapolation needs specimens in at least two moulds");
   if (!(target_diameter_mm > 0)) throw InputError("mould extrapolation: the target diameter must be positive");
