@@ -403,6 +403,9 @@ void run_calibrate(const DemOptions& o) {
   mix::io::Document doc;
   doc.preamble.push_back(fmt::format("mixtool dem calibrate: {} against {}, {} evaluations × {} replicate(s), Nelder–Mead",
                                      o.gradation, meas.label, res.evaluations, o.replicates));
+  if (!s.extrapolation.particles.empty())
+    doc.preamble.push_back(fmt::format("each specimen: the 1/D law (Fig 3.4) from moulds of {} particles, evaluated at D = {:g} mm",
+                                       fmt::join(s.extrapolation.particles, " / "), s.extrapolation.target_diameter_mm));
   mix::io::TextTable best;
   best.title = "Calibrated parameters";
   best.header = {"Parameter", "Value"};
