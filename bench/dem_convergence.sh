@@ -5,7 +5,7 @@
 # dt/t_R halved in turn; the script prints the largest and the RMS change of the mean
 # predicted %Gmm over N = 1..GYRATIONS. Target: < 0.3 %Gmm.
 # Usage: bench/dem_convergence.sh [mixtool] [particles=300] [gyrations=50] [replicates=2] [threads=2]
-# Base numerics from the environment (defaults = mixtool's): K=400 SR=100 DTF=0.3
+# Base numerics from the environment (defaults = mixtool's): K=400 SR=5 DTF=0.3
 set -euo pipefail
 mixtool=${1:-build/release/tools/mixtool}
 particles=${2:-300}
@@ -27,7 +27,7 @@ run() {  # name, extra options...
   awk -v a="$t0" -v b="$t1" -v n="$name $*" 'BEGIN { printf "%-44s %7.1f s\n", n, b - a }'
 }
 K=${K:-400}
-SR=${SR:-100}
+SR=${SR:-5}
 DTF=${DTF:-0.3}
 half() { awk -v x="$1" 'BEGIN { print x / 2 }'; }
 run base --time-compression "$K" --stiffness-reduction "$SR" --dt-fraction "$DTF"

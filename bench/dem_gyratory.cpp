@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   st.gyrations = gyrations;
   st.shape = shape == "sphere" ? Shape::sphere : Shape::composite;
   st.threads = threads;
+  st.stiffness_reduction = 100;  // the numerics of the 60 s target (E/100), not the prediction default
   st.fam_scale = fam_scale;
   st.roughness_fraction = roughness;
   st.air_dilation = air;

@@ -12,7 +12,8 @@ gyrations=${2:-10}
 threads=${3:-1}
 full=${4:-1}
 common=(dem predict --gradation datasets/sp5_gradations.csv --blend rep_sp5 --pb 5.7 --gsb 2.72 --gb 1.03
-        --gmm 2.504 --gyrations "$gyrations" --threads "$threads" --format csv)
+        --gmm 2.504 --gyrations "$gyrations" --threads "$threads" --format csv
+        --stiffness-reduction 100 --fam-scale 2e6 --friction 0.165)  # the numerics the README table was run with
 here=${here:-$(cd "$(dirname "$0")" && pwd)}
 # shellcheck source=dem_rows.sh
 source "$here/dem_rows.sh"

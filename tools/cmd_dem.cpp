@@ -33,8 +33,8 @@ struct DemOptions {
   double viscosity_cp = 250;
   std::string lubrication = "fam";
   double air_dilation = 1.0;
-  double fam_scale = 2e6, friction = 0.165, wall_friction = 0.1, restitution = 0.2;
-  double time_compression = 400, stiffness_reduction = 100, dt_fraction = 0.3;
+  double fam_scale = 1.541e6, friction = 0.109, wall_friction = 0.1, restitution = 0.2;  // Cat 3 N50 at E/5
+  double time_compression = 400, stiffness_reduction = 5, dt_fraction = 0.3;
   std::uint64_t seed = 1;
   int replicates = 3;
   int threads = 2;
@@ -369,7 +369,8 @@ void run_predict(const DemOptions& o) {
                              {"rayleigh_time_s", f.rayleigh_time_s}, {"inertial_number", f.inertial_number},
                              {"viscous_number", f.viscous_number}, {"mean_overlap_ratio", f.mean_overlap_ratio},
                              {"steps", f.steps}, {"wall_seconds", wall}, {"replicates", o.replicates}, {"seed", o.seed},
-                             {"fam_scale", s.fam_scale}, {"friction", s.material.friction}};
+                             {"fam_scale", s.fam_scale}, {"friction", s.material.friction},
+                             {"stiffness_reduction", s.stiffness_reduction}};
   if (!meas.n.empty()) {
     const double rmse = dem::curve_rmse(rs.gyration, rs.mean, meas.n, meas.percent_gmm);
     doc.json["measured"] = meas.label;
@@ -451,6 +452,7 @@ void apply_full_size(DemOptions& o, CLI::App* cmd) {
   if (unset("--diameter-mm")) o.diameter_mm = f.extrapolation.target_diameter_mm;
   if (unset("--fam-scale")) o.fam_scale = f.fam_scale;
   if (unset("--friction")) o.friction = f.material.friction;
+  if (unset("--stiffness-reduction")) o.stiffness_reduction = f.stiffness_reduction;
 }
 
 void add_common(CLI::App* cmd, DemOptions& o) {
@@ -474,7 +476,8 @@ void add_common(CLI::App* cmd, DemOptions& o) {
       ->excludes(np);
   cmd->add_flag("--full-size", o.full_size,
                 "Predict the 150 mm specimen: --extrapolate-from 300,2000 --diameter-mm 150 with the full-size "
-                "calibration (--fam-scale 3.758e6 --friction 0.3111); options given explicitly win")
+                "calibration (--fam-scale 3.758e6 --friction 0.3111, made at --stiffness-reduction 100); options given "
+                "explicitly win")
       ->excludes(np);
   cmd->add_option("--shape", o.shape, "Particle shape: composite (Section 4.3.1) or sphere")->capture_default_str();
   cmd->add_option("--shape-ratio", o.shape_ratio, "Composite R2/R1 (0.5 gives S = 0.117, Eq 4.1)")->capture_default_str();

@@ -33,6 +33,7 @@ TEST_CASE("dem predict runs end to end and reports the RMSE against Table 5.10",
   CHECK(g1 < 100.0);
   CHECK(j["rmse_percent_gmm"].get<double>() >= 0.0);
   CHECK(j["diagnostics"]["particles"] == 60);
+  CHECK(j["diagnostics"]["stiffness_reduction"].get<double>() == 5.0);  // the default numerics: E/5
 }
 
 TEST_CASE("dem predict rejects bad inputs with exit code 2", "[cli][dem]") {
@@ -99,6 +100,7 @@ TEST_CASE("dem predict --full-size: 150 mm by extrapolation with the full-size c
                           "--threads", "1", "--shape", "sphere", "--format", "json"}));
   CHECK(j["diagnostics"]["diameter_mm"].get<double>() == 150.0);
   CHECK(j["diagnostics"]["fam_scale"].get<double>() == Approx(3.758e6));
+  CHECK(j["diagnostics"]["stiffness_reduction"].get<double>() == 100.0);  // the numerics of its calibration
   CHECK(j["diagnostics"]["friction"].get<double>() == Approx(0.3111));
   CHECK(j["curve"][0]["moulds"].size() == 2);
   // an option given explicitly wins over the full-size setting

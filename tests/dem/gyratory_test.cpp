@@ -32,6 +32,10 @@ GyratorySettings small(int gyrations) {
   s.gyrations = gyrations;
   s.shape = Shape::sphere;
   s.threads = 1;
+  // the numerics and FAM parameters these checks were set up with (E/100, one stiffness)
+  s.stiffness_reduction = 100;
+  s.fam_scale = 2e6;
+  s.material.friction = 0.165;
   return s;
 }
 }  // namespace

@@ -35,6 +35,7 @@ GyratorySettings chapter3_settings(double diameter_mm, double friction) {
   s.lubrication = LubricationModel::newtonian;
   s.material.friction = friction;
   s.threads = 1;  // one thread: reproducible on any machine, and no spinning on a busy one
+  s.stiffness_reduction = 100;  // the Section 3.2 trial numerics these checks were set up with
   return s;
 }
 }  // namespace

@@ -427,6 +427,7 @@ GyratorySettings full_size_settings(GyratorySettings base) {
   // --friction 0.25 --max-evaluations 10` on Cat 3 N50: RMSE 0.58 %Gmm (README)
   base.fam_scale = 3.758e6;
   base.material.friction = 0.3111;
+  base.stiffness_reduction = 100;  // the numerics that calibration was made with
   return base;
 }
 

@@ -144,11 +144,13 @@ void dem_section(SectionWriter& w) {
       "compaction curve of each dataset gradation that has a measured curve. The FAM conserves its volume: the "
       "air voids are taken to be in the FAM and dilate it (x_air = V_air/V_FAM in Eqs 3.12-3.14), so the FAM "
       "jams and the curve flattens as the air voids close. The parameters are the defaults, which are the "
-      "calibration on Indiana Cat 3 N50 only (FAM scale {:.3g}, mu = {:.3g}; e = 0.2, 250 cP), as the report "
+      "calibration on Indiana Cat 3 N50 only (FAM scale {:.3g}, mu = {:.3g}, R2/R1 = {:.3g}; e = 0.2, 250 cP; "
+      "Young's modulus divided by {:g} during compaction, within about 0.3 %Gmm of the full modulus), as the report "
       "calibrates on its Indiana mixes; Rep. SP5 is then a prediction, not a fit. Each curve is the mean of {} "
       "specimens of {} coarse particles over {} gyrations. The measured Table 5.10 %Gmm are the printed, "
       "uncorrected values (see the compaction section), which lie 1-2.5 %Gmm below the corrected densities.",
-      defaults.fam_scale, defaults.material.friction, kReplicates, kParticles, kGyrations));
+      defaults.fam_scale, defaults.material.friction, defaults.shape_ratio, defaults.stiffness_reduction, kReplicates,
+      kParticles, kGyrations));
   io::TextTable summary;
   summary.title = "DEM predictions against the measured curves";
   summary.header = {"Mixture", "Inputs", "Particles", "Mould D, mm", "Initial %Gmm (N = 0)", "Predicted %Gmm at the last gyration",

@@ -49,21 +49,21 @@ struct GyratorySettings {
   double shape_ratio = 0.5;       // R2/R1, S = 0.117 (Eq 4.1)
   double viscosity_cP = 250;      // binder at compaction temperature (Section 4.6.1)
   LubricationModel lubrication = LubricationModel::fam;
-  double fam_scale = 2e6;         // calibration multiplier on the FAM stresses (calibrated, see README)
+  double fam_scale = 1.541e6;     // calibration multiplier on the FAM stresses (calibrated at E/5, see README)
   // β of the FAM air dilation x_air = β V_air/V_FAM (volume conservation: the air voids
   // are in the FAM, which jams as they close); 0 = the report's flow-only dilation.
   double air_dilation = 1.0;
   double roughness_fraction = 0.05;  // roughness t as a fraction of the coating thickness
   double time_compression = 400;  // k: a 2 s gyration lasts 2/k s; η_f ÷ k keeps Iv
-  double stiffness_reduction = 100;  // E ÷ this
+  double stiffness_reduction = 5;    // E ÷ this (E/5: within ~0.3 %Gmm of the full modulus; README)
   double dt_fraction = 0.3;       // dt = fraction × Rayleigh time of the smallest particle
   double pressure_kPa = 600;
   double tilt_deg = 1.25;
   double rpm = 30;
   double height_ratio = 0.71;     // voidless specimen height / diameter (4.7 kg in 150 mm)
-  // full-scale properties (E is divided above); μ = 0.165 is the Cat 3 N50 calibration
-  // (README), against the report's 0.1 of Section 4.6.2
-  Material material{2650.0, 29e9, 0.20, 0.2, 0.165, 0.1};
+  // full-scale properties (E is divided above); μ = 0.109 is the Cat 3 N50 calibration at
+  // E/5 (README), against the report's 0.1 of Section 4.6.2
+  Material material{2650.0, 29e9, 0.20, 0.2, 0.109, 0.1};
   std::uint64_t seed = 1;
   int threads = 1;
   MouldExtrapolation extrapolation;  // used by simulate_replicates (and so by calibrate)
