@@ -20,6 +20,8 @@ namespace {
 using mix::io::Cell;
 namespace dem = mix::dem;
 
+const dem::GyratorySettings kDefaults{};  // the library's calibrated defaults, shown by --help
+
 struct DemOptions {
   InputOptions in;
   OutputOptions out;
@@ -33,8 +35,10 @@ struct DemOptions {
   double viscosity_cp = 250;
   std::string lubrication = "fam";
   double air_dilation = 1.0;
-  double fam_scale = 1.541e6, friction = 0.109, wall_friction = 0.1, restitution = 0.2;  // Cat 3 N50 at E/5
-  double time_compression = 400, stiffness_reduction = 5, dt_fraction = 0.3;
+  double fam_scale = kDefaults.fam_scale, friction = kDefaults.material.friction;
+  double wall_friction = kDefaults.material.wall_friction, restitution = kDefaults.material.restitution;
+  double time_compression = kDefaults.time_compression, stiffness_reduction = kDefaults.stiffness_reduction;
+  double dt_fraction = kDefaults.dt_fraction;
   std::uint64_t seed = 1;
   int replicates = 3;
   int threads = 2;
