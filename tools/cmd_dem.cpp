@@ -49,6 +49,7 @@ struct DemOptions {
   // calibrate
   std::string fit = "fam_scale,friction";
   int max_evaluations = 12;
+  double initial_step = 0.5;
 };
 
 dem::Gradation load_gradation(const DemOptions& o) {
@@ -399,6 +400,7 @@ void run_calibrate(const DemOptions& o) {
     else throw mix::InputError(fmt::format("--fit '{}': choose among fam_scale, friction, shape_ratio", p));
   }
   cs.max_evaluations = o.max_evaluations;
+  cs.initial_step = o.initial_step;
   cs.replicates = o.replicates;
   cs.on_evaluation = [](int k, double rmse, const std::vector<double>& row) {
     std::cerr << fmt::format("mixtool dem calibrate: evaluation {}: fam_scale {:.4g}, friction {:.4g}, shape ratio {:.3g} -> RMSE {:.3f} %Gmm\n",
@@ -530,6 +532,9 @@ void register_dem(CLI::App& app) {
   add_common(cal, *co);
   cal->add_option("--fit", co->fit, "Parameters to fit: fam_scale, friction, shape_ratio (comma list)")->capture_default_str();
   cal->add_option("--max-evaluations", co->max_evaluations, "Budget of DEM evaluations (each = replicates specimens)")
+      ->capture_default_str();
+  cal->add_option("--initial-step", co->initial_step,
+                  "Starting simplex step in log(fam_scale), log(friction), logit(shape ratio); ~0.2 refines a known point")
       ->capture_default_str();
   cal->callback([co, cal] {
     apply_full_size(*co, cal);

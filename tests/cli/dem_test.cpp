@@ -1,5 +1,6 @@
 // mixtool dem end to end: a tiny prediction on the shipped datasets, and bad inputs.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_run.hpp"
@@ -112,4 +113,52 @@ TEST_CASE("dem predict --full-size: 150 mm by extrapolation with the full-size c
   CHECK(j["diagnostics"]["fam_scale"].get<double>() == Approx(3.758e6));
   // one mould of a given size is not the full-size route
   CHECK(run_mixtool(base({"--full-size", "--particles", "100"})).code != 0);
+}
+
+TEST_CASE("dem calibrate fits the FAM scale to a measured curve end to end", "[cli][dem]") {
+  // Cat 3 N50 inputs (Table 5.3 gradation, Table 4.1 volumetrics) against Eq 4.4 (Table 4.2);
+  // tiny sphere specimens and three evaluations keep this fast
+  std::vector<std::string> a{"dem", "calibrate", "--gradation", "datasets/indiana_sp5_mix_design.csv", "--pb", "6.0",
+                             "--gsb", "2.692", "--gb", "1.03", "--gmm", "2.537", "--measured-model",
+                             "datasets/compaction_model_params.csv", "--curve", "Cat3:N50", "--gyrations", "2",
+                             "--particles", "60", "--shape", "sphere", "--replicates", "1", "--threads", "1",
+                             "--stiffness-reduction", "100", "--fit", "fam_scale", "--fam-scale", "1e6",
+                             "--initial-step", "0.3", "--max-evaluations", "3"};
+  auto args = a;
+  args.push_back("--format");
+  args.push_back("json");
+  const auto j = run_json(args);
+  CHECK(j["evaluations"] == 3);
+  const auto& h = j["history"];
+  REQUIRE(h.size() == 3);
+  CHECK(h[0]["fam_scale"].get<double>() == Approx(1e6).epsilon(1e-12));
+  CHECK(h[1]["fam_scale"].get<double>() == Approx(1e6 * std::exp(0.3)).epsilon(1e-12));  // --initial-step
+  double best = 1e300, best_fam = 0;
+  for (const auto& e : h) {
+    CHECK(e["friction"].get<double>() == Approx(0.109));  // not fitted: the default
+    if (e["rmse_percent_gmm"].get<double>() < best) {
+      best = e["rmse_percent_gmm"];
+      best_fam = e["fam_scale"];
+    }
+  }
+  CHECK(j["rmse_percent_gmm"].get<double>() == best);
+  CHECK(j["fam_scale"].get<double>() == best_fam);
+  CHECK(j["measured"].get<std::string>().find("Cat3:N50") != std::string::npos);
+
+  // bad inputs: a parameter it cannot fit, a bad step, no measured curve
+  args = a;
+  args[args.size() - 7] = "fam_scale,viscosity";  // --fit
+  auto r = run_mixtool(args);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--fit 'viscosity'") != std::string::npos);
+  args = a;
+  args[args.size() - 3] = "-0.3";  // --initial-step
+  r = run_mixtool(args);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--initial-step") != std::string::npos);
+  args = a;
+  args.erase(args.begin() + 12, args.begin() + 16);  // --measured-model FILE --curve NAME
+  r = run_mixtool(args);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("needs a measured curve") != std::string::npos);
 }

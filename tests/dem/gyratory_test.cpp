@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <algorithm>
 #include <array>
 #include <random>
 #include <vector>
@@ -168,6 +169,53 @@ TEST_CASE("bad inputs are rejected with a message", "[dem][gyratory]") {
   CHECK_THROWS_WITH(simulate_gyratory(mix, s), Catch::Contains("particles"));
   mix.pb_pct = 30;
   CHECK_THROWS_WITH(simulate_gyratory(mix, small(1)), Catch::Contains("--pb"));
+}
+
+TEST_CASE("calibrate recovers the FAM scale of a simulated curve (twin experiment)", "[dem][gyratory]") {
+  // the "measured" curve is a simulation at FAM scale 2e6; the search starts a factor e (2.7×)
+  // away and must come back near 2e6, with a far smaller RMSE than at its start
+  const auto mix = indiana_n50();
+  auto truth = small(3);
+  const auto target = simulate_replicates(mix, truth, 1);
+  auto start = truth;
+  start.fam_scale = truth.fam_scale * std::exp(1.0);
+  CalibrationSettings cs;
+  cs.fit_friction = false;
+  cs.replicates = 1;
+  cs.max_evaluations = 8;
+  cs.initial_step = 0.5;
+  int calls = 0;
+  cs.on_evaluation = [&](int k, double, const std::vector<double>&) { CHECK(k == ++calls); };
+  const auto res = calibrate(mix, start, target.gyration, target.mean, cs);
+  REQUIRE(res.history.size() == 8);
+  CHECK(calls == 8);
+  CHECK(res.evaluations == 8);
+  const double start_rmse = res.history[0][3];
+  INFO("start RMSE " << start_rmse << ", best " << res.rmse << " at fam_scale " << res.fam_scale);
+  CHECK(res.history[0][0] == Approx(start.fam_scale).epsilon(1e-12));
+  CHECK(res.history[1][0] == Approx(start.fam_scale * std::exp(0.5)).epsilon(1e-12));  // the initial step
+  CHECK(start_rmse > 0.3);
+  CHECK(res.rmse < 0.25 * start_rmse);
+  CHECK(std::fabs(std::log(res.fam_scale / truth.fam_scale)) < 0.3);
+  CHECK(res.friction == truth.material.friction);  // not fitted
+  double best = 1e300;
+  for (const auto& h : res.history) best = std::min(best, h[3]);
+  CHECK(res.rmse == best);
+  REQUIRE(res.best.mean.size() == 3);
+  CHECK(curve_rmse(res.best.gyration, res.best.mean, target.gyration, target.mean) == Approx(res.rmse));
+}
+
+TEST_CASE("calibrate rejects an empty fit and a bad initial step", "[dem][gyratory]") {
+  const auto mix = indiana_n50();
+  const auto s = small(1);
+  CalibrationSettings cs;
+  cs.fit_fam_scale = cs.fit_friction = false;
+  CHECK_THROWS_WITH(calibrate(mix, s, {1}, {80.0}, cs), Catch::Contains("at least one parameter"));
+  cs.fit_fam_scale = true;
+  for (double step : {0.0, -0.2, 5.0, std::nan("")}) {
+    cs.initial_step = step;
+    CHECK_THROWS_WITH(calibrate(mix, s, {1}, {80.0}, cs), Catch::Contains("--initial-step"));
+  }
 }
 
 TEST_CASE("curve RMSE over common gyrations", "[dem][gyratory]") {

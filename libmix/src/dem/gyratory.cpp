@@ -558,6 +558,8 @@ CalibrationResult calibrate(const MixDesign& mix, const GyratorySettings& start,
   if (cs.fit_friction) which.push_back(1);
   if (cs.fit_shape_ratio) which.push_back(2);
   if (which.empty()) throw InputError("calibrate: choose at least one parameter to fit");
+  if (!(cs.initial_step > 0.0 && cs.initial_step <= 3.0))
+    throw InputError(fmt::format("--initial-step {}: the starting simplex step must be in (0, 3] (log/logit units)", cs.initial_step));
   auto to_settings = [&](const std::vector<double>& x) {
     GyratorySettings s = start;
     for (std::size_t i = 0; i < which.size(); ++i) {
@@ -604,7 +606,7 @@ CalibrationResult calibrate(const MixDesign& mix, const GyratorySettings& start,
   std::vector<std::vector<double>> simplex{x0};
   for (std::size_t i = 0; i < d; ++i) {
     auto x = x0;
-    x[i] += 0.5;
+    x[i] += cs.initial_step;
     simplex.push_back(x);
   }
   std::vector<double> f;

@@ -132,6 +132,9 @@ struct CalibrationSettings {
   bool fit_fam_scale = true, fit_friction = true, fit_shape_ratio = false;
   int max_evaluations = 20;
   int replicates = 2;
+  // Nelder–Mead starting simplex: step in log(fam_scale), log(μ), logit(R2/R1); 0.5 is a factor
+  // 1.65 (a search from a guess), ~0.2 refines around a known point.
+  double initial_step = 0.5;
   std::function<void(int, double, const std::vector<double>&)> on_evaluation;
 };
 struct CalibrationResult {
