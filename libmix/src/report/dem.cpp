@@ -23,7 +23,7 @@ using io::Cell;
 // predict` runs larger ones (up to the full 150 mm mould).
 constexpr std::size_t kParticles = 300;
 constexpr int kGyrations = 50;
-constexpr int kReplicates = 2;
+constexpr int kReplicates = 3;  // seeds 1-3, as `mixtool dem predict` by default
 
 dem::Gradation dem_gradation(const gradation::Gradation& g) {
   dem::Gradation d;
@@ -148,7 +148,9 @@ void dem_section(SectionWriter& w) {
       "Young's modulus divided by {:g} during compaction, within about 0.3 %Gmm of the full modulus), as the report "
       "calibrates on its Indiana mixes; Rep. SP5 is then a prediction, not a fit. Each curve is the mean of {} "
       "specimens of {} coarse particles over {} gyrations. The measured Table 5.10 %Gmm are the printed, "
-      "uncorrected values (see the compaction section), which lie 1-2.5 %Gmm below the corrected densities.",
+      "uncorrected values (see the compaction section), which lie 1-2.5 %Gmm below the corrected densities. The "
+      "calibration target is on the corrected basis: Eq 4.4 for Cat 3 N50 gives 94.7 %Gmm at N = 50, where Table 4.1 "
+      "designs Va = 4.9 % (95.1 %Gmm), so the like-for-like comparison for Rep. SP5 is the corrected curve.",
       defaults.fam_scale, defaults.material.friction, defaults.shape_ratio, defaults.stiffness_reduction, kReplicates,
       kParticles, kGyrations));
   io::TextTable summary;
