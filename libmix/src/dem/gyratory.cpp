@@ -334,9 +334,13 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   const double c_scale = std::min(1.0, (0.060 / dmould) * (0.060 / dmould));
   const double c_plate = 4.0 * plate_mass / t_gyr * c_scale;
   double v_plate = 0;
+  // Pressure ramped and held without tilt; the precession then starts and is counted from
+  // its first revolution, the tilt reaching 1.25° within the first half of gyration 1 — a
+  // compactor's counter counts the revolutions of its gyration mechanism, and the report's
+  // DEM gyrates from t = 0 (Section 4.6.2). N = 0 is the specimen under load before that.
   const double t_ramp = 0.25 * t_gyr, t_hold = 0.25 * t_gyr, t_tilt = 0.5 * t_gyr;
   const double t0 = eng.time();
-  const std::size_t steps_pre = std::size_t((t_ramp + t_hold + t_tilt) / dt);
+  const std::size_t steps_pre = std::size_t((t_ramp + t_hold) / dt);
   const std::size_t steps_gyr = std::size_t(std::ceil(t_gyr / dt));
   double psi = 0;
   std::size_t done = 0;

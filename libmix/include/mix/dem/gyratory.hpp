@@ -49,7 +49,7 @@ struct GyratorySettings {
   double shape_ratio = 0.5;       // R2/R1, S = 0.117 (Eq 4.1)
   double viscosity_cP = 250;      // binder at compaction temperature (Section 4.6.1)
   LubricationModel lubrication = LubricationModel::fam;
-  double fam_scale = 1.541e6;     // calibration multiplier on the FAM stresses (calibrated at E/5, see README)
+  double fam_scale = 1.394e6;     // calibration multiplier on the FAM stresses (Cat 3 N50 at E/5, see README)
   // β of the FAM air dilation x_air = β V_air/V_FAM (volume conservation: the air voids
   // are in the FAM, which jams as they close); 0 = the report's flow-only dilation.
   double air_dilation = 1.0;
