@@ -139,6 +139,11 @@ TEST_CASE("servo holds 600 kPa within 2 % over a gyration", "[dem][gyratory]") {
   CHECK(r.loose_percent_gmm < r.initial_percent_gmm);
   CHECK(r.initial_percent_gmm < r.percent_gmm[0]);
   CHECK(r.percent_gmm[0] <= r.percent_gmm[1] + 0.05);
+  // Gyration count: only the ½-gyration pressure ramp and hold precede gyration 1, which
+  // starts with the precession and contains the tilt ramp (a compactor's count; the old
+  // count left the tilt ramp's half revolution out, one whole gyration before N = 1).
+  CHECK(r.steps - r.settle_steps ==
+        std::size_t(0.5 * r.gyration_time_s / r.dt_s) + 2 * std::size_t(std::ceil(r.gyration_time_s / r.dt_s)));
   // Eq 4.6 from the reported height: (V_ca + V_FAM) / (A0 h) with the mould diameter
   CHECK(r.particles == 80);
   CHECK(r.inertial_number < 1e-2);
