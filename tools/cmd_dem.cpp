@@ -480,10 +480,12 @@ void add_common(CLI::App* cmd, DemOptions& o) {
                   "are extrapolated in 1/D to --diameter-mm (default 150); none = simulate that mould itself")
       ->capture_default_str()
       ->excludes(np);
+  const auto fs = dem::full_size_settings();
   cmd->add_flag("--full-size", o.full_size,
-                "Predict the 150 mm specimen: --extrapolate-from 300,2000 --diameter-mm 150 with the full-size "
-                "calibration (--fam-scale 3.758e6 --friction 0.3111, made at --stiffness-reduction 100); options given "
-                "explicitly win")
+                fmt::format("Predict the 150 mm specimen: --extrapolate-from 300,2000 --diameter-mm 150 with the "
+                            "full-size calibration (--fam-scale {:g} --friction {:g}, made at --stiffness-reduction "
+                            "{:g}); options given explicitly win",
+                            fs.fam_scale, fs.material.friction, fs.stiffness_reduction))
       ->excludes(np);
   cmd->add_option("--shape", o.shape, "Particle shape: composite (Section 4.3.1) or sphere")->capture_default_str();
   cmd->add_option("--shape-ratio", o.shape_ratio, "Composite R2/R1 (0.5 gives S = 0.117, Eq 4.1)")->capture_default_str();

@@ -100,9 +100,9 @@ TEST_CASE("dem predict --full-size: 150 mm by extrapolation with the full-size c
   auto j = run_json(base({"--gyrations", "1", "--full-size", "--extrapolate-from", "40,80", "--replicates", "1",
                           "--threads", "1", "--shape", "sphere", "--format", "json"}));
   CHECK(j["diagnostics"]["diameter_mm"].get<double>() == 150.0);
-  CHECK(j["diagnostics"]["fam_scale"].get<double>() == Approx(3.758e6));
+  CHECK(j["diagnostics"]["fam_scale"].get<double>() == Approx(3.422e6));
   CHECK(j["diagnostics"]["stiffness_reduction"].get<double>() == 100.0);  // the numerics of its calibration
-  CHECK(j["diagnostics"]["friction"].get<double>() == Approx(0.3111));
+  CHECK(j["diagnostics"]["friction"].get<double>() == Approx(0.4569));
   CHECK(j["curve"][0]["moulds"].size() == 2);
   // an option given explicitly wins over the full-size setting
   j = run_json(base({"--gyrations", "1", "--full-size", "--extrapolate-from", "40,80", "--friction", "0.2",
@@ -110,7 +110,7 @@ TEST_CASE("dem predict --full-size: 150 mm by extrapolation with the full-size c
                      "json"}));
   CHECK(j["diagnostics"]["friction"].get<double>() == Approx(0.2));
   CHECK(j["diagnostics"]["diameter_mm"].get<double>() == 100.0);
-  CHECK(j["diagnostics"]["fam_scale"].get<double>() == Approx(3.758e6));
+  CHECK(j["diagnostics"]["fam_scale"].get<double>() == Approx(3.422e6));
   // one mould of a given size is not the full-size route
   CHECK(run_mixtool(base({"--full-size", "--particles", "100"})).code != 0);
 }

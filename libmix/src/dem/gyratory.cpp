@@ -427,10 +427,11 @@ GyratorySettings full_size_settings(GyratorySettings base) {
   base.extrapolation.particles = {300, 2000};
   base.extrapolation.target_diameter_mm = 150;
   base.diameter_mm = 0;
-  // `mixtool dem calibrate … --extrapolate-from 300,2000 --replicates 2 --fam-scale 4e6
-  // --friction 0.25 --max-evaluations 10` on Cat 3 N50: RMSE 0.58 %Gmm (README)
-  base.fam_scale = 3.758e6;
-  base.material.friction = 0.3111;
+  // `mixtool dem calibrate … --full-size --replicates 2 --initial-step 0.3
+  // --max-evaluations 10` on Cat 3 N50 (from the first calibration, 3.758e6 and 0.3111):
+  // RMSE 0.35 %Gmm, 0.71 on a repeat — two seeds of an extrapolated curve (README)
+  base.fam_scale = 3.422e6;
+  base.material.friction = 0.4569;
   base.stiffness_reduction = 100;  // the numerics that calibration was made with
   return base;
 }

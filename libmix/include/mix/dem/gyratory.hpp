@@ -73,7 +73,7 @@ struct GyratorySettings {
 };
 
 // The full-size (150 mm) route: the 1/D extrapolation from 300- and 2000-particle moulds
-// with its own Cat 3 N50 calibration (FAM scale 3.758e6, μ = 0.3111; README), since a
+// with its own Cat 3 N50 calibration (FAM scale 3.422e6, μ = 0.4569; README), since a
 // calibration holds only for the mould it was made in. Other settings as `base`.
 GyratorySettings full_size_settings(GyratorySettings base = {});
 
