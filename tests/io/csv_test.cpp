@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "mix/error.hpp"
 #include "mix/io/csv.hpp"
@@ -260,4 +261,74 @@ TEST_CASE("a quote anywhere keeps the one-pass parse (quoted fields may span lin
   CHECK(t.parse_chunks == 1);
   CHECK(t.columns[0].text(t.rows() - 1) == "M\n1");
   require_same(read_csv(text, "big.csv", with_threads(1)), t);
+}
+
+TEST_CASE("values of very different magnitude in one column are read exactly in any order", "[csv]") {
+  // Centring on a first value of 1e18 used to cancel 10.5 to 0 (offset + deviation);
+  // such a column is now read uncentred, whatever the row order or the parse threads.
+  const std::vector<double> x = {1e18, 10.5, 50.5, 100.5, 190.5, 1e-300, -2.5e300, 0.0};
+  std::string text = "x,y\n";
+  for (std::size_t i = 0; i < x.size(); ++i) text += fmt::format("{},{}\n", x[i], i + 1);
+  for (unsigned threads : {1u, 3u}) {
+    INFO(threads << " threads");
+    const auto t = read_csv(text, "mixed.csv", with_threads(threads, 0));
+    const auto& c = mix::io::numeric_column(t, "x");
+    REQUIRE(t.rows() == x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) CHECK(c.value(i) == x[i]);
+  }
+  // Reversed: the small values first, the huge ones last.
+  std::string reversed = "x\n";
+  for (std::size_t i = x.size(); i-- > 0;) reversed += fmt::format("{}\n", x[i]);
+  const auto r = read_csv(reversed, "reversed.csv");
+  for (std::size_t i = 0; i < x.size(); ++i) CHECK(r.columns[0].value(x.size() - 1 - i) == x[i]);
+  // A subnormal next to ordinary values
+  const auto s = read_csv("x\n1\n1e-310\n3\n", "tiny.csv");
+  CHECK(s.columns[0].value(1) == 1e-310);
+  CHECK(s.columns[0].value(2) == 3.0);
+}
+
+TEST_CASE("numbers outside the range of a double are errors naming the cell", "[csv]") {
+  auto message = [](const std::string& text) {
+    try {
+      (void)read_csv(text, "range.csv");
+    } catch (const mix::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string range = "is outside the range of a double (magnitudes 4.9e-324 to 1.8e308)";
+  CHECK(message("a,b\n1,2\n3,1e999\n") == "range.csv:3:2 (column 'b'): '1e999' " + range);
+  CHECK(message("a,b\n1,-1e999\n") == "range.csv:2:2 (column 'b'): '-1e999' " + range);
+  CHECK(message("a\n1\n1e-400\n") == "range.csv:3:1 (column 'a'): '1e-400' " + range);
+  CHECK(message("a\n1.8e308\n") == "range.csv:2:1 (column 'a'): '1.8e308' " + range);
+  CHECK(message("a\n" + std::string(400, '9') + "\n") ==
+        "range.csv:2:1 (column 'a'): '" + std::string(400, '9') + "' " + range);
+  CHECK(message("a\n1.7976931348623157e308\n4.9e-324\n") == "no error");
+}
+
+TEST_CASE("a text column asked for numbers names its first non-numeric cell", "[csv]") {
+  auto message = [](const std::string& text, const char* column) {
+    try {
+      const auto t = read_csv(text, "text.csv");
+      (void)mix::io::numeric_column(t, column);
+    } catch (const mix::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  // Half the cells are not numbers, so the column is typed as text.
+  CHECK(message("a,b\n,2\n1,2\nabc,3\n", "a") ==
+        "text.csv:4:1 (column 'a'): 'abc' is not a number (non-numeric cells in the column: 1 of 2)");
+  CHECK(message("a,b\nx,2\ny,3\n", "a") == "text.csv:2:1 (column 'a'): column 'a' is text ('x'), not numeric");
+  CHECK(message("a,b\ninf,2\n", "a") ==
+        "text.csv:2:1 (column 'a'): column 'a' is text ('inf'), not numeric");
+  CHECK(message("a,b\n1,2\n2,2\n-Infinity,2\n", "a") ==
+        "text.csv:4:1 (column 'a'): '-Infinity' is not a finite number (infinite values are not accepted)");
+}
+
+TEST_CASE("a directory is not read as a file", "[csv]") {
+  const std::string dir = MIX_SOURCE_DIR "/datasets";
+  CHECK_THROWS_WITH(mix::io::read_csv_file(dir), dir + ": is a directory, not a file");
+  CHECK_THROWS_WITH(mix::io::read_file(dir), dir + ": is a directory, not a file");
+  CHECK_THROWS_AS(mix::io::read_csv_file(dir), mix::IoError);
 }

@@ -125,14 +125,21 @@ bool parse_decimal(std::string_view s, char decimal, Decimal& out, bool& overflo
   return true;
 }
 
+// Correctly rounded parse of a cell parse_decimal accepted; NaN when the value is
+// outside the range of a double (from_chars reports overflow and underflow).
 double to_double(std::string_view s, char decimal) {
   std::string tmp(s);
   if (decimal != '.') std::replace(tmp.begin(), tmp.end(), decimal, '.');
   if (!tmp.empty() && tmp[0] == '+') tmp.erase(0, 1);
   double v = kNaN;
-  std::from_chars(tmp.data(), tmp.data() + tmp.size(), v);
+  const auto r = std::from_chars(tmp.data(), tmp.data() + tmp.size(), v);
+  if (r.ec != std::errc{} || r.ptr != tmp.data() + tmp.size()) return kNaN;
   return v;
 }
+
+// A decimal whose exponent is near a double's limits (|x| > ~1e290 or < ~1e-290) must
+// be checked against them; the mantissa has at most 18 digits.
+bool near_double_limits(const Decimal& d) { return d.mantissa != 0 && (d.exponent > 290 || d.exponent < -290); }
 
 const std::array<double, 23> kPow10 = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                        1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
@@ -356,6 +363,9 @@ bool same_text(const std::string& a, std::string_view b) {
 // columns' dictionaries, and each numeric column's centring reference.
 struct Chunk {
   std::vector<Column> columns;
+  // Per column: a cell could not be stored exactly as a deviation from the reference
+  // (values of very different magnitude); the column is then parsed again uncentred.
+  std::vector<char> lossy;
   std::vector<std::uint32_t> line;
   std::vector<Dict> dict;
   std::vector<std::optional<Decimal>> reference;
@@ -420,6 +430,7 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
   Decimal d;
   bool overflow;
   std::size_t row = 0;
+  out.lossy.resize(ncol, 0);
   auto put_deviation = [&](Column& c, std::size_t ci, double v) {
     if (slots) slots->deviation[ci][slots->base + row] = v;
     else c.deviation.push_back(v);
@@ -460,6 +471,10 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
           put_deviation(c, ci, kNaN);
           continue;
         }
+        if ((overflow || near_double_limits(d)) && std::isnan(to_double(s, decimal)))
+          throw InputError(fmt::format("{}:{}:{} (column '{}'): '{}' is outside the range of a double "
+                                       "(magnitudes 4.9e-324 to 1.8e308)",
+                                       source, line_no, c.index + 1, c.name, s));
         if (overflow) c.decimals = -1;
         else if (c.decimals >= 0 && -d.exponent > c.decimals) c.decimals = -d.exponent;
         auto& ref = out.reference[ci];
@@ -471,7 +486,15 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
         }
         std::optional<double> dev;
         if (!overflow) dev = exact_difference(d, *ref);
-        put_deviation(c, ci, dev ? *dev : to_double(s, decimal) - c.offset);
+        const double v = dev ? *dev : to_double(s, decimal) - c.offset;
+        // A value far smaller than the reference cancels in offset + deviation: check
+        // it against its own correctly rounded parse and, if it is lost, flag the column.
+        const double x = c.offset + v;
+        if (!out.lossy[ci] && (!dev || std::fabs(x) < 0x1p-20 * std::fabs(c.offset))) {
+          const double exact = to_double(s, decimal);
+          if (!(std::fabs(x - exact) <= 0x1p-44 * std::fabs(exact))) out.lossy[ci] = 1;
+        }
+        put_deviation(c, ci, v);
       } else {
         std::uint32_t& cached = cache[ci].code[LevelCache::slot(s)];
         if (cached != missing_code && same_text(c.levels[cached], s)) {
@@ -506,6 +529,7 @@ void merge_stretch(Chunk& into, Chunk& part, std::size_t base) {
     Column& c = into.columns[ci];
     Column& p = part.columns[ci];
     c.missing += p.missing;
+    if (ci < part.lossy.size() && part.lossy[ci]) into.lossy[ci] = 1;
     if (c.is_numeric()) {
       if (!c.bad_row && p.bad_row) {
         c.bad_row = base + *p.bad_row;
@@ -592,6 +616,9 @@ std::string read_file(const std::string& path) {
     std::string s((std::istreambuf_iterator<char>(std::cin)), std::istreambuf_iterator<char>());
     return s;
   }
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    throw IoError(fmt::format("{}: is a directory, not a file", path));
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw IoError(fmt::format("{}: cannot open file", path));
   std::string s;
@@ -621,7 +648,9 @@ Table read_csv_file(const std::string& path, const CsvOptions& options) {
       ~Close() { ::close(fd); }
     } closer{fd};
     struct stat st {};
-    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+    const bool stated = ::fstat(fd, &st) == 0;
+    if (stated && S_ISDIR(st.st_mode)) throw IoError(fmt::format("{}: is a directory, not a file", path));
+    if (stated && S_ISREG(st.st_mode) && st.st_size > 0) {
       const std::size_t size = static_cast<std::size_t>(st.st_size);
       constexpr std::size_t huge = std::size_t(1) << 21;
       const std::size_t capacity = (size + huge - 1) / huge * huge;
@@ -682,6 +711,7 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
     t.columns.push_back(std::move(c));
   }
   const std::size_t ncol = t.columns.size();
+  const Scanner data_start = scan;
 
   // Pass 1: decide each column's kind from the first rows, and take each numeric
   // column's centring reference from its first number (every stretch of a parallel
@@ -852,6 +882,7 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
             dst.missing = src.missing;
           }
           main.dict = std::move(part[0].dict);
+          main.lossy = std::move(part[0].lossy);
         } else {
           merge_stretch(main, part[i], rows);
         }
@@ -875,6 +906,25 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
     scan.set_plain(unquoted);
     parse_records(scan, main, source, options.decimal);
   }
+  if (std::any_of(main.lossy.begin(), main.lossy.end(), [](char l) { return l != 0; })) {
+    // Values of very different magnitude in a column: parse once more with those
+    // columns uncentred (reference 0), where every cell is its own rounded value.
+    Chunk again;
+    again.columns = blank;
+    again.reference = main.reference;
+    for (std::size_t c = 0; c < ncol; ++c) {
+      if (!main.lossy[c]) continue;
+      again.reference[c] = Decimal{};
+      again.columns[c].offset = 0.0;
+    }
+    again.dict.resize(ncol);
+    reserve_rows(again, estimate);
+    Scanner rescan = data_start;
+    rescan.set_plain(unquoted);
+    parse_records(rescan, again, source, options.decimal);
+    main = std::move(again);
+    nchunk = 1;
+  }
   t.columns = std::move(main.columns);
   t.line = std::move(main.line);
   t.parse_chunks = nchunk;
@@ -889,14 +939,40 @@ bool iequals(std::string_view a, std::string_view b) {
   return true;
 }
 
+namespace {
+std::string not_a_number(std::string_view cell) {
+  std::string_view v = cell;
+  if (!v.empty() && (v.front() == '+' || v.front() == '-')) v.remove_prefix(1);
+  if (iequals(v, "inf") || iequals(v, "infinity"))
+    return fmt::format("'{}' is not a finite number (infinite values are not accepted)", cell);
+  return fmt::format("'{}' is not a number", cell);
+}
+}  // namespace
+
 const Column& numeric_column(const Table& t, std::string_view name) {
   const std::size_t ci = t.column_index(name);
   const Column& c = t.columns[ci];
-  if (!c.is_numeric())
-    throw InputError(fmt::format("{}: column '{}' is text (first value '{}' at line {}), not numeric",
-                                 t.source, name, c.levels.empty() ? "" : c.levels[0], t.line[0]));
-  if (c.bad_row)
-    throw InputError(fmt::format("{}: '{}' is not a number", t.where(*c.bad_row, ci), c.bad_text));
+  if (!c.is_numeric()) {
+    // The column was typed as text because most of its first cells are not numbers:
+    // name the first such cell, and say how many there are when some cells are numbers.
+    std::size_t present = 0, text_cells = 0, first = 0;
+    Decimal d;
+    bool overflow;
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      if (c.code[r] == missing_code) continue;
+      ++present;
+      const std::string& cell = c.levels[c.code[r]];
+      if (parse_decimal(cell, '.', d, overflow) || parse_decimal(cell, ',', d, overflow)) continue;
+      if (text_cells++ == 0) first = r;
+    }
+    if (present == 0) throw InputError(fmt::format("{}: column '{}' has no values", t.source, name));
+    const std::string& cell = c.levels[c.code[first]];
+    if (text_cells == present)
+      throw InputError(fmt::format("{}: column '{}' is text ('{}'), not numeric", t.where(first, ci), name, cell));
+    throw InputError(fmt::format("{}: {} (non-numeric cells in the column: {} of {})", t.where(first, ci),
+                                 not_a_number(cell), text_cells, present));
+  }
+  if (c.bad_row) throw InputError(fmt::format("{}: {}", t.where(*c.bad_row, ci), not_a_number(c.bad_text)));
   return c;
 }
 
