@@ -152,8 +152,6 @@ dem::GyratorySettings settings_from(const DemOptions& o) {
   s.viscosity_cP = o.viscosity_cp;
   s.fam_scale = o.fam_scale;
   s.air_dilation = o.air_dilation;
-  if (!(o.fam_scale > 0)) throw mix::InputError("--fam-scale must be positive");
-  if (!(o.friction >= 0 && o.friction <= 2)) throw mix::InputError("--friction must be in [0, 2]");
   s.material.friction = o.friction;
   s.material.wall_friction = o.wall_friction;
   s.material.restitution = o.restitution;
@@ -181,7 +179,7 @@ dem::GyratorySettings settings_from(const DemOptions& o) {
     std::sort(ps.begin(), ps.end());
     if (ps.size() < 2 || std::adjacent_find(ps.begin(), ps.end()) != ps.end())
       throw mix::InputError("--extrapolate-from: give two or more different particle counts, e.g. 300,1000");
-    s.extrapolation.target_diameter_mm = o.diameter_mm > 0 ? o.diameter_mm : 150.0;
+    s.extrapolation.target_diameter_mm = o.diameter_mm != 0 ? o.diameter_mm : 150.0;  // NaN and negatives are validated
     s.diameter_mm = 0;
   }
   return s;
@@ -258,6 +256,7 @@ void add_diagnostics(mix::io::Document& doc, const dem::GyratoryResult& r, const
 void run_predict(const DemOptions& o) {
   const auto mix = mix_from(o);
   auto s = settings_from(o);
+  dem::validate_settings(mix, s);
   const Measured meas = load_measured(o, o.gyrations);
   s.progress = progress_printer();
   int rep_index = 0;  // counts specimens (each mould of an extrapolation is one)
@@ -389,6 +388,7 @@ void run_predict(const DemOptions& o) {
 void run_calibrate(const DemOptions& o) {
   const auto mix = mix_from(o);
   auto s = settings_from(o);
+  dem::validate_settings(mix, s);
   const Measured meas = load_measured(o, o.gyrations);
   if (meas.n.empty()) throw mix::InputError("dem calibrate needs a measured curve: --measured FILE or --measured-model FILE --curve NAME");
   dem::CalibrationSettings cs;

@@ -1,6 +1,7 @@
 // mixtool dem end to end: a tiny prediction on the shipped datasets, and bad inputs.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_run.hpp"
@@ -63,6 +64,24 @@ TEST_CASE("dem predict rejects bad inputs with exit code 2", "[cli][dem]") {
   r = run_mixtool(d);
   CHECK(r.code == 2);
   CHECK(r.err.find("Cat3:N50") != std::string::npos);
+
+  // Non-finite or out-of-range numerics stop before any simulation (--cut-mm 0 used to
+  // run forever; --time-compression inf printed an empty curve with exit 0).
+  for (auto [option, value] : {std::pair{"--time-compression", "inf"}, {"--cut-mm", "0"}, {"--wall-friction", "nan"},
+                               {"--fam-scale", "1e308"}, {"--stiffness-reduction", "inf"}}) {
+    auto e = base({"--particles", "20", "--gyrations", "1", "--replicates", "1"});
+    e.push_back(option);
+    e.push_back(value);
+    r = run_mixtool(e);
+    INFO(option << " " << value << ": " << r.err);
+    CHECK(r.code == 2);
+    CHECK(r.err.rfind(std::string("mixtool: error: ") + option, 0) == 0);
+    CHECK(r.out.empty());
+  }
+  auto f = base({"--extrapolate-from", "300,1000", "--diameter-mm", "nan"});
+  r = run_mixtool(f);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--diameter-mm nan") != std::string::npos);
 }
 
 TEST_CASE("dem predict --extrapolate-from: the 1/D law from two moulds to --diameter-mm", "[cli][dem]") {

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -174,6 +175,43 @@ TEST_CASE("bad inputs are rejected with a message", "[dem][gyratory]") {
   CHECK_THROWS_WITH(simulate_gyratory(mix, s), Catch::Contains("particles"));
   mix.pb_pct = 30;
   CHECK_THROWS_WITH(simulate_gyratory(mix, small(1)), Catch::Contains("--pb"));
+}
+
+TEST_CASE("non-finite and out-of-range settings are rejected naming the option", "[dem][gyratory]") {
+  // Each of these used to run (k = inf gave an empty curve with exit 0, --cut-mm 0 never
+  // finished, --wall-friction 1e308 ended as 'escaped the mould').
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  const auto mix = indiana_n50();
+  REQUIRE_NOTHROW(validate_settings(mix, GyratorySettings{}));
+  REQUIRE_NOTHROW(validate_settings(mix, full_size_settings()));
+  struct Case {
+    const char* option;
+    void (*set)(MixDesign&, GyratorySettings&, double);
+    std::vector<double> bad;
+  };
+  const std::vector<Case> cases = {
+      {"--time-compression", [](MixDesign&, GyratorySettings& s, double v) { s.time_compression = v; }, {inf, nan, 0.5, 1e6}},
+      {"--stiffness-reduction", [](MixDesign&, GyratorySettings& s, double v) { s.stiffness_reduction = v; }, {inf, nan, 0, 1e6}},
+      {"--viscosity-cP", [](MixDesign&, GyratorySettings& s, double v) { s.viscosity_cP = v; }, {inf, nan, 0, -1}},
+      {"--fam-scale", [](MixDesign&, GyratorySettings& s, double v) { s.fam_scale = v; }, {inf, nan, 0, -1, 1e308}},
+      {"--air-dilation", [](MixDesign&, GyratorySettings& s, double v) { s.air_dilation = v; }, {inf, nan, -1}},
+      {"--friction", [](MixDesign&, GyratorySettings& s, double v) { s.material.friction = v; }, {inf, nan, -0.1, 3}},
+      {"--wall-friction", [](MixDesign&, GyratorySettings& s, double v) { s.material.wall_friction = v; }, {1e308, nan, -0.1}},
+      {"--diameter-mm", [](MixDesign&, GyratorySettings& s, double v) { s.diameter_mm = v; }, {1e9, nan, -5, inf}},
+      {"--cut-mm", [](MixDesign& m, GyratorySettings&, double v) { m.coarse_cut_mm = v; }, {0, 0.01, nan, inf}},
+  };
+  for (const auto& c : cases)
+    for (double v : c.bad) {
+      auto m = mix;
+      GyratorySettings s;
+      c.set(m, s, v);
+      INFO(c.option << " " << v);
+      CHECK_THROWS_WITH(validate_settings(m, s), Catch::StartsWith(c.option));
+    }
+  auto s = GyratorySettings{};
+  s.extrapolation.particles = {300, 1000};
+  s.extrapolation.target_diameter_mm = nan;
+  CHECK_THROWS_WITH(validate_settings(mix, s), Catch::Contains("target diameter"));
 }
 
 TEST_CASE("calibrate recovers the FAM scale of a simulated curve (twin experiment)", "[dem][gyratory]") {

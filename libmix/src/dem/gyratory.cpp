@@ -158,15 +158,42 @@ double curve_rmse(const std::vector<int>& n_pred, const std::vector<double>& pre
   return std::sqrt(s / double(k));
 }
 
-GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& st) {
-  const auto t_start = std::chrono::steady_clock::now();
+void validate_settings(const MixDesign& mix, const GyratorySettings& st) {
+  // Every bound is also a finiteness check (NaN fails each comparison).
+  auto in = [](double v, double lo, double hi) { return v >= lo && v <= hi; };
   if (st.gyrations < 1 || st.gyrations > 1000) throw InputError(fmt::format("--gyrations {}: need 1..1000", st.gyrations));
-  if (!(st.time_compression >= 1)) throw InputError("time compression factor must be >= 1");
-  if (!(st.stiffness_reduction >= 1)) throw InputError("stiffness reduction must be >= 1");
-  if (!(st.viscosity_cP > 0)) throw InputError("--viscosity-cP must be positive");
-  if (!(st.air_dilation >= 0)) throw InputError("--air-dilation must be >= 0");
+  if (!in(st.time_compression, 1, 1e5))
+    throw InputError(fmt::format("--time-compression {}: the factor k must be in [1, 1e5] (I grows like k)", st.time_compression));
+  if (!in(st.stiffness_reduction, 1, 1000))
+    throw InputError(fmt::format("--stiffness-reduction {}: must be in [1, 1000] (E/100 already overlaps 2 % of d)",
+                                 st.stiffness_reduction));
+  if (!(st.viscosity_cP > 0 && st.viscosity_cP <= 1e9))
+    throw InputError(fmt::format("--viscosity-cP {}: must be in (0, 1e9] cP", st.viscosity_cP));
+  if (!(st.fam_scale > 0 && st.fam_scale <= 1e12))
+    throw InputError(fmt::format("--fam-scale {}: must be in (0, 1e12]", st.fam_scale));
+  if (!in(st.air_dilation, 0, 100)) throw InputError(fmt::format("--air-dilation {}: must be in [0, 100]", st.air_dilation));
   if (!(st.shape_ratio > 0 && st.shape_ratio <= 1)) throw InputError("shape ratio R2/R1 must be in (0, 1]");
   if (!(st.dt_fraction > 0 && st.dt_fraction <= 0.3)) throw InputError("time step fraction of t_R must be in (0, 0.3]");
+  if (!in(st.material.friction, 0, 2)) throw InputError(fmt::format("--friction {}: must be in [0, 2]", st.material.friction));
+  if (!in(st.material.wall_friction, 0, 2))
+    throw InputError(fmt::format("--wall-friction {}: must be in [0, 2]", st.material.wall_friction));
+  if (!in(st.diameter_mm, 0, 500))
+    throw InputError(fmt::format("--diameter-mm {}: a mould diameter must be in (0, 500] mm (0 = from the particle count)",
+                                 st.diameter_mm));
+  if (!st.extrapolation.particles.empty() && !(st.extrapolation.target_diameter_mm > 0 && st.extrapolation.target_diameter_mm <= 500))
+    throw InputError(fmt::format("--diameter-mm {}: the extrapolation's target diameter must be in (0, 500] mm",
+                                 st.extrapolation.target_diameter_mm));
+  // Finer explicit particles are the mineral filler of the FAM, and the time step
+  // shrinks with the smallest radius (t_R ∝ R).
+  if (!in(mix.coarse_cut_mm, 0.075, 100))
+    throw InputError(fmt::format("--cut-mm {}: the cut sieve must be in [0.075, 100] mm", mix.coarse_cut_mm));
+  if (!in(st.pressure_kPa, 1, 10000) || !in(st.tilt_deg, 0.1, 10) || !in(st.rpm, 1, 1000) || !in(st.height_ratio, 0.1, 10))
+    throw InputError("DEM: the compactor's pressure, tilt, speed or specimen height ratio is out of range");
+}
+
+GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& st) {
+  const auto t_start = std::chrono::steady_clock::now();
+  validate_settings(mix, st);
   const MixVolumes vol = mix_volumes(mix);
   const auto classes = coarse_size_classes(mix.gradation, mix.coarse_cut_mm);
   const double npv = particles_per_volume(classes);
@@ -179,7 +206,11 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   if (st.diameter_mm > 0) {
     dmould = st.diameter_mm * 1e-3;
     const double v_ca = k_vol * dmould * dmould * dmould * vol.phi_vol / (1.0 + vol.phi_vol);
-    n = std::size_t(std::llround(v_ca * npv));
+    const double count = std::round(v_ca * npv);
+    if (!(count <= 400000))
+      throw InputError(fmt::format("DEM: a {} mm mould holds about {:.3g} particles, beyond this engine's intended size "
+                                   "(400 000)", st.diameter_mm, count));
+    n = std::size_t(count);
   } else {
     n = st.particles;
     const double v_ca = double(n) / npv;

@@ -101,6 +101,9 @@ struct GyratoryResult {
   double contacts_per_particle = 0;     // mean over the compaction (particle–particle sphere contacts × 2 / bodies)
 };
 
+// Throws InputError naming the option when a setting is non-finite or out of its range
+// (simulate_gyratory calls it; callers may check before starting long work).
+void validate_settings(const MixDesign& mix, const GyratorySettings& settings);
 GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& settings);
 
 // The 1/D law fitted per gyration (and to the loose and N = 0 densities) across `runs`,
