@@ -105,6 +105,11 @@ Measured load_measured(const DemOptions& o, int gyrations) {
     std::map<int, std::pair<double, int>> acc;
     for (std::size_t r = 0; r < t.rows(); ++r) {
       if (g.is_missing(r) || p.is_missing(r)) throw mix::InputError(fmt::format("{}: missing value", t.where(r, p.index)));
+      const double n = g.value(r), pct = p.value(r);
+      if (!(n >= 1 && n <= 100000 && n == std::floor(n)))
+        throw mix::InputError(fmt::format("{}: gyration {} is not a whole number >= 1", t.where(r, g.index), n));
+      if (!(pct > 0 && pct <= 100))
+        throw mix::InputError(fmt::format("{}: {} %Gmm is outside (0, 100]", t.where(r, p.index), pct));
       auto& a = acc[int(std::lround(g.value(r)))];
       a.first += p.value(r);
       a.second += 1;
@@ -124,6 +129,13 @@ Measured load_measured(const DemOptions& o, int gyrations) {
     for (std::size_t r = 0; r < t.rows(); ++r) {
       names.push_back(name.text(r));
       if (name.text(r) != o.curve) continue;
+      // Eq 4.4: phi_0 a volume fraction, b and tau_0 positive
+      if (!(phi0.value(r) > 0 && phi0.value(r) < 1))
+        throw mix::InputError(fmt::format("{}: phi_0 {} is not a volume fraction in (0, 1)", t.where(r, phi0.index), phi0.value(r)));
+      if (!(b.value(r) > 0 && b.value(r) < 1e6))
+        throw mix::InputError(fmt::format("{}: b {} must be positive", t.where(r, b.index), b.value(r)));
+      if (!(tau.value(r) > 0 && tau.value(r) < 1e9))
+        throw mix::InputError(fmt::format("{}: tau_0 {} must be positive", t.where(r, tau.index), tau.value(r)));
       for (int n = 1; n <= gyrations; ++n) {
         m.n.push_back(n);
         m.percent_gmm.push_back(100.0 * dem::compaction_model_phi(phi0.value(r), b.value(r), tau.value(r), n));

@@ -1,6 +1,7 @@
 // mixtool dem end to end: a tiny prediction on the shipped datasets, and bad inputs.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdio>
 #include <utility>
 #include <nlohmann/json.hpp>
 
@@ -180,4 +181,22 @@ TEST_CASE("dem calibrate fits the FAM scale to a measured curve end to end", "[c
   r = run_mixtool(args);
   CHECK(r.code == 2);
   CHECK(r.err.find("needs a measured curve") != std::string::npos);
+  args = a;
+  args.back() = "1";  // --max-evaluations below the starting simplex (ran anyway before)
+  r = run_mixtool(args);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--max-evaluations 1: need 2..10000") != std::string::npos);
+}
+
+TEST_CASE("dem predict --measured: impossible measured values name the cell", "[cli][dem]") {
+  for (auto [body, message] :
+       {std::pair{"1,180\n", ":2:2 (column 'percent_gmm'): 180 %Gmm is outside (0, 100]"},
+        {"1,80\n2.5,81\n", ":3:1 (column 'gyration'): gyration 2.5 is not a whole number >= 1"}}) {
+    const std::string path = cli_temp_file(std::string("gyration,percent_gmm\n") + body);
+    const auto r = run_mixtool(base({"--particles", "20", "--gyrations", "1", "--replicates", "1", "--measured", path.c_str()}));
+    INFO(r.err);
+    CHECK(r.code == 2);
+    CHECK(r.err.find(path + message) != std::string::npos);
+    std::remove(path.c_str());
+  }
 }

@@ -596,6 +596,14 @@ CalibrationResult calibrate(const MixDesign& mix, const GyratorySettings& start,
   if (which.empty()) throw InputError("calibrate: choose at least one parameter to fit");
   if (!(cs.initial_step > 0.0 && cs.initial_step <= 3.0))
     throw InputError(fmt::format("--initial-step {}: the starting simplex step must be in (0, 3] (log/logit units)", cs.initial_step));
+  const int simplex_size = int(which.size()) + 1;
+  if (cs.max_evaluations < simplex_size || cs.max_evaluations > 10000)
+    throw InputError(fmt::format("--max-evaluations {}: need {}..10000 (the starting simplex of {} parameter(s) takes {})",
+                                 cs.max_evaluations, simplex_size, which.size(), simplex_size));
+  if (!(cs.replicates >= 1)) throw InputError("--replicates must be at least 1");
+  validate_settings(mix, start);
+  // The search runs in log(μ): a frictionless start could never move.
+  if (cs.fit_friction && !(start.material.friction > 0)) throw InputError("calibrate: fitting friction needs a starting --friction > 0");
   auto to_settings = [&](const std::vector<double>& x) {
     GyratorySettings s = start;
     for (std::size_t i = 0; i < which.size(); ++i) {
