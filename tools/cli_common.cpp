@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -102,6 +103,10 @@ void run_guarded(const std::function<void()>& body) {
   } catch (const mix::Error& e) {
     std::cerr << "mixtool: error: " << e.what() << '\n';
     g_exit_code = static_cast<int>(e.code());
+  } catch (const std::filesystem::filesystem_error& e) {
+    // e.g. --vtk or -o under a path that is a file: an I/O problem, named by its path
+    std::cerr << "mixtool: error: " << e.path1().string() << ": " << e.code().message() << '\n';
+    g_exit_code = static_cast<int>(mix::ExitCode::io);
   } catch (const std::bad_alloc&) {
     std::cerr << "mixtool: error: out of memory\n";
     g_exit_code = 1;

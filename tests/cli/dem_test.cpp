@@ -79,6 +79,10 @@ TEST_CASE("dem predict rejects bad inputs with exit code 2", "[cli][dem]") {
     CHECK(r.err.rfind(std::string("mixtool: error: ") + option, 0) == 0);
     CHECK(r.out.empty());
   }
+  // --vtk under a path that is a file: an I/O error (exit 4), not an uncaught filesystem error
+  r = run_mixtool(base({"--particles", "20", "--gyrations", "1", "--replicates", "1", "--vtk", "datasets/README.md/vtk"}));
+  CHECK(r.code == 4);
+  CHECK(r.err == "mixtool: error: datasets/README.md/vtk: Not a directory\n");
   auto f = base({"--extrapolate-from", "300,1000", "--diameter-mm", "nan"});
   r = run_mixtool(f);
   CHECK(r.code == 2);

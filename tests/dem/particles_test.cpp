@@ -1,6 +1,8 @@
 // Composite particles (Section 4.3.1, Eq 4.1) and gradation sampling.
 #include <catch2/catch.hpp>
 
+#include <limits>
+
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -89,6 +91,17 @@ TEST_CASE("gradation errors name the sieve", "[dem][particles]") {
   fine.sieve_mm = {2.36, 1.18};
   fine.percent_passing = {100, 60};
   CHECK_THROWS_WITH(coarse_size_classes(fine, 2.36), Catch::Contains("no aggregate is retained"));
+  // A sieve listed twice made a zero-width size class whose sampling never ended.
+  Gradation twice = indiana();
+  twice.sieve_mm[1] = twice.sieve_mm[0];
+  twice.percent_passing[1] = 99;
+  CHECK_THROWS_WITH(coarse_size_classes(twice, 2.36), "gradation: the 12.5 mm sieve is listed twice");
+  Gradation nan_passing = indiana();
+  nan_passing.percent_passing[2] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(coarse_size_classes(nan_passing, 2.36), Catch::Contains("outside 0..100"));
+  Gradation inf_sieve = indiana();
+  inf_sieve.sieve_mm[0] = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_WITH(coarse_size_classes(inf_sieve, 2.36), Catch::Contains("not a positive size"));
 }
 
 TEST_CASE("mix volumes per 100 g (Indiana Cat 3 N50, Table 4.1)", "[dem][particles]") {

@@ -116,13 +116,17 @@ std::vector<SizeClass> coarse_size_classes(const Gradation& g, double cut_mm) {
     throw InputError("gradation: need at least two sieves with percent passing");
   std::vector<std::pair<double, double>> pts;
   for (std::size_t i = 0; i < g.sieve_mm.size(); ++i) {
-    if (!(g.sieve_mm[i] > 0)) throw InputError(fmt::format("gradation: sieve opening {} mm is not positive", g.sieve_mm[i]));
-    if (g.percent_passing[i] < 0 || g.percent_passing[i] > 100)
+    if (!(g.sieve_mm[i] > 0 && g.sieve_mm[i] < 1000))
+      throw InputError(fmt::format("gradation: sieve opening {} mm is not a positive size below 1000 mm", g.sieve_mm[i]));
+    if (!(g.percent_passing[i] >= 0 && g.percent_passing[i] <= 100))
       throw InputError(fmt::format("gradation: percent passing {} on the {} mm sieve is outside 0..100",
                                    g.percent_passing[i], g.sieve_mm[i]));
     pts.emplace_back(g.sieve_mm[i], g.percent_passing[i]);
   }
   std::sort(pts.begin(), pts.end());
+  for (std::size_t i = 1; i < pts.size(); ++i)
+    if (pts[i].first == pts[i - 1].first)  // a zero-width size class has no particles to sample
+      throw InputError(fmt::format("gradation: the {} mm sieve is listed twice", pts[i].first));
   for (std::size_t i = 1; i < pts.size(); ++i)
     if (pts[i].second + 1e-9 < pts[i - 1].second)
       throw InputError(fmt::format("gradation: percent passing decreases from the {} mm to the {} mm sieve",
