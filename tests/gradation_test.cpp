@@ -205,3 +205,21 @@ TEST_CASE("fineness modulus, surface area and film thickness", "[gradation]") {
   CHECK_FALSE(g::passing_at(rep, 19.0));  // 98.9 % on the top sieve: 19 mm unknown
   CHECK_THROWS_AS(g::fineness_modulus(rep), mix::InputError);
 }
+
+TEST_CASE("Bailey NMPS validated: positive, finite, within the method's control sieves", "[gradation][errors]") {
+  // Fuzz: --nmps -1, 0, nan, inf, 1e308 gave Bailey ratios on 0.075 mm or 50 mm sieves.
+  const auto fine = g::make_gradation("fine", {50, 0.075}, {100, 1});
+  const double nan = std::nan(""), inf = HUGE_VAL;
+  for (double bad : {-1.0, 0.0, nan, inf, -inf, 1e308, 200.0, 2.36, 0.1}) {
+    INFO("NMPS " << bad);
+    CHECK_THROWS_AS(g::check_bailey_nmps(bad), mix::InputError);
+    CHECK_THROWS_AS(g::bailey_ratios(fine, bad), mix::InputError);
+  }
+  CHECK_THROWS_WITH(g::bailey_ratios(fine, 200.0),
+                    "gradation 'fine': the Bailey NMPS 200 mm is outside the sizes the method's control sieves cover "
+                    "(4.75 to 100 mm)");
+  for (double ok : {4.75, 9.5, 37.5, 75.0, 100.0}) CHECK_NOTHROW(g::check_bailey_nmps(ok));
+  // A fine gradation whose own NMPS is below 4.75 mm: no ratios on collapsed sieves.
+  const auto sand = g::make_gradation("sand", {4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075}, {100, 95, 70, 45, 25, 10, 4});
+  CHECK_THROWS_AS(g::bailey_ratios(sand), mix::InputError);
+}

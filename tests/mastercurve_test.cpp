@@ -389,3 +389,46 @@ TEST_CASE("Tidy table reading: columns, units, file:line errors", "[mastercurve]
   CHECK_THROWS_WITH(points_from_table(read_csv("temperature_C,frequency_Hz,E\n6,10,1\n", "x.csv")),
                     Catch::Contains("needs a estar_GPa or estar_MPa column"));
 }
+
+TEST_CASE("A constant modulus and temperatures at or below absolute zero are refused", "[mastercurve][errors]") {
+  // Fuzz repro mc_const_estar.csv: every |E*| 5 GPa gave Se/Sy and R2 = NaN with exit 0.
+  std::vector<Point> flat;
+  for (double T : {-12.0, 6.0, 24.0})
+    for (double f : {25.0, 10.0, 5.0, 1.0, 0.5, 0.1, 0.05, 0.01}) flat.push_back({T, f, 5.0});
+  try {
+    fit_master_curve(flat, opts(Model::sigmoid, Shift::polynomial, 6), "B34");
+    FAIL("expected a NumericalError");
+  } catch (const mix::NumericalError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("B34: every |E*| is the same (5 GPa)"));
+  }
+  auto cold = report_table().sets[0].points;
+  cold[0].temperature_C = -300;
+  CHECK_THROWS_WITH(fit_master_curve(cold, opts(Model::sigmoid, Shift::polynomial, 6), "B34"),
+                    Catch::Contains("point 1: temperature -300 °C is at or below absolute zero"));
+  CHECK_THROWS_AS(fit_master_curve(report_table().sets[0].points, opts(Model::sigmoid, Shift::arrhenius, -273.15), "B34"),
+                  mix::InputError);
+}
+
+TEST_CASE("predict: temperatures checked, results outside double range refused", "[mastercurve][errors]") {
+  const auto f = fit_master_curve(report_table().sets[0].points, opts(Model::sigmoid, Shift::polynomial, 6), "B34");
+  // Fuzz: --predict 1e308,10 printed log10 aT = -Inf, -300 °C was accepted.
+  CHECK_THROWS_AS(predict(f.curve, -300.0, 10.0), mix::InputError);
+  CHECK_THROWS_AS(predict(f.curve, -273.15, 10.0), mix::InputError);
+  CHECK_THROWS_AS(predict(f.curve, NAN, 10.0), mix::InputError);
+  CHECK_THROWS_AS(predict(f.curve, INFINITY, 10.0), mix::InputError);
+  CHECK_THROWS_AS(predict(f.curve, 1e308, 10.0), mix::NumericalError);
+  const auto ok = predict(f.curve, -40.0, 10.0);
+  CHECK(std::isfinite(ok.modulus));
+  // Absurd parameters (a hand-edited saved fit): a_T beyond double range.
+  auto bad = f.curve;
+  bad.p[4] = 1e300;
+  CHECK_THROWS_AS(predict(bad, 20.0, 10.0), mix::NumericalError);
+  // A parameter vector that does not fit the model is bad input (no out-of-bounds read).
+  auto shortc = f.curve;
+  shortc.p.conservativeResize(3);
+  shortc.names.resize(3);
+  CHECK_THROWS_AS(predict(shortc, 6.0, 10.0), mix::InputError);
+  CHECK(parameter_count(Model::sigmoid, Shift::polynomial, 0) == 6);
+  CHECK(parameter_count(Model::richards, Shift::free, 2) == 7);
+  CHECK(parameter_count(Model::power, Shift::arrhenius, 0) == 3);
+}

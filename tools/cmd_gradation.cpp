@@ -61,6 +61,13 @@ void run(const Options& o) {
   const auto t = mix::io::read_csv(text, source, csv_options(o.in));
   const auto set = gr::gradations_from_table(t, o.group);
   if (o.nmas) gr::control_points(*o.nmas);  // validates --nmas
+  if (o.nmps) {
+    try {
+      gr::check_bailey_nmps(*o.nmps);
+    } catch (const mix::InputError& e) {
+      throw mix::InputError(fmt::format("--nmps: {}", e.what()));
+    }
+  }
   if (o.pbe && !o.gb) throw mix::InputError("--pbe needs --gb (binder specific gravity) for the film thickness");
 
   std::vector<Analysis> all;

@@ -106,41 +106,70 @@ std::vector<Named> load_saved(const std::string& path) {
       throw mix::InputError(fmt::format("{}: unsupported fit file version (this mixtool reads version 1)", path));
     const auto model = mc::parse_model(need(j, "model", "the fit file").get<std::string>());
     const auto shift = mc::parse_shift(need(j, "shift", "the fit file").get<std::string>());
-    const double tref = need(j, "tref_C", "the fit file").get<double>();
+    // Every number of the file is checked where it is read, and named by its JSON path:
+    // a hand-edited or truncated fit must not turn into NaN predictions.
+    auto number = [&](const nlohmann::json& v, const std::string& field) {
+      if (!v.is_number() || !std::isfinite(v.get<double>()))
+        throw mix::InputError(fmt::format("{}: {} must be a finite number, not {}", path, field, v.dump()));
+      return v.get<double>();
+    };
+    auto temperature = [&](const nlohmann::json& v, const std::string& field) {
+      const double T = number(v, field);
+      if (!(T > -273.15))
+        throw mix::InputError(fmt::format("{}: {} = {:g} °C is at or below absolute zero", path, field, T));
+      return T;
+    };
+    const double tref = temperature(need(j, "tref_C", "the fit file"), "\"tref_C\"");
     const std::string unit = need(j, "unit", "the fit file").get<std::string>();
     std::vector<Named> out;
+    std::size_t ci = 0;
     for (const auto& c : need(j, "curves", "the fit file")) {
       Named n;
       n.mix = need(c, "mix", "a curve").get<std::string>();
       const std::string where = "curve '" + n.mix + "'";
+      const std::string field = fmt::format("curves[{}]", ci++);
       n.curve.model = model;
       n.curve.shift = shift;
       n.curve.tref_C = tref;
       n.curve.unit = unit;
       n.curve.names = need(c, "names", where).get<std::vector<std::string>>();
+      const auto& temps = need(c, "shift_temperatures_C", where);
+      if (!temps.is_array())
+        throw mix::InputError(fmt::format("{}: {}.shift_temperatures_C must be an array", path, field));
+      for (std::size_t i = 0; i < temps.size(); ++i)
+        n.curve.shift_temperatures_C.push_back(temperature(temps[i], fmt::format("{}.shift_temperatures_C[{}]", field, i)));
+      const std::size_t expected = mc::parameter_count(model, shift, n.curve.shift_temperatures_C.size());
+      if (n.curve.names.size() != expected)
+        throw mix::InputError(fmt::format("{}: {}: {} parameter names, but the {} curve with {} shift factors has {}",
+                                          path, where, n.curve.names.size(), mc::model_name(model),
+                                          mc::shift_name(shift), expected));
       const auto& vals = need(c, "values", where);
       const auto k = static_cast<Eigen::Index>(n.curve.names.size());
-      if (static_cast<Eigen::Index>(vals.size()) != k)
+      if (!vals.is_array() || static_cast<Eigen::Index>(vals.size()) != k)
         throw mix::InputError(fmt::format("{}: {}: {} values for {} names", path, where, vals.size(), k));
       n.curve.p.resize(k);
-      for (Eigen::Index i = 0; i < k; ++i) {
-        if (!vals[static_cast<std::size_t>(i)].is_number())
-          throw mix::InputError(fmt::format("{}: {}: value of '{}' is not a number", path, where, n.curve.names[static_cast<std::size_t>(i)]));
-        n.curve.p[i] = vals[static_cast<std::size_t>(i)].get<double>();
-      }
+      for (Eigen::Index i = 0; i < k; ++i)
+        n.curve.p[i] = number(vals[static_cast<std::size_t>(i)],
+                              fmt::format("{}.values[{}] ('{}')", field, i, n.curve.names[static_cast<std::size_t>(i)]));
       const auto& cov = need(c, "covariance", where);
       n.curve.covariance = Eigen::MatrixXd::Constant(k, k, NAN);
-      if (static_cast<Eigen::Index>(cov.size()) != k)
+      if (!cov.is_array() || static_cast<Eigen::Index>(cov.size()) != k)
         throw mix::InputError(fmt::format("{}: {}: covariance must be {} x {}", path, where, k, k));
       for (Eigen::Index a = 0; a < k; ++a) {
         const auto& row = cov[static_cast<std::size_t>(a)];
-        if (static_cast<Eigen::Index>(row.size()) != k)
+        if (!row.is_array() || static_cast<Eigen::Index>(row.size()) != k)
           throw mix::InputError(fmt::format("{}: {}: covariance must be {} x {}", path, where, k, k));
         for (Eigen::Index b = 0; b < k; ++b)
-          if (row[static_cast<std::size_t>(b)].is_number()) n.curve.covariance(a, b) = row[static_cast<std::size_t>(b)].get<double>();
+          n.curve.covariance(a, b) =
+              number(row[static_cast<std::size_t>(b)], fmt::format("{}.covariance[{}][{}]", field, a, b));
+        if (n.curve.covariance(a, a) < 0)
+          throw mix::InputError(fmt::format("{}: {}.covariance[{}][{}] is a variance and cannot be negative ({:g})",
+                                            path, field, a, a, n.curve.covariance(a, a)));
       }
-      n.curve.dof = need(c, "dof", where).get<std::size_t>();
-      n.curve.shift_temperatures_C = need(c, "shift_temperatures_C", where).get<std::vector<double>>();
+      const auto& dof = need(c, "dof", where);
+      if (!dof.is_number_unsigned() || dof.get<std::size_t>() < 1)
+        throw mix::InputError(fmt::format("{}: {}.dof must be a whole number >= 1, not {}", path, field, dof.dump()));
+      n.curve.dof = dof.get<std::size_t>();
       out.push_back(std::move(n));
     }
     if (out.empty()) throw mix::InputError(fmt::format("{}: the fit file holds no curves", path));
@@ -318,7 +347,13 @@ void add_predictions(mix::io::Document& doc, const std::vector<Named>& curves, b
   nlohmann::json arr = nlohmann::json::array();
   for (const auto& n : curves)
     for (auto [T, x] : at) {
-      const auto p = mc::predict(n.curve, T, x);
+      const auto p = [&] {
+        try {
+          return mc::predict(n.curve, T, x);
+        } catch (const mix::Error& e) {
+          throw mix::Error(fmt::format("--predict {:g},{:g}: mix '{}': {}", T, x, n.mix, e.what()), e.code());
+        }
+      }();
       std::vector<Cell> row{n.mix, Cell::sig(T, 6), Cell::sig(x, 6), Cell::fixed(p.log10_aT, 3), Cell::sig(p.reduced_x, 4),
                             Cell::sig(p.modulus, 4), Cell::sig(p.se_log10, 3), Cell::sig(p.lower, 4), Cell::sig(p.upper, 4)};
       nlohmann::json j{{"mix", n.mix},

@@ -41,7 +41,13 @@ void run(const PearsonOptions& o) {
     names.push_back(t.columns[c].name);
   }
   const auto method = o.spearman ? mix::stats::CorrelationMethod::spearman : mix::stats::CorrelationMethod::pearson;
-  const auto m = mix::stats::correlation_matrix(vars, names, method);
+  const auto m = [&] {
+    try {
+      return mix::stats::correlation_matrix(vars, names, method);
+    } catch (const mix::Error& e) {
+      throw mix::Error(fmt::format("{}: {}", t.source, e.what()), e.code());
+    }
+  }();
   const std::size_t k = names.size();
 
   mix::io::Document doc;

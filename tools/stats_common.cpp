@@ -43,6 +43,20 @@ std::string names_of(const mix::io::Table& t, const std::vector<std::size_t>& co
   return n.empty() ? std::string("none") : fmt::format("{}", fmt::join(n, ", "));
 }
 
+// Group sizes above this are not a laboratory's replicates but a typo or a unit error.
+constexpr double max_group_size = 1e9;
+
+// The raw ANOVA checks finiteness too, but by observation number only: here the
+// cell is named by file, line and column.
+void check_finite(const mix::io::Table& t, std::size_t col, std::span<const double> values,
+                  const std::vector<std::size_t>* rows) {
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (!std::isfinite(values[i])) {
+      const std::size_t r = rows ? (*rows)[i] : i;
+      throw mix::InputError(fmt::format("{}: not a finite number ({})", t.where(r, col), t.columns[col].value(r)));
+    }
+}
+
 void check_group_cells(const mix::io::Table& t, std::size_t group_col, const std::vector<std::size_t>& rows) {
   if (t.columns[group_col].missing == 0) return;
   for (std::size_t r : rows)
@@ -125,15 +139,20 @@ Plan plan_analyses(const StatsOptions& o) {
           if (!seen.insert(g.name).second)
             throw mix::InputError(fmt::format("{}: group '{}' appears twice{}", t.where(r, roles.group), g.name,
                                               s.values.empty() ? "" : " in the same stratum"));
+          // Validated before the cast: a double beyond size_t's range is UB to convert.
           const double nv = t.columns[nc].value(r);
-          if (!(nv >= 1) || nv != std::floor(nv))
-            throw mix::InputError(fmt::format("{}: group size must be a whole number >= 1, not {}", t.where(r, nc), nv));
+          if (!std::isfinite(nv) || nv < 1 || nv > max_group_size || nv != std::floor(nv))
+            throw mix::InputError(fmt::format("{}: group size must be a whole number from 1 to {:g}, not {}",
+                                              t.where(r, nc), max_group_size, t.columns[nc].text(r)));
           g.n = static_cast<std::size_t>(nv);
           g.mean = t.columns[mc].value(r);
+          if (!std::isfinite(g.mean))
+            throw mix::InputError(fmt::format("{}: group mean must be a finite number, not {}", t.where(r, mc),
+                                              t.columns[mc].text(r)));
           const double spread = t.columns[sc].value(r);
-          if (!(spread >= 0))
-            throw mix::InputError(fmt::format("{}: {} must be >= 0, not {}", t.where(r, sc),
-                                              o.sd.empty() ? "CV" : "SD", spread));
+          if (!(spread >= 0) || !std::isfinite(spread))
+            throw mix::InputError(fmt::format("{}: {} must be a finite number >= 0, not {}", t.where(r, sc),
+                                              o.sd.empty() ? "CV" : "SD", t.columns[sc].text(r)));
           g.sd = o.sd.empty() ? spread / 100.0 * std::fabs(g.mean) : spread;
           a.groups.push_back(g);
         }
@@ -149,6 +168,7 @@ Plan plan_analyses(const StatsOptions& o) {
           a.values = col.deviation;
           a.codes = gcol.code;
           levels = gcol.levels;
+          check_finite(t, resp, a.values, nullptr);
         } else {
           std::vector<std::size_t> rows;
           if (!complete) {
@@ -173,13 +193,14 @@ Plan plan_analyses(const StatsOptions& o) {
           a.values = a.own_values;
           a.codes = a.own_codes;
           levels = std::move(g.levels);
+          check_finite(t, resp, a.values, &used);
         }
         // The ANOVA now (its group summaries are the analysis's); when it cannot be
         // computed, run_anova repeats it and reports why.
         try {
           a.anova = mix::stats::one_way_anova(a.values, a.codes, levels, o.alpha, a.offset);
           a.groups = a.anova->groups;
-        } catch (const mix::InputError&) {
+        } catch (const mix::Error&) {
           a.groups = mix::stats::summarize_groups(a.values, a.codes, levels, a.offset);
         }
       }
@@ -211,8 +232,8 @@ mix::stats::AnovaTable run_anova(const Analysis& a, const StatsOptions& o) {
     }
     return mix::stats::one_way_anova_summary(
         a.groups, o.sd_type == "population" ? mix::stats::SdType::population : mix::stats::SdType::sample, o.alpha);
-  } catch (const mix::InputError& e) {
-    throw mix::InputError(where() + e.what());
+  } catch (const mix::Error& e) {
+    throw mix::Error(where() + e.what(), e.code());
   }
 }
 

@@ -304,9 +304,26 @@ double closest_standard_sieve(double size_mm) {
   return best;
 }
 
+void check_bailey_nmps(double nmps_mm) {
+  if (!std::isfinite(nmps_mm) || !(nmps_mm > 0.0))
+    throw InputError(fmt::format("the Bailey NMPS must be a positive sieve size in mm, not {}", nmps_mm));
+  // Vavrik et al. (2002) tabulate NMPS 4.75-37.5 mm. Below 4.75 mm the tertiary control
+  // sieve (0.22^3 NMPS) is far under the 0.075 mm sieve; above 100 mm the half sieve is
+  // beyond the 50 mm top of the series: the ratios would use the wrong sieves.
+  if (nmps_mm < bailey_nmps_min_mm - 1e-9 || nmps_mm > bailey_nmps_max_mm + 1e-9)
+    throw InputError(fmt::format("the Bailey NMPS {:g} mm is outside the sizes the method's control sieves cover "
+                                 "({:g} to {:g} mm)",
+                                 nmps_mm, bailey_nmps_min_mm, bailey_nmps_max_mm));
+}
+
 Bailey bailey_ratios(const Gradation& g, std::optional<double> nmps) {
   Bailey b;
   b.nmps_mm = nmps ? *nmps : nominal_maximum_particle_size(g);
+  try {
+    check_bailey_nmps(b.nmps_mm);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("gradation '{}': {}", g.name, e.what()));
+  }
   b.half_sieve_mm = closest_standard_sieve(0.5 * b.nmps_mm);
   b.pcs_mm = closest_standard_sieve(0.22 * b.nmps_mm);
   b.scs_mm = closest_standard_sieve(0.22 * b.pcs_mm);

@@ -665,6 +665,10 @@ bool is_creep(Model m) { return m == Model::power || m == Model::polynomial || m
 
 std::size_t Curve::n_curve_parameters() const { return curve_size(model); }
 
+std::size_t parameter_count(Model model, Shift shift, std::size_t free_temperatures) {
+  return curve_size(model) + shift_names(shift, std::vector<double>(free_temperatures, 0.0)).size();
+}
+
 // ---- evaluation -----------------------------------------------------------------
 
 double log10_shift(const Curve& curve, double temperature_C) {
@@ -692,10 +696,18 @@ std::vector<double> residuals_log10(const Curve& curve, const std::vector<Point>
 
 Prediction predict(const Curve& curve, double temperature_C, double x) {
   if (!std::isfinite(temperature_C)) throw InputError("prediction temperature must be a finite number");
+  if (!(temperature_C > -kelvin))
+    throw InputError(fmt::format("prediction temperature {:g} °C is at or below absolute zero (-273.15 °C)",
+                                 temperature_C));
   if (!(x > 0.0) || !std::isfinite(x))
     throw InputError(fmt::format("prediction {} must be positive, not {:g}", is_creep(curve.model) ? "time" : "frequency", x));
-  if (curve.p.size() != static_cast<Index>(curve.names.size()))
+  const auto k = static_cast<Index>(parameter_count(curve.model, curve.shift, curve.shift_temperatures_C.size()));
+  if (curve.p.size() != static_cast<Index>(curve.names.size()) || curve.p.size() != k)
     throw InputError("saved master curve: parameter count does not match the model");
+  if (!(curve.tref_C > -kelvin) || !std::isfinite(curve.tref_C))
+    throw InputError(fmt::format("saved master curve: reference temperature {:g} °C is not a finite temperature above "
+                                 "absolute zero",
+                                 curve.tref_C));
   Prediction out;
   out.temperature_C = temperature_C;
   out.x = x;
@@ -717,6 +729,18 @@ Prediction predict(const Curve& curve, double temperature_C, double x) {
     out.m_value = m_of(curve.p);
     out.m_value_se = fit::delta_method_se(m_of, r);
   }
+  // Far from Tref (or with absurd saved parameters) a_T or the modulus leave double
+  // range: 10^X overflows to Inf or underflows to 0. That is no prediction.
+  const bool finite = std::isfinite(out.log10_aT) && std::isfinite(X) && std::isfinite(y) && out.reduced_x > 0 &&
+                      std::isfinite(out.reduced_x) && out.modulus > 0 && std::isfinite(out.modulus) &&
+                      std::isfinite(out.se_log10) && out.lower > 0 && std::isfinite(out.upper) &&
+                      (!is_creep(curve.model) || (std::isfinite(out.m_value) && std::isfinite(out.m_value_se)));
+  if (!finite)
+    throw NumericalError(fmt::format("prediction at {:g} °C, {:g} {}: the master curve gives log10 aT = {:.6g}, "
+                                     "log10 modulus = {:.6g}, standard error {:.3g}: beyond the range of double "
+                                     "precision (too far from Tref = {:g} °C, or unusable parameters)",
+                                     temperature_C, x, is_creep(curve.model) ? "s" : "Hz", out.log10_aT, y,
+                                     out.se_log10, curve.tref_C));
   return out;
 }
 
@@ -727,12 +751,18 @@ Fit fit_master_curve(const std::vector<Point>& points, const Options& options, c
   const char* xname = creep ? "time" : "frequency";
   const char* yname = creep ? "creep stiffness" : "|E*|";
   if (!std::isfinite(options.tref_C)) throw InputError(fmt::format("{}: the reference temperature must be a number", label));
+  if (!(options.tref_C > -kelvin))
+    throw InputError(fmt::format("{}: the reference temperature {:g} °C is at or below absolute zero (-273.15 °C)",
+                                 label, options.tref_C));
   if (points.empty()) throw InputError(fmt::format("{}: no data points", label));
   Data d;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const auto& pt = points[i];
     if (!std::isfinite(pt.temperature_C))
       throw InputError(fmt::format("{}: point {}: temperature is not a finite number", label, i + 1));
+    if (!(pt.temperature_C > -kelvin))
+      throw InputError(fmt::format("{}: point {}: temperature {:g} °C is at or below absolute zero (-273.15 °C)",
+                                   label, i + 1, pt.temperature_C));
     if (!(pt.x > 0.0) || !std::isfinite(pt.x))
       throw InputError(fmt::format("{}: point {} ({} °C): {} must be positive, not {:g}", label, i + 1,
                                    temperature_text(pt.temperature_C), xname, pt.x));
@@ -743,6 +773,13 @@ Fit fit_master_curve(const std::vector<Point>& points, const Options& options, c
     d.lx.push_back(std::log10(pt.x));
     d.ly.push_back(std::log10(pt.modulus));
   }
+  // A modulus that does not vary has no master curve: Sy = 0, so Se/Sy and R² are
+  // undefined and every parameter is arbitrary.
+  const auto [ly_min, ly_max] = std::minmax_element(d.ly.begin(), d.ly.end());
+  if (*ly_min == *ly_max)
+    throw NumericalError(fmt::format("{}: every {} is the same ({:g} {}): the data have no variation (Sy = 0), so no "
+                                     "master curve can be fitted",
+                                     label, yname, points.front().modulus, options.unit));
   d.temps = d.T;
   std::sort(d.temps.begin(), d.temps.end());
   d.temps.erase(std::unique(d.temps.begin(), d.temps.end()), d.temps.end());
@@ -990,6 +1027,11 @@ Fit fit_master_curve(const std::vector<Point>& points, const Options& options, c
   out.sy = d.n() > 1 ? std::sqrt(sst / static_cast<double>(d.n() - 1)) : NAN;
   out.se_sy = out.se / out.sy;
   out.r_squared = 1.0 - res.ssr / sst;
+  if (!std::isfinite(out.se) || !std::isfinite(out.sy) || !(out.sy > 0) || !std::isfinite(out.se_sy) ||
+      !std::isfinite(out.r_squared))
+    throw NumericalError(fmt::format("{}: the fit statistics are not finite (Se = {:.3g}, Sy = {:.3g}): the modulus "
+                                     "varies too little for a master curve",
+                                     label, out.se, out.sy));
 
   auto units = curve_units(options.model, options.unit);
   for (auto& u : shift_units(options.shift, cv.shift_temperatures_C.size())) units.push_back(u);

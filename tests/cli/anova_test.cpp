@@ -188,7 +188,7 @@ TEST_CASE("anova reports bad input with file, line and field, exit code 2", "[cl
   auto s = cli_temp_file("mix,mean,sd,n\nA,1,0.1,6\nB,2,0.1,0\n");
   auto r = run_mixtool({"anova", s, "--summary", "--mean", "mean", "--sd", "sd", "--n", "n"});
   CHECK(r.code == 2);
-  CHECK_THAT(r.err, Catch::Contains(":3:4 (column 'n'): group size must be a whole number >= 1"));
+  CHECK_THAT(r.err, Catch::Contains(":3:4 (column 'n'): group size must be a whole number from 1 to 1e+09, not 0"));
   auto missing_opt = run_mixtool({"anova", s, "--summary", "--mean", "mean"});
   CHECK(missing_opt.code == 2);
   CHECK_THAT(missing_opt.err, Catch::Contains("--summary needs"));
@@ -210,4 +210,43 @@ TEST_CASE("anova warns when variances differ and prints Welch on request", "[cli
   auto text = run_mixtool({"anova", cli_temp_file(csv), "--welch"});
   CHECK_THAT(text.out, Catch::Contains("variances differ significantly"));
   CHECK_THAT(text.out, Catch::Contains("Welch's ANOVA: F(2,"));
+}
+
+TEST_CASE("anova/tukey --summary: group sizes, means and spreads validated with file:line:field", "[cli][anova][errors]") {
+  // Fuzz: n = 1e308 or 1e20 was cast to size_t (undefined behaviour) and reported as
+  // "group 'A44' has no observations" without a line.
+  for (const std::string n : {"1e308", "1e20", "2.5", "-3", "1000000001"}) {
+    const auto path = cli_temp_file("mix,mean,sd,n\nA,1,0.1,6\nB,2,0.1," + n + "\nC,2.5,0.2,6\n");
+    for (const char* cmd : {"anova", "tukey"}) {
+      auto r = run_mixtool({cmd, path, "--summary", "--mean", "mean", "--sd", "sd", "--n", "n"});
+      INFO(cmd << " n = " << n << ": " << r.err);
+      CHECK(r.code == 2);
+      CHECK(r.out.empty());
+      CHECK_THAT(r.err, Catch::Contains(path + ":3:4 (column 'n'): group size must be a whole number from 1 to 1e+09"));
+    }
+  }
+  auto sd = run_mixtool({"anova", cli_temp_file("mix,mean,sd,n\nA,1,0.1,6\nB,2,-0.1,6\n"), "--summary", "--mean",
+                         "mean", "--sd", "sd", "--n", "n"});
+  CHECK(sd.code == 2);
+  CHECK_THAT(sd.err, Catch::Contains(":3:3 (column 'sd'): SD must be a finite number >= 0, not -0.1"));
+  // Mean 1e308: the sums of squares overflow; that is what the message says (exit 3).
+  auto big = run_mixtool({"anova", cli_temp_file("mix,mean,sd,n\nA,1,0.1,6\nB,1e308,0.1,6\nC,2,0.1,6\n"), "--summary",
+                          "--mean", "mean", "--sd", "sd", "--n", "n"});
+  CHECK(big.code == 3);
+  CHECK_THAT(big.err, Catch::Contains("mean: the sums of squares overflow double precision"));
+  CHECK_THAT(big.err, !Catch::Contains("zero variance"));
+}
+
+TEST_CASE("anova: a non-finite observation is named by file:line:column", "[cli][anova][errors]") {
+  // 1e999 overflows a double. Whether the CSV reader or the analysis rejects it, the
+  // message names the cell (before: "observation 3 is not a finite number").
+  const auto path = cli_temp_file("g,y\nA,1\nA,1e999\nA,2\nB,3\nB,4\n");
+  auto r = run_mixtool({"anova", path});
+  CHECK(r.code == 2);
+  CHECK(r.out.empty());
+  CHECK_THAT(r.err, Catch::Contains(path + ":3:2 (column 'y')"));
+  auto s = run_mixtool({"anova", cli_temp_file("t,g,y\n1,A,1\n1,A,2\n1,B,3\n1,B,-1e999\n2,A,1\n2,A,2\n2,B,3\n2,B,4\n"),
+                        "--by", "t"});
+  CHECK(s.code == 2);
+  CHECK_THAT(s.err, Catch::Contains(":5:3 (column 'y')"));
 }

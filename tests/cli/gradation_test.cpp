@@ -103,3 +103,14 @@ TEST_CASE("gradation: bad inputs give exit code 2 naming file, line and field", 
   REQUIRE(okr.code == 0);
   CHECK(json::parse(okr.out)["gradations"][0]["sieves_mm"].size() == 4);
 }
+
+TEST_CASE("gradation: --nmps must be a plausible sieve size (exit 2)", "[cli][gradation]") {
+  for (const char* bad : {"-1", "0", "nan", "inf", "1e308", "200", "1"}) {
+    auto r = run_mixtool({"gradation", "datasets/sp5_gradations.csv", std::string("--nmps=") + bad});
+    INFO(bad << ": " << r.err);
+    CHECK(r.code == 2);
+    CHECK(r.out.empty());
+    CHECK_THAT(r.err, Catch::StartsWith("mixtool: error: --nmps: the Bailey NMPS"));
+  }
+  CHECK(run_mixtool({"gradation", "datasets/sp5_gradations.csv", "--nmps", "9.5"}).code == 0);
+}

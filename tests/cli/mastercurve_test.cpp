@@ -201,3 +201,82 @@ TEST_CASE("mastercurve bad input: exit code 2 and a message naming the problem",
   expect({"mastercurve", broken, "--predict", "6,1"}, "\"format\" must be \"mixtool-mastercurve-fit\"");
   std::remove(broken.c_str());
 }
+
+TEST_CASE("mastercurve: constant |E*| exits 3; saved fits and --predict temperatures validated", "[cli][mastercurve][errors]") {
+  // Fuzz repro mc_const_estar.csv: NaN Se/Sy and R2 with exit 0 before.
+  std::string flat = "mix,temperature_C,frequency_Hz,estar_GPa,n\n";
+  for (const char* T : {"-12", "6", "24"})
+    for (const char* f : {"25", "10", "5", "1", "0.5", "0.1", "0.05", "0.01"}) flat += std::string("B34,") + T + "," + f + ",5,3\n";
+  auto c = run_mixtool({"mastercurve", cli_temp_file(flat), "--tref", "6"});
+  CHECK(c.code == 3);
+  CHECK(c.out.empty());
+  CHECK_THAT(c.err, Catch::Contains("B34: every |E*| is the same (5 GPa): the data have no variation (Sy = 0)"));
+
+  const std::string fitfile = cli_temp_file("", ".json");
+  REQUIRE(run_mixtool({"mastercurve", "datasets/estar_diametral.csv", "--tref", "6", "--mix", "B34,RG3", "--save", fitfile})
+              .code == 0);
+  const auto saved = nlohmann::json::parse(cli_slurp(fitfile));
+  // Fuzz repro mc_bad_cov.json: non-numbers in the covariance became NaN columns.
+  for (const auto& bad : {nlohmann::json("x"), nlohmann::json::object(), nlohmann::json(nullptr),
+                          nlohmann::json::array(), nlohmann::json("NaN")}) {
+    auto j = saved;
+    j["curves"][1]["covariance"][0][2] = bad;
+    auto path = cli_temp_file(j.dump(), ".json");
+    auto r = run_mixtool({"mastercurve", path, "--predict", "6,10"});
+    INFO(bad.dump() << ": " << r.err);
+    CHECK(r.code == 2);
+    CHECK(r.out.empty());
+    CHECK(r.err == "mixtool: error: " + path + ": curves[1].covariance[0][2] must be a finite number, not " + bad.dump() + "\n");
+    std::remove(path.c_str());
+  }
+  auto edit = [&](auto change) {
+    auto j = saved;
+    change(j);
+    auto path = cli_temp_file(j.dump(), ".json");
+    auto r = run_mixtool({"mastercurve", path, "--predict", "20,10"});
+    std::remove(path.c_str());
+    return r;
+  };
+  auto neg = edit([](nlohmann::json& j) { j["curves"][0]["covariance"][3][3] = -1.0; });
+  CHECK(neg.code == 2);
+  CHECK_THAT(neg.err, Catch::Contains("curves[0].covariance[3][3] is a variance and cannot be negative"));
+  auto val = edit([](nlohmann::json& j) { j["curves"][0]["values"][1] = "4.3"; });
+  CHECK(val.code == 2);
+  CHECK_THAT(val.err, Catch::Contains("curves[0].values[1] ('alpha') must be a finite number, not \"4.3\""));
+  auto dof = edit([](nlohmann::json& j) { j["curves"][0]["dof"] = -1; });
+  CHECK(dof.code == 2);
+  CHECK_THAT(dof.err, Catch::Contains("curves[0].dof must be a whole number >= 1, not -1"));
+  auto names = edit([](nlohmann::json& j) {
+    j["curves"][0]["names"] = {"delta"};
+    j["curves"][0]["values"] = {1.0};
+    j["curves"][0]["covariance"] = {{1.0}};
+  });
+  CHECK(names.code == 2);
+  CHECK_THAT(names.err, Catch::Contains("1 parameter names, but the sigmoid curve with polynomial shift factors has 6"));
+  auto tref = edit([](nlohmann::json& j) { j["tref_C"] = -300; });
+  CHECK(tref.code == 2);
+  CHECK_THAT(tref.err, Catch::Contains("\"tref_C\" = -300 °C is at or below absolute zero"));
+  // Absurd parameter values: a_T beyond double range is exit 3, not Inf printed.
+  auto huge = edit([](nlohmann::json& j) { j["curves"][0]["values"][4] = 1e300; });
+  CHECK(huge.code == 3);
+  CHECK(huge.out.empty());
+  CHECK_THAT(huge.err, Catch::Contains("--predict 20,10: mix 'B34': prediction at 20 °C, 10 Hz"));
+
+  // Fuzz: --predict 1e308,10 printed -Inf/Inf, -300 °C (below absolute zero) was accepted.
+  auto p1 = run_mixtool({"mastercurve", fitfile, "--predict", "1e308,10"});
+  CHECK(p1.code == 3);
+  CHECK(p1.out.empty());
+  CHECK_THAT(p1.err, Catch::Contains("beyond the range of double precision"));
+  for (const char* T : {"-300", "-273.15", "nan", "inf", "-inf"}) {
+    auto p = run_mixtool({"mastercurve", fitfile, "--predict", std::string(T) + ",10"});
+    INFO(T << ": " << p.err);
+    CHECK(p.code == 2);
+    CHECK(p.out.empty());
+  }
+  auto cold = run_mixtool({"mastercurve", fitfile, "--predict", "-300,10"});
+  CHECK_THAT(cold.err, Catch::Contains("prediction temperature -300 °C is at or below absolute zero (-273.15 °C)"));
+  // The same checks after a fit on a CSV.
+  auto csvp = run_mixtool({"mastercurve", "datasets/estar_diametral.csv", "--tref", "6", "--mix", "B34", "--predict", "-300,10"});
+  CHECK(csvp.code == 2);
+  std::remove(fitfile.c_str());
+}

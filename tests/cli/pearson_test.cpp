@@ -68,3 +68,27 @@ TEST_CASE("pearson bad input", "[cli][pearson][errors]") {
   CHECK(one.code == 2);
   CHECK_THAT(one.err, Catch::Contains("at least 2 numeric columns"));
 }
+
+TEST_CASE("pearson: data of any magnitude, constant columns exit 3 naming the column", "[cli][pearson][errors]") {
+  // Fuzz repros pearson_big.csv / pearson_tiny.csv: overflow gave r = 0, underflow NA.
+  for (const char* csv : {"x,y\n1e200,1\n2e200,2\n3e200,4\n4e200,3\n", "x,y\n1e-300,1\n2e-300,2\n3e-300,4\n4e-300,3\n"}) {
+    auto r = run_mixtool({"pearson", cli_temp_file(csv), "--format", "json"});
+    INFO(csv << r.err);
+    REQUIRE(r.code == 0);
+    auto j = nlohmann::json::parse(r.out);
+    CHECK(std::fabs(j["r"][1][0].get<double>() - 0.8) <= 1e-12);
+    CHECK(j["r"][0][0].get<double>() == 1.0);
+  }
+  // Fuzz repro pearson_const.csv: r = NA with exit 0 before.
+  const auto path = cli_temp_file("x,y\n1,2\n1,3\n1,5\n1,4\n");
+  for (const char* extra : {"--format=csv", "--spearman"}) {
+    auto c = run_mixtool({"pearson", path, extra});
+    CHECK(c.code == 3);
+    CHECK(c.out.empty());
+    CHECK(c.err == "mixtool: error: " + path + ": correlation: column 'x' has zero variance (all 4 values are equal): "
+                   "its correlation with any column is undefined; leave it out\n");
+  }
+  auto few = run_mixtool({"pearson", cli_temp_file("x,y\n1,2\n2,3\n")});
+  CHECK(few.code == 2);
+  CHECK_THAT(few.err, Catch::Contains("column 'x' has 2 complete row(s); a correlation and its p-value need at least 3"));
+}

@@ -109,3 +109,22 @@ TEST_CASE("bad ANOVA input gives clear errors", "[anova][errors]") {
   CHECK_THROWS_WITH(one_way_anova({1, 2, 2, 3}, {0, 0, 1, 1}, {"A", "B"}, 1.5), Catch::Contains("alpha"));
   CHECK_THROWS_AS(welch_anova({{"A", 3, 1.0, 0.0}, {"B", 3, 2.0, 1.0}}), mix::InputError);
 }
+
+TEST_CASE("sums of squares beyond double range are a NumericalError that says so", "[anova][errors]") {
+  // Summary mean 1e308 (fuzz): n * mean overflows. It was reported as "zero variance
+  // within every group".
+  std::vector<GroupSummary> g = {{"A", 6, 1e308, 1e306}, {"B", 6, 1.5, 0.2}, {"C", 6, 2.0, 0.3}};
+  CHECK_THROWS_AS(one_way_anova_summary(g, SdType::sample), mix::NumericalError);
+  CHECK_THROWS_WITH(one_way_anova_summary(g, SdType::sample), Catch::Contains("sums of squares overflow"));
+  // Raw data whose deviations square below the smallest double: not "zero variance".
+  CHECK_THROWS_WITH(one_way_anova({1e-170, 3e-170, 2e-170, 5e-170}, {0, 0, 1, 1}, {"A", "B"}),
+                    Catch::Contains("sums of squares underflow"));
+  CHECK_THROWS_AS(one_way_anova({1e200, 3e200, 2e200, 5e200}, {0, 0, 1, 1}, {"A", "B"}), mix::NumericalError);
+  // The true zero-variance cases keep their InputError.
+  CHECK_THROWS_AS(one_way_anova({1, 1, 2, 2}, {0, 0, 1, 1}, {"A", "B"}), mix::InputError);
+  CHECK_THROWS_AS(one_way_anova_summary({{"A", 3, 1.0, 0.0}, {"B", 3, 2.0, 0.0}}, SdType::sample), mix::InputError);
+  // Moderate magnitudes are fine: F is scale invariant.
+  const auto a = one_way_anova({1, 3, 2, 5}, {0, 0, 1, 1}, {"A", "B"});
+  const auto b = one_way_anova({1e100, 3e100, 2e100, 5e100}, {0, 0, 1, 1}, {"A", "B"});
+  CHECK(b.f == Approx(a.f).epsilon(1e-12));
+}

@@ -64,3 +64,22 @@ TEST_CASE("pairwise comparisons reject unusable input", "[tukey][errors]") {
   CHECK_THROWS_AS(tukey_hsd({{"A", 3, 1.0, 1.0}}, 1.0, 4), mix::InputError);
   CHECK_THROWS_AS(tukey_hsd(g, 1.0, 4, 0.0), mix::InputError);
 }
+
+TEST_CASE("Games-Howell does not overflow for SDs far from 1", "[tukey][games-howell]") {
+  // va^2 in the Welch-Satterthwaite df overflowed for SD > 1e77 (and underflowed below 1e-77).
+  const std::vector<GroupSummary> g = {{"A", 5, 10.0, 1.0}, {"B", 8, 12.0, 3.0}, {"C", 6, 11.0, 2.0}};
+  const auto r0 = games_howell(g);
+  for (double a : {1e150, 1e-150}) {
+    std::vector<GroupSummary> s = g;
+    for (auto& x : s) x.mean *= a, x.sd *= a;
+    const auto r = games_howell(s);
+    for (std::size_t i = 0; i < r.pairs.size(); ++i) {
+      INFO("scale " << a << ", pair " << i);
+      CHECK(r.pairs[i].df == Approx(r0.pairs[i].df).epsilon(1e-12));
+      CHECK(r.pairs[i].p_adj == Approx(r0.pairs[i].p_adj).epsilon(1e-9));
+      CHECK(r.pairs[i].se == Approx(r0.pairs[i].se * a).epsilon(1e-12));
+    }
+  }
+  // A difference of means beyond double range is refused, not printed as inf.
+  CHECK_THROWS_AS(games_howell({{"A", 5, 1.7e308, 1.0}, {"B", 5, -1.7e308, 1.0}}), mix::NumericalError);
+}

@@ -96,8 +96,12 @@ struct Bailey {
   double nmps_mm = 0, half_sieve_mm = 0, pcs_mm = 0, scs_mm = 0, tcs_mm = 0;
   double ca_ratio = 0, fac_ratio = 0, faf_ratio = 0;
 };
-// `nmps_mm` overrides the gradation's own NMPS.
+// `nmps_mm` overrides the gradation's own NMPS. Either must pass check_bailey_nmps.
 Bailey bailey_ratios(const Gradation& g, std::optional<double> nmps_mm = {});
+// NMPS sizes the Bailey control sieves cover on the 50-0.075 mm series.
+inline constexpr double bailey_nmps_min_mm = 4.75, bailey_nmps_max_mm = 100.0;
+// InputError unless 4.75 mm <= nmps_mm <= 100 mm (finite, positive).
+void check_bailey_nmps(double nmps_mm);
 // The standard sieve closest (in mm) to a computed control-sieve size.
 double closest_standard_sieve(double size_mm);
 

@@ -139,7 +139,14 @@ struct Prediction {
   double m_value = 0.0, m_value_se = 0.0;  // creep models only
 };
 
+// Number of parameters (curve, then shift) of a model; `free_temperatures` counts the
+// free shift factors (tested temperatures other than Tref).
+std::size_t parameter_count(Model model, Shift shift, std::size_t free_temperatures);
+
 // |E*| at (T, f) or S at (T, t), with its uncertainty from the parameter covariance.
+// InputError for a non-finite T or one at or below -273.15 °C, a non-positive x, or a
+// curve whose parameter count does not match its model; NumericalError when a_T, the
+// reduced frequency/time, the modulus or its interval fall outside double range.
 Prediction predict(const Curve& curve, double temperature_C, double x);
 
 // ---- tidy tables ------------------------------------------------------------------

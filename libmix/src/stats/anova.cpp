@@ -45,13 +45,22 @@ void check_alpha(double alpha) {
     throw InputError(fmt::format("significance level alpha must be between 0 and 1, not {}", alpha));
 }
 
-void finish(AnovaTable& t) {
+// `spread_within` / `spread_between`: whether any observation differs from its group
+// mean / any group mean from another, so that sums of squares of exactly zero can be
+// told from ones that underflowed.
+void finish(AnovaTable& t, bool spread_within, bool spread_between) {
   const double k = static_cast<double>(t.groups.size());
   double n = 0;
   for (const auto& g : t.groups) n += static_cast<double>(g.n);
   t.df_between = k - 1;
   t.df_within = n - k;
   t.df_total = n - 1;
+  if (!std::isfinite(t.ss_between) || !std::isfinite(t.ss_within))
+    throw NumericalError("the sums of squares overflow double precision (values or differences beyond about "
+                         "1e150): rescale the data, e.g. to other units");
+  if ((spread_within && !(t.ss_within > 0)) || (spread_between && !(t.ss_between > 0)))
+    throw NumericalError("the sums of squares underflow double precision (differences below about 1e-150): "
+                         "rescale the data, e.g. to other units");
   t.ss_total = t.ss_between + t.ss_within;
   t.ms_between = t.ss_between / t.df_between;
   t.ms_within = t.ss_within / t.df_within;
@@ -95,6 +104,7 @@ namespace {
 struct GroupMoments {
   std::vector<std::size_t> n;
   std::vector<double> mean, ss;
+  bool spread = false;  // some observation differs from its group mean
 };
 
 GroupMoments group_moments(std::span<const double> values, std::span<const std::uint32_t> group,
@@ -116,6 +126,7 @@ GroupMoments group_moments(std::span<const double> values, std::span<const std::
   std::vector<Sum> dev(k), sq(k);
   for (std::size_t i = 0; i < values.size(); ++i) {
     const double d = values[i] - m.mean[group[i]];
+    if (d != 0) m.spread = true;
     dev[group[i]].add(d);
     sq[group[i]].add(d * d);
   }
@@ -176,7 +187,9 @@ AnovaTable one_way_anova(std::span<const double> values, std::span<const std::ui
   }
   t.ss_between = between.value();
   t.ss_within = within.value();
-  finish(t);
+  bool means_differ = false;
+  for (std::size_t g = 1; g < k; ++g) means_differ = means_differ || m.mean[g] != m.mean[0];
+  finish(t, m.spread, means_differ);
   return t;
 }
 
@@ -207,14 +220,17 @@ AnovaTable one_way_anova_summary(std::vector<GroupSummary> groups, SdType sd_typ
   }
   const double grand = weighted.value() / n_total;
   Sum between, within;
+  bool spread = false, means_differ = false;
   for (const auto& g : groups) {
     const double d = g.mean - grand;
     between.add(double(g.n) * d * d);
     within.add(double(g.n - 1) * g.sd * g.sd);
+    spread = spread || (g.n > 1 && g.sd > 0);
+    means_differ = means_differ || g.mean != groups.front().mean;
   }
   t.ss_between = between.value();
   t.ss_within = within.value();
-  finish(t);
+  finish(t, spread, means_differ);
   return t;
 }
 
@@ -245,6 +261,9 @@ WelchAnova welch_anova(const std::vector<GroupSummary>& groups) {
   r.df1 = k - 1;
   r.df2 = (k * k - 1) / (3 * lambda);
   r.f = (a.value() / (k - 1)) / (1 + 2 * (k - 2) * lambda / (k * k - 1));
+  if (!std::isfinite(r.f) || !std::isfinite(r.df2))
+    throw NumericalError("Welch's ANOVA: the weights n / s^2 or the F ratio are beyond double precision; rescale "
+                         "the data, e.g. to other units");
   r.p = f_upper(r.f, r.df1, r.df2);
   return r;
 }
@@ -306,13 +325,13 @@ VarianceTest brown_forsythe(std::span<const double> values, std::span<const std:
   t.ss_within = within.value();
   try {
     check_groups(t.groups);
-    finish(t);
+    finish(t, false, false);
     r.f = t.f;
     r.df1 = t.df_between;
     r.df2 = t.df_within;
     r.p = t.p;
-  } catch (const InputError&) {
-    // Absolute deviations all zero (e.g. two observations per group symmetric
+  } catch (const Error&) {
+    // Absolute deviations all zero (or beyond double range) (e.g. two observations per group symmetric
     // about the median): the test is undefined; report no evidence.
     r.f = std::numeric_limits<double>::quiet_NaN();
     r.p = std::numeric_limits<double>::quiet_NaN();

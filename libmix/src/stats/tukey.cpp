@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "mix/error.hpp"
@@ -86,15 +87,23 @@ PairwiseResult games_howell(const std::vector<GroupSummary>& groups, double alph
   const double k = double(groups.size());
   for (std::size_t a = 0; a < groups.size(); ++a)
     for (std::size_t b = a + 1; b < groups.size(); ++b) {
-      const double va = groups[a].sd * groups[a].sd / double(groups[a].n);
-      const double vb = groups[b].sd * groups[b].sd / double(groups[b].n);
+      // Standard errors of the means, and their squares relative to the larger one, so
+      // that neither se nor df overflows or underflows for SDs far from 1.
+      const double ea = groups[a].sd / std::sqrt(double(groups[a].n));
+      const double eb = groups[b].sd / std::sqrt(double(groups[b].n));
+      const double big = std::max(ea, eb);
+      const double va = (ea / big) * (ea / big), vb = (eb / big) * (eb / big);
       PairComparison c;
       c.a = a;
       c.b = b;
       c.diff = groups[a].mean - groups[b].mean;
-      c.se = std::sqrt(0.5 * (va + vb));
-      // Welch–Satterthwaite df of the pair.
+      c.se = std::sqrt(0.5) * std::hypot(ea, eb);
+      // Welch–Satterthwaite df of the pair (scale-free: va, vb relative).
       c.df = (va + vb) * (va + vb) / (va * va / double(groups[a].n - 1) + vb * vb / double(groups[b].n - 1));
+      if (!std::isfinite(c.diff) || !(c.se > 0) || !std::isfinite(c.se) || !std::isfinite(c.df))
+        throw NumericalError(fmt::format("Games-Howell: pair '{}' - '{}': the difference or its standard error is "
+                                         "beyond double precision; rescale the data, e.g. to other units",
+                                         groups[a].name, groups[b].name));
       c.q = std::fabs(c.diff) / c.se;
       c.p_adj = range_upper_tail(c.q, k, c.df);
       const double qc = range_quantile_upper(alpha, k, c.df);
