@@ -447,3 +447,200 @@ TEST_CASE("bad input is an InputError naming the specimen", "[compaction][input]
   CHECK_THROWS_AS(parse_locking_rule("nope"), mix::InputError);
   CHECK_THROWS_AS(parse_criteria("nope"), mix::InputError);
 }
+
+// ---- fuzzing findings: values out of range, degenerate curves, option levels ------------
+
+namespace {
+
+const double nan_ = std::nan(""), inf_ = HUGE_VAL;
+
+Specimen lab_specimen() {
+  Specimen s;
+  s.id = "X";
+  s.gyrations = {1, 2, 3, 5, 10, 20, 50};
+  s.height_mm = {135.2, 132.2, 130.3, 127.7, 124.4, 121.3, 118.0};
+  s.gmm = 2.431;
+  s.mass_g = 4800;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("single values: whole gyrations, positive lengths, gravities 1-4", "[compaction][input]") {
+  CHECK_FALSE(value_problem(Field::gyration, 1));
+  CHECK_FALSE(value_problem(Field::gyration, 160));
+  for (double bad : {0.0, -5.0, 2.5, nan_, inf_})
+    CHECK(value_problem(Field::gyration, bad).value_or("").find("whole number") != std::string::npos);
+  CHECK_FALSE(value_problem(Field::height, 118));
+  for (double bad : {0.0, -130.0, nan_, inf_}) CHECK(value_problem(Field::height, bad));
+  CHECK_FALSE(value_problem(Field::percent_gmm, 100));
+  for (double bad : {0.0, 100.5, nan_}) CHECK(value_problem(Field::percent_gmm, bad));
+  for (double bad : {0.0, -3.0, nan_, inf_}) CHECK(value_problem(Field::mass, bad));
+  for (double bad : {0.0, nan_, -150.0}) CHECK(value_problem(Field::diameter, bad));
+  // The specific-gravity range is mix::volumetrics::gravity_problem's (the volumetrics check).
+  CHECK_FALSE(value_problem(Field::gmm, 2.431));
+  CHECK_FALSE(value_problem(Field::gmb_final, 1.0));
+  CHECK_FALSE(value_problem(Field::gmb_final, 4.0));
+  for (double bad : {10.0, 1e308, 1e-300, 0.99, nan_, -2.4}) {
+    INFO(bad);
+    CHECK(value_problem(Field::gmm, bad).value_or("").find("outside 1-4") != std::string::npos);
+    CHECK(value_problem(Field::gmb_final, bad));
+  }
+}
+
+TEST_CASE("compute_curve rejects implausible gravities, masses and fractional gyrations", "[compaction][input]") {
+  CHECK_NOTHROW(compute_curve(lab_specimen()));
+  auto s = lab_specimen();
+  s.gmm = 10;  // would give %Gmm near 20
+  CHECK_THROWS_WITH(compute_curve(s), Catch::Contains("Gmm 10 is outside 1-4") && Catch::Contains("'X'"));
+  s.gmm = 1e308;
+  CHECK_THROWS_AS(compute_curve(s), mix::InputError);
+  s = lab_specimen();
+  s.gmb_final = 1e-300;
+  CHECK_THROWS_WITH(compute_curve(s), Catch::Contains("measured Gmb 1e-300 is outside 1-4"));
+  s.gmb_final = 2.5;  // denser than its Gmm
+  CHECK_THROWS_WITH(compute_curve(s), Catch::Contains("exceeds Gmm"));
+  // The mass must give a plausible estimated Gmb with the mould and the heights.
+  s = lab_specimen();
+  for (double mass : {48.0, 4.8, 1e308, 48000.0}) {
+    INFO(mass);
+    s.mass_g = mass;
+    CHECK_THROWS_WITH(compute_curve(s), Catch::Contains("estimated Gmb"));
+  }
+  s.mass_g = 5800;  // estimated Gmb 2.78 > Gmm 2.431: 114 %Gmm
+  CHECK_THROWS_WITH(compute_curve(s), Catch::Contains("cannot be denser"));
+  s = lab_specimen();
+  s.diameter_mm = 0.15;  // metres
+  CHECK_THROWS_WITH(compute_curve(s), Catch::Contains("estimated Gmb"));
+  s = lab_specimen();
+  s.gyrations[2] = 2.5;
+  CHECK_THROWS_WITH(compute_curve(s), Catch::Contains("gyration 2.5 is not a whole number"));
+}
+
+TEST_CASE("compute_curve names the origin of a value when it is known", "[compaction][input]") {
+  auto s = lab_specimen();
+  s.origin.file = "runs.csv";
+  for (std::size_t i = 0; i < s.gyrations.size(); ++i) {
+    s.origin.gyrations.push_back("runs.csv:" + std::to_string(i + 2) + ":2 (column 'N')");
+    s.origin.values.push_back("runs.csv:" + std::to_string(i + 2) + ":3 (column 'height_mm')");
+  }
+  s.origin.gmm = "--gmm";
+  s.height_mm[2] = -130;
+  CHECK_THROWS_WITH(compute_curve(s), "runs.csv:4:3 (column 'height_mm'): specimen 'X': height -130 mm is not a "
+                                      "positive length (N = 3)");
+  s = Specimen(s);
+  s.height_mm = lab_specimen().height_mm;
+  s.gyrations[3] = 2.5;
+  CHECK_THROWS_WITH(compute_curve(s), Catch::StartsWith("runs.csv:5:2 (column 'N'): specimen 'X': gyration 2.5"));
+  s.gyrations[3] = 3;
+  CHECK_THROWS_WITH(compute_curve(s), Catch::StartsWith("runs.csv:5:2 (column 'N'): specimen 'X': gyrations must "
+                                                        "increase strictly"));
+  s.gyrations = lab_specimen().gyrations;
+  s.gmm = 10;
+  CHECK_THROWS_WITH(compute_curve(s), Catch::StartsWith("--gmm: specimen 'X': Gmm 10"));
+  s.gmm.reset();
+  CHECK_THROWS_WITH(compute_curve(s), Catch::StartsWith("runs.csv: specimen 'X': heights given but no Gmm"));
+  // %Gmm input: the value's cell.
+  Specimen p;
+  p.id = "P";
+  p.gyrations = {1, 2, 5};
+  p.percent_gmm = {82, 84, 187};
+  p.origin.values = {"p.csv:2:2 (column 'percent_gmm')", "p.csv:3:2 (column 'percent_gmm')",
+                     "p.csv:4:2 (column 'percent_gmm')"};
+  CHECK_THROWS_WITH(compute_curve(p), Catch::StartsWith("p.csv:4:2 (column 'percent_gmm'): specimen 'P': %Gmm 187"));
+}
+
+TEST_CASE("a specimen that does not densify has no curve (NumericalError)", "[compaction][input]") {
+  auto s = lab_specimen();
+  s.height_mm.assign(s.gyrations.size(), 120.0);
+  s.gmm = 2.5;
+  CHECK_THROWS_AS(compute_curve(s), mix::NumericalError);
+  CHECK_THROWS_WITH(compute_curve(s), Catch::Contains("'X'") && Catch::Contains("does not densify"));
+  Specimen p;
+  p.id = "P";
+  p.gyrations = {1, 2, 5};
+  p.percent_gmm = {90, 90, 90};
+  CHECK_THROWS_AS(compute_curve(p), mix::NumericalError);
+  // Bad input is still reported as bad input first (exit 2, not 3).
+  s.gmm = 10;
+  CHECK_THROWS_AS(compute_curve(s), mix::InputError);
+  // The fits never report a statistic that is not a number: on a flat curve (built
+  // directly, past compute_curve) every model fails with a reason.
+  Curve flat;
+  flat.id = "flat";
+  flat.N = {1, 2, 3, 5, 10, 20, 50};
+  flat.percent_gmm.assign(flat.N.size(), 90.0);
+  for (const auto& f : fit_models(flat, all_models())) {
+    INFO(model_name(f.kind) << ": " << f.message);
+    CHECK_FALSE(f.ok);
+    CHECK_FALSE(f.message.empty());
+  }
+  // A well-posed fit still has finite statistics.
+  auto good = fit_model(compute_curve(lab_specimen()), ModelKind::loglinear);
+  REQUIRE(good.ok);
+  CHECK(std::isfinite(good.result.aic));
+  CHECK(std::isfinite(good.result.r2));
+}
+
+TEST_CASE("criteria levels: 1 <= Ninitial < Ndesign <= Nmaximum and a finite tolerance", "[compaction][criteria]") {
+  CriteriaOptions o;
+  auto k = criteria_levels(o);  // AASHTO 3 to <30 M: 8, 100, 160
+  CHECK(k.ninitial == 8);
+  CHECK(k.ndesign == 100);
+  CHECK(k.nmax == 160);
+  CHECK(k.checks.empty());
+  o.ndesign = 50;  // the < 0.3 M row: 6, 50, 75
+  CHECK(criteria_levels(o).nmax == 75);
+  for (double tol : {nan_, -1.0, inf_}) {
+    CriteriaOptions t;
+    t.ndesign_tolerance = tol;
+    CHECK_THROWS_WITH(criteria_levels(t), Catch::Contains("tolerance"));
+  }
+  CriteriaOptions zero;
+  zero.ndesign_tolerance = 0.0;
+  CHECK_NOTHROW(criteria_levels(zero));
+  for (int bad : {0, -5}) {
+    CriteriaOptions n;
+    n.ninitial = bad;
+    CHECK_THROWS_WITH(criteria_levels(n), Catch::Contains("Ninitial") && Catch::Contains(">= 1"));
+    n.ninitial.reset();
+    n.nmax = bad;
+    CHECK_THROWS_AS(criteria_levels(n), mix::InputError);
+  }
+  CriteriaOptions order;
+  order.ndesign = 50;
+  order.ninitial = 100;
+  order.nmax = 10;
+  CHECK_THROWS_WITH(criteria_levels(order), Catch::Contains("Ninitial 100 (given), Ndesign 50 (given), Nmaximum 10 "
+                                                            "(given) are out of order") &&
+                                                Catch::Contains("AASHTO R 35"));
+  CriteriaOptions equal;
+  equal.ninitial = 50;
+  equal.ndesign = 50;
+  CHECK_THROWS_AS(criteria_levels(equal), mix::InputError);  // Ninitial must be below Ndesign
+  CriteriaOptions beyond;
+  beyond.ndesign = 200;  // above the table's Nmaximum 160
+  CHECK_THROWS_WITH(criteria_levels(beyond), Catch::Contains("Nmaximum 160 (from the aashto table)"));
+  beyond.nmax = 200;  // Ndesign = Nmaximum is allowed
+  CHECK(criteria_levels(beyond).nmax == 200);
+  // Prowell & Brown has no Ninitial or Nmaximum: only what is defined is compared.
+  CriteriaOptions pb;
+  pb.table = CriteriaTable::prowell_brown;
+  pb.ndesign = 300;
+  CHECK(criteria_levels(pb).ndesign == 300);
+  // check_criteria applies the same checks.
+  CHECK_THROWS_AS(check_criteria(compute_curve(lab_specimen()), order), mix::InputError);
+}
+
+TEST_CASE("locking-point settings must be finite", "[compaction][locking]") {
+  auto c = height_curve({130.0, 129.5, 129.1, 128.8, 128.6, 128.6, 128.5, 128.5, 128.4, 128.4, 128.4, 128.3});
+  for (double bad : {inf_, nan_, -0.1}) {
+    LockingOptions o;
+    o.resolution_mm = bad;
+    CHECK_THROWS_AS(locking_point(c, o), mix::InputError);
+    LockingOptions r;
+    r.rule = LockingRule::rate;
+    r.rate_mm = bad;
+    CHECK_THROWS_AS(locking_point(c, r), mix::InputError);
+  }
+}

@@ -376,3 +376,22 @@ TEST_CASE("inputs that cannot be physical name the specimen and the field", "[vo
   near.gse = 2.647;
   CHECK(message(near) == "no error");
 }
+
+TEST_CASE("gravity_problem: the specific-gravity range check_inputs applies (shared with compaction)",
+          "[volumetrics][input]") {
+  CHECK_FALSE(v::gravity_problem(2.431, "gmm", "a mixture"));
+  CHECK_FALSE(v::gravity_problem(v::gravity_min, "gmm", "a mixture"));
+  CHECK_FALSE(v::gravity_problem(v::gravity_max, "gmm", "a mixture"));
+  CHECK(v::gravity_problem(10, "gmm", "a mixture").value_or("") ==
+        "gmm 10 is outside 1-4; it cannot be a specific gravity of a mixture");
+  for (double bad : {0.0, 0.99, 4.01, 1e308, 1e-300, std::nan(""), HUGE_VAL}) CHECK(v::gravity_problem(bad, "g", "x"));
+  CHECK_FALSE(v::gravity_problem(1.03, "gb", "an asphalt binder", v::binder_gravity_min, v::binder_gravity_max));
+  CHECK(v::gravity_problem(2.0, "gb", "an asphalt binder", v::binder_gravity_min, v::binder_gravity_max));
+  // check_inputs reports the same message with the field.
+  v::SpecimenInput in;
+  in.gmm = 10;
+  const auto problems = v::check_inputs(in);
+  REQUIRE(problems.size() == 1);
+  CHECK(problems[0].field == "gmm");
+  CHECK(problems[0].message == *v::gravity_problem(10, "gmm", "a mixture"));
+}

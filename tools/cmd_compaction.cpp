@@ -65,17 +65,24 @@ double parse_number(const std::string& text, const std::string& option) {
   }
 }
 
-PerSpecimen parse_per_specimen(const std::string& text, const std::string& option) {
+// Each value is checked as compute_curve checks it (cp::value_problem: gravities 1-4,
+// mass and diameter positive), so that the message names the option.
+PerSpecimen parse_per_specimen(const std::string& text, const std::string& option, cp::Field field) {
   PerSpecimen p;
   p.option = option;
   if (text.empty()) return p;
+  auto value = [&](const std::string& number, const std::string& item) {
+    const double v = parse_number(number, option);
+    if (auto problem = cp::value_problem(field, v)) throw mix::InputError(fmt::format("{} {}: {}", option, item, *problem));
+    return v;
+  };
   for (const auto& item : split_list(text)) {
     auto eq = item.rfind('=');
     if (eq == std::string::npos) {
       if (p.all) throw mix::InputError(fmt::format("{}: give one value, or ID=value pairs", option));
-      p.all = parse_number(item, option);
+      p.all = value(item, item);
     } else {
-      p.by_id[item.substr(0, eq)] = parse_number(item.substr(eq + 1), option);
+      p.by_id[item.substr(0, eq)] = value(item.substr(eq + 1), item);
     }
   }
   return p;
@@ -131,33 +138,43 @@ Loaded load(const CompactionOptions& o) {
     std::string stem = o.in.file == "-" ? "specimen" : std::filesystem::path(o.in.file).stem().string();
     ids = {stem};
   }
-  const auto gmm = parse_per_specimen(o.gmm, "--gmm"), gmb = parse_per_specimen(o.gmb_final, "--gmb-final");
-  const auto mass = parse_per_specimen(o.mass_g, "--mass-g"), diam = parse_per_specimen(o.diameter_mm, "--diameter-mm");
+  const auto gmm = parse_per_specimen(o.gmm, "--gmm", cp::Field::gmm);
+  const auto gmb = parse_per_specimen(o.gmb_final, "--gmb-final", cp::Field::gmb_final);
+  const auto mass = parse_per_specimen(o.mass_g, "--mass-g", cp::Field::mass);
+  const auto diam = parse_per_specimen(o.diameter_mm, "--diameter-mm", cp::Field::diameter);
   for (const auto* p : {&gmm, &gmb, &mass, &diam})
     for (const auto& [id, v] : p->by_id)
       if (std::find(ids.begin(), ids.end(), id) == ids.end())
         throw mix::InputError(fmt::format("{}: no specimen '{}' in {} (specimens: {})", p->option, id, t.source,
                                           fmt::join(ids, ", ")));
   std::vector<cp::Specimen> specimens(ids.size());
-  // A per-specimen value from a column: constant within the specimen.
-  auto column_value = [&](std::optional<std::size_t> col, std::size_t row, cp::Specimen& s, std::optional<double>& slot,
+  // A per-specimen value from a column: constant within the specimen; the cell it was
+  // first read from is its origin in messages.
+  struct FromColumn {
+    std::optional<double> value;
+    std::string where;
+  };
+  auto column_value = [&](std::optional<std::size_t> col, std::size_t row, cp::Specimen& s, FromColumn& slot,
                           const char* what) {
     if (!col) return;
     const auto& c = t.columns[*col];
     if (c.is_missing(row)) return;
     const double v = c.value(row);
-    if (slot && *slot != v)
+    if (slot.value && *slot.value != v)
       throw mix::InputError(fmt::format("{}: {} changes within specimen '{}' ({} and {})", t.where(row, *col), what,
-                                        s.id, *slot, v));
-    slot = v;
+                                        s.id, *slot.value, v));
+    if (!slot.value) slot = {v, t.where(row, *col)};
   };
-  std::vector<std::optional<double>> col_mass(ids.size()), col_diam(ids.size()), col_gmb(ids.size()), col_gmm(ids.size());
+  std::vector<FromColumn> col_mass(ids.size()), col_diam(ids.size()), col_gmb(ids.size()), col_gmm(ids.size());
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const std::size_t r = rows[k];
     auto& s = specimens[code[k]];
     s.id = ids[code[k]];
     s.gyrations.push_back(t.columns[*n_col].value(r));
     (heights ? s.height_mm : s.percent_gmm).push_back(t.columns[value_col].value(r));
+    // Where each point came from, so that compute_curve names file:line:field (column).
+    s.origin.gyrations.push_back(t.where(r, *n_col));
+    s.origin.values.push_back(t.where(r, value_col));
     column_value(mass_col, r, s, col_mass[code[k]], "mass");
     column_value(diam_col, r, s, col_diam[code[k]], "diameter");
     column_value(gmb_col, r, s, col_gmb[code[k]], "Gmb");
@@ -166,21 +183,27 @@ Loaded load(const CompactionOptions& o) {
   for (std::size_t i = 0; i < specimens.size(); ++i) {
     auto& s = specimens[i];
     s.id = ids[i];
-    auto pick = [&](const PerSpecimen& opt, const std::optional<double>& col) {
-      auto v = opt.get(s.id);
-      return v ? v : col;
+    s.origin.file = t.source;
+    // An option's value (per specimen or for all) wins over the column's.
+    auto pick = [&](const PerSpecimen& opt, const FromColumn& col, std::string& origin) {
+      if (auto v = opt.get(s.id)) {
+        origin = opt.option;
+        return v;
+      }
+      origin = col.where;
+      return col.value;
     };
-    if (diam_col && !col_diam[i] && !diam.get(s.id) && heights)
+    s.mass_g = pick(mass, col_mass[i], s.origin.mass_g);
+    s.gmb_final = pick(gmb, col_gmb[i], s.origin.gmb_final);
+    s.gmm = pick(gmm, col_gmm[i], s.origin.gmm);
+    if (auto d = pick(diam, col_diam[i], s.origin.diameter_mm)) s.diameter_mm = *d;
+    if (diam_col && !col_diam[i].value && !diam.get(s.id) && heights)
       throw mix::InputError(fmt::format("{}: specimen '{}' has no value in the '{}' column (give it, or --diameter-mm)",
                                         t.source, s.id, t.columns[*diam_col].name));
-    if (mass_col && !col_mass[i] && !mass.get(s.id) && heights && !pick(gmb, col_gmb[i]))
+    if (mass_col && !s.mass_g && heights && !s.gmb_final)
       throw mix::InputError(fmt::format("{}: specimen '{}' has no value in the '{}' column (give it, --mass-g or "
                                         "--gmb-final)",
                                         t.source, s.id, t.columns[*mass_col].name));
-    s.mass_g = pick(mass, col_mass[i]);
-    s.gmb_final = pick(gmb, col_gmb[i]);
-    s.gmm = pick(gmm, col_gmm[i]);
-    if (auto d = pick(diam, col_diam[i])) s.diameter_mm = *d;
   }
   if (!o.specimen.empty()) {
     auto keep = split_list(o.specimen);
@@ -201,6 +224,7 @@ Loaded load(const CompactionOptions& o) {
 nlohmann::json jnum(double v) { return mix::io::json_number(v); }
 
 Cell opt_fixed(double v, int d) { return std::isfinite(v) ? Cell::fixed(v, d) : Cell("-"); }
+Cell opt_sig(double v, int d) { return std::isfinite(v) ? Cell::sig(v, d) : Cell("-"); }
 
 std::string pm(double v, double se, int sig = 4) {
   if (!std::isfinite(v)) return "-";
@@ -209,7 +233,8 @@ std::string pm(double v, double se, int sig = 4) {
 }
 
 void run(const CompactionOptions& o) {
-  auto L = load(o);
+  // The options first, before the data: the criteria levels (1 <= Ninitial < Ndesign <=
+  // Nmaximum, AASHTO R 35; a finite tolerance >= 0) and the locking-point settings.
   cp::CriteriaOptions co;
   co.table = cp::parse_criteria(o.criteria);
   co.traffic_esals_million = o.traffic;
@@ -217,12 +242,16 @@ void run(const CompactionOptions& o) {
   co.ninitial = o.nini;
   co.nmax = o.nmax;
   co.ndesign_tolerance = o.tolerance;
-  if (o.ndes && *o.ndes < 1) throw mix::InputError("--ndes must be >= 1");
+  cp::criteria_levels(co);
   cp::LockingOptions lo;
   lo.rule = cp::parse_locking_rule(o.locking);
   lo.resolution_mm = o.resolution;
   lo.rate_mm = o.locking_rate;
-  if (o.resolution < 0) throw mix::InputError("--height-resolution must be >= 0 (0 = detect)");
+  if (!(o.resolution >= 0) || !std::isfinite(o.resolution))
+    throw mix::InputError(fmt::format("--height-resolution {}: not a finite number >= 0 mm (0 = detect)", o.resolution));
+  if (!(o.locking_rate > 0) || !std::isfinite(o.locking_rate))
+    throw mix::InputError(fmt::format("--locking-rate {}: not a finite number > 0 mm per gyration", o.locking_rate));
+  auto L = load(o);
   std::vector<cp::ModelKind> kinds;
   for (const auto& m : split_list(o.models)) {
     if (m == "all") {
@@ -281,12 +310,8 @@ void run(const CompactionOptions& o) {
 
   for (std::size_t si = 0; si < L.specimens.size(); ++si) {
     const auto& s = L.specimens[si];
-    cp::Curve c;
-    try {
-      c = cp::compute_curve(s);
-    } catch (const mix::InputError& e) {
-      throw mix::InputError(fmt::format("{}: {}", L.source, e.what()));
-    }
+    // Messages name file:line:field (column) through s.origin, or the file and specimen.
+    const cp::Curve c = cp::compute_curve(s);
     nlohmann::json js;
     js["id"] = s.id;
     js["basis"] = c.basis;
@@ -330,30 +355,34 @@ void run(const CompactionOptions& o) {
     // Models.
     auto fitted = cp::fit_models(c, kinds);
     const cp::ModelFit* best = nullptr;
+    // An exact fit (ok, AIC NaN: zero residuals) ranks first.
+    auto aic_rank = [](const cp::ModelFit& f) { return std::isnan(f.result.aic) ? -INFINITY : f.result.aic; };
     for (const auto& f : fitted)
-      if (f.ok && (!best || f.result.aic < best->result.aic)) best = &f;
+      if (f.ok && (!best || aic_rank(f) < aic_rank(*best))) best = &f;
     nlohmann::json jm = nlohmann::json::array();
     for (const auto& f : fitted) {
-      nlohmann::json jf{{"model", cp::model_name(f.kind)}, {"ok", f.ok}, {"message", f.ok ? "" : f.message}};
+      nlohmann::json jf{{"model", cp::model_name(f.kind)}, {"ok", f.ok}, {"message", f.message}};
       if (!f.ok) {
         fits.rows.push_back({s.id, cp::model_name(f.kind), "failed: " + f.message, "", "", "", "", "", ""});
         jm.push_back(jf);
         continue;
       }
       const auto& r = f.result;
+      if (!f.message.empty()) notes.push_back(fmt::format("{}: {}: {}", s.id, cp::model_name(f.kind), f.message));
       std::string ptxt;
       nlohmann::json jpar = nlohmann::json::array();
       for (std::size_t j = 0; j < r.names.size(); ++j) {
         const auto J = static_cast<Eigen::Index>(j);
         ptxt += fmt::format("{}{} = {}{}", j ? ", " : "", r.names[j], pm(r.p[J], r.se[J]), r.at_bound[j] ? " (at bound)" : "");
-        params.rows.push_back({s.id, cp::model_name(f.kind), r.names[j], Cell::sig(r.p[J], 6), Cell::sig(r.se[J], 3),
-                               Cell::sig(r.ci_low[J], 6), Cell::sig(r.ci_high[J], 6)});
+        params.rows.push_back({s.id, cp::model_name(f.kind), r.names[j], opt_sig(r.p[J], 6), opt_sig(r.se[J], 3),
+                               opt_sig(r.ci_low[J], 6), opt_sig(r.ci_high[J], 6)});
         jpar.push_back({{"name", r.names[j]}, {"estimate", jnum(r.p[J])}, {"se", jnum(r.se[J])},
                         {"ci_low", jnum(r.ci_low[J])}, {"ci_high", jnum(r.ci_high[J])}, {"at_bound", r.at_bound[j]}});
       }
-      fits.rows.push_back({s.id, cp::model_name(f.kind), ptxt, Cell::sig(r.rmse, 3), Cell::fixed(r.r2, 5),
-                           Cell::fixed(r.aic, 2), Cell::fixed(r.bic, 2), Cell::fixed(f.delta_aic, 2),
-                           Cell::fixed(f.akaike_weight, 3)});
+      // fit_model() fails a fit whose statistics are not finite; "-" guards the rest.
+      fits.rows.push_back({s.id, cp::model_name(f.kind), ptxt, opt_sig(r.rmse, 3), opt_fixed(r.r2, 5),
+                           opt_fixed(r.aic, 2), opt_fixed(r.bic, 2), opt_fixed(f.delta_aic, 2),
+                           opt_fixed(f.akaike_weight, 3)});
       nlohmann::json corr = nlohmann::json::array();
       for (Eigen::Index i = 0; i < r.correlation.rows(); ++i) {
         nlohmann::json row = nlohmann::json::array();

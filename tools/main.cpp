@@ -1,7 +1,9 @@
 // mixtool: the command line of libmix. Thin: parse, call libmix, print.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <iostream>
+#include <string>
 
 #include "cli_common.hpp"
 
@@ -35,7 +37,14 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "mixtool: error: " << e.what() << "\n(run 'mixtool --help' or 'mixtool COMMAND --help')\n";
+    // One line, as every other error (README, "Conventions shared by every subcommand").
+    std::string message = e.what();
+    std::replace(message.begin(), message.end(), '\n', ' ');
+    while (!message.empty() && message.back() == ' ') message.pop_back();
+    const auto chosen = app.get_subcommands();
+    const std::string help = chosen.empty() ? "run 'mixtool --help' or 'mixtool COMMAND --help'"
+                                            : "run 'mixtool " + chosen.front()->get_name() + " --help'";
+    std::cerr << "mixtool: error: " << message << " (" << help << ")\n";
     return 2;
   }
   return exit_code();

@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <tuple>
 
 #include "mix/error.hpp"
+#include "mix/volumetrics.hpp"
 
 namespace mix::compaction {
 
@@ -22,57 +24,103 @@ std::string who(const Specimen& s) { return s.id.empty() ? std::string("specimen
 
 // ---- %Gmm(N) -----------------------------------------------------------------------------
 
+std::optional<std::string> value_problem(Field field, double v) {
+  const bool positive = std::isfinite(v) && v > 0;
+  switch (field) {
+    case Field::gyration:
+      // A gyratory compactor counts whole gyrations (AASHTO T 312).
+      if (std::isfinite(v) && v >= 1 && v == std::floor(v)) return std::nullopt;
+      return fmt::format("gyration {} is not a whole number >= 1", num(v));
+    case Field::height:
+      if (positive) return std::nullopt;
+      return fmt::format("height {} mm is not a positive length", num(v));
+    case Field::percent_gmm:
+      if (positive && v <= 100) return std::nullopt;
+      return fmt::format("%Gmm {} is outside (0, 100]", num(v));
+    case Field::mass:
+      if (positive) return std::nullopt;
+      return fmt::format("mass {} g is not positive", num(v));
+    case Field::diameter:
+      if (positive) return std::nullopt;
+      return fmt::format("mould diameter {} mm is not positive", num(v));
+    case Field::gmb_final: return volumetrics::gravity_problem(v, "measured Gmb", "a compacted mixture");
+    case Field::gmm: return volumetrics::gravity_problem(v, "Gmm", "a mixture");
+  }
+  return std::nullopt;
+}
+
 Curve compute_curve(const Specimen& s) {
   const std::string name = who(s);
+  const auto& o = s.origin;
+  // "WHERE: specimen 'ID'" for a value, "FILE: specimen 'ID'" for the whole specimen.
+  auto at = [&](const std::string& where) {
+    const std::string& w = where.empty() ? o.file : where;
+    return w.empty() ? name : fmt::format("{}: {}", w, name);
+  };
+  auto at_point = [&](const std::vector<std::string>& where, std::size_t i) {
+    return at(i < where.size() ? where[i] : std::string());
+  };
+  auto check = [&](Field f, double v, const std::string& where, const std::string& suffix = "") {
+    if (auto problem = value_problem(f, v)) throw InputError(fmt::format("{}: {}{}", at(where), *problem, suffix));
+  };
   const std::size_t n = s.gyrations.size();
   if (n < 2)
-    throw InputError(fmt::format("{}: {} gyration(s) recorded; a compaction curve needs at least 2", name, n));
+    throw InputError(fmt::format("{}: {} gyration(s) recorded; a compaction curve needs at least 2", at(""), n));
   for (std::size_t i = 0; i < n; ++i) {
     const double N = s.gyrations[i];
-    if (!std::isfinite(N) || N < 1)
-      throw InputError(fmt::format("{}: gyration {} is not a count >= 1", name, num(N)));
+    check(Field::gyration, N, i < o.gyrations.size() ? o.gyrations[i] : "");
     if (i > 0 && !(N > s.gyrations[i - 1]))
-      throw InputError(fmt::format("{}: gyrations must increase strictly, but N = {} follows N = {}", name, num(N),
-                                   num(s.gyrations[i - 1])));
+      throw InputError(fmt::format("{}: gyrations must increase strictly, but N = {} follows N = {}",
+                                   at_point(o.gyrations, i), num(N), num(s.gyrations[i - 1])));
   }
   Curve c;
   c.id = s.id;
   c.N = s.gyrations;
   const bool heights = !s.height_mm.empty();
   if (heights && !s.percent_gmm.empty())
-    throw InputError(fmt::format("{}: give heights or %Gmm, not both", name));
-  if (!heights && s.percent_gmm.empty()) throw InputError(fmt::format("{}: neither heights nor %Gmm given", name));
+    throw InputError(fmt::format("{}: give heights or %Gmm, not both", at("")));
+  if (!heights && s.percent_gmm.empty()) throw InputError(fmt::format("{}: neither heights nor %Gmm given", at("")));
+  const auto& values = heights ? s.height_mm : s.percent_gmm;
+  if (values.size() != n)
+    throw InputError(fmt::format("{}: {} {} for {} gyrations", at(""), values.size(), heights ? "heights" : "%Gmm values", n));
+  for (std::size_t i = 0; i < n; ++i)
+    check(heights ? Field::height : Field::percent_gmm, values[i], i < o.values.size() ? o.values[i] : "",
+          fmt::format(" (N = {})", num(c.N[i])));
   if (heights) {
-    if (s.height_mm.size() != n)
-      throw InputError(fmt::format("{}: {} heights for {} gyrations", name, s.height_mm.size(), n));
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 1; i < n; ++i) {
       const double h = s.height_mm[i];
-      if (!std::isfinite(h) || h <= 0)
-        throw InputError(fmt::format("{}: height {} mm at N = {} is not a positive length", name, num(h), num(c.N[i])));
-      if (i > 0 && h > s.height_mm[i - 1])
+      if (h > s.height_mm[i - 1])
         throw InputError(fmt::format("{}: the height grows from {} mm at N = {} to {} mm at N = {}; a specimen "
                                      "cannot expand under gyration (check the column order or the units)",
-                                     name, num(s.height_mm[i - 1]), num(c.N[i - 1]), num(h), num(c.N[i])));
+                                     at_point(o.values, i), num(s.height_mm[i - 1]), num(c.N[i - 1]), num(h),
+                                     num(c.N[i])));
     }
-    if (!s.gmm) throw InputError(fmt::format("{}: heights given but no Gmm (use --gmm or a 'gmm' column)", name));
-    if (!(*s.gmm > 0) || !std::isfinite(*s.gmm))
-      throw InputError(fmt::format("{}: Gmm {} is not a positive specific gravity", name, num(*s.gmm)));
+    if (!s.gmm)
+      throw InputError(fmt::format("{}: heights given but no Gmm (use --gmm or a 'gmm' column)", at("")));
+    check(Field::gmm, *s.gmm, o.gmm);
     if (!s.mass_g && !s.gmb_final)
       throw InputError(fmt::format("{}: heights given but neither the specimen mass (--mass-g or a 'mass_g' "
                                    "column) nor the measured final Gmb (--gmb-final); %Gmm cannot be computed",
-                                   name));
-    if (s.mass_g && (!(*s.mass_g > 0) || !std::isfinite(*s.mass_g)))
-      throw InputError(fmt::format("{}: mass {} g is not positive", name, num(*s.mass_g)));
-    if (!(s.diameter_mm > 0) || !std::isfinite(s.diameter_mm))
-      throw InputError(fmt::format("{}: mould diameter {} mm is not positive", name, num(s.diameter_mm)));
-    if (s.gmb_final && (!(*s.gmb_final > 0) || !std::isfinite(*s.gmb_final)))
-      throw InputError(fmt::format("{}: measured Gmb {} is not a positive specific gravity", name, num(*s.gmb_final)));
+                                   at("")));
+    if (s.mass_g) check(Field::mass, *s.mass_g, o.mass_g);
+    check(Field::diameter, s.diameter_mm, o.diameter_mm);
+    if (s.gmb_final) check(Field::gmb_final, *s.gmb_final, o.gmb_final);
     c.height_mm = s.height_mm;
     const double area_cm2 = pi * std::pow(s.diameter_mm / 20.0, 2);
     const double h_final = s.height_mm.back();
     std::vector<double> est(n, NAN);
-    if (s.mass_g)
+    if (s.mass_g) {
       for (std::size_t i = 0; i < n; ++i) est[i] = *s.mass_g / (area_cm2 * s.height_mm[i] / 10.0);
+      // The mass, diameter and heights together must give a specific gravity a mixture
+      // can have (mix::volumetrics::gravity_problem): this catches a mass in kg, a
+      // diameter in m or heights in cm.
+      if (volumetrics::gravity_problem(est.back(), "Gmb", "a compacted mixture"))
+        throw InputError(fmt::format("{}: mass {} g in a {} mm mould at a height of {} mm (N = {}) gives an "
+                                     "estimated Gmb of {:.4g}, outside {}-{}; check the mass, the diameter and the "
+                                     "height units",
+                                     at(o.mass_g), num(*s.mass_g), num(s.diameter_mm), num(h_final), num(c.N.back()),
+                                     est.back(), volumetrics::gravity_min, volumetrics::gravity_max));
+    }
     c.gmb.resize(n);
     c.percent_gmm.resize(n);
     if (s.gmb_final) {
@@ -91,25 +139,37 @@ Curve compute_curve(const Specimen& s) {
       c.basis = fmt::format("heights; Gmb estimated from mass {} g and a {} mm cylinder, uncorrected", num(*s.mass_g),
                             num(s.diameter_mm));
     }
-    for (std::size_t i = 0; i < n; ++i)
-      if (c.percent_gmm[i] > 100.0)
-        throw InputError(fmt::format("{}: %Gmm = {:.2f} at N = {} exceeds 100 (check mass, diameter, Gmm and Gmb)",
-                                     name, c.percent_gmm[i], num(c.N[i])));
+    // The densest point is the last (heights do not grow). Above 100 %Gmm the specimen
+    // would be denser than its voidless mixture (AASHTO T 312: Gmb <= Gmm).
+    if (c.percent_gmm.back() > 100.0) {
+      if (s.gmb_final)
+        throw InputError(fmt::format("{}: measured Gmb {} exceeds Gmm {}: a compacted specimen cannot be denser "
+                                     "than its voidless mixture",
+                                     at(o.gmb_final), num(*s.gmb_final), num(*s.gmm)));
+      throw InputError(fmt::format("{}: the estimated Gmb {:.4g} at N = {} exceeds Gmm {} ({:.1f} %Gmm): a specimen "
+                                   "cannot be denser than its voidless mixture; check the mass, the diameter, the "
+                                   "height units and Gmm",
+                                   at(o.mass_g), c.gmb.back(), num(c.N.back()), num(*s.gmm), c.percent_gmm.back()));
+    }
   } else {
-    if (s.percent_gmm.size() != n)
-      throw InputError(fmt::format("{}: {} %Gmm values for {} gyrations", name, s.percent_gmm.size(), n));
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 1; i < n; ++i) {
       const double p = s.percent_gmm[i];
-      if (!std::isfinite(p) || p <= 0 || p > 100)
-        throw InputError(fmt::format("{}: %Gmm {} at N = {} is outside (0, 100]", name, num(p), num(c.N[i])));
-      if (i > 0 && p < s.percent_gmm[i - 1])
+      if (p < s.percent_gmm[i - 1])
         throw InputError(fmt::format("{}: %Gmm falls from {} at N = {} to {} at N = {}; density cannot decrease "
                                      "under gyration",
-                                     name, num(s.percent_gmm[i - 1]), num(c.N[i - 1]), num(p), num(c.N[i])));
+                                     at_point(o.values, i), num(s.percent_gmm[i - 1]), num(c.N[i - 1]), num(p),
+                                     num(c.N[i])));
     }
     c.percent_gmm = s.percent_gmm;
     c.basis = "%Gmm as given";
   }
+  // Last, after the input checks: a specimen that does not densify has no compaction
+  // curve, and no model, index or locking point computed from it could be trusted.
+  if (std::all_of(values.begin(), values.end(), [&](double v) { return v == values.front(); }))
+    throw NumericalError(fmt::format("{}: the {} stays {}{} from N = {} to N = {}: the specimen does not densify, so "
+                                     "there is no compaction curve to analyse (check the {} column)",
+                                     at(""), heights ? "height" : "%Gmm", num(values.front()), heights ? " mm" : "",
+                                     num(c.N.front()), num(c.N.back()), heights ? "height" : "%Gmm"));
   return c;
 }
 
@@ -203,7 +263,13 @@ const TrafficLevel& traffic_level(CriteriaTable table, double esals) {
   return criteria_table(table).back();
 }
 
-Criteria check_criteria(const Curve& c, const CriteriaOptions& o) {
+Criteria criteria_levels(const CriteriaOptions& o) {
+  if (!std::isfinite(o.ndesign_tolerance) || o.ndesign_tolerance < 0)
+    throw InputError(fmt::format("the tolerance on %Gmm at Ndesign, {}, is not a finite number >= 0",
+                                 num(o.ndesign_tolerance)));
+  for (auto [level, given] : {std::pair{"Ninitial", o.ninitial}, std::pair{"Ndesign", o.ndesign},
+                              std::pair{"Nmaximum", o.nmax}})
+    if (given && *given < 1) throw InputError(fmt::format("{} {} is not a number of gyrations >= 1", level, *given));
   Criteria out;
   out.table = criteria_name(o.table);
   const auto& rows = criteria_table(o.table);
@@ -222,6 +288,26 @@ Criteria check_criteria(const Curve& c, const CriteriaOptions& o) {
   out.ninitial = o.ninitial.value_or(out.level.ninitial);
   out.ndesign = o.ndesign.value_or(out.level.ndesign);
   out.nmax = o.nmax.value_or(out.level.nmax);
+  // AASHTO R 35 (gyratory compaction effort): Ninitial < Ndesign <= Nmaximum; 0 = a
+  // level the table does not have (and none given).
+  const bool ini_ok = out.ninitial == 0 || out.ninitial < out.ndesign;
+  const bool max_ok = out.nmax == 0 || out.ndesign <= out.nmax;
+  if (!ini_ok || !max_ok) {
+    std::vector<std::string> levels;
+    for (auto [level, value, given] : {std::tuple{"Ninitial", out.ninitial, o.ninitial.has_value()},
+                                       std::tuple{"Ndesign", out.ndesign, o.ndesign.has_value()},
+                                       std::tuple{"Nmaximum", out.nmax, o.nmax.has_value()}})
+      if (value > 0)
+        levels.push_back(fmt::format("{} {} ({})", level, value, given ? "given" : "from the " + out.table + " table"));
+    throw InputError(fmt::format("gyration levels {} are out of order: AASHTO R 35 requires 1 <= Ninitial < Ndesign "
+                                 "<= Nmaximum",
+                                 fmt::join(levels, ", ")));
+  }
+  return out;
+}
+
+Criteria check_criteria(const Curve& c, const CriteriaOptions& o) {
+  Criteria out = criteria_levels(o);
   auto at = [&](const std::string& what, int n, const std::string& req, auto pass_fn) {
     CriteriaCheck k;
     k.name = what;
@@ -304,7 +390,8 @@ LockingPoint locking_point(const Curve& c, const LockingOptions& o) {
     lp.percent_gmm = c.percent_gmm[i];
   };
   if (o.rule == LockingRule::rate) {
-    if (!(o.rate_mm > 0)) throw InputError("the locking-point rate must be > 0 mm per gyration");
+    if (!(o.rate_mm > 0) || !std::isfinite(o.rate_mm))
+      throw InputError(fmt::format("the locking-point rate {} mm per gyration is not a finite number > 0", num(o.rate_mm)));
     lp.resolution_mm = NAN;
     for (std::size_t i = 1; i < n; ++i) {
       const double rate = (h[i - 1] - h[i]) / (N[i] - N[i - 1]);
@@ -316,6 +403,9 @@ LockingPoint locking_point(const Curve& c, const LockingOptions& o) {
     lp.note = fmt::format("the height decreases by at least {} mm per gyration throughout", num(o.rate_mm));
     return lp;
   }
+  if (!(o.resolution_mm >= 0) || !std::isfinite(o.resolution_mm))
+    throw InputError(fmt::format("the height resolution {} mm is not a finite number >= 0 (0 = detect)",
+                                 num(o.resolution_mm)));
   const double res = o.resolution_mm > 0 ? o.resolution_mm : detect_resolution(h);
   lp.resolution_mm = res;
   std::vector<long long> q(n);
@@ -610,6 +700,19 @@ ModelFit fit_model(const Curve& c, ModelKind kind, const fit::Options& options) 
     mf.result = fit::curve_fit(mf.model, c.N, c.percent_gmm, {}, starts_for(kind, c), options);
     mf.ok = mf.result.converged;
     if (!mf.ok) mf.message = mf.result.message;
+    // Never a fit statistic that is not a number. A flat curve (no variation) has no R²:
+    // the fit fails. An exact fit (zero residuals: noise-free data) keeps its parameters,
+    // but has no AIC or BIC (mix::fit leaves them NaN) and so no Akaike weight.
+    const auto& r = mf.result;
+    const bool exact = r.ssr == 0.0;
+    if (mf.ok && !(std::isfinite(r.r2) && std::isfinite(r.rmse) && r.se.allFinite() &&
+                   (exact || (std::isfinite(r.aic) && std::isfinite(r.bic))))) {
+      mf.ok = false;
+      mf.message = std::isfinite(r.r2) ? "the fit statistics (RMSE, AIC, standard errors) are not all numbers"
+                                       : "the %Gmm values do not vary: no curve to fit (R² undefined)";
+    } else if (mf.ok && exact) {
+      mf.message = "exact fit (zero residuals): no AIC, BIC or Akaike weight";
+    }
   } catch (const NumericalError& e) {
     mf.message = e.what();
   }

@@ -70,9 +70,7 @@ std::string label(const SpecimenInput& in) { return in.name.empty() ? std::strin
 void check_gravity(std::vector<InputProblem>& out, const std::optional<double>& g, const char* field,
                    const char* what, double lo, double hi) {
   if (!g) return;
-  if (!std::isfinite(*g) || *g < lo || *g > hi)
-    out.push_back({field, fmt::format("{} {} is outside {}-{}; it cannot be a specific gravity of {}", field, *g,
-                                      lo, hi, what)});
+  if (auto problem = gravity_problem(*g, field, what, lo, hi)) out.push_back({field, *problem});
 }
 
 void check_percent(std::vector<InputProblem>& out, const std::optional<double>& p, const char* field,
@@ -87,14 +85,20 @@ Quantity computed(double v) { return Quantity{v, Origin::computed}; }
 
 }  // namespace
 
+std::optional<std::string> gravity_problem(double g, const std::string& field, const std::string& what, double lo,
+                                           double hi) {
+  if (std::isfinite(g) && g >= lo && g <= hi) return std::nullopt;
+  return fmt::format("{} {} is outside {}-{}; it cannot be a specific gravity of {}", field, g, lo, hi, what);
+}
+
 std::vector<InputProblem> check_inputs(const SpecimenInput& in, const Tolerances& tol) {
   std::vector<InputProblem> out;
-  check_gravity(out, in.gmm, "gmm", "a mixture", 1.0, 4.0);
-  check_gravity(out, in.gmb, "gmb", "a mixture", 1.0, 4.0);
-  check_gravity(out, in.gsb, "gsb", "an aggregate", 1.0, 4.0);
-  check_gravity(out, in.gse, "gse", "an aggregate", 1.0, 4.0);
+  check_gravity(out, in.gmm, "gmm", "a mixture", gravity_min, gravity_max);
+  check_gravity(out, in.gmb, "gmb", "a mixture", gravity_min, gravity_max);
+  check_gravity(out, in.gsb, "gsb", "an aggregate", gravity_min, gravity_max);
+  check_gravity(out, in.gse, "gse", "an aggregate", gravity_min, gravity_max);
   // Paving binders are 1.00-1.05; allow a margin either side.
-  check_gravity(out, in.gb, "gb", "an asphalt binder", 0.95, 1.15);
+  check_gravity(out, in.gb, "gb", "an asphalt binder", binder_gravity_min, binder_gravity_max);
   if (in.pb_pct && (!std::isfinite(*in.pb_pct) || *in.pb_pct < 0.0 || *in.pb_pct >= 100.0))
     out.push_back({"pb_pct", fmt::format("pb_pct {} is outside 0-100 % (binder content of the mix)", *in.pb_pct)});
   check_percent(out, in.p0075_pct, "p0075_pct", "aggregate passing 0.075 mm");

@@ -3,9 +3,11 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "cli/cli_run.hpp"
 #include "mix/io/figure.hpp"
@@ -144,4 +146,155 @@ TEST_CASE("compaction: bad input", "[cli][compaction]") {
   expect({"compaction", no_n, "--gmm", "2.5", "--mass-g", "4500", "--no-figure"}, 2, "gyration column");
   expect({"compaction", "/nonexistent/file.csv", "--no-figure"}, 4, "");
   for (const auto& f : {repeated, backwards, grows, good, no_diam, no_mass, single, no_n}) std::remove(f.c_str());
+}
+
+// ---- fuzzing findings (reproducers from the fuzz pass, copied here) ---------------------
+
+TEST_CASE("compaction: a specimen that does not densify is exit 3, never NaN statistics", "[cli][compaction]") {
+  // fuzz8/repro/compaction_const.csv: constant heights printed RMSE 0, R² NaN, AIC NaN.
+  const auto file = cli_temp_file("specimen,gyration,height_mm\nS1,1,120\nS1,2,120\nS1,3,120\nS1,5,120\nS1,10,120\n"
+                                  "S1,20,120\nS1,50,120\n");
+  for (const char* format : {"text", "json"}) {
+    auto r = run_mixtool({"compaction", file, "--gmm", "2.5", "--mass-g", "4800", "--no-figure", "--format", format});
+    INFO(r.err);
+    CHECK(r.code == 3);
+    CHECK(r.err == "mixtool: error: " + file + ": specimen 'S1': the height stays 120 mm from N = 1 to N = 50: the "
+                   "specimen does not densify, so there is no compaction curve to analyse (check the height column)\n");
+    CHECK(r.out.empty());
+  }
+  // Flat %Gmm input likewise.
+  const auto flat = cli_temp_file("N,percent_gmm\n1,90\n2,90\n5,90\n10,90\n");
+  auto p = run_mixtool({"compaction", flat, "--no-figure"});
+  CHECK(p.code == 3);
+  CHECK(p.err.find("does not densify") != std::string::npos);
+  // A normal run prints no NaN anywhere.
+  auto ok = run_mixtool({"compaction", loose, "--mass-g", "4800", "--gmm", gmm_all, "--no-figure"});
+  REQUIRE(ok.code == 0);
+  CHECK(ok.out.find("NaN") == std::string::npos);
+  CHECK(ok.out.find("nan") == std::string::npos);
+  std::remove(file.c_str());
+  std::remove(flat.c_str());
+}
+
+TEST_CASE("compaction: specific gravities 1-4 and a plausible mass, from options and columns", "[cli][compaction]") {
+  auto expect = [](const std::vector<std::string>& extra, const std::string& message) {
+    std::vector<std::string> args{"compaction", loose, "--no-figure"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    auto r = run_mixtool(args);
+    INFO(r.err);
+    CHECK(r.code == 2);
+    CHECK(r.err == "mixtool: error: " + message + "\n");
+  };
+  expect({"--gmm", "10", "--mass-g", "4800"}, "--gmm 10: Gmm 10 is outside 1-4; it cannot be a specific gravity of a mixture");
+  expect({"--gmm", "1e308", "--mass-g", "4800"},
+         "--gmm 1e308: Gmm 1e+308 is outside 1-4; it cannot be a specific gravity of a mixture");
+  expect({"--gmm", "SP5-1=2.431,SP5-2=0.5", "--mass-g", "4800"},
+         "--gmm SP5-2=0.5: Gmm 0.5 is outside 1-4; it cannot be a specific gravity of a mixture");
+  expect({"--gmm", "2.431", "--gmb-final", "1e-300"},
+         "--gmb-final 1e-300: measured Gmb 1e-300 is outside 1-4; it cannot be a specific gravity of a compacted mixture");
+  expect({"--gmm", "2.431", "--mass-g", "nan"}, "--mass-g nan: mass nan g is not positive");
+  expect({"--gmm", "2.431", "--mass-g", "0"}, "--mass-g 0: mass 0 g is not positive");
+  expect({"--gmm", "2.431", "--diameter-mm", "-150", "--mass-g", "4800"},
+         "--diameter-mm -150: mould diameter -150 mm is not positive");
+  // Positive but implausible: the estimated Gmb of the first specimen at its last gyration.
+  expect({"--gmm", "2.431", "--mass-g", "1e308"},
+         "--mass-g: specimen 'SP5-1': mass 1e+308 g in a 150 mm mould at a height of 118 mm (N = 50) gives an "
+         "estimated Gmb of 4.796e+304, outside 1-4; check the mass, the diameter and the height units");
+  expect({"--gmm", "2.431", "--mass-g", "4.8"},
+         "--mass-g: specimen 'SP5-1': mass 4.8 g in a 150 mm mould at a height of 118 mm (N = 50) gives an "
+         "estimated Gmb of 0.002302, outside 1-4; check the mass, the diameter and the height units");
+  // Denser than the voidless mixture.
+  auto dense = run_mixtool({"compaction", loose, "--no-figure", "--gmm", "2.431", "--gmb-final", "2.6"});
+  CHECK(dense.code == 2);
+  CHECK(dense.err.find("--gmb-final: specimen 'SP5-1': measured Gmb 2.6 exceeds Gmm 2.431") != std::string::npos);
+  // Column values: the cell is named.
+  CHECK(cli_input_error("compaction", "specimen,N,height_mm,gmm\nA,1,130,2.5\nA,2,129,2.5\nB,1,130,25\nB,2,129,25\n",
+                        {"--mass-g", "4500", "--no-figure"}) ==
+        ":4:4 (column 'gmm'): specimen 'B': Gmm 25 is outside 1-4; it cannot be a specific gravity of a mixture\n");
+  CHECK(cli_input_error("compaction", "specimen,N,height_mm,mass_g\nA,1,130,4500\nA,2,129,4500\nB,1,130,-1\nB,2,129,-1\n",
+                        {"--gmm", "2.5", "--no-figure"}) ==
+        ":4:4 (column 'mass_g'): specimen 'B': mass -1 g is not positive\n");
+  CHECK(cli_input_error("compaction", "specimen,N,height_mm,gmb_final\nA,1,130,1e-300\nA,2,129,1e-300\n",
+                        {"--gmm", "2.5", "--no-figure"})
+            .rfind(":2:4 (column 'gmb_final'): specimen 'A': measured Gmb 1e-300 is outside 1-4", 0) == 0);
+}
+
+TEST_CASE("compaction: cell errors name file:line:field (column)", "[cli][compaction]") {
+  const std::vector<std::string> opts{"--gmm", "2.5", "--mass-g", "4500", "--no-figure"};
+  CHECK(cli_input_error("compaction", heights_csv("SP5-1,1,130\nSP5-1,2,129\nSP5-1,3,-130\nSP5-1,4,127\n"), opts) ==
+        ":4:3 (column 'height_mm'): specimen 'SP5-1': height -130 mm is not a positive length (N = 3)\n");
+  CHECK(cli_input_error("compaction", heights_csv("A,1,130\nA,2.5,129\nA,3,128\nA,4,127\n"), opts) ==
+        ":3:2 (column 'N'): specimen 'A': gyration 2.5 is not a whole number >= 1\n");
+  CHECK(cli_input_error("compaction", heights_csv("A,1,130\nA,0,129\n"), opts) ==
+        ":3:2 (column 'N'): specimen 'A': gyration 0 is not a whole number >= 1\n");
+  CHECK(cli_input_error("compaction", heights_csv("A,1,130\nA,2,129\nA,2,128\n"), opts) ==
+        ":4:2 (column 'N'): specimen 'A': gyrations must increase strictly, but N = 2 follows N = 2\n");
+  CHECK(cli_input_error("compaction", heights_csv("A,1,130\nA,2,129\nA,3,129.5\n"), opts)
+            .rfind(":4:3 (column 'height_mm'): specimen 'A': the height grows from 129 mm", 0) == 0);
+  // %Gmm input, and the lines of a second specimen with comments and blank lines.
+  CHECK(cli_input_error("compaction", "N,percent_gmm\n1,82\n2,84\n5,187\n", {"--no-figure"}).find(
+            ":4:2 (column 'percent_gmm'): specimen '") == 0);
+  CHECK(cli_input_error("compaction", heights_csv("A,1,130\nA,2,129\n# B follows\n\nB,1,131\nB,2,-1\n"), opts) ==
+        ":7:3 (column 'height_mm'): specimen 'B': height -1 mm is not a positive length (N = 2)\n");
+}
+
+TEST_CASE("compaction: criteria options 1 <= Ninitial < Ndesign <= Nmaximum, finite tolerance", "[cli][compaction]") {
+  auto run = [](const std::vector<std::string>& extra) {
+    std::vector<std::string> args{"compaction", loose, "--specimen", "SP5-1", "--gmm", "2.431", "--mass-g", "4800",
+                                  "--no-figure"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_mixtool(args);
+  };
+  // The fuzz case: exit 0 with "96.0 +- nan FAIL" and "Ninitial 100, Ndesign 50, Nmaximum 10".
+  auto r = run({"--ndes", "50", "--tolerance", "nan", "--ninitial", "100", "--nmax", "10"});
+  CHECK(r.code == 2);
+  CHECK(r.err == "mixtool: error: the tolerance on %Gmm at Ndesign, nan, is not a finite number >= 0\n");
+  CHECK(r.out.empty());
+  r = run({"--ndes", "50", "--ninitial", "100", "--nmax", "10"});
+  CHECK(r.code == 2);
+  CHECK(r.err == "mixtool: error: gyration levels Ninitial 100 (given), Ndesign 50 (given), Nmaximum 10 (given) are "
+                 "out of order: AASHTO R 35 requires 1 <= Ninitial < Ndesign <= Nmaximum\n");
+  for (const char* tol : {"-1", "inf"}) {
+    r = run({"--tolerance", tol});
+    CHECK(r.code == 2);
+    CHECK(r.err.find("tolerance") != std::string::npos);
+  }
+  for (const char* n : {"-5", "0"}) {
+    r = run({"--ninitial", n});
+    CHECK(r.code == 2);
+    CHECK(r.err == std::string("mixtool: error: Ninitial ") + n + " is not a number of gyrations >= 1\n");
+  }
+  r = run({"--ndes", "200"});  // above the table's Nmaximum 160
+  CHECK(r.code == 2);
+  CHECK(r.err.find("Nmaximum 160 (from the aashto table)") != std::string::npos);
+  r = run({"--height-resolution", "inf"});
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--height-resolution") != std::string::npos);
+  // A fractional level is a parse error: one line, exit 2.
+  r = run({"--ninitial", "2.5"});
+  CHECK(r.code == 2);
+  CHECK(r.err == "mixtool: error: Could not convert: --ninitial = 2.5 (run 'mixtool compaction --help')\n");
+  // Valid levels still run.
+  r = run({"--ndes", "50", "--ninitial", "6", "--nmax", "50", "--tolerance", "0"});
+  INFO(r.err);
+  CHECK(r.code == 0);
+  CHECK(r.out.find("Ninitial 6, Ndesign 50, Nmaximum 50") != std::string::npos);
+}
+
+TEST_CASE("option-parsing errors are one line with exit code 2", "[cli]") {
+  for (const auto& args : std::vector<std::vector<std::string>>{{"compaction", loose, "--ndes", "abc"},
+                                                                 {"gradation", "x.csv", "--nmas", "abc"},
+                                                                 {"compaction", loose, "--no-such-option"},
+                                                                 {"compaction"},
+                                                                 {"no-such-command"},
+                                                                 {}}) {
+    auto r = run_mixtool(args);
+    INFO(r.err);
+    CHECK(r.code == 2);
+    CHECK(r.err.rfind("mixtool: error: ", 0) == 0);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK(r.err.find("--help')\n") != std::string::npos);
+  }
+  auto g = run_mixtool({"gradation", "x.csv", "--nmas", "abc"});
+  CHECK(g.err == "mixtool: error: Could not convert: --nmas = abc (run 'mixtool gradation --help')\n");
 }

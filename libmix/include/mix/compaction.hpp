@@ -17,8 +17,8 @@
 namespace mix::compaction {
 
 // ---- records and %Gmm(N) -------------------------------------------------------------
-// One specimen: gyration counts N (strictly increasing, >= 1) with either heights or
-// %Gmm values.
+// One specimen: gyration counts N (whole numbers >= 1, strictly increasing) with either
+// heights or %Gmm values.
 struct Specimen {
   std::string id;
   std::vector<double> gyrations;
@@ -28,7 +28,24 @@ struct Specimen {
   double diameter_mm = 150.0;        // mould diameter
   std::optional<double> gmb_final;   // measured bulk specific gravity after compaction
   std::optional<double> gmm;         // theoretical maximum specific gravity
+  // Optional, for messages: where the values came from. A problem with one value is
+  // reported as "WHERE: specimen 'ID': ...", WHERE as mix::io::Table::where() gives it
+  // ("runs.csv:14:3 (column 'height_mm')") or an option ("--gmm"); a problem with the
+  // whole specimen as "FILE: specimen 'ID': ...". Empty strings leave the prefix out.
+  struct Origin {
+    std::string file;
+    std::vector<std::string> gyrations, values;  // one per point; values: the heights or the %Gmm
+    std::string mass_g, diameter_mm, gmb_final, gmm;
+  } origin;
 };
+
+// The checks compute_curve makes on single values, for callers that validate values
+// where they read them (the CLI's options): the problem in words ("Gmm 10 is outside
+// 1-4; ..."), or nullopt when the value is acceptable. Gyration: a whole number >= 1;
+// height, mass, diameter: positive and finite; %Gmm: in (0, 100]; Gmm and the measured
+// Gmb: the specific-gravity range of mix::volumetrics::gravity_problem (1-4).
+enum class Field { gyration, height, percent_gmm, mass, diameter, gmb_final, gmm };
+std::optional<std::string> value_problem(Field field, double value);
 
 // %Gmm(N) of one specimen. From heights (AASHTO T 312 / R 35):
 //   Gmb_est(N) = mass / (pi d^2 / 4 * h(N))           (volume of a smooth cylinder)
@@ -45,10 +62,14 @@ struct Curve {
   std::string basis;                  // how %Gmm was obtained, in words
 };
 
-// Validates and computes. InputError (naming the specimen and gyration) for: fewer than
-// 2 gyrations, N not strictly increasing or < 1, heights that grow with N, heights,
-// mass, diameter or specific gravities <= 0, heights without Gmm, heights without mass
-// and without measured Gmb, %Gmm outside (0, 100].
+// Validates and computes. InputError (naming the specimen, the gyration and, with
+// Specimen::origin, the file, line and column) for: fewer than 2 gyrations, a value
+// value_problem() rejects, N not strictly increasing, heights that grow with N or %Gmm
+// that falls, heights without Gmm, heights without mass and without measured Gmb, a
+// mass whose estimated Gmb at the final gyration is not a specific gravity (1-4: the
+// mass, the diameter or the height units are wrong), and a computed %Gmm above 100 (a
+// specimen denser than its voidless mixture). NumericalError for a specimen that does
+// not densify (the same height or %Gmm at every gyration): it has no curve to analyse.
 Curve compute_curve(const Specimen& s);
 
 // %Gmm at gyration n: the recorded value, or interpolated linearly in log N between
@@ -113,6 +134,12 @@ struct Criteria {
   std::vector<CriteriaCheck> checks;  // Ninitial, Ndesign, Nmax (those defined), Superpave 5
 };
 
+// The table row and the gyration levels the options select (overrides applied), with
+// no checks. InputError when the tolerance is not a finite number >= 0, a level given
+// is < 1, or the levels are not 1 <= Ninitial < Ndesign <= Nmaximum (AASHTO R 35; a
+// level the table does not have, as Prowell & Brown's Ninitial, is left out).
+Criteria criteria_levels(const CriteriaOptions& options = {});
+// criteria_levels() and the checks of the curve at those levels.
 Criteria check_criteria(const Curve& c, const CriteriaOptions& options = {});
 
 // ---- locking point ---------------------------------------------------------------------
@@ -189,7 +216,7 @@ fit::Model make_model(ModelKind kind);
 struct ModelFit {
   ModelKind kind = ModelKind::eq44;
   bool ok = false;
-  std::string message;      // failure reason when !ok
+  std::string message;      // failure reason when !ok; a note when ok (an exact fit)
   fit::Result result;
   fit::Model model;
   double delta_aic = NAN, akaike_weight = NAN;
@@ -197,7 +224,9 @@ struct ModelFit {
 };
 
 // Fits one model (several starts; bounds keep the parameters physical). A failed fit
-// comes back with ok = false and the reason (never a silently wrong curve).
+// comes back with ok = false and the reason (never a silently wrong curve); so does a
+// fit whose statistics are not numbers (a flat curve). An exact fit (zero residuals)
+// is ok, with NaN AIC/BIC and a note in message.
 ModelFit fit_model(const Curve& c, ModelKind kind, const fit::Options& options = {});
 // Fits the models and fills delta_aic and the Akaike weights over those that succeeded.
 std::vector<ModelFit> fit_models(const Curve& c, const std::vector<ModelKind>& kinds,

@@ -99,6 +99,16 @@ struct InputProblem {
 };
 std::vector<InputProblem> check_inputs(const SpecimenInput& in, const Tolerances& tol = {});
 
+// The range check_inputs allows for a specific gravity (water = 1): 1-4 for a mixture
+// (Gmm, Gmb) or an aggregate (Gsb, Gse); 0.95-1.15 for a paving binder (1.00-1.05 with
+// a margin). Shared with the other analyses that take gravities (compaction).
+inline constexpr double gravity_min = 1.0, gravity_max = 4.0;
+inline constexpr double binder_gravity_min = 0.95, binder_gravity_max = 1.15;
+// "FIELD G is outside LO-HI; it cannot be a specific gravity of WHAT" when g is not a
+// finite number in [lo, hi]; nullopt when it is.
+std::optional<std::string> gravity_problem(double g, const std::string& field, const std::string& what,
+                                           double lo = gravity_min, double hi = gravity_max);
+
 // Computes everything the inputs determine (stated values fill the gaps). Throws
 // InputError naming the specimen and field when check_inputs finds a problem.
 Volumetrics analyse(const SpecimenInput& in, const Tolerances& tol = {});
