@@ -371,6 +371,15 @@ TEST_CASE("inputs that cannot be physical name the specimen and the field", "[vo
   bad = ok;
   bad.gsb = 2.75;
   CHECK(message(bad).find("field 'gmm': Gse 2.7030 (from Gmm, Pb, Gb) is below Gsb 2.75") != std::string::npos);
+  // VMA = Va + Vbe: a stated VMA at or below the air voids (given, or from Gmm and Gmb) is impossible.
+  bad = ok;
+  bad.vma_pct = 3.0;  // Va = 4.00 % from Gmm 2.5 and Gmb 2.4
+  CHECK(message(bad).find("field 'vma_pct': vma_pct 3 is not above the air voids 4.00 %") != std::string::npos);
+  bad = ok;
+  bad.gmb.reset();
+  bad.va_pct = 5.0;
+  bad.vma_pct = 5.0;
+  CHECK(message(bad).find("field 'vma_pct': vma_pct 5 is not above the air voids 5.00 %") != std::string::npos);
   // Within the tolerance (0.005) is accepted: a small negative absorption.
   auto near = ok;
   near.gse = 2.647;

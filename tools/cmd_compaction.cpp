@@ -233,6 +233,7 @@ std::string pm(double v, double se, int sig = 4) {
 }
 
 void run(const CompactionOptions& o) {
+  (void)mix::io::figure_formats(o.figure_formats);  // checked even when no figure is asked for
   // The options first, before the data: the criteria levels (1 <= Ninitial < Ndesign <=
   // Nmaximum, AASHTO R 35; a finite tolerance >= 0) and the locking-point settings.
   cp::CriteriaOptions co;
@@ -504,10 +505,7 @@ void run(const CompactionOptions& o) {
                                       : std::filesystem::path(o.out.output).parent_path();
       stem = dir / base;
     }
-    std::vector<std::string> formats = split_list(o.figure_formats);
-    for (const auto& f : formats)
-      if (f != "svg" && f != "png" && f != "pdf")
-        throw mix::InputError(fmt::format("--figure-format: '{}' is not svg, png or pdf", f));
+    const std::vector<std::string> formats = mix::io::figure_formats(o.figure_formats);
     fig.xrange = std::pair{0.8, nmax_plot * 1.25};
     files = mix::io::write_figure(fig, stem, formats);
     nlohmann::json imgs = nlohmann::json::array();

@@ -56,6 +56,7 @@ auto attempt(Analysis& a, const char* what, F f) -> std::optional<decltype(f())>
 nlohmann::json opt_json(const std::optional<double>& v) { return v ? mix::io::json_number(*v) : nlohmann::json(); }
 
 void run(const Options& o) {
+  (void)mix::io::figure_formats(o.figure_formats);  // checked even when no figure is asked for
   const std::string text = mix::io::read_file(o.in.file);
   const std::string source = o.in.file == "-" ? std::string("<stdin>") : o.in.file;
   const auto t = mix::io::read_csv(text, source, csv_options(o.in));
@@ -252,7 +253,7 @@ void run(const Options& o) {
     }
     std::filesystem::path stem(o.figure);
     if (stem.has_extension()) stem.replace_extension();
-    const auto files = mix::io::write_figure(fig, stem, split_list(o.figure_formats));
+    const auto files = mix::io::write_figure(fig, stem, mix::io::figure_formats(o.figure_formats));
     doc.notes.push_back(fmt::format("Figure: {} (gnuplot script {}, data {})",
                                     files.images.empty() ? std::string("-") : files.images.front().string(),
                                     files.script.string(), files.data.string()));

@@ -207,7 +207,7 @@ std::vector<std::filesystem::path> write_figures(const std::vector<std::pair<std
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw mix::IoError(fmt::format("{}: cannot create the figure directory ({})", o.figures, ec.message()));
-  const auto formats = split_list(o.figure_format);
+  const auto formats = mix::io::figure_formats(o.figure_format);
   std::vector<fs::path> written;
   const std::string unit = fits.front().second.curve.unit;
   const double tref = fits.front().second.curve.tref_C;
@@ -406,6 +406,7 @@ void run_predict_saved(const MasterOptions& o) {
 }
 
 void run(const MasterOptions& o) {
+  (void)mix::io::figure_formats(o.figure_format);  // checked even when no figure is asked for
   if (looks_like_json(o.in.file)) {
     if (o.predict.empty())
       throw mix::InputError(fmt::format("{}: a saved fit is only read with --predict T,f", o.in.file));

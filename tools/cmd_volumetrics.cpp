@@ -93,9 +93,27 @@ std::optional<double> estimate_gmm(const vol::Volumetrics& v, const vol::Estimat
   return vol::max_specific_gravity(v.gse.value, e.pb_pct, v.gb.value);
 }
 
-void run(const Options& o) {
+// Options are checked whether or not a row needs them: a bad value is a typo to report.
+void check_options(const Options& o) {
   if (o.gse_source != "given" && o.gse_source != "gmm")
     throw mix::InputError(fmt::format("--gse-source must be 'given' or 'gmm', not '{}'", o.gse_source));
+  if (o.gb)
+    if (auto p = vol::gravity_problem(*o.gb, "--gb", "an asphalt binder", vol::binder_gravity_min, vol::binder_gravity_max))
+      throw mix::InputError(*p);
+  if (o.gsb)
+    if (auto p = vol::gravity_problem(*o.gsb, "--gsb", "an aggregate")) throw mix::InputError(*p);
+  if (o.p0075 && !(*o.p0075 >= 0 && *o.p0075 <= 100))
+    throw mix::InputError(fmt::format("--p200 {} is outside 0-100 % (aggregate passing 0.075 mm)", *o.p0075));
+  if (o.traffic && !(*o.traffic >= 0 && *o.traffic < 1e6))
+    throw mix::InputError(fmt::format("--traffic {}: design traffic must be a number of million ESALs >= 0", *o.traffic));
+  if (o.nmas && !(*o.nmas > 0 && *o.nmas <= 100))
+    throw mix::InputError(fmt::format("--nmas {}: the nominal maximum aggregate size must be in (0, 100] mm", *o.nmas));
+  if (o.target_va && !(*o.target_va > 0 && *o.target_va < 100))
+    throw mix::InputError(fmt::format("--target-va {}: target air voids must be in (0, 100) %", *o.target_va));
+}
+
+void run(const Options& o) {
+  check_options(o);
   const auto t = load_table(o.in);
   const Columns cols = map_columns(t);
   bool any_input = false;

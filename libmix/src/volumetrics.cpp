@@ -109,6 +109,13 @@ std::vector<InputProblem> check_inputs(const SpecimenInput& in, const Tolerances
   check_percent(out, in.vma_pct, "vma_pct", "voids in mineral aggregate");
   check_percent(out, in.vfa_pct, "vfa_pct", "voids filled with asphalt");
   if (!out.empty()) return out;  // the relational checks need sane numbers
+  // VMA = Va + Vbe (AASHTO R 35): the air voids, given or from Gmm and Gmb, lie inside the VMA.
+  std::optional<double> va = in.va_pct;
+  if (!va && in.gmm && in.gmb) va = air_voids(*in.gmm, *in.gmb);
+  if (in.vma_pct && va && !(*va < *in.vma_pct))
+    out.push_back({"vma_pct", fmt::format("vma_pct {} is not above the air voids {:.2f} %: the voids in the mineral "
+                                          "aggregate hold the air voids and the effective binder",
+                                          *in.vma_pct, *va)});
   if (in.gmm && in.gmb && *in.gmb > *in.gmm)
     out.push_back({"gmb", fmt::format("Gmb {} exceeds Gmm {}: a compacted specimen cannot be denser than its "
                                       "voidless mixture",

@@ -9,6 +9,13 @@
 
 using nlohmann::json;
 
+TEST_CASE("gradation: --figure-format is checked even without --figure", "[cli][gradation]") {
+  const auto r = run_mixtool({"gradation", "datasets/sp5_gradations.csv", "--figure-format", "bogus"});
+  CHECK(r.code == 2);
+  CHECK(r.err == "mixtool: error: --figure-format: 'bogus' is not svg, png or pdf\n");
+  CHECK(r.out.empty());
+}
+
 TEST_CASE("gradation: Table 5.9, NMAS, control points and Bailey ratios", "[cli][gradation]") {
   auto r = run_mixtool({"gradation", "datasets/sp5_gradations.csv", "--format", "json"});
   REQUIRE(r.code == 0);

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <tuple>
 
 #include "cli/cli_run.hpp"
 
@@ -166,9 +167,20 @@ TEST_CASE("volumetrics: bad inputs give exit code 2 naming file, line and field"
   CHECK(err("specimen,gmm\nA,2.5\n") ==
         ":2: specimen 'A': nothing can be computed from the values given (e.g. give Gmm and Gmb for the air voids, "
         "or Gmb, Gsb and Pb for VMA)\n");
-  // A --gb default that cannot be physical names the option.
-  CHECK(err("specimen,gmm,gmb,pb_pct\nA,2.5,2.4,5\n", {"--gb", "2.0"}).find(":2 (--gb): specimen 'A': gb 2 is outside") ==
-        0);
+  // Option defaults that cannot be physical name the option, whether or not a row uses them.
+  for (auto [option, value, message] :
+       {std::tuple{"--gb", "2.0", "--gb 2 is outside 0.95-1.15; it cannot be a specific gravity of an asphalt binder"},
+        {"--gsb", "-1", "--gsb -1 is outside 1-4; it cannot be a specific gravity of an aggregate"},
+        {"--traffic", "-1", "--traffic -1: design traffic must be a number of million ESALs >= 0"},
+        {"--p200", "nan", "--p200 nan is outside 0-100 % (aggregate passing 0.075 mm)"}}) {
+    const auto r = run_mixtool({"volumetrics", "datasets/volumetrics_rep_sp5.csv", option, value});
+    CHECK(r.code == 2);
+    CHECK(r.err == std::string("mixtool: error: ") + message + "\n");
+  }
+  // A stated VMA must hold the air voids (VMA = Va + Vbe); 1e-308 gave VFA = -inf with exit 0.
+  CHECK(err(head.substr(0, head.size() - 1) + ",vma_pct\nA,2.5,2.4,1.03,5,2.65,1e-308\n") ==
+        ":2:7 (column 'vma_pct'): specimen 'A': vma_pct 1e-308 is not above the air voids 4.00 %: the voids in the "
+        "mineral aggregate hold the air voids and the effective binder\n");
   auto bad_layout = run_mixtool({"volumetrics", "datasets/volumetrics_rg3.csv", "--layout", "diagonal"});
   CHECK(bad_layout.code == 2);
   CHECK(bad_layout.err == "mixtool: error: --layout must be 'columns' or 'rows', not 'diagonal'\n");

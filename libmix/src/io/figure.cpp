@@ -137,9 +137,33 @@ std::string gnuplot_script(const Figure& fig, const std::string& data_name,
   return g.str();
 }
 
+namespace {
+void check_format(const std::string& f) {
+  if (f != "svg" && f != "png" && f != "pdf")
+    throw InputError(fmt::format("--figure-format: '{}' is not svg, png or pdf", f));
+}
+}  // namespace
+
+std::vector<std::string> figure_formats(const std::string& list) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    std::size_t end = list.find(',', start);
+    if (end == std::string::npos) end = list.size();
+    std::string f = list.substr(start, end - start);
+    f.erase(0, f.find_first_not_of(' '));
+    f.erase(f.find_last_not_of(' ') + 1);
+    check_format(f);
+    out.push_back(f);
+    start = end + 1;
+  }
+  return out;
+}
+
 FigureFiles write_figure(const Figure& fig, const std::filesystem::path& stem,
                          const std::vector<std::string>& formats) {
   namespace fs = std::filesystem;
+  for (const auto& f : formats) check_format(f);
   FigureFiles files;
   fs::path dir = stem.parent_path().empty() ? fs::path(".") : stem.parent_path();
   std::error_code ec;

@@ -49,6 +49,9 @@ struct FigureFiles {
 
 // Writes STEM.dat and STEM.gp and renders STEM.<ext> for each format ("svg",
 // "png", "pdf"). Throws IoError when gnuplot is missing or fails.
+// The image formats of a comma list ("svg,png"): each svg, png or pdf (gnuplot's svg,
+// pngcairo and pdfcairo terminals); throws InputError naming --figure-format otherwise.
+std::vector<std::string> figure_formats(const std::string& list);
 FigureFiles write_figure(const Figure& fig, const std::filesystem::path& stem,
                          const std::vector<std::string>& formats = {"svg"});
 
