@@ -1,6 +1,7 @@
 // mixtool report: the whole analysis regenerated from datasets/ into reports/.
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -19,6 +20,8 @@ struct ReportCliOptions {
 };
 
 void run(const ReportCliOptions& o) {
+  if (!std::filesystem::is_directory(o.datasets))
+    throw mix::IoError(fmt::format("{}: not a directory of dataset CSV files", o.datasets));
   mix::report::ReportOptions opt;
   opt.datasets = o.datasets;
   opt.out = o.out;
