@@ -1131,6 +1131,9 @@ TableData points_from_table(const io::Table& t, bool drop_missing) {
     p.modulus = t.columns[*y_col].value(row);
     if (!std::isfinite(p.temperature_C))
       throw InputError(fmt::format("{}: temperature must be a finite number", t.where(row, T_col)));
+    if (!(p.temperature_C > -kelvin))
+      throw InputError(fmt::format("{}: temperature {:g} °C is at or below absolute zero (-273.15 °C)", t.where(row, T_col),
+                                   p.temperature_C));
     if (!(p.x > 0.0) || !std::isfinite(p.x))
       throw InputError(fmt::format("{}: {} must be positive, not {}", t.where(row, *x_col), xname, t.columns[*x_col].text(row)));
     if (!(p.modulus > 0.0) || !std::isfinite(p.modulus))

@@ -179,6 +179,9 @@ TEST_CASE("mastercurve bad input: exit code 2 and a message naming the problem",
          "mix,temperature_C,frequency_Hz,estar_GPa\nA,6,10,1.2\nA,6,0,1.0\n");
   expect({"mastercurve", "-", "--tref", "6"}, "<stdin>:2:4 (column 'estar_GPa'): |E*| must be positive, not -3",
          "mix,temperature_C,frequency_Hz,estar_GPa\nA,6,10,-3\n");
+  expect({"mastercurve", "-", "--tref", "6"},
+         "<stdin>:3:2 (column 'temperature_C'): temperature -300 °C is at or below absolute zero (-273.15 °C)",
+         "mix,temperature_C,frequency_Hz,estar_GPa\nA,6,10,3\nA,-300,10,4\n");
   // One temperature with a shift model that needs several.
   expect({"mastercurve", "-", "--tref", "6", "--shift", "polynomial"}, "A: the polynomial shift model needs at least 3 test temperatures",
          "mix,temperature_C,frequency_Hz,estar_GPa\nA,6,25,9\nA,6,10,8\nA,6,5,7\nA,6,1,5\nA,6,0.1,3\nA,6,0.01,2\n");
