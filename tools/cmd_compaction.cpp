@@ -232,11 +232,20 @@ std::string pm(double v, double se, int sig = 4) {
   return fmt::format("{:.{}g} ± {:.2g}", v, sig, se);
 }
 
-void run(const CompactionOptions& o) {
+// The options first, before the data: the criteria levels (1 <= Ninitial < Ndesign <=
+// Nmaximum, AASHTO R 35; a finite tolerance >= 0), the locking-point settings, the
+// models and the target densities.
+struct Settings {
+  cp::CriteriaOptions criteria;
+  cp::LockingOptions locking;
+  std::vector<cp::ModelKind> kinds;
+  std::vector<double> targets;
+};
+
+Settings parse_settings(const CompactionOptions& o) {
   (void)mix::io::figure_formats(o.figure_formats);  // checked even when no figure is asked for
-  // The options first, before the data: the criteria levels (1 <= Ninitial < Ndesign <=
-  // Nmaximum, AASHTO R 35; a finite tolerance >= 0) and the locking-point settings.
-  cp::CriteriaOptions co;
+  Settings st;
+  auto& co = st.criteria;
   co.table = cp::parse_criteria(o.criteria);
   co.traffic_esals_million = o.traffic;
   co.ndesign = o.ndes;
@@ -244,7 +253,7 @@ void run(const CompactionOptions& o) {
   co.nmax = o.nmax;
   co.ndesign_tolerance = o.tolerance;
   cp::criteria_levels(co);
-  cp::LockingOptions lo;
+  auto& lo = st.locking;
   lo.rule = cp::parse_locking_rule(o.locking);
   lo.resolution_mm = o.resolution;
   lo.rate_mm = o.locking_rate;
@@ -252,271 +261,312 @@ void run(const CompactionOptions& o) {
     throw mix::InputError(fmt::format("--height-resolution {}: not a finite number >= 0 mm (0 = detect)", o.resolution));
   if (!(o.locking_rate > 0) || !std::isfinite(o.locking_rate))
     throw mix::InputError(fmt::format("--locking-rate {}: not a finite number > 0 mm per gyration", o.locking_rate));
-  auto L = load(o);
-  std::vector<cp::ModelKind> kinds;
+  auto add_kind = [&](cp::ModelKind k) {
+    if (std::find(st.kinds.begin(), st.kinds.end(), k) == st.kinds.end()) st.kinds.push_back(k);
+  };
   for (const auto& m : split_list(o.models)) {
     if (m == "all") {
-      for (auto k : cp::all_models())
-        if (std::find(kinds.begin(), kinds.end(), k) == kinds.end()) kinds.push_back(k);
+      for (auto k : cp::all_models()) add_kind(k);
     } else {
-      auto k = cp::parse_model(m);
-      if (std::find(kinds.begin(), kinds.end(), k) == kinds.end()) kinds.push_back(k);
+      add_kind(cp::parse_model(m));
     }
   }
-  if (kinds.empty()) throw mix::InputError("--model: no model named");
-  std::vector<double> targets;
+  if (st.kinds.empty()) throw mix::InputError("--model: no model named");
   for (const auto& s : split_list(o.targets)) {
     const double v = parse_number(s, "--target");
     if (!(v > 0 && v < 100)) throw mix::InputError(fmt::format("--target {} is not a %Gmm in (0, 100)", s));
-    targets.push_back(v);
+    st.targets.push_back(v);
   }
+  return st;
+}
 
-  mix::io::Document doc;
-  doc.preamble.push_back(fmt::format("mixtool compaction: {} ({} specimen{})", L.source, L.specimens.size(),
-                                     L.specimens.size() == 1 ? "" : "s"));
+// Everything the specimens add to: the tables, their JSON, the figure and the notes.
+struct Output {
   mix::io::TextTable points, checks, locking, indices, fits, params, preds;
-  points.title = "%Gmm by gyration";
-  points.id = "compaction_points";
-  points.header = {"Specimen", "N", "Height, mm", "Gmb", "%Gmm"};
-  checks.id = "compaction_criteria";
-  checks.header = {"Specimen", "Check", "N", "%Gmm", "Requirement", "Result"};
-  locking.title = fmt::format("Locking point (rule: {})", cp::locking_rule_name(lo.rule));
-  locking.id = "compaction_locking_point";
-  locking.header = {"Specimen", "N", "%Gmm", "Resolution, mm", "Note"};
-  indices.title = "Densification indices (areas in %Gmm x gyrations) and slope per log10 N";
-  indices.id = "compaction_indices";
-  indices.header = {"Specimen", "N at 92 %", "N at 98 %", "CDI", "CEI", "TDI", "Slope", "Slope SE"};
-  fits.title = "Model fits (%Gmm); dAIC and weights within each specimen";
-  fits.id = "compaction_fits";
-  fits.header = {"Specimen", "Model", "Parameters (± SE)", "RMSE", "R²", "AIC", "BIC", "dAIC", "Weight"};
-  params.title = "Model parameters with 95 % confidence intervals";
-  params.id = "compaction_parameters";
-  params.header = {"Specimen", "Model", "Parameter", "Estimate", "SE", "CI low", "CI high"};
-  preds.title = "Gyrations to reach the target %Gmm (95 % interval from the delta method on ln N)";
-  preds.id = "compaction_predictions";
-  preds.header = {"Specimen", "Model", "Target %Gmm", "N", "SE", "CI low", "CI high", "Note"};
-
   nlohmann::json jspecimens = nlohmann::json::array();
   mix::io::Figure fig;
-  fig.title = "Gyratory compaction curve";
-  fig.xlabel = "Gyrations, N";
-  fig.ylabel = "%Gmm";
-  fig.logx = true;
-  fig.key = "bottom right";
-  const char* palette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
   std::vector<int> ndes_seen;
   double nmax_plot = 1;
   cp::Criteria last_criteria;
   std::vector<std::string> notes;
+};
 
-  for (std::size_t si = 0; si < L.specimens.size(); ++si) {
-    const auto& s = L.specimens[si];
-    // Messages name file:line:field (column) through s.origin, or the file and specimen.
-    const cp::Curve c = cp::compute_curve(s);
-    nlohmann::json js;
-    js["id"] = s.id;
-    js["basis"] = c.basis;
-    js["correction_factor"] = jnum(c.correction_factor);
-    nlohmann::json jp = nlohmann::json::array();
-    for (std::size_t i = 0; i < c.N.size(); ++i) {
-      const double h = c.height_mm.empty() ? NAN : c.height_mm[i];
-      const double g = c.gmb.empty() ? NAN : c.gmb[i];
-      points.rows.push_back({s.id, Cell::sig(c.N[i], 6), opt_fixed(h, 1), opt_fixed(g, 3), Cell::fixed(c.percent_gmm[i], 2)});
-      jp.push_back({{"N", c.N[i]}, {"height_mm", jnum(h)}, {"gmb", jnum(g)}, {"percent_gmm", c.percent_gmm[i]}});
-    }
-    js["points"] = jp;
-    doc.preamble.push_back(fmt::format("{}: {}{}", s.id, c.basis,
-                                       std::isfinite(c.correction_factor)
-                                           ? fmt::format(" (correction factor {:.4f})", c.correction_factor)
-                                           : ""));
+Output make_output(const Settings& st) {
+  Output out;
+  out.points.title = "%Gmm by gyration";
+  out.points.id = "compaction_points";
+  out.points.header = {"Specimen", "N", "Height, mm", "Gmb", "%Gmm"};
+  out.checks.id = "compaction_criteria";
+  out.checks.header = {"Specimen", "Check", "N", "%Gmm", "Requirement", "Result"};
+  out.locking.title = fmt::format("Locking point (rule: {})", cp::locking_rule_name(st.locking.rule));
+  out.locking.id = "compaction_locking_point";
+  out.locking.header = {"Specimen", "N", "%Gmm", "Resolution, mm", "Note"};
+  out.indices.title = "Densification indices (areas in %Gmm x gyrations) and slope per log10 N";
+  out.indices.id = "compaction_indices";
+  out.indices.header = {"Specimen", "N at 92 %", "N at 98 %", "CDI", "CEI", "TDI", "Slope", "Slope SE"};
+  out.fits.title = "Model fits (%Gmm); dAIC and weights within each specimen";
+  out.fits.id = "compaction_fits";
+  out.fits.header = {"Specimen", "Model", "Parameters (± SE)", "RMSE", "R²", "AIC", "BIC", "dAIC", "Weight"};
+  out.params.title = "Model parameters with 95 % confidence intervals";
+  out.params.id = "compaction_parameters";
+  out.params.header = {"Specimen", "Model", "Parameter", "Estimate", "SE", "CI low", "CI high"};
+  out.preds.title = "Gyrations to reach the target %Gmm (95 % interval from the delta method on ln N)";
+  out.preds.id = "compaction_predictions";
+  out.preds.header = {"Specimen", "Model", "Target %Gmm", "N", "SE", "CI low", "CI high", "Note"};
+  out.fig.title = "Gyratory compaction curve";
+  out.fig.xlabel = "Gyrations, N";
+  out.fig.ylabel = "%Gmm";
+  out.fig.logx = true;
+  out.fig.key = "bottom right";
+  return out;
+}
 
-    // Criteria.
-    auto k = cp::check_criteria(c, co);
-    last_criteria = k;
-    nlohmann::json jc = nlohmann::json::array();
-    for (const auto& ch : k.checks) {
-      std::string result = ch.pass ? (*ch.pass ? "pass" : "FAIL") : "not in the data";
-      checks.rows.push_back({s.id, ch.name, Cell::integer(static_cast<long long>(ch.n)),
-                             std::isfinite(ch.value) ? Cell::fixed(ch.value, 2) : Cell("-"), ch.requirement,
-                             result + (ch.interpolated ? " (interpolated)" : "")});
-      jc.push_back({{"name", ch.name}, {"n", ch.n}, {"percent_gmm", jnum(ch.value)}, {"requirement", ch.requirement},
-                    {"pass", ch.pass ? nlohmann::json(*ch.pass) : nlohmann::json(nullptr)},
-                    {"interpolated", ch.interpolated}});
-    }
-    js["checks"] = jc;
-    if (std::find(ndes_seen.begin(), ndes_seen.end(), k.ndesign) == ndes_seen.end()) ndes_seen.push_back(k.ndesign);
+nlohmann::json add_points(Output& out, const std::string& id, const cp::Curve& c) {
+  nlohmann::json jp = nlohmann::json::array();
+  for (std::size_t i = 0; i < c.N.size(); ++i) {
+    const double h = c.height_mm.empty() ? NAN : c.height_mm[i];
+    const double g = c.gmb.empty() ? NAN : c.gmb[i];
+    out.points.rows.push_back({id, Cell::sig(c.N[i], 6), opt_fixed(h, 1), opt_fixed(g, 3), Cell::fixed(c.percent_gmm[i], 2)});
+    jp.push_back({{"N", c.N[i]}, {"height_mm", jnum(h)}, {"gmb", jnum(g)}, {"percent_gmm", c.percent_gmm[i]}});
+  }
+  return jp;
+}
 
-    // Locking point.
-    auto lp = cp::locking_point(c, lo);
-    locking.rows.push_back({s.id, lp.found ? Cell::sig(lp.n, 6) : Cell("none"), opt_fixed(lp.percent_gmm, 2),
-                            std::isfinite(lp.resolution_mm) ? Cell::sig(lp.resolution_mm, 3) : Cell("-"), lp.note});
-    js["locking_point"] = {{"rule", lp.rule}, {"found", lp.found}, {"n", jnum(lp.n)}, {"percent_gmm", jnum(lp.percent_gmm)},
-                           {"resolution_mm", jnum(lp.resolution_mm)}, {"note", lp.note}};
+nlohmann::json add_criteria(Output& out, const std::string& id, const cp::Criteria& k) {
+  nlohmann::json jc = nlohmann::json::array();
+  for (const auto& ch : k.checks) {
+    std::string result = ch.pass ? (*ch.pass ? "pass" : "FAIL") : "not in the data";
+    out.checks.rows.push_back({id, ch.name, Cell::integer(static_cast<long long>(ch.n)),
+                               std::isfinite(ch.value) ? Cell::fixed(ch.value, 2) : Cell("-"), ch.requirement,
+                               result + (ch.interpolated ? " (interpolated)" : "")});
+    jc.push_back({{"name", ch.name}, {"n", ch.n}, {"percent_gmm", jnum(ch.value)}, {"requirement", ch.requirement},
+                  {"pass", ch.pass ? nlohmann::json(*ch.pass) : nlohmann::json(nullptr)},
+                  {"interpolated", ch.interpolated}});
+  }
+  if (std::find(out.ndes_seen.begin(), out.ndes_seen.end(), k.ndesign) == out.ndes_seen.end())
+    out.ndes_seen.push_back(k.ndesign);
+  out.last_criteria = k;
+  return jc;
+}
 
-    // Models.
-    auto fitted = cp::fit_models(c, kinds);
-    const cp::ModelFit* best = nullptr;
-    // An exact fit (ok, AIC NaN: zero residuals) ranks first.
-    auto aic_rank = [](const cp::ModelFit& f) { return std::isnan(f.result.aic) ? -INFINITY : f.result.aic; };
-    for (const auto& f : fitted)
-      if (f.ok && (!best || aic_rank(f) < aic_rank(*best))) best = &f;
-    nlohmann::json jm = nlohmann::json::array();
-    for (const auto& f : fitted) {
-      nlohmann::json jf{{"model", cp::model_name(f.kind)}, {"ok", f.ok}, {"message", f.message}};
-      if (!f.ok) {
-        fits.rows.push_back({s.id, cp::model_name(f.kind), "failed: " + f.message, "", "", "", "", "", ""});
-        jm.push_back(jf);
-        continue;
-      }
-      const auto& r = f.result;
-      if (!f.message.empty()) notes.push_back(fmt::format("{}: {}: {}", s.id, cp::model_name(f.kind), f.message));
-      std::string ptxt;
-      nlohmann::json jpar = nlohmann::json::array();
-      for (std::size_t j = 0; j < r.names.size(); ++j) {
-        const auto J = static_cast<Eigen::Index>(j);
-        ptxt += fmt::format("{}{} = {}{}", j ? ", " : "", r.names[j], pm(r.p[J], r.se[J]), r.at_bound[j] ? " (at bound)" : "");
-        params.rows.push_back({s.id, cp::model_name(f.kind), r.names[j], opt_sig(r.p[J], 6), opt_sig(r.se[J], 3),
-                               opt_sig(r.ci_low[J], 6), opt_sig(r.ci_high[J], 6)});
-        jpar.push_back({{"name", r.names[j]}, {"estimate", jnum(r.p[J])}, {"se", jnum(r.se[J])},
-                        {"ci_low", jnum(r.ci_low[J])}, {"ci_high", jnum(r.ci_high[J])}, {"at_bound", r.at_bound[j]}});
-      }
-      // fit_model() fails a fit whose statistics are not finite; "-" guards the rest.
-      fits.rows.push_back({s.id, cp::model_name(f.kind), ptxt, opt_sig(r.rmse, 3), opt_fixed(r.r2, 5),
-                           opt_fixed(r.aic, 2), opt_fixed(r.bic, 2), opt_fixed(f.delta_aic, 2),
-                           opt_fixed(f.akaike_weight, 3)});
-      nlohmann::json corr = nlohmann::json::array();
-      for (Eigen::Index i = 0; i < r.correlation.rows(); ++i) {
-        nlohmann::json row = nlohmann::json::array();
-        for (Eigen::Index j = 0; j < r.correlation.cols(); ++j) row.push_back(jnum(r.correlation(i, j)));
-        corr.push_back(row);
-      }
-      jf.update({{"parameters", jpar}, {"rmse", jnum(r.rmse)}, {"r2", jnum(r.r2)}, {"aic", jnum(r.aic)},
-                 {"bic", jnum(r.bic)}, {"delta_aic", jnum(f.delta_aic)}, {"akaike_weight", jnum(f.akaike_weight)},
-                 {"n", r.n}, {"dof", r.dof}, {"sigma", jnum(r.sigma)}, {"correlation", corr}});
+nlohmann::json add_locking(Output& out, const std::string& id, const cp::LockingPoint& lp) {
+  out.locking.rows.push_back({id, lp.found ? Cell::sig(lp.n, 6) : Cell("none"), opt_fixed(lp.percent_gmm, 2),
+                              std::isfinite(lp.resolution_mm) ? Cell::sig(lp.resolution_mm, 3) : Cell("-"), lp.note});
+  return {{"rule", lp.rule}, {"found", lp.found}, {"n", jnum(lp.n)}, {"percent_gmm", jnum(lp.percent_gmm)},
+          {"resolution_mm", jnum(lp.resolution_mm)}, {"note", lp.note}};
+}
+
+// The fit table rows and JSON of every model; returns the best fit by AIC (or null).
+const cp::ModelFit* add_models(Output& out, const std::string& id, const std::vector<cp::ModelFit>& fitted,
+                               nlohmann::json& jm) {
+  const cp::ModelFit* best = nullptr;
+  // An exact fit (ok, AIC NaN: zero residuals) ranks first.
+  auto aic_rank = [](const cp::ModelFit& f) { return std::isnan(f.result.aic) ? -INFINITY : f.result.aic; };
+  for (const auto& f : fitted)
+    if (f.ok && (!best || aic_rank(f) < aic_rank(*best))) best = &f;
+  jm = nlohmann::json::array();
+  for (const auto& f : fitted) {
+    nlohmann::json jf{{"model", cp::model_name(f.kind)}, {"ok", f.ok}, {"message", f.message}};
+    if (!f.ok) {
+      out.fits.rows.push_back({id, cp::model_name(f.kind), "failed: " + f.message, "", "", "", "", "", ""});
       jm.push_back(jf);
+      continue;
     }
-    js["models"] = jm;
-
-    // Indices (a model extends the curve where the data stop: the best by AIC).
-    auto idx = cp::densification_indices(c, k.ninitial > 0 ? k.ninitial : 8, best);
-    indices.rows.push_back({s.id, opt_fixed(idx.n92, 1), opt_fixed(idx.n98, 1), opt_fixed(idx.cdi, 1),
-                            opt_fixed(idx.cei, 1), opt_fixed(idx.tdi, 1), Cell::fixed(idx.slope, 3),
-                            opt_fixed(idx.slope_se, 3)});
-    for (const auto& n : idx.notes) notes.push_back(fmt::format("{}: {}", s.id, n));
-    js["indices"] = {{"cdi", jnum(idx.cdi)}, {"cei", jnum(idx.cei)}, {"tdi", jnum(idx.tdi)}, {"n92", jnum(idx.n92)},
-                     {"n98", jnum(idx.n98)}, {"extrapolated", idx.extrapolated}, {"slope", jnum(idx.slope)},
-                     {"slope_se", jnum(idx.slope_se)}, {"intercept", jnum(idx.intercept)}, {"notes", idx.notes}};
-
-    // Predictions.
-    nlohmann::json jpr = nlohmann::json::array();
-    for (const auto& f : fitted) {
-      if (!f.ok) continue;
-      for (double target : targets) {
-        auto pr = cp::gyrations_for(f, target);
-        std::string note = pr.note;
-        if (std::isfinite(pr.n) && pr.n > c.N.back())
-          note = (note.empty() ? "" : note + "; ") + fmt::format("beyond the data (N <= {:g})", c.N.back());
-        preds.rows.push_back({s.id, cp::model_name(f.kind), Cell::sig(target, 4), opt_fixed(pr.n, 1), opt_fixed(pr.se, 1),
-                              opt_fixed(pr.ci_low, 1), opt_fixed(pr.ci_high, 1), note});
-        jpr.push_back({{"model", cp::model_name(f.kind)}, {"target", target}, {"n", jnum(pr.n)}, {"se", jnum(pr.se)},
-                       {"ci_low", jnum(pr.ci_low)}, {"ci_high", jnum(pr.ci_high)}, {"note", note}});
-      }
+    const auto& r = f.result;
+    if (!f.message.empty()) out.notes.push_back(fmt::format("{}: {}: {}", id, cp::model_name(f.kind), f.message));
+    std::string ptxt;
+    nlohmann::json jpar = nlohmann::json::array();
+    for (std::size_t j = 0; j < r.names.size(); ++j) {
+      const auto J = static_cast<Eigen::Index>(j);
+      ptxt += fmt::format("{}{} = {}{}", j ? ", " : "", r.names[j], pm(r.p[J], r.se[J]), r.at_bound[j] ? " (at bound)" : "");
+      out.params.rows.push_back({id, cp::model_name(f.kind), r.names[j], opt_sig(r.p[J], 6), opt_sig(r.se[J], 3),
+                                 opt_sig(r.ci_low[J], 6), opt_sig(r.ci_high[J], 6)});
+      jpar.push_back({{"name", r.names[j]}, {"estimate", jnum(r.p[J])}, {"se", jnum(r.se[J])},
+                      {"ci_low", jnum(r.ci_low[J])}, {"ci_high", jnum(r.ci_high[J])}, {"at_bound", r.at_bound[j]}});
     }
-    js["predictions"] = jpr;
-    jspecimens.push_back(js);
-
-    // Figure series.
-    const std::string color = palette[si % 8];
-    mix::io::Series pts;
-    pts.title = s.id;
-    pts.x = c.N;
-    pts.y = c.percent_gmm;
-    pts.style = "points";
-    pts.color = color;
-    pts.point_type = 7 + 2 * static_cast<int>(si % 4);
-    fig.series.push_back(pts);
-    nmax_plot = std::max(nmax_plot, c.N.back());
-    const std::vector<const cp::ModelFit*> drawn =
-        kinds.size() == 1 ? std::vector<const cp::ModelFit*>{fitted.front().ok ? &fitted.front() : nullptr}
-                          : std::vector<const cp::ModelFit*>{best};
-    for (const auto* f : drawn) {
-      if (!f) continue;
-      mix::io::Series line;
-      line.title = fmt::format("{} {}", s.id, cp::model_name(f->kind));
-      line.style = "lines";
-      line.color = color;
-      for (int i = 0; i <= 200; ++i) {
-        const double n = std::exp(std::log(c.N.front()) + (std::log(c.N.back()) - std::log(c.N.front())) * i / 200.0);
-        line.x.push_back(n);
-        line.y.push_back(f->predict(n));
-      }
-      fig.series.push_back(line);
+    // fit_model() fails a fit whose statistics are not finite; "-" guards the rest.
+    out.fits.rows.push_back({id, cp::model_name(f.kind), ptxt, opt_sig(r.rmse, 3), opt_fixed(r.r2, 5),
+                             opt_fixed(r.aic, 2), opt_fixed(r.bic, 2), opt_fixed(f.delta_aic, 2),
+                             opt_fixed(f.akaike_weight, 3)});
+    nlohmann::json corr = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < r.correlation.rows(); ++i) {
+      nlohmann::json row = nlohmann::json::array();
+      for (Eigen::Index j = 0; j < r.correlation.cols(); ++j) row.push_back(jnum(r.correlation(i, j)));
+      corr.push_back(row);
     }
-    if (lp.found) {
-      mix::io::Series m;
-      m.title = si == 0 ? "locking point" : "";
-      m.x = {lp.n};
-      m.y = {lp.percent_gmm};
-      m.style = "points";
-      m.color = "#000000";
-      m.point_type = 6;
-      m.line_width = 2.5;
-      fig.series.push_back(m);
+    jf.update({{"parameters", jpar}, {"rmse", jnum(r.rmse)}, {"r2", jnum(r.r2)}, {"aic", jnum(r.aic)},
+               {"bic", jnum(r.bic)}, {"delta_aic", jnum(f.delta_aic)}, {"akaike_weight", jnum(f.akaike_weight)},
+               {"n", r.n}, {"dof", r.dof}, {"sigma", jnum(r.sigma)}, {"correlation", corr}});
+    jm.push_back(jf);
+  }
+  return best;
+}
+
+nlohmann::json add_indices(Output& out, const std::string& id, const cp::Indices& idx) {
+  out.indices.rows.push_back({id, opt_fixed(idx.n92, 1), opt_fixed(idx.n98, 1), opt_fixed(idx.cdi, 1),
+                              opt_fixed(idx.cei, 1), opt_fixed(idx.tdi, 1), Cell::fixed(idx.slope, 3),
+                              opt_fixed(idx.slope_se, 3)});
+  for (const auto& n : idx.notes) out.notes.push_back(fmt::format("{}: {}", id, n));
+  return {{"cdi", jnum(idx.cdi)}, {"cei", jnum(idx.cei)}, {"tdi", jnum(idx.tdi)}, {"n92", jnum(idx.n92)},
+          {"n98", jnum(idx.n98)}, {"extrapolated", idx.extrapolated}, {"slope", jnum(idx.slope)},
+          {"slope_se", jnum(idx.slope_se)}, {"intercept", jnum(idx.intercept)}, {"notes", idx.notes}};
+}
+
+nlohmann::json add_predictions(Output& out, const std::string& id, const cp::Curve& c,
+                               const std::vector<cp::ModelFit>& fitted, const std::vector<double>& targets) {
+  nlohmann::json jpr = nlohmann::json::array();
+  for (const auto& f : fitted) {
+    if (!f.ok) continue;
+    for (double target : targets) {
+      auto pr = cp::gyrations_for(f, target);
+      std::string note = pr.note;
+      if (std::isfinite(pr.n) && pr.n > c.N.back())
+        note = (note.empty() ? "" : note + "; ") + fmt::format("beyond the data (N <= {:g})", c.N.back());
+      out.preds.rows.push_back({id, cp::model_name(f.kind), Cell::sig(target, 4), opt_fixed(pr.n, 1), opt_fixed(pr.se, 1),
+                                opt_fixed(pr.ci_low, 1), opt_fixed(pr.ci_high, 1), note});
+      jpr.push_back({{"model", cp::model_name(f.kind)}, {"target", target}, {"n", jnum(pr.n)}, {"se", jnum(pr.se)},
+                     {"ci_low", jnum(pr.ci_low)}, {"ci_high", jnum(pr.ci_high)}, {"note", note}});
     }
   }
+  return jpr;
+}
 
-  const auto& lvl = last_criteria.level;
-  checks.title = fmt::format("Superpave criteria ({}, design traffic {} million ESALs; Ninitial {}, Ndesign {}, Nmaximum {})",
-                             last_criteria.table, lvl.traffic_text, last_criteria.ninitial, last_criteria.ndesign,
-                             last_criteria.nmax ? std::to_string(last_criteria.nmax) : std::string("-"));
-  if (!last_criteria.note.empty()) checks.notes.push_back(last_criteria.note);
-  checks.notes.push_back("%Gmm between recorded gyrations is interpolated in log N; Superpave 5 targets 95.0 %Gmm "
-                         "(5 % air voids) at Ndesign.");
-  indices.notes.push_back("CDI: Ninitial to 92 %Gmm; CEI: N = 8 to 92 %Gmm; TDI: 92 to 98 %Gmm; areas above the "
-                          "start of each interval (see docs/json.md).");
-  for (int n : ndes_seen)
-    fig.extra.push_back(fmt::format("set arrow from {0},graph 0 to {0},graph 1 nohead dt 2 lc rgb \"#555555\"\n"
-                                    "set label \"N_{{des}} = {0}\" at {0},graph 0.96 right offset -0.5,0 font \",10\"",
-                                    n));
-  for (double t : targets)
-    fig.extra.push_back(fmt::format("set arrow from graph 0,first {0} to graph 1,first {0} nohead dt 3 lc rgb \"#999999\"", t));
+// The specimen's points, its model line (the one model asked for, else the best by AIC)
+// and its locking point, in the specimen's colour.
+void add_figure_series(Output& out, std::size_t si, const std::string& id, const cp::Curve& c,
+                       const std::vector<cp::ModelFit>& fitted, const cp::ModelFit* best, const cp::LockingPoint& lp,
+                       std::size_t model_count) {
+  static const char* const palette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                        "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+  const std::string color = palette[si % 8];
+  mix::io::Series pts;
+  pts.title = id;
+  pts.x = c.N;
+  pts.y = c.percent_gmm;
+  pts.style = "points";
+  pts.color = color;
+  pts.point_type = 7 + 2 * static_cast<int>(si % 4);
+  out.fig.series.push_back(pts);
+  out.nmax_plot = std::max(out.nmax_plot, c.N.back());
+  const cp::ModelFit* drawn = model_count == 1 ? (fitted.front().ok ? &fitted.front() : nullptr) : best;
+  if (drawn) {
+    mix::io::Series line;
+    line.title = fmt::format("{} {}", id, cp::model_name(drawn->kind));
+    line.style = "lines";
+    line.color = color;
+    for (int i = 0; i <= 200; ++i) {
+      const double n = std::exp(std::log(c.N.front()) + (std::log(c.N.back()) - std::log(c.N.front())) * i / 200.0);
+      line.x.push_back(n);
+      line.y.push_back(drawn->predict(n));
+    }
+    out.fig.series.push_back(line);
+  }
+  if (lp.found) {
+    mix::io::Series m;
+    m.title = si == 0 ? "locking point" : "";
+    m.x = {lp.n};
+    m.y = {lp.percent_gmm};
+    m.style = "points";
+    m.color = "#000000";
+    m.point_type = 6;
+    m.line_width = 2.5;
+    out.fig.series.push_back(m);
+  }
+}
 
-  doc.tables = {points, checks, locking, indices, fits, params, preds};
-  doc.notes = notes;
+void add_specimen(Output& out, mix::io::Document& doc, std::size_t si, const cp::Specimen& s, const Settings& st) {
+  // Messages name file:line:field (column) through s.origin, or the file and specimen.
+  const cp::Curve c = cp::compute_curve(s);
+  nlohmann::json js;
+  js["id"] = s.id;
+  js["basis"] = c.basis;
+  js["correction_factor"] = jnum(c.correction_factor);
+  js["points"] = add_points(out, s.id, c);
+  doc.preamble.push_back(fmt::format("{}: {}{}", s.id, c.basis,
+                                     std::isfinite(c.correction_factor)
+                                         ? fmt::format(" (correction factor {:.4f})", c.correction_factor)
+                                         : ""));
+  const auto k = cp::check_criteria(c, st.criteria);
+  js["checks"] = add_criteria(out, s.id, k);
+  const auto lp = cp::locking_point(c, st.locking);
+  js["locking_point"] = add_locking(out, s.id, lp);
+  const auto fitted = cp::fit_models(c, st.kinds);
+  nlohmann::json jm;
+  const cp::ModelFit* best = add_models(out, s.id, fitted, jm);
+  js["models"] = jm;
+  // Indices (a model extends the curve where the data stop: the best by AIC).
+  js["indices"] = add_indices(out, s.id, cp::densification_indices(c, k.ninitial > 0 ? k.ninitial : 8, best));
+  js["predictions"] = add_predictions(out, s.id, c, fitted, st.targets);
+  out.jspecimens.push_back(js);
+  add_figure_series(out, si, s.id, c, fitted, best, lp, st.kinds.size());
+}
+
+// Figure: beside -o when given, else in the current directory; its files in the JSON.
+void write_compaction_figure(Output& out, mix::io::Document& doc, const CompactionOptions& o) {
+  if (o.no_figure) {
+    doc.json["figure"] = nullptr;
+    return;
+  }
+  std::filesystem::path stem;
+  if (!o.figure.empty()) {
+    stem = o.figure;
+  } else {
+    std::string base = o.in.file == "-" ? "compaction" : std::filesystem::path(o.in.file).stem().string() + "_compaction";
+    std::filesystem::path dir = (o.out.output.empty() || o.out.output == "-")
+                                    ? std::filesystem::path(".")
+                                    : std::filesystem::path(o.out.output).parent_path();
+    stem = dir / base;
+  }
+  const std::vector<std::string> formats = mix::io::figure_formats(o.figure_formats);
+  out.fig.xrange = std::pair{0.8, out.nmax_plot * 1.25};
+  const auto files = mix::io::write_figure(out.fig, stem, formats);
+  nlohmann::json imgs = nlohmann::json::array();
+  for (const auto& p : files.images) imgs.push_back(p.string());
+  doc.json["figure"] = {{"script", files.script.string()}, {"data", files.data.string()}, {"images", imgs}};
+  std::string list;
+  for (const auto& p : files.images) list += (list.empty() ? "" : ", ") + p.string();
+  doc.notes.push_back(fmt::format("figure: {} (gnuplot script {})", list, files.script.string()));
+}
+
+void run(const CompactionOptions& o) {
+  const Settings st = parse_settings(o);
+  auto L = load(o);
+  mix::io::Document doc;
+  doc.preamble.push_back(fmt::format("mixtool compaction: {} ({} specimen{})", L.source, L.specimens.size(),
+                                     L.specimens.size() == 1 ? "" : "s"));
+  Output out = make_output(st);
+  for (std::size_t si = 0; si < L.specimens.size(); ++si) add_specimen(out, doc, si, L.specimens[si], st);
+
+  const auto& lc = out.last_criteria;
+  const auto& lvl = lc.level;
+  out.checks.title = fmt::format("Superpave criteria ({}, design traffic {} million ESALs; Ninitial {}, Ndesign {}, "
+                                 "Nmaximum {})",
+                                 lc.table, lvl.traffic_text, lc.ninitial, lc.ndesign,
+                                 lc.nmax ? std::to_string(lc.nmax) : std::string("-"));
+  if (!lc.note.empty()) out.checks.notes.push_back(lc.note);
+  out.checks.notes.push_back("%Gmm between recorded gyrations is interpolated in log N; Superpave 5 targets 95.0 %Gmm "
+                             "(5 % air voids) at Ndesign.");
+  out.indices.notes.push_back("CDI: Ninitial to 92 %Gmm; CEI: N = 8 to 92 %Gmm; TDI: 92 to 98 %Gmm; areas above the "
+                              "start of each interval (see docs/json.md).");
+  for (int n : out.ndes_seen)
+    out.fig.extra.push_back(fmt::format("set arrow from {0},graph 0 to {0},graph 1 nohead dt 2 lc rgb \"#555555\"\n"
+                                        "set label \"N_{{des}} = {0}\" at {0},graph 0.96 right offset -0.5,0 font \",10\"",
+                                        n));
+  for (double t : st.targets)
+    out.fig.extra.push_back(
+        fmt::format("set arrow from graph 0,first {0} to graph 1,first {0} nohead dt 3 lc rgb \"#999999\"", t));
+
+  doc.tables = {out.points, out.checks, out.locking, out.indices, out.fits, out.params, out.preds};
+  doc.notes = out.notes;
   doc.json = {{"source", L.source},
               {"input", L.heights ? "heights" : "percent_gmm"},
               {"criteria",
-               {{"table", last_criteria.table}, {"traffic", lvl.traffic_text}, {"note", last_criteria.note},
-                {"ninitial", last_criteria.ninitial}, {"ndesign", last_criteria.ndesign}, {"nmax", last_criteria.nmax},
+               {{"table", lc.table}, {"traffic", lvl.traffic_text}, {"note", lc.note},
+                {"ninitial", lc.ninitial}, {"ndesign", lc.ndesign}, {"nmax", lc.nmax},
                 {"tolerance", o.tolerance}}},
-              {"locking_rule", cp::locking_rule_name(lo.rule)},
-              {"specimens", jspecimens}};
-
-  // Figure: beside -o when given, else in the current directory.
-  std::optional<mix::io::FigureFiles> files;
-  std::filesystem::path stem;
-  if (!o.no_figure) {
-    if (!o.figure.empty()) {
-      stem = o.figure;
-    } else {
-      std::string base = o.in.file == "-" ? "compaction" : std::filesystem::path(o.in.file).stem().string() + "_compaction";
-      std::filesystem::path dir = (o.out.output.empty() || o.out.output == "-")
-                                      ? std::filesystem::path(".")
-                                      : std::filesystem::path(o.out.output).parent_path();
-      stem = dir / base;
-    }
-    const std::vector<std::string> formats = mix::io::figure_formats(o.figure_formats);
-    fig.xrange = std::pair{0.8, nmax_plot * 1.25};
-    files = mix::io::write_figure(fig, stem, formats);
-    nlohmann::json imgs = nlohmann::json::array();
-    for (const auto& p : files->images) imgs.push_back(p.string());
-    doc.json["figure"] = {{"script", files->script.string()}, {"data", files->data.string()}, {"images", imgs}};
-    std::string list;
-    for (const auto& p : files->images) list += (list.empty() ? "" : ", ") + p.string();
-    doc.notes.push_back(fmt::format("figure: {} (gnuplot script {})", list, files->script.string()));
-  } else {
-    doc.json["figure"] = nullptr;
-  }
+              {"locking_rule", cp::locking_rule_name(st.locking.rule)},
+              {"specimens", out.jspecimens}};
+  write_compaction_figure(out, doc, o);
   emit(doc, o.out);
 }
 
