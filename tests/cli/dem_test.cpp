@@ -159,7 +159,7 @@ TEST_CASE("dem calibrate fits the FAM scale to a measured curve end to end", "[c
   CHECK(h[1]["fam_scale"].get<double>() == Approx(1e6 * std::exp(0.3)).epsilon(1e-12));  // --initial-step
   double best = 1e300, best_fam = 0;
   for (const auto& e : h) {
-    CHECK(e["friction"].get<double>() == Approx(0.109));  // not fitted: the default
+    CHECK(e["friction"].get<double>() == Approx(0.1266));  // not fitted: the default (GyratorySettings)
     if (e["rmse_percent_gmm"].get<double>() < best) {
       best = e["rmse_percent_gmm"];
       best_fam = e["fam_scale"];

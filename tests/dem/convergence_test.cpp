@@ -1,7 +1,8 @@
 // Convergence of the compaction numerics at the prediction defaults (issue 6): compacting
 // the same specimen with the time compression k, the stiffness reduction or dt/t_R halved
-// moves the %Gmm curve by less than 0.3 %Gmm. The full-size check (300 particles, 50
-// gyrations, two specimens) is bench/dem_convergence.sh; this is its small version.
+// moves the predicted (mean) %Gmm curve by less than 0.3 %Gmm. The full-size check (300
+// particles, 50 gyrations, two specimens) is bench/dem_convergence.sh; this is its small
+// version: two 150-particle specimens, 20 gyrations.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -31,10 +32,11 @@ GyratorySettings base_settings() {
   s.threads = 1;
   return s;
 }
-double max_change(const GyratoryResult& a, const GyratoryResult& b) {
-  REQUIRE(a.percent_gmm.size() == b.percent_gmm.size());
+constexpr int kSpecimens = 2;  // seeds 1-2, as the bench
+double max_change(const ReplicateSummary& a, const ReplicateSummary& b) {
+  REQUIRE(a.mean.size() == b.mean.size());
   double m = 0;
-  for (std::size_t i = 0; i < a.percent_gmm.size(); ++i) m = std::max(m, std::abs(a.percent_gmm[i] - b.percent_gmm[i]));
+  for (std::size_t i = 0; i < a.mean.size(); ++i) m = std::max(m, std::abs(a.mean[i] - b.mean[i]));
   return m;
 }
 }  // namespace
@@ -42,9 +44,10 @@ double max_change(const GyratoryResult& a, const GyratoryResult& b) {
 TEST_CASE("halving k, the stiffness reduction or dt changes the curve by < 0.3 %Gmm", "[dem][convergence]") {
   const auto mix = rep_sp5();
   const auto base = base_settings();
-  const auto ref = simulate_gyratory(mix, base);
-  REQUIRE(ref.percent_gmm.size() == 20);
-  CHECK(ref.percent_gmm.back() > ref.percent_gmm.front() + 5);  // it compacts
+  const auto ref = simulate_replicates(mix, base, kSpecimens);
+  REQUIRE(ref.mean.size() == 20);
+  REQUIRE(ref.runs.size() == std::size_t(kSpecimens));
+  CHECK(ref.mean.back() > ref.mean.front() + 5);  // it compacts
 
   auto half_k = base;
   half_k.time_compression /= 2;
@@ -53,9 +56,9 @@ TEST_CASE("halving k, the stiffness reduction or dt changes the curve by < 0.3 %
   auto half_dt = base;
   half_dt.dt_fraction /= 2;
   for (const auto* s : {&half_k, &half_stiffness, &half_dt}) {
-    const auto r = simulate_gyratory(mix, *s);
-    // the loose specimen is prepared with fixed numerics, so only the compaction differs
-    CHECK(r.loose_percent_gmm == ref.loose_percent_gmm);
+    const auto r = simulate_replicates(mix, *s, kSpecimens);
+    // the loose specimens are prepared with fixed numerics, so only the compaction differs
+    for (int i = 0; i < kSpecimens; ++i) CHECK(r.runs[std::size_t(i)].loose_percent_gmm == ref.runs[std::size_t(i)].loose_percent_gmm);
     const double change = max_change(r, ref);
     INFO("k " << s->time_compression << ", E/" << s->stiffness_reduction << ", dt " << s->dt_fraction
               << " t_R: max change " << change << " %Gmm");
@@ -65,13 +68,13 @@ TEST_CASE("halving k, the stiffness reduction or dt changes the curve by < 0.3 %
 
 TEST_CASE("the same check resolves the non-converged E/100 numerics", "[dem][convergence]") {
   // README: at E/100 the stiffness halving moved the curve by 0.47 %Gmm (300 particles);
-  // the small specimen must show it too, or the test above could not fail
+  // the small specimens must show it too, or the test above could not fail
   const auto mix = rep_sp5();
   auto soft = base_settings();
   soft.stiffness_reduction = 100;
   auto half = soft;
   half.stiffness_reduction = 50;
-  const double change = max_change(simulate_gyratory(mix, half), simulate_gyratory(mix, soft));
+  const double change = max_change(simulate_replicates(mix, half, kSpecimens), simulate_replicates(mix, soft, kSpecimens));
   INFO("E/100 -> E/50: max change " << change << " %Gmm");
   CHECK(change > 0.3);
 }

@@ -83,6 +83,44 @@ TEST_CASE("coarse size classes follow the gradation by mass", "[dem][particles]"
   CHECK(m[2] / total == Approx(c[2].mass_fraction).margin(0.05));
 }
 
+TEST_CASE("a small specimen's mass per class stays at the gradation (stratified sizes)", "[dem][particles]") {
+  // 300 particles of Table 5.3: the 9.5-12.5 mm class has only a few particles, whose
+  // mass would scatter widely with independent quantiles.
+  const auto c = coarse_size_classes(indiana(), 2.36);
+  const double edge[4] = {4.75e-3, 6.3e-3, 9.5e-3, 12.5e-3};
+  auto cls = [&](double x) { return x < edge[0] ? 0 : x < edge[1] ? 1 : x < edge[2] ? 2 : 3; };
+  double sq_strat[4] = {0, 0, 0, 0}, sq_iid[4] = {0, 0, 0, 0};
+  const int seeds = 40;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    std::mt19937_64 rng(seed);
+    const auto d = sample_diameters(c, 300, rng);
+    double m[4] = {0, 0, 0, 0}, mi[4] = {0, 0, 0, 0}, total = 0, total_iid = 0;
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (double x : d) {
+      const int k = cls(x);
+      m[k] += x * x * x;
+      total += x * x * x;
+      // the same class counts with independent quantiles, for comparison
+      const double a = c[std::size_t(k)].lower_mm * 1e-3, b = c[std::size_t(k)].upper_mm * 1e-3;
+      const double y = 1.0 / std::sqrt(1 / (a * a) - u(rng) * (1 / (a * a) - 1 / (b * b)));
+      mi[k] += y * y * y;
+      total_iid += y * y * y;
+    }
+    for (int k = 0; k < 4; ++k) {
+      sq_strat[k] += std::pow(m[k] / total / c[std::size_t(k)].mass_fraction - 1, 2);
+      sq_iid[k] += std::pow(mi[k] / total_iid / c[std::size_t(k)].mass_fraction - 1, 2);
+    }
+  }
+  // The three lower classes hold about 250, 29 and 21 particles; the top class (7 % of
+  // the mass) one, whose mass is set by the rounding of its expected count of 1.4.
+  for (int k = 0; k < 3; ++k) {
+    const double rms = std::sqrt(sq_strat[k] / seeds), rms_iid = std::sqrt(sq_iid[k] / seeds);
+    INFO("class " << k << ": relative RMS deviation of its mass fraction " << rms << " (iid " << rms_iid << ")");
+    CHECK(rms < 0.6 * rms_iid);
+    CHECK(rms < 0.04);
+  }
+}
+
 TEST_CASE("gradation errors name the sieve", "[dem][particles]") {
   Gradation g = indiana();
   g.percent_passing[3] = 80;  // 4.75 mm above 6.3 mm

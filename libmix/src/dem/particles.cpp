@@ -183,7 +183,13 @@ std::vector<double> sample_diameters(const std::vector<SizeClass>& classes, std:
   for (std::size_t k = 0; k < classes.size(); ++k) {
     const double a = classes[k].lower_mm * 1e-3, b = classes[k].upper_mm * 1e-3;
     const double ia = 1 / (a * a), ib = 1 / (b * b);
-    for (std::size_t i = 0; i < n[k]; ++i) d.push_back(1.0 / std::sqrt(ia - u(rng) * (ia - ib)));  // inverse CDF of d⁻³
+    // Stratified: the i-th particle of a class takes a quantile in [i/n, (i+1)/n), so a
+    // small specimen's mass per class stays near its expectation (with iid quantiles the
+    // 20-30 particles of a coarse class in a 300-particle mould scatter ±6-7 % in mass).
+    for (std::size_t i = 0; i < n[k]; ++i) {
+      const double q = (double(i) + u(rng)) / double(n[k]);
+      d.push_back(1.0 / std::sqrt(ia - q * (ia - ib)));  // inverse CDF of d⁻³
+    }
   }
   std::shuffle(d.begin(), d.end(), rng);
   return d;

@@ -49,7 +49,7 @@ struct GyratorySettings {
   double shape_ratio = 0.5;       // R2/R1, S = 0.117 (Eq 4.1)
   double viscosity_cP = 250;      // binder at compaction temperature (Section 4.6.1)
   LubricationModel lubrication = LubricationModel::fam;
-  double fam_scale = 1.394e6;     // calibration multiplier on the FAM stresses (Cat 3 N50 at E/5, see README)
+  double fam_scale = 1.2e6;       // calibration multiplier on the FAM stresses (Cat 3 N50 at E/5, see README)
   // β of the FAM air dilation x_air = β V_air/V_FAM (volume conservation: the air voids
   // are in the FAM, which jams as they close); 0 = the report's flow-only dilation.
   double air_dilation = 1.0;
@@ -61,9 +61,9 @@ struct GyratorySettings {
   double tilt_deg = 1.25;
   double rpm = 30;
   double height_ratio = 0.71;     // voidless specimen height / diameter (4.7 kg in 150 mm)
-  // full-scale properties (E is divided above); μ = 0.109 is the Cat 3 N50 calibration at
+  // full-scale properties (E is divided above); μ = 0.1266 is the Cat 3 N50 calibration at
   // E/5 (README), against the report's 0.1 of Section 4.6.2
-  Material material{2650.0, 29e9, 0.20, 0.2, 0.109, 0.1};
+  Material material{2650.0, 29e9, 0.20, 0.2, 0.1266, 0.1};
   std::uint64_t seed = 1;
   int threads = 1;
   MouldExtrapolation extrapolation;  // used by simulate_replicates (and so by calibrate)

@@ -56,7 +56,8 @@ double percent_passing_at(const Gradation& g, double size_mm);
 
 // Diameters (m) of `count` coarse particles: class counts so that the expected mass
 // per class follows the gradation (mass uniform in size within a class, hence number
-// density ∝ d⁻³), then sizes sampled by inverse CDF within each class; shuffled.
+// density ∝ d⁻³), then sizes by inverse CDF within each class from stratified quantiles
+// (one uniform draw in each of n equal quantile bins of an n-particle class); shuffled.
 std::vector<double> sample_diameters(const std::vector<SizeClass>& classes, std::size_t count,
                                      std::mt19937_64& rng);
 // Expected number of particles per unit coarse volume (1/m³), for choosing counts.
