@@ -482,6 +482,12 @@ GradationSet gradations_from_table(const io::Table& t, const std::string& group_
     std::optional<std::size_t> group;
     if (!group_column.empty()) group = t.column_index(group_column);
     else group = find_column(t, {"stockpile", "blend", "gradation", "mix", "name", "aggregate", "material"});
+    // Grouping by the sieve or the % passing itself made one-sieve "gradations" named by
+    // their values, printed with exit 0.
+    if (group && (group == passing_col || group == mm_col || group == name_col))
+      throw InputError(fmt::format("{}: --group '{}' is the {} column; name the column that says which gradation "
+                                   "each row belongs to (e.g. blend or stockpile)",
+                                   t.source, t.columns[*group].name, group == passing_col ? "% passing" : "sieve"));
     for (std::size_t r = 0; r < t.rows(); ++r) {
       std::string key = group ? t.columns[*group].text(r) : file_stem(t.source);
       if (group && t.columns[*group].is_missing(r))

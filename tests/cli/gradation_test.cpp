@@ -121,3 +121,21 @@ TEST_CASE("gradation: --nmps must be a plausible sieve size (exit 2)", "[cli][gr
   }
   CHECK(run_mixtool({"gradation", "datasets/sp5_gradations.csv", "--nmps", "9.5"}).code == 0);
 }
+
+TEST_CASE("gradation: --group must not be the sieve or % passing column (exit 2)", "[cli][gradation]") {
+  // Grouping by percent_passing printed twenty one-sieve "gradations" with exit 0.
+  for (const char* col : {"percent_passing", "sieve_mm", "sieve"}) {
+    auto r = run_mixtool({"gradation", "datasets/sp5_gradations.csv", "--group", col});
+    INFO(col << ": " << r.err);
+    CHECK(r.code == 2);
+    CHECK(r.out.empty());
+    CHECK_THAT(r.err, Catch::StartsWith("mixtool: error: datasets/sp5_gradations.csv: --group '" + std::string(col) +
+                                        "' is the "));
+  }
+  // A numeric column that does name the gradations is fine.
+  const auto numbered = cli_temp_file("mix_no,sieve_mm,percent_passing\n1,12.5,100\n1,4.75,60\n1,2.36,40\n"
+                                      "2,12.5,100\n2,4.75,50\n2,2.36,30\n");
+  auto r = run_mixtool({"gradation", numbered, "--group", "mix_no", "--format", "json"});
+  REQUIRE(r.code == 0);
+  CHECK(json::parse(r.out)["gradations"].size() == 2);
+}
