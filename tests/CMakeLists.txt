@@ -40,5 +40,5 @@ add_test(NAME report_html_chromium
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/html_check.sh $<TARGET_FILE:mixtool> ${PROJECT_SOURCE_DIR})
 set_tests_properties(report_html_chromium PROPERTIES TIMEOUT 600)
 # The DEM convergence test compacts twelve small specimens: about 1.5 min in a release build,
-# about 10 min under ASan+UBSan.
+# about 6.5 min under ASan+UBSan (sharing the machine).
 set_tests_properties(test_dem_convergence PROPERTIES TIMEOUT 1800)
