@@ -1,5 +1,5 @@
 // Prints the log relative errors (LRE, capped at 15) of mixtool's one-way ANOVA on
-// the 11 NIST StRD ANOVA datasets: `nist-anova [DIR]` (default ../shared/refdata/nist/anova).
+// the 11 NIST StRD ANOVA datasets: `nist-anova [DIR]` (default tests/data/nist/anova).
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -8,7 +8,7 @@
 #include "mix/stats/anova.hpp"
 
 int main(int argc, char** argv) {
-  const std::string dir = argc > 1 ? argv[1] : std::string(MIX_SOURCE_DIR) + "/../shared/refdata/nist/anova";
+  const std::string dir = argc > 1 ? argv[1] : std::string(MIX_SOURCE_DIR) + "/tests/data/nist/anova";
   std::printf("dataset,lre_ss_between,lre_ss_within,lre_f\n");
   for (const char* name : {"SiRstv", "SmLs01", "SmLs02", "SmLs03", "AtmWtAg", "SmLs04", "SmLs05", "SmLs06", "SmLs07",
                            "SmLs08", "SmLs09"}) {

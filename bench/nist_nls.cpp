@@ -5,7 +5,7 @@
 // estimate against NIST's certified value (capped at 15; 0 when the fit failed).
 //
 // usage: nist-nls [DIR] [--verbose]
-//   DIR defaults to ../shared/refdata/nist/nls beside the source tree.
+//   DIR defaults to tests/data/nist/nls in the source tree.
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -14,7 +14,7 @@
 #include "nist_problems.hpp"
 
 int main(int argc, char** argv) {
-  std::string dir = MIX_SOURCE_DIR "/../shared/refdata/nist/nls";
+  std::string dir = MIX_SOURCE_DIR "/tests/data/nist/nls";
   bool verbose = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--verbose") || !std::strcmp(argv[i], "-v")) verbose = true;

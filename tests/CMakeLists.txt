@@ -30,7 +30,7 @@ foreach(src IN LISTS MIX_TEST_SOURCES)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${target} PRIVATE
     MIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    MIX_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+    MIX_NIST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/nist")
   add_test(NAME ${target} COMMAND ${target})
   set_tests_properties(${target} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 900)
 endforeach()
@@ -42,3 +42,7 @@ set_tests_properties(report_html_chromium PROPERTIES TIMEOUT 600)
 # The DEM convergence test compacts twelve small specimens: about 1.5 min in a release build,
 # about 6.5 min under ASan+UBSan (sharing the machine).
 set_tests_properties(test_dem_convergence PROPERTIES TIMEOUT 1800)
+
+# The shipped NIST StRD files are unchanged (tests/data/nist/README.md).
+add_test(NAME nist_checksums COMMAND sha256sum --quiet -c SHA256SUMS
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/data/nist)

@@ -213,7 +213,7 @@ TEST_CASE("general problem with a Jacobian: Rosenbrock", "[fit]") {
 // coded per problem in bench/nist_problems.hpp; data, starts and certified values are
 // read from the .dat files.
 TEST_CASE("NIST StRD NLS suite: LRE >= 4 on every problem and start", "[fit][nist]") {
-  const std::string dir = MIX_SHARED_DIR "/refdata/nist/nls";
+  const std::string dir = MIX_NIST_DIR "/nls";
   int solved = 0;
   for (const auto& name : nist::problem_names()) {
     const auto d = nist::read_dataset(dir + "/" + name + ".dat", name);
@@ -236,7 +236,7 @@ TEST_CASE("NIST StRD NLS suite: LRE >= 4 on every problem and start", "[fit][nis
 }
 
 TEST_CASE("NIST BoxBOD start 1: plain LM without fallback fails loudly, not silently", "[fit][nist]") {
-  const auto d = nist::read_dataset(MIX_SHARED_DIR "/refdata/nist/nls/BoxBOD.dat", "BoxBOD");
+  const auto d = nist::read_dataset(MIX_NIST_DIR "/nls/BoxBOD.dat", "BoxBOD");
   auto o = nist::options();
   o.geodesic = false;
   o.fallback = false;

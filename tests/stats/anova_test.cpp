@@ -26,7 +26,7 @@ AnovaTable anova_of(const mix::io::Table& t) {
 }  // namespace
 
 TEST_CASE("NIST StRD ANOVA: all 11 datasets at LRE >= 12 for F and both sums of squares", "[anova][nist]") {
-  const std::string dir = std::string(MIX_SHARED_DIR) + "/refdata/nist/anova/";
+  const std::string dir = std::string(MIX_NIST_DIR) + "/anova/";
   for (const char* name : {"SiRstv", "SmLs01", "SmLs02", "SmLs03", "AtmWtAg", "SmLs04", "SmLs05", "SmLs06",
                            "SmLs07", "SmLs08", "SmLs09"}) {
     auto ref = read_nist_anova(dir + name + ".dat", name);

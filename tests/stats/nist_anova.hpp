@@ -22,7 +22,7 @@ struct NistAnova {
 
 inline NistAnova read_nist_anova(const std::string& path, const std::string& name) {
   std::ifstream f(path);
-  if (!f) throw std::runtime_error(path + ": NIST reference file not found (shared/ must sit beside the repository)");
+  if (!f) throw std::runtime_error(path + ": NIST reference file not found (tests/data/nist/ ships them; see its README.md)");
   std::string line;
   std::vector<std::string> lines;
   while (std::getline(f, line)) {
