@@ -197,6 +197,25 @@ TEST_CASE("anova reports bad input with file, line and field, exit code 2", "[cl
   CHECK_THAT(nofile.err, Catch::Contains("/nonexistent.csv: cannot open file"));
 }
 
+TEST_CASE("anova on a CSV of 200,000 columns answers (linear duplicate-header check)", "[cli][anova][errors]") {
+  // Issue 20: the quadratic duplicate-name check hung every subcommand on wide files.
+  std::string header = "g,y", a = "A,1", b = "A,2", c = "B,3", d = "B,5";
+  for (int i = 0; i < 200000; ++i) {
+    header += ",x" + std::to_string(i);
+    for (auto* row : {&a, &b, &c, &d}) *row += ",";
+  }
+  const std::string rows = "\n" + a + "\n" + b + "\n" + c + "\n" + d + "\n";
+  // The reader rejects the header before the rows (whose field count is one short).
+  auto dup = cli_temp_file(header + ",x123456" + rows);
+  auto r = run_mixtool({"anova", dup, "--value", "y"});
+  CHECK(r.code == 2);
+  CHECK(r.err == "mixtool: error: " + dup + ":1: duplicate column 'x123456' (fields 123459 and 200003)\n");
+  auto ok = cli_temp_file(header + rows);
+  auto r2 = run_mixtool({"anova", ok, "--value", "y", "--group", "g", "--format", "csv"});
+  CHECK(r2.code == 0);
+  CHECK_THAT(r2.out, Catch::Contains("Between Groups"));
+}
+
 TEST_CASE("anova warns when variances differ and prints Welch on request", "[cli][anova]") {
   std::string csv = "g,y\n";
   for (double v : {10.0, 10.1, 9.9, 10.05, 9.95, 10.02}) csv += "A," + std::to_string(v) + "\n";

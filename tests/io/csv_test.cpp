@@ -104,6 +104,29 @@ TEST_CASE("bad input gives errors naming file, line and field", "[csv]") {
   CHECK_THROWS_WITH(t.column("c"), "ok.csv: no column 'c' (columns: a, b)");
 }
 
+TEST_CASE("a header of 200,000 columns is checked for duplicates in linear time", "[csv]") {
+  // Issue 20: the duplicate-name check compared every name with every earlier one (2.4 s
+  // at 40,000 columns, no answer at 1,000,000). 200,000 columns read here would take
+  // minutes with it; no timing is asserted, only that it completes and still finds the
+  // duplicates, by name.
+  const std::size_t ncol = 200000;
+  std::string header, row;
+  for (std::size_t i = 0; i < ncol; ++i) {
+    header += fmt::format("{}c{}", i ? "," : "", i);
+    row += i ? ",1" : "1";
+  }
+  auto t = read_csv(header + "\n" + row + "\n", "wide.csv");
+  REQUIRE(t.columns.size() == ncol);
+  CHECK(t.columns.back().name == "c199999");
+  CHECK(t.columns.back().value(0) == 1.0);
+  // The same header with the last name repeating the one in field 100,001.
+  std::string dup = header.substr(0, header.rfind(',')) + ",c100000";
+  CHECK_THROWS_WITH(read_csv(dup + "\n" + row + "\n", "wide.csv"),
+                    "wide.csv:1: duplicate column 'c100000' (fields 100001 and 200000)");
+  // Names are compared after trimming, as before.
+  CHECK_THROWS_WITH(read_csv("a, b ,b\n1,2,3\n", "t.csv"), "t.csv:1: duplicate column 'b' (fields 2 and 3)");
+}
+
 TEST_CASE("sieve names such as #4 start data lines, not comments", "[csv]") {
   auto t = read_csv("sieve,passing_pct\n# a comment\n#4,61.2\n#200,5.1\n", "g.csv");
   REQUIRE(t.rows() == 2);

@@ -697,14 +697,18 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
   }
   Scanner scan(text, source, t.delimiter);
   scan.next(fields, line_no);
+  // Field of each name seen so far: a hash lookup per field, so that a header of a
+  // million columns is checked in linear time (a scan of the previous names was quadratic).
+  std::unordered_map<std::string_view, std::size_t> field_of;
+  field_of.reserve(fields.size());
   for (std::size_t i = 0; i < fields.size(); ++i) {
-    std::string name(trim(fields[i]));
-    if (name.empty())
+    const std::string_view name_view = trim(fields[i]);
+    if (name_view.empty())
       throw InputError(fmt::format("{}:{}: header field {} is empty", source, line_no, i + 1));
-    for (const auto& c : t.columns)
-      if (c.name == name)
-        throw InputError(fmt::format("{}:{}: duplicate column '{}' (fields {} and {})", source,
-                                     line_no, name, c.index + 1, i + 1));
+    if (auto [it, fresh] = field_of.emplace(name_view, i); !fresh)
+      throw InputError(fmt::format("{}:{}: duplicate column '{}' (fields {} and {})", source, line_no, name_view,
+                                   it->second + 1, i + 1));
+    std::string name(name_view);
     Column c;
     c.name = std::move(name);
     c.index = i;
