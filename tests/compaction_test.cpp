@@ -515,6 +515,13 @@ TEST_CASE("compute_curve rejects implausible gravities, masses and fractional gy
   s = lab_specimen();
   s.gyrations[2] = 2.5;
   CHECK_THROWS_WITH(compute_curve(s), Catch::Contains("gyration 2.5 is not a whole number"));
+  // Issue 20: 1e300 gyrations spun forever; the range is 1 to max_gyrations (10,000).
+  s = lab_specimen();
+  s.gyrations.back() = 1e300;
+  CHECK_THROWS_WITH(compute_curve(s), Catch::Contains("gyration 1e+300 is not a whole number from 1 to 10000"));
+  s.gyrations.back() = mix::compaction::max_gyrations + 1;
+  CHECK_THROWS_WITH(compute_curve(s), Catch::Contains("gyration 10001 is not a whole number from 1 to 10000"));
+  CHECK(mix::compaction::value_problem(mix::compaction::Field::gyration, 10000) == std::nullopt);
 }
 
 TEST_CASE("compute_curve names the origin of a value when it is known", "[compaction][input]") {

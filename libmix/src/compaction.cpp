@@ -29,8 +29,8 @@ std::optional<std::string> value_problem(Field field, double v) {
   switch (field) {
     case Field::gyration:
       // A gyratory compactor counts whole gyrations (AASHTO T 312).
-      if (std::isfinite(v) && v >= 1 && v == std::floor(v)) return std::nullopt;
-      return fmt::format("gyration {} is not a whole number >= 1", num(v));
+      if (std::isfinite(v) && v >= 1 && v <= max_gyrations && v == std::floor(v)) return std::nullopt;
+      return fmt::format("gyration {} is not a whole number from 1 to {}", num(v), num(max_gyrations));
     case Field::height:
       if (positive) return std::nullopt;
       return fmt::format("height {} mm is not a positive length", num(v));

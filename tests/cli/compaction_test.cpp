@@ -224,9 +224,14 @@ TEST_CASE("compaction: cell errors name file:line:field (column)", "[cli][compac
   CHECK(cli_input_error("compaction", heights_csv("SP5-1,1,130\nSP5-1,2,129\nSP5-1,3,-130\nSP5-1,4,127\n"), opts) ==
         ":4:3 (column 'height_mm'): specimen 'SP5-1': height -130 mm is not a positive length (N = 3)\n");
   CHECK(cli_input_error("compaction", heights_csv("A,1,130\nA,2.5,129\nA,3,128\nA,4,127\n"), opts) ==
-        ":3:2 (column 'N'): specimen 'A': gyration 2.5 is not a whole number >= 1\n");
+        ":3:2 (column 'N'): specimen 'A': gyration 2.5 is not a whole number from 1 to 10000\n");
   CHECK(cli_input_error("compaction", heights_csv("A,1,130\nA,0,129\n"), opts) ==
-        ":3:2 (column 'N'): specimen 'A': gyration 0 is not a whole number >= 1\n");
+        ":3:2 (column 'N'): specimen 'A': gyration 0 is not a whole number from 1 to 10000\n");
+  // Issue 20: gyration numbers near 1e300 spun forever; above 10,000 is bad input.
+  CHECK(cli_input_error("compaction", heights_csv("A,1,130\nA,1e300,129\n"), opts) ==
+        ":3:2 (column 'N'): specimen 'A': gyration 1e+300 is not a whole number from 1 to 10000\n");
+  CHECK(cli_input_error("compaction", heights_csv("A,1,130\nA,10001,129\n"), opts) ==
+        ":3:2 (column 'N'): specimen 'A': gyration 10001 is not a whole number from 1 to 10000\n");
   CHECK(cli_input_error("compaction", heights_csv("A,1,130\nA,2,129\nA,2,128\n"), opts) ==
         ":4:2 (column 'N'): specimen 'A': gyrations must increase strictly, but N = 2 follows N = 2\n");
   CHECK(cli_input_error("compaction", heights_csv("A,1,130\nA,2,129\nA,3,129.5\n"), opts)

@@ -39,9 +39,15 @@ struct Specimen {
   } origin;
 };
 
+// The most gyrations anything here handles: a recorded gyration number above it is bad
+// input, and a model that does not reach a density within it has no answer (no index,
+// no N; a note says so). Gyratory compactors stop at a few hundred (AASHTO T 312).
+inline constexpr double max_gyrations = 10000;
+
 // The checks compute_curve makes on single values, for callers that validate values
 // where they read them (the CLI's options): the problem in words ("Gmm 10 is outside
-// 1-4; ..."), or nullopt when the value is acceptable. Gyration: a whole number >= 1;
+// 1-4; ..."), or nullopt when the value is acceptable. Gyration: a whole number from 1
+// to max_gyrations;
 // height, mass, diameter: positive and finite; %Gmm: in (0, 100]; Gmm and the measured
 // Gmb: the specific-gravity range of mix::volumetrics::gravity_problem (1-4).
 enum class Field { gyration, height, percent_gmm, mass, diameter, gmb_final, gmm };
