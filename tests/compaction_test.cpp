@@ -383,6 +383,67 @@ TEST_CASE("locking point on heights rounded to 0.1 mm", "[compaction][locking]")
   CHECK(detect_resolution({129, 128}) == 1.0);
 }
 
+TEST_CASE("a nearly flat curve: the models reach 92/98 %Gmm beyond 10,000 gyrations or never (issue 20)",
+          "[compaction][indices]") {
+  // 12 gyrations from 130.0 to 129.3 mm (82.4 to 82.8 %Gmm): model_area summed once per
+  // gyration up to the fitted model's N at 92 %, astronomically large, and never returned.
+  Specimen s;
+  s.id = "flat";
+  s.gmm = 2.537;
+  s.mass_g = 4800;
+  for (int n = 1; n <= 12; ++n) s.gyrations.push_back(n);
+  s.height_mm = {130.0, 129.9, 129.8, 129.8, 129.7, 129.6, 129.6, 129.5, 129.5, 129.4, 129.4, 129.3};
+  const auto c = compute_curve(s);
+  int fitted = 0;
+  for (auto kind : {ModelKind::loglinear, ModelKind::eq44, ModelKind::invlog}) {
+    INFO(model_name(kind));
+    const auto m = fit_model(c, kind);
+    if (!m.ok) continue;
+    ++fitted;
+    const auto idx = densification_indices(c, 8, &m);
+    CHECK(std::isnan(idx.cdi));
+    CHECK(std::isnan(idx.cei));
+    CHECK(std::isnan(idx.tdi));
+    CHECK(std::isnan(idx.n92));
+    CHECK(std::isnan(idx.n98));
+    CHECK_FALSE(idx.extrapolated);
+    const double n92 = inverse(kind, m.result.p, 92.0);
+    const std::string why = std::isfinite(n92) ? "does not reach 92 %Gmm within 10000 gyrations" : "does not reach";
+    REQUIRE(idx.notes.size() == 3);
+    CHECK_THAT(idx.notes[0], Catch::StartsWith("CDI not available") && Catch::Contains(why));
+    CHECK_THAT(idx.notes[1], Catch::StartsWith("CEI not available") && Catch::Contains(why));
+    CHECK_THAT(idx.notes[2], Catch::StartsWith("TDI not available") && Catch::Contains("does not reach"));
+    const auto pr = gyrations_for(m, 95.0);
+    CHECK(std::isnan(pr.n));
+    CHECK_THAT(pr.note, Catch::Contains("95 %Gmm"));
+  }
+  CHECK(fitted >= 1);
+  // The limit, max_gyrations: a log-linear model 76 + 4 log10 N reaches 92 % at N = 10^4
+  // and its CEI is the trapezoids at every gyration from 8 to 10^4, close to the integral
+  // 4 int_8^1e4 log10(N / 8) dN; with k = 3.99 it reaches 92 % beyond 10^4: no index.
+  Specimen l;
+  for (int n = 1; n <= 12; ++n) l.gyrations.push_back(n), l.percent_gmm.push_back(76.0 + 4.0 * std::log10(n));
+  const auto cl = compute_curve(l);
+  ModelFit m;
+  m.kind = ModelKind::loglinear;
+  m.model = make_model(m.kind);
+  m.ok = true;
+  m.result.p = mix::fit::Vector(2);
+  m.result.p << 76.0, 4.0;
+  const double n92 = inverse(m.kind, m.result.p, 92.0);
+  REQUIRE(n92 <= max_gyrations);
+  auto F = [](double x) { return (x * std::log(x) - x) / std::log(10.0); };  // int log10 N dN
+  const double integral = 4.0 * (F(n92) - F(8.0) - std::log10(8.0) * (n92 - 8.0));
+  const auto at_limit = densification_indices(cl, 8, &m);
+  CHECK(at_limit.cei == Approx(integral).epsilon(1e-6));
+  CHECK(at_limit.n92 == Approx(1e4));
+  m.result.p << 76.0, 3.99;
+  const auto past = densification_indices(cl, 8, &m);
+  CHECK(std::isnan(past.cei));
+  CHECK(std::isnan(past.n92));
+  CHECK_THAT(past.notes[1], Catch::Contains("does not reach 92 %Gmm within 10000 gyrations"));
+}
+
 TEST_CASE("densification indices on a curve with a known area", "[compaction][indices]") {
   // %Gmm = 80 + N on N = 1..20: 92 % at N = 12 and 98 % at N = 18.
   Specimen s;

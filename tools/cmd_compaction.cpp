@@ -223,8 +223,9 @@ Loaded load(const CompactionOptions& o) {
 
 nlohmann::json jnum(double v) { return mix::io::json_number(v); }
 
-Cell opt_fixed(double v, int d) { return std::isfinite(v) ? Cell::fixed(v, d) : Cell("-"); }
-Cell opt_sig(double v, int d) { return std::isfinite(v) ? Cell::sig(v, d) : Cell("-"); }
+// A value that is not available prints as the missing-value token (a note says why).
+Cell opt_fixed(double v, int d) { return std::isfinite(v) ? Cell::fixed(v, d) : Cell::missing(); }
+Cell opt_sig(double v, int d) { return std::isfinite(v) ? Cell::sig(v, d) : Cell::missing(); }
 
 std::string pm(double v, double se, int sig = 4) {
   if (!std::isfinite(v)) return "-";
@@ -337,7 +338,7 @@ nlohmann::json add_criteria(Output& out, const std::string& id, const cp::Criter
   for (const auto& ch : k.checks) {
     std::string result = ch.pass ? (*ch.pass ? "pass" : "FAIL") : "not in the data";
     out.checks.rows.push_back({id, ch.name, Cell::integer(static_cast<long long>(ch.n)),
-                               std::isfinite(ch.value) ? Cell::fixed(ch.value, 2) : Cell("-"), ch.requirement,
+                               opt_fixed(ch.value, 2), ch.requirement,
                                result + (ch.interpolated ? " (interpolated)" : "")});
     jc.push_back({{"name", ch.name}, {"n", ch.n}, {"percent_gmm", jnum(ch.value)}, {"requirement", ch.requirement},
                   {"pass", ch.pass ? nlohmann::json(*ch.pass) : nlohmann::json(nullptr)},
@@ -350,8 +351,8 @@ nlohmann::json add_criteria(Output& out, const std::string& id, const cp::Criter
 }
 
 nlohmann::json add_locking(Output& out, const std::string& id, const cp::LockingPoint& lp) {
-  out.locking.rows.push_back({id, lp.found ? Cell::sig(lp.n, 6) : Cell("none"), opt_fixed(lp.percent_gmm, 2),
-                              std::isfinite(lp.resolution_mm) ? Cell::sig(lp.resolution_mm, 3) : Cell("-"), lp.note});
+  out.locking.rows.push_back({id, lp.found ? Cell::sig(lp.n, 6) : Cell::missing(), opt_fixed(lp.percent_gmm, 2),
+                              opt_sig(lp.resolution_mm, 3), lp.note});
   return {{"rule", lp.rule}, {"found", lp.found}, {"n", jnum(lp.n)}, {"percent_gmm", jnum(lp.percent_gmm)},
           {"resolution_mm", jnum(lp.resolution_mm)}, {"note", lp.note}};
 }

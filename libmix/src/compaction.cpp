@@ -492,11 +492,22 @@ Indices densification_indices(const Curve& c, int ninitial, const ModelFit* exte
   auto data_value = [&c](double x) { return percent_gmm_at(c, x); };
   const bool use_model = extend && extend->ok;
   auto model_value = [extend](double x) { return extend->predict(x); };
-  // Model curve sampled at every gyration for the trapezoids.
+  // Model curve sampled at every gyration for the trapezoids (the documented definition:
+  // trapezoids in linear N). Only called with b <= max_gyrations, so at most 10,000
+  // samples: a nearly flat curve's model can reach 92 %Gmm only at N = 1e30 or never.
   auto model_area = [&](double a, double b) {
     std::vector<double> xs, ys;
     for (double x = std::ceil(a); x < b; x += 1.0) xs.push_back(x), ys.push_back(model_value(x));
     return area_above_start(xs, ys, a, b, model_value);
+  };
+  // Gyrations for the model to reach a level; NaN beyond max_gyrations.
+  auto model_reach = [&](double level) {
+    const double n_level = inverse(extend->kind, extend->result.p, level);
+    return n_level <= max_gyrations ? n_level : NAN;
+  };
+  auto beyond = [&](double level) {
+    return fmt::format("the fitted {} curve does not reach {:.0f} %Gmm within {} gyrations", model_name(extend->kind),
+                       level, num(max_gyrations));
   };
   auto index = [&](const char* label, double start_n, double end_level, double* result) {
     double end_n = gyrations_to_reach(c, end_level);
@@ -506,12 +517,16 @@ Indices densification_indices(const Curve& c, int ninitial, const ModelFit* exte
       return;
     }
     if (use_model) {
-      end_n = inverse(extend->kind, extend->result.p, end_level);
+      end_n = model_reach(end_level);
       if (std::isfinite(end_n)) {
         *result = end_n <= start_n ? 0.0 : model_area(start_n, end_n);
         out.extrapolated = true;
         out.notes.push_back(fmt::format("{} from the fitted {} curve (the data do not cover it)", label,
                                         model_name(extend->kind)));
+        return;
+      }
+      if (std::isfinite(inverse(extend->kind, extend->result.p, end_level))) {
+        out.notes.push_back(fmt::format("{} not available: {}", label, beyond(end_level)));
         return;
       }
     }
@@ -527,13 +542,15 @@ Indices densification_indices(const Curve& c, int ninitial, const ModelFit* exte
     if (std::isfinite(a) && std::isfinite(b)) {
       out.tdi = area_above_start(c.N, c.percent_gmm, a, b, data_value);
     } else if (use_model) {
-      a = inverse(extend->kind, extend->result.p, 92.0);
-      b = inverse(extend->kind, extend->result.p, 98.0);
+      a = model_reach(92.0);
+      b = model_reach(98.0);
       if (std::isfinite(a) && std::isfinite(b)) {
         out.tdi = model_area(a, b);
         out.extrapolated = true;
         out.notes.push_back(
             fmt::format("TDI from the fitted {} curve (the data do not reach 98 %Gmm)", model_name(extend->kind)));
+      } else if (std::isfinite(inverse(extend->kind, extend->result.p, 98.0))) {
+        out.notes.push_back(fmt::format("TDI not available: {}", beyond(std::isfinite(a) ? 98.0 : 92.0)));
       } else {
         out.notes.push_back(fmt::format("TDI not available: the fitted {} curve does not reach 98 %Gmm",
                                         model_name(extend->kind)));
@@ -545,8 +562,8 @@ Indices densification_indices(const Curve& c, int ninitial, const ModelFit* exte
   out.n92 = data_n92;
   out.n98 = data_n98;
   if (use_model) {
-    if (!std::isfinite(out.n92)) out.n92 = inverse(extend->kind, extend->result.p, 92.0);
-    if (!std::isfinite(out.n98)) out.n98 = inverse(extend->kind, extend->result.p, 98.0);
+    if (!std::isfinite(out.n92)) out.n92 = model_reach(92.0);
+    if (!std::isfinite(out.n98)) out.n98 = model_reach(98.0);
   }
   return out;
 }
@@ -776,6 +793,12 @@ Prediction gyrations_for(const ModelFit& m, double target) {
     pr.note = fmt::format("the fitted {} curve never reaches {:g} %Gmm", model_name(m.kind), target);
     return pr;
   }
+  if (pr.n > max_gyrations) {
+    pr.n = NAN;
+    pr.note = fmt::format("the fitted {} curve does not reach {:g} %Gmm within {} gyrations", model_name(m.kind),
+                          target, num(max_gyrations));
+    return pr;
+  }
   if (!(pr.n > 0)) {
     pr.note = "the target is below the curve's initial density";
     return pr;
@@ -791,6 +814,10 @@ Prediction gyrations_for(const ModelFit& m, double target) {
     const double t = std::isfinite(m.result.t_critical) ? m.result.t_critical : 1.96;
     pr.ci_low = pr.n * std::exp(-t * se_log);
     pr.ci_high = pr.n * std::exp(t * se_log);
+    if (!(pr.ci_high <= max_gyrations)) {
+      pr.ci_high = NAN;
+      pr.note = fmt::format("the upper limit is beyond {} gyrations", num(max_gyrations));
+    }
   } else {
     pr.note = "uncertainty not available";
   }

@@ -1,6 +1,7 @@
 // mixtool compaction end to end: the report's Table 5.4 from the heights, the JSON
 // schema, the figure, and every bad input named in the issue.
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -302,4 +303,52 @@ TEST_CASE("option-parsing errors are one line with exit code 2", "[cli]") {
   }
   auto g = run_mixtool({"gradation", "x.csv", "--nmas", "abc"});
   CHECK(g.err == "mixtool: error: Could not convert: --nmas = abc (run 'mixtool gradation --help')\n");
+}
+
+TEST_CASE("compaction: a nearly flat 12-gyration curve answers; indices not reached are missing (issue 20)",
+          "[cli][compaction]") {
+  // 130.0 -> 129.3 mm: the models reach 92 %Gmm only at astronomical N. This never
+  // returned (and grew past 16 GB); now each unreachable index is the missing-value token
+  // of the format with a note saying why.
+  std::string rows;
+  const double h[] = {130.0, 129.9, 129.8, 129.8, 129.7, 129.6, 129.6, 129.5, 129.5, 129.4, 129.4, 129.3};
+  for (int n = 1; n <= 12; ++n) rows += "F," + std::to_string(n) + "," + fmt::format("{:.1f}", h[n - 1]) + "\n";
+  const auto flat = cli_temp_file(heights_csv(rows));
+  for (const std::string model : {"loglinear", "eq44", "invlog", "all"}) {
+    INFO(model);
+    const std::vector<std::string> base{"compaction", flat, "--gmm", "2.537", "--mass-g", "4800", "--model", model,
+                                        "--no-figure"};
+    auto with = [&](const std::string& format) {
+      auto args = base;
+      args.insert(args.end(), {"--format", format});
+      return run_mixtool(args);
+    };
+    auto j = with("json");
+    INFO(j.err);
+    REQUIRE(j.code == 0);
+    const auto doc = nlohmann::json::parse(j.out);
+    const auto& idx = doc["specimens"][0]["indices"];
+    for (const char* k : {"cdi", "cei", "tdi", "n92", "n98"}) CHECK(idx[k].is_null());
+    bool said = false;
+    for (const auto& note : idx["notes"]) said = said || note.get<std::string>().find("does not reach") != std::string::npos;
+    CHECK(said);
+    // A prediction is within 10,000 gyrations (and its interval too), or missing with a note.
+    for (const auto& p : doc["specimens"][0]["predictions"]) {
+      if (p["n"].is_null()) CHECK_THAT(p["note"].get<std::string>(), Catch::Contains("within 10000 gyrations"));
+      else CHECK(p["n"].get<double>() <= 10000);
+      if (!p["ci_high"].is_null()) CHECK(p["ci_high"].get<double>() <= 10000);
+    }
+    // CSV: empty cells; text: an em dash; never "none" or "NaN".
+    auto csv = with("csv");
+    REQUIRE(csv.code == 0);
+    CHECK_THAT(csv.out, Catch::Contains("\nF,,,,,,"));
+    auto text = with("text");
+    REQUIRE(text.code == 0);
+    CHECK_THAT(text.out, Catch::Contains("within 10000 gyrations"));
+    CHECK_THAT(text.out, Catch::Contains("—"));
+    for (const auto* out : {&csv.out, &text.out}) {
+      CHECK(out->find("NaN") == std::string::npos);
+      CHECK(out->find("none") == std::string::npos);
+    }
+  }
 }

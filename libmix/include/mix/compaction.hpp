@@ -190,7 +190,9 @@ double detect_resolution(const std::vector<double>& heights_mm);
 //   CEI (compaction energy index, Mahmoud & Bahia 2004):       from N = 8 to 92 %Gmm
 //   TDI (traffic densification index, Bahia et al. 1998):      from 92 to 98 %Gmm
 // An index whose end level is not reached within the data is NaN (with a note) unless a
-// fitted model is given to extend the curve.
+// fitted model is given to extend the curve: the model sampled at every gyration, as
+// long as it reaches the level within max_gyrations (else NaN, and n92/n98 too, with a
+// note saying so).
 struct Indices {
   double cdi = NAN, cei = NAN, tdi = NAN;
   double n92 = NAN, n98 = NAN;
@@ -239,7 +241,8 @@ std::vector<ModelFit> fit_models(const Curve& c, const std::vector<ModelKind>& k
                                  const fit::Options& options = {});
 
 // Gyrations for a fitted model to reach target %Gmm, with delta-method uncertainty on
-// ln N; the interval is exp(ln N +- t se_lnN). NaN when the model never reaches it.
+// ln N; the interval is exp(ln N +- t se_lnN). NaN (with a note) when the model never
+// reaches it, or only beyond max_gyrations; an upper limit beyond it is NaN (noted).
 struct Prediction {
   double target = NAN, n = NAN, se = NAN, ci_low = NAN, ci_high = NAN;
   std::string note;

@@ -66,6 +66,12 @@ Cell Cell::integer(long long v) {
   return c;
 }
 
+Cell Cell::missing() {
+  Cell c("—");
+  c.is_missing = true;
+  return c;
+}
+
 std::string csv_escape(std::string_view s, char delimiter) {
   if (s.find_first_of(std::string{delimiter, '"', '\n', '\r'}) == std::string_view::npos &&
       (s.empty() || (s.front() != ' ' && s.back() != ' ' && !(s.front() == '#' && (s.size() < 2 || s[1] < '0' || s[1] > '9')))))
@@ -129,7 +135,7 @@ void render_text(const TextTable& t, std::ostream& out) {
   for (const auto& row : t.rows)
     for (std::size_t c = 0; c < std::min(ncol, row.size()); ++c) {
       w[c] = std::max(w[c], width(row[c].text));
-      if (!row[c].text.empty() && !looks_numeric(row[c])) numeric[c] = false;
+      if (!row[c].text.empty() && !looks_numeric(row[c]) && !row[c].is_missing) numeric[c] = false;
     }
   auto pad = [&](const std::string& s, std::size_t c, bool right) {
     std::string fill(w[c] - std::min(w[c], width(s)), ' ');
@@ -164,6 +170,7 @@ void render_csv(const TextTable& t, std::ostream& out) {
     for (std::size_t c = 0; c < row.size(); ++c) {
       if (c) out << ',';
       const Cell& cell = row[c];
+      if (cell.is_missing) continue;  // an empty cell
       if (cell.number && std::isfinite(*cell.number)) out << fmt::format("{}", *cell.number);
       else if (cell.number) out << "NA";
       else out << csv_escape(cell.text);
@@ -199,7 +206,7 @@ void render_tex(const TextTable& t, std::ostream& out) {
   out << " \\\\\n\\hline\n";
   for (const auto& row : t.rows) {
     for (std::size_t c = 0; c < t.header.size(); ++c)
-      out << (c ? " & " : "") << tex_escape(c < row.size() ? row[c].text : "");
+      out << (c ? " & " : "") << (c < row.size() && row[c].is_missing ? "---" : tex_escape(c < row.size() ? row[c].text : ""));
     out << " \\\\\n";
   }
   out << "\\hline\n\\end{tabular}\n";

@@ -119,9 +119,10 @@ void compaction_section(SectionWriter& w) {
     std::string notes;
     for (const auto& n : idx.notes) notes += (notes.empty() ? "" : "; ") + n;
     if (!lp.found) notes += (notes.empty() ? "" : "; ") + lp.note;
-    lock.rows.push_back({m.specimen, lp.found ? Cell::fixed(lp.n, 0) : Cell("none"),
-                         lp.found ? Cell::fixed(lp.percent_gmm, 2) : Cell(""), Cell::fixed(idx.slope, 3),
-                         Cell::fixed(idx.cdi, 1), Cell::fixed(idx.cei, 1), Cell::fixed(idx.tdi, 1), notes});
+    // Not found / not reached: the missing-value token, the reason in the notes.
+    auto opt = [](double v, int d) { return std::isfinite(v) ? Cell::fixed(v, d) : Cell::missing(); };
+    lock.rows.push_back({m.specimen, lp.found ? Cell::fixed(lp.n, 0) : Cell::missing(), opt(lp.percent_gmm, 2),
+                         Cell::fixed(idx.slope, 3), opt(idx.cdi, 1), opt(idx.cei, 1), opt(idx.tdi, 1), notes});
     for (const auto& f : fits) {
       if (!f.ok) {
         models.rows.push_back({m.specimen, cp::model_name(f.kind), "fit failed: " + f.message, "", "", "", ""});
@@ -131,9 +132,11 @@ void compaction_section(SectionWriter& w) {
       for (std::size_t i = 0; i < f.result.names.size(); ++i)
         params += fmt::format("{}{} = {:.4g}", i ? ", " : "", f.result.names[i], f.result.p[Eigen::Index(i)]);
       const auto pred = cp::gyrations_for(f, 95.0);
+      // An upper limit beyond cp::max_gyrations is not given (the missing-value dash).
+      const std::string high = std::isfinite(pred.ci_high) ? fmt::format("{:.0f}", pred.ci_high) : "—";
       models.rows.push_back({m.specimen, cp::model_name(f.kind), params, Cell::fixed(f.result.rmse, 3),
                              Cell::fixed(f.result.aic, 1), Cell::fixed(f.akaike_weight, 3),
-                             std::isfinite(pred.n) ? Cell(fmt::format("{:.0f} ({:.0f}-{:.0f})", pred.n, pred.ci_low, pred.ci_high))
+                             std::isfinite(pred.n) ? Cell(fmt::format("{:.0f} ({:.0f}-{})", pred.n, pred.ci_low, high))
                                                    : Cell("not reached")});
     }
     // Figure per mixture: measured points, best model, locking point.

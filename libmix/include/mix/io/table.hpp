@@ -28,6 +28,11 @@ struct Cell {
   static Cell sci(double v, int decimals);        // 1.41E-03, as spreadsheets print p-values
   static Cell integer(long long v);
   static Cell blank() { return Cell(); }
+  // A value that does not exist (an index the curve never reaches, no locking point):
+  // an em dash in text and Markdown, "---" in LaTeX, an empty cell in CSV (JSON: null).
+  // It does not make a numeric column left-aligned.
+  static Cell missing();
+  bool is_missing = false;
 };
 
 struct TextTable {
