@@ -383,6 +383,50 @@ TEST_CASE("locking point on heights rounded to 0.1 mm", "[compaction][locking]")
   CHECK(detect_resolution({129, 128}) == 1.0);
 }
 
+TEST_CASE("locking point: two gyrations at the same height means at least two (issue 20)", "[compaction][locking]") {
+  // Eq. 4.4 (phi0 0.832, B 3.7, tau0 35) for a 5000 g specimen, Gmm 2.5, 150 mm mould, with
+  // heights h = mass / (pi d^2/4 Gmm %Gmm) rounded to 0.1 mm as a compactor prints them.
+  // Every rounded height is at least 0.0006 mm from a rounding boundary.
+  Specimen s;
+  s.id = "eq44";
+  s.gmm = 2.5;
+  s.mass_g = 5000;
+  const double area_cm2 = 3.14159265358979323846 * 7.5 * 7.5;
+  for (int n = 1; n <= 58; ++n) {
+    const double p = 1.0 - (1.0 - 0.832) / (1.0 + 3.7 * std::log1p(n / 35.0));
+    s.gyrations.push_back(n);
+    s.height_mm.push_back(std::round(5000.0 / (area_cm2 * 2.5 * p)  * 100.0) / 10.0);
+  }
+  const auto c = compute_curve(s);
+  // Runs of equal heights from N = 38: 2 @ 38, 1, 1, 2 @ 42, 2 @ 44, 2 @ 46, 1 @ 48, then
+  // 2 @ 49, 3 @ 51, 2 @ 54, 3 @ 56 (to the last gyration, 58).
+  std::vector<std::pair<int, int>> runs;
+  for (std::size_t i = 0; i < c.height_mm.size(); ++i) {
+    if (i > 0 && c.height_mm[i] == c.height_mm[i - 1]) ++runs.back().second;
+    else runs.push_back({static_cast<int>(c.N[i]), 1});
+  }
+  const std::vector<std::pair<int, int>> tail(runs.end() - 5, runs.end());
+  CHECK(tail == std::vector<std::pair<int, int>>{{48, 1}, {49, 2}, {51, 3}, {54, 2}, {56, 3}});
+  for (const auto& r : runs)
+    if (r.first < 38) CHECK(r.second == 1);
+  // The default reads "two gyrations at the same height" as at least two: the run of
+  // three at N = 51 contains a set of two, so the triple at 56 follows two sets.
+  const auto lp = locking_point(c);
+  REQUIRE(lp.found);
+  CHECK(lp.n == 56);
+  CHECK(lp.rule == "pine");
+  CHECK(lp.percent_gmm == c.percent_gmm[55]);
+  // Each set exactly two: none on this curve, with the reason.
+  const auto strict = locking_point(c, {LockingRule::pine_strict});
+  CHECK_FALSE(strict.found);
+  CHECK(std::isnan(strict.n));
+  CHECK(strict.rule == "pine-strict");
+  CHECK(strict.note == "no run of three equal heights preceded by two runs of exactly two (at 0.1 mm)");
+  CHECK(parse_locking_rule("pine-strict") == LockingRule::pine_strict);
+  CHECK(parse_locking_rule("2-2-3") == LockingRule::pine);
+  CHECK_THROWS_WITH(parse_locking_rule("322"), Catch::Contains("choose pine, pine-strict, three, two or rate"));
+}
+
 TEST_CASE("a nearly flat curve: the models reach 92/98 %Gmm beyond 10,000 gyrations or never (issue 20)",
           "[compaction][indices]") {
   // 12 gyrations from 130.0 to 129.3 mm (82.4 to 82.8 %Gmm): model_area summed once per

@@ -595,7 +595,9 @@ void register_compaction(CLI::App& app) {
   cmd->add_option("--model", o->models, "Curve models: eq44, loglinear, kww, invlog or all (comma list)")
       ->capture_default_str();
   cmd->add_option("--target", o->targets, "Target %Gmm for the predicted gyrations (comma list)")->capture_default_str();
-  cmd->add_option("--locking", o->locking, "Locking-point rule: pine (2-2-3, report 2.3), three, two or rate")
+  cmd->add_option("--locking", o->locking,
+                  "Locking-point rule: pine (2-2-3, report 2.3; sets of two or more equal heights), pine-strict "
+                  "(sets of exactly two), three, two or rate")
       ->capture_default_str();
   cmd->add_option("--height-resolution", o->resolution, "Height resolution for the locking point, mm (0 = detect)")
       ->capture_default_str();

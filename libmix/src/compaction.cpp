@@ -344,6 +344,7 @@ Criteria check_criteria(const Curve& c, const CriteriaOptions& o) {
 std::string locking_rule_name(LockingRule rule) {
   switch (rule) {
     case LockingRule::pine: return "pine";
+    case LockingRule::pine_strict: return "pine-strict";
     case LockingRule::three_equal: return "three";
     case LockingRule::two_equal: return "two";
     case LockingRule::rate: return "rate";
@@ -352,11 +353,13 @@ std::string locking_rule_name(LockingRule rule) {
 }
 
 LockingRule parse_locking_rule(const std::string& name) {
-  if (name == "pine" || name == "2-2-3") return LockingRule::pine;
+  if (name == "pine" || name == "2-2-3" || name == "3-2-2") return LockingRule::pine;
+  if (name == "pine-strict" || name == "2-2-3-strict" || name == "3-2-2-strict") return LockingRule::pine_strict;
   if (name == "three" || name == "3") return LockingRule::three_equal;
   if (name == "two" || name == "2") return LockingRule::two_equal;
   if (name == "rate") return LockingRule::rate;
-  throw InputError(fmt::format("unknown locking-point rule '{}' (choose pine, three, two or rate)", name));
+  throw InputError(
+      fmt::format("unknown locking-point rule '{}' (choose pine, pine-strict, three, two or rate)", name));
 }
 
 double detect_resolution(const std::vector<double>& h) {
@@ -424,9 +427,12 @@ LockingPoint locking_point(const Curve& c, const LockingOptions& o) {
     const Run& r = runs[k];
     if (o.rule == LockingRule::two_equal && r.len >= 2) return finish(r.start), lp;
     if (o.rule == LockingRule::three_equal && r.len >= 3) return finish(r.start), lp;
-    if (o.rule == LockingRule::pine && r.len >= 3 && k >= 2) {
+    const bool strict = o.rule == LockingRule::pine_strict;
+    if ((o.rule == LockingRule::pine || strict) && r.len >= 3 && k >= 2) {
+      // The two sets of two: at least two equal heights each, or exactly two (strict).
       const Run &a = runs[k - 2], &b = runs[k - 1];
-      if (a.len == 2 && b.len == 2 && adjacent(a, b) && adjacent(b, r)) return finish(r.start), lp;
+      auto pair = [strict](const Run& x) { return strict ? x.len == 2 : x.len >= 2; };
+      if (pair(a) && pair(b) && adjacent(a, b) && adjacent(b, r)) return finish(r.start), lp;
     }
   }
   std::size_t consecutive = 0;
@@ -435,7 +441,9 @@ LockingPoint locking_point(const Curve& c, const LockingOptions& o) {
   if (consecutive == 0)
     lp.note = "no consecutive gyrations recorded: the rule needs the height at every gyration";
   else if (o.rule == LockingRule::pine)
-    lp.note = fmt::format("no run of three equal heights preceded by two pairs of equal heights (at {} mm)", num(res));
+    lp.note = fmt::format("no run of three equal heights preceded by two runs of two or more (at {} mm)", num(res));
+  else if (o.rule == LockingRule::pine_strict)
+    lp.note = fmt::format("no run of three equal heights preceded by two runs of exactly two (at {} mm)", num(res));
   else
     lp.note = fmt::format("no run of {} equal heights (at {} mm)", o.rule == LockingRule::two_equal ? 2 : 3, num(res));
   return lp;

@@ -352,3 +352,49 @@ TEST_CASE("compaction: a nearly flat 12-gyration curve answers; indices not reac
     }
   }
 }
+
+TEST_CASE("compaction: --locking pine reads 'two at the same height' as at least two; pine-strict as exactly two",
+          "[cli][compaction]") {
+  // Eq. 4.4 (phi0 0.832, B 3.7, tau0 35), 5000 g, Gmm 2.5, 150 mm; heights rounded to
+  // 0.1 mm. Runs of equal heights: 2 @ N49, 3 @ N51, 2 @ N54, 3 @ N56 (see
+  // tests/compaction_test.cpp).
+  std::string rows;
+  const double area_cm2 = 3.14159265358979323846 * 7.5 * 7.5;
+  for (int n = 1; n <= 58; ++n) {
+    const double p = 1.0 - (1.0 - 0.832) / (1.0 + 3.7 * std::log1p(n / 35.0));
+    rows += fmt::format("E,{},{:.1f}\n", n, std::round(5000.0 / (area_cm2 * 2.5 * p) * 100.0) / 10.0);
+  }
+  const auto file = cli_temp_file(heights_csv(rows));
+  auto run = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args{"compaction", file, "--gmm", "2.5", "--mass-g", "5000", "--no-figure",
+                                  "--model", "loglinear"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_mixtool(args);
+  };
+  auto def = run({"--format", "json"});
+  INFO(def.err);
+  REQUIRE(def.code == 0);
+  const auto j = nlohmann::json::parse(def.out);
+  CHECK(j["locking_rule"] == "pine");
+  CHECK(j["specimens"][0]["locking_point"]["n"] == 56);
+  auto strict = run({"--locking", "pine-strict", "--format", "json"});
+  REQUIRE(strict.code == 0);
+  const auto js = nlohmann::json::parse(strict.out);
+  CHECK(js["locking_rule"] == "pine-strict");
+  CHECK(js["specimens"][0]["locking_point"]["found"] == false);
+  CHECK(js["specimens"][0]["locking_point"]["n"].is_null());
+  // The missing locking point in CSV (empty), text and Markdown (em dash), LaTeX (---).
+  auto csv = run({"--locking", "pine-strict", "--format", "csv"});
+  CHECK_THAT(csv.out, Catch::Contains("\nE,,,0.1,no run of three equal heights preceded by two runs of exactly two (at 0.1 mm)\n"));
+  auto text = run({"--locking", "pine-strict"});
+  CHECK_THAT(text.out, Catch::Contains("Locking point (rule: pine-strict)"));
+  CHECK_THAT(text.out, Catch::Matches("[\\s\\S]*\nE +— +— +0\\.1 +no run of three[\\s\\S]*"));
+  auto md = run({"--locking", "pine-strict", "--format", "md"});
+  CHECK_THAT(md.out, Catch::Contains("| E | — | — | 0.1 | no run of three"));
+  auto tex = run({"--locking", "pine-strict", "--format", "tex"});
+  CHECK_THAT(tex.out, Catch::Contains("E & --- & --- & 0.1 & no run of three"));
+  for (const auto* out : {&csv.out, &text.out, &md.out, &tex.out}) CHECK(out->find("none") == std::string::npos);
+  auto bad = run({"--locking", "3-2-2-lax"});
+  CHECK(bad.code == 2);
+  CHECK(bad.err == "mixtool: error: unknown locking-point rule '3-2-2-lax' (choose pine, pine-strict, three, two or rate)\n");
+}

@@ -150,16 +150,21 @@ Criteria check_criteria(const Curve& c, const CriteriaOptions& options = {});
 
 // ---- locking point ---------------------------------------------------------------------
 enum class LockingRule {
-  pine,          // report Section 2.3 (Pine 1997; Vavrik & Carpenter 1998): the first gyration
-                 // of the first run of three equal heights immediately preceded by two runs
-                 // of exactly two equal heights (the "2-2-3" rule)
+  pine,          // report Section 2.3 (Pine 1997; Vavrik & Carpenter 1998): "the first gyration
+                 // in the first occurrence of three gyrations of the same height preceded by
+                 // two sets of two gyrations with the same height" (the "2-2-3" rule), read as
+                 // at least: a run of three or more equal heights immediately preceded by two
+                 // runs of two or more (a run of three contains a set of two). On heights
+                 // whose runs are 2 @ N49, 3 @ N51, 2 @ N54, 3 @ N56: N = 56.
+  pine_strict,   // the same with each set of two exactly two equal heights: no locking
+                 // point on the curve above.
   three_equal,   // the first gyration of the first run of three equal heights
   two_equal,     // the first gyration of the first run of two equal heights
   rate,          // the first gyration after which the height decreases by less than
                  // rate_mm per gyration (e.g. 0.05 mm)
 };
 std::string locking_rule_name(LockingRule rule);
-LockingRule parse_locking_rule(const std::string& name);  // pine | three | two | rate
+LockingRule parse_locking_rule(const std::string& name);  // pine | pine-strict | three | two | rate
 
 struct LockingOptions {
   LockingRule rule = LockingRule::pine;

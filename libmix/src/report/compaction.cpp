@@ -69,7 +69,7 @@ void compaction_section(SectionWriter& w) {
       "mould over the specimens' Gmm (Tables 5.5, 5.6, 5.11); the AASHTO T 312 / R 35 correction with the "
       "measured final Gmb raises them by 1-2.5 %Gmm, shown beside them. The analysis below uses the printed "
       "(uncorrected) basis. Locking point by the report's definition (Section 2.3, Pine 1997: the "
-      "first of three equal heights preceded by two pairs of equal heights) at the recorded 0.1 mm resolution; "
+      "first of three equal heights preceded by two sets of two or more) at the recorded 0.1 mm resolution; "
       "densification indices CDI, CEI and TDI; four curve models fitted and compared by AIC.");
   std::vector<Measured> curves = read_curves(w.dataset("compaction_loose_mixes.csv"));
   for (auto& c : read_curves(w.dataset("compaction_rep_sp5.csv"))) curves.push_back(c);
