@@ -68,6 +68,17 @@ TEST_CASE("gradation checks: 0-100 % and no increase on smaller sieves", "[grada
   auto problems = g::check_gradation({0.075, 12.5, 4.75}, {70, 100, 60});
   REQUIRE(problems.size() == 1);
   CHECK(problems[0].index == 0);
+  // Issue 20: 0 % passing on every sieve was a gradation; it is no material at all. The
+  // problem is at the largest sieve. 0 % on the smaller sieves alone is a gradation.
+  CHECK(message({12.5, 4.75, 0.075}, {0, 0, 0}) ==
+        "gradation 'G1': 0 % passes every sieve: there is no material to grade (is this % retained, or an empty "
+        "record?)");
+  auto zero = g::check_gradation({4.75, 12.5, 0.075}, {0, 0, 0});
+  REQUIRE(zero.size() == 1);
+  CHECK(zero[0].index == 1);
+  CHECK(message({12.5, 4.75, 0.075}, {100, 0, 0}) == "no error");
+  CHECK(g::nothing_passes({0, 0}).has_value());
+  CHECK_FALSE(g::nothing_passes({0, 0.1}).has_value());
 }
 
 TEST_CASE("Tables 5.7 x 5.8 reproduce Table 5.9's Rep. SP5 combined gradation within 0.1 %", "[gradation]") {

@@ -128,6 +128,16 @@ Loaded load(const CompactionOptions& o) {
     if (c) mix::io::numeric_column(t, t.columns[*c].name);
   std::vector<std::size_t> needed{*n_col, value_col};
   auto rows = usable_rows(t, needed, o.in);
+  // With heights the %Gmm column is not used, but an impossible value in it (1e308, -1)
+  // says the file is wrong: an error naming the cell, as when it is used.
+  if (heights && p_col) {
+    const auto& pc = mix::io::numeric_column(t, t.columns[*p_col].name);
+    for (std::size_t r : rows)
+      if (!pc.is_missing(r))
+        if (auto problem = cp::value_problem(cp::Field::percent_gmm, pc.value(r)))
+          throw mix::InputError(fmt::format("{}: {} (the column is checked though the heights are used)",
+                                            t.where(r, *p_col), *problem));
+  }
   std::vector<std::string> ids;
   std::vector<std::uint32_t> code(rows.size(), 0);
   if (s_col) {

@@ -2,6 +2,7 @@
 // candidate gradation (report Chapters 3–4) and calibrate its parameters on one curve.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -12,6 +13,7 @@
 
 #include "cli_common.hpp"
 #include "mix/dem/gyratory.hpp"
+#include "mix/gradation.hpp"
 #include "mix/error.hpp"
 
 namespace mixtool {
@@ -84,6 +86,11 @@ dem::Gradation load_gradation(const DemOptions& o) {
       throw mix::InputError(fmt::format("{}: missing sieve or percent passing", t.where(r, sieve.index)));
     g.sieve_mm.push_back(sieve.value(r));
     g.percent_passing.push_back(pass.value(r));
+  }
+  if (auto why = mix::gradation::nothing_passes(g.percent_passing)) {
+    // Named at the largest sieve's cell.
+    const auto largest = std::max_element(g.sieve_mm.begin(), g.sieve_mm.end()) - g.sieve_mm.begin();
+    throw mix::InputError(fmt::format("{}: {}", t.where(rows[static_cast<std::size_t>(largest)], pass.index), *why));
   }
   return g;
 }

@@ -143,6 +143,13 @@ std::string sieve_label(double size_mm) {
   return fmt::format("{} mm", size_mm);
 }
 
+std::optional<std::string> nothing_passes(const std::vector<double>& passing) {
+  if (passing.empty() || !std::all_of(passing.begin(), passing.end(), [](double p) { return p == 0.0; }))
+    return std::nullopt;
+  return std::string("0 % passes every sieve: there is no material to grade (is this % retained, or an empty "
+                     "record?)");
+}
+
 std::vector<GradationProblem> check_gradation(const std::vector<double>& size_mm,
                                               const std::vector<double>& passing, double tolerance) {
   std::vector<GradationProblem> out;
@@ -165,6 +172,10 @@ std::vector<GradationProblem> check_gradation(const std::vector<double>& size_mm
   std::vector<std::size_t> order(size_mm.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return size_mm[a] > size_mm[b]; });
+  if (auto why = nothing_passes(passing)) {
+    out.push_back({order.front(), *why});
+    return out;
+  }
   for (std::size_t k = 1; k < order.size(); ++k) {
     const std::size_t big = order[k - 1], small = order[k];
     if (same_size(size_mm[big], size_mm[small]))

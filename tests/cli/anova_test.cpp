@@ -197,6 +197,17 @@ TEST_CASE("anova reports bad input with file, line and field, exit code 2", "[cl
   CHECK_THAT(nofile.err, Catch::Contains("/nonexistent.csv: cannot open file"));
 }
 
+TEST_CASE("anova: a column of 'inf' is an error naming the cell, not a stratum (issue 20)", "[cli][anova][errors]") {
+  for (const std::string cmd : {"anova", "tukey"}) {
+    const auto path = cli_temp_file("mix,temperature_C,y\nA,inf,1\nA,inf,2\nB,inf,3\nB,inf,5\n");
+    auto r = run_mixtool({cmd, path});
+    CHECK(r.code == 2);
+    CHECK(r.out.empty());
+    CHECK(r.err == "mixtool: error: " + path +
+                       ":2:2 (column 'temperature_C'): 'inf' is not a finite number (infinite values are not accepted)\n");
+  }
+}
+
 TEST_CASE("anova on a CSV of 200,000 columns answers (linear duplicate-header check)", "[cli][anova][errors]") {
   // Issue 20: the quadratic duplicate-name check hung every subcommand on wide files.
   std::string header = "g,y", a = "A,1", b = "A,2", c = "B,3", d = "B,5";

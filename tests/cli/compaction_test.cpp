@@ -228,6 +228,12 @@ TEST_CASE("compaction: cell errors name file:line:field (column)", "[cli][compac
         ":3:2 (column 'N'): specimen 'A': gyration 2.5 is not a whole number from 1 to 10000\n");
   CHECK(cli_input_error("compaction", heights_csv("A,1,130\nA,0,129\n"), opts) ==
         ":3:2 (column 'N'): specimen 'A': gyration 0 is not a whole number from 1 to 10000\n");
+  // Issue 20: an impossible %Gmm was ignored when heights are given; it is an error.
+  for (const char* v : {"1e308", "-1"})
+    CHECK(cli_input_error("compaction", std::string("specimen,N,height_mm,percent_gmm\nA,1,130,82.1\nA,2,129,") + v +
+                                            "\nA,3,128,83.5\n",
+                          opts) == std::string(":3:4 (column 'percent_gmm'): %Gmm ") + (v[0] == '-' ? "-1" : "1e+308") +
+                                       " is outside (0, 100] (the column is checked though the heights are used)\n");
   // Issue 20: gyration numbers near 1e300 spun forever; above 10,000 is bad input.
   CHECK(cli_input_error("compaction", heights_csv("A,1,130\nA,1e300,129\n"), opts) ==
         ":3:2 (column 'N'): specimen 'A': gyration 1e+300 is not a whole number from 1 to 10000\n");

@@ -192,6 +192,18 @@ TEST_CASE("dem calibrate fits the FAM scale to a measured curve end to end", "[c
   CHECK(r.err.find("--max-evaluations 1: need 2..10000") != std::string::npos);
 }
 
+TEST_CASE("dem predict: 0 % passing on every sieve is bad input naming the cell (issue 20)", "[cli][dem]") {
+  const std::string path = cli_temp_file("sieve_mm,percent_passing\n12.5,0\n19,0\n4.75,0\n0.075,0\n");
+  auto args = base({"--particles", "20", "--gyrations", "1", "--replicates", "1"});
+  args[3] = path;
+  args.erase(args.begin() + 4, args.begin() + 6);  // --blend rep_sp5
+  const auto r = run_mixtool(args);
+  CHECK(r.code == 2);
+  CHECK(r.err == "mixtool: error: " + path + ":3:2 (column 'percent_passing'): 0 % passes every sieve: there is no "
+                 "material to grade (is this % retained, or an empty record?)\n");
+  std::remove(path.c_str());
+}
+
 TEST_CASE("dem predict --measured: impossible measured values name the cell", "[cli][dem]") {
   for (auto [body, message] :
        {std::pair{"1,180\n", ":2:2 (column 'percent_gmm'): 180 %Gmm is outside (0, 100]"},

@@ -101,6 +101,10 @@ TEST_CASE("gradation: bad inputs give exit code 2 naming file, line and field", 
         ":3:2 (column 'sieve'): 'big' is not a sieve (give the opening in mm, e.g. 4.75, or a US designation such as "
         "3/4\", 1/2in, #4, No. 200)\n");
   CHECK(err("a,b\n1,2\n").find(": no sieve column") == 0);
+  // Issue 20: 0 % passing on every sieve was accepted; named at the largest sieve.
+  CHECK(err("blend,sieve_mm,percent_passing\nA,4.75,0\nA,12.5,0\nA,0.075,0\n") ==
+        ":3:3 (column 'percent_passing'): gradation 'A': 0 % passes every sieve: there is no material to grade (is "
+        "this % retained, or an empty record?)\n");
   auto r = run_mixtool({"gradation", "datasets/sp5_gradations.csv", "--nmas", "10"});
   CHECK(r.code == 2);
   CHECK(r.err == "mixtool: error: NMAS 10 mm has no control points (AASHTO M 323: 37.5, 25, 19, 12.5, 9.5, 4.75 mm)\n");

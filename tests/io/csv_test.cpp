@@ -10,6 +10,7 @@
 
 #include "mix/error.hpp"
 #include "mix/io/csv.hpp"
+#include "mix/io/roles.hpp"
 
 using mix::io::read_csv;
 
@@ -125,6 +126,27 @@ TEST_CASE("a header of 200,000 columns is checked for duplicates in linear time"
                     "wide.csv:1: duplicate column 'c100000' (fields 100001 and 200000)");
   // Names are compared after trimming, as before.
   CHECK_THROWS_WITH(read_csv("a, b ,b\n1,2,3\n", "t.csv"), "t.csv:1: duplicate column 'b' (fields 2 and 3)");
+}
+
+TEST_CASE("a column of infinities is numeric with bad cells, not a text column of labels", "[csv]") {
+  // Issue 20: every cell 'inf' made a text column, taken as a stratum "temperature_C = inf".
+  auto t = read_csv("mix,temperature_C,y\nA,inf,1\nA,inf,2\nB,-Infinity,3\nB,INF,5\n", "inf.csv");
+  const auto& c = t.columns[1];
+  CHECK(c.is_numeric());
+  REQUIRE(c.bad_row);
+  CHECK(*c.bad_row == 0);
+  CHECK(c.bad_count == 4);
+  CHECK_THROWS_WITH(mix::io::numeric_column(t, "temperature_C"),
+                    "inf.csv:2:2 (column 'temperature_C'): 'inf' is not a finite number (infinite values are not "
+                    "accepted)");
+  // Role inference names the cell instead of making it a stratum (or ignoring it).
+  CHECK_THROWS_WITH(mix::io::infer_roles(t, {}), Catch::StartsWith("inf.csv:2:2 (column 'temperature_C'): 'inf'"));
+  mix::io::RoleRequest by;
+  by.by = std::vector<std::string>{"temperature_C"};
+  CHECK_THROWS_WITH(mix::io::infer_roles(t, by), Catch::StartsWith("inf.csv:2:2 (column 'temperature_C'): 'inf'"));
+  // Labels that only start like "inf" stay text.
+  auto labels = read_csv("g,y\ninfo,1\ninfill,2\n", "l.csv");
+  CHECK_FALSE(labels.columns[0].is_numeric());
 }
 
 TEST_CASE("sieve names such as #4 start data lines, not comments", "[csv]") {
@@ -343,8 +365,9 @@ TEST_CASE("a text column asked for numbers names its first non-numeric cell", "[
   CHECK(message("a,b\n,2\n1,2\nabc,3\n", "a") ==
         "text.csv:4:1 (column 'a'): 'abc' is not a number (non-numeric cells in the column: 1 of 2)");
   CHECK(message("a,b\nx,2\ny,3\n", "a") == "text.csv:2:1 (column 'a'): column 'a' is text ('x'), not numeric");
+  // A column of infinities is numeric with bad cells (issue 20: it was a text column).
   CHECK(message("a,b\ninf,2\n", "a") ==
-        "text.csv:2:1 (column 'a'): column 'a' is text ('inf'), not numeric");
+        "text.csv:2:1 (column 'a'): 'inf' is not a finite number (infinite values are not accepted)");
   CHECK(message("a,b\n1,2\n2,2\n-Infinity,2\n", "a") ==
         "text.csv:4:1 (column 'a'): '-Infinity' is not a finite number (infinite values are not accepted)");
 }

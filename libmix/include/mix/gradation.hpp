@@ -43,10 +43,14 @@ struct GradationProblem {
   std::string message;
 };
 // Sizes positive and distinct, passing within 0-100 and not increasing as the sieve
-// gets smaller (within `tolerance`, % passing).
+// gets smaller (within `tolerance`, % passing), and not 0 % on every sieve (no
+// material; the problem's index is then the largest sieve).
 std::vector<GradationProblem> check_gradation(const std::vector<double>& size_mm,
                                               const std::vector<double>& percent_passing,
                                               double tolerance = 0.0);
+// The problem with a gradation that passes 0 % on every sieve (nothing passes even the
+// largest: a % retained column, or a blank record), or nullopt.
+std::optional<std::string> nothing_passes(const std::vector<double>& percent_passing);
 // Sorts by size (largest first) after check_gradation; throws InputError naming the
 // gradation and the sieve.
 Gradation make_gradation(std::string name, std::vector<double> size_mm, std::vector<double> percent_passing,

@@ -59,6 +59,20 @@ bool is_missing_token(std::string_view s) {
          s == "nan" || s == "NAN" || s == "#N/A";
 }
 
+// "inf", "-Infinity", ...: a number, though not one the reader accepts. A column of them
+// is a numeric column with bad cells (an error naming the first when the column is
+// used), not a text column of labels.
+bool is_infinity_token(std::string_view s) {
+  if (!s.empty() && (s.front() == '+' || s.front() == '-')) s.remove_prefix(1);
+  auto lower_is = [&](std::string_view word) {
+    if (s.size() != word.size()) return false;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (std::tolower(static_cast<unsigned char>(s[i])) != word[i]) return false;
+    return true;
+  };
+  return lower_is("inf") || lower_is("infinity");
+}
+
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
@@ -735,7 +749,7 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
         if (is_missing_token(s)) continue;
         ++present[c];
         const bool number = parse_decimal(s, options.decimal, d, overflow);
-        numeric[c] += number;
+        numeric[c] += number || is_infinity_token(s);
         if (number && !main.reference[c]) {
           main.reference[c] = d;
           first[c] = to_double(s, options.decimal);

@@ -76,6 +76,7 @@ ColumnRoles infer_roles(const Table& t, const RoleRequest& request) {
     for (const auto& b : *request.by) {
       std::size_t c = t.column_index(b);
       if (c == roles.group) throw InputError(fmt::format("--by column '{}' is also the group", b));
+      if (t.columns[c].is_numeric() && t.columns[c].bad_row) numeric_column(t, b);  // names the bad cell
       roles.strata.push_back(c);
       used.insert(c);
     }
@@ -100,6 +101,9 @@ ColumnRoles infer_roles(const Table& t, const RoleRequest& request) {
       roles.ignored.emplace_back(c, "identifier");
       continue;
     }
+    // A numeric column with a cell that is not a finite number ("inf", a typo) would
+    // become a stratum, a response or "constant": the first such cell is an error.
+    if (col.bad_row) numeric_column(t, col.name);
     // Distinct values (at most 13 are tracked: more means "not a factor") and
     // the (group, value) cells they fall in.
     std::vector<double> distinct_values;
