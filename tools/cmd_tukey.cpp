@@ -32,8 +32,7 @@ void run(const StatsOptions& o, const std::string& method) {
     const std::size_t k = r.groups.size();
     std::vector<std::vector<bool>> different(k, std::vector<bool>(k, false));
     for (const auto& p : r.pairs) different[p.a][p.b] = different[p.b][p.a] = p.significant;
-    std::vector<double> means;
-    for (const auto& g : r.groups) means.push_back(g.mean);
+    const std::vector<double> means = mix::stats::common_origin_means(r.groups);  // ranked on the centred means
     const auto cld = mix::stats::compact_letter_display(different, means);
 
     const std::string label = a.response + (a.strata.empty() ? "" : ", " + strata_label(a));
@@ -72,7 +71,7 @@ void run(const StatsOptions& o, const std::string& method) {
     std::stable_sort(order.begin(), order.end(), [&](auto x, auto y) { return means[x] > means[y]; });
     nlohmann::json jletters = nlohmann::json::object();
     for (auto g : order) {
-      letters.rows.push_back({r.groups[g].name, Cell::integer((long long)r.groups[g].n), Cell::sig(means[g], 6),
+      letters.rows.push_back({r.groups[g].name, Cell::integer((long long)r.groups[g].n), Cell::sig(r.groups[g].mean, 6),
                               cld.letters[g]});
     }
     for (std::size_t g = 0; g < k; ++g) jletters[r.groups[g].name] = cld.letters[g];

@@ -146,6 +146,8 @@ Plan plan_analyses(const StatsOptions& o) {
                                               t.where(r, nc), max_group_size, t.columns[nc].text(r)));
           g.n = static_cast<std::size_t>(nv);
           g.mean = t.columns[mc].value(r);
+          g.offset = t.columns[mc].offset;  // the reader's exact centring, for differences of means
+          g.centred = t.columns[mc].deviation[r];
           if (!std::isfinite(g.mean))
             throw mix::InputError(fmt::format("{}: group mean must be a finite number, not {}", t.where(r, mc),
                                               t.columns[mc].text(r)));

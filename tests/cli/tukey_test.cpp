@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 #include "cli/cli_run.hpp"
 
 namespace {
@@ -41,6 +43,24 @@ TEST_CASE("tukey prints pairs and letters; JSON schema", "[cli][tukey]") {
     auto o = run_mixtool({"tukey", path, "--format", f});
     CHECK(o.code == 0);
     CHECK_FALSE(o.out.empty());
+  }
+}
+
+TEST_CASE("tukey keeps the digits of values that share their leading digits (issue 20)", "[cli][tukey]") {
+  // {1e9+1e-5, 1e9+3e-5} vs {1e9+2e-5, 1e9+4e-5}: the difference printed -1.0014e-05 from
+  // uncentred means; the reader's exact centring gives -1e-05.
+  const auto path =
+      cli_temp_file("g,y\nA,1000000000.00001\nA,1000000000.00003\nB,1000000000.00002\nB,1000000000.00004\n");
+  for (const std::string method : {"tukey", "games-howell"}) {
+    INFO(method);
+    auto r = run_mixtool({"tukey", path, "--method", method});
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    CHECK_THAT(r.out, Catch::Contains("A - B  -1e-05"));
+    auto j = run_mixtool({"tukey", path, "--method", method, "--format", "json"});
+    REQUIRE(j.code == 0);
+    const double diff = nlohmann::json::parse(j.out)["analyses"][0]["pairs"][0]["diff"].get<double>();
+    CHECK(std::fabs(diff + 1e-5) <= 1e-17);
   }
 }
 

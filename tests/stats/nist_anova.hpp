@@ -18,6 +18,7 @@ struct NistAnova {
   double df_within = 0, ss_within = 0, ms_within = 0;
   double r_squared = 0, resid_sd = 0;
   mix::io::Table data;
+  std::vector<std::string> group_text, value_text;  // the data as written, for exact references
 };
 
 inline NistAnova read_nist_anova(const std::string& path, const std::string& name) {
@@ -62,7 +63,11 @@ inline NistAnova read_nist_anova(const std::string& path, const std::string& nam
   for (std::size_t i = data_start; i < std::min(data_end, lines.size()); ++i) {
     std::istringstream ss(lines[i]);
     std::string g, y;
-    if (ss >> g >> y) csv << g << ',' << y << '\n';
+    if (ss >> g >> y) {
+      csv << g << ',' << y << '\n';
+      n.group_text.push_back(g);
+      n.value_text.push_back(y);
+    }
   }
   n.data = mix::io::read_csv(csv.str(), path);
   return n;

@@ -180,6 +180,8 @@ void anova_section(SectionWriter& w) {
         g.name = mix.text(r);
         g.n = static_cast<std::size_t>(n.value(r));
         g.mean = mean.value(r);
+        g.offset = mean.offset;  // the reader's exact centring, for differences of means
+        g.centred = mean.deviation[r];
         g.sd = cv.value(r) / 100.0 * std::fabs(g.mean);  // CV % of the mean (population SD, ERRATA 11)
         groups.push_back(g);
       }
@@ -229,8 +231,7 @@ void anova_section(SectionWriter& w) {
       const std::size_t k = r.groups.size();
       std::vector<std::vector<bool>> diff(k, std::vector<bool>(k, false));
       for (const auto& p : r.pairs) diff[p.a][p.b] = diff[p.b][p.a] = p.significant;
-      std::vector<double> means;
-      for (const auto& g : r.groups) means.push_back(g.mean);
+      const std::vector<double> means = stats::common_origin_means(r.groups);  // ranked on the centred means
       const auto cld = stats::compact_letter_display(diff, means);
       io::TextTable letters;
       letters.title = fmt::format("Tukey letter groups: {} (mixtures sharing a letter do not differ at alpha = 0.05)", label);

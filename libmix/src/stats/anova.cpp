@@ -146,12 +146,24 @@ std::vector<GroupSummary> summaries(const GroupMoments& m, const std::vector<std
     out[g].name = names[g];
     out[g].n = m.n[g];
     out[g].mean = offset + m.mean[g];
+    out[g].offset = offset;
+    out[g].centred = m.mean[g];
     out[g].sd = m.n[g] > 1 ? std::sqrt(m.ss[g] / double(m.n[g] - 1)) : 0.0;
   }
   return out;
 }
 
 }  // namespace
+
+std::vector<double> common_origin_means(const std::vector<GroupSummary>& groups) {
+  bool centred = !groups.empty();
+  for (const auto& g : groups)
+    centred = centred && std::isfinite(g.centred) && g.offset == groups.front().offset;
+  std::vector<double> m;
+  m.reserve(groups.size());
+  for (const auto& g : groups) m.push_back(centred ? g.centred : g.mean);
+  return m;
+}
 
 std::vector<GroupSummary> summarize_groups(std::span<const double> values,
                                            std::span<const std::uint32_t> group,
@@ -212,21 +224,25 @@ AnovaTable one_way_anova_summary(std::vector<GroupSummary> groups, SdType sd_typ
   AnovaTable t;
   t.alpha = alpha;
   t.groups = groups;
+  // Means on one origin (centred when they were read centred): the between-groups SS
+  // is shift invariant, and differences of centred means keep their digits.
+  const std::vector<double> mean = common_origin_means(groups);
   double n_total = 0;
   Sum weighted;
-  for (const auto& g : groups) {
-    n_total += double(g.n);
-    weighted.add(double(g.n) * g.mean);
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    n_total += double(groups[i].n);
+    weighted.add(double(groups[i].n) * mean[i]);
   }
   const double grand = weighted.value() / n_total;
   Sum between, within;
   bool spread = false, means_differ = false;
-  for (const auto& g : groups) {
-    const double d = g.mean - grand;
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    const auto& g = groups[i];
+    const double d = mean[i] - grand;
     between.add(double(g.n) * d * d);
     within.add(double(g.n - 1) * g.sd * g.sd);
     spread = spread || (g.n > 1 && g.sd > 0);
-    means_differ = means_differ || g.mean != groups.front().mean;
+    means_differ = means_differ || mean[i] != mean.front();
   }
   t.ss_between = between.value();
   t.ss_within = within.value();
@@ -238,6 +254,7 @@ WelchAnova welch_anova(const std::vector<GroupSummary>& groups) {
   check_groups(groups);
   // Welch (1951): weights w_i = n_i / s_i^2.
   const double k = double(groups.size());
+  const std::vector<double> mean = common_origin_means(groups);  // shift invariant: centred when known
   Sum sw, swm;
   std::vector<double> w;
   for (const auto& g : groups) {
@@ -245,13 +262,13 @@ WelchAnova welch_anova(const std::vector<GroupSummary>& groups) {
     if (!(g.sd > 0)) throw InputError(fmt::format("Welch's ANOVA: group '{}' has zero variance", g.name));
     w.push_back(double(g.n) / (g.sd * g.sd));
     sw.add(w.back());
-    swm.add(w.back() * g.mean);
+    swm.add(w.back() * mean[w.size() - 1]);
   }
   const double W = sw.value();
   const double mw = swm.value() / W;
   Sum a, lam;
   for (std::size_t i = 0; i < groups.size(); ++i) {
-    const double d = groups[i].mean - mw;
+    const double d = mean[i] - mw;
     a.add(w[i] * d * d);
     const double h = 1 - w[i] / W;
     lam.add(h * h / double(groups[i].n - 1));

@@ -50,12 +50,13 @@ PairwiseResult tukey_hsd(const std::vector<GroupSummary>& groups, double ms_with
   r.df_error = df_within;
   const double k = double(groups.size());
   r.q_crit = range_quantile_upper(alpha, k, df_within);
+  const std::vector<double> mean = common_origin_means(groups);  // centred: differences keep their digits
   for (std::size_t a = 0; a < groups.size(); ++a)
     for (std::size_t b = a + 1; b < groups.size(); ++b) {
       PairComparison c;
       c.a = a;
       c.b = b;
-      c.diff = groups[a].mean - groups[b].mean;
+      c.diff = mean[a] - mean[b];
       // Tukey–Kramer: se = sqrt(MSE/2 (1/n_a + 1/n_b)).
       c.se = std::sqrt(0.5 * ms_within * (1.0 / double(groups[a].n) + 1.0 / double(groups[b].n)));
       c.q = std::fabs(c.diff) / c.se;
@@ -85,6 +86,7 @@ PairwiseResult games_howell(const std::vector<GroupSummary>& groups, double alph
   r.alpha = alpha;
   r.groups = groups;
   const double k = double(groups.size());
+  const std::vector<double> mean = common_origin_means(groups);  // centred: differences keep their digits
   for (std::size_t a = 0; a < groups.size(); ++a)
     for (std::size_t b = a + 1; b < groups.size(); ++b) {
       // Standard errors of the means, and their squares relative to the larger one, so
@@ -96,7 +98,7 @@ PairwiseResult games_howell(const std::vector<GroupSummary>& groups, double alph
       PairComparison c;
       c.a = a;
       c.b = b;
-      c.diff = groups[a].mean - groups[b].mean;
+      c.diff = mean[a] - mean[b];
       c.se = std::sqrt(0.5) * std::hypot(ea, eb);
       // Welch–Satterthwaite df of the pair (scale-free: va, vb relative).
       c.df = (va + vb) * (va + vb) / (va * va / double(groups[a].n - 1) + vb * vb / double(groups[b].n - 1));

@@ -5,6 +5,7 @@
 // 5.22–5.43): Between Groups, Within Groups, Total with SS, df, MS, F, P-value, F crit.
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -16,7 +17,18 @@ struct GroupSummary {
   std::size_t n = 0;
   double mean = 0.0;
   double sd = 0.0;  // sample standard deviation (n - 1 denominator)
+  // The mean as offset + centred when it comes from centred values (mix::io::Table's
+  // numeric columns keep offset + exact deviation). Differences of means are taken
+  // between the centred parts, which keep the digits that `mean`, a double near the
+  // offset, rounds away (1e12 + 0.1 - 1e12 is 0.0999755859375 in doubles). NaN: not
+  // centred; `mean` is used.
+  double offset = 0.0;
+  double centred = std::numeric_limits<double>::quiet_NaN();
 };
+
+// The group means on one origin, for differences between them: the centred means
+// when every group has one on the same offset, else the means themselves.
+std::vector<double> common_origin_means(const std::vector<GroupSummary>& groups);
 
 enum class SdType { sample, population };
 
