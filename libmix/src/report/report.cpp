@@ -198,7 +198,7 @@ std::string render_html(const Report& report) {
           for (const auto& row : t.rows) {
             h << "<tr>";
             for (const auto& c : row)
-              h << (c.number ? "<td class=\"num\">" : "<td>") << html_escape(c.text) << "</td>";
+              h << (c.number || c.is_missing ? "<td class=\"num\">" : "<td>") << html_escape(c.text) << "</td>";
             h << "</tr>\n";
           }
           h << "</tbody></table>\n";
