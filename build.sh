@@ -10,6 +10,8 @@ what=${1:-report}
 
 packages=(build-essential cmake ninja-build pkg-config libeigen3-dev libgsl-dev libboost-dev libfmt-dev
           libcli11-dev catch2 nlohmann-json3-dev gnuplot-nox libbenchmark-dev)
+# The Python module (python/) and its tests.
+packages+=(pybind11-dev python3-dev python3-numpy python3-pytest)
 # The test suite opens the report in headless Chromium.
 [ "$what" = test ] && packages+=(chromium)
 missing=()
