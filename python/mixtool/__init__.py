@@ -10,7 +10,7 @@ the library's message.
     >>> import mixtool
     >>> r = mixtool.anova([1.0, 1.2, 0.9, 2.0, 2.1, 1.9], ["A", "A", "A", "B", "B", "B"])
     >>> round(r.f, 3), r.p < 0.05
-    (96.333, True)
+    (84.1, True)
 """
 from __future__ import annotations
 
@@ -25,6 +25,9 @@ from ._results import (AnovaResult, BlendResult, CompactionModelFit, CompactionR
                        Record, VolumetricsResult)
 
 __version__ = _mixtool.__version__
+for _e in (Error, InputError, NumericalError, IoError):
+    _e.__module__ = __name__  # shown as mixtool.InputError
+del _e
 
 __all__ = [
     "Error", "InputError", "NumericalError", "IoError",
@@ -192,7 +195,7 @@ def volumetrics(name="specimen", *, gse_from_gmm=False, nmas_mm=None, traffic_mi
     gmm, gmb, gb, pb_pct, gsb, gse, p0075_pct, and stated values ps_pct, pba_pct,
     pbe_pct, va_pct (or vtm_pct), vma_pct, vfa_pct. gse_from_gmm: compute Gse from
     Gmm, Pb and Gb even when Gse is given. nmas_mm / traffic_million_esals add the
-    AASHTO M 323 criteria. Returns a VolumetricsResult (each quantity, origins,
+    AASHTO M 323 criteria. None or NaN (a pandas NA) is a value not given. Returns a VolumetricsResult (each quantity, origins,
     gse_from_gmm, discrepancies, criteria).
     """
     if "vtm_pct" in values:
@@ -202,10 +205,21 @@ def volumetrics(name="specimen", *, gse_from_gmm=False, nmas_mm=None, traffic_mi
     unknown = sorted(set(values) - set(_VOLUMETRIC_FIELDS))
     if unknown:
         raise InputError(f"unknown volumetric field(s) {', '.join(unknown)} (fields: {', '.join(_VOLUMETRIC_FIELDS)})")
-    args = {k: (None if values.get(k) is None else float(values[k])) for k in _VOLUMETRIC_FIELDS}
+    args = {k: _optional(values.get(k), k) for k in _VOLUMETRIC_FIELDS}
     return VolumetricsResult(_mixtool.volumetrics(str(name), gse_from_gmm_first=bool(gse_from_gmm),
                                                   nmas_mm=nmas_mm, traffic_million_esals=traffic_million_esals,
                                                   **args))
+
+
+def _optional(v, what):
+    """A number, or None for None / NaN (not given)."""
+    if v is None:
+        return None
+    try:
+        f = float(v)
+    except (TypeError, ValueError):
+        raise InputError(f"{what}: {v!r} is not a number") from None
+    return None if f != f else f
 
 
 def _sizes(x, what):

@@ -104,6 +104,11 @@ def _g(v, digits=6):
 class AnovaResult(Record):
     """One-way ANOVA table (report Tables 5.22-5.43)."""
 
+    def __repr__(self):
+        d = self._data
+        return (f"AnovaResult(F({d['df_between']:g}, {d['df_within']:g}) = {_g(d['f'])}, p = {_g(d['p'], 4)}, "
+                f"groups: {', '.join(g['name'] for g in d['groups'])})")
+
     def __str__(self):
         d = self._data
         lines = ["Groups      Count  Mean        SD"]

@@ -116,6 +116,9 @@ void bind_compaction(py::module_& m) {
             if (f.ok)
               for (double t : targets) {
                 preds.push_back(cp::gyrations_for(f, t));
+                auto& pr = preds.back();
+                if (std::isfinite(pr.n) && pr.n > c.N.back())  // as `mixtool compaction` notes it
+                  pr.note = (pr.note.empty() ? "" : pr.note + "; ") + fmt::format("beyond the data (N <= {:g})", c.N.back());
                 pred_models.push_back(cp::model_name(f.kind));
               }
         }

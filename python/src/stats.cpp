@@ -85,11 +85,7 @@ std::optional<st::WelchAnova> try_welch(const std::vector<st::GroupSummary>& g) 
 
 py::dict pairwise_dict(const st::PairwiseResult& r) {
   const std::size_t k = r.groups.size();
-  std::vector<std::vector<bool>> different(k, std::vector<bool>(k, false));
-  for (const auto& p : r.pairs) different[p.a][p.b] = different[p.b][p.a] = p.significant;
-  std::vector<double> means;
-  for (const auto& g : r.groups) means.push_back(g.mean);
-  const auto cld = st::compact_letter_display(different, means);
+  const auto cld = st::compact_letter_display(r);
   py::dict d;
   d["method"] = r.method == st::PairwiseMethod::tukey ? "tukey" : "games-howell";
   d["alpha"] = r.alpha;

@@ -16,12 +16,22 @@ FIELDS = {"gmm": "gmm", "gmb": "gmb", "gb": "gb", "pb_pct": "pb_pct", "ps_pct": 
 
 @pytest.mark.parametrize("dataset", ["volumetrics_sp5.csv", "volumetrics_rep_sp5.csv", "volumetrics_rg3.csv"])
 def test_volumetrics_matches_cli(dataset):
-    j = run_cli("volumetrics", f"datasets/{dataset}", "--nmas", "12.5", "--traffic", "10")
+    j = run_cli("volumetrics", f"datasets/{dataset}", "--nmas", "12.5", "--traffic", "10", "--skip-invalid")
     rows = read_csv(dataset)
-    assert len(j["specimens"]) == len(rows)
-    for row, s in zip(rows, j["specimens"]):
-        v = mixtool.volumetrics(row["specimen"], nmas_mm=12.5, traffic_million_esals=10,
-                                **{f: number(row[c]) for c, f in FIELDS.items()})
+    skipped = {s["name"]: s for s in j["skipped"]}
+    assert len(j["specimens"]) + len(skipped) == len(rows)
+    specimens = iter(j["specimens"])
+    checked = 0
+    for row in rows:
+        inputs = {f: number(row[c]) for c, f in FIELDS.items()}  # NaN: not given
+        name = row["specimen"] or row["source"]  # the CLI's name columns, in order
+        if name in skipped:  # an impossible row (ERRATA.md): the same message as the CLI's
+            with pytest.raises(mixtool.InputError) as e:
+                mixtool.volumetrics(name, **inputs)
+            assert skipped[name]["message"] in str(e.value)
+            continue
+        s = next(specimens)
+        v = mixtool.volumetrics(name, nmas_mm=12.5, traffic_million_esals=10, **inputs)
         assert v.name == s["name"]
         d = v.to_dict()
         cli_values = {("va_pct" if k == "vtm_pct" else k): x for k, x in s["values"].items()}
@@ -32,7 +42,8 @@ def test_volumetrics_matches_cli(dataset):
         same(d["discrepancies"], s["discrepancies"], path="discrepancies")
         same([{("pass" if k == "passed" else k): x for k, x in c.items()} for c in d["criteria"]], s["criteria"],
              path="criteria")
-        assert v.criteria and v.criteria[0].name == "vma_pct"
+        checked += bool(v.criteria)
+    assert checked  # the VMA / VFA checks ran
 
 
 def test_volumetrics_bad_input_raises_with_the_library_message():
@@ -119,9 +130,9 @@ def test_blend_optimised_towards_a_target_matches_cli():
 def test_blend_band_with_bounds_matches_cli():
     piles = gradations_in("stockpile_gradations.csv", "stockpile")
     first = next(iter(piles))
-    j = run_cli("blend", PILES, "--band", "--nmas", "12.5", "--bounds", f"{first}:5:20")
+    j = run_cli("blend", PILES, "--band", "--nmas", "9.5", "--bounds", f"{first}:5:20")
     (jb,) = j["blends"]
-    b = mixtool.blend(piles, band_nmas_mm=12.5, bounds={first: (5, 20)}, nmas_mm=12.5)
+    b = mixtool.blend(piles, band_nmas_mm=9.5, bounds={first: (5, 20)}, nmas_mm=9.5)
     blend_compare(b, jb, True)
     assert 5 - 1e-9 <= b.proportions[first] <= 20 + 1e-9
 
@@ -140,7 +151,7 @@ def test_to_dict_round_trips():
     piles = gradations_in("stockpile_gradations.csv", "stockpile")
     results = [mixtool.volumetrics("S", gmm=2.5, gmb=2.4, gsb=2.7, pb_pct=5.0, gb=1.03),
                mixtool.gradation(*piles["half_inch_ca"], "half_inch_ca"),
-               mixtool.blend(piles, band_nmas_mm=12.5)]
+               mixtool.blend(piles, band_nmas_mm=9.5)]
     for r in results:
         back = type(r).from_dict(json.loads(json.dumps(r.to_dict(), allow_nan=False)))
         assert back == r

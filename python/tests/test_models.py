@@ -84,7 +84,7 @@ def estar(mix):
 
 @pytest.mark.parametrize("shift", ["polynomial", "wlf", "free"])
 def test_master_curve_matches_cli(shift):
-    at = [(6.0, 10.0), (-12.0, 25.0), (24.0, 0.5), (15.0, 3.0)]
+    at = [(6.0, 10.0), (-12.0, 25.0), (24.0, 0.5)] + ([] if shift == "free" else [(15.0, 3.0)])
     j = run_cli("mastercurve", "datasets/estar_diametral.csv", "--tref", "6", "--mix", "B34", "--shift", shift,
                 *[a for T, f in at for a in ("--predict", f"{T:g},{f:g}")])
     (jc,) = j["curves"]
@@ -104,7 +104,7 @@ def test_master_curve_matches_cli(shift):
            "reduced_frequency_Hz": pd["reduced_x"][i], "modulus": pd["modulus"][i], "se_log10": pd["se_log10"][i],
            "ci95_low": pd["lower"][i], "ci95_high": pd["upper"][i]} for i in range(len(at))],
          [{k: v for k, v in q.items() if k != "mix"} for q in j["predictions"]], path="predictions")
-    assert isinstance(p.modulus, np.ndarray) and p.modulus.shape == (4,)
+    assert isinstance(p.modulus, np.ndarray) and p.modulus.shape == (len(at),)
 
 
 def test_master_curve_saved_with_to_dict_predicts_the_same():

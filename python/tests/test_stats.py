@@ -40,7 +40,7 @@ SUMMARY = ("datasets/bbr_creep.csv", "--summary", "--mean", "stiffness_60s_GPa_m
 
 def test_anova_summary_matches_cli():
     j = run_cli("anova", *SUMMARY, "--welch")
-    assert len(j["analyses"]) == 2
+    assert len(j["analyses"]) == len({x["temperature_C"] for x in read_csv("bbr_creep.csv")})
     for a in j["analyses"]:
         names, n, mean, cv = summary_rows(a["strata"]["temperature_C"])
         r = mixtool.anova_summary(names, n, mean, cv_pct=cv)
@@ -71,12 +71,14 @@ def test_tukey_summary_matches_cli(method):
 def test_tukey_raw_matches_cli(method):
     rows = read_csv("compaction_loose_mixes.csv")
     j = run_cli("tukey", "datasets/compaction_loose_mixes.csv", "--group", "specimen", "--value", "percent_gmm",
-                "--by", "", "--method", method)
-    (a,) = j["analyses"]
-    r = mixtool.tukey(np.array([number(x["percent_gmm"]) for x in rows]), groups_of(rows, "specimen"), method=method)
-    same(pairs_json(r), a["pairs"], path="pairs")
-    assert r.letters == a["letters"]
-    assert set(r.letters) == {"SP5-1", "SP5-2", "RG3-1", "RG3-2"}
+                "--method", method)
+    assert j["analyses"]
+    for a in j["analyses"]:  # one per stratum (the mix column)
+        mine = [x for x in rows if all(x[k] == v for k, v in a["strata"].items())]
+        r = mixtool.tukey(np.array([number(x["percent_gmm"]) for x in mine]), groups_of(mine, "specimen"),
+                          method=method)
+        same(pairs_json(r), a["pairs"], path="pairs")
+        assert r.letters == a["letters"]
 
 
 COLUMNS = ["nmas_mm", "ndesign", "design_binder_content_pct", "gmm", "gmb", "vma_pct", "air_voids_pct"]
@@ -94,7 +96,8 @@ def test_pearson_matches_cli(method):
     same(r.to_dict()["p"], j["p"], path="p")
     assert r.to_dict()["n"] == j["n"]
     assert r.r.shape == (len(COLUMNS), len(COLUMNS))
-    assert mixtool.pearson_r(data["gmm"], data["gmb"]) == pytest.approx(r.r[3, 4], rel=1e-14)
+    if method == "pearson":
+        assert mixtool.pearson_r(data["gmm"], data["gmb"]) == pytest.approx(r.r[3, 4], rel=1e-14)
 
 
 def test_inputs_lists_arrays_tuples_and_mappings_agree():

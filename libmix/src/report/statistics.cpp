@@ -227,11 +227,9 @@ void anova_section(SectionWriter& w) {
       // Tukey pairs and letters.
       const auto r = stats::tukey_hsd(a);
       const std::size_t k = r.groups.size();
-      std::vector<std::vector<bool>> diff(k, std::vector<bool>(k, false));
-      for (const auto& p : r.pairs) diff[p.a][p.b] = diff[p.b][p.a] = p.significant;
       std::vector<double> means;
       for (const auto& g : r.groups) means.push_back(g.mean);
-      const auto cld = stats::compact_letter_display(diff, means);
+      const auto cld = stats::compact_letter_display(r);
       io::TextTable letters;
       letters.title = fmt::format("Tukey letter groups: {} (mixtures sharing a letter do not differ at alpha = 0.05)", label);
       letters.header = {"Mixture", "n", prop.unit == "-" ? "Mean" : "Mean, " + prop.unit,

@@ -36,6 +36,15 @@ void check(const std::vector<GroupSummary>& groups, double alpha) {
 
 std::string method_name(PairwiseMethod m) { return m == PairwiseMethod::tukey ? "tukey" : "games-howell"; }
 
+LetterDisplay compact_letter_display(const PairwiseResult& r) {
+  const std::size_t k = r.groups.size();
+  std::vector<std::vector<bool>> different(k, std::vector<bool>(k, false));
+  for (const auto& p : r.pairs) different[p.a][p.b] = different[p.b][p.a] = p.significant;
+  std::vector<double> means;
+  for (const auto& g : r.groups) means.push_back(g.mean);
+  return compact_letter_display(different, means);
+}
+
 PairwiseResult tukey_hsd(const std::vector<GroupSummary>& groups, double ms_within, double df_within,
                          double alpha) {
   check(groups, alpha);

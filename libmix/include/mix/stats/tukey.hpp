@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mix/stats/anova.hpp"
+#include "mix/stats/cld.hpp"
 
 namespace mix::stats {
 
@@ -40,5 +41,9 @@ PairwiseResult tukey_hsd(const AnovaTable& anova);
 PairwiseResult games_howell(const std::vector<GroupSummary>& groups, double alpha = 0.05);
 
 std::string method_name(PairwiseMethod m);
+
+// The compact letter display of the comparisons (cld.hpp): two groups share a letter
+// exactly when their pair is not significant; 'a' marks the highest mean.
+LetterDisplay compact_letter_display(const PairwiseResult& r);
 
 }  // namespace mix::stats
