@@ -42,4 +42,10 @@ if(MIX_BUILD_TESTS)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(python_bindings PROPERTIES TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;MIXTOOL_CLI=$<TARGET_FILE:mixtool>")
+  # The package as `cmake --install` lays it out, imported from a scratch prefix.
+  add_test(NAME python_install
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-test
+                   -DSITE=${MIX_PYTHON_INSTALL_DIR} -DPYTHON=${Python3_EXECUTABLE}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+  set_tests_properties(python_install PROPERTIES TIMEOUT 120 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 endif()

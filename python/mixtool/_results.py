@@ -119,7 +119,7 @@ class AnovaResult(Record):
                      f"{_g(d['ms_between'], 8):<13} {d['f']:<8.3f} {d['p']:<9.2e} {d['f_crit']:.3f}")
         lines.append(f"Within Groups        {_g(d['ss_within'], 8):<13} {d['df_within']:<4g} {_g(d['ms_within'], 8)}")
         lines.append(f"Total                {_g(d['ss_total'], 8):<13} {d['df_total']:<4g}")
-        return "\n".join(lines)
+        return "\n".join(line.rstrip() for line in lines)
 
 
 class PairwiseResult(Record):
@@ -137,7 +137,7 @@ class PairwiseResult(Record):
         lines.append("Group       Mean        Letters")
         for g in sorted(d["groups"], key=lambda g: -g["mean"]):
             lines.append(f"{g['name']:<11} {_g(g['mean']):<11} {d['letters'][g['name']]}")
-        return "\n".join(lines)
+        return "\n".join(line.rstrip() for line in lines)
 
 
 class CorrelationResult(Record):
