@@ -23,7 +23,7 @@ assert abs(r.f - f) <= 1e-12 * f, (r.f, f)
 print("installed mixtool", mixtool.__version__, "in", os.path.dirname(mixtool.__file__), "F =", r.f)
 ]=])
 execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PREFIX}/${SITE} PREFIX=${PREFIX} ${PYTHON} -c "${check}"
-                RESULT_VARIABLE rc)
+                WORKING_DIRECTORY ${PREFIX} RESULT_VARIABLE rc)  # not the build tree's mixtool/
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "the installed package failed (${rc})")
 endif()

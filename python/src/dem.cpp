@@ -2,6 +2,7 @@
 // (replicate specimens, optionally the 1/D mould-size extrapolation). The GIL is
 // released for the whole run; a progress callback takes it back only to report.
 #include <algorithm>
+#include <exception>
 #include <fmt/format.h>
 
 #include <string>
@@ -92,14 +93,23 @@ void bind_dem(py::module_& m) {
         if (threads < 1 || threads > 64) throw mix::InputError("threads must be 1..64");
         s.threads = threads;
         if (replicates < 1) throw mix::InputError(fmt::format("replicates {} must be at least 1", replicates));
+        // An exception from the callback (called from the simulating thread, which takes
+        // the GIL for it) is kept and raised after the run: it must not cross the
+        // engine's parallel regions; later reports are skipped.
+        std::exception_ptr callback_failed;
         if (!progress.is_none()) {
-          // Called from the simulating thread, which does not hold the GIL.
-          // The copies the library makes hold a pointer, not a reference count: they are
+          // The copies the library makes hold pointers, not reference counts: they are
           // destroyed without the GIL.
           const py::object* callback = &progress;
-          s.progress = [callback](double f, const std::string& phase) {
+          std::exception_ptr* failed = &callback_failed;
+          s.progress = [callback, failed](double f, const std::string& phase) {
             py::gil_scoped_acquire locked;
-            (*callback)(f, phase);
+            if (*failed) return;
+            try {
+              (*callback)(f, phase);
+            } catch (...) {
+              *failed = std::current_exception();
+            }
           };
         }
         dem::mix_volumes(mix);  // validates the mix
@@ -109,6 +119,7 @@ void bind_dem(py::module_& m) {
           py::gil_scoped_release unlocked;
           rs = dem::simulate_replicates(mix, s, replicates);
         }
+        if (callback_failed) std::rethrow_exception(callback_failed);
         py::dict d;
         d["gyration"] = rs.gyration;
         d["percent_gmm_mean"] = nums(rs.mean);

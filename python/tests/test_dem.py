@@ -92,3 +92,11 @@ def test_dem_to_dict_round_trips(tiny):
     d = json.loads(json.dumps(tiny.to_dict(), allow_nan=False))
     assert mixtool.DemResult.from_dict(d) == tiny
     assert isinstance(tiny.runs[0], mixtool.DemRun) and len(tiny.runs[0].percent_gmm) == 2
+
+
+def test_dem_progress_callback_error_is_raised_after_the_run():
+    def fail(fraction, phase):
+        raise RuntimeError(f"stopped at {phase}")
+
+    with pytest.raises(RuntimeError, match="stopped at"):
+        mixtool.dem.predict(rep_sp5(), **MIX, **TINY, progress=fail)
