@@ -5,6 +5,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Everything position-independent: libmix.so and the Python module are built from the same objects.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
@@ -29,6 +31,7 @@ find_package(OpenMP REQUIRED)
 
 add_subdirectory(libmix)
 add_subdirectory(tools)
+include(cmake/Packaging.cmake)  # find_package(mix) files, mix.pc, cpack -G DEB
 if(MIX_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -9,7 +9,8 @@ cd "$(dirname "$0")"
 what=${1:-report}
 
 packages=(build-essential cmake ninja-build pkg-config libeigen3-dev libgsl-dev libboost-dev libfmt-dev
-          libcli11-dev catch2 nlohmann-json3-dev gnuplot-nox libbenchmark-dev)
+          libcli11-dev catch2 nlohmann-json3-dev gnuplot-nox libbenchmark-dev
+          help2man dpkg-dev)  # the man page; dpkg-shlibdeps for cpack -G DEB
 # The test suite opens the report in headless Chromium.
 [ "$what" = test ] && packages+=(chromium)
 missing=()
@@ -26,7 +27,9 @@ fi
 preset=release
 [ "$what" = asan ] && preset=asan
 cmake --preset "$preset" >/dev/null
-cmake --build --preset "$preset" -j "$(nproc)"
+build_preset=$preset
+[ "$what" = report ] && build_preset=report  # mixtool, libmix.so, the man page: no tests, no benches
+cmake --build --preset "$build_preset" -j "$(nproc)"
 
 case "$what" in
   build) ;;

@@ -1,7 +1,14 @@
-# libmix is split into one static library per subject so that a module and its
-# tests build on their own: mix_io, mix_stats, mix_fit, ... and the umbrella `libmix`.
+# libmix is compiled once, one object library per subject (mix_io_objects,
+# mix_stats_objects, ...). From those objects come
+#   - one static library per subject (mix_io, mix_stats, mix_fit, ...) and the umbrella
+#     `libmix`, so that a module and its tests build on their own;
+#   - the installed library: `mix` (shared, libmix.so.MAJOR) and `mix_static` (libmix.a),
+#     exported as mix::mix and mix::mix_static (cmake/mixConfig.cmake.in, cmake/mix.pc.in).
+include(GNUInstallDirs)
 set(MIX_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+set(MIX_PRIVATE_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # implementation headers, not installed
 set(MIX_MODULES "")
+set(MIX_OBJECT_LIBRARIES "")
 
 # mix_module(NAME SOURCES... [DEPS targets...])
 function(mix_module name)
@@ -12,7 +19,11 @@ function(mix_module name)
     list(APPEND existing ${found})
   endforeach()
   if(existing)
-    add_library(mix_${name} STATIC ${existing})
+    add_library(mix_${name}_objects OBJECT ${existing})
+    target_include_directories(mix_${name}_objects PUBLIC ${MIX_INCLUDE} PRIVATE ${MIX_PRIVATE_INCLUDE})
+    target_link_libraries(mix_${name}_objects PUBLIC ${M_DEPS})
+    add_library(mix_${name} STATIC $<TARGET_OBJECTS:mix_${name}_objects>)
+    set(MIX_OBJECT_LIBRARIES ${MIX_OBJECT_LIBRARIES} mix_${name}_objects PARENT_SCOPE)
   else()
     add_library(mix_${name} INTERFACE)
   endif()
@@ -41,3 +52,31 @@ mix_module(report      SOURCES src/report/*.cpp      DEPS mix_io mix_stats mix_f
 add_library(libmix INTERFACE)
 target_link_libraries(libmix INTERFACE ${MIX_MODULES})
 set(MIX_MODULES ${MIX_MODULES} PARENT_SCOPE)
+
+# The installed library, from the same objects. The public headers include Eigen,
+# Boost.Math and nlohmann/json (PUBLIC); GSL, fmt, OpenMP and threads are used inside.
+set(MIX_ALL_OBJECTS "")
+foreach(o IN LISTS MIX_OBJECT_LIBRARIES)
+  list(APPEND MIX_ALL_OBJECTS $<TARGET_OBJECTS:${o}>)
+endforeach()
+add_library(mix SHARED ${MIX_ALL_OBJECTS})
+add_library(mix_static STATIC ${MIX_ALL_OBJECTS})
+foreach(t mix mix_static)
+  target_include_directories(${t} PUBLIC $<BUILD_INTERFACE:${MIX_INCLUDE}>
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${t} PUBLIC cxx_std_20)
+  target_link_libraries(${t} PUBLIC Eigen3::Eigen Boost::boost nlohmann_json::nlohmann_json
+                             PRIVATE GSL::gsl fmt::fmt OpenMP::OpenMP_CXX Threads::Threads)
+endforeach()
+set_target_properties(mix PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+set_target_properties(mix_static PROPERTIES OUTPUT_NAME mix)
+add_library(mix::mix ALIAS mix)
+add_library(mix::mix_static ALIAS mix_static)
+
+install(TARGETS mix mix_static EXPORT mixTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Whatever public headers there are at build time; implementation headers live in src/.
+install(DIRECTORY ${MIX_INCLUDE}/mix DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "detail" EXCLUDE)

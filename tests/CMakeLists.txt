@@ -46,3 +46,20 @@ set_tests_properties(test_dem_convergence PROPERTIES TIMEOUT 1800)
 # The shipped NIST StRD files are unchanged (tests/data/nist/README.md).
 add_test(NAME nist_checksums COMMAND sha256sum --quiet -c SHA256SUMS
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/data/nist)
+
+# `mixtool --version` names the commit built (tests/install/version_check.sh).
+add_test(NAME mixtool_version
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/version_check.sh $<TARGET_FILE:mixtool>
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
+# cmake --install + find_package(mix) + pkg-config, and cpack -G DEB (tests/install/): the
+# release artifacts; not under the sanitizers (an ASan libmix.so needs an ASan consumer).
+if(NOT MIX_SANITIZE)
+  add_test(NAME install_consumer
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_check.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_CXX_COMPILER} ${CMAKE_GENERATOR}
+                   "${CMAKE_CXX_COMPILER_LAUNCHER}")
+  add_test(NAME install_deb
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_check.sh ${PROJECT_BINARY_DIR} $<TARGET_FILE:mixtool>)
+  # Both run the build's install scripts (which write install_manifest.txt): one at a time.
+  set_tests_properties(install_consumer install_deb PROPERTIES RESOURCE_LOCK mix_install TIMEOUT 900)
+endif()

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli_common.hpp"
+#include "version.hpp"
 
 namespace mixtool {
 int exit_code();
@@ -13,7 +14,7 @@ int exit_code();
 
 int main(int argc, char** argv) {
   CLI::App app{"mixtool: asphalt mixture laboratory analysis (volumetrics, compaction, statistics, master curves, DEM)"};
-  app.set_version_flag("--version", "mixtool 0.1.0");
+  app.set_version_flag("--version", mixtool::version_text);
   app.require_subcommand(1);
   app.fallthrough();
   using namespace mixtool;

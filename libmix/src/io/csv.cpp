@@ -31,7 +31,7 @@
 #include <unistd.h>
 
 #include "mix/error.hpp"
-#include "mix/io/memory.hpp"
+#include "io/memory.hpp"  // libmix/src: implementation header, not installed
 
 namespace mix::io {
 namespace {

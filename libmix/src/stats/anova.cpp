@@ -10,7 +10,7 @@
 #include <span>
 
 #include "mix/error.hpp"
-#include "mix/io/memory.hpp"
+#include "io/memory.hpp"  // libmix/src: implementation header, not installed
 
 namespace mix::stats {
 namespace {

@@ -56,6 +56,7 @@
 #include <boost/math/tools/roots.hpp>
 
 #include "mix/error.hpp"
+#include "stats/studentized_range.hpp"
 
 namespace mix::stats {
 
@@ -582,7 +583,7 @@ double solve_quantile(const studentized_range_distribution& dist, double p, bool
   if (p <= 0) return upper ? kInf : 0.0;
   if (p >= 1) return upper ? 0.0 : kInf;
   const double target = std::log(p);
-  auto f = [&](double q) { return dist.log_tail(q, upper) - target; };
+  auto f = [&](double q) { return detail::studentized_range_access::log_tail(dist, q, upper) - target; };
   boost::math::tools::eps_tolerance<double> tol(48);
   std::uintmax_t iters = 200;
   const auto r = boost::math::tools::bracket_and_solve_root(f, 3.5, 2.0, !upper, tol, iters);
@@ -603,35 +604,42 @@ studentized_range_distribution::studentized_range_distribution(double k, double 
   table_ = table_for(k);
 }
 
-double studentized_range_distribution::log_tail(double q, bool upper) const {
+double detail::studentized_range_access::log_tail(const studentized_range_distribution& d, double q,
+                                                 bool upper) {
   if (std::isnan(q)) return q;
   if (q <= 0) return upper ? 0.0 : -kInf;
   if (q == kInf) return upper ? -kInf : 0.0;
-  if (df_ >= kDfInfinite) {
+  if (d.df_ >= kDfInfinite) {
     double L = 0, A = 1, B = 0;
-    table_->eval(q, L, A, B, false);
+    d.table_->eval(q, L, A, B, false);
     return upper ? -softplus(L) : -softplus(-L);
   }
-  const outer_integrand f{*table_, df_, log_h0_, std::log(q), upper ? Part::upper : Part::lower};
+  const outer_integrand f{*d.table_, d.df_, d.log_h0_, std::log(q), upper ? Part::upper : Part::lower};
   return std::min(0.0, log_outer_integral(f));
 }
 
-double studentized_range_distribution::density(double q) const {
+double detail::studentized_range_access::density(const studentized_range_distribution& d, double q) {
   if (!(q > 0) || q == kInf) return 0.0;
-  if (df_ >= kDfInfinite) {
+  if (d.df_ >= kDfInfinite) {
     double L = 0, A = 1, B = 0;
-    table_->eval(q, L, A, B, true);
+    d.table_->eval(q, L, A, B, true);
     return std::exp(-softplus(L) - softplus(-L)) * A / q;
   }
-  const outer_integrand f{*table_, df_, log_h0_, std::log(q), Part::density};
+  const outer_integrand f{*d.table_, d.df_, d.log_h0_, std::log(q), Part::density};
   return std::exp(log_outer_integral(f)) / q;
 }
 
-double cdf(const studentized_range_distribution& dist, double q) { return std::exp(dist.log_tail(q, false)); }
+double cdf(const studentized_range_distribution& dist, double q) {
+  return std::exp(detail::studentized_range_access::log_tail(dist, q, false));
+}
 
-double cdf(const studentized_range_complement& c) { return std::exp(c.dist.log_tail(c.param, true)); }
+double cdf(const studentized_range_complement& c) {
+  return std::exp(detail::studentized_range_access::log_tail(c.dist, c.param, true));
+}
 
-double pdf(const studentized_range_distribution& dist, double q) { return dist.density(q); }
+double pdf(const studentized_range_distribution& dist, double q) {
+  return detail::studentized_range_access::density(dist, q);
+}
 
 double quantile(const studentized_range_distribution& dist, double p) {
   check_prob(p, "quantile");

@@ -53,7 +53,8 @@ namespace mix::stats {
 using boost::math::complement;
 
 namespace detail {
-struct range_table;  // W_k(x) for infinite df, see distributions.cpp
+struct range_table;                // W_k(x) for infinite df, see distributions.cpp
+struct studentized_range_access;   // the tails and density (libmix/src/stats/studentized_range.hpp)
 }
 
 class studentized_range_distribution {
@@ -64,11 +65,8 @@ class studentized_range_distribution {
   double number_of_means() const { return k_; }
   double degrees_of_freedom() const { return df_; }
 
-  // Implementation: log P(Q > q) (upper) or log P(Q <= q).
-  double log_tail(double q, bool upper) const;
-  double density(double q) const;
-
  private:
+  friend struct detail::studentized_range_access;
   double k_;
   double df_;
   double log_h0_;  // log-normalising constant of h_df at its mode
