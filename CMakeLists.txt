@@ -29,6 +29,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED)
 
+include(GNUInstallDirs)
 add_subdirectory(libmix)
 add_subdirectory(tools)
 include(cmake/Packaging.cmake)  # find_package(mix) files, mix.pc, cpack -G DEB

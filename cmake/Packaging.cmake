@@ -1,7 +1,6 @@
 # What `cmake --install` adds besides the targets' own rules (libmix/, tools/): the CMake
 # package (find_package(mix CONFIG) -> mix::mix, mix::mix_static), mix.pc, the README;
 # and the Debian package (cpack -G DEB). Tests: tests/install/.
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 set(MIX_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/mix)
@@ -27,11 +26,10 @@ set(CPACK_PACKAGE_NAME mixtool)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGE_CONTACT "mixtool maintainers <maintainers@users.noreply.mixtool.example>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "asphalt mixture laboratory analysis: volumetrics, statistics, master curves, DEM")
-set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "${CPACK_PACKAGE_DESCRIPTION_SUMMARY}
- mixtool and libmix: volumetrics, blend checks, compaction curves and locking points,
- master curves, ANOVA with Tukey groupings, correlation matrices, report tables and
- figures, and a DEM engine predicting the gyratory compaction curve. The package also
- holds the C++ library (shared and static), its headers, CMake package and pkg-config file.")
+set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "mixtool and libmix: volumetrics, blend checks, compaction curves and locking points,
+master curves, ANOVA with Tukey groupings, correlation matrices, report tables and
+figures, and a DEM engine predicting the gyratory compaction curve. The package also
+holds the C++ library (shared and static), its headers, CMake package and pkg-config file.")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)

@@ -4,7 +4,6 @@
 #     `libmix`, so that a module and its tests build on their own;
 #   - the installed library: `mix` (shared, libmix.so.MAJOR) and `mix_static` (libmix.a),
 #     exported as mix::mix and mix::mix_static (cmake/mixConfig.cmake.in, cmake/mix.pc.in).
-include(GNUInstallDirs)
 set(MIX_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 set(MIX_PRIVATE_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # implementation headers, not installed
 set(MIX_MODULES "")

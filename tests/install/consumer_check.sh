@@ -11,10 +11,15 @@ set -euo pipefail
 build=$1 source=$2 libdir=$3 cxx=$4 generator=$5 launcher=${6:-}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-prefix=$tmp/prefix
 fail() { echo "consumer_check: $*" >&2; exit 1; }
 
-cmake --install "$build" --prefix "$prefix" >"$tmp/install.log" || { cat "$tmp/install.log"; fail "cmake --install failed"; }
+# Installed for prefix /opt/mix under DESTDIR, used from where it landed: an absolute install
+# destination shows up outside the prefix, and the CMake package and mix.pc must be relocatable.
+DESTDIR=$tmp/stage cmake --install "$build" --prefix /opt/mix >"$tmp/install.log" ||
+  { cat "$tmp/install.log"; fail "cmake --install failed"; }
+prefix=$tmp/stage/opt/mix
+outside=$(cd "$tmp/stage" && find . -mindepth 1 -not -path ./opt -not -path './opt/mix' -not -path './opt/mix/*')
+[ -z "$outside" ] || fail "installed outside the prefix: $outside"
 (cd "$prefix" && find . \( -type f -o -type l \) | sed 's|^\./||' | sort) >"$tmp/files"
 echo "installed files:"; sed 's/^/  /' "$tmp/files"
 for f in bin/mixtool include/mix/volumetrics.hpp include/mix/stats/anova.hpp include/mix/mastercurve.hpp \

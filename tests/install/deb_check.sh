@@ -30,7 +30,8 @@ has '^usr/lib/(.*/)?pkgconfig/mix\.pc$'
 ! grep -E '^usr/include/.*(/detail/|/memory\.hpp$)' "$tmp/files" || fail "implementation headers packaged"
 
 depends=$(dpkg-deb -f "$deb" Depends)
-for p in libgsl27 libgslcblas0 libfmt9 libgomp1 libstdc++6; do
+# (libgslcblas0 comes with libgsl27: the binaries do not link it directly.)
+for p in libgsl27 libfmt9 libgomp1 libstdc++6; do
   tr ',' '\n' <<<"$depends" | awk '{print $1}' | grep -qxF "$p" || fail "Depends lacks $p: $depends"
 done
 [[ "$(dpkg-deb -f "$deb" Recommends)" == *gnuplot-nox* ]] || fail "gnuplot-nox not recommended"
