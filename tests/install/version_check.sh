@@ -9,5 +9,5 @@ out=$("$mixtool" --version)
 if commit=$(git -C "$source" rev-parse --short HEAD 2>/dev/null); then :; else commit=unknown; fi
 case "$out" in
   "mixtool $version (commit $commit)" | "mixtool $version (commit $commit-dirty)") echo "$out" ;;
-  *) echo "version_check: '$out', expected 'mixtool $version (commit $commit[-dirty])'" >&2; exit 1 ;;
+  *) echo "version_check: '$out', expected 'mixtool $version (commit $commit[-dirty])' (rebuild if the binary predates the current commit)" >&2; exit 1 ;;
 esac
