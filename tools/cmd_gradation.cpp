@@ -200,7 +200,8 @@ void run(const Options& o) {
   if (!o.figure.empty()) {
     mix::io::Figure fig;
     fig.title = "Gradation chart (0.45 power)";
-    fig.xlabel = "Sieve size, mm (axis scaled to size^{0.45})";
+    // The label carries enhanced-text markup (a superscript), so it is a raw line.
+    fig.extra.push_back("set xlabel 'Sieve size, mm (axis scaled to size^{0.45})'");
     fig.ylabel = "Percent passing, %";
     fig.yrange = std::pair{0.0, 100.0};
     const double top = mdl_size ? *mdl_size : sieves.front();

@@ -7,34 +7,102 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "mix/error.hpp"
+#include "mix/io/output.hpp"
 
 namespace mix::io {
 namespace {
 
-std::string quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    // Enhanced text would make "a_b" a subscript: write "a\\_b" for a literal '_'.
-    if (c == '_') out += "\\\\";
-    out += c;
+// Every string written into a script is a single-quoted gnuplot string: gnuplot does
+// no backquote (shell) substitution, macro expansion or escape processing inside it, so
+// a label from the input cannot run a command. A literal ' is concatenated in as "'"
+// (gnuplot 5.4 reads a string opening with '' as the empty string).
+void single_quoted(std::string& out, char c) {
+  if (c == '\'') out += "'.\"'\".'";
+  else out += c;
+}
+
+// Text shown as written. A line break (LF, CR LF or CR) stays one; a tab stays; other
+// control characters are shown as \xHH.
+std::string shown(const std::string& s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto u = static_cast<unsigned char>(s[i]);
+    if (s[i] == '\r') {
+      if (i + 1 < s.size() && s[i + 1] == '\n') continue;  // CR LF: one line break
+      out += '\n';
+    } else if (s[i] != '\n' && s[i] != '\t' && (u < 0x20 || u == 0x7f)) {
+      out += fmt::format("\\x{:02X}", u);
+    } else {
+      out += s[i];
+    }
   }
+  return out;
+}
+
+// The quoted string; a line break is concatenated in as "\n" (a double-quoted piece
+// holding only that escape).
+std::string text(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\n') out += "'.\"\\n\".'";
+    else single_quoted(out, c);
+  }
+  return out + "'";
+}
+
+// The terminals are enhanced (the program's own markup, e.g. the 10^{%L} log tics, needs
+// it); a text holding one of enhanced text's characters \ ^ _ @ & ~ { } is drawn
+// noenhanced (escaping them instead leaves a raw & in the SVG, which is then not XML).
+bool needs_noenhanced(const std::string& s) { return s.find_first_of("\\^_@&~{}") != std::string::npos; }
+
+// A title, axis label or per-point label shown as written.
+std::string label(const std::string& s) {
+  const std::string t = shown(s);
+  return text(t) + (needs_noenhanced(t) ? " noenhanced" : "");
+}
+
+// A file name: literal (no enhanced-text escapes). A control character cannot be made
+// inert on gnuplot's one-line commands and is refused.
+std::string path_text(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f)
+      throw IoError(fmt::format("{}: a figure file name must not contain control characters", printable(s)));
+    single_quoted(out, c);
+  }
+  return out + "'";
+}
+
+// The label column of the data file (for reading; the figure takes its text from the
+// script): one field in double quotes, so quotes and control characters are replaced.
+std::string data_label(const std::string& s) {
+  std::string out = "\"";
+  for (char c : printable(s)) out += c == '"' ? '\'' : c;
   return out + "\"";
 }
 
-// File names inside the script must stay literal.
-std::string quote_path(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
+// A comment line of the script or data file: control characters shown as \xHH so
+// that the text stays on its line.
+std::string comment_text(const std::string& s) { return printable(s); }
 
 std::string num(double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string("NaN"); }
+
+// set xtics ("label" position, ...): noenhanced for the axis when any label needs it.
+void tics(std::ostream& g, const char* axis, const std::vector<std::pair<double, std::string>>& list) {
+  if (list.empty()) return;
+  bool literal = false;
+  g << "set " << axis << " (";
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string t = shown(list[i].second);
+    literal = literal || needs_noenhanced(t);
+    g << (i ? ", " : "") << text(t) << " " << num(list[i].first);
+  }
+  g << ")" << (literal ? " noenhanced" : "") << "\n";
+}
 
 // Runs gnuplot in `dir` with the given arguments; returns its exit status.
 int run_gnuplot(const std::filesystem::path& dir, const std::vector<std::string>& args) {
@@ -71,9 +139,9 @@ bool gnuplot_available() {
 std::string gnuplot_script(const Figure& fig, const std::string& data_name,
                            const std::string& default_output) {
   std::ostringstream g;
-  g << "# gnuplot script written by mixtool; data in " << data_name << "\n"
+  g << "# gnuplot script written by mixtool; data in " << comment_text(data_name) << "\n"
     << "# Render another format with: gnuplot -e \"outfile='name.png'\" this.gp\n"
-    << "if (!exists(\"outfile\")) outfile = " << quote_path(default_output) << "\n"
+    << "if (!exists(\"outfile\")) outfile = " << path_text(default_output) << "\n"
     << "ext = outfile[strlen(outfile)-2:strlen(outfile)]\n"
     << "if (ext eq \"png\") {\n  set terminal pngcairo size " << fig.width << "," << fig.height
     << " enhanced font \"Sans,11\"\n"
@@ -83,36 +151,36 @@ std::string gnuplot_script(const Figure& fig, const std::string& data_name,
     << " enhanced font \"Sans,12\" background \"white\"\n} }\n"
     << "set output outfile\n"
     << "set encoding utf8\n";
-  if (!fig.title.empty()) g << "set title " << quote(fig.title) << "\n";
-  g << "set xlabel " << quote(fig.xlabel) << "\nset ylabel " << quote(fig.ylabel) << "\n";
+  if (!fig.title.empty()) g << "set title " << label(fig.title) << "\n";
+  g << "set xlabel " << label(fig.xlabel) << "\nset ylabel " << label(fig.ylabel) << "\n";
   g << "set grid lc rgb \"#dddddd\"\nset key " << fig.key << " box opaque\n";
   if (fig.logx) g << "set logscale x\nset format x \"10^{%L}\"\n";
   if (fig.logy) g << "set logscale y\n";
   if (fig.xrange) g << "set xrange [" << num(fig.xrange->first) << ":" << num(fig.xrange->second) << "]\n";
   if (fig.yrange) g << "set yrange [" << num(fig.yrange->first) << ":" << num(fig.yrange->second) << "]\n";
-  if (!fig.xtics.empty()) {
-    g << "set xtics (";
-    for (std::size_t i = 0; i < fig.xtics.size(); ++i)
-      g << (i ? ", " : "") << quote(fig.xtics[i].second) << " " << num(fig.xtics[i].first);
-    g << ")\n";
-  }
-  if (!fig.ytics.empty()) {
-    g << "set ytics (";
-    for (std::size_t i = 0; i < fig.ytics.size(); ++i)
-      g << (i ? ", " : "") << quote(fig.ytics[i].second) << " " << num(fig.ytics[i].first);
-    g << ")\n";
-  }
+  tics(g, "xtics", fig.xtics);
+  tics(g, "ytics", fig.ytics);
   if (!fig.palette.empty()) g << "set palette " << fig.palette << "\n";
   if (fig.cbrange) g << "set cbrange [" << num(fig.cbrange->first) << ":" << num(fig.cbrange->second) << "]\n";
   for (const auto& e : fig.extra) g << e << "\n";
+  // Per-point text as labels of the script (a string read from the data file by
+  // "with labels" goes through gnuplot's escape processing and cannot hold a quote).
+  for (const Series& s : fig.series) {
+    if (s.style != "labels") continue;
+    for (std::size_t k = 0; k < s.labels.size() && k < s.x.size() && k < s.y.size(); ++k) {
+      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
+      g << "set label " << label(s.labels[k]) << " at " << num(s.x[k]) << "," << num(s.y[k])
+        << " center offset 0,0.8 front" << (s.color.empty() ? std::string() : " tc rgb " + text(s.color)) << "\n";
+    }
+  }
   g << "plot ";
   for (std::size_t i = 0; i < fig.series.size(); ++i) {
     const Series& s = fig.series[i];
     if (i) g << ", \\\n     ";
-    g << quote_path(data_name) << " index " << i << " ";
-    std::string lc = s.color.empty() ? std::string() : " lc rgb " + quote(s.color);
+    g << path_text(data_name) << " index " << i << " ";
+    std::string lc = s.color.empty() ? std::string() : " lc rgb " + text(s.color);
     std::string dt = s.dash.empty() ? std::string() : " dt " + s.dash;
-    std::string t = s.title.empty() ? std::string(" notitle") : " title " + quote(s.title);
+    std::string t = s.title.empty() ? std::string(" notitle") : " title " + label(s.title);
     if (s.style == "yerrorbars") {
       g << "using 1:2:3:4 with yerrorbars pt " << s.point_type << lc << t;
     } else if (s.style == "xerrorbars") {
@@ -122,7 +190,7 @@ std::string gnuplot_script(const Figure& fig, const std::string& data_name,
     } else if (s.style == "heatmap") {
       g << "using 1:2:6 with image" << t;
     } else if (s.style == "labels") {
-      g << "using 1:2:5 with labels offset 0,0.8" << lc << t;
+      g << "using 1:2 with points ps 0" << t;  // the text is in the labels above
     } else if (s.style == "boxes") {
       g << "using 1:2 with boxes fs solid 0.6 border lc rgb \"#333333\"" << lc << t;
     } else if (s.style == "points") {
@@ -166,25 +234,26 @@ FigureFiles write_figure(const Figure& fig, const std::filesystem::path& stem,
   for (const auto& f : formats) check_format(f);
   FigureFiles files;
   fs::path dir = stem.parent_path().empty() ? fs::path(".") : stem.parent_path();
+  const std::string base = stem.filename().string();
+  path_text(base);  // a name that cannot go into the script is refused before writing anything
   std::error_code ec;
   fs::create_directories(dir, ec);
-  const std::string base = stem.filename().string();
   files.data = dir / (base + ".dat");
   files.script = dir / (base + ".gp");
   {
     std::ofstream d(files.data);
     if (!d) throw IoError(fmt::format("{}: cannot write figure data", files.data.string()));
-    d << "# " << (fig.title.empty() ? base : fig.title) << "\n";
+    d << "# " << comment_text(fig.title.empty() ? base : fig.title) << "\n";
     for (std::size_t i = 0; i < fig.series.size(); ++i) {
       const Series& s = fig.series[i];
       if (i) d << "\n\n";
-      d << "# series " << i << ": " << s.title << "\n# x y y_low y_high label z\n";
+      d << "# series " << i << ": " << comment_text(s.title) << "\n# x y y_low y_high label z\n";
       for (std::size_t k = 0; k < s.x.size(); ++k) {
         double lo = k < s.y_low.size() ? s.y_low[k] : NAN;
         double hi = k < s.y_high.size() ? s.y_high[k] : NAN;
-        std::string label = k < s.labels.size() ? quote(s.labels[k]) : std::string("\"\"");
+        std::string cell = k < s.labels.size() ? data_label(s.labels[k]) : std::string("\"\"");
         d << num(s.x[k]) << ' ' << num(k < s.y.size() ? s.y[k] : NAN) << ' ' << num(lo) << ' '
-          << num(hi) << ' ' << label << ' ' << num(k < s.z.size() ? s.z[k] : NAN) << "\n";
+          << num(hi) << ' ' << cell << ' ' << num(k < s.z.size() ? s.z[k] : NAN) << "\n";
       }
       if (s.x.empty()) d << "NaN NaN NaN NaN \"\" NaN\n";
     }
@@ -199,9 +268,9 @@ FigureFiles write_figure(const Figure& fig, const std::filesystem::path& stem,
     throw IoError("gnuplot not found on PATH (install the Debian package gnuplot-nox)");
   for (const auto& ext : formats) {
     fs::path image = dir / (base + "." + ext);
-    int rc = run_gnuplot(dir, {"-e", "outfile='" + base + "." + ext + "'", base + ".gp"});
+    int rc = run_gnuplot(dir, {"-e", "outfile = " + path_text(base + "." + ext), base + ".gp"});
     if (rc != 0 || !fs::exists(image))
-      throw IoError(fmt::format("gnuplot failed (exit {}) drawing {}", rc, image.string()));
+      throw IoError(fmt::format("gnuplot failed (exit {}) drawing {}", rc, printable(image.string())));
     files.images.push_back(image);
   }
   return files;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <sstream>
 
@@ -23,6 +24,17 @@ std::vector<std::string> section_ids() { return {"statistics", "mix-design", "co
 
 namespace detail {
 
+namespace {
+// A table or figure id made from a label (a mix, a specimen) as a file name: letters,
+// digits, '-' and '_' kept, anything else (a '/', a '.', a quote) replaced by '_'.
+std::string file_id(const std::string& id) {
+  std::string out;
+  for (char c : id)
+    out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+  return out.empty() ? "_" : out;
+}
+}  // namespace
+
 void SectionWriter::heading(const std::string& text) {
   Block b;
   b.kind = Block::Kind::heading;
@@ -37,7 +49,8 @@ void SectionWriter::paragraph(const std::string& text) {
   s_.blocks.push_back(std::move(b));
 }
 
-void SectionWriter::table(io::TextTable table, const std::string& id) {
+void SectionWriter::table(io::TextTable table, const std::string& label) {
+  const std::string id = file_id(label);
   const fs::path path = c_.out / "tables" / (id + ".csv");
   fs::create_directories(path.parent_path());
   {
@@ -54,7 +67,8 @@ void SectionWriter::table(io::TextTable table, const std::string& id) {
   s_.blocks.push_back(std::move(b));
 }
 
-void SectionWriter::figure(const io::Figure& fig, const std::string& id, const std::string& caption) {
+void SectionWriter::figure(const io::Figure& fig, const std::string& label, const std::string& caption) {
+  const std::string id = file_id(label);
   std::vector<std::string> formats = {"svg"};
   if (c_.png) formats.push_back("png");
   auto files = io::write_figure(fig, c_.out / "figures" / id, formats);

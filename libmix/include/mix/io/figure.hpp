@@ -3,6 +3,9 @@
 // labels with units); write_figure saves the data file and a self-contained
 // gnuplot script beside the image, so a user can restyle any figure, then runs
 // gnuplot for each requested terminal (svg, png via pngcairo, pdf via pdfcairo).
+// Every text field (titles, axis labels, tic labels, per-point labels) is shown as
+// written: it goes into the script as a single-quoted gnuplot string with the
+// enhanced-text characters escaped, so text from the input can never run a command.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -37,7 +40,9 @@ struct Figure {
   std::vector<std::pair<double, std::string>> ytics;
   std::string palette;                // e.g. "defined (-1 'blue', 0 'white', 1 'red')"
   std::optional<std::pair<double, double>> cbrange;
-  std::vector<std::string> extra;     // raw gnuplot lines (arrows, labels, key position)
+  // Raw gnuplot lines (arrows, markup labels, key position): written by the program,
+  // never built from input text.
+  std::vector<std::string> extra;
   std::string key = "top left";
   int width = 800, height = 560;
 };
