@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "mix/error.hpp"
+#include "mix/io/output.hpp"
 
 namespace mixtool {
 
@@ -97,21 +98,23 @@ namespace {
 int g_exit_code = 0;
 }
 
+// Every error is one line: a label quoted into the message keeps its line breaks and
+// other control characters as \n, \xHH (mix::printable).
 void run_guarded(const std::function<void()>& body) {
   try {
     body();
   } catch (const mix::Error& e) {
-    std::cerr << "mixtool: error: " << e.what() << '\n';
+    std::cerr << "mixtool: error: " << mix::io::printable(e.what()) << '\n';
     g_exit_code = static_cast<int>(e.code());
   } catch (const std::filesystem::filesystem_error& e) {
     // e.g. --vtk or -o under a path that is a file: an I/O problem, named by its path
-    std::cerr << "mixtool: error: " << e.path1().string() << ": " << e.code().message() << '\n';
+    std::cerr << "mixtool: error: " << mix::io::printable(e.path1().string() + ": " + e.code().message()) << '\n';
     g_exit_code = static_cast<int>(mix::ExitCode::io);
   } catch (const std::bad_alloc&) {
     std::cerr << "mixtool: error: out of memory\n";
     g_exit_code = 1;
   } catch (const std::exception& e) {
-    std::cerr << "mixtool: error: " << e.what() << '\n';
+    std::cerr << "mixtool: error: " << mix::io::printable(e.what()) << '\n';
     g_exit_code = 1;
   }
 }

@@ -6,6 +6,7 @@
 
 #include "cli_common.hpp"
 #include "mix/error.hpp"
+#include "mix/io/output.hpp"
 #include "mix/report/report.hpp"
 
 namespace mixtool {
@@ -43,7 +44,7 @@ void run(const ReportCliOptions& o) {
   if (tty) std::cerr << "\r\033[K";
   std::size_t failed = 0;
   for (const auto& s : report.sections) {
-    std::cout << fmt::format("{:<14} {}\n", s.id, s.failed ? "FAILED: " + s.error : "ok");
+    std::cout << fmt::format("{:<14} {}\n", s.id, s.failed ? "FAILED: " + mix::io::printable(s.error) : "ok");
     failed += s.failed;
   }
   std::cout << fmt::format("wrote {} files under {}/ ({}{}{})\n", report.files.size(), o.out,

@@ -10,6 +10,7 @@
 
 #include "cli_common.hpp"
 #include "mix/error.hpp"
+#include "mix/io/output.hpp"
 #include "mix/volumetrics.hpp"
 
 namespace mixtool {
@@ -156,7 +157,7 @@ void run(const Options& o) {
                                                   p.field == "p0075_pct" ? std::string("p200") : p.field);
       const std::string message = fmt::format("{}: specimen '{}': {}", where, in.name, p.message);
       if (!o.skip_invalid) throw mix::InputError(message);
-      std::cerr << "mixtool: skipped: " << message << '\n';
+      std::cerr << "mixtool: skipped: " << mix::io::printable(message) << '\n';
       skipped_notes.push_back(fmt::format("Skipped specimen '{}' (line {}): {}", in.name, t.line[r], p.message));
       skipped.push_back({{"name", in.name}, {"line", t.line[r]}, {"field", p.field}, {"message", p.message}});
       continue;

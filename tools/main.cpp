@@ -6,6 +6,8 @@
 #include <string>
 
 #include "cli_common.hpp"
+#include "mix/error.hpp"
+#include "mix/io/output.hpp"
 
 namespace mixtool {
 int exit_code();
@@ -44,7 +46,7 @@ int main(int argc, char** argv) {
     const auto chosen = app.get_subcommands();
     const std::string help = chosen.empty() ? "run 'mixtool --help' or 'mixtool COMMAND --help'"
                                             : "run 'mixtool " + chosen.front()->get_name() + " --help'";
-    std::cerr << "mixtool: error: " << message << " (" << help << ")\n";
+    std::cerr << "mixtool: error: " << mix::io::printable(message) << " (" << help << ")\n";
     return 2;
   }
   return exit_code();

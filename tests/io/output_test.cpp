@@ -1,4 +1,4 @@
-// One-line text for messages and figure comments (mix/io/output.hpp).
+// One-line messages (mix/io/output.hpp; issue 20, defect 4).
 #include <catch2/catch.hpp>
 
 #include <string>
