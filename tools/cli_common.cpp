@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -74,11 +76,10 @@ void emit(const mix::io::Document& doc, const OutputOptions& out) {
   if (out.output.empty() || out.output == "-") {
     mix::io::render(doc, format, std::cout);
     std::cout.flush();
+    if (!std::cout) throw mix::IoError(fmt::format("standard output: cannot write ({})", std::strerror(errno)));
     return;
   }
-  std::ofstream f(out.output);
-  if (!f) throw mix::IoError(fmt::format("{}: cannot write output file", out.output));
-  mix::io::render(doc, format, f);
+  mix::io::write_file(out.output, [&](std::ostream& f) { mix::io::render(doc, format, f); });
 }
 
 std::vector<std::string> split_list(const std::string& s) {

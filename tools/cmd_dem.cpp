@@ -13,6 +13,7 @@
 #include "cli_common.hpp"
 #include "mix/dem/gyratory.hpp"
 #include "mix/error.hpp"
+#include "mix/io/output.hpp"
 
 namespace mixtool {
 namespace {
@@ -223,8 +224,7 @@ std::function<void(double, const std::string&)> progress_printer() {
 
 // ParaView snapshot: one VTP (PolyData) file of sphere centres with radius and body id.
 void write_vtp(const std::filesystem::path& path, const dem::Engine& e) {
-  std::ofstream f(path);
-  if (!f) throw mix::IoError(fmt::format("{}: cannot write VTK snapshot", path.string()));
+  mix::io::write_file(path, [&](std::ostream& f) {
   const std::size_t n = e.spheres();
   f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n";
   f << fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\">\n<Points>\n", n, n);
@@ -242,6 +242,7 @@ void write_vtp(const std::filesystem::path& path, const dem::Engine& e) {
   f << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
   for (std::size_t s = 0; s < n; ++s) f << s + 1 << "\n";
   f << "</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  });
 }
 
 std::string specimen_line(const dem::GyratoryResult& r, const dem::GyratorySettings& s) {

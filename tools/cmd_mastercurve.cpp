@@ -15,6 +15,7 @@
 #include "cli_common.hpp"
 #include "mix/error.hpp"
 #include "mix/io/figure.hpp"
+#include "mix/io/output.hpp"
 #include "mix/mastercurve.hpp"
 
 namespace mixtool {
@@ -563,9 +564,7 @@ void run(const MasterOptions& o) {
   for (const auto& [mix, f] : fits) named.push_back({mix, f.curve});
   if (!o.predict.empty()) add_predictions(doc, named, creep, parse_predictions(o.predict, creep));
   if (!o.save.empty()) {
-    std::ofstream out(o.save);
-    if (!out) throw mix::IoError(fmt::format("{}: cannot write the fit file", o.save));
-    out << saved_json(named, creep).dump(2) << '\n';
+    mix::io::write_file(o.save, saved_json(named, creep).dump(2) + "\n");
     doc.notes.push_back(fmt::format("Fit saved to {} (evaluate with: mixtool mastercurve {} --predict T,{}).", o.save, o.save,
                                     creep ? "t" : "f"));
   }

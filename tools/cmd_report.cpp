@@ -43,13 +43,19 @@ void run(const ReportCliOptions& o) {
   auto report = mix::report::build_report(opt, progress);
   if (tty) std::cerr << "\r\033[K";
   std::size_t failed = 0;
+  const mix::report::Section* write_failed = nullptr;
   for (const auto& s : report.sections) {
     std::cout << fmt::format("{:<14} {}\n", s.id, s.failed ? "FAILED: " + mix::io::printable(s.error) : "ok");
     failed += s.failed;
+    if (s.write_failed && !write_failed) write_failed = &s;
   }
   std::cout << fmt::format("wrote {} files under {}/ ({}{}{})\n", report.files.size(), o.out,
                            opt.html ? "index.html" : "", opt.html && opt.markdown ? ", " : "",
                            opt.markdown ? "report.md" : "");
+  // A file that could not be written is an I/O error (exit 4) naming it.
+  if (write_failed)
+    throw mix::IoError(fmt::format("{} of {} report sections failed; {}: {}", failed, report.sections.size(),
+                                   write_failed->id, write_failed->error));
   if (failed)
     throw mix::Error(fmt::format("{} of {} report sections failed (marked in the report)", failed,
                                  report.sections.size()),

@@ -2,6 +2,9 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <string>
 
@@ -49,5 +52,15 @@ int main(int argc, char** argv) {
     std::cerr << "mixtool: error: " << mix::io::printable(message) << " (" << help << ")\n";
     return 2;
   }
-  return exit_code();
+  // Output lost on its way to standard output (> /dev/full) is an error too.
+  int code = exit_code();
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    const int err = errno;
+    if (code == 0) {
+      std::cerr << "mixtool: error: standard output: cannot write (" << std::strerror(err) << ")\n";
+      code = static_cast<int>(mix::ExitCode::io);
+    }
+  }
+  return code;
 }

@@ -1,8 +1,13 @@
-// Errors through the CLI (issue 20, defect 4): every error is one line whatever the
-// labels quoted into it hold.
+// Output through the CLI (issue 20, defects 2 and 4): a write that fails is exit 4
+// naming the path (files, standard output, the report's files) and never leaves a
+// truncated file; every error is one line whatever the labels hold.
 #include <catch2/catch.hpp>
+#include <fcntl.h>
+#include <sys/resource.h>
 
 #include <algorithm>
+#include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -11,9 +16,156 @@
 
 namespace {
 
+namespace fs = std::filesystem;
+
+struct RunSpec {
+  std::string stdout_path;         // stdout to this file instead of a capture (e.g. /dev/full)
+  rlim_t file_size_limit = RLIM_INFINITY;
+  std::string path_env;            // PATH for mixtool when not empty
+};
+
+CliResult run_spec(const std::vector<std::string>& args, const RunSpec& spec) {
+  char out_name[] = "/tmp/mixtool_out_XXXXXX";
+  char err_name[] = "/tmp/mixtool_err_XXXXXX";
+  int out_fd = mkstemp(out_name), err_fd = mkstemp(err_name);
+  CliResult r;
+  pid_t pid = fork();
+  if (pid == 0) {
+    if (!spec.stdout_path.empty()) {
+      const int fd = open(spec.stdout_path.c_str(), O_WRONLY);
+      dup2(fd, 1);
+    } else {
+      dup2(out_fd, 1);
+    }
+    dup2(err_fd, 2);
+    const int null = open("/dev/null", O_RDONLY);
+    dup2(null, 0);
+    if (spec.file_size_limit != RLIM_INFINITY) {
+      std::signal(SIGXFSZ, SIG_IGN);
+      rlimit lim{spec.file_size_limit, spec.file_size_limit};
+      setrlimit(RLIMIT_FSIZE, &lim);
+    }
+    if (!spec.path_env.empty()) setenv("PATH", spec.path_env.c_str(), 1);
+    if (chdir(MIX_SOURCE_DIR) != 0) _exit(126);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(MIXTOOL_PATH));
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(MIXTOOL_PATH, argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  close(out_fd);
+  close(err_fd);
+  r.out = cli_slurp(out_name);
+  r.err = cli_slurp(err_name);
+  std::remove(out_name);
+  std::remove(err_name);
+  return r;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("mixtool_cli_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
 std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
 
+const std::string kAnova = "g,y\nA,1\nA,2\nB,3\nB,5\nC,4\nC,7\n";
+
 }  // namespace
+
+TEST_CASE("-o /dev/full and > /dev/full are exit 4 naming what could not be written", "[cli][output]") {
+  const auto file = cli_temp_file(kAnova);
+  auto r = run_mixtool({"anova", file, "-o", "/dev/full"});
+  CHECK(r.code == 4);
+  CHECK(r.err == "mixtool: error: /dev/full: cannot write (No space left on device)\n");
+  RunSpec full;
+  full.stdout_path = "/dev/full";
+  r = run_spec({"anova", file}, full);
+  CHECK(r.code == 4);
+  CHECK(r.err == "mixtool: error: standard output: cannot write (No space left on device)\n");
+  // A command that prints its own lines (report's section list) is checked at exit.
+  r = run_spec({"report", "datasets", "--only", "bogus"}, full);
+  CHECK(r.code == 2);  // the first error stands
+  r = run_mixtool({"mastercurve", "datasets/estar_diametral.csv", "--tref", "6", "--mix", "B34", "--save", "/dev/full"});
+  CHECK(r.code == 4);
+  CHECK(r.err == "mixtool: error: /dev/full: cannot write (No space left on device)\n");
+}
+
+TEST_CASE("-o: a failed write leaves the previous file as it was", "[cli][output]") {
+  const fs::path dir = fresh_dir("keep");
+  const auto file = cli_temp_file(kAnova);
+  const fs::path out = dir / "anova.txt";
+  auto good = run_mixtool({"anova", file, "-o", out.string()});
+  REQUIRE(good.code == 0);
+  const std::string before = cli_slurp(out.string());
+  REQUIRE(before.size() > 200);
+  // ulimit -f: writes past 100 bytes fail as on a full disk.
+  RunSpec spec;
+  spec.file_size_limit = 100;
+  const auto r = run_spec({"anova", file, "--format", "json", "-o", out.string()}, spec);
+  CHECK(r.code == 4);
+  CHECK(r.err == "mixtool: error: " + out.string() + ": cannot write (File too large)\n");
+  CHECK(cli_slurp(out.string()) == before);
+  std::size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
+  CHECK(entries == 1);  // no temporary left behind
+  // A path under a regular file.
+  const auto under = run_mixtool({"anova", file, "-o", (out / "x.txt").string()});
+  CHECK(under.code == 4);
+  CHECK(under.err == "mixtool: error: " + (out / "x.txt").string() + ": cannot write (Not a directory)\n");
+  fs::remove_all(dir);
+}
+
+TEST_CASE("report: unwritable files are exit 4; a failed section leaves none of its files", "[cli][output][report]") {
+  const fs::path dir = fresh_dir("report");
+  const fs::path out = dir / "out";
+  // An unknown section creates nothing.
+  auto bogus = run_mixtool({"report", "datasets", "-o", out.string(), "--only", "bogus"});
+  CHECK(bogus.code == 2);
+  CHECK(lines(bogus.err) == 1);
+  CHECK_FALSE(fs::exists(out));
+  const std::vector<std::string> run{"report", "datasets", "-o", out.string(), "--only", "mastercurves", "--no-png"};
+  auto first = run_mixtool(run);
+  INFO(first.out << first.err);
+  REQUIRE(first.code == 0);
+  REQUIRE(fs::exists(out / "tables" / "mastercurve_parameters.csv"));
+  // A re-run removes the section's files it did not write and keeps other sections' files.
+  std::ofstream(out / "tables" / "mastercurve_from_an_old_run.csv") << "x\n";
+  std::ofstream(out / "tables" / "anova_other_section.csv") << "x\n";
+  REQUIRE(run_mixtool(run).code == 0);
+  CHECK_FALSE(fs::exists(out / "tables" / "mastercurve_from_an_old_run.csv"));
+  CHECK(fs::exists(out / "tables" / "anova_other_section.csv"));
+  // A table that cannot be written (its name taken by a directory: fails for root too).
+  fs::remove(out / "tables" / "mastercurve_parameters.csv");
+  fs::create_directory(out / "tables" / "mastercurve_parameters.csv");
+  auto failed = run_mixtool(run);
+  CHECK(failed.code == 4);
+  CHECK(lines(failed.err) == 1);
+  CHECK_THAT(failed.err, Catch::StartsWith("mixtool: error: 1 of 1 report sections failed; mastercurves: " +
+                                           (out / "tables" / "mastercurve_parameters.csv").string() +
+                                           ": cannot write (Is a directory)"));
+  CHECK_THAT(failed.out, Catch::Contains("mastercurves   FAILED: "));
+  for (const char* sub : {"tables", "figures"})
+    for (const auto& e : fs::directory_iterator(out / sub)) {
+      INFO(e.path().string());
+      CHECK((!e.is_regular_file() || e.path().filename().string().rfind("mastercurve_", 0) != 0));
+    }
+  CHECK(fs::exists(out / "tables" / "anova_other_section.csv"));
+  fs::remove(out / "tables" / "mastercurve_parameters.csv");
+  // The index that cannot be written.
+  fs::remove(out / "index.html");
+  fs::create_directory(out / "index.html");
+  auto index = run_mixtool(run);
+  CHECK(index.code == 4);
+  CHECK(index.err == "mixtool: error: " + (out / "index.html").string() + ": cannot write (Is a directory)\n");
+  fs::remove_all(dir);
+}
 
 TEST_CASE("errors quoting a label with a line break stay on one line", "[cli][errors]") {
   // anova and tukey: a group of one observation, its label holding a line break.

@@ -240,9 +240,7 @@ FigureFiles write_figure(const Figure& fig, const std::filesystem::path& stem,
   fs::create_directories(dir, ec);
   files.data = dir / (base + ".dat");
   files.script = dir / (base + ".gp");
-  {
-    std::ofstream d(files.data);
-    if (!d) throw IoError(fmt::format("{}: cannot write figure data", files.data.string()));
+  write_file(files.data, [&](std::ostream& d) {
     d << "# " << comment_text(fig.title.empty() ? base : fig.title) << "\n";
     for (std::size_t i = 0; i < fig.series.size(); ++i) {
       const Series& s = fig.series[i];
@@ -257,20 +255,22 @@ FigureFiles write_figure(const Figure& fig, const std::filesystem::path& stem,
       }
       if (s.x.empty()) d << "NaN NaN NaN NaN \"\" NaN\n";
     }
-  }
+  });
   const std::string default_ext = formats.empty() ? "svg" : formats.front();
-  {
-    std::ofstream g(files.script);
-    if (!g) throw IoError(fmt::format("{}: cannot write gnuplot script", files.script.string()));
-    g << gnuplot_script(fig, base + ".dat", base + "." + default_ext);
-  }
+  write_file(files.script, gnuplot_script(fig, base + ".dat", base + "." + default_ext));
   if (!gnuplot_available())
     throw IoError("gnuplot not found on PATH (install the Debian package gnuplot-nox)");
   for (const auto& ext : formats) {
-    fs::path image = dir / (base + "." + ext);
-    int rc = run_gnuplot(dir, {"-e", "outfile = " + path_text(base + "." + ext), base + ".gp"});
-    if (rc != 0 || !fs::exists(image))
+    // gnuplot draws into a temporary beside the image, renamed into place when complete.
+    const fs::path image = dir / (base + "." + ext);
+    const fs::path drawn = temporary_beside(image);
+    const int rc = run_gnuplot(dir, {"-e", "outfile = " + path_text(drawn.filename().string()), base + ".gp"});
+    std::error_code size_ec;
+    if (rc != 0 || fs::file_size(drawn, size_ec) == 0 || size_ec) {
+      fs::remove(drawn, size_ec);
       throw IoError(fmt::format("gnuplot failed (exit {}) drawing {}", rc, printable(image.string())));
+    }
+    replace_with(drawn, image);
     files.images.push_back(image);
   }
   return files;

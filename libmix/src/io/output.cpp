@@ -1,8 +1,47 @@
 #include "mix/io/output.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <fmt/format.h>
+#include <sstream>
+#include <string>
+
+#include "mix/error.hpp"
 
 namespace mix::io {
+namespace fs = std::filesystem;
+
+namespace {
+
+[[noreturn]] void fail(const fs::path& path, const char* what, int err) {
+  throw IoError(fmt::format("{}: {} ({})", printable(path.string()), what, std::strerror(err)));
+}
+
+// Writes all of `text` to `fd`; false (errno set) on a failed or short write.
+bool write_all(int fd, std::string_view text) {
+  while (!text.empty()) {
+    const ssize_t n = ::write(fd, text.data(), text.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    if (n == 0) {
+      errno = EIO;
+      return false;
+    }
+    text.remove_prefix(static_cast<std::size_t>(n));
+  }
+  return true;
+}
+
+std::atomic<unsigned> g_counter{0};
+
+}  // namespace
 
 std::string printable(std::string_view s) {
   std::string out;
@@ -16,6 +55,69 @@ std::string printable(std::string_view s) {
     else out += c;
   }
   return out;
+}
+
+fs::path temporary_beside(const fs::path& path) {
+  const std::string name = path.filename().string();
+  const auto dot = name.rfind('.');
+  const std::string ext = dot == std::string::npos || dot == 0 ? std::string() : name.substr(dot);
+  const std::string stem = dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
+  return path.parent_path() /
+         fmt::format(".{}.tmp{}-{}{}", stem, static_cast<long>(::getpid()), g_counter++, ext);
+}
+
+void replace_with(const fs::path& temporary, const fs::path& path) {
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    std::error_code ec;
+    fs::remove(temporary, ec);
+    fail(path, "cannot write", err);
+  }
+}
+
+void write_file(const fs::path& path, std::string_view text) {
+  // Not a regular file (a device, a FIFO): written in place; a symbolic link is
+  // followed so that the file it names is replaced, not the link.
+  struct stat st {};
+  fs::path target = path;
+  if (::stat(path.c_str(), &st) == 0) {
+    if (!S_ISREG(st.st_mode)) {
+      if (S_ISDIR(st.st_mode)) fail(path, "cannot write", EISDIR);
+      const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+      if (fd < 0) fail(path, "cannot write", errno);
+      const bool ok = write_all(fd, text);
+      const int err = errno;
+      if (::close(fd) != 0 && ok) fail(path, "cannot write", errno);
+      if (!ok) fail(path, "cannot write", err);
+      return;
+    }
+    std::error_code ec;
+    if (fs::is_symlink(path, ec)) target = fs::canonical(path, ec);
+    if (ec) target = path;
+  }
+  const fs::path tmp = temporary_beside(target);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) fail(path, "cannot write", errno);
+  auto abandon = [&](int err) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    fail(path, "cannot write", err);
+  };
+  // An existing file keeps its permissions.
+  if (::stat(target.c_str(), &st) == 0 && S_ISREG(st.st_mode)) (void)::fchmod(fd, st.st_mode & 07777);
+  if (!write_all(fd, text)) {
+    const int err = errno;
+    ::close(fd);
+    abandon(err);
+  }
+  if (::close(fd) != 0) abandon(errno);
+  replace_with(tmp, target);
+}
+
+void write_file(const fs::path& path, const std::function<void(std::ostream&)>& fill) {
+  std::ostringstream s;
+  fill(s);
+  write_file(path, s.view());
 }
 
 }  // namespace mix::io

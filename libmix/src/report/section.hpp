@@ -4,6 +4,7 @@
 // added to the section.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "mix/io/csv.hpp"
 #include "mix/report/report.hpp"
@@ -19,7 +20,9 @@ struct Context {
 
 class SectionWriter {
  public:
-  SectionWriter(Section& section, const Context& context) : s_(section), c_(context) {}
+  // `file_prefixes`: the table and figure ids the section may write start with one of these.
+  SectionWriter(Section& section, const Context& context, std::vector<std::string> file_prefixes = {})
+      : s_(section), c_(context), prefixes_(std::move(file_prefixes)) {}
   void heading(const std::string& text);
   void paragraph(const std::string& text);
   // Saves tables/<id>.csv (full precision) and adds the table to the section.
@@ -34,8 +37,10 @@ class SectionWriter {
   const Context& context() const { return c_; }
 
  private:
+  std::string owned_id(const std::string& label) const;
   Section& s_;
   const Context& c_;
+  std::vector<std::string> prefixes_;
 };
 
 // The sections, one source file each.

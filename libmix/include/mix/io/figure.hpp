@@ -53,7 +53,8 @@ struct FigureFiles {
 };
 
 // Writes STEM.dat and STEM.gp and renders STEM.<ext> for each format ("svg",
-// "png", "pdf"). Throws IoError when gnuplot is missing or fails.
+// "png", "pdf"), each file whole or not at all (mix/io/output.hpp). Throws IoError
+// when gnuplot is missing or fails.
 // The image formats of a comma list ("svg,png"): each svg, png or pdf (gnuplot's svg,
 // pngcairo and pdfcairo terminals); throws InputError naming --figure-format otherwise.
 std::vector<std::string> figure_formats(const std::string& list);

@@ -37,6 +37,7 @@ struct Section {
   std::vector<Block> blocks;
   bool failed = false;
   std::string error;
+  bool write_failed = false;            // the failure was an I/O error (a file that could not be written)
 };
 
 struct Report {
@@ -51,7 +52,12 @@ using Progress = std::function<void(const std::string&)>;
 std::vector<std::string> section_ids();
 
 // Builds the sections (a failing section is marked and the rest still run) and
-// writes the outputs. Throws only for an unusable output directory.
+// writes the outputs. Throws for an unknown section (before creating anything), an
+// unusable output directory and an index that cannot be written. Every file is
+// written whole or not at all (mix/io/output.hpp); the files a section owns (its
+// table and figure name prefixes) that this run did not write are removed, all of
+// them when the section failed, so no table of an earlier run is left beside the
+// report.
 Report build_report(const ReportOptions& options, const Progress& progress = {});
 
 // Writers, exposed for tests.
