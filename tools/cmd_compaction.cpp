@@ -39,6 +39,7 @@ struct CompactionOptions {
   std::string figure;
   bool no_figure = false;
   std::string figure_formats = "svg";
+  bool figure_asked = false;  // --figure or --figure-format given (the figure is on by default)
 };
 
 // "2.431" (every specimen) or "SP5-1=2.431,SP5-2=2.431" (per specimen).
@@ -503,7 +504,11 @@ void add_specimen(Output& out, mix::io::Document& doc, std::size_t si, const cp:
 
 // Figure: beside -o when given, else in the current directory; its files in the JSON.
 void write_compaction_figure(Output& out, mix::io::Document& doc, const CompactionOptions& o) {
-  if (o.no_figure) {
+  // The default figure is skipped without gnuplot, the results printed all the same.
+  if (o.no_figure || !mix::io::gnuplot_available()) {
+    if (!o.no_figure)
+      std::cerr << "mixtool: note: gnuplot not found on PATH: figure skipped (install the Debian package "
+                   "gnuplot-nox to draw it)\n";
     doc.json["figure"] = nullptr;
     return;
   }
@@ -530,6 +535,7 @@ void write_compaction_figure(Output& out, mix::io::Document& doc, const Compacti
 
 void run(const CompactionOptions& o) {
   const Settings st = parse_settings(o);
+  if (o.figure_asked && !o.no_figure) mix::io::require_gnuplot(o.figure.empty() ? "--figure-format" : "--figure");
   auto L = load(o);
   mix::io::Document doc;
   doc.preamble.push_back(fmt::format("mixtool compaction: {} ({} specimen{})", L.source, L.specimens.size(),
@@ -601,10 +607,13 @@ void register_compaction(CLI::App& app) {
   cmd->add_option("--locking-rate", o->locking_rate, "Height change per gyration for --locking rate, mm")
       ->capture_default_str();
   cmd->add_option("--specimen", o->specimen, "Only these specimens (comma list)");
-  cmd->add_option("--figure", o->figure, "Figure file stem (default: INPUT_compaction beside -o, or here)");
-  cmd->add_flag("--no-figure", o->no_figure, "Do not write the compaction-curve figure");
+  auto asked = [o](const std::string&) { o->figure_asked = true; };
+  cmd->add_option("--figure", o->figure, "Figure file stem (default: INPUT_compaction beside -o, or here)")->each(asked);
+  cmd->add_flag("--no-figure", o->no_figure,
+                "Do not write the compaction-curve figure (without gnuplot it is skipped with a note)");
   cmd->add_option("--figure-format", o->figure_formats, "Figure formats: svg, png, pdf (comma list)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->each(asked);
 }
 
 }  // namespace mixtool

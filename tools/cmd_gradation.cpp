@@ -57,6 +57,7 @@ nlohmann::json opt_json(const std::optional<double>& v) { return v ? mix::io::js
 
 void run(const Options& o) {
   (void)mix::io::figure_formats(o.figure_formats);  // checked even when no figure is asked for
+  if (!o.figure.empty()) mix::io::require_gnuplot("--figure");
   const std::string text = mix::io::read_file(o.in.file);
   const std::string source = o.in.file == "-" ? std::string("<stdin>") : o.in.file;
   const auto t = mix::io::read_csv(text, source, csv_options(o.in));

@@ -408,6 +408,7 @@ void run_predict_saved(const MasterOptions& o) {
 
 void run(const MasterOptions& o) {
   (void)mix::io::figure_formats(o.figure_format);  // checked even when no figure is asked for
+  if (!o.figures.empty()) mix::io::require_gnuplot("--figures");
   if (looks_like_json(o.in.file)) {
     if (o.predict.empty())
       throw mix::InputError(fmt::format("{}: a saved fit is only read with --predict T,f", o.in.file));

@@ -52,6 +52,10 @@ void run(const ReportCliOptions& o) {
   std::cout << fmt::format("wrote {} files under {}/ ({}{}{})\n", report.files.size(), o.out,
                            opt.html ? "index.html" : "", opt.html && opt.markdown ? ", " : "",
                            opt.markdown ? "report.md" : "");
+  if (report.figures_skipped)
+    std::cerr << fmt::format("mixtool: note: gnuplot not found on PATH: {} figures skipped (install the Debian "
+                             "package gnuplot-nox to draw them)\n",
+                             report.figures_skipped);
   // A file that could not be written is an I/O error (exit 4) naming it.
   if (write_failed)
     throw mix::IoError(fmt::format("{} of {} report sections failed; {}: {}", failed, report.sections.size(),

@@ -1,6 +1,7 @@
-// Output through the CLI (issue 20, defects 2 and 4): a write that fails is exit 4
-// naming the path (files, standard output, the report's files) and never leaves a
-// truncated file; every error is one line whatever the labels hold.
+// Output through the CLI (issue 20, defects 2 and 4; issue 19, item 4): a write that
+// fails is exit 4 naming the path (files, standard output, the report's files) and
+// never leaves a truncated file; every error is one line whatever the labels hold;
+// without gnuplot only an explicit figure request fails.
 #include <catch2/catch.hpp>
 #include <fcntl.h>
 #include <sys/resource.h>
@@ -190,4 +191,64 @@ TEST_CASE("errors quoting a label with a line break stay on one line", "[cli][er
   CHECK(r.code == 2);
   CHECK(lines(r.err) == 1);
   CHECK_THAT(r.err, Catch::Contains("half\\ninch\\r\\x01"));
+}
+
+TEST_CASE("without gnuplot: figures skipped with a note unless asked for (exit 4 naming gnuplot-nox)", "[cli][figure]") {
+  const fs::path dir = fresh_dir("nognuplot");
+  fs::create_directories(dir / "bin");  // a PATH without gnuplot (mixtool needs nothing else)
+  RunSpec spec;
+  spec.path_env = (dir / "bin").string();
+  std::string rows = "specimen,N,height_mm\n";
+  const double h[] = {130.0, 129.5, 129.1, 128.8, 128.6, 128.6, 128.5, 128.5, 128.4, 128.4, 128.4, 128.3};
+  for (int i = 0; i < 12; ++i) rows += "A," + std::to_string(i + 1) + "," + std::to_string(h[i]) + "\n";
+  const fs::path input = dir / "c.csv";
+  std::ofstream(input) << rows;
+  const std::vector<std::string> base{"compaction", input.string(), "--gmm", "2.5", "--mass-g", "4500"};
+  // The figure is on by default: the results are printed and the figure skipped.
+  auto args = base;
+  args.insert(args.end(), {"-o", (dir / "out.txt").string()});
+  auto r = run_spec(args, spec);
+  CHECK(r.code == 0);
+  CHECK(r.err == "mixtool: note: gnuplot not found on PATH: figure skipped (install the Debian package gnuplot-nox "
+                 "to draw it)\n");
+  CHECK_THAT(cli_slurp((dir / "out.txt").string()), Catch::Contains("Locking point"));
+  CHECK_FALSE(fs::exists(dir / "c_compaction.gp"));
+  CHECK_FALSE(fs::exists(dir / "c_compaction.svg"));
+  args = base;
+  args.insert(args.end(), {"--no-figure"});
+  r = run_spec(args, spec);
+  CHECK(r.code == 0);
+  CHECK(r.err.empty());
+  // Asked for explicitly: exit 4 before anything is computed or written.
+  const std::string message = ": gnuplot not found on PATH (install the Debian package gnuplot-nox)\n";
+  args = base;
+  args.insert(args.end(), {"--figure", (dir / "fig").string()});
+  r = run_spec(args, spec);
+  CHECK(r.code == 4);
+  CHECK(r.err == "mixtool: error: --figure" + message);
+  CHECK(r.out.empty());
+  CHECK_FALSE(fs::exists(dir / "fig.dat"));
+  args = base;
+  args.insert(args.end(), {"--figure-format", "png"});
+  r = run_spec(args, spec);
+  CHECK(r.code == 4);
+  CHECK(r.err == "mixtool: error: --figure-format" + message);
+  r = run_spec({"gradation", "datasets/sp5_gradations.csv", "--figure", (dir / "g").string()}, spec);
+  CHECK(r.code == 4);
+  CHECK(r.err == "mixtool: error: --figure" + message);
+  r = run_spec({"gradation", "datasets/sp5_gradations.csv"}, spec);
+  CHECK(r.code == 0);
+  CHECK(r.err.empty());
+  r = run_spec({"mastercurve", "datasets/estar_diametral.csv", "--tref", "6", "--figures", (dir / "m").string()}, spec);
+  CHECK(r.code == 4);
+  CHECK(r.err == "mixtool: error: --figures" + message);
+  // The report: tables written, figures skipped and counted.
+  r = run_spec({"report", "datasets", "-o", (dir / "report").string(), "--only", "mastercurves", "--no-png"}, spec);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.err, Catch::Matches("mixtool: note: gnuplot not found on PATH: [0-9]+ figures skipped \\(install the "
+                                   "Debian package gnuplot-nox to draw them\\)\n"));
+  CHECK(fs::exists(dir / "report" / "tables" / "mastercurve_parameters.csv"));
+  CHECK(fs::exists(dir / "report" / "index.html"));
+  CHECK_FALSE(fs::exists(dir / "report" / "figures" / "mastercurve_overlay.svg"));
+  fs::remove_all(dir);
 }

@@ -136,6 +136,11 @@ bool gnuplot_available() {
   return found;
 }
 
+void require_gnuplot(const std::string& what) {
+  if (!gnuplot_available())
+    throw IoError(fmt::format("{}: gnuplot not found on PATH (install the Debian package gnuplot-nox)", what));
+}
+
 std::string gnuplot_script(const Figure& fig, const std::string& data_name,
                            const std::string& default_output) {
   std::ostringstream g;
@@ -236,6 +241,7 @@ FigureFiles write_figure(const Figure& fig, const std::filesystem::path& stem,
   fs::path dir = stem.parent_path().empty() ? fs::path(".") : stem.parent_path();
   const std::string base = stem.filename().string();
   path_text(base);  // a name that cannot go into the script is refused before writing anything
+  require_gnuplot(printable((dir / (base + "." + (formats.empty() ? "svg" : formats.front()))).string()));
   std::error_code ec;
   fs::create_directories(dir, ec);
   files.data = dir / (base + ".dat");
@@ -258,8 +264,6 @@ FigureFiles write_figure(const Figure& fig, const std::filesystem::path& stem,
   });
   const std::string default_ext = formats.empty() ? "svg" : formats.front();
   write_file(files.script, gnuplot_script(fig, base + ".dat", base + "." + default_ext));
-  if (!gnuplot_available())
-    throw IoError("gnuplot not found on PATH (install the Debian package gnuplot-nox)");
   for (const auto& ext : formats) {
     // gnuplot draws into a temporary beside the image, renamed into place when complete.
     const fs::path image = dir / (base + "." + ext);

@@ -75,6 +75,11 @@ void SectionWriter::table(io::TextTable table, const std::string& label) {
 
 void SectionWriter::figure(const io::Figure& fig, const std::string& label, const std::string& caption) {
   const std::string id = owned_id(label);
+  if (!io::gnuplot_available()) {  // figures are optional: the tables stand without them
+    if (c_.figures_skipped) ++*c_.figures_skipped;
+    paragraph(fmt::format("(Figure not drawn, gnuplot is not installed: {}.)", caption));
+    return;
+  }
   std::vector<std::string> formats = {"svg"};
   if (c_.png) formats.push_back("png");
   auto files = io::write_figure(fig, c_.out / "figures" / id, formats);
@@ -272,7 +277,7 @@ Report build_report(const ReportOptions& options, const Progress& progress) {
   fs::create_directories(options.out, ec);
   if (ec || !fs::is_directory(options.out))
     throw IoError(fmt::format("{}: cannot create the output directory", options.out.string()));
-  Context ctx{options.datasets, options.out, options.png, progress, &report.files};
+  Context ctx{options.datasets, options.out, options.png, progress, &report.files, &report.figures_skipped};
   struct Def {
     std::string id, title;
     void (*build)(SectionWriter&);

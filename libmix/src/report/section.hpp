@@ -16,6 +16,7 @@ struct Context {
   bool png = true;
   Progress progress;
   std::vector<std::filesystem::path>* files = nullptr;
+  std::size_t* figures_skipped = nullptr;
 };
 
 class SectionWriter {

@@ -54,7 +54,7 @@ struct FigureFiles {
 
 // Writes STEM.dat and STEM.gp and renders STEM.<ext> for each format ("svg",
 // "png", "pdf"), each file whole or not at all (mix/io/output.hpp). Throws IoError
-// when gnuplot is missing or fails.
+// when gnuplot is missing (before writing anything) or fails.
 // The image formats of a comma list ("svg,png"): each svg, png or pdf (gnuplot's svg,
 // pngcairo and pdfcairo terminals); throws InputError naming --figure-format otherwise.
 std::vector<std::string> figure_formats(const std::string& list);
@@ -66,5 +66,8 @@ std::string gnuplot_script(const Figure& fig, const std::string& data_name,
                            const std::string& default_output);
 
 bool gnuplot_available();
+// Throws IoError "WHAT: gnuplot not found on PATH (install the Debian package
+// gnuplot-nox)" when gnuplot is missing: for a figure the user asked for.
+void require_gnuplot(const std::string& what);
 
 }  // namespace mix::io

@@ -43,6 +43,7 @@ struct Section {
 struct Report {
   std::vector<Section> sections;
   std::vector<std::filesystem::path> files;  // everything written
+  std::size_t figures_skipped = 0;           // not drawn: gnuplot is not installed
   bool ok() const;
 };
 
@@ -57,7 +58,7 @@ std::vector<std::string> section_ids();
 // written whole or not at all (mix/io/output.hpp); the files a section owns (its
 // table and figure name prefixes) that this run did not write are removed, all of
 // them when the section failed, so no table of an earlier run is left beside the
-// report.
+// report. Without gnuplot the figures are skipped and counted.
 Report build_report(const ReportOptions& options, const Progress& progress = {});
 
 // Writers, exposed for tests.
