@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -25,8 +26,10 @@ inline std::string cli_slurp(const std::string& path) {
   return s.str();
 }
 
-// Runs `mixtool args...` with the working directory at the source root.
-inline CliResult run_mixtool(const std::vector<std::string>& args, const std::string& stdin_text = "") {
+// Runs `mixtool args...` with the working directory at the source root; `in_child`
+// runs in the child just before mixtool starts (limits, environment, redirections).
+inline CliResult run_mixtool(const std::vector<std::string>& args, const std::string& stdin_text = "",
+                             const std::function<void()>& in_child = {}) {
   char out_name[] = "/tmp/mixtool_out_XXXXXX";
   char err_name[] = "/tmp/mixtool_err_XXXXXX";
   char in_name[] = "/tmp/mixtool_in_XXXXXX";
@@ -40,6 +43,7 @@ inline CliResult run_mixtool(const std::vector<std::string>& args, const std::st
     dup2(out_fd, 1);
     dup2(err_fd, 2);
     if (chdir(MIX_SOURCE_DIR) != 0) _exit(126);
+    if (in_child) in_child();
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(MIXTOOL_PATH));
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));

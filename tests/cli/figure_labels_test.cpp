@@ -49,6 +49,18 @@ std::string element(const std::string& s) {
 
 std::string slurp(const fs::path& p) { return cli_slurp(p.string()); }
 
+// `source` with the label of the rows starting "PREFIX," replaced by `label`, written to `to`.
+void relabel(const fs::path& source, const std::string& prefix, const std::string& label, const fs::path& to) {
+  std::ifstream in(source);
+  std::string line, csv;
+  while (std::getline(in, line)) {
+    if (line.rfind(prefix + ",", 0) == 0) line = csv_cell(label) + line.substr(prefix.size());
+    csv += line + "\n";
+  }
+  in.close();
+  std::ofstream(to) << csv;
+}
+
 // No PWNED file anywhere the commands could have run one: the output directory, the
 // source root (the CLI's working directory) and /tmp.
 void check_nothing_ran(const fs::path& dir) {
@@ -100,14 +112,8 @@ TEST_CASE("gradation: a gradation name holding shell syntax stays text", "[cli][
   if (!mix::io::gnuplot_available()) return;
   const fs::path dir = fresh_dir("labels_gradation");
   const std::string name = nasty("g");
-  std::ifstream in(std::string(MIX_SOURCE_DIR) + "/datasets/sp5_gradations.csv");
-  std::string line, csv;
-  while (std::getline(in, line)) {
-    if (line.rfind("rep_sp5,", 0) == 0) line = csv_cell(name) + line.substr(7);
-    csv += line + "\n";
-  }
   const fs::path input = dir / "g.csv";
-  std::ofstream(input) << csv;
+  relabel(fs::path(MIX_SOURCE_DIR) / "datasets" / "sp5_gradations.csv", "rep_sp5", name, input);
   const fs::path stem = dir / "chart'`touch PWNED_gf`";
   const auto r = run_mixtool({"gradation", input.string(), "--figure", stem.string()});
   INFO(r.err);
@@ -124,14 +130,8 @@ TEST_CASE("mastercurve: a mix name holding shell syntax stays text", "[cli][figu
   if (!mix::io::gnuplot_available()) return;
   const fs::path dir = fresh_dir("labels_mastercurve");
   const std::string name = nasty("m");
-  std::ifstream in(std::string(MIX_SOURCE_DIR) + "/datasets/estar_diametral.csv");
-  std::string line, csv;
-  while (std::getline(in, line)) {
-    if (line.rfind("B34,", 0) == 0) line = csv_cell(name) + line.substr(3);
-    csv += line + "\n";
-  }
   const fs::path input = dir / "e.csv";
-  std::ofstream(input) << csv;
+  relabel(fs::path(MIX_SOURCE_DIR) / "datasets" / "estar_diametral.csv", "B34", name, input);
   const auto r = run_mixtool({"mastercurve", input.string(), "--tref", "6", "--mix", "A44," + name, "--figures",
                               (dir / "figs").string(), "--save", (dir / "fit.json").string()});
   INFO(r.err);
@@ -148,16 +148,8 @@ TEST_CASE("report: a mix label in a dataset holding shell syntax stays text", "[
   const fs::path dir = fresh_dir("labels_report");
   fs::copy(fs::path(MIX_SOURCE_DIR) / "datasets", dir / "datasets");
   const std::string name = nasty("r");
-  {
-    std::ifstream in(dir / "datasets" / "estar_diametral.csv");
-    std::string line, csv;
-    while (std::getline(in, line)) {
-      if (line.rfind("B34,", 0) == 0) line = csv_cell(name) + line.substr(3);
-      csv += line + "\n";
-    }
-    in.close();
-    std::ofstream(dir / "datasets" / "estar_diametral.csv") << csv;
-  }
+  relabel(fs::path(MIX_SOURCE_DIR) / "datasets" / "estar_diametral.csv", "B34", name,
+          dir / "datasets" / "estar_diametral.csv");
   const auto r = run_mixtool({"report", (dir / "datasets").string(), "-o", (dir / "out").string(), "--only",
                               "mastercurves", "--no-png"});
   INFO(r.out << r.err);

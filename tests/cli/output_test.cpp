@@ -26,45 +26,15 @@ struct RunSpec {
 };
 
 CliResult run_spec(const std::vector<std::string>& args, const RunSpec& spec) {
-  char out_name[] = "/tmp/mixtool_out_XXXXXX";
-  char err_name[] = "/tmp/mixtool_err_XXXXXX";
-  int out_fd = mkstemp(out_name), err_fd = mkstemp(err_name);
-  CliResult r;
-  pid_t pid = fork();
-  if (pid == 0) {
-    if (!spec.stdout_path.empty()) {
-      const int fd = open(spec.stdout_path.c_str(), O_WRONLY);
-      dup2(fd, 1);
-    } else {
-      dup2(out_fd, 1);
-    }
-    dup2(err_fd, 2);
-    const int null = open("/dev/null", O_RDONLY);
-    dup2(null, 0);
+  return run_mixtool(args, "", [&spec] {
+    if (!spec.stdout_path.empty()) dup2(open(spec.stdout_path.c_str(), O_WRONLY), 1);
     if (spec.file_size_limit != RLIM_INFINITY) {
       std::signal(SIGXFSZ, SIG_IGN);
       rlimit lim{spec.file_size_limit, spec.file_size_limit};
       setrlimit(RLIMIT_FSIZE, &lim);
     }
     if (!spec.path_env.empty()) setenv("PATH", spec.path_env.c_str(), 1);
-    if (chdir(MIX_SOURCE_DIR) != 0) _exit(126);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(MIXTOOL_PATH));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(MIXTOOL_PATH, argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  close(out_fd);
-  close(err_fd);
-  r.out = cli_slurp(out_name);
-  r.err = cli_slurp(err_name);
-  std::remove(out_name);
-  std::remove(err_name);
-  return r;
+  });
 }
 
 fs::path fresh_dir(const std::string& name) {
