@@ -82,7 +82,7 @@ TEST_CASE("gradation: the 0.45-power chart with its gnuplot script and data", "[
   CHECK(gp.find("'4.75' 2.0161") != std::string::npos);
   CHECK(gp.find("Maximum density line (D = 12.5 mm)") != std::string::npos);
   CHECK(gp.find("M 323 control points (9.5 mm NMAS)") != std::string::npos);
-  CHECK(gp.find("title 'rep_sp5' noenhanced") != std::string::npos);  // shown as written
+  CHECK(gp.find("title 'rep\\_sp5'") != std::string::npos);  // shown as written
   const auto dat = cli_slurp(dir + "/sp5.dat");
   CHECK(dat.find("3.11608650737534") != std::string::npos);  // 12.5^0.45
   std::filesystem::remove_all(dir);

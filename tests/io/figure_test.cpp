@@ -166,6 +166,8 @@ TEST_CASE("gnuplot script: every label is a single-quoted string", "[figure]") {
   const std::string g = mix::io::gnuplot_script(fig, "d.dat", "d.svg");
   CHECK(g.find("set title 'a`b`'\n") != std::string::npos);
   CHECK(g.find("set xlabel 'it'.\"'\".'s'\n") != std::string::npos);
-  CHECK(g.find("set ylabel 'x_y^2'.\"\\n\".'z' noenhanced\n") != std::string::npos);
+  CHECK(g.find("set ylabel 'x\\_y\\^2'.\"\\n\".'z'\n") != std::string::npos);
+  fig.xlabel = "a&b_c";
+  CHECK(mix::io::gnuplot_script(fig, "d.dat", "d.svg").find("set xlabel 'a&b_c' noenhanced\n") != std::string::npos);
   CHECK(g.find("plot") != std::string::npos);
 }

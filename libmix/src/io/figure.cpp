@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -43,25 +44,30 @@ std::string shown(const std::string& s) {
 }
 
 // The quoted string; a line break is concatenated in as "\n" (a double-quoted piece
-// holding only that escape).
-std::string text(const std::string& s) {
+// holding only that escape). The terminals are enhanced (the program's own markup, e.g.
+// the 10^{%L} log tics, needs it), so with `escape` enhanced text's \ ^ _ @ ~ { } are
+// written with a backslash and shown as written.
+std::string text(const std::string& s, bool escape) {
   std::string out = "'";
   for (char c : s) {
-    if (c == '\n') out += "'.\"\\n\".'";
-    else single_quoted(out, c);
+    if (c == '\n') {
+      out += "'.\"\\n\".'";
+      continue;
+    }
+    if (escape && std::string_view("\\^_@~{}").find(c) != std::string_view::npos) out += '\\';
+    single_quoted(out, c);
   }
   return out + "'";
 }
 
-// The terminals are enhanced (the program's own markup, e.g. the 10^{%L} log tics, needs
-// it); a text holding one of enhanced text's characters \ ^ _ @ & ~ { } is drawn
-// noenhanced (escaping them instead leaves a raw & in the SVG, which is then not XML).
-bool needs_noenhanced(const std::string& s) { return s.find_first_of("\\^_@&~{}") != std::string::npos; }
+// An escaped & leaves a raw & in the SVG (then not XML): a text holding one is drawn
+// noenhanced instead, unescaped.
+bool needs_noenhanced(const std::string& s) { return s.find('&') != std::string::npos; }
 
 // A title, axis label or per-point label shown as written.
 std::string label(const std::string& s) {
   const std::string t = shown(s);
-  return text(t) + (needs_noenhanced(t) ? " noenhanced" : "");
+  return needs_noenhanced(t) ? text(t, false) + " noenhanced" : text(t, true);
 }
 
 // A file name: literal (no enhanced-text escapes). A control character cannot be made
@@ -94,13 +100,11 @@ std::string num(double v) { return std::isfinite(v) ? fmt::format("{}", v) : std
 // set xtics ("label" position, ...): noenhanced for the axis when any label needs it.
 void tics(std::ostream& g, const char* axis, const std::vector<std::pair<double, std::string>>& list) {
   if (list.empty()) return;
-  bool literal = false;
+  const bool literal = std::any_of(list.begin(), list.end(),
+                                  [](const auto& tic) { return needs_noenhanced(shown(tic.second)); });
   g << "set " << axis << " (";
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string t = shown(list[i].second);
-    literal = literal || needs_noenhanced(t);
-    g << (i ? ", " : "") << text(t) << " " << num(list[i].first);
-  }
+  for (std::size_t i = 0; i < list.size(); ++i)
+    g << (i ? ", " : "") << text(shown(list[i].second), !literal) << " " << num(list[i].first);
   g << ")" << (literal ? " noenhanced" : "") << "\n";
 }
 
@@ -175,7 +179,7 @@ std::string gnuplot_script(const Figure& fig, const std::string& data_name,
     for (std::size_t k = 0; k < s.labels.size() && k < s.x.size() && k < s.y.size(); ++k) {
       if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
       g << "set label " << label(s.labels[k]) << " at " << num(s.x[k]) << "," << num(s.y[k])
-        << " center offset 0,0.8 front" << (s.color.empty() ? std::string() : " tc rgb " + text(s.color)) << "\n";
+        << " center offset 0,0.8 front" << (s.color.empty() ? std::string() : " tc rgb " + text(s.color, false)) << "\n";
     }
   }
   g << "plot ";
@@ -183,7 +187,7 @@ std::string gnuplot_script(const Figure& fig, const std::string& data_name,
     const Series& s = fig.series[i];
     if (i) g << ", \\\n     ";
     g << path_text(data_name) << " index " << i << " ";
-    std::string lc = s.color.empty() ? std::string() : " lc rgb " + text(s.color);
+    std::string lc = s.color.empty() ? std::string() : " lc rgb " + text(s.color, false);
     std::string dt = s.dash.empty() ? std::string() : " dt " + s.dash;
     std::string t = s.title.empty() ? std::string(" notitle") : " title " + label(s.title);
     if (s.style == "yerrorbars") {
