@@ -3,12 +3,15 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include "mix/error.hpp"
+#include "mix/io/output.hpp"
 
 namespace mixtool {
 
@@ -73,11 +76,10 @@ void emit(const mix::io::Document& doc, const OutputOptions& out) {
   if (out.output.empty() || out.output == "-") {
     mix::io::render(doc, format, std::cout);
     std::cout.flush();
+    if (!std::cout) throw mix::IoError(fmt::format("standard output: cannot write ({})", std::strerror(errno)));
     return;
   }
-  std::ofstream f(out.output);
-  if (!f) throw mix::IoError(fmt::format("{}: cannot write output file", out.output));
-  mix::io::render(doc, format, f);
+  mix::io::write_file(out.output, [&](std::ostream& f) { mix::io::render(doc, format, f); });
 }
 
 std::vector<std::string> split_list(const std::string& s) {
@@ -97,21 +99,23 @@ namespace {
 int g_exit_code = 0;
 }
 
+// Every error is one line: a label quoted into the message keeps its line breaks and
+// other control characters as \n, \xHH (mix::printable).
 void run_guarded(const std::function<void()>& body) {
   try {
     body();
   } catch (const mix::Error& e) {
-    std::cerr << "mixtool: error: " << e.what() << '\n';
+    std::cerr << "mixtool: error: " << mix::io::printable(e.what()) << '\n';
     g_exit_code = static_cast<int>(e.code());
   } catch (const std::filesystem::filesystem_error& e) {
     // e.g. --vtk or -o under a path that is a file: an I/O problem, named by its path
-    std::cerr << "mixtool: error: " << e.path1().string() << ": " << e.code().message() << '\n';
+    std::cerr << "mixtool: error: " << mix::io::printable(e.path1().string() + ": " + e.code().message()) << '\n';
     g_exit_code = static_cast<int>(mix::ExitCode::io);
   } catch (const std::bad_alloc&) {
     std::cerr << "mixtool: error: out of memory\n";
     g_exit_code = 1;
   } catch (const std::exception& e) {
-    std::cerr << "mixtool: error: " << e.what() << '\n';
+    std::cerr << "mixtool: error: " << mix::io::printable(e.what()) << '\n';
     g_exit_code = 1;
   }
 }

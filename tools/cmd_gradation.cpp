@@ -57,6 +57,7 @@ nlohmann::json opt_json(const std::optional<double>& v) { return v ? mix::io::js
 
 void run(const Options& o) {
   (void)mix::io::figure_formats(o.figure_formats);  // checked even when no figure is asked for
+  if (!o.figure.empty()) mix::io::require_gnuplot("--figure");
   const std::string text = mix::io::read_file(o.in.file);
   const std::string source = o.in.file == "-" ? std::string("<stdin>") : o.in.file;
   const auto t = mix::io::read_csv(text, source, csv_options(o.in));
@@ -200,7 +201,8 @@ void run(const Options& o) {
   if (!o.figure.empty()) {
     mix::io::Figure fig;
     fig.title = "Gradation chart (0.45 power)";
-    fig.xlabel = "Sieve size, mm (axis scaled to size^{0.45})";
+    // The label carries enhanced-text markup (a superscript), so it is a raw line.
+    fig.extra.push_back("set xlabel 'Sieve size, mm (axis scaled to size^{0.45})'");
     fig.ylabel = "Percent passing, %";
     fig.yrange = std::pair{0.0, 100.0};
     const double top = mdl_size ? *mdl_size : sieves.front();

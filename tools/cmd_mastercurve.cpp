@@ -15,6 +15,7 @@
 #include "cli_common.hpp"
 #include "mix/error.hpp"
 #include "mix/io/figure.hpp"
+#include "mix/io/output.hpp"
 #include "mix/mastercurve.hpp"
 
 namespace mixtool {
@@ -407,6 +408,7 @@ void run_predict_saved(const MasterOptions& o) {
 
 void run(const MasterOptions& o) {
   (void)mix::io::figure_formats(o.figure_format);  // checked even when no figure is asked for
+  if (!o.figures.empty()) mix::io::require_gnuplot("--figures");
   if (looks_like_json(o.in.file)) {
     if (o.predict.empty())
       throw mix::InputError(fmt::format("{}: a saved fit is only read with --predict T,f", o.in.file));
@@ -563,9 +565,7 @@ void run(const MasterOptions& o) {
   for (const auto& [mix, f] : fits) named.push_back({mix, f.curve});
   if (!o.predict.empty()) add_predictions(doc, named, creep, parse_predictions(o.predict, creep));
   if (!o.save.empty()) {
-    std::ofstream out(o.save);
-    if (!out) throw mix::IoError(fmt::format("{}: cannot write the fit file", o.save));
-    out << saved_json(named, creep).dump(2) << '\n';
+    mix::io::write_file(o.save, saved_json(named, creep).dump(2) + "\n");
     doc.notes.push_back(fmt::format("Fit saved to {} (evaluate with: mixtool mastercurve {} --predict T,{}).", o.save, o.save,
                                     creep ? "t" : "f"));
   }

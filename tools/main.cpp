@@ -2,10 +2,15 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <string>
 
 #include "cli_common.hpp"
+#include "mix/error.hpp"
+#include "mix/io/output.hpp"
 #include "version.hpp"
 
 namespace mixtool {
@@ -45,8 +50,18 @@ int main(int argc, char** argv) {
     const auto chosen = app.get_subcommands();
     const std::string help = chosen.empty() ? "run 'mixtool --help' or 'mixtool COMMAND --help'"
                                             : "run 'mixtool " + chosen.front()->get_name() + " --help'";
-    std::cerr << "mixtool: error: " << message << " (" << help << ")\n";
+    std::cerr << "mixtool: error: " << mix::io::printable(message) << " (" << help << ")\n";
     return 2;
   }
-  return exit_code();
+  // Output lost on its way to standard output (> /dev/full) is an error too.
+  int code = exit_code();
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    const int err = errno;
+    if (code == 0) {
+      std::cerr << "mixtool: error: standard output: cannot write (" << std::strerror(err) << ")\n";
+      code = static_cast<int>(mix::ExitCode::io);
+    }
+  }
+  return code;
 }

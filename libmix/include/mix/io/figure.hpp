@@ -3,6 +3,9 @@
 // labels with units); write_figure saves the data file and a self-contained
 // gnuplot script beside the image, so a user can restyle any figure, then runs
 // gnuplot for each requested terminal (svg, png via pngcairo, pdf via pdfcairo).
+// Every text field (titles, axis labels, tic labels, per-point labels) is shown as
+// written: it goes into the script as a single-quoted gnuplot string with the
+// enhanced-text characters escaped, so text from the input can never run a command.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -37,7 +40,9 @@ struct Figure {
   std::vector<std::pair<double, std::string>> ytics;
   std::string palette;                // e.g. "defined (-1 'blue', 0 'white', 1 'red')"
   std::optional<std::pair<double, double>> cbrange;
-  std::vector<std::string> extra;     // raw gnuplot lines (arrows, labels, key position)
+  // Raw gnuplot lines (arrows, markup labels, key position): written by the program,
+  // never built from input text.
+  std::vector<std::string> extra;
   std::string key = "top left";
   int width = 800, height = 560;
 };
@@ -48,7 +53,8 @@ struct FigureFiles {
 };
 
 // Writes STEM.dat and STEM.gp and renders STEM.<ext> for each format ("svg",
-// "png", "pdf"). Throws IoError when gnuplot is missing or fails.
+// "png", "pdf"), each file whole or not at all (mix/io/output.hpp). Throws IoError
+// when gnuplot is missing (before writing anything) or fails.
 // The image formats of a comma list ("svg,png"): each svg, png or pdf (gnuplot's svg,
 // pngcairo and pdfcairo terminals); throws InputError naming --figure-format otherwise.
 std::vector<std::string> figure_formats(const std::string& list);
@@ -60,5 +66,8 @@ std::string gnuplot_script(const Figure& fig, const std::string& data_name,
                            const std::string& default_output);
 
 bool gnuplot_available();
+// Throws IoError "WHAT: gnuplot not found on PATH (install the Debian package
+// gnuplot-nox)" when gnuplot is missing: for a figure the user asked for.
+void require_gnuplot(const std::string& what);
 
 }  // namespace mix::io
