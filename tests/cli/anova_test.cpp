@@ -172,7 +172,7 @@ TEST_CASE("anova reports bad input with file, line and field, exit code 2", "[cl
   CHECK_THAT(err("g,y\nA,1\nA,2,3\nB,4\n"), Catch::Contains(":3: 3 fields, but the header has 2 columns"));
   CHECK_THAT(err("g,y\nA,1\nA,NA\nB,3\nB,4\n"), Catch::Contains(":3:2 (column 'y'): missing value"));
   CHECK_THAT(err("g,y\nA,1\nA,NaN\nB,3\nB,4\n"), Catch::Contains(":3:2 (column 'y'): missing value"));
-  CHECK_THAT(err("g,y\nA,1\nA,2\nB,3\n"), Catch::Contains("group 'B' has a single observation"));
+  CHECK_THAT(err("g,y\nA,1\nB,3\n"), Catch::Contains("every group has a single observation"));
   CHECK_THAT(err("g,y\nA,1\nA,1\nB,3\nB,3\n"), Catch::Contains("zero variance"));
   CHECK_THAT(err("g,y\nA,1\nA,2\n"), Catch::Contains("at least 2 groups"));
   CHECK_THAT(err("g,y\nA,1\nA,2\n,3\nB,4\nB,5\n"), Catch::Contains(":4:1 (column 'g'): missing group label"));

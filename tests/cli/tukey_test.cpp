@@ -49,7 +49,7 @@ TEST_CASE("tukey bad input", "[cli][tukey][errors]") {
   auto r = run_mixtool({"tukey", path, "--method", "bonferroni"});
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Catch::Contains("--method must be 'tukey' or 'games-howell'"));
-  auto one = run_mixtool({"tukey", cli_temp_file("g,y\nA,1\nA,2\nB,3\n")});
+  auto one = run_mixtool({"tukey", cli_temp_file("g,y\nA,1\nB,3\n")});
   CHECK(one.code == 2);
   CHECK_THAT(one.err, Catch::Contains("single observation"));
   auto fmt = run_mixtool({"tukey", path, "--format", "xml"});

@@ -101,8 +101,8 @@ TEST_CASE("Brown-Forsythe test is the ANOVA of absolute deviations from group me
 TEST_CASE("bad ANOVA input gives clear errors", "[anova][errors]") {
   std::vector<double> y = {1, 2, 3};
   CHECK_THROWS_WITH(one_way_anova(y, {0, 0, 0}, {"A"}), "ANOVA needs at least 2 groups, found 1");
-  CHECK_THROWS_WITH(one_way_anova({1, 2, 3}, {0, 0, 1}, {"A", "B"}),
-                    Catch::Contains("group 'B' has a single observation"));
+  CHECK_THROWS_WITH(one_way_anova({1, 3}, {0, 1}, {"A", "B"}),
+                    Catch::Contains("every group has a single observation"));
   CHECK_THROWS_WITH(one_way_anova({1, 1, 2, 2}, {0, 0, 1, 1}, {"A", "B"}), Catch::Contains("zero variance"));
   CHECK_THROWS_WITH(one_way_anova({3, 3, 3, 3}, {0, 0, 1, 1}, {"A", "B"}), Catch::Contains("identical"));
   CHECK_THROWS_WITH(one_way_anova({1, NAN, 2, 3}, {0, 0, 1, 1}, {"A", "B"}), Catch::Contains("not a finite number"));

@@ -82,16 +82,14 @@ void check_groups(const std::vector<GroupSummary>& groups) {
   std::size_t n = 0;
   for (const auto& g : groups) {
     if (g.n == 0) throw InputError(fmt::format("group '{}' has no observations", g.name));
-    if (g.n == 1)
-      throw InputError(fmt::format("group '{}' has a single observation: its variance cannot be estimated "
-                                   "(every group needs at least 2)",
-                                   g.name));
     n += g.n;
   }
+  // A group of one adds nothing to the within-groups SS but still has a mean (as R's
+  // aov): refused only when no group has two observations.
   if (n <= groups.size())
     throw InputError(fmt::format(
         "ANOVA needs more observations ({}) than groups ({}): every group has a single "
-        "observation, so there is no within-group variance",
+        "observation, so there is no within-group variance (at least one group needs 2)",
         n, groups.size()));
 }
 
