@@ -1,6 +1,7 @@
 // mixtool anova: one-way ANOVA per response and stratum, in the report's layout.
 #include <fmt/format.h>
 
+#include "cmd_factorial.hpp"
 #include "stats_common.hpp"
 
 namespace mixtool {
@@ -88,9 +89,16 @@ void run(const StatsOptions& o, bool welch) {
 void register_anova(CLI::App& app) {
   auto o = std::make_shared<StatsOptions>();
   auto welch = std::make_shared<bool>(false);
-  auto* cmd = add_table_command(app, "anova", "One-way ANOVA per response (and stratum), as in the report's Tables 5.22-5.43",
-                                o->in, o->out, [o, welch] { run(*o, *welch); });
+  auto fo = std::make_shared<FactorialCliOptions>();
+  auto* cmd = add_table_command(app, "anova",
+                                "One-way ANOVA per response (and stratum), as in the report's Tables 5.22-5.43; "
+                                "factorial ANOVA with --factors",
+                                o->in, o->out, [o, welch, fo] {
+                                  if (!fo->factors.empty()) run_factorial(*o, *fo);
+                                  else run(*o, *welch);
+                                });
   add_stats_options(cmd, *o);
+  add_factorial_options(cmd, *fo);
   cmd->add_flag("--welch", *welch, "Also print Welch's ANOVA for unequal variances");
 }
 

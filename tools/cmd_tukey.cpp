@@ -1,9 +1,14 @@
-// mixtool tukey: all-pairs comparisons (Tukey–Kramer or Games–Howell) and the
-// compact letter display, per response and stratum.
+// mixtool tukey: all-pairs comparisons (Tukey–Kramer or Games–Howell), or Dunnett
+// against a control, Fisher's LSD, Bonferroni, Holm or Scheffé (mix/stats/
+// multiple_comparisons.hpp), and the compact letter display, per response and stratum.
 #include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
 
 #include "mix/error.hpp"
 #include "mix/stats/cld.hpp"
+#include "mix/stats/multiple_comparisons.hpp"
 #include "mix/stats/tukey.hpp"
 #include "stats_common.hpp"
 
@@ -12,9 +17,77 @@ namespace {
 
 using mix::io::Cell;
 
-void run(const StatsOptions& o, const std::string& method) {
-  if (method != "tukey" && method != "games-howell")
-    throw mix::InputError(fmt::format("--method must be 'tukey' or 'games-howell', not '{}'", method));
+struct CompareOptions {
+  std::string control, alternative = "two-sided";
+};
+
+// The other methods, in PairwiseResult's shape (se and q are the t test's).
+mix::stats::PairwiseResult compare(const Analysis& a, const StatsOptions& o, const std::string& method,
+                                   const CompareOptions& c, double& critical) {
+  const auto t = run_anova(a, o);
+  mix::stats::ComparisonOptions co;
+  co.method = mix::stats::parse_comparison_method(method);
+  co.alpha = o.alpha;
+  if (c.alternative == "greater") co.alternative = mix::stats::Alternative::greater;
+  else if (c.alternative == "less") co.alternative = mix::stats::Alternative::less;
+  if (co.method == mix::stats::ComparisonMethod::dunnett) {
+    auto it = std::find_if(t.groups.begin(), t.groups.end(), [&](const auto& g) { return g.name == c.control; });
+    if (it == t.groups.end()) {
+      std::vector<std::string> names;
+      for (const auto& g : t.groups) names.push_back(g.name);
+      throw mix::InputError(fmt::format("--control: no group '{}' in {} (groups: {})", c.control, a.response,
+                                        fmt::join(names, ", ")));
+    }
+    co.control = std::size_t(it - t.groups.begin());
+  }
+  const auto r = mix::stats::multiple_comparisons(t.groups, t.ms_within, t.df_within, co);
+  critical = r.critical;
+  mix::stats::PairwiseResult out;
+  out.alpha = r.alpha;
+  out.groups = r.groups;
+  out.mse = r.mse;
+  out.df_error = r.df_error;
+  for (const auto& x : r.comparisons) {
+    mix::stats::PairComparison p;
+    p.a = x.a;
+    p.b = x.b;
+    p.diff = x.diff;
+    p.se = x.se;
+    p.q = x.t;
+    p.df = r.df_error;
+    p.lwr = x.lwr;
+    p.upr = x.upr;
+    p.p_adj = x.p_adj;
+    p.significant = x.significant;
+    out.pairs.push_back(p);
+  }
+  return out;
+}
+
+std::string method_title(const std::string& m) {
+  if (m == "tukey") return "Tukey HSD (Tukey-Kramer";
+  if (m == "games-howell") return "Games-Howell (Welch df";
+  if (m == "dunnett") return "Dunnett vs control (multivariate t";
+  if (m == "lsd") return "Fisher's LSD (unadjusted t";
+  if (m == "bonferroni") return "Bonferroni-adjusted t tests (pooled SD";
+  if (m == "holm") return "Holm-adjusted t tests (pooled SD";
+  return "Scheffe (F on k-1 df";
+}
+
+void run(const StatsOptions& o, const std::string& method, const CompareOptions& copt) {
+  const bool classic = method == "tukey" || method == "games-howell";
+  if (!classic && method != "dunnett" && method != "lsd" && method != "bonferroni" && method != "holm" &&
+      method != "scheffe")
+    throw mix::InputError(fmt::format(
+        "--method must be 'tukey', 'games-howell', 'dunnett', 'lsd', 'bonferroni', 'holm' or 'scheffe', not '{}'",
+        method));
+  if (copt.alternative != "two-sided" && copt.alternative != "greater" && copt.alternative != "less")
+    throw mix::InputError(
+        fmt::format("--alternative must be 'two-sided', 'greater' or 'less', not '{}'", copt.alternative));
+  if (method == "dunnett" && copt.control.empty()) throw mix::InputError("--method dunnett needs --control GROUP");
+  if (method != "dunnett" && !copt.control.empty()) throw mix::InputError("--control is used with --method dunnett only");
+  if (method != "dunnett" && copt.alternative != "two-sided")
+    throw mix::InputError("--alternative is used with --method dunnett only");
   Plan plan = plan_analyses(o);
   mix::io::Document doc = plan_document("tukey", plan);
   mix::io::TextTable csv;
@@ -23,11 +96,14 @@ void run(const StatsOptions& o, const std::string& method) {
   const bool want_json = format == mix::io::Format::json, want_csv = format == mix::io::Format::csv;
   for (const auto& a : plan.analyses) {
     mix::stats::PairwiseResult r;
+    double critical = 0;
     if (method == "tukey") {
       const auto t = run_anova(a, o);
       r = mix::stats::tukey_hsd(t);
-    } else {
+    } else if (method == "games-howell") {
       r = mix::stats::games_howell(a.groups, o.alpha);
+    } else {
+      r = compare(a, o, method, copt, critical);
     }
     const std::size_t k = r.groups.size();
     std::vector<std::vector<bool>> different(k, std::vector<bool>(k, false));
@@ -39,8 +115,7 @@ void run(const StatsOptions& o, const std::string& method) {
     const std::string label = a.response + (a.strata.empty() ? "" : ", " + strata_label(a));
     const std::string strata = strata_label(a);
     mix::io::TextTable pairs;
-    pairs.title = fmt::format("{} ({}, alpha = {}): {}", method == "tukey" ? "Tukey HSD" : "Games-Howell",
-                              method == "tukey" ? "Tukey-Kramer" : "Welch df", o.alpha, label);
+    pairs.title = fmt::format("{}, alpha = {}): {}", method_title(method), o.alpha, label);
     pairs.header = {"Pair", "Diff", "Lower", "Upper", "p adj", "Significant"};
     nlohmann::json jpairs = nlohmann::json::array();
     for (const auto& p : r.pairs) {
@@ -60,10 +135,24 @@ void run(const StatsOptions& o, const std::string& method) {
                         {"lwr", mix::io::json_number(p.lwr)}, {"upr", mix::io::json_number(p.upr)},
                         {"p_adj", mix::io::json_number(p.p_adj)}, {"significant", p.significant},
                         {"se", mix::io::json_number(p.se)}, {"df", mix::io::json_number(p.df)}});
+      if (!classic) jpairs.back()["t"] = mix::io::json_number(p.q);
     }
     if (method == "tukey")
       pairs.notes.push_back(fmt::format("MSE = {:.6g} on {:g} df; studentized range q(1-alpha; k = {}, df) = {:.4f}",
                                         r.mse, r.df_error, k, r.q_crit));
+    if (!classic) {
+      pairs.notes.push_back(
+          std::isnan(critical)
+              ? fmt::format("MSE = {:.6g} on {:g} df; Holm's step-down has no simultaneous intervals", r.mse, r.df_error)
+              : fmt::format("MSE = {:.6g} on {:g} df; critical value {:.4f}{}", r.mse, r.df_error, critical,
+                            method == "dunnett" && copt.alternative != "two-sided"
+                                ? fmt::format(" (one-sided: {} than the control)", copt.alternative)
+                                : ""));
+      if (method == "dunnett")
+        pairs.notes.push_back(fmt::format("Dunnett: each group minus the control {}; letters compare each group with "
+                                          "the control only",
+                                          copt.control));
+    }
     mix::io::TextTable letters;
     letters.title = "Letter display (groups sharing a letter are not significantly different): " + label;
     letters.header = {"Group", "n", "Mean", "Letters"};
@@ -78,6 +167,16 @@ void run(const StatsOptions& o, const std::string& method) {
     for (std::size_t g = 0; g < k; ++g) jletters[r.groups[g].name] = cld.letters[g];
     doc.json["analyses"].push_back({{"response", a.response}, {"strata", strata_json(a)}, {"method", method},
                                     {"alpha", o.alpha}, {"pairs", jpairs}, {"letters", jletters}});
+    if (!classic) {
+      auto& ja = doc.json["analyses"].back();
+      ja["critical"] = mix::io::json_number(critical);
+      ja["mse"] = mix::io::json_number(r.mse);
+      ja["df_error"] = r.df_error;
+      if (method == "dunnett") {
+        ja["control"] = copt.control;
+        ja["alternative"] = copt.alternative;
+      }
+    }
     doc.tables.push_back(std::move(pairs));
     doc.tables.push_back(std::move(letters));
   }
@@ -90,10 +189,18 @@ void run(const StatsOptions& o, const std::string& method) {
 void register_tukey(CLI::App& app) {
   auto o = std::make_shared<StatsOptions>();
   auto method = std::make_shared<std::string>("tukey");
-  auto* cmd = add_table_command(app, "tukey", "All-pairs comparisons (Tukey HSD / Games-Howell) with compact letter display",
-                                o->in, o->out, [o, method] { run(*o, *method); });
+  auto copt = std::make_shared<CompareOptions>();
+  auto* cmd = add_table_command(app, "tukey",
+                                "Multiple comparisons (Tukey HSD, Games-Howell, Dunnett, LSD, Bonferroni, Holm, "
+                                "Scheffe) with compact letter display",
+                                o->in, o->out, [o, method, copt] { run(*o, *method, *copt); });
   add_stats_options(cmd, *o);
-  cmd->add_option("--method", *method, "tukey (Tukey-Kramer) or games-howell")->capture_default_str();
+  cmd->add_option("--method", *method,
+                  "tukey (Tukey-Kramer), games-howell, dunnett (vs --control), lsd, bonferroni, holm or scheffe")
+      ->capture_default_str();
+  cmd->add_option("--control", copt->control, "--method dunnett: the control group");
+  cmd->add_option("--alternative", copt->alternative, "--method dunnett: two-sided, greater or less (group - control)")
+      ->capture_default_str();
 }
 
 }  // namespace mixtool

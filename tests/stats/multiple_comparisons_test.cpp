@@ -59,7 +59,15 @@ double mse_of(const std::vector<GroupSummary>& gs, double& df) {
 //   lwr -0.05600108528596141 -0.00500108528596139 0.02999891471403860
 // less: p 0.469185504124933 0.996149139769721 0.999887427586764; calpha 2.41668205712701
 // unbalanced (2, 3, 3, 2), two.sided: t -1.14558965391203 1.30581198313050 2.67660020983367
-//   p 0.548236988948201 0.460352876780248 0.082123550587233
+//   p 0.548236988948201 0.460352876780248 0.082123550587233; calpha 3.07060613744772
+//   lwr -0.08771552654209849 -0.03671552654209851 -0.00897943648668805
+// unbalanced, greater: p 0.9598216520607126 0.2367785787454934 0.0413076822059218
+// confint's critical values come from qmvt, whose root search stops at about 1e-4: with
+//   R <- matrix(0.5, 3, 3); diag(R) <- 1
+//   1 - pmvt(lower=rep(-c,3), upper=rep(c,3), df=8, corr=R, algorithm=GenzBretz(maxpts=2e6, abseps=1e-8, releps=0))
+// c = 2.87980149821054 (qmvt's) gives 0.0499896888817847, not 0.05; c = 2.87966150512
+// (mixtool's) gives 0.0499998157837455. So the p-values are asserted to 1e-6 and the
+// critical values and interval ends to qmvt's accuracy only.
 TEST_CASE("Dunnett against a control as multcomp's glht", "[multiple_comparisons][dunnett][R]") {
   double df = 0;
   const auto gs = balanced();
@@ -78,9 +86,12 @@ TEST_CASE("Dunnett against a control as multcomp's glht", "[multiple_comparisons
     CHECK(two.comparisons[i].b == 0);
     CHECK(two.comparisons[i].t == Approx(t[i]).epsilon(1e-12));
     CHECK(two.comparisons[i].p_adj == Approx(p2[i]).margin(1e-6));
-    CHECK(two.comparisons[i].lwr == Approx(lwr[i]).margin(1e-7));
+    CHECK(two.comparisons[i].lwr == Approx(lwr[i]).margin(5e-6));
   }
-  CHECK(two.critical == Approx(2.87980149821054).epsilon(1e-6));
+  CHECK(two.critical == Approx(2.87980149821054).epsilon(1e-4));
+  const std::vector<double> lambda(3, std::sqrt(0.5));
+  CHECK(dunnett_upper(2.87980149821054, lambda, 8, true) == Approx(0.0499896888817847).margin(1e-7));
+  CHECK(dunnett_upper(two.critical, lambda, 8, true) == Approx(0.05).epsilon(1e-9));
   CHECK(two.comparisons[2].significant);
   o.alternative = Alternative::greater;
   const auto gt = multiple_comparisons(gs, mse, df, o);
@@ -88,15 +99,16 @@ TEST_CASE("Dunnett against a control as multcomp's glht", "[multiple_comparisons
   const double lg[] = {-0.05600108528596141, -0.00500108528596139, 0.02999891471403860};
   for (int i = 0; i < 3; ++i) {
     CHECK(gt.comparisons[i].p_adj == Approx(pg[i]).margin(1e-6));
-    CHECK(gt.comparisons[i].lwr == Approx(lg[i]).margin(1e-7));
+    CHECK(gt.comparisons[i].lwr == Approx(lg[i]).margin(5e-6));
     CHECK(std::isinf(gt.comparisons[i].upr));
   }
-  CHECK(gt.critical == Approx(2.41668052277214).epsilon(2e-6));  // R's two qmvt runs differ by 1.5e-6
+  CHECK(gt.critical == Approx(2.41668052277214).epsilon(1e-4));
   o.alternative = Alternative::less;
   const auto lt = multiple_comparisons(gs, mse, df, o);
   const double pl[] = {0.469185504124933, 0.996149139769721, 0.999887427586764};
   for (int i = 0; i < 3; ++i) CHECK(lt.comparisons[i].p_adj == Approx(pl[i]).margin(1e-6));
-  CHECK(lt.critical == Approx(2.41668205712701).epsilon(2e-6));
+  CHECK(lt.critical == Approx(2.41668205712701).epsilon(1e-4));
+  CHECK(lt.critical == gt.critical);
 
   const auto ug = unbalanced();
   const double umse = mse_of(ug, df);
@@ -104,10 +116,17 @@ TEST_CASE("Dunnett against a control as multcomp's glht", "[multiple_comparisons
   const auto u = multiple_comparisons(ug, umse, df, o);
   const double ut[] = {-1.14558965391203, 1.30581198313050, 2.67660020983367};
   const double up[] = {0.548236988948201, 0.460352876780248, 0.082123550587233};
+  const double ul[] = {-0.08771552654209849, -0.03671552654209851, -0.00897943648668805};
   for (int i = 0; i < 3; ++i) {
     CHECK(u.comparisons[i].t == Approx(ut[i]).epsilon(1e-12));
     CHECK(u.comparisons[i].p_adj == Approx(up[i]).margin(1e-6));
+    CHECK(u.comparisons[i].lwr == Approx(ul[i]).margin(5e-6));
   }
+  CHECK(u.critical == Approx(3.07060613744772).epsilon(1e-4));
+  o.alternative = Alternative::greater;
+  const auto ugt = multiple_comparisons(ug, umse, df, o);
+  const double ugp[] = {0.9598216520607126, 0.2367785787454934, 0.0413076822059218};
+  for (int i = 0; i < 3; ++i) CHECK(ugt.comparisons[i].p_adj == Approx(ugp[i]).margin(1e-6));
 }
 
 // R 4.2 on the unbalanced 0 C rows:
