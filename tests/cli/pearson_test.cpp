@@ -51,7 +51,7 @@ TEST_CASE("pearson text output is a lower triangle with two decimals; spearman; 
   // Spearman x,z: ranks of z = 5,3,4,1,2 -> d^2 = 16+1+1+9+9 = 36; rho = 1 - 6*36/(5*24)
   CHECK(j["r"][2][0].get<double>() == Approx(1 - 6.0 * 36 / 120));
   auto c = run_mixtool({"pearson", path, "--format", "csv"});
-  CHECK_THAT(c.out, Catch::StartsWith("row,column,r,n,p\n"));
+  CHECK_THAT(c.out, Catch::StartsWith("row,column,r,n,p,lower,upper\n"));  // Pearson adds the Fisher-z interval
   // Pairwise-complete n with a missing cell.
   auto m = run_mixtool({"pearson", cli_temp_file("x,y\n1,2\n2,NA\n3,5\n4,4\n"), "--format", "json"});
   CHECK(nlohmann::json::parse(m.out)["n"][1][0] == 3);

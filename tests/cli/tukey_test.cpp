@@ -46,9 +46,9 @@ TEST_CASE("tukey prints pairs and letters; JSON schema", "[cli][tukey]") {
 
 TEST_CASE("tukey bad input", "[cli][tukey][errors]") {
   auto path = cli_temp_file(three_groups());
-  auto r = run_mixtool({"tukey", path, "--method", "bonferroni"});
+  auto r = run_mixtool({"tukey", path, "--method", "duncan"});
   CHECK(r.code == 2);
-  CHECK_THAT(r.err, Catch::Contains("--method must be 'tukey' or 'games-howell'"));
+  CHECK_THAT(r.err, Catch::Contains("--method must be 'tukey', 'games-howell', 'dunnett'"));
   auto one = run_mixtool({"tukey", cli_temp_file("g,y\nA,1\nB,3\n")});
   CHECK(one.code == 2);
   CHECK_THAT(one.err, Catch::Contains("single observation"));
