@@ -86,6 +86,15 @@ void write_residual_figures(const std::string& stem, const std::string& response
 
 }  // namespace
 
+mix::stats::LetterDisplay pairwise_letters(const mix::stats::PairwiseResult& r) {
+  const std::size_t k = r.groups.size();
+  std::vector<std::vector<bool>> different(k, std::vector<bool>(k, false));
+  for (const auto& p : r.pairs) different[p.a][p.b] = different[p.b][p.a] = p.significant;
+  std::vector<double> means;
+  for (const auto& g : r.groups) means.push_back(g.mean);
+  return mix::stats::compact_letter_display(different, means);
+}
+
 void add_factorial_options(CLI::App* cmd, FactorialCliOptions& f) {
   cmd->add_option("--factors", f.factors,
                   "Factorial ANOVA: factor columns, comma-separated (e.g. mix,temperature_C); all interactions");
@@ -203,11 +212,7 @@ void run_factorial(const StatsOptions& o, const FactorialCliOptions& f) {
         for (const auto& e : mix::stats::simple_effects_tukey(y, factors, of, 1 - of, a, col.offset)) {
           const auto& r = e.tukey;
           const std::size_t k = r.groups.size();
-          std::vector<std::vector<bool>> different(k, std::vector<bool>(k, false));
-          for (const auto& p : r.pairs) different[p.a][p.b] = different[p.b][p.a] = p.significant;
-          std::vector<double> means;
-          for (const auto& g : r.groups) means.push_back(g.mean);
-          const auto cld = mix::stats::compact_letter_display(different, means);
+          const auto cld = pairwise_letters(r);
           mix::io::TextTable st;
           st.title = fmt::format("Simple effects, Tukey HSD of {} at {} = {}: {}", e.of_factor, e.at_factor, e.at_level,
                                  col.name);

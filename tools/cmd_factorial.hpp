@@ -2,6 +2,8 @@
 // mixtool anova --factors A,B[,...]: the factorial ANOVA branch of `mixtool anova`.
 #include <string>
 
+#include "mix/stats/cld.hpp"
+#include "mix/stats/tukey.hpp"
 #include "stats_common.hpp"
 
 namespace mixtool {
@@ -17,5 +19,9 @@ struct FactorialCliOptions {
 
 void add_factorial_options(CLI::App* cmd, FactorialCliOptions& f);
 void run_factorial(const StatsOptions& o, const FactorialCliOptions& f);
+
+// The compact letter display of a set of pairwise comparisons (pairs not compared
+// count as not different), letters ordered by the groups' means.
+mix::stats::LetterDisplay pairwise_letters(const mix::stats::PairwiseResult& r);
 
 }  // namespace mixtool

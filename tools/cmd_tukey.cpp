@@ -10,6 +10,7 @@
 #include "mix/stats/cld.hpp"
 #include "mix/stats/multiple_comparisons.hpp"
 #include "mix/stats/tukey.hpp"
+#include "cmd_factorial.hpp"
 #include "stats_common.hpp"
 
 namespace mixtool {
@@ -106,11 +107,9 @@ void run(const StatsOptions& o, const std::string& method, const CompareOptions&
       r = compare(a, o, method, copt, critical);
     }
     const std::size_t k = r.groups.size();
-    std::vector<std::vector<bool>> different(k, std::vector<bool>(k, false));
-    for (const auto& p : r.pairs) different[p.a][p.b] = different[p.b][p.a] = p.significant;
     std::vector<double> means;
     for (const auto& g : r.groups) means.push_back(g.mean);
-    const auto cld = mix::stats::compact_letter_display(different, means);
+    const auto cld = pairwise_letters(r);
 
     const std::string label = a.response + (a.strata.empty() ? "" : ", " + strata_label(a));
     const std::string strata = strata_label(a);

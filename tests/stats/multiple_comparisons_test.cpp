@@ -12,30 +12,22 @@
 using namespace mix::stats;
 
 namespace {
-// Group summaries of the 0 C rows (n, mean, sd).
+// Group summaries (n, mean, sample SD) of the 0 C rows.
+GroupSummary summary(std::string name, std::vector<double> v) {
+  double m = 0;
+  for (double x : v) m += x;
+  m /= double(v.size());
+  double ss = 0;
+  for (double x : v) ss += (x - m) * (x - m);
+  return GroupSummary{name, v.size(), m, std::sqrt(ss / double(v.size() - 1))};
+}
 std::vector<GroupSummary> balanced() {
-  auto g = [](std::string name, std::vector<double> v) {
-    double m = 0;
-    for (double x : v) m += x;
-    m /= double(v.size());
-    double ss = 0;
-    for (double x : v) ss += (x - m) * (x - m);
-    return GroupSummary{name, v.size(), m, std::sqrt(ss / double(v.size() - 1))};
-  };
-  return {g("B34", {0.351, 0.339, 0.396}), g("A44", {0.355, 0.331, 0.363}), g("C44", {0.377, 0.394, 0.431}),
-          g("MnSP5", {0.431, 0.438, 0.438})};
+  return {summary("B34", {0.351, 0.339, 0.396}), summary("A44", {0.355, 0.331, 0.363}),
+          summary("C44", {0.377, 0.394, 0.431}), summary("MnSP5", {0.431, 0.438, 0.438})};
 }
 std::vector<GroupSummary> unbalanced() {
-  auto g = [](std::string name, std::vector<double> v) {
-    double m = 0;
-    for (double x : v) m += x;
-    m /= double(v.size());
-    double ss = 0;
-    for (double x : v) ss += (x - m) * (x - m);
-    return GroupSummary{name, v.size(), m, std::sqrt(ss / double(v.size() - 1))};
-  };
-  return {g("B34", {0.351, 0.396}), g("A44", {0.355, 0.331, 0.363}), g("C44", {0.377, 0.394, 0.431}),
-          g("MnSP5", {0.431, 0.438})};
+  return {summary("B34", {0.351, 0.396}), summary("A44", {0.355, 0.331, 0.363}), summary("C44", {0.377, 0.394, 0.431}),
+          summary("MnSP5", {0.431, 0.438})};
 }
 double mse_of(const std::vector<GroupSummary>& gs, double& df) {
   double ss = 0, n = 0;
