@@ -222,3 +222,54 @@ TEST_CASE("factorial ANOVA refuses what it cannot fit", "[factorial][errors]") {
   CHECK_THROWS_WITH(factorial_anova(y2, f2, {SsType::type3, true, 0.05}), Catch::Contains("empty cell"));
   CHECK_NOTHROW(factorial_anova(y2, f2, {SsType::type1, true, 0.05}));
 }
+
+// Three factors: a third, unbalanced factor lab = rep(c("L1","L2","L1"), 12) over the
+// 36 rows (cells of 1 or 2 observations). R 4.2, contrasts as above:
+//   d$lab <- factor(rep(c("L1","L2","L1"), 12)); l <- lm(m_value_60s ~ mix*temperature_C*lab, d)
+//   summary(aov(...))[[1]][["Sum Sq"]]; Anova(l, type=2); Anova(l, type=3)
+// Type I  SS 2.40654166666666e-02 5.49337388888889e-01 3.55555555555537e-06 5.23950000000000e-03
+//            5.73666666666663e-04 1.55477777777779e-03 2.36766666666668e-03; Residuals 5.42499999999999e-03 on 12 df
+// Type II p  1.04296173818444e-04 8.74493120632362e-13 9.30796049113869e-01 1.56245070687466e-01
+//            7.39989184093183e-01 2.20469684440427e-01 5.42043827574619e-01
+// Type III SS (Intercept) 1.62841088888889 mix 2.24672222222222e-02 temperature_C 4.75957444444444e-01
+//            lab 3.55555555555526e-06 mix:temperature_C 5.19744444444445e-03 (others as Type I)
+//          p  3.02746277980578e-16 1.44913188602252e-04 2.04859905277439e-12 9.30796049113869e-01
+//             1.59043245978219e-01 7.39989184093184e-01 2.20469684440427e-01 5.42043827574619e-01
+TEST_CASE("three-way unbalanced ANOVA as R", "[factorial][R]") {
+  auto d = load();
+  Factor lab{"lab", {"L1", "L2"}, {}};
+  for (std::size_t i = 0; i < d.y.size(); ++i) lab.code.push_back(i % 3 == 1 ? 1 : 0);
+  d.factors.push_back(lab);
+  const char* names[] = {"mix", "temperature_C", "lab", "mix:temperature_C", "mix:lab", "temperature_C:lab",
+                         "mix:temperature_C:lab"};
+  const double df[] = {3, 2, 1, 6, 3, 2, 6};
+  const double ss1[] = {2.40654166666666e-02, 5.49337388888889e-01, 3.55555555555537e-06, 5.23950000000000e-03,
+                        5.73666666666663e-04, 1.55477777777779e-03, 2.36766666666668e-03};
+  const double p2[] = {1.04296173818444e-04, 8.74493120632362e-13, 9.30796049113869e-01, 1.56245070687466e-01,
+                       7.39989184093183e-01, 2.20469684440427e-01, 5.42043827574619e-01};
+  const double ss3[] = {2.24672222222222e-02, 4.75957444444444e-01, 3.55555555555526e-06, 5.19744444444445e-03,
+                        5.73666666666662e-04, 1.55477777777779e-03, 2.36766666666668e-03};
+  const double p3[] = {1.44913188602252e-04, 2.04859905277439e-12, 9.30796049113869e-01, 1.59043245978219e-01,
+                       7.39989184093184e-01, 2.20469684440427e-01, 5.42043827574619e-01};
+  const auto t1 = factorial_anova(d.y, d.factors, {SsType::type1, true, 0.05}, d.offset);
+  const auto t2 = factorial_anova(d.y, d.factors, {SsType::type2, true, 0.05}, d.offset);
+  const auto t3 = factorial_anova(d.y, d.factors, {SsType::type3, true, 0.05}, d.offset);
+  CHECK_FALSE(t1.balanced);
+  for (const auto* a : {&t1, &t2, &t3}) {
+    CHECK(a->df_residual == 12);
+    CHECK(a->ss_residual == Approx(5.42499999999999e-03).epsilon(1e-11));
+  }
+  REQUIRE(t3.terms.size() == 8);
+  CHECK(t3.terms[0].ss == Approx(1.62841088888889).epsilon(1e-12));
+  CHECK(t3.terms[0].p == Approx(3.02746277980578e-16).epsilon(1e-8));
+  for (int i = 0; i < 7; ++i) {
+    INFO(names[i]);
+    CHECK(t1.terms[i].name == names[i]);
+    CHECK(t1.terms[i].df == df[i]);
+    // lab's SS (3.6e-6 of a total near 0.6) is a difference of nearly equal RSS: 1e-9 relative.
+    CHECK(t1.terms[i].ss == Approx(ss1[i]).epsilon(i == 2 ? 1e-9 : 1e-11));
+    CHECK(t2.terms[i].p == Approx(p2[i]).epsilon(1e-8));
+    CHECK(t3.terms[i + 1].ss == Approx(ss3[i]).epsilon(i == 2 ? 1e-9 : 1e-11));
+    CHECK(t3.terms[i + 1].p == Approx(p3[i]).epsilon(1e-8));
+  }
+}
