@@ -66,10 +66,10 @@ TEST_CASE("tukey keeps the digits of values that share their leading digits (iss
 
 TEST_CASE("tukey bad input", "[cli][tukey][errors]") {
   auto path = cli_temp_file(three_groups());
-  auto r = run_mixtool({"tukey", path, "--method", "bonferroni"});
+  auto r = run_mixtool({"tukey", path, "--method", "duncan"});
   CHECK(r.code == 2);
-  CHECK_THAT(r.err, Catch::Contains("--method must be 'tukey' or 'games-howell'"));
-  auto one = run_mixtool({"tukey", cli_temp_file("g,y\nA,1\nA,2\nB,3\n")});
+  CHECK_THAT(r.err, Catch::Contains("--method must be 'tukey', 'games-howell', 'dunnett'"));
+  auto one = run_mixtool({"tukey", cli_temp_file("g,y\nA,1\nB,3\n")});
   CHECK(one.code == 2);
   CHECK_THAT(one.err, Catch::Contains("single observation"));
   auto fmt = run_mixtool({"tukey", path, "--format", "xml"});
