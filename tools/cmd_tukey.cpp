@@ -102,7 +102,11 @@ void run(const StatsOptions& o, const std::string& method, const CompareOptions&
       const auto t = run_anova(a, o);
       r = mix::stats::tukey_hsd(t);
     } else if (method == "games-howell") {
-      r = mix::stats::games_howell(a.groups, o.alpha);
+      // Games-Howell takes sample SDs: summary rows with population SDs are converted as the ANOVA does.
+      auto groups = a.groups;
+      if (!a.raw && o.sd_type == "population")
+        for (auto& g : groups) g.sd = mix::stats::sample_sd_from_population(g.sd, g.n);
+      r = mix::stats::games_howell(groups, o.alpha);
     } else {
       r = compare(a, o, method, copt, critical);
     }

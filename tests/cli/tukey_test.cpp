@@ -76,3 +76,27 @@ TEST_CASE("tukey bad input", "[cli][tukey][errors]") {
   CHECK(fmt.code == 2);
   CHECK_THAT(fmt.err, Catch::Contains("unknown format 'xml'"));
 }
+
+TEST_CASE("tukey --method games-howell --summary converts population SDs as the ANOVA does", "[cli][tukey]") {
+  // Raw A = {1,2,3,4}, B = {2,4,6,8}, C = {3,3,4,4}; their population SDs (n denominator) are
+  // sqrt(1.25), sqrt(5), 0.5. Summary rows with those and --sd-type population must give the
+  // same Games-Howell pairs as the raw data (they were taken as sample SDs, a narrower result).
+  const auto raw = cli_temp_file("g,y\nA,1\nA,2\nA,3\nA,4\nB,2\nB,4\nB,6\nB,8\nC,3\nC,3\nC,4\nC,4\n");
+  const auto summary = cli_temp_file(
+      "g,mean,sd,n\nA,2.5,1.118033988749895,4\nB,5,2.23606797749979,4\nC,3.5,0.5,4\n");
+  auto r = run_mixtool({"tukey", raw, "--method", "games-howell", "--format", "json"});
+  auto s = run_mixtool({"tukey", summary, "--method", "games-howell", "--summary", "--mean", "mean", "--sd", "sd",
+                        "--n", "n", "--sd-type", "population", "--format", "json"});
+  INFO(r.err << s.err);
+  REQUIRE(r.code == 0);
+  REQUIRE(s.code == 0);
+  const auto pr = nlohmann::json::parse(r.out)["analyses"][0]["pairs"];
+  const auto ps = nlohmann::json::parse(s.out)["analyses"][0]["pairs"];
+  REQUIRE(pr.size() == 3);
+  REQUIRE(ps.size() == 3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    CHECK(ps[i]["diff"].get<double>() == Approx(pr[i]["diff"].get<double>()).epsilon(1e-12));
+    CHECK(ps[i]["p_adj"].get<double>() == Approx(pr[i]["p_adj"].get<double>()).epsilon(1e-9));
+    CHECK(ps[i]["lwr"].get<double>() == Approx(pr[i]["lwr"].get<double>()).epsilon(1e-9));
+  }
+}
