@@ -346,7 +346,8 @@ void add_predictions(mix::io::Document& doc, const std::vector<Named>& curves, b
                 "ci95_low_" + unit, "ci95_high_" + unit};
   nlohmann::json arr = nlohmann::json::array();
   for (const auto& n : curves)
-    for (auto [T, x] : at) {
+    for (const auto& point : at) {
+      const double T = point.first, x = point.second;  // not a structured binding: clang 14 cannot capture one
       const auto p = [&] {
         try {
           return mc::predict(n.curve, T, x);
