@@ -3,6 +3,7 @@
 #   ./build.sh report   runs `mixtool report` over datasets/ into reports/
 #   ./build.sh test     builds and runs the whole test suite (what .ci/run calls)
 #   ./build.sh asan     the test suite under AddressSanitizer + UBSan
+#   ./build.sh fuzz [SECONDS]  builds the libFuzzer targets (clang) and runs each for SECONDS (60)
 #   ./build.sh build    only builds (release)
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -12,6 +13,8 @@ packages=(build-essential cmake ninja-build pkg-config libeigen3-dev libgsl-dev 
           libcli11-dev catch2 nlohmann-json3-dev gnuplot-nox libbenchmark-dev)
 # The test suite opens the report in headless Chromium.
 [ "$what" = test ] && packages+=(chromium)
+# The fuzz targets: clang with libFuzzer, and clang's OpenMP runtime (libmix's DEM).
+[ "$what" = fuzz ] && packages+=(clang-14 libclang-rt-14-dev libomp-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -25,6 +28,7 @@ fi
 
 preset=release
 [ "$what" = asan ] && preset=asan
+[ "$what" = fuzz ] && preset=fuzz
 cmake --preset "$preset" >/dev/null
 cmake --build --preset "$preset" -j "$(nproc)"
 
@@ -32,5 +36,6 @@ case "$what" in
   build) ;;
   report) ./build/release/tools/mixtool report datasets -o reports ;;
   test|asan) ctest --preset "$preset" ;;
-  *) echo "build.sh: unknown target '$what' (report|test|asan|build)" >&2; exit 2 ;;
+  fuzz) fuzz/run.sh "${2:-60}" ;;
+  *) echo "build.sh: unknown target '$what' (report|test|asan|fuzz|build)" >&2; exit 2 ;;
 esac

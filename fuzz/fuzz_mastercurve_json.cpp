@@ -21,11 +21,15 @@ namespace {
 }
 
 const std::string& scratch_path() {
-  static const std::string path = [] {
+  // Never destroyed, so that the atexit handler can still remove the file.
+  static const std::string* path = [] {
     const char* dir = std::getenv("TMPDIR");
-    return std::string(dir && *dir ? dir : "/tmp") + "/mixtool_fuzz_fit_" + std::to_string(::getpid()) + ".json";
+    auto* p = new std::string(std::string(dir && *dir ? dir : "/tmp") + "/mixtool_fuzz_fit_" +
+                              std::to_string(::getpid()) + ".json");
+    std::atexit([] { std::remove(scratch_path().c_str()); });
+    return p;
   }();
-  return path;
+  return *path;
 }
 
 }  // namespace
