@@ -16,10 +16,16 @@ option(MIX_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(MIX_BUILD_BENCH "Build the benchmarks" ON)
 # The module libraries are static; position-independent so that the Python extension can link them.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+option(MIX_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; the fuzz preset)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(MIX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(MIX_BUILD_FUZZ)
+  # Coverage instrumentation everywhere; the fuzz_* executables link libFuzzer itself.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -54,4 +60,7 @@ add_custom_target(installable)
 add_dependencies(installable mixtool mix mix_static mixtool_man)
 if(TARGET _mixtool)
   add_dependencies(installable _mixtool)
+endif()
+if(MIX_BUILD_FUZZ OR MIX_BUILD_TESTS)
+  add_subdirectory(fuzz)  # libFuzzer targets, or their replay tests in the suite
 endif()
