@@ -26,6 +26,8 @@ foreach(src IN LISTS MIX_TEST_SOURCES)
     target_compile_definitions(${target} PRIVATE MIXTOOL_PATH="$<TARGET_FILE:mixtool>")
   else()
     target_link_libraries(${target} PRIVATE Catch2::Catch2 mix_${module} mix_io)
+    # unit tests may include a module's implementation headers (e.g. dem/engine.hpp)
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/libmix/src)
   endif()
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${target} PRIVATE

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <array>
 #include <map>
 #include <memory>
 
@@ -221,27 +222,109 @@ std::function<void(double, const std::string&)> progress_printer() {
   };
 }
 
-// ParaView snapshot: one VTP (PolyData) file of sphere centres with radius and body id.
-void write_vtp(const std::filesystem::path& path, const dem::Engine& e) {
+// ParaView output (`--vtk DIR`): per specimen and gyration one VTP (PolyData) file of the
+// sphere centres and one of the mould, and per specimen a .pvd time series over them.
+// VTK XML, ascii; the PolyData format of https://vtk.org/Wiki/VTK_XML_Formats.
+void write_checked(const std::filesystem::path& path, const std::string& text) {
   std::ofstream f(path);
   if (!f) throw mix::IoError(fmt::format("{}: cannot write VTK snapshot", path.string()));
-  const std::size_t n = e.spheres();
-  f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n";
-  f << fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\">\n<Points>\n", n, n);
-  f << "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (std::size_t s = 0; s < n; ++s) {
-    const auto p = e.sphere_position(s);
-    f << fmt::format("{:.6e} {:.6e} {:.6e}\n", p[0], p[1], p[2]);
+  f << text;
+  f.close();
+  if (!f) throw mix::IoError(fmt::format("{}: write failed", path.string()));
+}
+
+std::string field_data(const dem::GyrationSnapshot& e) {
+  std::string o = "<FieldData>\n";
+  auto scalar = [&](const char* name, double v) {
+    o += fmt::format("<DataArray type=\"Float64\" Name=\"{}\" NumberOfTuples=\"1\" format=\"ascii\">{:.9g}</DataArray>\n", name, v);
+  };
+  scalar("TIME", e.gyration);
+  scalar("plate_pressure_kPa", e.plate_pressure_kPa);
+  scalar("percent_gmm", e.percent_gmm);
+  scalar("height_mm", e.height_mm);
+  scalar("simulated_time_s", e.time_s);
+  return o + "</FieldData>\n";
+}
+
+// Particles: sphere centres with radius (m), particle id, velocity (m/s), the particle's
+// contact count and its smallest FAM gap (m; 1 where no neighbour is within the FAM range).
+void write_vtp(const std::filesystem::path& path, const dem::GyrationSnapshot& e) {
+  const std::size_t n = e.position.size();
+  std::string f = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n";
+  f += field_data(e);
+  f += fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\">\n<Points>\n", n, n);
+  f += "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (const auto& p : e.position) f += fmt::format("{:.6e} {:.6e} {:.6e}\n", p[0], p[1], p[2]);
+  f += "</DataArray>\n</Points>\n<PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
+  f += "<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n";
+  for (double r : e.radius) f += fmt::format("{:.6e}\n", r);
+  f += "</DataArray>\n<DataArray type=\"Int64\" Name=\"particle\" format=\"ascii\">\n";
+  for (std::size_t id : e.particle) f += fmt::format("{}\n", id);
+  f += "</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (const auto& v : e.velocity) f += fmt::format("{:.6e} {:.6e} {:.6e}\n", v[0], v[1], v[2]);
+  f += "</DataArray>\n<DataArray type=\"Int64\" Name=\"contacts\" format=\"ascii\">\n";
+  for (std::size_t c : e.contacts) f += fmt::format("{}\n", c);
+  f += "</DataArray>\n<DataArray type=\"Float64\" Name=\"fam_gap\" format=\"ascii\">\n";
+  for (double g : e.fam_gap_m) f += fmt::format("{:.6e}\n", std::isfinite(g) ? g : 1.0);
+  f += "</DataArray>\n</PointData>\n<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (std::size_t s = 0; s < n; ++s) f += fmt::format("{}\n", s);
+  f += "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t s = 0; s < n; ++s) f += fmt::format("{}\n", s + 1);
+  f += "</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  write_checked(path, f);
+}
+
+// The mould: the cylinder surface about its (tilted) axis between the two plates, and
+// the plates as discs, 48 segments.
+void write_mould_vtp(const std::filesystem::path& path, const dem::GyrationSnapshot& e) {
+  constexpr int kSeg = 48;
+  const auto& a = e.axis;
+  // two unit vectors normal to the axis
+  std::array<double, 3> u{a[2], 0.0, -a[0]};
+  double un = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+  if (un < 1e-12) u = {1, 0, 0}, un = 1;
+  for (double& c : u) c /= un;
+  const std::array<double, 3> v{a[1] * u[2] - a[2] * u[1], a[2] * u[0] - a[0] * u[2], a[0] * u[1] - a[1] * u[0]};
+  std::vector<std::array<double, 3>> pts;
+  for (double z : {e.z_bottom_m, e.z_top_m}) {
+    const double t = (z - e.pivot[2]) / a[2];  // where the axis crosses the plate
+    for (int k = 0; k < kSeg; ++k) {
+      const double th = 2.0 * 3.14159265358979323846 * k / kSeg, c = std::cos(th), sn = std::sin(th);
+      std::array<double, 3> p;
+      for (int d = 0; d < 3; ++d) p[std::size_t(d)] = e.pivot[std::size_t(d)] + t * a[std::size_t(d)] + e.mould_radius_m * (c * u[std::size_t(d)] + sn * v[std::size_t(d)]);
+      pts.push_back(p);
+    }
   }
-  f << "</DataArray>\n</Points>\n<PointData Scalars=\"radius\">\n<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n";
-  for (std::size_t s = 0; s < n; ++s) f << fmt::format("{:.6e}\n", e.sphere_radius(s));
-  f << "</DataArray>\n<DataArray type=\"Int64\" Name=\"particle\" format=\"ascii\">\n";
-  for (std::size_t s = 0; s < n; ++s) f << e.body_id(e.sphere_body(s)) << "\n";
-  f << "</DataArray>\n</PointData>\n<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-  for (std::size_t s = 0; s < n; ++s) f << s << "\n";
-  f << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  for (std::size_t s = 0; s < n; ++s) f << s + 1 << "\n";
-  f << "</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  std::string f = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n";
+  f += field_data(e);
+  f += fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfPolys=\"{}\">\n<Points>\n", pts.size(), kSeg + 2);
+  f += "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (const auto& p : pts) f += fmt::format("{:.6e} {:.6e} {:.6e}\n", p[0], p[1], p[2]);
+  f += "</DataArray>\n</Points>\n<Polys>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (int k = 0; k < kSeg; ++k) {
+    const int k1 = (k + 1) % kSeg;
+    f += fmt::format("{} {} {} {}\n", k, k1, kSeg + k1, kSeg + k);
+  }
+  for (int disc = 0; disc < 2; ++disc) {
+    for (int k = 0; k < kSeg; ++k) f += fmt::format("{} ", disc * kSeg + k);
+    f += "\n";
+  }
+  f += "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (int k = 1; k <= kSeg; ++k) f += fmt::format("{}\n", 4 * k);
+  f += fmt::format("{}\n{}\n", 4 * kSeg + kSeg, 4 * kSeg + 2 * kSeg);
+  f += "</DataArray>\n</Polys>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  write_checked(path, f);
+}
+
+// specimen{S}.pvd: the time series (timestep = gyration) of the particles (part 0) and the
+// mould (part 1), for File > Open in ParaView.
+void write_pvd(const std::filesystem::path& path, const std::vector<std::pair<int, std::array<std::string, 2>>>& steps) {
+  std::string f = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n";
+  for (const auto& [gyr, files] : steps)
+    for (int part = 0; part < 2; ++part)
+      f += fmt::format("<DataSet timestep=\"{}\" group=\"\" part=\"{}\" file=\"{}\"/>\n", gyr, part, files[std::size_t(part)]);
+  f += "</Collection>\n</VTKFile>\n";
+  write_checked(path, f);
 }
 
 std::string specimen_line(const dem::GyratoryResult& r, const dem::GyratorySettings& s) {
@@ -271,16 +354,21 @@ void run_predict(const DemOptions& o) {
   dem::validate_settings(mix, s);
   const Measured meas = load_measured(o, o.gyrations);
   s.progress = progress_printer();
-  int rep_index = 0;  // counts specimens (each mould of an extrapolation is one)
+  std::map<int, std::vector<std::pair<int, std::array<std::string, 2>>>> series;  // specimen → (gyration, files)
   if (!o.vtk.empty()) {
     std::filesystem::create_directories(o.vtk);
-    s.snapshot = [&](int gyr, const dem::Engine& e) {
-      if (gyr == 1) ++rep_index;
-      write_vtp(std::filesystem::path(o.vtk) / fmt::format("specimen{}_N{:03d}.vtp", rep_index, gyr), e);
+    s.snapshot = [&](const dem::GyrationSnapshot& e) {
+      const std::array<std::string, 2> files{fmt::format("specimen{}_N{:03d}.vtp", e.specimen, e.gyration),
+                                             fmt::format("specimen{}_mould_N{:03d}.vtp", e.specimen, e.gyration)};
+      write_vtp(std::filesystem::path(o.vtk) / files[0], e);
+      write_mould_vtp(std::filesystem::path(o.vtk) / files[1], e);
+      series[e.specimen].push_back({e.gyration, files});
     };
   }
   const dem::ReplicateSummary rs = dem::simulate_replicates(mix, s, o.replicates);
   if (s.progress) std::cerr << "\n";
+  for (const auto& [specimen, steps] : series)
+    write_pvd(std::filesystem::path(o.vtk) / fmt::format("specimen{}.pvd", specimen), steps);
   double wall = 0, init = 0, loose = 0;
   for (const auto& run : rs.runs) {
     wall += run.wall_seconds;
@@ -377,6 +465,24 @@ void run_predict(const DemOptions& o) {
       doc.json["exceeds_100_percent_at"] = rs.gyration[i];
       break;
     }
+  {
+    // FAM solver terminations over every simulated specimen (each mould of an extrapolation)
+    const auto& specimens = rs.mould_runs.empty() ? rs.runs : rs.mould_runs;
+    std::size_t solves = 0, limit = 0, broke = 0;
+    bool flagged = false;
+    for (const auto& run : specimens) {
+      solves += run.fam_solves;
+      limit += run.fam_iteration_limit;
+      broke += run.fam_breakdown;
+      flagged = flagged || run.fam_solver_flagged;
+    }
+    doc.json["fam_solver"] = {{"solves", solves}, {"iteration_limit", limit}, {"breakdown", broke}, {"flagged", flagged}};
+    if (flagged)
+      std::cerr << fmt::format(
+          "mixtool dem: warning: {} of {} FAM solves stopped at the iteration limit and {} broke down (more than {:g} % "
+          "in a specimen): the FAM drag is not converged; lower --time-compression or --fam-scale\n",
+          limit, solves, broke, 100 * s.checks.max_solver_limit_fraction);
+  }
   doc.json["initial_percent_gmm"] = init;
   doc.json["loose_percent_gmm"] = loose;
   const auto& f = rs.runs.front();
@@ -384,6 +490,7 @@ void run_predict(const DemOptions& o) {
                              {"d_max_mm", f.d_max_mm}, {"coating_mm", f.coating_mm}, {"dt_s", f.dt_s},
                              {"rayleigh_time_s", f.rayleigh_time_s}, {"inertial_number", f.inertial_number},
                              {"viscous_number", f.viscous_number}, {"mean_overlap_ratio", f.mean_overlap_ratio},
+                             {"max_overlap_ratio", f.max_overlap_ratio},
                              {"steps", f.steps}, {"wall_seconds", wall}, {"replicates", o.replicates}, {"seed", o.seed},
                              {"fam_scale", s.fam_scale}, {"friction", s.material.friction},
                              {"stiffness_reduction", s.stiffness_reduction}};

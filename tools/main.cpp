@@ -1,7 +1,11 @@
 // mixtool: the command line of libmix. Thin: parse, call libmix, print.
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <string>
 
@@ -12,6 +16,14 @@ int exit_code();
 }
 
 int main(int argc, char** argv) {
+  // OpenMP threads of the DEM wait passively at barriers (no spinning: a busy core would
+  // otherwise stall the team) unless the user chose a policy. libgomp reads the policy
+  // at start-up, so it is set and the program restarted once (docs/dem/model.md).
+  if (argc > 1 && (std::strcmp(argv[1], "dem") == 0 || std::strcmp(argv[1], "report") == 0) &&
+      !std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT")) {
+    setenv("OMP_WAIT_POLICY", "passive", 1);
+    execv("/proc/self/exe", argv);  // on failure: carry on with the default policy
+  }
   CLI::App app{"mixtool: asphalt mixture laboratory analysis (volumetrics, compaction, statistics, master curves, DEM)"};
   app.set_version_flag("--version", "mixtool 0.1.0");
   app.require_subcommand(1);

@@ -1,7 +1,14 @@
 // mixtool dem end to end: a tiny prediction on the shipped datasets, and bad inputs.
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
 #include <utility>
 #include <nlohmann/json.hpp>
 
@@ -203,4 +210,85 @@ TEST_CASE("dem predict --measured: impossible measured values name the cell", "[
     CHECK(r.err.find(path + message) != std::string::npos);
     std::remove(path.c_str());
   }
+}
+
+// Issue 22 item 7: --vtk writes a ParaView time series per specimen: a .pvd listing every
+// .vtp (particles as part 0, the mould as part 1, timestep = gyration), the particle
+// arrays one value (or vector) per point, and the plate pressure in the field data.
+namespace {
+// the text between the first <tag ...> whose Name attribute is `name` and its </DataArray>
+std::vector<double> data_array(const std::string& xml, const std::string& name, std::size_t* points) {
+  const auto piece = xml.find("NumberOfPoints=\"");
+  *points = std::stoul(xml.substr(piece + 16));
+  const auto at = xml.find("Name=\"" + name + "\"");
+  if (at == std::string::npos) return {};
+  const auto open = xml.find('>', at) + 1, close = xml.find("</DataArray>", open);
+  std::istringstream in(xml.substr(open, close - open));
+  std::vector<double> v;
+  for (double x; in >> x;) v.push_back(x);
+  return v;
+}
+// well-formed enough for ParaView's parser: declaration, and every element closed in order
+bool balanced_xml(const std::string& xml) {
+  if (xml.rfind("<?xml", 0) != 0) return false;
+  std::vector<std::string> stack;
+  for (std::size_t i = xml.find("?>"); (i = xml.find('<', i)) != std::string::npos;) {
+    const auto end = xml.find('>', i);
+    if (end == std::string::npos) return false;
+    const std::string tag = xml.substr(i + 1, end - i - 1);
+    i = end;
+    if (tag.empty()) return false;
+    if (tag[0] == '/') {
+      if (stack.empty() || stack.back() != tag.substr(1)) return false;
+      stack.pop_back();
+    } else if (tag.back() != '/') {
+      stack.push_back(tag.substr(0, tag.find(' ')));
+    }
+  }
+  return stack.empty();
+}
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+TEST_CASE("dem predict --vtk writes a .pvd time series with the mould and the particle data", "[cli][dem]") {
+  const auto dir = std::filesystem::temp_directory_path() / fmt::format("mixtool_vtk_{}", ::getpid());
+  std::filesystem::remove_all(dir);
+  const auto j = run_json(base({"--particles", "30", "--gyrations", "2", "--replicates", "2", "--threads", "1",
+                                "--shape", "sphere", "--vtk", dir.string().c_str(), "--format", "json"}));
+  std::set<std::string> vtp;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".vtp") vtp.insert(e.path().filename().string());
+  CHECK(vtp.size() == 2 * 2 * 2);  // specimens × gyrations × (particles, mould)
+  std::set<std::string> listed;
+  for (int specimen = 1; specimen <= 2; ++specimen) {
+    const std::string pvd = slurp(dir / fmt::format("specimen{}.pvd", specimen));
+    REQUIRE(balanced_xml(pvd));
+    CHECK(pvd.find("type=\"Collection\"") != std::string::npos);
+    for (std::size_t at = 0; (at = pvd.find("file=\"", at)) != std::string::npos; at += 6)
+      listed.insert(pvd.substr(at + 6, pvd.find('"', at + 6) - at - 6));
+    for (int gyr = 1; gyr <= 2; ++gyr) {
+      const std::string p = slurp(dir / fmt::format("specimen{}_N{:03d}.vtp", specimen, gyr));
+      REQUIRE(balanced_xml(p));
+      std::size_t n = 0;
+      CHECK(data_array(p, "radius", &n).size() == n);
+      CHECK(n >= 30);
+      CHECK(data_array(p, "particle", &n).size() == n);
+      CHECK(data_array(p, "velocity", &n).size() == 3 * n);
+      CHECK(data_array(p, "contacts", &n).size() == n);
+      CHECK(data_array(p, "fam_gap", &n).size() == n);
+      const auto pressure = data_array(p, "plate_pressure_kPa", &n);
+      REQUIRE(pressure.size() == 1);
+      CHECK(pressure[0] == Approx(j["curve"][gyr - 1]["pressure_kPa"].get<double>()).epsilon(0.05));  // its specimen vs the mean
+      const std::string m = slurp(dir / fmt::format("specimen{}_mould_N{:03d}.vtp", specimen, gyr));
+      REQUIRE(balanced_xml(m));
+      CHECK(m.find("NumberOfPolys=\"50\"") != std::string::npos);  // 48 wall quads and two plates
+    }
+  }
+  CHECK(listed == vtp);  // the .pvd files list every .vtp, and only those
+  std::filesystem::remove_all(dir);
 }

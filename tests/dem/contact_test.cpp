@@ -5,7 +5,7 @@
 #include <random>
 
 #include "mix/dem/contact.hpp"
-#include "mix/dem/engine.hpp"
+#include "dem/engine.hpp"  // private header (libmix/src)
 
 using namespace mix::dem;
 

@@ -72,6 +72,8 @@ TEST_CASE("the same check resolves the non-converged E/100 numerics", "[dem][con
   const auto mix = rep_sp5();
   auto soft = base_settings();
   soft.stiffness_reduction = 100;
+  soft.checks.max_mean_overlap = 0.04;  // E/100 overlaps ~2 % of d: the unconverged numerics this case is about
+  soft.checks.max_overlap = 0.2;
   auto half = soft;
   half.stiffness_reduction = 50;
   const double change = max_change(simulate_replicates(mix, half, kSpecimens), simulate_replicates(mix, soft, kSpecimens));

@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-#include "mix/dem/engine.hpp"
+#include "dem/engine.hpp"  // private header (libmix/src)
 #include "mix/dem/gyratory.hpp"
 #include "mix/error.hpp"
 
@@ -38,6 +38,10 @@ GyratorySettings small(int gyrations) {
   s.stiffness_reduction = 100;
   s.fam_scale = 2e6;
   s.material.friction = 0.165;
+  // E/100 overlaps ~2 % of d on average (README, stiffness study), beyond the prediction
+  // limit of 1.5 %; these checks are about other things (the overlap check has its own test)
+  s.checks.max_mean_overlap = 0.04;
+  s.checks.max_overlap = 0.2;
   return s;
 }
 }  // namespace
@@ -163,6 +167,82 @@ TEST_CASE("same seed and thread count give the same curve; seeds differ", "[dem]
   s.seed = 2;
   const auto c = simulate_gyratory(indiana_n50(), s);
   CHECK(c.percent_gmm[0] != a.percent_gmm[0]);
+}
+
+// Issue 22 item 5: every sum of the engine is over a fixed order (per body over its pairs
+// in list order, scalar sums over fixed blocks of bodies), so the thread count cannot
+// change a single bit of the curve — composites with the FAM (the implicit solve) and
+// spheres without it (contacts and walls only).
+TEST_CASE("1 and 2 threads give the same curve bit for bit", "[dem][gyratory]") {
+  for (const Shape shape : {Shape::composite, Shape::sphere}) {
+    auto s = small(3);
+    s.shape = shape;
+    s.particles = 60;
+    if (shape == Shape::sphere) s.lubrication = LubricationModel::none;
+    s.threads = 1;
+    const auto a = simulate_gyratory(indiana_n50(), s);
+    s.threads = 2;
+    const auto b = simulate_gyratory(indiana_n50(), s);
+    INFO((shape == Shape::sphere ? "spheres, no FAM" : "composites, FAM"));
+    REQUIRE(a.percent_gmm.size() == 3);
+    CHECK(a.percent_gmm == b.percent_gmm);  // vectors, bitwise
+    CHECK(a.height_mm == b.height_mm);
+    CHECK(a.pressure_kPa == b.pressure_kPa);
+    CHECK(a.initial_percent_gmm == b.initial_percent_gmm);
+    CHECK(a.mean_overlap_ratio == b.mean_overlap_ratio);
+    CHECK(a.lubrication_iterations == b.lubrication_iterations);
+  }
+  // and specimens in parallel (one thread each) give the specimens of a serial run
+  auto s = small(2);
+  s.particles = 40;
+  s.threads = 1;
+  const auto serial = simulate_replicates(indiana_n50(), s, 2);
+  s.threads = 2;
+  const auto parallel = simulate_replicates(indiana_n50(), s, 2);
+  CHECK(serial.mean == parallel.mean);
+  CHECK(serial.runs[1].percent_gmm == parallel.runs[1].percent_gmm);
+}
+
+// Issue 22 item 3: each check stops a run built to trip it (NumericalError = exit code 3),
+// naming the check and what to change; the same settings pass with the default limits.
+TEST_CASE("runs that cannot be trusted stop with the check that failed", "[dem][gyratory]") {
+  const auto mix = indiana_n50();
+  auto expect = [&](const GyratorySettings& s, const char* what) {
+    INFO(what);
+    try {
+      (void)simulate_gyratory(mix, s);
+      FAIL("the run was expected to stop");
+    } catch (const mix::NumericalError& e) {
+      CHECK_THAT(e.what(), Catch::Contains("DEM check failed") && Catch::Contains(what));
+    }
+  };
+  // not quasi-static: at 5 kPa instead of 600 the inertial number grows √120 ≈ 11× (Eq 3.7)
+  auto s = small(1);
+  s.pressure_kPa = 5;
+  expect(s, "inertial number");
+  // too soft: E/100 overlaps ~2 % of d on average (the prediction limit is 1.5 %)
+  s = small(1);
+  s.checks = RunChecks{};
+  expect(s, "overlaps");
+  // the plate pressure: the servo holds 600 kPa within ~2 % (test above), not within 0.1 %
+  s = small(1);
+  s.checks.pressure_tolerance = 0.001;
+  expect(s, "plate pressure");
+  // denser than a limit the first gyration passes
+  s = small(1);
+  s.checks.max_percent_gmm = 60;
+  expect(s, "%Gmm");
+  // FAM solves at the iteration limit: flagged, not stopped
+  s = small(1);
+  s.shape = Shape::composite;
+  s.particles = 40;
+  const auto ok = simulate_gyratory(mix, s);
+  CHECK(ok.fam_solves > 0);
+  CHECK_FALSE(ok.fam_solver_flagged);
+  s.fam_max_iterations = 1;
+  const auto limited = simulate_gyratory(mix, s);
+  CHECK(limited.fam_iteration_limit > limited.fam_solves / 100);
+  CHECK(limited.fam_solver_flagged);
 }
 
 TEST_CASE("bad inputs are rejected with a message", "[dem][gyratory]") {

@@ -36,6 +36,9 @@ GyratorySettings chapter3_settings(double diameter_mm, double friction) {
   s.material.friction = friction;
   s.threads = 1;  // one thread: reproducible on any machine, and no spinning on a busy one
   s.stiffness_reduction = 100;  // the Section 3.2 trial numerics these checks were set up with
+  // which overlap ~2 % of d on average, beyond the prediction limit of 1.5 % (RunChecks)
+  s.checks.max_mean_overlap = 0.04;
+  s.checks.max_overlap = 0.2;
   return s;
 }
 }  // namespace

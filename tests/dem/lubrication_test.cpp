@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "mix/dem/engine.hpp"
+#include "dem/engine.hpp"  // private header (libmix/src)
 #include "mix/dem/lubrication.hpp"
 
 using namespace mix::dem;

@@ -3,6 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <chrono>
 #include <cstdlib>
 #include <cmath>
@@ -10,6 +14,7 @@
 #include <numeric>
 #include <random>
 
+#include "engine.hpp"
 #include "mix/error.hpp"
 
 namespace mix::dem {
@@ -113,6 +118,63 @@ double rms_speed(const Engine& e) {
   return std::sqrt(v2 / double(std::max<std::size_t>(1, e.bodies())));
 }
 
+// The checks of issue 22 at the end of each gyration: stop a run whose numbers cannot be
+// trusted, saying which check failed and what to change.
+void check_gyration(const GyratoryResult& r, const RunChecks& c, const GyratorySettings& st, double mean_overlap,
+                    double max_overlap) {
+  const int n = r.gyration.back();
+  const double p = r.pressure_kPa.back(), target = st.pressure_kPa;
+  if (!(std::fabs(p - target) <= c.pressure_tolerance * target))
+    throw NumericalError(fmt::format(
+        "DEM check failed: the plate pressure averaged {:.1f} kPa over gyration {}, more than {:g} % off the {:g} kPa "
+        "target (the servo cannot hold the load); lower --time-compression (now {:g}) or --stiffness-reduction (now {:g})",
+        p, n, 100 * c.pressure_tolerance, target, st.time_compression, st.stiffness_reduction));
+  if (!(mean_overlap <= c.max_mean_overlap) || !(max_overlap <= c.max_overlap))
+    throw NumericalError(fmt::format(
+        "DEM check failed: the particle overlaps reach {:.2f} % of d on average and {:.1f} % at most by gyration {} "
+        "(limits {:g} % and {:g} %): the particles are too soft; lower --stiffness-reduction (now {:g})",
+        100 * mean_overlap, 100 * max_overlap, n, 100 * c.max_mean_overlap, 100 * c.max_overlap, st.stiffness_reduction));
+  if (!(r.percent_gmm.back() <= c.max_percent_gmm))
+    throw NumericalError(fmt::format(
+        "DEM check failed: the specimen reached {:.2f} %Gmm at gyration {}, denser than voidless mix (not physical): the "
+        "FAM volume is not conserved with these settings; use --lubrication fam with --air-dilation > 0",
+        r.percent_gmm.back(), n));
+}
+
+GyrationSnapshot make_snapshot(const Engine& e, int gyr, const GyratoryResult& res, double t) {
+  GyrationSnapshot s;
+  s.gyration = gyr;
+  s.time_s = t;
+  s.percent_gmm = res.percent_gmm.back();
+  s.height_mm = res.height_mm.back();
+  s.plate_pressure_kPa = res.pressure_kPa.back();
+  const Mould& mo = e.mould();
+  s.mould_radius_m = mo.radius;
+  s.z_bottom_m = mo.z_bottom;
+  s.z_top_m = mo.z_top;
+  s.axis = mo.axis;
+  s.pivot = mo.pivot;
+  const auto contacts = e.body_contacts();
+  const auto gaps = e.body_min_gaps();
+  const std::size_t n = e.spheres();
+  s.position.resize(n);
+  s.radius.resize(n);
+  s.particle.resize(n);
+  s.velocity.resize(n);
+  s.contacts.resize(n);
+  s.fam_gap_m.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t b = e.sphere_body(k);
+    s.position[k] = e.sphere_position(k);
+    s.radius[k] = e.sphere_radius(k);
+    s.particle[k] = e.body_id(b);
+    s.velocity[k] = e.velocity(b);
+    s.contacts[k] = contacts[b];
+    s.fam_gap_m[k] = gaps[b];
+  }
+  return s;
+}
+
 double top_of_bed(const Engine& e) {
   double z = -1e300;
   for (std::size_t s = 0; s < e.spheres(); ++s) z = std::max(z, e.sphere_position(s)[2] + e.sphere_radius(s));
@@ -162,18 +224,27 @@ void validate_settings(const MixDesign& mix, const GyratorySettings& st) {
   // Every bound is also a finiteness check (NaN fails each comparison).
   auto in = [](double v, double lo, double hi) { return v >= lo && v <= hi; };
   if (st.gyrations < 1 || st.gyrations > 1000) throw InputError(fmt::format("--gyrations {}: need 1..1000", st.gyrations));
-  if (!in(st.time_compression, 1, 1e5))
-    throw InputError(fmt::format("--time-compression {}: the factor k must be in [1, 1e5] (I grows like k)", st.time_compression));
-  if (!in(st.stiffness_reduction, 1, 1000))
-    throw InputError(fmt::format("--stiffness-reduction {}: must be in [1, 1000] (E/100 already overlaps 2 % of d)",
+  // The ranges the convergence study covers (README): k halved from 400 moves the curve
+  // by 0.19 %Gmm, larger k were not shown converged; E/1 … E/100 were simulated.
+  if (!in(st.time_compression, 1, 400))
+    throw InputError(fmt::format("--time-compression {}: the factor k must be in [1, 400] (halving k = 400 moves the "
+                                 "curve by 0.19 %Gmm; larger k are not shown to converge)",
+                                 st.time_compression));
+  if (!in(st.stiffness_reduction, 1, 100))
+    throw InputError(fmt::format("--stiffness-reduction {}: must be in [1, 100] (E/100 already overlaps 2 % of d and "
+                                 "packs 1.7 %Gmm denser than the full modulus)",
                                  st.stiffness_reduction));
   if (!(st.viscosity_cP > 0 && st.viscosity_cP <= 1e9))
     throw InputError(fmt::format("--viscosity-cP {}: must be in (0, 1e9] cP", st.viscosity_cP));
   if (!(st.fam_scale > 0 && st.fam_scale <= 1e12))
     throw InputError(fmt::format("--fam-scale {}: must be in (0, 1e12]", st.fam_scale));
   if (!in(st.air_dilation, 0, 100)) throw InputError(fmt::format("--air-dilation {}: must be in [0, 100]", st.air_dilation));
-  if (!(st.shape_ratio > 0 && st.shape_ratio <= 1)) throw InputError("shape ratio R2/R1 must be in (0, 1]");
-  if (!(st.dt_fraction > 0 && st.dt_fraction <= 0.3)) throw InputError("time step fraction of t_R must be in (0, 0.3]");
+  if (!(st.shape_ratio > 0 && st.shape_ratio <= 1))
+    throw InputError(fmt::format("--shape-ratio {}: the composite's R2/R1 must be in (0, 1]", st.shape_ratio));
+  if (st.fam_max_iterations < 1 || st.fam_max_iterations > 1000)
+    throw InputError(fmt::format("fam_max_iterations {}: need 1..1000", st.fam_max_iterations));
+  if (!(st.dt_fraction > 0 && st.dt_fraction <= 0.3))
+    throw InputError(fmt::format("--dt-fraction {}: the time step must be in (0, 0.3] of the Rayleigh time", st.dt_fraction));
   if (!in(st.material.friction, 0, 2)) throw InputError(fmt::format("--friction {}: must be in [0, 2]", st.material.friction));
   if (!in(st.material.wall_friction, 0, 2))
     throw InputError(fmt::format("--wall-friction {}: must be in [0, 2]", st.material.wall_friction));
@@ -257,6 +328,12 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   const double shear_rate = theta * 2.0 * pi / t_gyr;  // gyratory shear rate
   res.inertial_number = inertial_number(shear_rate, d_mean, p_target, mat.density);
   res.viscous_number = viscous_number(eta_f, shear_rate, p_target);
+  const RunChecks& chk = st.checks;
+  if (!(res.inertial_number <= chk.max_inertial_number))
+    throw NumericalError(fmt::format(
+        "DEM check failed: inertial number I = {:.3g} exceeds {:g}, the flow is not quasi-static (Eq 3.7 at the "
+        "gyratory shear rate); lower --time-compression (now {:g}; I grows like k)",
+        res.inertial_number, chk.max_inertial_number, st.time_compression));
 
   EngineConfig cfg;
   cfg.material = mat_prep;
@@ -298,7 +375,7 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   // settling under 10 g (preparation only; the packing of a deposit does not depend on g
   // when contacts are this stiff), back to 1 g for compaction
   const double g0 = 98.1;
-  eng.config().gravity = {0, 0, -g0};
+  eng.set_gravity({0, 0, -g0});
   const double t_fall = std::sqrt(2.0 * h_col / g0);
   const double v_tol = 0.02 * std::sqrt(g0 * d_mean);
   const std::size_t chunk = 250;
@@ -328,9 +405,9 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
 
   // --- compaction
   eng.clear_velocities();
-  eng.config().gravity = {0, 0, -9.81};
-  eng.config().material = mat;  // pair constants follow at the list rebuild below
-  eng.config().dt = dt;
+  eng.set_gravity({0, 0, -9.81});
+  eng.set_material(mat);  // pair constants follow at the list rebuild below
+  eng.set_time_step(dt);
   const double z_top = top_of_bed(eng);  // coated bed top
   eng.set_contact_offset(0.0);
   mo.top = true;
@@ -344,7 +421,7 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   };
   res.loose_percent_gmm = percent_gmm(0.0);
 
-  LubricationLaw& law = eng.config().lubrication;
+  LubricationLaw law = eng.config().lubrication;
   law.model = st.lubrication;
   law.eta_f = eta_f;
   law.h_max = coating;                      // force vanishes beyond 2 t_c (Section 3.3)
@@ -354,6 +431,8 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   law.d_mean = d_mean;
   law.rho_s = mat.density;
   law.shear_rate = shear_rate;
+  eng.set_lubrication(law);
+  eng.set_lubrication_max_iterations(st.fam_max_iterations);
 
   double plate_mass = 0;
   for (std::size_t b = 0; b < eng.bodies(); ++b) plate_mass += eng.mass(b);
@@ -397,10 +476,10 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
     mo.omega = {axis[1] * adot[2] - axis[2] * adot[1], axis[2] * adot[0] - axis[0] * adot[2],
                 axis[0] * adot[1] - axis[1] * adot[0]};
     mo.pivot = {0.0, 0.0, 0.5 * (mo.z_bottom + mo.z_top)};
-    eng.config().lubrication_pressure = std::max(p_now, 1e3);
+    eng.set_lubrication_pressure(std::max(p_now, 1e3));
     // FAM air dilation from the current specimen volume (Eq 4.6 volumes)
     const double v_air = pi * rc * rc / std::cos(tilt) * (mo.z_top - mo.z_bottom) - (v_ca + v_fam);
-    law.air_dilation = st.air_dilation * std::max(v_air, 0.0) / v_fam;
+    eng.set_air_dilation(st.air_dilation * std::max(v_air, 0.0) / v_fam);
     eng.run(1);
     // servo: plate of the specimen's mass, driven by (p A − load), viscous relaxation
     const double load = eng.loads().bottom;
@@ -432,7 +511,8 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
         res.pressure_rms_kPa.push_back(std::sqrt(p_sq / double(p_cnt)) * 1e-3);
         p_sum = p_sq = 0;
         p_cnt = 0;
-        if (st.snapshot) st.snapshot(gyr, eng);
+        check_gyration(res, chk, st, ov_cnt ? ov_sum / double(ov_cnt) : 0.0, ov_max);
+        if (st.snapshot) st.snapshot(make_snapshot(eng, gyr, res, eng.time() - t0));
       }
     }
     if (done % 500 == 0) {
@@ -451,6 +531,12 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   res.rebuilds = eng.rebuilds();
   res.contacts_per_particle = cpp_cnt ? cpp_sum / double(cpp_cnt) : 0.0;
+  const FamSolveStats& fs = eng.lubrication_solves();
+  res.fam_solves = fs.solves;
+  res.fam_iteration_limit = fs.iteration_limit;
+  res.fam_breakdown = fs.breakdown;
+  res.fam_solver_flagged = fs.solves > 0 && double(fs.iteration_limit + fs.breakdown) >
+                                                chk.max_solver_limit_fraction * double(fs.solves);
   return res;
 }
 
@@ -550,35 +636,82 @@ ReplicateSummary simulate_replicates(const MixDesign& mix, const GyratorySetting
   if (replicates < 1) throw InputError("--replicates must be at least 1");
   const auto& ex = settings.extrapolation.particles;
   if (ex.size() == 1) throw InputError("mould extrapolation needs at least two mould sizes");
+  // The specimens: replicate-major, each mould of an extrapolation one specimen.
+  const std::size_t per = std::max<std::size_t>(1, ex.size());
+  const std::size_t n = std::size_t(replicates) * per;
+  std::vector<GyratorySettings> spec(n, settings);
+  std::vector<double> weight(n, 1.0);  // progress weight ~ particle count
+  for (std::size_t i = 0; i < n; ++i) {
+    GyratorySettings& st = spec[i];
+    st.seed = settings.seed + std::uint64_t(i / per);
+    if (!ex.empty()) {
+      st.particles = ex[i % per];
+      st.diameter_mm = 0;
+      weight[i] = double(st.particles);
+    }
+  }
+  // Threads: specimens in parallel, one thread each, when there are at least as many
+  // specimens as threads; otherwise one specimen at a time with all of them. Results do
+  // not depend on the thread count (engine.hpp), so the plan changes only the wall time.
+  const int threads = std::max(1, settings.threads);
+  const bool parallel_specimens = threads > 1 && n >= std::size_t(threads);
+  const int workers = parallel_specimens ? threads : 1;
+  std::mutex mu;  // serialises the callbacks
+  std::vector<double> frac(n, 0.0);
+  double wsum = 0;
+  for (double w : weight) wsum += w;
+  for (std::size_t i = 0; i < n; ++i) {
+    GyratorySettings& st = spec[i];
+    st.threads = parallel_specimens ? 1 : threads;
+    if (settings.progress) {
+      const std::string suffix = ex.empty() ? std::string() : fmt::format(" ({} particles)", st.particles);
+      st.progress = [&, i, suffix](double f, const std::string& phase) {
+        std::lock_guard<std::mutex> lock(mu);
+        frac[i] = std::min(f, 1.0) * weight[i];
+        double done = 0;
+        for (double v : frac) done += v;
+        settings.progress(done / wsum, phase + suffix);
+      };
+    }
+    if (settings.snapshot)  // numbered by specimen
+      st.snapshot = [&, i](const GyrationSnapshot& snap) {
+        std::lock_guard<std::mutex> lock(mu);
+        GyrationSnapshot c = snap;
+        c.specimen = int(i) + 1;
+        settings.snapshot(c);
+      };
+  }
+  std::vector<GyratoryResult> out(n);
+  std::vector<std::exception_ptr> err(n);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  auto work = [&] {
+    for (std::size_t i; !failed && (i = next++) < n;) {
+      try {
+        out[i] = simulate_gyratory(mix, spec[i]);
+      } catch (...) {
+        err[i] = std::current_exception();
+        failed = true;
+      }
+    }
+  };
+  if (workers == 1) {
+    work();
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < workers; ++t) pool.emplace_back(work);
+    for (auto& t : pool) t.join();
+  }
+  for (const auto& e : err)  // the first specimen's error, whatever the thread timing
+    if (e) std::rethrow_exception(e);
   ReplicateSummary s;
-  // progress weight of each mould ~ its particle count
-  double work = 0;
-  for (std::size_t p : ex) work += double(p);
   for (int r = 0; r < replicates; ++r) {
-    GyratorySettings st = settings;
-    st.seed = settings.seed + std::uint64_t(r);
     if (ex.empty()) {
-      if (settings.progress)
-        st.progress = [&, r](double f, const std::string& phase) {
-          settings.progress((double(r) + std::min(f, 1.0)) / double(replicates), phase);
-        };
-      s.runs.push_back(simulate_gyratory(mix, st));
+      s.runs.push_back(std::move(out[std::size_t(r)]));
       continue;
     }
-    std::vector<GyratoryResult> moulds;
-    double done = 0;
-    for (std::size_t p : ex) {
-      GyratorySettings sm = st;
-      sm.particles = p;
-      sm.diameter_mm = 0;
-      if (settings.progress)
-        sm.progress = [&, r, done, p](double f, const std::string& phase) {
-          settings.progress((double(r) + (done + std::min(f, 1.0) * double(p)) / work) / double(replicates),
-                            fmt::format("{} ({} particles)", phase, p));
-        };
-      moulds.push_back(simulate_gyratory(mix, sm));
-      done += double(p);
-    }
+    const std::vector<GyratoryResult> moulds(out.begin() + long(std::size_t(r) * per),
+                                             out.begin() + long(std::size_t(r + 1) * per));
     s.runs.push_back(extrapolate_in_diameter(moulds, settings.extrapolation.target_diameter_mm));
     s.mould_runs.insert(s.mould_runs.end(), moulds.begin(), moulds.end());
   }

@@ -3,13 +3,14 @@
 // aggregate generated loose, settled by gravity into the mould with the FAM coating
 // gaps, then compacted by a bottom plate servo-controlled to 600 kPa while the mould
 // axis, tilted 1.25°, precesses at 30 rpm. %Gmm(N) = 100 φ_vf with φ_vf of Eq 4.6.
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "mix/dem/contact.hpp"
-#include "mix/dem/engine.hpp"
 #include "mix/dem/lubrication.hpp"
 #include "mix/dem/particles.hpp"
 
@@ -41,6 +42,36 @@ struct MouldExtrapolation {
   double target_diameter_mm = 150;
 };
 
+// A specimen at the end of a gyration (ParaView snapshots). SI units; per-sphere arrays.
+struct GyrationSnapshot {
+  int specimen = 1;                 // 1-based, in simulate_replicates' order (each mould of an extrapolation is one)
+  int gyration = 0;
+  double percent_gmm = 0, height_mm = 0, plate_pressure_kPa = 0;  // plate pressure: mean over the gyration
+  double time_s = 0;                // simulated time since the start of compaction
+  // mould: cylinder of radius about the line through pivot along axis, plates at z_bottom, z_top
+  double mould_radius_m = 0, z_bottom_m = 0, z_top_m = 0;
+  std::array<double, 3> axis{0, 0, 1}, pivot{0, 0, 0};
+  std::vector<std::array<double, 3>> position;  // sphere centres (m)
+  std::vector<double> radius;                   // m
+  std::vector<std::size_t> particle;            // stable particle (body) id
+  std::vector<std::array<double, 3>> velocity;  // of the sphere's body centre (m/s)
+  std::vector<std::size_t> contacts;            // particle–particle contacts of the sphere's body
+  std::vector<double> fam_gap_m;                // smallest FAM gap of the body to another (m; < 0 overlap; inf none)
+};
+
+// Checks that stop a run whose curve cannot be trusted (NumericalError, exit code 3),
+// issue 22; tested at the end of every gyration.
+struct RunChecks {
+  double pressure_tolerance = 0.10;     // |mean plate pressure of a gyration − target| / target
+  double max_inertial_number = 0.05;    // I of Eq 3.7 at the gyratory shear rate: quasi-static flow
+  double max_mean_overlap = 0.015;      // mean δ/d of the particle contacts over the compaction
+  double max_overlap = 0.08;            // largest δ/d
+  double max_percent_gmm = 100;         // denser than voidless mix is not physical
+  // FAM solves that end at the iteration limit (or break down): more than this fraction
+  // of the steps flags the run (GyratoryResult::fam_solver_flagged), it does not stop it
+  double max_solver_limit_fraction = 0.01;
+};
+
 struct GyratorySettings {
   int gyrations = 50;
   std::size_t particles = 300;    // used when diameter_mm == 0; the calibration's size (README)
@@ -65,11 +96,17 @@ struct GyratorySettings {
   // E/5 (README), against the report's 0.1 of Section 4.6.2
   Material material{2650.0, 29e9, 0.20, 0.2, 0.1266, 0.1};
   std::uint64_t seed = 1;
+  // Threads: simulate_gyratory uses them within the specimen; simulate_replicates runs
+  // its specimens in parallel, one thread each, when there are at least as many
+  // specimens as threads, and within each specimen otherwise. Results are bitwise the
+  // same for every thread count (fixed-order sums).
   int threads = 1;
+  RunChecks checks;
+  int fam_max_iterations = 40;    // conjugate-gradient iterations per FAM solve (1..1000)
   MouldExtrapolation extrapolation;  // used by simulate_replicates (and so by calibrate)
   // Progress (fraction 0..1 of the run, phase name) and per-gyration snapshots.
   std::function<void(double, const std::string&)> progress;
-  std::function<void(int, const Engine&)> snapshot;
+  std::function<void(const GyrationSnapshot&)> snapshot;
 };
 
 // The full-size (150 mm) route: the 1/D extrapolation from 300- and 2000-particle moulds
@@ -99,6 +136,11 @@ struct GyratoryResult {
   double settle_wall_seconds = 0;       // of which specimen preparation (generation + settling)
   std::size_t rebuilds = 0;             // neighbour-list builds
   double contacts_per_particle = 0;     // mean over the compaction (particle–particle sphere contacts × 2 / bodies)
+  // FAM conjugate-gradient solves (one per compaction step with lubricated
+  // pairs): how many ended at the iteration limit or broke down, and whether that
+  // exceeded RunChecks::max_solver_limit_fraction
+  std::size_t fam_solves = 0, fam_iteration_limit = 0, fam_breakdown = 0;
+  bool fam_solver_flagged = false;
 };
 
 // Throws InputError naming the option when a setting is non-finite or out of its range

@@ -1,33 +1,26 @@
 #pragma once
-// The DEM engine: rigid bodies made of spheres (one sphere, or the two of a composite
-// particle), Hertz–Mindlin contacts (Eqs 3.1–3.2), FAM/Newtonian lubrication integrated
-// implicitly per pair, analytic mould walls (cylinder with a moving axis, two horizontal
-// plates), velocity-Verlet integration of Eqs 3.5–3.6, cell + Verlet lists with a skin
-// and spatial sorting at rebuilds, OpenMP over pairs with a deterministic reduction.
+// The DEM engine (implementation header; the public interface is mix/dem/gyratory.hpp):
+// rigid bodies made of spheres (one sphere, or the two of a composite particle), composed
+// from parts that own their state — the neighbour list (neighbour_list.hpp), the contact
+// law (contact_law.hpp: Hertz normal + Mindlin tangential + FAM bridge), the mould walls
+// (walls.hpp), the FAM solver (fam_solver.hpp: conjugate gradients over the implicit drag
+// operator) and the velocity-Verlet integrator of Eqs 3.5–3.6 (integrator.cpp). OpenMP
+// over pairs, bodies and spheres.
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
+#include "contact_law.hpp"
+#include "fam_solver.hpp"
 #include "mix/dem/contact.hpp"
 #include "mix/dem/lubrication.hpp"
 #include "mix/dem/particles.hpp"
+#include "neighbour_list.hpp"
+#include "walls.hpp"
 
 namespace mix::dem {
-
-// Mould: a cylinder of `radius` about the line through `pivot` along `axis`, moving as
-// a rigid body with angular velocity `omega` about the pivot (walls: v = ω × (x − pivot));
-// bottom and top plates are horizontal planes z = z_bottom, z_top moving vertically.
-struct Mould {
-  bool cylinder = true;
-  double radius = 0.05;
-  std::array<double, 3> pivot{0, 0, 0};
-  std::array<double, 3> axis{0, 0, 1};
-  std::array<double, 3> omega{0, 0, 0};
-  bool bottom = true, top = false;
-  double z_bottom = 0, z_top = 1;
-  double v_bottom = 0, v_top = 0;
-};
 
 struct EngineConfig {
   Material material;
@@ -39,12 +32,6 @@ struct EngineConfig {
   int threads = 1;
   double lubrication_tolerance = 1e-2;   // CG relative residual of the implicit solve
   int lubrication_max_iterations = 40;
-};
-
-// Loads the particles exert on the walls during the last step (N); plates: along −z
-// for the bottom (pushing it down is positive) and +z for the top.
-struct WallLoads {
-  double bottom = 0, top = 0, cylinder_radial = 0;
 };
 
 struct EnergyBreakdown {
@@ -75,10 +62,19 @@ class Engine {
   // Advances `steps` velocity-Verlet steps.
   void run(std::size_t steps);
 
-  Mould& mould() { return mould_; }
-  const Mould& mould() const { return mould_; }
-  EngineConfig& config() { return cfg_; }
+  // The mould's kinematic state, driven by the compactor between steps.
+  Mould& mould() { return walls_.mould; }
+  const Mould& mould() const { return walls_.mould; }
+  // Settings, by value (the pair constants follow a material change at the next list build).
   const EngineConfig& config() const { return cfg_; }
+  void set_gravity(const std::array<double, 3>& g) { cfg_.gravity = g; }
+  void set_material(const Material& m) { cfg_.material = m; }
+  void set_time_step(double dt);
+  void set_lubrication(const LubricationLaw& law) { cfg_.lubrication = law; }
+  void set_lubrication_pressure(double sigma) { cfg_.lubrication_pressure = sigma; }
+  void set_air_dilation(double x_air) { cfg_.lubrication.air_dilation = x_air; }
+  void set_threads(int threads);
+  void set_lubrication_max_iterations(int n) { cfg_.lubrication_max_iterations = n < 1 ? 1 : n; }
 
   std::size_t bodies() const { return mass_.size(); }
   std::size_t spheres() const { return rad_.size(); }
@@ -99,12 +95,17 @@ class Engine {
   double contact_offset() const { return offset_; }
 
   const WallLoads& loads() const { return loads_; }
-  ContactStats contact_stats() const { return stats_; }
+  ContactStats contact_stats() const;
+  // Per body: particle–particle sphere contacts, and the smallest surface gap to another
+  // body within the lubrication range (m; +inf when none), at the last step.
+  std::vector<std::size_t> body_contacts() const;
+  std::vector<double> body_min_gaps() const;
   EnergyBreakdown energy() const;
   double time() const { return time_; }
   std::size_t steps_done() const { return steps_; }
   std::size_t rebuilds() const { return rebuilds_; }
-  std::size_t lubrication_iterations() const { return cg_iterations_; }
+  std::size_t lubrication_iterations() const { return fam_stats_.iterations; }
+  const FamSolveStats& lubrication_solves() const { return fam_stats_; }
   double min_radius() const;
   double max_radius() const;
   double damping_constant() const { return damping_c_; }
@@ -113,56 +114,30 @@ class Engine {
   void clear_velocities();
 
  private:
-  struct Pair {
-    std::uint32_t a, b;  // sphere indices, a < b
-  };
-  struct alignas(64) PairData {
-    double ht[3];  // Mindlin tangential displacement history (valid while touch_ is set)
-    // per-pair constants of Eqs 3.1–3.2, set at the list build: k_n = 4/3 E* √R*,
-    // k_t = 8 G* √R*, and the damping prefactors c √(m* k)
-    double kn, kt, dn, dt;
-  };
-  // hot copies for the contact loops, refreshed every step (the SoA arrays stay the state)
-  struct alignas(32) SphHot {
-    double x, y, z, r;
-  };
-  struct alignas(32) SphAux {  // composites: centre minus body centre (world axes), body
-    double ox, oy, oz;
-    std::uint32_t body;
-  };
-  struct alignas(64) BodyHot {
-    double v[3], w[3];
-  };
-  struct WallConst {  // per sphere, Eqs 3.1–3.2 against a flat wall (R* = r, m* = body mass)
-    double kn, kt, dn, dt;
-  };
-  struct WallHit {  // one sphere–wall contact of this step (wall k: bottom, top, cylinder)
-    std::uint32_t s, k;
-    bool had;        // touching at the last evaluation: its history carries on
-    double n[3], delta, arm[3], vw[3];
-  };
+  using Pair = detail::Pair;
+  using PairData = detail::PairData;
+  using SphHot = detail::SphHot;
+  using SphAux = detail::SphAux;
+  using BodyHot = detail::BodyHot;
   struct StepState;
+  struct FamOperator;  // the implicit FAM drag operator of one step (fam_operator.cpp)
   void rebuild();
   void sort_bodies();
   void update_sphere_positions(std::size_t s0, std::size_t s1);
   void refresh_hot(std::size_t s0, std::size_t s1);
-  void refresh_wall_constants();
-  void partition_pairs();
   void update_omega(std::size_t b);
   void step(int thread, StepState& st);
   template <bool Single>
-  void pair_forces(int thread, double* buf, double* load);
-  template <bool Single>
-  void wall_forces(int thread, double* buf, double* load, const StepState& st);
+  void pair_forces(int thread);
   // Called by every thread of the step's parallel region (barriers inside); returns
   // false when the solve produced non-finite velocities.
   bool solve_lubrication(int thread);
 
   EngineConfig cfg_;
-  Mould mould_;
   double damping_c_ = 0;
   double time_ = 0;
-  std::size_t steps_ = 0, rebuilds_ = 0, cg_iterations_ = 0, lubricated_count_ = 0;
+  std::size_t steps_ = 0, rebuilds_ = 0, lubricated_count_ = 0, lubricated_last_ = 0;
+  FamSolveStats fam_stats_;
   bool need_rebuild_ = true;
 
   // bodies (structure of arrays)
@@ -171,45 +146,22 @@ class Engine {
   std::vector<double> q0_, q1_, q2_, q3_;
   std::vector<double> mass_, inv_mass_, i_axial_, i_trans_;
   std::vector<double> inv_iso_;  // 1/I of isotropic bodies (I_axial = I_trans), else 0
-  std::vector<std::uint32_t> id_, first_sphere_, nsph_, nlist_;
+  std::vector<std::uint32_t> id_, first_sphere_, nsph_;
   // spheres
-  std::vector<double> ox_, oy_, oz_, rad_, rad0_, sx_, sy_, sz_, refx_, refy_, refz_;
+  std::vector<double> ox_, oy_, oz_, rad_, rad0_, sx_, sy_, sz_;
   std::vector<std::uint32_t> sbody_, sid_;
-  std::vector<std::array<double, 9>> wall_hist_;  // bottom, top, cylinder
   double offset_ = 0.0;
 
-  struct LubPair {  // one lubricated pair of the implicit solve
-    std::uint32_t A, B;  // bodies
-    double n[3], ca[3], cb[3];
-    double cn, ct, cr;
-  };
-  std::vector<std::vector<LubPair>> lub_;  // per thread, from that thread's pair chunk
-  std::vector<double> cg_x_, cg_r_, cg_z_, cg_p_, cg_b_, cg_axis_;
-  std::vector<double> cg_blk_;  // per-thread 6×6 diagonal blocks of the pair operator
-  std::vector<double> cg_pinv_; // per body: inverse of its 6×6 block (block-Jacobi preconditioner)
-  std::vector<double> cg_buf_;  // per-thread body accumulators of the operator (6 per body)
-  std::vector<double> cg_red_;  // per-thread partial sums (deterministic reductions)
-  std::size_t pinv_step_ = 0, pinv_rebuild_ = 0;  // when the preconditioner was last factored
-  bool pinv_valid_ = false;
-  double coarse_com_[3] = {0, 0, 0}, coarse_mtot_ = 0, coarse_iinv_[9] = {};  // coarse space, refactored with pinv
+  detail::NeighbourList list_;
+  detail::MouldWalls walls_;
+  detail::FamWorkspace fam_;
 
-  std::vector<Pair> pairs_;
-  std::vector<PairData> pdata_;
-  std::vector<std::uint8_t> touch_;       // pair in contact at its last evaluation
-  std::vector<std::vector<std::uint32_t>> cidx_;  // per thread: this step's touching pairs
-  std::vector<std::vector<WallHit>> whits_;       // per thread: this step's wall contacts
+  // hot copies for the contact loops, refreshed every step (the SoA arrays stay the state)
   std::vector<SphHot> sph_;
   std::vector<SphAux> aux_;
   std::vector<BodyHot> bhot_;
-  std::vector<WallConst> wconst_;
-  std::vector<std::uint8_t> wtouch_;      // per sphere: bit k = wall k touched at the last evaluation
-  double wconst_key_[3] = {-1, -1, -1};   // E*, G*, c the wall constants were made with
   std::vector<double> tmax_;              // per-thread maximum displacement² since the build
-  std::vector<std::size_t> chunk_;        // pair range per thread
-  std::vector<double> buf_;               // per-thread body accumulators (6 per body)
-  std::vector<double> tload_;             // per-thread wall loads and stats
   WallLoads loads_;
-  ContactStats stats_;
 };
 
 }  // namespace mix::dem

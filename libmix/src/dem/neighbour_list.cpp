@@ -1,0 +1,182 @@
+#include "neighbour_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "mix/error.hpp"
+
+namespace mix::dem::detail {
+
+NeighbourList::Carry NeighbourList::take_histories(const std::uint32_t* sid, std::size_t ns) {
+  // bucketed by the smaller id (counting sort), then found among that sphere's few entries
+  Carry c;
+  c.start.assign(ns + 1, 0);
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    if (touch[k]) ++c.start[std::min(sid[pairs[k].a], sid[pairs[k].b]) + 1];
+  for (std::size_t s = 0; s < ns; ++s) c.start[s + 1] += c.start[s];
+  c.key.resize(c.start[ns]);
+  c.src.resize(c.start[ns]);
+  {
+    std::vector<std::uint32_t> fill(c.start.begin(), c.start.end() - 1);
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (touch[k]) {
+        const std::uint32_t ia = sid[pairs[k].a], ib = sid[pairs[k].b];
+        const std::uint32_t f = fill[std::min(ia, ib)]++;
+        c.key[f] = std::max(ia, ib);
+        c.src[f] = std::uint32_t(k);
+      }
+  }
+  c.old = std::move(data);
+  data.clear();
+  return c;
+}
+
+void NeighbourList::build(const SphereView& sv, double range, double skin, const Material& m, double damping,
+                          Carry carry) {
+  const std::size_t ns = sv.n;
+  const double *const sx = sv.x, *const sy = sv.y, *const sz = sv.z, *const rad = sv.r;
+  const std::uint32_t *const sbody = sv.body, *const sid = sv.id;
+  const double pad = range + skin;
+  double rmax = 0, rsum = 0;
+  for (std::size_t s = 0; s < ns; ++s) { rmax = std::max(rmax, rad[s]); rsum += rad[s]; }
+  double lo[3] = {sx[0], sy[0], sz[0]}, hi[3] = {sx[0], sy[0], sz[0]};
+  for (std::size_t s = 0; s < ns; ++s) {
+    lo[0] = std::min(lo[0], sx[s]); hi[0] = std::max(hi[0], sx[s]);
+    lo[1] = std::min(lo[1], sy[s]); hi[1] = std::max(hi[1], sy[s]);
+    lo[2] = std::min(lo[2], sz[s]); hi[2] = std::max(hi[2], sz[s]);
+  }
+  {
+    const double coarse = 2.0 * rmax + pad;
+    double cells = 1;
+    for (int k = 0; k < 3; ++k) cells *= std::floor((hi[k] - lo[k]) / coarse) + 1;
+    if (cells > 5e7) throw NumericalError("DEM: particles spread over an implausibly large region (escaped the mould)");
+  }
+  // Each pair is found once, from its larger sphere (order: radius, then index), which
+  // searches the cells within 2 r + range + skin of its centre. Cells are sized for the
+  // mean sphere, so that polydisperse packings do not scan large cells.
+  double cell = 2.0 * rsum / double(ns) + pad;
+  {
+    const double vol = (hi[0] - lo[0] + cell) * (hi[1] - lo[1] + cell) * (hi[2] - lo[2] + cell);
+    cell = std::max(cell, std::cbrt(vol / (4.0 * double(ns))));  // at most ~4 cells per sphere
+  }
+  const long n[3] = {long((hi[0] - lo[0]) / cell) + 1, long((hi[1] - lo[1]) / cell) + 1,
+                     long((hi[2] - lo[2]) / cell) + 1};
+  const std::size_t ncell = std::size_t(n[0] * n[1] * n[2]);
+  std::vector<std::uint32_t> start(ncell + 1, 0), item(ns), cellof(ns);
+  auto cell_index = [&](double x, int k) { return std::clamp(long((x - lo[k]) / cell), 0L, n[k] - 1); };
+  for (std::size_t s = 0; s < ns; ++s) {
+    const long c = (cell_index(sz[s], 2) * n[1] + cell_index(sy[s], 1)) * n[0] + cell_index(sx[s], 0);
+    cellof[s] = std::uint32_t(c);
+    ++start[std::size_t(c) + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t s = 0; s < ns; ++s) item[fill[cellof[s]]++] = std::uint32_t(s);
+  }
+  // by (radius, index) within each cell, so that a search stops at the first larger sphere
+  auto before = [&](std::uint32_t u, std::uint32_t s) { return rad[u] < rad[s] || (rad[u] == rad[s] && u < s); };
+  for (std::size_t c = 0; c < ncell; ++c)
+    std::sort(item.begin() + start[c], item.begin() + start[c + 1], before);
+  std::vector<SphHot> cpos(ns);
+  for (std::size_t i = 0; i < ns; ++i) cpos[i] = {sx[item[i]], sy[item[i]], sz[item[i]], rad[item[i]]};
+
+  const double e_star = effective_youngs(m), g_star = effective_shear(m);
+  pairs.clear();
+  touch.clear();
+  for (std::size_t s = 0; s < ns; ++s) {
+    const double xs = sx[s], ys = sy[s], zs = sz[s], rs = rad[s], reach = 2.0 * rs + pad;
+    const long x0 = cell_index(xs - reach, 0), x1 = cell_index(xs + reach, 0);
+    const long y0 = cell_index(ys - reach, 1), y1 = cell_index(ys + reach, 1);
+    const long z0 = cell_index(zs - reach, 2), z1 = cell_index(zs + reach, 2);
+    for (long jz = z0; jz <= z1; ++jz)
+      for (long jy = y0; jy <= y1; ++jy)
+        for (long jx = x0; jx <= x1; ++jx) {
+          const std::size_t c = std::size_t((jz * n[1] + jy) * n[0] + jx);
+          for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
+            const std::uint32_t u = item[i];
+            const SphHot& q = cpos[i];
+            if (q.r > rs || (q.r == rs && u >= s)) break;
+            const double ddx = q.x - xs, ddy = q.y - ys, ddz = q.z - zs;
+            const double lim = rs + q.r + pad;
+            if (ddx * ddx + ddy * ddy + ddz * ddz >= lim * lim || sbody[u] == sbody[s]) continue;
+            const std::uint32_t pa = std::min(std::uint32_t(s), u), pb = std::max(std::uint32_t(s), u);
+            pairs.push_back({pa, pb});
+            PairData p{};
+            {
+              const double sr = std::sqrt(rad[pa] * rad[pb] / (rad[pa] + rad[pb]));
+              const double ma = sv.body_mass[sbody[pa]], mb = sv.body_mass[sbody[pb]], mstar = ma * mb / (ma + mb);
+              const ContactConstants k = PairLaw::constants(sr, mstar, e_star, g_star, damping);
+              p.kn = k.kn;
+              p.kt = k.kt;
+              p.dn = k.dn;
+              p.dt = k.dt;
+            }
+            const std::uint32_t ia = sid[s], ib = sid[u], key_lo = std::min(ia, ib), key_hi = std::max(ia, ib);
+            std::uint8_t carried = 0;
+            for (std::uint32_t h = carry.start[key_lo]; h < carry.start[key_lo + 1]; ++h)
+              if (carry.key[h] == key_hi) {
+                const PairData& o = carry.old[carry.src[h]];
+                p.ht[0] = o.ht[0]; p.ht[1] = o.ht[1]; p.ht[2] = o.ht[2];
+                carried = 1;
+                break;
+              }
+            data.push_back(p);
+            touch.push_back(carried);
+          }
+        }
+  }
+  {
+    // by (a, b) (two stable counting sorts): pairs of a spatially sorted list then touch
+    // nearby memory in order, and equal-count chunks share the threads' work evenly
+    std::vector<Pair> sp(pairs.size());
+    std::vector<PairData> sd(pairs.size());
+    std::vector<std::uint8_t> st(pairs.size());
+    std::vector<std::uint32_t> at(ns + 1);
+    for (int pass = 0; pass < 2; ++pass) {
+      auto key = [&](const Pair& p) { return pass == 0 ? p.b : p.a; };
+      std::fill(at.begin(), at.end(), 0u);
+      for (const Pair& p : pairs) ++at[key(p) + 1];
+      for (std::size_t s = 0; s < ns; ++s) at[s + 1] += at[s];
+      for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const std::uint32_t j = at[key(pairs[k])]++;
+        sp[j] = pairs[k];
+        sd[j] = data[k];
+        st[j] = touch[k];
+      }
+      pairs.swap(sp);
+      data.swap(sd);
+      touch.swap(st);
+    }
+  }
+  // incidence by body, in ascending pair order (counting sort by body)
+  body_start.assign(sv.bodies + 1, 0);
+  for (const Pair& p : pairs) {
+    ++body_start[sbody[p.a] + 1];
+    ++body_start[sbody[p.b] + 1];
+  }
+  for (std::size_t b = 0; b < sv.bodies; ++b) body_start[b + 1] += body_start[b];
+  body_entry.resize(2 * pairs.size());
+  {
+    std::vector<std::uint32_t> fill(body_start.begin(), body_start.end() - 1);
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      body_entry[fill[sbody[pairs[k].a]]++] = std::uint32_t(2 * k);
+      body_entry[fill[sbody[pairs[k].b]]++] = std::uint32_t(2 * k + 1);
+    }
+  }
+  force.resize(9 * pairs.size());
+  overlap.resize(pairs.size());
+  ref_x.assign(sx, sx + ns);
+  ref_y.assign(sy, sy + ns);
+  ref_z.assign(sz, sz + ns);
+}
+
+void NeighbourList::partition(int threads) {
+  const std::size_t t = std::size_t(threads);
+  chunk.assign(t + 1, 0);
+  for (std::size_t k = 0; k <= t; ++k) chunk[k] = pairs.size() * k / t;
+  touching.resize(t);
+  for (std::size_t k = 0; k < t; ++k) touching[k].resize(chunk[k + 1] - chunk[k]);
+}
+
+}  // namespace mix::dem::detail

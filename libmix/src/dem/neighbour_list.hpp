@@ -1,0 +1,65 @@
+#pragma once
+// Verlet neighbour list of the DEM engine (implementation header): sphere pairs within
+// 2 r + lubrication range + skin, found on a cell grid, ordered by (a, b), with the
+// per-pair contact constants and Mindlin histories; contiguous pair chunks per thread.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "contact_law.hpp"
+#include "mix/dem/contact.hpp"
+#include "vec.hpp"
+
+namespace mix::dem::detail {
+
+struct Pair {
+  std::uint32_t a, b;  // sphere indices, a < b
+};
+struct alignas(64) PairData {
+  double ht[3];  // Mindlin tangential displacement history (valid while touching)
+  // per-pair constants of Eqs 3.1–3.2, set at the list build
+  double kn, kt, dn, dt;
+};
+
+// What a build reads of the spheres (current order) and their bodies.
+struct SphereView {
+  std::size_t n = 0;
+  const double *x = nullptr, *y = nullptr, *z = nullptr, *r = nullptr;
+  const std::uint32_t *body = nullptr, *id = nullptr;  // owning body, stable sphere id
+  const double* body_mass = nullptr;
+  std::size_t bodies = 0;
+};
+
+class NeighbourList {
+ public:
+  // Tangential histories of the touching pairs keyed by stable sphere ids: taken before
+  // the spheres are reordered, handed to the next build.
+  struct Carry {
+    std::vector<std::uint32_t> start, key, src;
+    std::vector<PairData> old;
+  };
+  Carry take_histories(const std::uint32_t* sphere_id, std::size_t spheres);
+  // Throws NumericalError when the spheres spread over an implausibly large region.
+  void build(const SphereView& s, double range, double skin, const Material& m, double damping, Carry carry);
+  // contiguous chunks of equal pair count, one per thread (deterministic)
+  void partition(int threads);
+
+  std::size_t size() const { return pairs.size(); }
+  std::size_t chunks() const { return chunk.empty() ? 0 : chunk.size() - 1; }
+
+  std::vector<Pair> pairs;
+  std::vector<PairData> data;
+  std::vector<std::uint8_t> touch;                 // pair in contact at its last evaluation
+  std::vector<std::size_t> chunk;                  // pair range per thread
+  std::vector<std::vector<std::uint32_t>> touching;  // per thread: this step's touching pairs
+  std::vector<double> ref_x, ref_y, ref_z;         // sphere positions at the build
+  // Pairs of each body in ascending pair order (entry = 2 k + side, side 1 = the pair's b):
+  // per-body sums over them are in a fixed order, whatever the thread count.
+  std::vector<std::uint32_t> body_start, body_entry;
+  // per pair: this step's contact force on b and the torques on a and b (9 doubles),
+  // and the overlap ratio δ/(r_a + r_b); valid where touch is set
+  std::vector<double> force;
+  std::vector<double> overlap;
+};
+
+}  // namespace mix::dem::detail
