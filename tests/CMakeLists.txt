@@ -48,3 +48,7 @@ set_tests_properties(test_dem_convergence PROPERTIES TIMEOUT 1800)
 # The shipped NIST StRD files are unchanged (tests/data/nist/README.md).
 add_test(NAME nist_checksums COMMAND sha256sum --quiet -c SHA256SUMS
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/data/nist)
+# The DEM tests share the machine: OpenMP threads sleep at barriers instead of spinning
+# (docs/dem/model.md, Threads).
+set_tests_properties(test_dem_gyratory test_dem_gyratory_trials test_dem_convergence test_dem_contact
+                     test_dem_lubrication PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)

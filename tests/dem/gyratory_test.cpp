@@ -220,9 +220,13 @@ TEST_CASE("runs that cannot be trusted stop with the check that failed", "[dem][
   auto s = small(1);
   s.pressure_kPa = 5;
   expect(s, "inertial number");
-  // too soft: E/100 overlaps ~2 % of d on average (the prediction limit is 1.5 %)
+  // overlaps: these 80-sphere E/100 specimens stay below the prediction limits (1.5 % of d
+  // mean, 8 % max; the 300-particle composites of the README's stiffness study reach 2 %),
+  // so the run is built to trip a limit below the overlaps every packing has
   s = small(1);
   s.checks = RunChecks{};
+  REQUIRE_NOTHROW(simulate_gyratory(mix, s));
+  s.checks.max_mean_overlap = 1e-4;
   expect(s, "overlaps");
   // the plate pressure: the servo holds 600 kPa within ~2 % (test above), not within 0.1 %
   s = small(1);

@@ -68,6 +68,24 @@ CgSummary conjugate_gradients(Op& op, CgVectors& v, double force2, const CgOptio
   const std::size_t nb = op.size(), nd = 6 * nb, nblk = op.blocks();
   auto first = [](std::size_t k) { return k * kBlock; };
   auto last = [nb](std::size_t k) { return std::min(nb, (k + 1) * kBlock); };
+  // z = P⁻¹ r (block-Jacobi plus the coarse correction, after the loop that gathered
+  // Zᵀr) and r·z per block; at the start also p = z
+  auto precondition_all = [&](bool start) {
+    op.coarse_solve();
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < nblk; ++k) {
+      double rz = 0;
+      for (std::size_t i = first(k); i < last(k); ++i) {
+        op.precondition(i);
+        op.coarse_add(i);
+        for (std::size_t j = 6 * i; j < 6 * i + 6; ++j) {
+          if (start) v.p[j] = v.z[j];
+          rz += v.r[j] * v.z[j];
+        }
+      }
+      op.block_red(k)[kRedRZ] = rz;
+    }
+  };
   // r = b − A x, z = P⁻¹ r, p = z
   op.apply_pairs(v.x);
 #pragma omp barrier
@@ -88,21 +106,7 @@ CgSummary conjugate_gradients(Op& op, CgVectors& v, double force2, const CgOptio
     }
     br[kRedRR] = rr;
   }  // implicit barrier
-  op.coarse_solve();
-#pragma omp for schedule(static)
-  for (std::size_t k = 0; k < nblk; ++k) {
-    double rz = 0;
-    for (std::size_t i = first(k); i < last(k); ++i) {
-      op.precondition(i);
-      op.coarse_add(i);
-      for (std::size_t c = 0; c < 6; ++c) {
-        const std::size_t j = 6 * i + c;
-        v.p[j] = v.z[j];
-        rz += v.r[j] * v.z[j];
-      }
-    }
-    op.block_red(k)[kRedRZ] = rz;
-  }
+  precondition_all(true);
   double rz = op.reduce(kRedRZ), rr = op.reduce(kRedRR);
   // ‖r‖ ≤ tol (‖F‖ + tol ‖r0‖): relative to the kick's forces, or, without forces (a
   // free decay), tol² of the first residual
@@ -146,17 +150,7 @@ CgSummary conjugate_gradients(Op& op, CgVectors& v, double force2, const CgOptio
       }
       br[kRedRR] = rrk;
     }  // implicit barrier
-    op.coarse_solve();
-#pragma omp for schedule(static)
-    for (std::size_t k = 0; k < nblk; ++k) {
-      double rzk = 0;
-      for (std::size_t i = first(k); i < last(k); ++i) {
-        op.precondition(i);
-        op.coarse_add(i);
-        for (std::size_t j = 6 * i; j < 6 * i + 6; ++j) rzk += v.r[j] * v.z[j];
-      }
-      op.block_red(k)[kRedRZ] = rzk;
-    }
+    precondition_all(false);
     const double rz_new = op.reduce(kRedRZ);
     rr = op.reduce(kRedRR);
     const double beta = rz_new / rz;
