@@ -624,7 +624,10 @@ void add_common(CLI::App* cmd, DemOptions& o) {
   cmd->add_option("--dt-fraction", o.dt_fraction, "Time step as a fraction of the Rayleigh time")->capture_default_str();
   cmd->add_option("--seed", o.seed, "Random seed of the first specimen")->capture_default_str();
   cmd->add_option("--replicates", o.replicates, "Random specimens (seeds seed, seed+1, ...)")->capture_default_str();
-  cmd->add_option("--threads", o.threads, "OpenMP threads")->capture_default_str();
+  cmd->add_option("--threads", o.threads,
+                  "Threads: specimens run in parallel, one thread each, when there are at least as many specimens "
+                  "(replicates x moulds) as threads, else each specimen uses them all; results do not depend on it")
+      ->capture_default_str();
   cmd->add_option("--measured", o.measured, "Measured curve CSV: gyration, percent_gmm [, specimen] (averaged)");
   cmd->add_option("--measured-model", o.measured_model, "Eq 4.4 parameters CSV: curve, phi_0, b, tau_0 (with --curve)");
   cmd->add_option("--curve", o.curve, "Curve name in --measured-model, e.g. Cat3:N50");

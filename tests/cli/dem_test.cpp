@@ -76,7 +76,10 @@ TEST_CASE("dem predict rejects bad inputs with exit code 2", "[cli][dem]") {
   // Non-finite or out-of-range numerics stop before any simulation (--cut-mm 0 used to
   // run forever; --time-compression inf printed an empty curve with exit 0).
   for (auto [option, value] : {std::pair{"--time-compression", "inf"}, {"--cut-mm", "0"}, {"--wall-friction", "nan"},
-                               {"--fam-scale", "1e308"}, {"--stiffness-reduction", "inf"}}) {
+                               {"--fam-scale", "1e308"}, {"--stiffness-reduction", "inf"},
+                               // beyond the convergence study's ranges, and a step above 0.3 t_R (issue 22)
+                               {"--time-compression", "1e5"}, {"--stiffness-reduction", "1000"},
+                               {"--dt-fraction", "0.9"}}) {
     auto e = base({"--particles", "20", "--gyrations", "1", "--replicates", "1"});
     e.push_back(option);
     e.push_back(value);

@@ -178,7 +178,10 @@ TEST_CASE("1 and 2 threads give the same curve bit for bit", "[dem][gyratory]") 
     auto s = small(3);
     s.shape = shape;
     s.particles = 60;
-    if (shape == Shape::sphere) s.lubrication = LubricationModel::none;
+    if (shape == Shape::sphere) {
+      s.lubrication = LubricationModel::none;
+      s.checks.max_percent_gmm = 130;  // without the FAM nothing conserves its volume (> 100 %Gmm)
+    }
     s.threads = 1;
     const auto a = simulate_gyratory(indiana_n50(), s);
     s.threads = 2;
@@ -368,6 +371,9 @@ TEST_CASE("Newtonian lubrication: the curve is insensitive to viscosity (report 
   auto s = small(6);
   s.lubrication = LubricationModel::newtonian;
   s.viscosity_cP = 250;
+  // the Newtonian law does not conserve the FAM volume and passes 100 %Gmm (README), which
+  // a prediction refuses (RunChecks); this comparison of viscosities is about the law itself
+  s.checks.max_percent_gmm = 130;
   const auto lo = simulate_gyratory(indiana_n50(), s);
   s.viscosity_cP = 12500;
   const auto hi = simulate_gyratory(indiana_n50(), s);
