@@ -26,6 +26,8 @@ foreach(src IN LISTS MIX_TEST_SOURCES)
     target_compile_definitions(${target} PRIVATE MIXTOOL_PATH="$<TARGET_FILE:mixtool>")
   else()
     target_link_libraries(${target} PRIVATE Catch2::Catch2 mix_${module} mix_io)
+    # unit tests may include a module's implementation headers (e.g. dem/engine.hpp)
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/libmix/src)
   endif()
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${target} PRIVATE
@@ -63,3 +65,7 @@ if(NOT MIX_SANITIZE)
   # Both run the build's install scripts (which write install_manifest.txt): one at a time.
   set_tests_properties(install_consumer install_deb PROPERTIES RESOURCE_LOCK mix_install TIMEOUT 900)
 endif()
+# The DEM tests share the machine: OpenMP threads sleep at barriers instead of spinning
+# (docs/dem/model.md, Threads).
+set_tests_properties(test_dem_gyratory test_dem_gyratory_trials test_dem_convergence test_dem_contact
+                     test_dem_lubrication PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
