@@ -139,14 +139,16 @@ TEST_CASE("report: unwritable files are exit 4; a failed section leaves none of 
 }
 
 TEST_CASE("errors quoting a label with a line break stay on one line", "[cli][errors]") {
-  // anova and tukey: a group of one observation, its label holding a line break.
+  // anova --welch and tukey --method games-howell: a group of one observation (which
+  // neither accepts), its label holding a line break.
   const auto file = cli_temp_file("g,y\nA,1\nA,2\n\"B\nline two\",3\n");
-  for (const char* command : {"anova", "tukey"}) {
-    INFO(command);
-    const auto r = run_mixtool({command, file});
+  for (const auto& args : {std::vector<std::string>{"anova", file, "--welch"},
+                           std::vector<std::string>{"tukey", file, "--method", "games-howell"}}) {
+    INFO(args[0]);
+    const auto r = run_mixtool(args);
     CHECK(r.code == 2);
     CHECK(lines(r.err) == 1);
-    CHECK_THAT(r.err, Catch::Contains("group 'B\\nline two' has a single observation"));
+    CHECK_THAT(r.err, Catch::Contains("group 'B\\nline two' has 1 observation"));
   }
   // blend: the stockpiles listed in the message.
   std::ifstream in(std::string(MIX_SOURCE_DIR) + "/datasets/stockpile_gradations.csv");
