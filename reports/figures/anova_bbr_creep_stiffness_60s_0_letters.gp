@@ -1,6 +1,6 @@
 # gnuplot script written by mixtool; data in anova_bbr_creep_stiffness_60s_0_letters.dat
 # Render another format with: gnuplot -e "outfile='name.png'" this.gp
-if (!exists("outfile")) outfile = "anova_bbr_creep_stiffness_60s_0_letters.svg"
+if (!exists("outfile")) outfile = 'anova_bbr_creep_stiffness_60s_0_letters.svg'
 ext = outfile[strlen(outfile)-2:strlen(outfile)]
 if (ext eq "png") {
   set terminal pngcairo size 800,560 enhanced font "Sans,11"
@@ -11,13 +11,21 @@ if (ext eq "png") {
 } }
 set output outfile
 set encoding utf8
-set title "BBR creep stiffness S(60 s) at 0 C"
-set xlabel "Mixture"
-set ylabel "BBR creep stiffness S(60 s) at 0 C, GPa"
+set title 'BBR creep stiffness S(60 s) at 0 C'
+set xlabel 'Mixture'
+set ylabel 'BBR creep stiffness S(60 s) at 0 C, GPa'
 set grid lc rgb "#dddddd"
 set key top right box opaque
 set xrange [0.3:8.7]
 set yrange [0:2.5497486287428783]
-set xtics ("B34" 1, "A44" 2, "B44" 3, "C44" 4, "D44" 5, "D43" 6, "RG3" 7, "MnSP5" 8)
-plot "anova_bbr_creep_stiffness_60s_0_letters.dat" index 0 using 1:2:3:4 with yerrorbars pt 7 lc rgb "#1f4e79" title "mean +/- SD", \
-     "anova_bbr_creep_stiffness_60s_0_letters.dat" index 1 using 1:2:5 with labels offset 0,0.8 notitle
+set xtics ('B34' 1, 'A44' 2, 'B44' 3, 'C44' 4, 'D44' 5, 'D43' 6, 'RG3' 7, 'MnSP5' 8)
+set label 'a' at 1,2.2171727206459813 center offset 0,0.8 front
+set label 'a' at 2,1.7877115899572422 center offset 0,0.8 front
+set label 'ab' at 3,1.1877928564678564 center offset 0,0.8 front
+set label 'ab' at 4,1.2091519219088784 center offset 0,0.8 front
+set label 'b' at 5,1.1215619011619011 center offset 0,0.8 front
+set label 'a' at 6,1.7537527913919218 center offset 0,0.8 front
+set label 'ab' at 7,1.5931715050793311 center offset 0,0.8 front
+set label 'ab' at 8,1.141828692940432 center offset 0,0.8 front
+plot 'anova_bbr_creep_stiffness_60s_0_letters.dat' index 0 using 1:2:3:4 with yerrorbars pt 7 lc rgb '#1f4e79' title 'mean +/- SD', \
+     'anova_bbr_creep_stiffness_60s_0_letters.dat' index 1 using 1:2 with points ps 0 notitle

@@ -1,6 +1,6 @@
 # gnuplot script written by mixtool; data in anova_idt_creep_stiffness_500s__12_letters.dat
 # Render another format with: gnuplot -e "outfile='name.png'" this.gp
-if (!exists("outfile")) outfile = "anova_idt_creep_stiffness_500s__12_letters.svg"
+if (!exists("outfile")) outfile = 'anova_idt_creep_stiffness_500s__12_letters.svg'
 ext = outfile[strlen(outfile)-2:strlen(outfile)]
 if (ext eq "png") {
   set terminal pngcairo size 800,560 enhanced font "Sans,11"
@@ -11,13 +11,22 @@ if (ext eq "png") {
 } }
 set output outfile
 set encoding utf8
-set title "IDT creep stiffness S(500 s) at -12 C"
-set xlabel "Mixture"
-set ylabel "IDT creep stiffness S(500 s) at -12 C, GPa"
+set title 'IDT creep stiffness S(500 s) at -12 C'
+set xlabel 'Mixture'
+set ylabel 'IDT creep stiffness S(500 s) at -12 C, GPa'
 set grid lc rgb "#dddddd"
 set key top right box opaque
 set xrange [0.3:9.7]
 set yrange [0:8.82327584107703]
-set xtics ("B34" 1, "A44" 2, "B44" 3, "C44" 4, "D44" 5, "D43" 6, "RG3" 7, "MnSP5" 8, "UMDSP5" 9)
-plot "anova_idt_creep_stiffness_500s__12_letters.dat" index 0 using 1:2:3:4 with yerrorbars pt 7 lc rgb "#1f4e79" title "mean +/- SD", \
-     "anova_idt_creep_stiffness_500s__12_letters.dat" index 1 using 1:2:5 with labels offset 0,0.8 notitle
+set xtics ('B34' 1, 'A44' 2, 'B44' 3, 'C44' 4, 'D44' 5, 'D43' 6, 'RG3' 7, 'MnSP5' 8, 'UMDSP5' 9)
+set label 'a' at 1,7.672413774849591 center offset 0,0.8 front
+set label 'b' at 2,5.055497311524988 center offset 0,0.8 front
+set label 'b' at 3,4.521749094475276 center offset 0,0.8 front
+set label 'b' at 4,4.720477404487988 center offset 0,0.8 front
+set label 'bc' at 5,3.751565246712168 center offset 0,0.8 front
+set label 'b' at 6,5.401405031411564 center offset 0,0.8 front
+set label 'b' at 7,5.056192888503421 center offset 0,0.8 front
+set label 'c' at 8,3.4876724666114964 center offset 0,0.8 front
+set label 'b' at 9,5.160857875250056 center offset 0,0.8 front
+plot 'anova_idt_creep_stiffness_500s__12_letters.dat' index 0 using 1:2:3:4 with yerrorbars pt 7 lc rgb '#1f4e79' title 'mean +/- SD', \
+     'anova_idt_creep_stiffness_500s__12_letters.dat' index 1 using 1:2 with points ps 0 notitle

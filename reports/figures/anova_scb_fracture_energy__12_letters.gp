@@ -1,6 +1,6 @@
 # gnuplot script written by mixtool; data in anova_scb_fracture_energy__12_letters.dat
 # Render another format with: gnuplot -e "outfile='name.png'" this.gp
-if (!exists("outfile")) outfile = "anova_scb_fracture_energy__12_letters.svg"
+if (!exists("outfile")) outfile = 'anova_scb_fracture_energy__12_letters.svg'
 ext = outfile[strlen(outfile)-2:strlen(outfile)]
 if (ext eq "png") {
   set terminal pngcairo size 800,560 enhanced font "Sans,11"
@@ -11,13 +11,16 @@ if (ext eq "png") {
 } }
 set output outfile
 set encoding utf8
-set title "SCB fracture energy Gf at -12 C"
-set xlabel "Mixture"
-set ylabel "SCB fracture energy Gf at -12 C, kJ/m2"
+set title 'SCB fracture energy Gf at -12 C'
+set xlabel 'Mixture'
+set ylabel 'SCB fracture energy Gf at -12 C, kJ/m2'
 set grid lc rgb "#dddddd"
 set key top right box opaque
 set xrange [0.3:3.7]
 set yrange [0:1.0251551772882137]
-set xtics ("RG3" 1, "MnSP5" 2, "UMDSP5" 3)
-plot "anova_scb_fracture_energy__12_letters.dat" index 0 using 1:2:3:4 with yerrorbars pt 7 lc rgb "#1f4e79" title "mean +/- SD", \
-     "anova_scb_fracture_energy__12_letters.dat" index 1 using 1:2:5 with labels offset 0,0.8 notitle
+set xtics ('RG3' 1, 'MnSP5' 2, 'UMDSP5' 3)
+set label 'a' at 1,0.8623886712483368 center offset 0,0.8 front
+set label 'a' at 2,0.8914392845984467 center offset 0,0.8 front
+set label 'a' at 3,0.7375692583044986 center offset 0,0.8 front
+plot 'anova_scb_fracture_energy__12_letters.dat' index 0 using 1:2:3:4 with yerrorbars pt 7 lc rgb '#1f4e79' title 'mean +/- SD', \
+     'anova_scb_fracture_energy__12_letters.dat' index 1 using 1:2 with points ps 0 notitle

@@ -1,6 +1,6 @@
 # gnuplot script written by mixtool; data in compaction_RG3.dat
 # Render another format with: gnuplot -e "outfile='name.png'" this.gp
-if (!exists("outfile")) outfile = "compaction_RG3.svg"
+if (!exists("outfile")) outfile = 'compaction_RG3.svg'
 ext = outfile[strlen(outfile)-2:strlen(outfile)]
 if (ext eq "png") {
   set terminal pngcairo size 800,560 enhanced font "Sans,11"
@@ -11,16 +11,16 @@ if (ext eq "png") {
 } }
 set output outfile
 set encoding utf8
-set title "RG3: gyratory compaction curves"
-set xlabel "Gyrations, N"
-set ylabel "%Gmm"
+set title 'RG3: gyratory compaction curves'
+set xlabel 'Gyrations, N'
+set ylabel '%Gmm'
 set grid lc rgb "#dddddd"
 set key bottom right box opaque
 set logscale x
 set format x "10^{%L}"
 set arrow from 50, graph 0 to 50, graph 1 nohead dt 3 lc rgb '#555555'
 set label 'Ndes = 50' at 52, graph 0.05
-plot "compaction_RG3.dat" index 0 using 1:2 with points pt 6 ps 1.1 lc rgb "#1f77b4" title "RG3-1 (from heights)", \
-     "compaction_RG3.dat" index 1 using 1:2 with lines lw 1.5 lc rgb "#1f77b4" title "RG3-1 kww fit", \
-     "compaction_RG3.dat" index 2 using 1:2 with points pt 7 ps 1.1 lc rgb "#2ca02c" title "RG3-2 (from heights)", \
-     "compaction_RG3.dat" index 3 using 1:2 with lines lw 1.5 lc rgb "#2ca02c" title "RG3-2 kww fit"
+plot 'compaction_RG3.dat' index 0 using 1:2 with points pt 6 ps 1.1 lc rgb '#1f77b4' title 'RG3-1 (from heights)', \
+     'compaction_RG3.dat' index 1 using 1:2 with lines lw 1.5 lc rgb '#1f77b4' title 'RG3-1 kww fit', \
+     'compaction_RG3.dat' index 2 using 1:2 with points pt 7 ps 1.1 lc rgb '#2ca02c' title 'RG3-2 (from heights)', \
+     'compaction_RG3.dat' index 3 using 1:2 with lines lw 1.5 lc rgb '#2ca02c' title 'RG3-2 kww fit'

@@ -1,6 +1,6 @@
 # gnuplot script written by mixtool; data in correlation_-12C_heatmap.dat
 # Render another format with: gnuplot -e "outfile='name.png'" this.gp
-if (!exists("outfile")) outfile = "correlation_-12C_heatmap.svg"
+if (!exists("outfile")) outfile = 'correlation_-12C_heatmap.svg'
 ext = outfile[strlen(outfile)-2:strlen(outfile)]
 if (ext eq "png") {
   set terminal pngcairo size 860,820 enhanced font "Sans,11"
@@ -11,15 +11,15 @@ if (ext eq "png") {
 } }
 set output outfile
 set encoding utf8
-set title "Pearson correlation at -12 C"
-set xlabel ""
-set ylabel ""
+set title 'Pearson correlation at -12 C'
+set xlabel ''
+set ylabel ''
 set grid lc rgb "#dddddd"
 set key top left box opaque
 set xrange [-0.5:14.5]
 set yrange [-0.5:14.5]
-set xtics ("bbr\\_stiffness\\_60s" 0, "bbr\\_m\\_value\\_60s" 1, "idt\\_stiffness\\_60s" 2, "idt\\_stiffness\\_500s" 3, "bbr\\_failure\\_strength" 4, "bbr\\_failure\\_strain" 5, "idt\\_estar\\_25Hz" 6, "idt\\_estar\\_0\\_01Hz" 7, "binder\\_content\\_pct" 8, "gmm" 9, "gmb" 10, "air\\_voids\\_pct" 11, "vma\\_pct" 12, "nmas\\_mm" 13, "ndesign" 14)
-set ytics ("bbr\\_stiffness\\_60s" 14, "bbr\\_m\\_value\\_60s" 13, "idt\\_stiffness\\_60s" 12, "idt\\_stiffness\\_500s" 11, "bbr\\_failure\\_strength" 10, "bbr\\_failure\\_strain" 9, "idt\\_estar\\_25Hz" 8, "idt\\_estar\\_0\\_01Hz" 7, "binder\\_content\\_pct" 6, "gmm" 5, "gmb" 4, "air\\_voids\\_pct" 3, "vma\\_pct" 2, "nmas\\_mm" 1, "ndesign" 0)
+set xtics ('bbr\_stiffness\_60s' 0, 'bbr\_m\_value\_60s' 1, 'idt\_stiffness\_60s' 2, 'idt\_stiffness\_500s' 3, 'bbr\_failure\_strength' 4, 'bbr\_failure\_strain' 5, 'idt\_estar\_25Hz' 6, 'idt\_estar\_0\_01Hz' 7, 'binder\_content\_pct' 8, 'gmm' 9, 'gmb' 10, 'air\_voids\_pct' 11, 'vma\_pct' 12, 'nmas\_mm' 13, 'ndesign' 14)
+set ytics ('bbr\_stiffness\_60s' 14, 'bbr\_m\_value\_60s' 13, 'idt\_stiffness\_60s' 12, 'idt\_stiffness\_500s' 11, 'bbr\_failure\_strength' 10, 'bbr\_failure\_strain' 9, 'idt\_estar\_25Hz' 8, 'idt\_estar\_0\_01Hz' 7, 'binder\_content\_pct' 6, 'gmm' 5, 'gmb' 4, 'air\_voids\_pct' 3, 'vma\_pct' 2, 'nmas\_mm' 1, 'ndesign' 0)
 set palette defined (-1 '#2166ac', 0 '#f7f7f7', 1 '#b2182b')
 set cbrange [-1:1]
 set xtics rotate by 45 right font ',9'
@@ -28,4 +28,4 @@ unset grid
 set size square
 unset key
 set cblabel 'r'
-plot "correlation_-12C_heatmap.dat" index 0 using 1:2:6 with image notitle
+plot 'correlation_-12C_heatmap.dat' index 0 using 1:2:6 with image notitle

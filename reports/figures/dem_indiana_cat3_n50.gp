@@ -1,6 +1,6 @@
 # gnuplot script written by mixtool; data in dem_indiana_cat3_n50.dat
 # Render another format with: gnuplot -e "outfile='name.png'" this.gp
-if (!exists("outfile")) outfile = "dem_indiana_cat3_n50.svg"
+if (!exists("outfile")) outfile = 'dem_indiana_cat3_n50.svg'
 ext = outfile[strlen(outfile)-2:strlen(outfile)]
 if (ext eq "png") {
   set terminal pngcairo size 800,560 enhanced font "Sans,11"
@@ -11,10 +11,10 @@ if (ext eq "png") {
 } }
 set output outfile
 set encoding utf8
-set title "Indiana SP5 Cat 3 N50: DEM-predicted and measured gyratory compaction"
-set xlabel "Gyrations, N"
-set ylabel "%Gmm"
+set title 'Indiana SP5 Cat 3 N50: DEM-predicted and measured gyratory compaction'
+set xlabel 'Gyrations, N'
+set ylabel '%Gmm'
 set grid lc rgb "#dddddd"
 set key bottom right box opaque
-plot "dem_indiana_cat3_n50.dat" index 0 using 1:2 with linespoints lw 1.5 pt 7 lc rgb "#d62728" title "DEM, mean of 3 specimens (300 particles, D = 35 mm)", \
-     "dem_indiana_cat3_n50.dat" index 1 using 1:2 with points pt 7 ps 1.1 lc rgb "#1f77b4" title "Eq 4.4, Table 4.2 Cat3:N50"
+plot 'dem_indiana_cat3_n50.dat' index 0 using 1:2 with linespoints lw 1.5 pt 7 lc rgb '#d62728' title 'DEM, mean of 3 specimens (300 particles, D = 35 mm)', \
+     'dem_indiana_cat3_n50.dat' index 1 using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' title 'Eq 4.4, Table 4.2 Cat3:N50'

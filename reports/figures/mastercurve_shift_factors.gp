@@ -1,6 +1,6 @@
 # gnuplot script written by mixtool; data in mastercurve_shift_factors.dat
 # Render another format with: gnuplot -e "outfile='name.png'" this.gp
-if (!exists("outfile")) outfile = "mastercurve_shift_factors.svg"
+if (!exists("outfile")) outfile = 'mastercurve_shift_factors.svg'
 ext = outfile[strlen(outfile)-2:strlen(outfile)]
 if (ext eq "png") {
   set terminal pngcairo size 800,560 enhanced font "Sans,11"
@@ -11,17 +11,17 @@ if (ext eq "png") {
 } }
 set output outfile
 set encoding utf8
-set title "Shift factors (second-order polynomial, Tref = 6 C)"
-set xlabel "Temperature, C"
-set ylabel "log10 a\\_T"
+set title 'Shift factors (second-order polynomial, Tref = 6 C)'
+set xlabel 'Temperature, C'
+set ylabel 'log10 a\_T'
 set grid lc rgb "#dddddd"
 set key top right box opaque
-plot "mastercurve_shift_factors.dat" index 0 using 1:2 with linespoints lw 1.5 pt 7 lc rgb "#1f77b4" title "B34", \
-     "mastercurve_shift_factors.dat" index 1 using 1:2 with linespoints lw 1.5 pt 7 lc rgb "#ff7f0e" title "A44", \
-     "mastercurve_shift_factors.dat" index 2 using 1:2 with linespoints lw 1.5 pt 7 lc rgb "#2ca02c" title "B44", \
-     "mastercurve_shift_factors.dat" index 3 using 1:2 with linespoints lw 1.5 pt 7 lc rgb "#d62728" title "C44", \
-     "mastercurve_shift_factors.dat" index 4 using 1:2 with linespoints lw 1.5 pt 7 lc rgb "#9467bd" title "D44", \
-     "mastercurve_shift_factors.dat" index 5 using 1:2 with linespoints lw 1.5 pt 7 lc rgb "#8c564b" title "D43", \
-     "mastercurve_shift_factors.dat" index 6 using 1:2 with linespoints lw 1.5 pt 7 lc rgb "#e377c2" title "RG3", \
-     "mastercurve_shift_factors.dat" index 7 using 1:2 with linespoints lw 1.5 pt 7 lc rgb "#7f7f7f" title "MnSP5", \
-     "mastercurve_shift_factors.dat" index 8 using 1:2 with linespoints lw 1.5 pt 7 lc rgb "#bcbd22" title "UMDSP5"
+plot 'mastercurve_shift_factors.dat' index 0 using 1:2 with linespoints lw 1.5 pt 7 lc rgb '#1f77b4' title 'B34', \
+     'mastercurve_shift_factors.dat' index 1 using 1:2 with linespoints lw 1.5 pt 7 lc rgb '#ff7f0e' title 'A44', \
+     'mastercurve_shift_factors.dat' index 2 using 1:2 with linespoints lw 1.5 pt 7 lc rgb '#2ca02c' title 'B44', \
+     'mastercurve_shift_factors.dat' index 3 using 1:2 with linespoints lw 1.5 pt 7 lc rgb '#d62728' title 'C44', \
+     'mastercurve_shift_factors.dat' index 4 using 1:2 with linespoints lw 1.5 pt 7 lc rgb '#9467bd' title 'D44', \
+     'mastercurve_shift_factors.dat' index 5 using 1:2 with linespoints lw 1.5 pt 7 lc rgb '#8c564b' title 'D43', \
+     'mastercurve_shift_factors.dat' index 6 using 1:2 with linespoints lw 1.5 pt 7 lc rgb '#e377c2' title 'RG3', \
+     'mastercurve_shift_factors.dat' index 7 using 1:2 with linespoints lw 1.5 pt 7 lc rgb '#7f7f7f' title 'MnSP5', \
+     'mastercurve_shift_factors.dat' index 8 using 1:2 with linespoints lw 1.5 pt 7 lc rgb '#bcbd22' title 'UMDSP5'
