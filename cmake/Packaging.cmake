@@ -39,5 +39,5 @@ set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libeigen3-dev, libboost-dev, nlohmann-json3-d
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 # The Python module (install component `python`) is not in the package: it would tie the
 # tool to one interpreter version and to python3-numpy. Everything else is `Unspecified`.
-set(CPACK_COMPONENTS_ALL Unspecified)
+set(CPACK_INSTALL_CMAKE_PROJECTS "${PROJECT_BINARY_DIR};${PROJECT_NAME};Unspecified;/")
 include(CPack)

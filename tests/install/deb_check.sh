@@ -28,6 +28,9 @@ has '^usr/lib/(.*/)?cmake/mix/mixConfig\.cmake$'
 has '^usr/lib/(.*/)?cmake/mix/mixConfigVersion\.cmake$'
 has '^usr/lib/(.*/)?pkgconfig/mix\.pc$'
 ! grep -E '^usr/include/.*(/detail/|/memory\.hpp$)' "$tmp/files" || fail "implementation headers packaged"
+# The Python module (install component python) stays out: it would tie the package to one
+# interpreter and to python3-numpy (cmake/Packaging.cmake).
+! grep -E '(^|/)(dist|site)-packages/|_mixtool' "$tmp/files" || fail "the Python module is in the package"
 
 depends=$(dpkg-deb -f "$deb" Depends)
 # (libgslcblas0 comes with libgsl27: the binaries do not link it directly.)
