@@ -57,6 +57,10 @@ QpSolution solve_box_sum_qp(const BoxSumQp& qp) {
   h.diagonal().array() += ridge;
 
   QpSolution sol;
+  // After a full step the point minimises the QP on the working set; on an ill-conditioned
+  // Hessian the next step is rounding noise that need not fall below the tolerance (the
+  // M 323 12.5 mm band jittered at 1e-9 for 600 steps), so it is taken as stationary.
+  bool full_step = false;
   const int max_iter = 200 + 50 * static_cast<int>(n);
   for (int iter = 1; iter <= max_iter; ++iter) {
     sol.iterations = iter;
@@ -87,7 +91,8 @@ QpSolution solve_box_sum_qp(const BoxSumQp& qp) {
       if (sum_row) nu = s(nf);
     }
     const double xscale = 1.0 + x.cwiseAbs().maxCoeff();
-    if (d.cwiseAbs().maxCoeff() <= 1e-11 * xscale) {
+    if (full_step || d.cwiseAbs().maxCoeff() <= 1e-11 * xscale) {
+      full_step = false;
       // Stationary on the working set: check the signs of the bound multipliers.
       const double gscale = 1.0 + g.cwiseAbs().maxCoeff();
       Index worst = -1;
@@ -124,6 +129,7 @@ QpSolution solve_box_sum_qp(const BoxSumQp& qp) {
       }
     }
     x += alpha * d;
+    full_step = block < 0;
     if (block >= 0) {
       x(block) = block_state < 0 ? qp.lower(block) : qp.upper(block);
       state[static_cast<std::size_t>(block)] = block_state;

@@ -83,6 +83,21 @@ TEST_CASE("blend: bounds, weights, the control-point band and combined Gsb", "[c
   // No stockpile passes 100 % on 12.5 mm, so that control point cannot be met.
   CHECK(jb["blends"][0]["control_points"][0]["pass"] == false);
   CHECK(jb["blends"][0]["weighted_sse"].get<double>() < 1.0);
+  // The 12.5 mm band has many blends inside it (a singular Hessian): the active-set QP
+  // jittered at rounding level for 600 steps and failed; it must end inside the band.
+  auto b125 = run_mixtool({"blend", "datasets/stockpile_gradations.csv", "--band", "--nmas", "12.5", "--format", "json"});
+  INFO(b125.err);
+  REQUIRE(b125.code == 0);
+  const auto j125 = json::parse(b125.out)["blends"][0];
+  CHECK(j125["weighted_sse"].get<double>() < 1e-9);
+  double total = 0;
+  for (const auto& p : j125["proportions_pct"]) total += p.get<double>();
+  CHECK(total == Approx(100.0).margin(1e-9));
+  for (const auto& c : j125["control_points"]) {
+    if (c["passing_pct"].is_null()) continue;  // 19 mm: not listed by every stockpile
+    INFO(c["size_mm"].get<double>());
+    CHECK(c["pass"] == true);
+  }
 
   // Gsb per stockpile: combined Gsb = 100 / sum(P_i / G_i) = 100/(50/2.6 + 50/2.8).
   const auto piles = cli_temp_file(
