@@ -1,6 +1,12 @@
 find_package(Catch2 2 REQUIRED)
 add_library(mix_catch_main OBJECT catch_main.cpp)
 target_link_libraries(mix_catch_main PUBLIC Catch2::Catch2)
+# GCC 12 under -fsanitize=address warns -Wmaybe-uninitialized inside libstdc++'s std::regex,
+# which Catch2 uses (a false positive in system headers; the release build is clean).
+if(MIX_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-maybe-uninitialized)
+  target_compile_options(mix_catch_main PRIVATE -Wno-maybe-uninitialized)
+endif()
 
 # One executable per test file: tests/<module>/<name>_test.cpp links mix_<module>,
 # tests/<name>_test.cpp links mix_<name>. Files under tests/cli/ also get the
