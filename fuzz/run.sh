@@ -7,6 +7,8 @@
 #   fuzz/run.sh [SECONDS] [TARGET...]      (./build.sh fuzz [SECONDS] calls it)
 # FUZZ_RUN_DIR (default build/fuzz/run) and FUZZ_BIN_DIR (default build/fuzz/fuzz)
 # move the run and the executables, e.g. for a long run beside a rebuild.
+# FUZZ_BUDGET=cpu makes SECONDS the fuzzer's own CPU time (the long run: 1800 s of
+# one core per target, however busy the machine); FUZZ_NICE (default 19) its niceness.
 # Crash, leak, timeout (-timeout=10 s per input) or out-of-memory inputs are kept
 # in build/fuzz/run/<target>-findings/; the exit status is 1 when there is one.
 set -uo pipefail
@@ -18,6 +20,8 @@ targets=("$@")
 build=build/fuzz
 runs=${FUZZ_RUN_DIR:-$build/run}
 bin=${FUZZ_BIN_DIR:-$build/fuzz}
+budget=${FUZZ_BUDGET:-wall}   # wall: SECONDS of wall time; cpu: SECONDS of the fuzzer's CPU time
+niceness=${FUZZ_NICE:-19}
 status=0
 summary=()
 for t in "${targets[@]}"; do
@@ -29,11 +33,27 @@ for t in "${targets[@]}"; do
   log=$runs/$t.log
   echo "fuzz/run.sh: $t for ${seconds}s ($(ls "$run" | wc -l) seeds), log $log" >&2
   start=$(date +%s)
-  TIMEFORMAT='%U %S'
-  cpu=$( { time nice -n 19 "$exe" "$run" -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
-    -print_final_stats=1 -artifact_prefix="$findings/" >"$log" 2>&1; echo "rc $?" >"$log.rc"; } 2>&1)
-  rc=$(sed -n 's/^rc //p' "$log.rc")
-  cpu=$(awk '{printf "%d", $1 + $2}' <<<"$cpu")
+  args=("$run" -max_len=8192 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$findings/")
+  if [ "$budget" = cpu ]; then
+    # SECONDS of the fuzzer's own CPU time: polled from /proc, then SIGINT, on
+    # which libFuzzer prints its final stats and exits with 72.
+    nice -n "$niceness" "$exe" "${args[@]}" >"$log" 2>&1 &
+    pid=$!
+    cpu=0
+    while kill -0 "$pid" 2>/dev/null; do
+      sleep 5
+      ticks=$(awk '{print $14 + $15}' "/proc/$pid/stat" 2>/dev/null) || break
+      cpu=$((ticks / $(getconf CLK_TCK)))
+      ((cpu >= seconds)) && { kill -INT "$pid"; break; }
+    done
+    wait "$pid"; rc=$?
+    ((rc == 72)) && rc=0
+  else
+    TIMEFORMAT='%U %S'
+    cpu=$( { time nice -n "$niceness" "$exe" "${args[@]}" -max_total_time="$seconds" >"$log" 2>&1; echo "rc $?" >"$log.rc"; } 2>&1)
+    rc=$(sed -n 's/^rc //p' "$log.rc")
+    cpu=$(awk '{printf "%d", $1 + $2}' <<<"$cpu")
+  fi
   wall=$(($(date +%s) - start))
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   last=$(grep -E '^#[0-9]+' "$log" | tail -1)
