@@ -973,17 +973,22 @@ const Column& numeric_column(const Table& t, std::string_view name) {
   if (!c.is_numeric()) {
     // The column was typed as text because most of its first cells are not numbers:
     // name the first such cell, and say how many there are when some cells are numbers.
-    std::size_t present = 0, text_cells = 0, first = 0;
+    std::size_t present = 0, text_cells = 0, first = 0, first_present = 0;
     Decimal d;
     bool overflow;
     for (std::size_t r = 0; r < t.rows(); ++r) {
       if (c.code[r] == missing_code) continue;
-      ++present;
+      if (present++ == 0) first_present = r;
       const std::string& cell = c.levels[c.code[r]];
       if (parse_decimal(cell, '.', d, overflow) || parse_decimal(cell, ',', d, overflow)) continue;
       if (text_cells++ == 0) first = r;
     }
     if (present == 0) throw InputError(fmt::format("{}: column '{}' has no values", t.source, name));
+    // Every cell reads as a number with one decimal mark or the other, but not with
+    // the file's: name the first (found by fuzz_csv: `first` was a missing cell).
+    if (text_cells == 0)
+      throw InputError(fmt::format("{}: {} with this file's decimal mark (the column's numbers use the other one)",
+                                   t.where(first_present, ci), not_a_number(c.levels[c.code[first_present]])));
     const std::string& cell = c.levels[c.code[first]];
     if (text_cells == present)
       throw InputError(fmt::format("{}: column '{}' is text ('{}'), not numeric", t.where(first, ci), name, cell));
