@@ -46,6 +46,8 @@ mix_module(gradation   SOURCES src/gradation.cpp src/blend.cpp DEPS Eigen3::Eige
 mix_module(compaction  SOURCES src/compaction.cpp    DEPS mix_fit mix_volumetrics)
 mix_module(mastercurve SOURCES src/mastercurve.cpp   DEPS mix_fit mix_io)
 mix_module(dem         SOURCES src/dem/*.cpp         DEPS Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt mix_fit mix_gradation)
+mix_module(tasks       SOURCES src/tasks/*.cpp       DEPS fmt::fmt)
+mix_module(design      SOURCES src/design.cpp        DEPS mix_dem mix_compaction mix_volumetrics mix_gradation mix_tasks fmt::fmt)
 mix_module(report      SOURCES src/report/*.cpp      DEPS mix_io mix_stats mix_fit mix_volumetrics mix_gradation mix_compaction mix_mastercurve mix_dem)
 
 add_library(libmix INTERFACE)

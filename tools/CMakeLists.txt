@@ -17,6 +17,19 @@ add_dependencies(mixtool mixtool_version)
 # or the .deb without an RPATH or libmix.so on the loader's path.
 target_link_libraries(mixtool PRIVATE mix_static CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_include_directories(mixtool PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# MPI (optional, Debian libopenmpi-dev): `mpirun -np N mixtool design ...` distributes the
+# DEM tasks (tools/task_mpi.cpp). Found -> built, unless -DMIX_WITH_MPI=OFF.
+option(MIX_WITH_MPI "Build mixtool with MPI task distribution when MPI is found" ON)
+if(MIX_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(MIX_WITH_MPI AND MPI_CXX_FOUND)
+  target_link_libraries(mixtool PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(mixtool PRIVATE MIXTOOL_HAVE_MPI=1)
+  message(STATUS "mixtool: MPI task distribution (${MPI_CXX_LIBRARIES})")
+else()
+  message(STATUS "mixtool: no MPI (install libopenmpi-dev for mpirun/srun runs of mixtool design)")
+endif()
 install(TARGETS mixtool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The man page, from `mixtool --help` (help2man).

@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
   // OpenMP threads of the DEM wait passively at barriers (no spinning: a busy core would
   // otherwise stall the team) unless the user chose a policy. libgomp reads the policy
   // at start-up, so it is set and the program restarted once (docs/dem/model.md).
-  if (argc > 1 && (std::strcmp(argv[1], "dem") == 0 || std::strcmp(argv[1], "report") == 0) &&
+  if (argc > 1 && (std::strcmp(argv[1], "dem") == 0 || std::strcmp(argv[1], "report") == 0 ||
+                   std::strcmp(argv[1], "design") == 0) &&
       !std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT")) {
     setenv("OMP_WAIT_POLICY", "passive", 1);
     execv("/proc/self/exe", argv);  // on failure: carry on with the default policy
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
   register_mastercurve(app);
   register_dem(app);
   register_report(app);
+  register_design(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

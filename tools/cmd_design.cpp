@@ -1,0 +1,471 @@
+// mixtool design STOCKPILES.csv: candidate blends × binder contents × specimens through
+// the DEM, the Pb at the target air voids, Superpave criteria, ranking (mix::design).
+// Tasks run serially, concurrently (--jobs), or under MPI (mpirun/srun), and resume from
+// a state file (--state, --resume).
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "cli_common.hpp"
+#include "mix/design.hpp"
+#include "mix/error.hpp"
+#include "mix/io/figure.hpp"
+#include "mix/io/output.hpp"
+#include "mix/tasks/checkpoint.hpp"
+#include "task_mpi.hpp"
+
+namespace mixtool {
+namespace {
+
+namespace ds = mix::design;
+namespace gr = mix::gradation;
+using mix::io::Cell;
+
+const mix::dem::GyratorySettings kDem{};
+
+struct Options {
+  InputOptions in;
+  OutputOptions out;
+  std::string group, bounds, limits, pb;
+  std::optional<double> nmas, gse, gmm, gmm_pb, traffic;
+  double gb = 0;
+  std::optional<int> ninitial, ndesign, nmax;
+  double target_va = 4.0;
+  int candidates = 5, specimens = 1;
+  std::uint64_t seed = 1, sample_seed = 1;
+  // DEM
+  std::size_t particles = 300;
+  std::string shape = "composite";
+  double shape_ratio = kDem.shape_ratio, fam_scale = kDem.fam_scale, friction = kDem.material.friction;
+  double time_compression = kDem.time_compression, stiffness_reduction = kDem.stiffness_reduction;
+  double dt_fraction = kDem.dt_fraction, viscosity_cp = kDem.viscosity_cP, cut_mm = 2.36;
+  int threads = 1, jobs = 0;
+  // tasks
+  std::string state;
+  bool resume = false;
+  std::string figures, figure_formats = "svg";
+};
+
+double number(const std::string& s, const std::string& what) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(s, &used);
+    if (used == s.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  throw mix::InputError(fmt::format("{}: '{}' is not a number", what, s));
+}
+
+// --pb 4.5,5,5.5 (levels) or 4.5:5.5:0.5 (range LOW:HIGH:STEP)
+std::vector<double> pb_levels(const std::string& s) {
+  std::vector<double> v;
+  if (s.find(':') != std::string::npos) {
+    std::vector<double> p;
+    std::size_t a = 0;
+    for (;;) {
+      const auto b = s.find(':', a);
+      p.push_back(number(s.substr(a, b - a), "--pb"));
+      if (b == std::string::npos) break;
+      a = b + 1;
+    }
+    if (p.size() != 3 || !(p[2] > 0) || !(p[1] > p[0]))
+      throw mix::InputError(fmt::format("--pb '{}': a range is LOW:HIGH:STEP with LOW < HIGH and STEP > 0, e.g. 4.5:6:0.5", s));
+    const int n = int(std::floor((p[1] - p[0]) / p[2] + 1e-9));
+    if (n > 50) throw mix::InputError(fmt::format("--pb '{}': more than 50 levels", s));
+    for (int i = 0; i <= n; ++i) v.push_back(p[0] + i * p[2]);
+  } else {
+    for (const auto& x : split_list(s)) v.push_back(number(x, "--pb"));
+  }
+  return v;
+}
+
+ds::Request request_from(const Options& o) {
+  ds::Request r;
+  const std::string text = mix::io::read_file(o.in.file);
+  const auto set = gr::gradations_from_table(mix::io::read_csv(text, o.in.file == "-" ? "<stdin>" : o.in.file, csv_options(o.in)), o.group);
+  r.stockpiles = set.gradations;
+  r.gsb = set.gsb;
+  if (!o.bounds.empty()) {
+    r.bounds.assign(r.stockpiles.size(), {});
+    for (const auto& item : split_list(o.bounds)) {
+      const auto c2 = item.rfind(':');
+      const auto c1 = c2 == std::string::npos || c2 == 0 ? std::string::npos : item.rfind(':', c2 - 1);
+      if (c1 == std::string::npos) throw mix::InputError(fmt::format("--bounds: '{}' is not STOCKPILE:LOW:HIGH", item));
+      const std::string name = item.substr(0, c1), lo = item.substr(c1 + 1, c2 - c1 - 1), hi = item.substr(c2 + 1);
+      std::size_t k = 0;
+      while (k < r.stockpiles.size() && r.stockpiles[k].name != name) ++k;
+      if (k == r.stockpiles.size()) throw mix::InputError(fmt::format("--bounds: no stockpile '{}' in {}", name, o.in.file));
+      if (!lo.empty()) r.bounds[k].lower_pct = number(lo, "--bounds");
+      if (!hi.empty()) r.bounds[k].upper_pct = number(hi, "--bounds");
+    }
+  }
+  if (!o.limits.empty()) {
+    const auto t = load_table(o.limits, o.in);
+    const auto& size = mix::io::numeric_column(t, "sieve_mm");
+    const auto& lo = mix::io::numeric_column(t, "min_pct");
+    const auto& hi = mix::io::numeric_column(t, "max_pct");
+    for (std::size_t i = 0; i < t.rows(); ++i) {
+      if (size.is_missing(i) || !(size.value(i) > 0)) throw mix::InputError(fmt::format("{}: sieve_mm must be a size > 0", t.where(i, size.index)));
+      gr::ControlPoint p{size.value(i), std::nullopt, std::nullopt};
+      if (!lo.is_missing(i)) p.min_pct = lo.value(i);
+      if (!hi.is_missing(i)) p.max_pct = hi.value(i);
+      if (!p.min_pct && !p.max_pct) throw mix::InputError(fmt::format("{}: neither min_pct nor max_pct given", t.where(i, lo.index)));
+      if (p.min_pct && p.max_pct && *p.min_pct > *p.max_pct)
+        throw mix::InputError(fmt::format("{}: min_pct {} above max_pct {}", t.where(i, lo.index), *p.min_pct, *p.max_pct));
+      r.limits.push_back(p);
+    }
+  }
+  r.nmas_mm = o.nmas;
+  r.gb = o.gb;
+  r.pb_levels_pct = pb_levels(o.pb);
+  r.gse = o.gse;
+  r.measured_gmm = o.gmm;
+  r.measured_pb_pct = o.gmm_pb;
+  if (o.gmm && !o.gmm_pb) throw mix::InputError("--gmm needs --gmm-pb, the binder content it was measured at");
+  r.levels.traffic_esals_million = o.traffic;
+  r.levels.ninitial = o.ninitial;
+  r.levels.ndesign = o.ndesign;
+  r.levels.nmax = o.nmax;
+  r.target_va_pct = o.target_va;
+  r.candidates = o.candidates;
+  r.specimens = o.specimens;
+  r.seed = o.seed;
+  r.sample_seed = o.sample_seed;
+  r.coarse_cut_mm = o.cut_mm;
+  auto& d = r.dem;
+  if (o.particles < 20) throw mix::InputError("--particles must be at least 20");
+  d.particles = o.particles;
+  if (o.shape == "sphere") d.shape = mix::dem::Shape::sphere;
+  else if (o.shape == "composite") d.shape = mix::dem::Shape::composite;
+  else throw mix::InputError(fmt::format("--shape '{}': use sphere or composite", o.shape));
+  d.shape_ratio = o.shape_ratio;
+  d.fam_scale = o.fam_scale;
+  d.material.friction = o.friction;
+  d.time_compression = o.time_compression;
+  d.stiffness_reduction = o.stiffness_reduction;
+  d.dt_fraction = o.dt_fraction;
+  d.viscosity_cP = o.viscosity_cp;
+  if (o.threads < 1 || o.threads > 64) throw mix::InputError("--threads must be 1..64");
+  d.threads = o.threads;
+  return r;
+}
+
+
+void write_figures(const Options& o, const ds::Request& r, const ds::Result& res, mix::io::Document& doc) {
+  const auto formats = mix::io::figure_formats(o.figure_formats);
+  std::filesystem::create_directories(o.figures);
+  const std::filesystem::path dir(o.figures);
+  std::vector<std::string> made;
+  {  // 0.45-power chart of the candidates
+    mix::io::Figure f;
+    f.title = "Candidate blends (0.45-power chart)";
+    f.extra.push_back("set xlabel 'Sieve size, mm (axis scaled to size^{0.45})'");
+    f.ylabel = "Percent passing, %";
+    f.yrange = std::pair{0.0, 100.0};
+    f.key = "bottom right";
+    const auto& g0 = res.candidates.front().candidate.combined;
+    const double dmax = gr::maximum_size(g0);
+    for (double d : g0.size_mm) f.xtics.emplace_back(std::pow(d, 0.45), fmt::format("{:g}", d));
+    mix::io::Series mdl;
+    mdl.title = fmt::format("Maximum density line (D = {:g} mm)", dmax);
+    mdl.style = "lines";
+    mdl.dash = "2";
+    mdl.color = "#555555";
+    mdl.x = {0.0, std::pow(dmax, 0.45)};
+    mdl.y = {0.0, 100.0};
+    f.series.push_back(mdl);
+    mix::io::Series band;
+    band.title = "Gradation limits";
+    band.style = "yerrorbars";
+    band.color = "#d62728";
+    band.point_type = 0;
+    for (const auto& l : res.plan.limits) {
+      band.x.push_back(std::pow(l.size_mm, 0.45));
+      const double lo = l.min_pct.value_or(0), hi = l.max_pct.value_or(100);
+      band.y.push_back(0.5 * (lo + hi));
+      band.y_low.push_back(lo);
+      band.y_high.push_back(hi);
+    }
+    f.series.push_back(band);
+    for (const auto& c : res.candidates) {
+      mix::io::Series s;
+      s.title = fmt::format("{} ({})", c.candidate.name, c.candidate.origin);
+      for (std::size_t i = 0; i < c.candidate.combined.size_mm.size(); ++i) {
+        s.x.push_back(std::pow(c.candidate.combined.size_mm[i], 0.45));
+        s.y.push_back(c.candidate.combined.percent_passing[i]);
+      }
+      f.series.push_back(s);
+    }
+    made.push_back(mix::io::write_figure(f, dir / "design_gradations", formats).script.string());
+  }
+  {  // Pb vs Va
+    mix::io::Figure f;
+    f.title = fmt::format("Air voids at Ndesign = {} against binder content", res.plan.levels.ndesign);
+    f.xlabel = "Binder content Pb, % of mix";
+    f.ylabel = "Air voids Va, %";
+    f.key = "top right";
+    for (const auto& c : res.candidates) {
+      mix::io::Series s;
+      s.title = c.candidate.name;
+      for (const auto& l : c.levels) {
+        s.x.push_back(l.pb_pct);
+        s.y.push_back(l.va_pct);
+      }
+      f.series.push_back(s);
+    }
+    f.extra.push_back(fmt::format("set arrow from graph 0, first {0:g} to graph 1, first {0:g} nohead dt 2", r.target_va_pct));
+    made.push_back(mix::io::write_figure(f, dir / "design_pb_va", formats).script.string());
+  }
+  {  // curves at the Pb levels
+    mix::io::Figure f;
+    f.title = "Predicted gyratory compaction curves (DEM, mean of the specimens)";
+    f.xlabel = "Gyrations, N";
+    f.ylabel = "%Gmm";
+    f.logx = true;
+    f.key = "bottom right";
+    for (const auto& c : res.candidates)
+      for (const auto& l : c.levels) {
+        mix::io::Series s;
+        s.title = fmt::format("{} Pb {:g} %", c.candidate.name, l.pb_pct);
+        s.style = "lines";
+        for (std::size_t n = 0; n < l.curve.size(); ++n) {
+          s.x.push_back(double(n + 1));
+          s.y.push_back(l.curve[n]);
+        }
+        f.series.push_back(s);
+      }
+    made.push_back(mix::io::write_figure(f, dir / "design_curves", formats).script.string());
+  }
+  doc.notes.push_back(fmt::format("Figures in {}: design_gradations, design_pb_va, design_curves ({})", o.figures,
+                                  fmt::join(formats, ", ")));
+}
+
+void report(const Options& o, const ds::Request& r, const ds::Result& res, std::size_t ran, std::size_t from_state,
+            int ranks, int jobs) {
+  const auto& p = res.plan;
+  mix::io::Document doc;
+  doc.preamble.push_back(fmt::format(
+      "mixtool design: {} ({} stockpiles), {} candidates x {} Pb levels x {} specimen(s) = {} DEM tasks "
+      "({} run now, {} from the state file; {})",
+      o.in.file, r.stockpiles.size(), res.candidates.size(), p.pb_levels_pct.size(), r.specimens, res.tasks, ran, from_state,
+      ranks > 1 ? fmt::format("MPI, {} ranks", ranks) : fmt::format("{} concurrent x {} thread(s)", jobs, r.dem.threads)));
+  doc.preamble.push_back(fmt::format(
+      "Gse {:.3f}{}, Gb {:g}; Ninitial {}, Ndesign {}, Nmax {} ({}); target {:g} % air voids at Ndesign; "
+      "NMAS {:g} mm; DEM {} particles, seeds {}..{}",
+      p.gse, r.gse ? "" : fmt::format(" (from Gmm {:g} at Pb {:g} %, AASHTO R 35)", *r.measured_gmm, *r.measured_pb_pct), r.gb,
+      p.levels.ninitial, p.levels.ndesign, p.levels.nmax, p.levels.note.empty() ? p.levels.table : p.levels.note, r.target_va_pct,
+      p.nmas_mm, r.dem.particles, r.seed, r.seed + std::uint64_t(r.specimens) - 1));
+
+  mix::io::TextTable rt;
+  rt.title = "Ranked candidate designs at the binder content of the target air voids";
+  rt.id = "design_ranking";
+  rt.header = {"Rank", "Candidate", "Origin", "Side of MDL", "Pb %", "Pb SE %", "Gmm", "VMA %", "VFA %",
+               "Pbe %", "DP", "%Gmm Nini", "%Gmm Nmax", "Criteria", "Tied with"};
+  mix::io::TextTable ct;
+  ct.title = "Superpave criteria at the predicted optimum (AASHTO M 323 / R 35)";
+  ct.id = "design_criteria";
+  ct.header = {"Candidate", "Criterion", "Value", "Min", "Max", "Pass"};
+  nlohmann::json jc = nlohmann::json::array();
+  auto opt = [](const std::optional<double>& v, int dec) { return v ? Cell::fixed(*v, dec) : Cell::missing(); };
+  for (const auto& c : res.candidates) {
+    const auto& k = c.candidate;
+    nlohmann::json j{{"rank", c.rank}, {"candidate", k.name}, {"origin", k.origin}, {"side_of_mdl", ds::side_of_mdl(k)},
+                     {"proportions_pct", k.proportions_pct}, {"gsb", k.gsb}, {"mdl_deviation_pct", k.mdl_deviation_pct},
+                     {"tied_with", c.tied_with}};
+    if (k.bailey) j["bailey"] = {{"ca", k.bailey->ca_ratio}, {"fac", k.bailey->fac_ratio}, {"faf", k.bailey->faf_ratio}};
+    nlohmann::json jl = nlohmann::json::array();
+    for (const auto& l : c.levels)
+      jl.push_back({{"pb_pct", l.pb_pct}, {"gmm", l.gmm}, {"percent_gmm_ninitial", l.gmm_ninitial},
+                    {"percent_gmm_ndesign", l.gmm_ndesign}, {"percent_gmm_nmax", l.gmm_nmax}, {"va_pct", l.va_pct},
+                    {"va_sd", l.va_sd ? nlohmann::json(*l.va_sd) : nlohmann::json()}, {"vma_pct", l.vma_pct},
+                    {"curve", l.curve}});
+    j["levels"] = jl;
+    if (c.optimum) {
+      const auto& m = *c.optimum;
+      std::string crit = m.passes ? "all pass" : "fails:";
+      nlohmann::json jk = nlohmann::json::array();
+      for (const auto& x : m.checks) {
+        if (!x.pass) crit += " " + x.name;
+        ct.rows.push_back({Cell(k.name), Cell(x.name), Cell::fixed(x.value, x.name == "Dust proportion" ? 2 : 1),
+                           opt(x.min, 1), opt(x.max, 1), Cell(x.pass ? "yes" : "no")});
+        jk.push_back({{"name", x.name}, {"value", x.value}, {"min", x.min ? nlohmann::json(*x.min) : nlohmann::json()},
+                      {"max", x.max ? nlohmann::json(*x.max) : nlohmann::json()}, {"pass", x.pass}});
+      }
+      rt.rows.push_back({Cell::integer(c.rank), Cell(k.name), Cell(k.origin), Cell(ds::side_of_mdl(k)),
+                         Cell::fixed(m.pb_pct, 2), opt(m.pb_se, 2), Cell::fixed(m.gmm, 3), Cell::fixed(m.vma_pct, 1),
+                         Cell::fixed(m.vfa_pct, 1), Cell::fixed(m.pbe_pct, 2), opt(m.dust_proportion, 2),
+                         Cell::fixed(m.gmm_ninitial, 1), Cell::fixed(m.gmm_nmax, 1), Cell(crit),
+                         c.tied_with.empty() ? Cell::missing() : Cell(fmt::format("{}", fmt::join(c.tied_with, " ")))});
+      j["optimum"] = {{"pb_pct", m.pb_pct}, {"pb_se", m.pb_se ? nlohmann::json(*m.pb_se) : nlohmann::json()},
+                      {"gmm", m.gmm}, {"vma_pct", m.vma_pct}, {"vfa_pct", m.vfa_pct}, {"pbe_pct", m.pbe_pct},
+                      {"dust_proportion", m.dust_proportion ? nlohmann::json(*m.dust_proportion) : nlohmann::json()},
+                      {"percent_gmm_ninitial", m.gmm_ninitial}, {"percent_gmm_nmax", m.gmm_nmax}, {"checks", jk},
+                      {"passes", m.passes}};
+    } else {
+      std::vector<Cell> row{Cell::integer(c.rank), Cell(k.name), Cell(k.origin), Cell(ds::side_of_mdl(k))};
+      for (int i = 0; i < 9; ++i) row.push_back(Cell::missing());
+      row.push_back(Cell("target Va not reached"));
+      row.push_back(Cell::missing());
+      rt.rows.push_back(row);
+      rt.notes.push_back(fmt::format("{}: {}", k.name, c.note));
+      j["optimum"] = nullptr;
+      j["note"] = c.note;
+    }
+    jc.push_back(j);
+  }
+  if (r.specimens < 2)
+    rt.notes.push_back("One specimen per Pb: no spread, so ties cannot be judged (use --specimens 3)");
+  else
+    rt.notes.push_back("Pb SE: SD of the mean Va over |dVa/dPb|; tied when the Pb differ by less than 2 sqrt(SE_a^2 + SE_b^2)");
+  rt.notes.push_back("Ranked: all criteria met first, then fewer failures, then the lower Pb");
+  doc.tables.push_back(rt);
+
+  mix::io::TextTable kt;
+  kt.title = "Candidate blends (proportions %, Bailey ratios, Vavrik et al. 2002)";
+  kt.id = "design_candidates";
+  kt.header = {"Candidate", "Origin"};
+  for (const auto& s : r.stockpiles) kt.header.push_back(s.name + " %");
+  for (const char* h : {"Gsb", "Mean P - P_MDL %", "CA", "FAc", "FAf", "P0.075 %"}) kt.header.push_back(h);
+  for (const auto& c : res.candidates) {
+    const auto& k = c.candidate;
+    std::vector<Cell> row{Cell(k.name), Cell(k.origin)};
+    for (double v : k.proportions_pct) row.push_back(Cell::fixed(v, 1));
+    row.push_back(Cell::fixed(k.gsb, 3));
+    row.push_back(Cell::fixed(k.mdl_deviation_pct, 2));
+    if (k.bailey) {
+      row.push_back(Cell::fixed(k.bailey->ca_ratio, 2));
+      row.push_back(Cell::fixed(k.bailey->fac_ratio, 2));
+      row.push_back(Cell::fixed(k.bailey->faf_ratio, 2));
+    } else {
+      for (int i = 0; i < 3; ++i) row.push_back(Cell::missing());
+    }
+    row.push_back(opt(k.p0075_pct, 1));
+    kt.rows.push_back(row);
+  }
+  doc.tables.push_back(kt);
+
+  mix::io::TextTable lt;
+  lt.title = "Predicted volumetrics per binder content (DEM, mean of the specimens)";
+  lt.id = "design_levels";
+  lt.header = {"Candidate", "Pb %", "Gmm", "%Gmm Nini", "%Gmm Ndes", "%Gmm Nmax", "Va %", "Va SD %", "VMA %"};
+  for (const auto& c : res.candidates)
+    for (const auto& l : c.levels)
+      lt.rows.push_back({Cell(c.candidate.name), Cell::fixed(l.pb_pct, 2), Cell::fixed(l.gmm, 3), Cell::fixed(l.gmm_ninitial, 2),
+                         Cell::fixed(l.gmm_ndesign, 2), Cell::fixed(l.gmm_nmax, 2), Cell::fixed(l.va_pct, 2), opt(l.va_sd, 2),
+                         Cell::fixed(l.vma_pct, 2)});
+  doc.tables.push_back(lt);
+  doc.tables.push_back(ct);
+  if (!o.figures.empty()) write_figures(o, r, res, doc);
+  doc.json = {{"candidates", jc},
+              {"gse", p.gse},
+              {"ninitial", p.levels.ninitial},
+              {"ndesign", p.levels.ndesign},
+              {"nmax", p.levels.nmax},
+              {"target_va_pct", r.target_va_pct},
+              {"pb_levels_pct", p.pb_levels_pct},
+              {"tasks_total", res.tasks},
+              {"tasks_run", ran},
+              {"tasks_from_state", from_state}};
+  emit(doc, o.out);
+}
+
+void run(const Options& o) {
+  (void)mix::io::figure_formats(o.figure_formats);
+  if (!o.figures.empty()) mix::io::require_gnuplot("--figures");
+  if (o.resume && o.state.empty()) throw mix::InputError("--resume needs --state FILE");
+  mpi::Session session;  // MPI_Init under mpirun/srun
+  const auto r = request_from(o);
+  const auto p = ds::make_plan(r);
+  const auto c = ds::generate_candidates(r, p);
+  const auto t = ds::plan_tasks(r, p, c);
+  std::vector<std::string> keys;
+  for (const auto& x : t) keys.push_back(x.key);
+  const bool coordinator = session.rank() == 0;
+  std::unique_ptr<mix::tasks::StateFile> state;
+  std::vector<std::optional<mix::tasks::Output>> done(t.size());
+  if (!o.state.empty() && coordinator) {
+    state = std::make_unique<mix::tasks::StateFile>(o.state, mix::tasks::fingerprint(ds::canonical_text(r, p, c)), keys, o.resume);
+    done = state->finished();
+  }
+  const std::size_t from_state = state ? state->finished_count() : 0;
+  const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = o.jobs > 0 ? o.jobs : mix::tasks::concurrent_tasks(t.size() - from_state, r.dem.threads, cores);
+  mix::tasks::Options to;
+  to.concurrent = jobs;
+  std::size_t ran = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  to.on_finished = [&](std::size_t i, const mix::tasks::Output& out) {
+    if (state) state->append(i, out);
+    ++ran;
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::size_t left = t.size() - from_state - ran;
+    std::cerr << fmt::format("mixtool design: task {}/{} {} done ({:.1f} s); {:.0f} s elapsed, ETA {:.0f} s\n",
+                             from_state + ran, t.size(), t[i].key, out.seconds, el, ran ? el * double(left) / double(ran) : 0.0);
+  };
+  const mix::tasks::Work work = [&](std::size_t i) { return ds::run_task(r, p, c, t[i]); };
+  std::vector<mix::tasks::Output> outputs;
+  if (session.active()) {
+    outputs = session.run(t.size(), work, done, to, keys, "mixtool design");
+    if (!coordinator) return;  // workers print nothing
+  } else {
+    outputs = mix::tasks::run_local(t.size(), work, done, to);
+  }
+  const auto res = ds::evaluate(r, p, c, t, outputs);
+  report(o, r, res, ran, from_state, session.size(), jobs);
+}
+
+}  // namespace
+
+void register_design(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("design",
+                                 "Mix design with the DEM: candidate blends x binder contents, Pb at the target air voids, "
+                                 "Superpave criteria, ranking; concurrent, MPI (mpirun/srun) and resumable");
+  add_input_options(cmd, o->in);
+  add_output_options(cmd, o->out);
+  cmd->add_option("--group", o->group, "Stockpile column of the input (default: stockpile, name, ...)");
+  cmd->add_option("--bounds", o->bounds, "Proportion bounds STOCKPILE:LOW:HIGH,... in % (LOW or HIGH may be empty)");
+  cmd->add_option("--nmas", o->nmas, "Nominal maximum aggregate size, mm (M 323 control points, VMA/VFA/DP limits)")->required();
+  cmd->add_option("--limits", o->limits, "Explicit gradation limits CSV: sieve_mm, min_pct, max_pct (instead of M 323's)");
+  cmd->add_option("--gb", o->gb, "Binder specific gravity")->required();
+  cmd->add_option("--pb", o->pb, "Binder contents, % of mix: levels 4.5,5,5.5 or a range LOW:HIGH:STEP")->required();
+  auto* gse = cmd->add_option("--gse", o->gse, "Effective specific gravity of the aggregate");
+  auto* gmm = cmd->add_option("--gmm", o->gmm, "A measured Gmm (with --gmm-pb), from which Gse follows (AASHTO R 35)");
+  gse->excludes(gmm);
+  cmd->add_option("--gmm-pb", o->gmm_pb, "Binder content of the measured --gmm, % of mix");
+  cmd->add_option("--traffic", o->traffic, "Design traffic, million ESALs (gyration levels, VFA range; default 10)");
+  cmd->add_option("--ninitial", o->ninitial, "Ninitial (overrides the traffic level's)");
+  cmd->add_option("--ndesign", o->ndesign, "Ndesign (overrides the traffic level's)");
+  cmd->add_option("--nmax", o->nmax, "Nmax: the DEM compacts to it (overrides the traffic level's)");
+  cmd->add_option("--target-va", o->target_va, "Target air voids at Ndesign, %")->capture_default_str();
+  cmd->add_option("--candidates", o->candidates, "Candidate blends K (the optimised one + K-1 across the feasible region)")->capture_default_str();
+  cmd->add_option("--specimens", o->specimens, "DEM specimens R per candidate and Pb (seeds seed, seed+1, ...)")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed of the first specimen (the same seeds for every candidate)")->capture_default_str();
+  cmd->add_option("--sample-seed", o->sample_seed, "Seed of the candidate sampler")->capture_default_str();
+  cmd->add_option("--particles", o->particles, "DEM coarse particles per specimen")->capture_default_str();
+  cmd->add_option("--shape", o->shape, "Particle shape: composite or sphere")->capture_default_str();
+  cmd->add_option("--shape-ratio", o->shape_ratio, "Composite R2/R1")->capture_default_str();
+  cmd->add_option("--fam-scale", o->fam_scale, "Multiplier on the FAM stresses (calibration)")->capture_default_str();
+  cmd->add_option("--friction", o->friction, "Particle-particle friction (calibration)")->capture_default_str();
+  cmd->add_option("--time-compression", o->time_compression, "Time compression factor k")->capture_default_str();
+  cmd->add_option("--stiffness-reduction", o->stiffness_reduction, "Young's modulus divided by this")->capture_default_str();
+  cmd->add_option("--dt-fraction", o->dt_fraction, "Time step as a fraction of the Rayleigh time")->capture_default_str();
+  cmd->add_option("--viscosity-cP", o->viscosity_cp, "Binder viscosity at compaction temperature, cP")->capture_default_str();
+  cmd->add_option("--cut-mm", o->cut_mm, "Sieve separating explicit particles from the FAM, mm")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "OpenMP threads per task (results do not depend on it)")->capture_default_str();
+  cmd->add_option("--jobs", o->jobs, "Tasks at once on this machine (default: cores / threads; ignored under MPI)");
+  cmd->add_option("--state", o->state, "State file: each finished task is appended as it completes");
+  cmd->add_flag("--resume", o->resume, "Continue the run of --state FILE: finished tasks are not run again");
+  cmd->add_option("--figures", o->figures, "Directory for the figures (0.45-power chart, Pb-Va, curves)");
+  cmd->add_option("--figure-format", o->figure_formats, "Figure formats: svg, png, pdf (comma list)")->capture_default_str();
+  cmd->callback([o] { run_guarded([&] { run(*o); }); });
+}
+
+}  // namespace mixtool
