@@ -10,3 +10,13 @@ foreach(src IN LISTS MIX_BENCH_SOURCES)
     target_link_libraries(${exe} PRIVATE benchmark::benchmark)
   endif()
 endforeach()
+
+# task-overhead: the task layer's coordination cost, with the MPI coordinator of
+# tools/task_mpi.cpp when MPI is found (bench/design_scale.sh).
+find_package(MPI COMPONENTS CXX QUIET)
+target_sources(task-overhead PRIVATE ${PROJECT_SOURCE_DIR}/tools/task_mpi.cpp)
+target_include_directories(task-overhead PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+if(MIX_WITH_MPI AND MPI_CXX_FOUND)
+  target_link_libraries(task-overhead PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(task-overhead PRIVATE MIXTOOL_HAVE_MPI=1)
+endif()
