@@ -12,6 +12,8 @@ what=${1:-report}
 packages=(build-essential cmake ninja-build pkg-config libeigen3-dev libgsl-dev libboost-dev libfmt-dev
           libcli11-dev catch2 nlohmann-json3-dev gnuplot-nox libbenchmark-dev
           help2man dpkg-dev)  # the man page; dpkg-shlibdeps for cpack -G DEB
+# MPI for `mpirun`/`srun mixtool design` (optional at build time; the suite runs mpirun).
+packages+=(libopenmpi-dev openmpi-bin)
 # The Python module (python/) and its tests.
 packages+=(pybind11-dev python3-dev python3-numpy python3-pytest)
 # The test suite opens the report in headless Chromium.

@@ -462,7 +462,7 @@ void register_design(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "OpenMP threads per task (results do not depend on it)")->capture_default_str();
   cmd->add_option("--jobs", o->jobs, "Tasks at once on this machine (default: cores / threads; ignored under MPI)");
   cmd->add_option("--state", o->state, "State file: each finished task is appended as it completes");
-  cmd->add_flag("--resume", o->resume, "Continue the run of --state FILE: finished tasks are not run again");
+  cmd->add_flag("--resume", o->resume, "Continue the run of --state FILE (finished tasks are not run again); starts it when the file does not exist");
   cmd->add_option("--figures", o->figures, "Directory for the figures (0.45-power chart, Pb-Va, curves)");
   cmd->add_option("--figure-format", o->figure_formats, "Figure formats: svg, png, pdf (comma list)")->capture_default_str();
   cmd->callback([o] { run_guarded([&] { run(*o); }); });

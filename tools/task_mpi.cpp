@@ -29,9 +29,10 @@ int env_int(const char* name) {
 }  // namespace
 
 bool launched() {
-  // OpenMPI's mpirun, PMIx (srun --mpi=pmix), PMI-1/2 (srun, MPICH)
-  return env_int("OMPI_COMM_WORLD_SIZE") > 1 || env_int("PMIX_SIZE") > 1 || env_int("PMI_SIZE") > 1 ||
-         (env_int("SLURM_NTASKS") > 1 && std::getenv("PMI_RANK"));
+  // OpenMPI's mpirun; srun (Slurm sets the task count, PMI-2 or PMIx the rank); MPICH's PMI
+  const bool srun_rank = std::getenv("PMI_RANK") || std::getenv("PMIX_RANK");
+  return env_int("OMPI_COMM_WORLD_SIZE") > 1 || (env_int("SLURM_STEP_NUM_TASKS") > 1 && srun_rank) ||
+         (env_int("SLURM_NTASKS") > 1 && srun_rank) || env_int("PMI_SIZE") > 1;
 }
 
 #ifdef MIXTOOL_HAVE_MPI

@@ -116,5 +116,11 @@ TEST_CASE("state file: append, resume, a line cut short, another run's file", "[
   other[0] = "C9/pb5/s1";
   CHECK_THROWS_WITH(tk::StateFile(path, 42, other, true), Catch::Contains("not a task of this run"));
   std::filesystem::remove(path);
-  CHECK_THROWS_AS(tk::StateFile(path, 42, keys, true), mix::IoError);
+  {  // --resume of a run that never started: starts it
+    tk::StateFile fresh(path, 42, keys, true);
+    CHECK(fresh.finished_count() == 0);
+    fresh.append(0, work(0));
+  }
+  CHECK(tk::StateFile(path, 42, keys, true).finished_count() == 1);
+  std::filesystem::remove(path);
 }

@@ -37,7 +37,7 @@ StateFile::StateFile(std::string path, std::uint64_t fp, const std::vector<std::
   const bool exists = std::filesystem::exists(path_);
   if (!resume && exists)
     throw IoError(fmt::format("{}: the state file exists; continue it with --resume, or remove it to start afresh", path_));
-  if (resume && !exists) throw IoError(fmt::format("{}: no such state file to --resume", path_));
+  resume = resume && exists;  // resuming a run that never started: start it (one command for every job submission)
   if (resume) {
     std::ifstream in(path_, std::ios::binary);
     std::stringstream ss;

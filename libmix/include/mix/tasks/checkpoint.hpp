@@ -21,8 +21,9 @@ std::uint64_t fingerprint(const std::string& canonical_text);
 class StateFile {
  public:
   // resume = false: the file must not exist (IoError naming it otherwise), it is created
-  // with the header. resume = true: it must exist and carry the same fingerprint and
-  // task count; its finished tasks are read (each must have the key of its index).
+  // with the header. resume = true: when it exists it must carry the same fingerprint
+  // and task count, and its finished tasks are read (each must have the key of its
+  // index); when it does not, it is created as for a new run.
   StateFile(std::string path, std::uint64_t fingerprint, const std::vector<std::string>& keys, bool resume);
   ~StateFile();
   StateFile(const StateFile&) = delete;
