@@ -17,10 +17,10 @@
 namespace mix::tasks {
 
 std::uint64_t fingerprint(const std::string& canonical_text) {
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a offset basis
+  std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a offset basis
   for (unsigned char c : canonical_text) {
     h ^= c;
-    h *= 1099511628211ull;
+    h *= 0x100000001b3ull;  // FNV prime
   }
   return h;
 }
