@@ -234,3 +234,15 @@ TEST_CASE("Bailey NMPS validated: positive, finite, within the method's control 
   const auto sand = g::make_gradation("sand", {4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075}, {100, 95, 70, 45, 25, 10, 4});
   CHECK_THROWS_AS(g::bailey_ratios(sand), mix::InputError);
 }
+
+TEST_CASE("combine: a sieve every stockpile passes 100 % stays 100 % when the proportions sum to 100 within 0.05",
+          "[gradation]") {
+  g::Gradation a{"a", {12.5, 4.75}, {100, 40}}, b{"b", {12.5, 4.75}, {100, 80}};
+  // 50.03 + 50.01 = 100.04 %: accepted, and the blend is taken over that total.
+  const auto blend = g::combine({a, b}, {50.03, 50.01});
+  CHECK(blend.percent_passing[0] == 100.0);
+  CHECK(blend.percent_passing[1] == Approx((50.03 * 40 + 50.01 * 80) / 100.04).epsilon(1e-15));
+  // 1/3 each: the sum is 100 up to rounding, the 100 % sieve exactly 100.
+  const double third = 100.0 / 3.0;
+  CHECK(g::combine({a, b, a}, {third, third, third}).percent_passing[0] == 100.0);
+}

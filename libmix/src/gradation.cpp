@@ -422,7 +422,9 @@ Gradation combine(const std::vector<Gradation>& stockpiles, const std::vector<do
     }
     if (!everywhere) continue;
     out.size_mm.push_back(d);
-    out.percent_passing.push_back(sum / 100.0);
+    // Over the proportions' own total (within 0.05 of 100), so a 100 %-passing sieve
+    // stays 100 and not 100 + rounding, which the gradation checks would refuse.
+    out.percent_passing.push_back(std::min(100.0, sum / total));
   }
   if (out.size_mm.empty()) throw InputError("the stockpiles have no sieve in common");
   return out;

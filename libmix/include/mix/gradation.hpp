@@ -122,8 +122,8 @@ double surface_area(const Gradation& g);
 // binder volume (L per 100 kg of mix) spread over the aggregate surface (m^2).
 double film_thickness_um(double pbe_pct, double gb, double surface_area_m2_per_kg, double ps_pct);
 
-// Combined gradation of a blend: sum p_i P_i / 100 on the sieves every stockpile
-// lists. Proportions are % and must be >= 0 and sum to 100 (within 0.05).
+// Combined gradation of a blend: sum p_i P_i / sum p_i on the sieves every stockpile
+// lists (at most 100). Proportions are % and must be >= 0 and sum to 100 (within 0.05).
 Gradation combine(const std::vector<Gradation>& stockpiles, const std::vector<double>& proportions_pct,
                   std::string name = "blend");
 
