@@ -38,9 +38,9 @@ function(mix_module name)
 endfunction()
 
 find_package(Threads REQUIRED)  # the CSV reader and Brown-Forsythe use std::thread on large inputs
-mix_module(io          SOURCES src/io/*.cpp          DEPS fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
+mix_module(io          SOURCES src/io/*.cpp          DEPS fmt::fmt nlohmann_json::nlohmann_json Threads::Threads mix_stats)
 mix_module(stats       SOURCES src/stats/*.cpp       DEPS Boost::boost Eigen3::Eigen fmt::fmt Threads::Threads)
-mix_module(fit         SOURCES src/fit.cpp           DEPS GSL::gsl Eigen3::Eigen Boost::boost fmt::fmt)
+mix_module(fit         SOURCES src/fit.cpp           DEPS GSL::gsl Eigen3::Eigen Boost::boost fmt::fmt mix_stats)
 mix_module(volumetrics SOURCES src/volumetrics.cpp   DEPS mix_io)
 mix_module(gradation   SOURCES src/gradation.cpp src/blend.cpp DEPS Eigen3::Eigen mix_io)
 mix_module(compaction  SOURCES src/compaction.cpp    DEPS mix_fit mix_volumetrics)

@@ -4,7 +4,6 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multifit_nlinear.h>
 
-#include <boost/math/distributions/students_t.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +12,7 @@
 #include <mutex>
 
 #include "mix/error.hpp"
+#include "mix/stats/distributions.hpp"
 
 namespace mix::fit {
 
@@ -417,12 +417,6 @@ void check_problem(const Problem& pr, const std::vector<Vector>& starts) {
 
 }  // namespace
 
-double student_t_quantile(double q, double dof) {
-  if (!(dof > 0) || !(q > 0 && q < 1)) return NAN;
-  boost::math::students_t dist(dof);
-  return boost::math::quantile(dist, q);
-}
-
 std::size_t Result::index(const std::string& name) const {
   for (std::size_t j = 0; j < names.size(); ++j)
     if (names[j] == name) return j;
@@ -455,6 +449,9 @@ Result least_squares(const Problem& pr, const std::vector<Vector>& starts, const
   const Index n_eff = pr.weights.empty() ? c.n : (c.sqrtw.array() > 0).count();
   if (n_eff < c.k)
     throw InputError(fmt::format("fit: {} data point(s) with non-zero weight cannot determine {} parameter(s)", n_eff, c.k));
+
+  if (!(options.confidence > 0 && options.confidence < 1))
+    throw InputError(fmt::format("fit: Options::confidence must be in (0, 1), not {}", options.confidence));
 
   Result res;
   res.names = pr.names;
@@ -558,7 +555,7 @@ Result least_squares(const Problem& pr, const std::vector<Vector>& starts, const
     res.se = res.covariance.diagonal().cwiseSqrt();
     for (Index i = 0; i < k; ++i)
       for (Index j = 0; j < k; ++j) res.correlation(i, j) = res.covariance(i, j) / (res.se[i] * res.se[j]);
-    res.t_critical = student_t_quantile(1.0 - (1.0 - options.confidence) / 2.0, static_cast<double>(res.dof));
+    res.t_critical = stats::student_t_upper_quantile((1.0 - options.confidence) / 2.0, static_cast<double>(res.dof));
     res.ci_low = res.p - res.t_critical * res.se;
     res.ci_high = res.p + res.t_critical * res.se;
   }

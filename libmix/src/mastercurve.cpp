@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "mix/error.hpp"
+#include "mix/stats/distributions.hpp"
 #include "mix/fit.hpp"
 #include "mix/io/csv.hpp"
 
@@ -718,7 +719,7 @@ Prediction predict(const Curve& curve, double temperature_C, double x) {
   out.modulus = std::pow(10.0, y);
   const auto r = as_result(curve);
   out.se_log10 = fit::delta_method_se([&](const Vector& p) { return model_log(curve, p, temperature_C, std::log10(x)); }, r);
-  const double t = curve.dof > 0 ? fit::student_t_quantile(0.975, static_cast<double>(curve.dof)) : NAN;
+  const double t = curve.dof > 0 ? stats::student_t_quantile(0.975, static_cast<double>(curve.dof)) : NAN;
   out.lower = std::pow(10.0, y - t * out.se_log10);
   out.upper = std::pow(10.0, y + t * out.se_log10);
   if (is_creep(curve.model)) {

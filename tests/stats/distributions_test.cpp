@@ -416,3 +416,48 @@ TEST_CASE("F and t helpers", "[distributions]") {
   // t with 1 df is Cauchy: P(|T| > 1) = 1/2.
   CHECK(mix::stats::student_t_two_sided_p(-1.0, 1) == Approx(0.5).epsilon(1e-14));
 }
+
+TEST_CASE("F and t tails: R's values and the stated edge-case policy", "[distributions]") {
+  using namespace mix::stats;
+  const double inf = std::numeric_limits<double>::infinity();
+  // R 4.2:
+  //   options(digits = 17)
+  //   pf(3.5, 3, 20, lower.tail = FALSE)        # 0.034493103885124429
+  //   qf(0.01, 4, 7.5, lower.tail = FALSE)      # 7.385066485954101978
+  //   pchisq(3 * 2.6, 3, lower.tail = FALSE)    # 0.050331097859853346  (F(3, Inf) upper at 2.6)
+  //   qchisq(0.05, 3, lower.tail = FALSE) / 3   # 2.604909301083726536  (F(3, Inf) 5% point)
+  //   pt(2.1, 7.3, lower.tail = FALSE)          # 0.036123356712426676
+  //   pt(-2.1, 7.3)                             # 0.036123356712426676
+  //   2 * pt(-3.3, 4)                           # 0.029933420084126069
+  //   qt(0.9, 6.5)                              # 1.426285955450522502
+  //   qt(1e-12, 12, lower.tail = FALSE)         # 28.687656649331756853
+  //   pnorm(1.7, lower.tail = FALSE)            # 0.044565462758543041  (t with Inf df)
+  //   qnorm(0.995)                              # 2.575829303548899940
+  CHECK(fisher_f_upper(3.5, 3, 20) == Approx(0.034493103885124429).epsilon(1e-13));
+  CHECK(fisher_f_critical(0.01, 4, 7.5) == Approx(7.385066485954101978).epsilon(1e-12));
+  CHECK(fisher_f_upper(2.6, 3, inf) == Approx(0.050331097859853346).epsilon(1e-13));
+  CHECK(fisher_f_critical(0.05, 3, inf) == Approx(2.604909301083726536).epsilon(1e-12));
+  CHECK(student_t_upper(2.1, 7.3) == Approx(0.036123356712426676).epsilon(1e-12));
+  CHECK(student_t_lower(-2.1, 7.3) == Approx(0.036123356712426676).epsilon(1e-12));
+  CHECK(student_t_two_sided_p(3.3, 4) == Approx(0.029933420084126069).epsilon(1e-12));
+  CHECK(student_t_quantile(0.9, 6.5) == Approx(1.426285955450522502).epsilon(1e-12));
+  CHECK(student_t_upper_quantile(1e-12, 12) == Approx(28.687656649331756853).epsilon(1e-11));
+  CHECK(student_t_upper(1.7, inf) == Approx(0.044565462758543041).epsilon(1e-13));
+  CHECK(student_t_quantile(0.995, inf) == Approx(2.575829303548899940).epsilon(1e-13));
+  // Limits and NaN.
+  CHECK(fisher_f_upper(0, 2, 5) == 1.0);
+  CHECK(fisher_f_upper(-1, 2, 5) == 1.0);
+  CHECK(fisher_f_upper(inf, 2, 5) == 0.0);
+  CHECK(std::isnan(fisher_f_upper(std::nan(""), 2, 5)));
+  CHECK(student_t_upper(inf, 3) == 0.0);
+  CHECK(student_t_upper(-inf, 3) == 1.0);
+  CHECK(std::isnan(student_t_two_sided_p(std::nan(""), 3)));
+  // Bad arguments are InputErrors naming the function and argument, never std::domain_error.
+  CHECK_THROWS_WITH(fisher_f_upper(1, 0, 5), Catch::Contains("fisher_f_upper") && Catch::Contains("df1"));
+  CHECK_THROWS_AS(fisher_f_upper(1, 2, std::nan("")), mix::InputError);
+  CHECK_THROWS_AS(fisher_f_critical(1.0, 2, 5), mix::InputError);
+  CHECK_THROWS_AS(student_t_quantile(0.0, 5), mix::InputError);
+  CHECK_THROWS_AS(student_t_quantile(0.5, -1), mix::InputError);
+  CHECK_THROWS_WITH(student_t_upper_quantile(2.0, 5), Catch::Contains("alpha"));
+  CHECK_THROWS_AS(student_t_upper(1.0, 0), mix::InputError);
+}

@@ -140,7 +140,4 @@ double delta_method_se(const std::function<double(const Vector&)>& fn, const Res
 // Standard error of the fitted mean f(x, p) at x (delta method).
 double prediction_se(const Model& model, const Result& result, double x);
 
-// Student t quantile t_{q, dof} (q in (0,1)), Boost.Math.
-double student_t_quantile(double q, double dof);
-
 }  // namespace mix::fit

@@ -1,7 +1,6 @@
 // Report section: the statistical analysis of the report's Sections 5.5-5.6 —
 // ANOVA from the printed summaries next to the published tables, Tukey pairs,
 // letter displays with their figures, and the correlation matrices.
-#include <boost/math/distributions/fisher_f.hpp>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -10,6 +9,7 @@
 #include <set>
 
 #include "mix/error.hpp"
+#include "mix/stats/distributions.hpp"
 #include "mix/stats/anova.hpp"
 #include "mix/stats/cld.hpp"
 #include "mix/stats/correlation.hpp"
@@ -213,8 +213,7 @@ void anova_section(SectionWriter& w) {
                           "", "", "", "", "", ""});
       if (sc != 1) tab.notes.push_back(fmt::format("SS and MS in the report's unit (MPa^2 = GPa^2 x {:g}).", sc));
       if (pub && std::isfinite(pub->between.f) && std::isfinite(pub->between.df) && std::isfinite(pub->within.df)) {
-        boost::math::fisher_f_distribution<double> fd(pub->between.df, pub->within.df);
-        const double p_of_f = boost::math::cdf(boost::math::complement(fd, pub->between.f));
+        const double p_of_f = stats::fisher_f_upper(pub->between.f, pub->between.df, pub->within.df);
         if (std::isfinite(pub->between.p) && std::fabs(p_of_f - pub->between.p) > 0.05 * pub->between.p + 1e-4)
           tab.notes.push_back(fmt::format(
               "The report's own F = {:g} with df ({:g}, {:g}) gives p = {:.4g}, not the printed {:.4g} (ERRATA).",

@@ -1,6 +1,5 @@
 #include "mix/stats/anova.hpp"
 
-#include <boost/math/distributions/fisher_f.hpp>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -10,6 +9,7 @@
 #include <span>
 
 #include "mix/error.hpp"
+#include "mix/stats/distributions.hpp"
 #include "io/memory.hpp"  // libmix/src: implementation header, not installed
 
 namespace mix::stats {
@@ -27,18 +27,6 @@ struct Sum {
   }
   double value() const { return s + c; }
 };
-
-double f_upper(double f, double df1, double df2) {
-  if (!std::isfinite(f)) return 0.0;
-  if (f <= 0) return 1.0;
-  boost::math::fisher_f_distribution<double> dist(df1, df2);
-  return boost::math::cdf(boost::math::complement(dist, f));
-}
-
-double f_critical(double alpha, double df1, double df2) {
-  boost::math::fisher_f_distribution<double> dist(df1, df2);
-  return boost::math::quantile(boost::math::complement(dist, alpha));
-}
 
 void check_alpha(double alpha) {
   if (!(alpha > 0 && alpha < 1))
@@ -72,8 +60,8 @@ void finish(AnovaTable& t, bool spread_within, bool spread_between) {
                                        "check for duplicated or constant data"));
   }
   t.f = t.ms_between / t.ms_within;
-  t.p = f_upper(t.f, t.df_between, t.df_within);
-  t.f_crit = f_critical(t.alpha, t.df_between, t.df_within);
+  t.p = fisher_f_upper(t.f, t.df_between, t.df_within);
+  t.f_crit = fisher_f_critical(t.alpha, t.df_between, t.df_within);
 }
 
 void check_groups(const std::vector<GroupSummary>& groups) {
@@ -279,7 +267,7 @@ WelchAnova welch_anova(const std::vector<GroupSummary>& groups) {
   if (!std::isfinite(r.f) || !std::isfinite(r.df2))
     throw NumericalError("Welch's ANOVA: the weights n / s^2 or the F ratio are beyond double precision; rescale "
                          "the data, e.g. to other units");
-  r.p = f_upper(r.f, r.df1, r.df2);
+  r.p = fisher_f_upper(r.f, r.df1, r.df2);
   return r;
 }
 

@@ -1,7 +1,6 @@
 #include "mix/stats/correlation.hpp"
 
 #include <boost/math/distributions/normal.hpp>
-#include <boost/math/distributions/students_t.hpp>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -11,6 +10,7 @@
 #include <numeric>
 
 #include "mix/error.hpp"
+#include "mix/stats/distributions.hpp"
 
 namespace mix::stats {
 
@@ -89,8 +89,7 @@ double correlation_p_value(double r, std::size_t n) {
   if (std::fabs(r) >= 1.0) return 0.0;
   const double df = double(n - 2);
   const double t = r * std::sqrt(df / (1 - r * r));
-  boost::math::students_t_distribution<double> dist(df);
-  return 2 * boost::math::cdf(boost::math::complement(dist, std::fabs(t)));
+  return student_t_two_sided_p(t, df);
 }
 
 std::string correlation_method_name(CorrelationMethod m) {

@@ -48,7 +48,11 @@
 #include <utility>
 #include <vector>
 
+#include <fmt/format.h>
+
+#include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/fisher_f.hpp>
+#include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/students_t.hpp>
 #include <boost/math/quadrature/gauss.hpp>
 #include <boost/math/special_functions/gamma.hpp>
@@ -660,18 +664,63 @@ double qtukey_upper(double alpha, double k, double df) {
   return quantile(complement(studentized_range_distribution(k, df), alpha));
 }
 
+namespace {
+
+void check_df(double df, const char* fn, const char* name) {
+  if (!(df > 0))
+    throw InputError(fmt::format("{}: degrees of freedom {} must be > 0, not {}", fn, name, df));
+}
+void check_probability(double p, const char* fn, const char* name) {
+  if (!(p > 0 && p < 1)) throw InputError(fmt::format("{}: probability {} must be in (0, 1), not {}", fn, name, p));
+}
+
+}  // namespace
+
 double fisher_f_upper(double f, double df1, double df2) {
+  check_df(df1, "fisher_f_upper", "df1");
+  check_df(df2, "fisher_f_upper", "df2");
+  if (std::isnan(f)) return f;
   if (!(f > 0)) return 1.0;
+  if (std::isinf(f)) return 0.0;
+  // df2 -> infinity: df1 F is chi-square with df1 degrees of freedom.
+  if (std::isinf(df2))
+    return boost::math::cdf(boost::math::complement(boost::math::chi_squared(df1), f * df1));
   return boost::math::cdf(boost::math::complement(boost::math::fisher_f(df1, df2), f));
 }
 double fisher_f_critical(double alpha, double df1, double df2) {
+  check_probability(alpha, "fisher_f_critical", "alpha");
+  check_df(df1, "fisher_f_critical", "df1");
+  check_df(df2, "fisher_f_critical", "df2");
+  if (std::isinf(df2))
+    return boost::math::quantile(boost::math::complement(boost::math::chi_squared(df1), alpha)) / df1;
   return boost::math::quantile(boost::math::complement(boost::math::fisher_f(df1, df2), alpha));
 }
-double student_t_quantile(double p, double df) {
-  return boost::math::quantile(boost::math::students_t(df), p);
+double student_t_upper(double t, double df) {
+  check_df(df, "student_t_upper", "df");
+  if (std::isnan(t)) return t;
+  if (std::isinf(t)) return t > 0 ? 0.0 : 1.0;
+  if (std::isinf(df)) return boost::math::cdf(boost::math::complement(boost::math::normal(), t));
+  return boost::math::cdf(boost::math::complement(boost::math::students_t(df), t));
+}
+double student_t_lower(double t, double df) {
+  check_df(df, "student_t_lower", "df");
+  return std::isnan(t) ? t : student_t_upper(-t, df);  // symmetric
 }
 double student_t_two_sided_p(double t, double df) {
-  return 2 * boost::math::cdf(boost::math::complement(boost::math::students_t(df), std::fabs(t)));
+  check_df(df, "student_t_two_sided_p", "df");
+  return std::isnan(t) ? t : 2 * student_t_upper(std::fabs(t), df);
+}
+double student_t_quantile(double p, double df) {
+  check_probability(p, "student_t_quantile", "p");
+  check_df(df, "student_t_quantile", "df");
+  if (std::isinf(df)) return boost::math::quantile(boost::math::normal(), p);
+  return boost::math::quantile(boost::math::students_t(df), p);
+}
+double student_t_upper_quantile(double alpha, double df) {
+  check_probability(alpha, "student_t_upper_quantile", "alpha");
+  check_df(df, "student_t_upper_quantile", "df");
+  if (std::isinf(df)) return boost::math::quantile(boost::math::complement(boost::math::normal(), alpha));
+  return boost::math::quantile(boost::math::complement(boost::math::students_t(df), alpha));
 }
 
 }  // namespace mix::stats

@@ -2,7 +2,6 @@
 
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/normal.hpp>
-#include <boost/math/distributions/students_t.hpp>
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <boost/math/special_functions/gamma.hpp>
 #include <boost/math/tools/roots.hpp>
@@ -77,9 +76,7 @@ double dunnett_critical(double alpha, const std::vector<double>& lambda, double 
   // Bracket between the unadjusted and the Bonferroni quantiles.
   const double m = double(lambda.size()), side = two_sided ? 2.0 : 1.0;
   auto t_upper_quantile = [&](double p) {
-    if (!std::isfinite(df) || df > 1e7)
-      return boost::math::quantile(boost::math::complement(boost::math::normal_distribution<double>(), p));
-    return boost::math::quantile(boost::math::complement(boost::math::students_t_distribution<double>(df), p));
+    return student_t_upper_quantile(p, df > 1e7 ? std::numeric_limits<double>::infinity() : df);
   };
   double a = t_upper_quantile(alpha / side) * (1 - 1e-9), b = t_upper_quantile(alpha / (side * m)) * (1 + 1e-9);
   if (m == 1) return t_upper_quantile(alpha / side);
@@ -134,7 +131,6 @@ ComparisonResult multiple_comparisons(const std::vector<GroupSummary>& groups, d
   r.df_error = df_within;
   if (dunnett) r.control = o.control;
   const double k = double(groups.size());
-  const boost::math::students_t_distribution<double> tdist(df_within);
   auto add = [&](std::size_t a, std::size_t b) {
     Comparison c;
     c.a = a;
@@ -142,7 +138,7 @@ ComparisonResult multiple_comparisons(const std::vector<GroupSummary>& groups, d
     c.diff = groups[a].mean - groups[b].mean;
     c.se = std::sqrt(ms_within * (1.0 / double(groups[a].n) + 1.0 / double(groups[b].n)));
     c.t = c.diff / c.se;
-    c.p = 2 * boost::math::cdf(boost::math::complement(tdist, std::fabs(c.t)));
+    c.p = student_t_two_sided_p(c.t, df_within);
     r.comparisons.push_back(c);
   };
   if (dunnett) {
@@ -155,11 +151,11 @@ ComparisonResult multiple_comparisons(const std::vector<GroupSummary>& groups, d
   const double m = double(r.comparisons.size());
   switch (o.method) {
     case ComparisonMethod::lsd:
-      r.critical = boost::math::quantile(boost::math::complement(tdist, o.alpha / 2));
+      r.critical = student_t_upper_quantile(o.alpha / 2, df_within);
       for (auto& c : r.comparisons) c.p_adj = c.p;
       break;
     case ComparisonMethod::bonferroni:
-      r.critical = boost::math::quantile(boost::math::complement(tdist, o.alpha / (2 * m)));
+      r.critical = student_t_upper_quantile(o.alpha / (2 * m), df_within);
       for (auto& c : r.comparisons) c.p_adj = std::min(1.0, c.p * m);
       break;
     case ComparisonMethod::holm: {
@@ -184,8 +180,8 @@ ComparisonResult multiple_comparisons(const std::vector<GroupSummary>& groups, d
       for (auto& c : r.comparisons) {
         if (two) c.p_adj = dunnett_upper(std::fabs(c.t), lambda, df_within, true);
         else c.p_adj = dunnett_upper(o.alternative == Alternative::greater ? c.t : -c.t, lambda, df_within, false);
-        if (o.alternative == Alternative::greater) c.p = boost::math::cdf(boost::math::complement(tdist, c.t));
-        if (o.alternative == Alternative::less) c.p = boost::math::cdf(tdist, c.t);
+        if (o.alternative == Alternative::greater) c.p = student_t_upper(c.t, df_within);
+        if (o.alternative == Alternative::less) c.p = student_t_lower(c.t, df_within);
       }
       break;
     }

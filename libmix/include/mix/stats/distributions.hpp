@@ -89,10 +89,19 @@ double ptukey_upper(double q, double k, double df);
 double qtukey(double p, double k, double df);
 double qtukey_upper(double alpha, double k, double df);
 
-// Thin wrappers over Boost.Math for the ANOVA code.
-double fisher_f_upper(double f, double df1, double df2);         // P(F > f)
+// The F and Student t tails: the one implementation every module uses (ANOVA, Welch,
+// Brown-Forsythe, factorial ANOVA, multiple comparisons, correlation, fit intervals,
+// the report). Boost.Math underneath. Policy, the same for every function:
+//   - a degrees of freedom that is not > 0 (or NaN), or a probability outside (0, 1),
+//     is a mix::InputError naming the argument (never Boost's std::domain_error);
+//   - df = +infinity is the limit (t: the standard normal; F: chi-square(df1)/df1);
+//   - a NaN statistic gives NaN; an infinite one the limiting tail (0 or 1).
+double fisher_f_upper(double f, double df1, double df2);         // P(F > f); 1 for f <= 0
 double fisher_f_critical(double alpha, double df1, double df2);  // f with P(F > f) = alpha
-double student_t_quantile(double p, double df);                  // P(T <= t) = p
+double student_t_lower(double t, double df);                     // P(T <= t)
+double student_t_upper(double t, double df);                     // P(T > t)
 double student_t_two_sided_p(double t, double df);               // P(|T| > |t|)
+double student_t_quantile(double p, double df);                  // t with P(T <= t) = p
+double student_t_upper_quantile(double alpha, double df);        // t with P(T > t) = alpha (no 1 - alpha rounding)
 
 }  // namespace mix::stats
