@@ -122,4 +122,8 @@ void run_guarded(const std::function<void()>& body) {
 
 int exit_code() { return g_exit_code; }
 
+void fail_after_output(mix::ExitCode code) {
+  if (g_exit_code == 0) g_exit_code = static_cast<int>(code);
+}
+
 }  // namespace mixtool

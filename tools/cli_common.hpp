@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "mix/error.hpp"
 #include "mix/io/csv.hpp"
 #include "mix/io/table.hpp"
 
@@ -68,5 +69,8 @@ void register_fit(CLI::App& app);
 
 // Wraps a subcommand body: sets the process exit code from mix::Error codes.
 void run_guarded(const std::function<void()>& body);
+// A command that wrote its output but could not do all of it (an analysis skipped):
+// the exit code once the command returns (the first failure's code is kept).
+void fail_after_output(mix::ExitCode code);
 
 }  // namespace mixtool

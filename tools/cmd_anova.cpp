@@ -32,8 +32,9 @@ void run(const StatsOptions& o, bool welch) {
   mix::io::TextTable csv;
   csv.header = {"response", "strata", "source", "ss", "df", "ms", "f", "p_value", "f_crit"};
   const auto format = mix::io::parse_format(o.out.format);
-  for (const auto& a : plan.analyses) {
-    const auto t = run_anova(a, o);
+  for (const auto& a : plan.one_way.analyses) {
+    if (skip_failed(a, doc)) continue;
+    const auto& t = run_anova(a);
     const std::string label = a.response + (a.strata.empty() ? "" : ", " + strata_label(a));
     mix::io::TextTable groups;
     groups.title = "ANOVA: " + label;

@@ -25,7 +25,7 @@ struct CompareOptions {
 // The other methods, in PairwiseResult's shape (se and q are the t test's).
 mix::stats::PairwiseResult compare(const Analysis& a, const StatsOptions& o, const std::string& method,
                                    const CompareOptions& c, double& critical) {
-  const auto t = run_anova(a, o);
+  const auto& t = run_anova(a);
   mix::stats::ComparisonOptions co;
   co.method = mix::stats::parse_comparison_method(method);
   co.alpha = o.alpha;
@@ -95,18 +95,14 @@ void run(const StatsOptions& o, const std::string& method, const CompareOptions&
   csv.header = {"response", "strata", "method", "a", "b", "diff", "lwr", "upr", "p_adj", "significant"};
   const auto format = mix::io::parse_format(o.out.format);
   const bool want_json = format == mix::io::Format::json, want_csv = format == mix::io::Format::csv;
-  for (const auto& a : plan.analyses) {
+  for (const auto& a : plan.one_way.analyses) {
+    if (skip_failed(a, doc)) continue;
     mix::stats::PairwiseResult r;
     double critical = 0;
     if (method == "tukey") {
-      const auto t = run_anova(a, o);
-      r = mix::stats::tukey_hsd(t);
+      r = mix::stats::tukey_hsd(run_anova(a));
     } else if (method == "games-howell") {
-      // Games-Howell takes sample SDs: summary rows with population SDs are converted as the ANOVA does.
-      auto groups = a.groups;
-      if (!a.raw && o.sd_type == "population")
-        for (auto& g : groups) g.sd = mix::stats::sample_sd_from_population(g.sd, g.n);
-      r = mix::stats::games_howell(groups, o.alpha);
+      r = mix::stats::games_howell(a.groups, o.alpha);  // the plan's groups carry sample SDs
     } else {
       r = compare(a, o, method, copt, critical);
     }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli_common.hpp"
+#include "mix/io/analysis_plan.hpp"
 #include "mix/io/roles.hpp"
 #include "mix/stats/anova.hpp"
 
@@ -19,7 +20,7 @@ struct StatsOptions {
   OutputOptions out;
   std::string group, value, by;
   double alpha = 0.05;
-  bool summary = false;
+  bool summary = false, raw = false;
   std::string mean, sd, cv, n, sd_type = "sample";
 };
 
@@ -27,42 +28,25 @@ struct StatsOptions {
 // CSV and output options.
 void add_stats_options(CLI::App* cmd, StatsOptions& o);
 
-struct Analysis {
-  std::string response;                                       // column name
-  std::vector<std::pair<std::string, std::string>> strata;    // column, value
-  std::vector<mix::stats::GroupSummary> groups;
-  // Raw input only: centred values and group codes (for Brown–Forsythe). When every
-  // row is used (no missing cells, no strata) they view the table's own columns;
-  // otherwise they view own_values / own_codes. Moving an Analysis keeps them
-  // valid (vector buffers move); it is not copyable.
-  std::span<const double> values;
-  std::span<const std::uint32_t> codes;
-  std::vector<double> own_values;
-  std::vector<std::uint32_t> own_codes;
-  double offset = 0;
-  bool raw = true;
-  std::optional<mix::stats::AnovaTable> anova;  // computed while planning (raw input)
-
-  Analysis() = default;
-  Analysis(Analysis&&) = default;
-  Analysis& operator=(Analysis&&) = default;
-  Analysis(const Analysis&) = delete;
-  Analysis& operator=(const Analysis&) = delete;
-};
+// One analysis (response x stratum) and the plan: mix/io/analysis_plan.hpp.
+using Analysis = mix::io::OneWayAnalysis;
 
 struct Plan {
   mix::io::Table table;
-  mix::io::ColumnRoles roles;
-  std::vector<Analysis> analyses;
-  std::vector<std::string> description;  // "group: mix; strata: ...; responses: ..."
+  mix::io::OneWayPlan one_way;
 };
 
+// Reads the table and plans the analyses (the options mapped onto a OneWayRequest).
 Plan plan_analyses(const StatsOptions& o);
 // The document both commands fill: "mixtool COMMAND: FILE" and the plan's description
 // before the tables; JSON with the source and an empty "analyses" array.
 mix::io::Document plan_document(const std::string& command, const Plan& plan);
-// ANOVA of one analysis (raw or summary).
-mix::stats::AnovaTable run_anova(const Analysis& a, const StatsOptions& o);
+// The analysis's ANOVA; its problem as a mix::Error naming the response and stratum.
+const mix::stats::AnovaTable& run_anova(const Analysis& a);
+// An analysis that cannot be computed: reported on stderr as an error, in the document
+// (a note; in JSON an "analyses" entry with "error"), and the exit code set once the
+// output is written. True when `a` was skipped.
+bool skip_failed(const Analysis& a, mix::io::Document& doc);
 std::string strata_label(const Analysis& a);
 nlohmann::json strata_json(const Analysis& a);
 

@@ -172,9 +172,24 @@ TEST_CASE("anova reports bad input with file, line and field, exit code 2", "[cl
   CHECK_THAT(err("g,y\nA,1\nA,2,3\nB,4\n"), Catch::Contains(":3: 3 fields, but the header has 2 columns"));
   CHECK_THAT(err("g,y\nA,1\nA,NA\nB,3\nB,4\n"), Catch::Contains(":3:2 (column 'y'): missing value"));
   CHECK_THAT(err("g,y\nA,1\nA,NaN\nB,3\nB,4\n"), Catch::Contains(":3:2 (column 'y'): missing value"));
-  CHECK_THAT(err("g,y\nA,1\nB,3\n"), Catch::Contains("every group has a single observation"));
-  CHECK_THAT(err("g,y\nA,1\nA,1\nB,3\nB,3\n"), Catch::Contains("zero variance"));
-  CHECK_THAT(err("g,y\nA,1\nA,2\n"), Catch::Contains("at least 2 groups"));
+  // A response that cannot be analysed: the plan is printed with the reason, the error
+  // goes to stderr and the exit code says it failed.
+  auto not_analysed = [](const std::string& csv, std::vector<std::string> extra = {}) {
+    auto path = cli_temp_file(csv);
+    std::vector<std::string> args = {"anova", path};
+    args.insert(args.end(), extra.begin(), extra.end());
+    auto r = run_mixtool(args);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.out, Catch::Contains("Not analysed: y: "));
+    return r.err;
+  };
+  CHECK_THAT(not_analysed("g,y\nA,1\nB,3\n"), Catch::Contains("every group has a single observation"));
+  CHECK_THAT(not_analysed("g,y\nA,1\nA,1\nB,3\nB,3\n", {"--value", "y"}), Catch::Contains("zero variance"));
+  CHECK_THAT(not_analysed("g,y\nA,1\nA,2\n"), Catch::Contains("at least 2 groups"));
+  // Not named: a column constant within each group is a descriptor, not a response.
+  CHECK_THAT(err("g,y\nA,1\nA,1\nB,3\nB,3\n"),
+             Catch::Contains("no numeric response column found (columns: g, y; ignored: y (descriptor: constant "
+                             "within each group))"));
   CHECK_THAT(err("g,y\nA,1\nA,2\n,3\nB,4\nB,5\n"), Catch::Contains(":4:1 (column 'g'): missing group label"));
   CHECK_THAT(err("g,y\nA,1\nA,2\nB,3\nB,4\n", {"--value", "z"}), Catch::Contains("no column 'z' (columns: g, y)"));
   CHECK_THAT(err("g,g\nA,1\n"), Catch::Contains(":1: duplicate column 'g'"));

@@ -31,6 +31,26 @@ bool identifier_name(const std::string& name) {
   return ends("_id") || ends("_no") || ends("_number") || l.rfind("replicate", 0) == 0;
 }
 
+// Every group's present cells hold one value, and some group has two or more cells.
+bool constant_within_groups(const Column& col, const std::vector<std::uint32_t>& gcode) {
+  std::vector<double> first;
+  std::vector<std::uint32_t> count;
+  bool repeated = false;
+  for (std::size_t r = 0; r < gcode.size(); ++r) {
+    if (col.is_missing(r) || gcode[r] == missing_code) continue;
+    const auto g = gcode[r];
+    if (g >= count.size()) {
+      count.resize(g + 1, 0);
+      first.resize(g + 1, 0.0);
+    }
+    if (count[g] == 0) first[g] = col.deviation[r];
+    else if (col.deviation[r] != first[g]) return false;
+    repeated = repeated || count[g] == 1;
+    ++count[g];
+  }
+  return repeated;
+}
+
 }  // namespace
 
 ColumnRoles infer_roles(const Table& t, const RoleRequest& request) {
@@ -128,6 +148,12 @@ ColumnRoles infer_roles(const Table& t, const RoleRequest& request) {
     }
     if (!many && distinct_values.size() <= 1) {
       roles.ignored.emplace_back(c, "constant");
+      continue;
+    }
+    // One value per group, some group with several rows (a PG grade, an NMAS): a
+    // descriptor of the group, not a response (its within-group variance is zero).
+    if (request.responses.empty() && constant_within_groups(col, gcode)) {
+      roles.ignored.emplace_back(c, "descriptor: constant within each group");
       continue;
     }
     const bool few = !many && distinct.size() * 2 <= present;

@@ -29,7 +29,10 @@ struct RoleRequest {
 // is a stratum when its cells hold several rows each, an identifier when each
 // group has each value once (replicate numbers); columns named like identifiers
 // (id, replicate, rep, specimen, sample, run, n) and constant columns are ignored;
-// every other numeric column is a response. A numeric column (not an identifier) with a
+// a numeric column with one value in each group (some group having several rows) is a
+// descriptor of the group (a PG grade, an NMAS), ignored; every other numeric column is
+// a response. `by` given as an empty list: no strata (text and factor-like columns are
+// ignored). A numeric column (not an identifier) with a
 // cell that is not a finite number ("inf") is an InputError naming that cell.
 ColumnRoles infer_roles(const Table& t, const RoleRequest& request);
 
