@@ -295,3 +295,59 @@ TEST_CASE("anova: a non-finite observation is named by file:line:column", "[cli]
   CHECK(s.code == 2);
   CHECK_THAT(s.err, Catch::Contains(":5:3 (column 'y')"));
 }
+
+TEST_CASE("anova FILE: a summary-shaped file needs no --summary, and says what it paired (issue 21 item 5)",
+          "[cli][anova][summary]") {
+  // The values are R's (tests/io/analysis_plan_test.cpp has the R code): stiffness at
+  // 0 C, F = 5.166731992497873627, p = 0.000299491286226686.
+  auto r = run_mixtool({"anova", std::string(MIX_SOURCE_DIR) + "/datasets/bbr_creep.csv", "--format", "json"});
+  REQUIRE(r.code == 0);
+  auto j = nlohmann::json::parse(r.out);
+  CHECK(j["summary_input"]["recognised_by_name"] == true);
+  CHECK(j["summary_input"]["sd_type"] == "sample");
+  CHECK(j["summary_input"]["columns"][0]["mean"] == "stiffness_60s_GPa_mean");
+  CHECK(j["summary_input"]["columns"][0]["cv_pct"] == "stiffness_60s_cv_pct");
+  REQUIRE(j["analyses"].size() == 6);
+  CHECK(j["analyses"][0]["between"]["f"].get<double>() == Approx(5.166731992497873627).epsilon(1e-12));
+  CHECK(j["analyses"][0]["between"]["p"].get<double>() == Approx(0.000299491286226686).epsilon(1e-9));
+  auto text = run_mixtool({"anova", std::string(MIX_SOURCE_DIR) + "/datasets/bbr_creep.csv"});
+  CHECK_THAT(text.out, Catch::Contains("summary input (recognised by column names): stiffness_60s_GPa_mean with "
+                                       "stiffness_60s_cv_pct (CV, %) and n"));
+  CHECK_THAT(text.out, Catch::Contains("SDs taken as sample (n - 1); --sd-type population"));
+  // --sd-type population: R's F = 4.30560999374822817 (same file).
+  auto pop = run_mixtool({"anova", std::string(MIX_SOURCE_DIR) + "/datasets/bbr_creep.csv", "--sd-type",
+                          "population", "--value", "stiffness_60s_GPa_mean", "--format", "json"});
+  REQUIRE(pop.code == 0);
+  CHECK(nlohmann::json::parse(pop.out)["analyses"][0]["between"]["f"].get<double>() ==
+        Approx(4.30560999374822817).epsilon(1e-12));
+  // --raw: the same file read as observations, one per mix and temperature: not analysable.
+  auto raw = run_mixtool({"anova", std::string(MIX_SOURCE_DIR) + "/datasets/bbr_creep.csv", "--raw"});
+  CHECK(raw.code == 2);
+  CHECK_THAT(raw.err, Catch::Contains("single observation"));
+}
+
+TEST_CASE("anova: --by none, descriptors ignored, one failing response skipped (issue 21 item 6)",
+          "[cli][anova][roles]") {
+  // R 4.2: d <- data.frame(mix = rep(c("A", "B"), each = 4), y = c(1, 1.2, 2, 2.3, 1.5, 1.9, 2.9, 2.6))
+  //        summary(aov(y ~ mix, d))   # mix 1 0.720; Residuals 6 2.395; F 1.80376, Pr 0.22783
+  const std::string csv = "mix,pg,temperature_C,y,z\n"
+                          "A,64,0,1.0,5\nA,64,0,1.2,5\nA,64,10,2.0,5\nA,64,10,2.3,5\n"
+                          "B,70,0,1.5,6\nB,70,0,1.9,6\nB,70,10,2.9,6\nB,70,10,2.6,6\n";
+  auto path = cli_temp_file(csv);
+  auto r = run_mixtool({"anova", path, "--by", "none", "--format", "json"});
+  REQUIRE(r.code == 0);
+  auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["analyses"].size() == 1);
+  CHECK(j["analyses"][0]["response"] == "y");
+  CHECK(j["analyses"][0]["between"]["f"].get<double>() == Approx(0.72 / (2.395 / 6)).epsilon(1e-12));
+  CHECK(j["analyses"][0]["between"]["p"].get<double>() == Approx(0.22783).margin(5e-6));
+  auto text = run_mixtool({"anova", path, "--by", "none"});
+  CHECK_THAT(text.out, Catch::Contains("pg (descriptor: constant within each group)"));
+  CHECK_THAT(text.out, Catch::Contains("temperature_C (factor-like column not in --by)"));
+  // z named: zero variance within groups; y is still analysed, z reported, exit code 2.
+  auto both = run_mixtool({"anova", path, "--by", "none", "--value", "z,y"});
+  CHECK(both.code == 2);
+  CHECK_THAT(both.out, Catch::Contains("ANOVA: y"));
+  CHECK_THAT(both.out, Catch::Contains("Not analysed: z: zero variance within every group"));
+  CHECK_THAT(both.err, Catch::Contains("mixtool: error: z: zero variance within every group"));
+}
