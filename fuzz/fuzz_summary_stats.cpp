@@ -49,7 +49,7 @@ void check_p(double p, const char* what) {
 void check_pairs(const ms::PairwiseResult& r, std::size_t k) {
   if (r.pairs.size() != k * (k - 1) / 2) broken("pair count");
   for (const auto& c : r.pairs) {
-    if (c.a >= k || c.b >= k || c.a >= c.b) broken("pair indices");
+    if (c.a >= k || c.b >= k || c.a <= c.b) broken("pair indices");  // a > b: R's "B-A"
     check_p(c.p_adj, "pairwise p_adj outside [0, 1]");
     if (std::isnan(c.diff) || std::isnan(c.se) || std::isnan(c.q)) broken("pairwise NaN diff/se/q");
     if (!(c.lwr <= c.upr)) broken("pairwise interval not ordered");

@@ -207,10 +207,10 @@ void run_factorial(const StatsOptions& o, const FactorialCliOptions& f) {
           mix::io::TextTable st;
           st.title = fmt::format("Simple effects, Tukey HSD of {} at {} = {}: {}", e.of_factor, e.at_factor, e.at_level,
                                  col.name);
-          st.header = {"Pair", "Diff", "Lower", "Upper", "p adj", "Significant"};
+          st.header = {"Pair", "diff", "lwr", "upr", "p adj", "Significant"};
           nlohmann::json jp = nlohmann::json::array();
           for (const auto& p : r.pairs) {
-            st.rows.push_back({r.groups[p.a].name + " - " + r.groups[p.b].name, Cell::sig(p.diff, 5), Cell::sig(p.lwr, 5),
+            st.rows.push_back({r.groups[p.a].name + "-" + r.groups[p.b].name, Cell::sig(p.diff, 5), Cell::sig(p.lwr, 5),
                                Cell::sig(p.upr, 5), Cell::fixed(p.p_adj, 4), p.significant ? "yes" : "no"});
             jp.push_back({{"a", r.groups[p.a].name}, {"b", r.groups[p.b].name}, {"diff", json_number(p.diff)},
                           {"lwr", json_number(p.lwr)}, {"upr", json_number(p.upr)}, {"p_adj", json_number(p.p_adj)},

@@ -114,7 +114,7 @@ void run(const StatsOptions& o, const std::string& method, const CompareOptions&
     const std::string strata = strata_label(a);
     mix::io::TextTable pairs;
     pairs.title = fmt::format("{}, alpha = {}): {}", method_title(method), o.alpha, label);
-    pairs.header = {"Pair", "Diff", "Lower", "Upper", "p adj", "Significant"};
+    pairs.header = {"Pair", "diff", "lwr", "upr", "p adj", "Significant"};  // R's TukeyHSD names
     nlohmann::json jpairs = nlohmann::json::array();
     for (const auto& p : r.pairs) {
       const auto& ga = r.groups[p.a];
@@ -125,7 +125,7 @@ void run(const StatsOptions& o, const std::string& method, const CompareOptions&
         continue;
       }
       if (!want_json) {
-        pairs.rows.push_back({ga.name + " - " + gb.name, Cell::sig(p.diff, 5), Cell::sig(p.lwr, 5),
+        pairs.rows.push_back({ga.name + "-" + gb.name, Cell::sig(p.diff, 5), Cell::sig(p.lwr, 5),
                               Cell::sig(p.upr, 5), Cell::fixed(p.p_adj, 4), p.significant ? "yes" : "no"});
         continue;
       }

@@ -63,12 +63,13 @@ TEST_CASE("anova --factors --simple-effects and residual figures", "[cli][anova]
   REQUIRE(se.size() == 3 + 4);  // mix within 3 temperatures, temperature within 4 mixes
   CHECK(se[0]["of"] == "mix");
   CHECK(se[0]["at"]["temperature_C"] == "0");
-  // R: B34 - MnSP5 at 0 C, diff -0.073666666666666658, p 0.000937829659131695 (full-model MSE)
+  // R: B34 - MnSP5 at 0 C, diff -0.073666666666666658, p 0.000937829659131695 (full-model MSE);
+  // mixtool's pair is TukeyHSD's MnSP5-B34 (later minus earlier): +0.0736...
   bool found = false;
   for (const auto& p : se[0]["pairs"])
-    if (p["a"] == "B34" && p["b"] == "MnSP5") {
+    if (p["a"] == "MnSP5" && p["b"] == "B34") {
       found = true;
-      CHECK(p["diff"].get<double>() == Approx(-0.073666666666666658).epsilon(1e-12));
+      CHECK(p["diff"].get<double>() == Approx(0.073666666666666658).epsilon(1e-12));
       CHECK(p["p_adj"].get<double>() == Approx(0.000937829659131695).epsilon(1e-6));
     }
   CHECK(found);

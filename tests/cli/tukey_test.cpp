@@ -26,10 +26,26 @@ TEST_CASE("tukey prints pairs and letters; JSON schema", "[cli][tukey]") {
   CHECK(a["method"] == "tukey");
   CHECK(a["alpha"] == 0.05);
   REQUIRE(a["pairs"].size() == 3);
-  CHECK(a["pairs"][0]["a"] == "A");
-  CHECK(a["pairs"][0]["b"] == "B");
-  CHECK(a["pairs"][0]["diff"].get<double>() == Approx(-0.05));
-  CHECK(a["pairs"][1]["significant"] == true);  // A vs C
+  // R 4.2: d <- data.frame(mix = rep(c("A","B","C"), each = 4),
+  //          S = c(1, 1.1, 0.9, 1.05, 1.05, 1.15, 0.95, 1.1, 3, 3.1, 2.9, 3.05))
+  //        TukeyHSD(aov(S ~ mix, d))$mix
+  //   B-A 0.05 -0.11858335498509745 0.21858335498509576 6.9597120967738513e-01
+  //   C-A 2.00  1.83141664501490209 2.16858335498509547 9.9727703872787288e-10
+  //   C-B 1.95  1.78141664501490293 2.11858335498509609 1.0738262501419626e-09
+  const char* pair[3][2] = {{"B", "A"}, {"C", "A"}, {"C", "B"}};
+  const double diff[] = {0.05, 2.0, 1.95}, lwr[] = {-0.11858335498509745, 1.83141664501490209, 1.78141664501490293},
+               upr[] = {0.21858335498509576, 2.16858335498509547, 2.11858335498509609},
+               padj[] = {6.9597120967738513e-01, 9.9727703872787288e-10, 1.0738262501419626e-09};
+  for (int i = 0; i < 3; ++i) {
+    CHECK(a["pairs"][i]["a"] == pair[i][0]);
+    CHECK(a["pairs"][i]["b"] == pair[i][1]);
+    CHECK(a["pairs"][i]["diff"].get<double>() == Approx(diff[i]).epsilon(1e-12));
+    CHECK(a["pairs"][i]["lwr"].get<double>() == Approx(lwr[i]).epsilon(1e-9));
+    CHECK(a["pairs"][i]["upr"].get<double>() == Approx(upr[i]).epsilon(1e-9));
+    // R's ptukey is accurate to about 1e-9 absolute in the far tail (mixtool's is relative).
+    CHECK(a["pairs"][i]["p_adj"].get<double>() == Approx(padj[i]).epsilon(1e-6).margin(1e-9));
+  }
+  CHECK(a["pairs"][1]["significant"] == true);  // C vs A
   CHECK(a["letters"]["C"] == "a");
   CHECK(a["letters"]["A"] == a["letters"]["B"]);
   CHECK(a["letters"]["A"] != "a");
@@ -37,7 +53,8 @@ TEST_CASE("tukey prints pairs and letters; JSON schema", "[cli][tukey]") {
   REQUIRE(gh.code == 0);
   CHECK(nlohmann::json::parse(gh.out)["analyses"][0]["method"] == "games-howell");
   auto text = run_mixtool({"tukey", path});
-  CHECK_THAT(text.out, Catch::Contains("A - C"));
+  CHECK_THAT(text.out, Catch::Contains("C-A"));
+  CHECK_THAT(text.out, Catch::Contains("Pair  diff       lwr      upr   p adj  Significant"));
   CHECK_THAT(text.out, Catch::Contains("Letter display"));
   for (const char* f : {"csv", "md", "tex"}) {
     auto o = run_mixtool({"tukey", path, "--format", f});
@@ -48,7 +65,7 @@ TEST_CASE("tukey prints pairs and letters; JSON schema", "[cli][tukey]") {
 
 TEST_CASE("tukey keeps the digits of values that share their leading digits (issue 20)", "[cli][tukey]") {
   // {1e9+1e-5, 1e9+3e-5} vs {1e9+2e-5, 1e9+4e-5}: the difference printed -1.0014e-05 from
-  // uncentred means; the reader's exact centring gives -1e-05.
+  // uncentred means; the reader's exact centring gives B-A = 1e-05 (R's sign).
   const auto path =
       cli_temp_file("g,y\nA,1000000000.00001\nA,1000000000.00003\nB,1000000000.00002\nB,1000000000.00004\n");
   for (const std::string method : {"tukey", "games-howell"}) {
@@ -56,11 +73,11 @@ TEST_CASE("tukey keeps the digits of values that share their leading digits (iss
     auto r = run_mixtool({"tukey", path, "--method", method});
     INFO(r.err);
     REQUIRE(r.code == 0);
-    CHECK_THAT(r.out, Catch::Contains("A - B  -1e-05"));
+    CHECK_THAT(r.out, Catch::Contains("B-A   1e-05"));
     auto j = run_mixtool({"tukey", path, "--method", method, "--format", "json"});
     REQUIRE(j.code == 0);
     const double diff = nlohmann::json::parse(j.out)["analyses"][0]["pairs"][0]["diff"].get<double>();
-    CHECK(std::fabs(diff + 1e-5) <= 1e-17);
+    CHECK(std::fabs(diff - 1e-5) <= 1e-17);
   }
 }
 

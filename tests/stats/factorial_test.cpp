@@ -183,10 +183,11 @@ TEST_CASE("simple-effects Tukey within each temperature on the full model's MSE"
     CHECK(e->tukey.q_crit == Approx(q).epsilon(1e-6));  // R's qtukey iterates to eps = 1e-4
     for (const auto& p : pairs) {
       const PairComparison* c = nullptr;
+      // emmeans' a - b; mixtool's pairs are TukeyHSD's (later minus earlier): (b, a), -diff.
       for (const auto& x : e->tukey.pairs)
-        if (x.a == p.a && x.b == p.b) c = &x;
+        if (x.a == p.b && x.b == p.a) c = &x;
       REQUIRE(c != nullptr);
-      CHECK(c->diff == Approx(p.diff).epsilon(1e-12));
+      CHECK(c->diff == Approx(-p.diff).epsilon(1e-12));
       CHECK(c->p_adj == Approx(p.p).epsilon(1e-6));
     }
   };

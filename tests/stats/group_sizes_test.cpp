@@ -40,15 +40,15 @@ TEST_CASE("a singleton group is analysed as R's aov and TukeyHSD do", "[anova][t
   CHECK(t.groups[1].sd == 0);
   const auto r = tukey_hsd(t);
   REQUIRE(r.pairs.size() == 3);
-  // mixtool's diff is mean[a] - mean[b] (A-B): R's B-A with the sign reversed.
+  // mixtool's diff is R's: B-A = mean(B) - mean(A).
   const double diff[] = {0.666666666666665, 3.666666666666664, 2.999999999999999};
   const double lwr[] = {-6.52634637443667, -2.01990944562856, -4.62934244779116};
   const double upr[] = {7.85967970777000, 9.35324277896189, 10.62934244779116};
   const double p[] = {0.922690905005068, 0.143358032109878, 0.356806120050860};
   for (int i = 0; i < 3; ++i) {
-    CHECK(-r.pairs[i].diff == Approx(diff[i]).epsilon(1e-12));
-    CHECK(-r.pairs[i].upr == Approx(lwr[i]).epsilon(5e-5));
-    CHECK(-r.pairs[i].lwr == Approx(upr[i]).epsilon(5e-5));
+    CHECK(r.pairs[i].diff == Approx(diff[i]).epsilon(1e-12));
+    CHECK(r.pairs[i].lwr == Approx(lwr[i]).epsilon(5e-5));
+    CHECK(r.pairs[i].upr == Approx(upr[i]).epsilon(5e-5));
     CHECK(r.pairs[i].p_adj == Approx(p[i]).margin(1e-5));
   }
   CHECK(r.pairs[1].p_adj == Approx(0.143357454330101).epsilon(1e-10));

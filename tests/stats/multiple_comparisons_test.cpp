@@ -144,7 +144,8 @@ TEST_CASE("LSD, Bonferroni, Holm and Scheffe as R", "[multiple_comparisons][R]")
   const auto gs = unbalanced();
   const double mse = mse_of(gs, df);
   CHECK(mse == Approx(0.000519388888888888).epsilon(1e-12));
-  // Pairs in mixtool's order (0,1), (0,2), (0,3), (1,2), (1,3), (2,3).
+  // Pairs in R's order and sign (TukeyHSD's "B-A"): (1,0), (2,0), (3,0), (2,1), (3,1), (3,2);
+  // the intervals below are R's B34-A44 and A44-MnSP5 ones negated.
   const double none[] = {0.2955932388125936, 0.2394450444749259, 0.0367021070168288,
                          0.0337021679338006, 0.0065192704843454, 0.1550198701377748};
   const double bonf[] = {1, 1, 0.2202126421009731, 0.2022130076028039, 0.0391156229060724, 0.9301192208266489};
@@ -168,8 +169,11 @@ TEST_CASE("LSD, Bonferroni, Holm and Scheffe as R", "[multiple_comparisons][R]")
     if (m == ComparisonMethod::holm) CHECK(std::isnan(r.comparisons[0].lwr));
     if (m == ComparisonMethod::scheffe) {
       CHECK(r.critical == Approx(3.7777225929478).epsilon(1e-12));
-      CHECK(r.comparisons[0].lwr == Approx(-0.0547600107066811).epsilon(1e-11));
-      CHECK(r.comparisons[4].upr == Approx(-0.0062399892933189).epsilon(1e-10));
+      CHECK(r.comparisons[0].a == 1);
+      CHECK(r.comparisons[0].b == 0);
+      CHECK(r.comparisons[0].diff == Approx(-0.0238333333333333).epsilon(1e-11));  // A44-B34
+      CHECK(r.comparisons[0].upr == Approx(0.0547600107066811).epsilon(1e-11));
+      CHECK(r.comparisons[4].lwr == Approx(0.0062399892933189).epsilon(1e-10));   // MnSP5-A44
     }
   }
 }

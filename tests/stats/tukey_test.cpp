@@ -27,7 +27,9 @@ TEST_CASE("Tukey with two groups equals the pooled two-sample t test", "[tukey]"
   const double se_t = std::sqrt(a.ms_within * (1.0 / 4 + 1.0 / 5));
   const double t = (a.groups[0].mean - a.groups[1].mean) / se_t;
   boost::math::students_t_distribution<double> td(a.df_within);
-  CHECK(p.diff == Approx(a.groups[0].mean - a.groups[1].mean).epsilon(1e-14));
+  CHECK(p.diff == Approx(a.groups[1].mean - a.groups[0].mean).epsilon(1e-14));  // R's B-A
+  CHECK(p.a == 1);
+  CHECK(p.b == 0);
   CHECK(p.p_adj == Approx(2 * boost::math::cdf(boost::math::complement(td, std::fabs(t)))).epsilon(1e-9));
   // The simultaneous interval is the t interval: q_crit / sqrt(2) = t quantile.
   const double tq = boost::math::quantile(boost::math::complement(td, 0.025));
@@ -44,7 +46,7 @@ TEST_CASE("Games-Howell with two groups equals Welch's t test", "[tukey][games-h
   boost::math::students_t_distribution<double> td(df);
   CHECK(r.pairs[0].df == Approx(df).epsilon(1e-12));
   CHECK(r.pairs[0].p_adj == Approx(2 * boost::math::cdf(boost::math::complement(td, t))).epsilon(1e-9));
-  CHECK(r.pairs[0].diff == -2.0);
+  CHECK(r.pairs[0].diff == 2.0);  // B-A, as R
 }
 
 TEST_CASE("Tukey-Kramer intervals and p-values agree at the boundary", "[tukey]") {
@@ -56,12 +58,15 @@ TEST_CASE("Tukey-Kramer intervals and p-values agree at the boundary", "[tukey]"
   g[0].mean = probe.q_crit * se;
   auto r = tukey_hsd(g, mse, df, 0.05);
   CHECK(r.pairs[0].p_adj == Approx(0.05).epsilon(1e-7));
-  CHECK(r.pairs[0].lwr == Approx(0.0).margin(1e-12));
+  CHECK(r.pairs[0].upr == Approx(0.0).margin(1e-12));  // B-A = -q_crit se
   // Published critical value q(0.95; 3, 12) = 3.773 (studentized range tables).
   CHECK(probe.q_crit == Approx(3.773).margin(5e-4));
   CHECK(r.pairs.size() == 3);
-  CHECK(r.pairs[2].a == 1);
-  CHECK(r.pairs[2].b == 2);
+  // R's order: B-A, C-A, C-B.
+  CHECK(r.pairs[0].a == 1);
+  CHECK(r.pairs[0].b == 0);
+  CHECK(r.pairs[2].a == 2);
+  CHECK(r.pairs[2].b == 1);
 }
 
 TEST_CASE("pairwise comparisons reject unusable input", "[tukey][errors]") {
@@ -216,13 +221,14 @@ TEST_CASE("Tukey and Games-Howell differences and SEs on the 11 NIST ANOVA sets 
 }
 
 TEST_CASE("the issue's example: {1e9+1e-5, 1e9+3e-5} vs {1e9+2e-5, 1e9+4e-5} differ by -1e-05", "[tukey]") {
+  // B-A (R's sign) is +1e-05.
   auto t = mix::io::read_csv("g,y\nA,1000000000.00001\nA,1000000000.00003\nB,1000000000.00002\nB,1000000000.00004\n",
                              "close.csv");
   const auto g = mix::io::group_codes(t, 0, {0, 1, 2, 3});
   const auto& y = t.columns[1];
   const auto anova = one_way_anova(y.deviation, g.code, g.levels, 0.05, y.offset);
-  CHECK(tukey_hsd(anova).pairs[0].diff == Approx(-1e-05).epsilon(1e-12));  // was -1.00136e-05
-  CHECK(games_howell(anova.groups).pairs[0].diff == Approx(-1e-05).epsilon(1e-12));
+  CHECK(tukey_hsd(anova).pairs[0].diff == Approx(1e-05).epsilon(1e-12));  // was 1.00136e-05
+  CHECK(games_howell(anova.groups).pairs[0].diff == Approx(1e-05).epsilon(1e-12));
   CHECK(tukey_hsd(anova).pairs[0].se == Approx(std::sqrt(0.5 * 2e-10 * 1.0)).epsilon(1e-12));
 }
 

@@ -131,11 +131,12 @@ ComparisonResult multiple_comparisons(const std::vector<GroupSummary>& groups, d
   r.df_error = df_within;
   if (dunnett) r.control = o.control;
   const double k = double(groups.size());
+  const std::vector<double> mean = common_origin_means(groups);  // centred: differences keep their digits
   auto add = [&](std::size_t a, std::size_t b) {
     Comparison c;
     c.a = a;
     c.b = b;
-    c.diff = groups[a].mean - groups[b].mean;
+    c.diff = mean[a] - mean[b];
     c.se = std::sqrt(ms_within * (1.0 / double(groups[a].n) + 1.0 / double(groups[b].n)));
     c.t = c.diff / c.se;
     c.p = student_t_two_sided_p(c.t, df_within);
@@ -146,7 +147,7 @@ ComparisonResult multiple_comparisons(const std::vector<GroupSummary>& groups, d
       if (i != o.control) add(i, o.control);
   } else {
     for (std::size_t a = 0; a < groups.size(); ++a)
-      for (std::size_t b = a + 1; b < groups.size(); ++b) add(a, b);
+      for (std::size_t b = a + 1; b < groups.size(); ++b) add(b, a);  // "B-A" as R's TukeyHSD
   }
   const double m = double(r.comparisons.size());
   switch (o.method) {

@@ -61,9 +61,9 @@ PairwiseResult tukey_hsd(const std::vector<GroupSummary>& groups, double ms_with
   for (std::size_t a = 0; a < groups.size(); ++a)
     for (std::size_t b = a + 1; b < groups.size(); ++b) {
       PairComparison c;
-      c.a = a;
-      c.b = b;
-      c.diff = mean[a] - mean[b];
+      c.a = b;  // R's TukeyHSD: "B-A" = mean(B) - mean(A), B the later level
+      c.b = a;
+      c.diff = mean[b] - mean[a];
       // Tukey–Kramer: se = sqrt(MSE/2 (1/n_a + 1/n_b)).
       c.se = std::sqrt(0.5 * ms_within * (1.0 / double(groups[a].n) + 1.0 / double(groups[b].n)));
       c.q = std::fabs(c.diff) / c.se;
@@ -103,9 +103,9 @@ PairwiseResult games_howell(const std::vector<GroupSummary>& groups, double alph
       const double big = std::max(ea, eb);
       const double va = (ea / big) * (ea / big), vb = (eb / big) * (eb / big);
       PairComparison c;
-      c.a = a;
-      c.b = b;
-      c.diff = mean[a] - mean[b];
+      c.a = b;  // R's TukeyHSD: "B-A" = mean(B) - mean(A), B the later level
+      c.b = a;
+      c.diff = mean[b] - mean[a];
       c.se = std::sqrt(0.5) * std::hypot(ea, eb);
       // Welch–Satterthwaite df of the pair (scale-free: va, vb relative).
       c.df = (va + vb) * (va + vb) / (va * va / double(groups[a].n - 1) + vb * vb / double(groups[b].n - 1));

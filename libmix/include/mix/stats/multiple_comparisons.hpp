@@ -24,7 +24,7 @@ enum class ComparisonMethod { dunnett, lsd, bonferroni, holm, scheffe };
 enum class Alternative { two_sided, greater, less };  // greater: mean_a - mean_b > 0 (Dunnett only)
 
 struct Comparison {
-  std::size_t a = 0, b = 0;   // diff = mean[a] - mean[b]; Dunnett: a = treatment, b = control
+  std::size_t a = 0, b = 0;   // diff = mean[a] - mean[b]; all pairs: a > b ("B-A" as R); Dunnett: a = treatment, b = control
   double diff = 0, se = 0;    // se = sqrt(MSE (1/n_a + 1/n_b))
   double t = 0;               // diff / se
   double p = 1;               // unadjusted (t on df_error)

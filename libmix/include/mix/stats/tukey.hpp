@@ -1,7 +1,8 @@
 #pragma once
 // All-pairs comparisons after a one-way ANOVA: Tukey's HSD with the Tukey–Kramer
 // standard error for unequal n (Tukey 1953; Kramer 1956), and Games–Howell (1976)
-// for unequal variances. For each pair: difference of means (first minus second),
+// for unequal variances. For each pair, in R's order and sign (TukeyHSD: "B-A" is
+// mean(B) - mean(A) with B the later group): difference of means,
 // simultaneous confidence interval, adjusted p-value from the studentized range.
 #include <cstddef>
 #include <string>
@@ -15,7 +16,7 @@ namespace mix::stats {
 enum class PairwiseMethod { tukey, games_howell };
 
 struct PairComparison {
-  std::size_t a = 0, b = 0;   // indices into the groups; diff = mean[a] - mean[b]
+  std::size_t a = 0, b = 0;   // indices into the groups, a > b (as R); diff = mean[a] - mean[b]
   double diff = 0, se = 0;    // se of the studentized range statistic's denominator
   double lwr = 0, upr = 0;    // simultaneous (1 - alpha) interval for the difference
   double q = 0;               // |diff| / se
@@ -28,7 +29,7 @@ struct PairwiseResult {
   PairwiseMethod method = PairwiseMethod::tukey;
   double alpha = 0.05;
   std::vector<GroupSummary> groups;
-  std::vector<PairComparison> pairs;  // (0,1), (0,2), ..., (k-2,k-1)
+  std::vector<PairComparison> pairs;  // (1,0), (2,0), ..., (k-1,0), (2,1), ..., (k-1,k-2), as R
   double mse = 0, df_error = 0;       // Tukey only
   double q_crit = 0;                  // Tukey only: studentized range quantile
 };
