@@ -128,3 +128,16 @@ TEST_CASE("sums of squares beyond double range are a NumericalError that says so
   const auto b = one_way_anova({1e100, 3e100, 2e100, 5e100}, {0, 0, 1, 1}, {"A", "B"});
   CHECK(b.f == Approx(a.f).epsilon(1e-12));
 }
+
+TEST_CASE("group means of exact decimals are the decimal means, as R's (issue 21)", "[anova]") {
+  // R 4.2: sprintf("%.17g", c(mean(c(4.1, 4.2, 4.0, 4.3, 4.2)), mean(c(5.1, 5.3, 5.2))))
+  //   "4.1600000000000001" "5.2000000000000002"   (the doubles nearest 4.16 and 5.2)
+  // 4.1 + mean of the centred values gives 4.159999999999999 and 5.199999999999999.
+  const auto t = mix::io::read_csv("g,y\nA,4.1\nA,4.2\nA,4.0\nA,4.3\nA,4.2\nB,5.1\nB,5.3\nB,5.2\n", "x.csv");
+  const auto& y = t.columns[1];
+  const auto a = mix::stats::one_way_anova(y.deviation, t.columns[0].code, t.columns[0].levels, 0.05, y.offset);
+  CHECK(a.groups[0].mean == 4.16);
+  CHECK(a.groups[1].mean == 5.2);
+  const auto s = mix::stats::summarize_groups(y.deviation, t.columns[0].code, t.columns[0].levels, y.offset);
+  CHECK(s[0].mean == 4.16);
+}

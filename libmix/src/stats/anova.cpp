@@ -90,6 +90,7 @@ namespace {
 struct GroupMoments {
   std::vector<std::size_t> n;
   std::vector<double> mean, ss;
+  std::vector<double> sum;  // n * mean: the group's sum of (centred) values, refined
   bool spread = false;  // some observation differs from its group mean
 };
 
@@ -116,9 +117,11 @@ GroupMoments group_moments(std::span<const double> values, std::span<const std::
     dev[group[i]].add(d);
     sq[group[i]].add(d * d);
   }
+  m.sum.assign(k, 0.0);
   for (std::size_t g = 0; g < k; ++g) {
     if (!m.n[g]) continue;
     const double corr = dev[g].value() / double(m.n[g]);
+    m.sum[g] = sum[g].value() + dev[g].value();
     m.mean[g] += corr;
     m.ss[g] = std::max(0.0, sq[g].value() - dev[g].value() * corr);
   }
@@ -131,7 +134,11 @@ std::vector<GroupSummary> summaries(const GroupMoments& m, const std::vector<std
   for (std::size_t g = 0; g < names.size(); ++g) {
     out[g].name = names[g];
     out[g].n = m.n[g];
-    out[g].mean = offset + m.mean[g];
+    // (offset n + sum) / n, one rounding: exact decimals give the decimal mean (20.8 / 5 is
+    // 4.16, where 4.1 + 0.3 / 5 is 4.159999999999999).
+    const double n = double(m.n[g]);
+    const double exact = (offset * n + m.sum[g]) / n;
+    out[g].mean = offset == 0 || !std::isfinite(exact) || m.n[g] == 0 ? offset + m.mean[g] : exact;
     out[g].offset = offset;
     out[g].centred = m.mean[g];
     out[g].sd = m.n[g] > 1 ? std::sqrt(m.ss[g] / double(m.n[g] - 1)) : 0.0;
