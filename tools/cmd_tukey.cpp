@@ -91,8 +91,25 @@ void run(const StatsOptions& o, const std::string& method, const CompareOptions&
     throw mix::InputError("--alternative is used with --method dunnett only");
   Plan plan = plan_analyses(o);
   mix::io::Document doc = plan_document("tukey", plan);
+  // CSV: one tidy table; `table` says whether a row is a pair or a group's letters, and
+  // the strata are columns of their own.
   mix::io::TextTable csv;
-  csv.header = {"response", "strata", "method", "a", "b", "diff", "lwr", "upr", "p_adj", "significant"};
+  std::vector<std::string> strata_cols;
+  for (auto c : plan.one_way.roles.strata) strata_cols.push_back(plan.table.columns[c].name);
+  csv.header = {"table", "response"};
+  for (const auto& s : strata_cols) csv.header.push_back(s);
+  const std::size_t first = csv.header.size();
+  for (const char* h : {"method", "a", "b", "diff", "lwr", "upr", "p_adj", "significant", "group", "n", "mean", "letters"})
+    csv.header.push_back(h);
+  auto csv_row = [&](const Analysis& a, const char* table) -> std::vector<Cell>& {
+    std::vector<Cell> row(csv.header.size());
+    row[0] = table;
+    row[1] = a.response;
+    for (std::size_t i = 0; i < a.strata.size() && i < strata_cols.size(); ++i) row[2 + i] = a.strata[i].second;
+    csv.rows.push_back(std::move(row));
+    return csv.rows.back();
+  };
+  auto exact = [](double v) { return std::isfinite(v) ? Cell::sig(v, 17) : Cell::missing(); };
   const auto format = mix::io::parse_format(o.out.format);
   const bool want_json = format == mix::io::Format::json, want_csv = format == mix::io::Format::csv;
   for (const auto& a : plan.one_way.analyses) {
@@ -120,8 +137,10 @@ void run(const StatsOptions& o, const std::string& method, const CompareOptions&
       const auto& ga = r.groups[p.a];
       const auto& gb = r.groups[p.b];
       if (want_csv) {
-        csv.rows.push_back({a.response, strata, method, ga.name, gb.name, Cell::sig(p.diff, 17), Cell::sig(p.lwr, 17),
-                            Cell::sig(p.upr, 17), Cell::sig(p.p_adj, 17), p.significant ? "true" : "false"});
+        auto& row = csv_row(a, "pairs");
+        const Cell cells[] = {method, ga.name, gb.name, exact(p.diff), exact(p.lwr), exact(p.upr), exact(p.p_adj),
+                              p.significant ? "true" : "false"};
+        for (std::size_t i = 0; i < std::size(cells); ++i) row[first + i] = cells[i];
         continue;
       }
       if (!want_json) {
@@ -159,6 +178,14 @@ void run(const StatsOptions& o, const std::string& method, const CompareOptions&
     std::stable_sort(order.begin(), order.end(), [&](auto x, auto y) { return means[x] > means[y]; });
     nlohmann::json jletters = nlohmann::json::object();
     for (auto g : order) {
+      if (want_csv) {
+        auto& row = csv_row(a, "letters");
+        row[first] = method;
+        row[first + 8] = r.groups[g].name;
+        row[first + 9] = Cell::integer((long long)r.groups[g].n);
+        row[first + 10] = exact(r.groups[g].mean);
+        row[first + 11] = cld.letters[g];
+      }
       letters.rows.push_back({r.groups[g].name, Cell::integer((long long)r.groups[g].n), Cell::sig(r.groups[g].mean, 6),
                               cld.letters[g]});
     }

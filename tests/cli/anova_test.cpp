@@ -155,7 +155,8 @@ TEST_CASE("anova infers group, strata, responses and identifiers from a tidy fil
   // stdin and csv output
   auto piped = run_mixtool({"anova", "-", "--value", "S_GPa", "--by", "temperature_C", "--format", "csv"}, csv);
   REQUIRE(piped.code == 0);
-  CHECK_THAT(piped.out, Catch::StartsWith("response,strata,source,ss,df,ms,f,p_value,f_crit\n"));
+  CHECK_THAT(piped.out, Catch::StartsWith("table,response,temperature_C,group,n,mean,sd,source,ss,df,df2,ms,f,"
+                                          "p_value,f_crit\n"));
 }
 
 TEST_CASE("anova reports bad input with file, line and field, exit code 2", "[cli][anova][errors]") {
@@ -350,4 +351,46 @@ TEST_CASE("anova: --by none, descriptors ignored, one failing response skipped (
   CHECK_THAT(both.out, Catch::Contains("ANOVA: y"));
   CHECK_THAT(both.out, Catch::Contains("Not analysed: z: zero variance within every group"));
   CHECK_THAT(both.err, Catch::Contains("mixtool: error: z: zero variance within every group"));
+}
+
+TEST_CASE("anova --format csv: one tidy table with the groups, the ANOVA, Brown-Forsythe and Welch", "[cli][anova][csv]") {
+  // R 4.2: d <- data.frame(g = c(rep("A", 5), rep("B", 3)), y = c(4.1, 4.2, 4.0, 4.3, 4.2, 5.1, 5.3, 5.2))
+  //   summary(aov(y ~ g, d))                          # g 1 2.028 F 169 Pr 1.276e-05; Residuals 6 0.072
+  //   car::leveneTest(y ~ factor(g), d, center = median)  # F 0.05769 on 1 and 6, Pr 0.81818
+  //   oneway.test(y ~ g, d)   # F = 182.2921348315, num df 1, denom df 4.858763993253, p 4.87898198244e-05
+  //   mean(d$y[1:5])          # 4.16
+  auto path = cli_temp_file("g,y\nA,4.1\nA,4.2\nA,4.0\nA,4.3\nA,4.2\nB,5.1\nB,5.3\nB,5.2\n");
+  auto r = run_mixtool({"anova", path, "--format", "csv"});
+  REQUIRE(r.code == 0);
+  auto t = mix::io::read_csv(r.out, "out.csv");
+  REQUIRE(t.find("table"));
+  const auto& table = t.column("table");
+  auto row = [&](const std::string& name) {
+    for (std::size_t i = 0; i < t.rows(); ++i)
+      if (table.text(i) == name) return i;
+    FAIL("no row " << name);
+    return std::size_t(0);
+  };
+  const auto g = row("groups");
+  CHECK(t.column("group").text(g) == "A");
+  CHECK(t.column("mean").text(g) == "4.16");  // exact-decimal mean
+  CHECK(t.column("n").value(g) == 5);
+  const auto a = row("anova");
+  CHECK(t.column("source").text(a) == "Between Groups");
+  CHECK(t.column("f").value(a) == Approx(169).epsilon(1e-12));
+  CHECK(t.column("p_value").value(a) == Approx(1.276e-05).epsilon(1e-3));
+  const auto bf = row("brown_forsythe");
+  CHECK(t.column("f").value(bf) == Approx(0.05769).epsilon(1e-4));
+  CHECK(t.column("df2").value(bf) == 6);
+  CHECK(t.column("p_value").value(bf) == Approx(0.81818).epsilon(1e-5));
+  const auto w = row("welch");
+  CHECK(t.column("f").value(w) == Approx(182.2921348315).epsilon(1e-11));
+  CHECK(t.column("df2").value(w) == Approx(4.858763993253).epsilon(1e-11));
+  CHECK(t.column("p_value").value(w) == Approx(4.87898198244e-05).epsilon(1e-9));
+  // Strata are columns of their own (temperature_C = 0), not one text cell.
+  auto s = run_mixtool({"anova", std::string(MIX_SOURCE_DIR) + "/datasets/bbr_creep.csv", "--format", "csv"});
+  REQUIRE(s.code == 0);
+  CHECK_THAT(s.out, Catch::StartsWith("table,response,temperature_C,group,"));
+  CHECK_THAT(s.out, Catch::Contains("\ngroups,stiffness_60s_GPa_mean,0,B34,6,1.53,"));
+  CHECK_THAT(s.out, Catch::Contains("\nanova,stiffness_60s_GPa_mean,-12,,,,,Between Groups,"));
 }

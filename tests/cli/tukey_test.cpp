@@ -117,3 +117,22 @@ TEST_CASE("tukey --method games-howell --summary converts population SDs as the 
     CHECK(ps[i]["lwr"].get<double>() == Approx(pr[i]["lwr"].get<double>()).epsilon(1e-9));
   }
 }
+
+TEST_CASE("tukey --format csv holds the pairs and the letters, strata as columns", "[cli][tukey][csv]") {
+  // R 4.2 (the same data as above): TukeyHSD B-A 0.05, C-A 2, C-B 1.95;
+  //   multcompView::multcompLetters(c("B-A" = 0.696, "C-A" = 1e-9, "C-B" = 1e-9)) # A "a" B "a" C "b"
+  //   (mixtool's 'a' marks the highest mean: C "a", A and B "b").
+  auto path = cli_temp_file(three_groups());
+  auto r = run_mixtool({"tukey", path, "--format", "csv"});
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::StartsWith("table,response,method,a,b,diff,lwr,upr,p_adj,significant,group,n,mean,letters\n"));
+  CHECK_THAT(r.out, Catch::Contains("\npairs,S_GPa,tukey,B,A,0.04999999999999"));
+  CHECK_THAT(r.out, Catch::Contains("\nletters,S_GPa,tukey,,,,,,,,C,4,3.0125,a\n"));
+  CHECK_THAT(r.out, Catch::Contains("\nletters,S_GPa,tukey,,,,,,,,B,4,1.0625,b\n"));
+  CHECK_THAT(r.out, Catch::Contains("\nletters,S_GPa,tukey,,,,,,,,A,4,1.0125,b\n"));
+  auto s = run_mixtool({"tukey", std::string(MIX_SOURCE_DIR) + "/datasets/bbr_creep.csv", "--value",
+                        "m_value_60s_mean", "--format", "csv"});
+  REQUIRE(s.code == 0);
+  CHECK_THAT(s.out, Catch::StartsWith("table,response,temperature_C,method,"));
+  CHECK_THAT(s.out, Catch::Contains("\npairs,m_value_60s_mean,-24,tukey,"));
+}
