@@ -178,6 +178,7 @@ OneWayPlan plan_one_way(const Table& t, const OneWayRequest& req) {
                                    t.source));
     plan.summary = !plan.pairs.empty();
   }
+  std::vector<SummaryColumns> unselected;  // pairs left out by the request's responses
   if (plan.summary && !req.responses.empty()) {
     // Responses named in summary input choose among the mean columns.
     std::vector<SummaryColumns> chosen;
@@ -195,15 +196,23 @@ OneWayPlan plan_one_way(const Table& t, const OneWayRequest& req) {
                                      fmt::join(means, ", ")));
       }
     }
+    for (const auto& p : plan.pairs) {
+      bool kept = false;
+      for (const auto& c : chosen) kept = kept || c.mean == p.mean;
+      if (!kept) unselected.push_back(p);
+    }
     plan.pairs = chosen;
   }
 
   if (plan.summary) {
     std::set<std::string> reserved_set;
-    for (const auto& p : plan.pairs)
-      for (const auto& c : {p.mean, p.spread, p.n}) reserved_set.insert(t.columns[t.column_index(c)].name);
+    for (const auto* list : {&plan.pairs, &unselected})
+      for (const auto& p : *list)
+        for (const auto& c : {p.mean, p.spread, p.n}) reserved_set.insert(t.columns[t.column_index(c)].name);
     rr.reserved.assign(reserved_set.begin(), reserved_set.end());
     plan.roles = infer_roles(t, rr);
+    for (const auto& p : unselected)
+      for (const auto& c : {p.mean, p.spread}) plan.roles.ignored.emplace_back(t.column_index(c), "not selected");
     // Other numeric columns of summary input are not responses: the unpaired ones are ignored.
     for (auto c : plan.roles.responses) plan.roles.ignored.emplace_back(c, "not a summary mean with its SD/CV");
     plan.roles.responses.clear();
