@@ -100,19 +100,20 @@ check anova.df_within 6 0
 check anova.f 12 1e-9
 check anova.p 0.008 1e-9
 check anova.f_crit 5.143253 1e-6
-# Tukey: se = sqrt(MSW / n) = sqrt(1/3), q = |diff| / se = 2 sqrt 3 = 3.464102 (A-B, B-C) and
-# 4 sqrt 3 = 6.928203 (A-C); q(0.05; 3, 6) = 4.34 in the studentized range tables (Harter 1960),
-# so only A-C differs: letters C a, B ab, A b.
+# Tukey: se = sqrt(MSW / n) = sqrt(1/3), q = |diff| / se = 2 sqrt 3 = 3.464102 (B-A, C-B) and
+# 4 sqrt 3 = 6.928203 (C-A); q(0.05; 3, 6) = 4.34 in the studentized range tables (Harter 1960),
+# so only C-A differs: letters C a, B ab, A b.
 check tukey.q_crit 4.34 0.005
-check tukey.A-B.diff -2 1e-9
-check tukey.A-C.diff -4 1e-9
-check tukey.B-C.diff -2 1e-9
-check tukey.A-B.q 3.4641016 1e-6
-check tukey.A-C.q 6.9282032 1e-6
-check tukey.B-C.q 3.4641016 1e-6
-check tukey.A-B.significant 0 0
-check tukey.A-C.significant 1 0
-check tukey.B-C.significant 0 0
+# Pairs as R's TukeyHSD: B-A = mean(B) - mean(A).
+check tukey.B-A.diff 2 1e-9
+check tukey.C-A.diff 4 1e-9
+check tukey.C-B.diff 2 1e-9
+check tukey.B-A.q 3.4641016 1e-6
+check tukey.C-A.q 6.9282032 1e-6
+check tukey.C-B.q 3.4641016 1e-6
+check tukey.B-A.significant 0 0
+check tukey.C-A.significant 1 0
+check tukey.C-B.significant 0 0
 check_text letters.A b
 check_text letters.B ab
 check_text letters.C a
