@@ -155,7 +155,8 @@ TEST_CASE("anova infers group, strata, responses and identifiers from a tidy fil
   // stdin and csv output
   auto piped = run_mixtool({"anova", "-", "--value", "S_GPa", "--by", "temperature_C", "--format", "csv"}, csv);
   REQUIRE(piped.code == 0);
-  CHECK_THAT(piped.out, Catch::StartsWith("response,strata,source,ss,df,ms,f,p_value,f_crit\n"));
+  CHECK_THAT(piped.out, Catch::StartsWith("table,response,temperature_C,group,n,mean,sd,source,ss,df,df2,ms,f,"
+                                          "p_value,f_crit\n"));
 }
 
 TEST_CASE("anova reports bad input with file, line and field, exit code 2", "[cli][anova][errors]") {
@@ -172,9 +173,24 @@ TEST_CASE("anova reports bad input with file, line and field, exit code 2", "[cl
   CHECK_THAT(err("g,y\nA,1\nA,2,3\nB,4\n"), Catch::Contains(":3: 3 fields, but the header has 2 columns"));
   CHECK_THAT(err("g,y\nA,1\nA,NA\nB,3\nB,4\n"), Catch::Contains(":3:2 (column 'y'): missing value"));
   CHECK_THAT(err("g,y\nA,1\nA,NaN\nB,3\nB,4\n"), Catch::Contains(":3:2 (column 'y'): missing value"));
-  CHECK_THAT(err("g,y\nA,1\nB,3\n"), Catch::Contains("every group has a single observation"));
-  CHECK_THAT(err("g,y\nA,1\nA,1\nB,3\nB,3\n"), Catch::Contains("zero variance"));
-  CHECK_THAT(err("g,y\nA,1\nA,2\n"), Catch::Contains("at least 2 groups"));
+  // A response that cannot be analysed: the plan is printed with the reason, the error
+  // goes to stderr and the exit code says it failed.
+  auto not_analysed = [](const std::string& csv, std::vector<std::string> extra = {}) {
+    auto path = cli_temp_file(csv);
+    std::vector<std::string> args = {"anova", path};
+    args.insert(args.end(), extra.begin(), extra.end());
+    auto r = run_mixtool(args);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.out, Catch::Contains("Not analysed: y: "));
+    return r.err;
+  };
+  CHECK_THAT(not_analysed("g,y\nA,1\nB,3\n"), Catch::Contains("every group has a single observation"));
+  CHECK_THAT(not_analysed("g,y\nA,1\nA,1\nB,3\nB,3\n", {"--value", "y"}), Catch::Contains("zero variance"));
+  CHECK_THAT(not_analysed("g,y\nA,1\nA,2\n"), Catch::Contains("at least 2 groups"));
+  // Not named: a column constant within each group is a descriptor, not a response.
+  CHECK_THAT(err("g,y\nA,1\nA,1\nB,3\nB,3\n"),
+             Catch::Contains("no numeric response column found (columns: g, y; ignored: y (descriptor: constant "
+                             "within each group))"));
   CHECK_THAT(err("g,y\nA,1\nA,2\n,3\nB,4\nB,5\n"), Catch::Contains(":4:1 (column 'g'): missing group label"));
   CHECK_THAT(err("g,y\nA,1\nA,2\nB,3\nB,4\n", {"--value", "z"}), Catch::Contains("no column 'z' (columns: g, y)"));
   CHECK_THAT(err("g,g\nA,1\n"), Catch::Contains(":1: duplicate column 'g'"));
@@ -279,4 +295,102 @@ TEST_CASE("anova: a non-finite observation is named by file:line:column", "[cli]
                         "--by", "t"});
   CHECK(s.code == 2);
   CHECK_THAT(s.err, Catch::Contains(":5:3 (column 'y')"));
+}
+
+TEST_CASE("anova FILE: a summary-shaped file needs no --summary, and says what it paired (issue 21 item 5)",
+          "[cli][anova][summary]") {
+  // The values are R's (tests/io/analysis_plan_test.cpp has the R code): stiffness at
+  // 0 C, F = 5.166731992497873627, p = 0.000299491286226686.
+  auto r = run_mixtool({"anova", std::string(MIX_SOURCE_DIR) + "/datasets/bbr_creep.csv", "--format", "json"});
+  REQUIRE(r.code == 0);
+  auto j = nlohmann::json::parse(r.out);
+  CHECK(j["summary_input"]["recognised_by_name"] == true);
+  CHECK(j["summary_input"]["sd_type"] == "sample");
+  CHECK(j["summary_input"]["columns"][0]["mean"] == "stiffness_60s_GPa_mean");
+  CHECK(j["summary_input"]["columns"][0]["cv_pct"] == "stiffness_60s_cv_pct");
+  REQUIRE(j["analyses"].size() == 6);
+  CHECK(j["analyses"][0]["between"]["f"].get<double>() == Approx(5.166731992497873627).epsilon(1e-12));
+  CHECK(j["analyses"][0]["between"]["p"].get<double>() == Approx(0.000299491286226686).epsilon(1e-9));
+  auto text = run_mixtool({"anova", std::string(MIX_SOURCE_DIR) + "/datasets/bbr_creep.csv"});
+  CHECK_THAT(text.out, Catch::Contains("summary input (recognised by column names): stiffness_60s_GPa_mean with "
+                                       "stiffness_60s_cv_pct (CV, %) and n"));
+  CHECK_THAT(text.out, Catch::Contains("SDs taken as sample (n - 1); --sd-type population"));
+  // --sd-type population: R's F = 4.30560999374822817 (same file).
+  auto pop = run_mixtool({"anova", std::string(MIX_SOURCE_DIR) + "/datasets/bbr_creep.csv", "--sd-type",
+                          "population", "--value", "stiffness_60s_GPa_mean", "--format", "json"});
+  REQUIRE(pop.code == 0);
+  CHECK(nlohmann::json::parse(pop.out)["analyses"][0]["between"]["f"].get<double>() ==
+        Approx(4.30560999374822817).epsilon(1e-12));
+  // --raw: the same file read as observations, one per mix and temperature: not analysable.
+  auto raw = run_mixtool({"anova", std::string(MIX_SOURCE_DIR) + "/datasets/bbr_creep.csv", "--raw"});
+  CHECK(raw.code == 2);
+  CHECK_THAT(raw.err, Catch::Contains("single observation"));
+}
+
+TEST_CASE("anova: --by none, descriptors ignored, one failing response skipped (issue 21 item 6)",
+          "[cli][anova][roles]") {
+  // R 4.2: d <- data.frame(mix = rep(c("A", "B"), each = 4), y = c(1, 1.2, 2, 2.3, 1.5, 1.9, 2.9, 2.6))
+  //        summary(aov(y ~ mix, d))   # mix 1 0.720; Residuals 6 2.395; F 1.80376, Pr 0.22783
+  const std::string csv = "mix,pg,temperature_C,y,z\n"
+                          "A,64,0,1.0,5\nA,64,0,1.2,5\nA,64,10,2.0,5\nA,64,10,2.3,5\n"
+                          "B,70,0,1.5,6\nB,70,0,1.9,6\nB,70,10,2.9,6\nB,70,10,2.6,6\n";
+  auto path = cli_temp_file(csv);
+  auto r = run_mixtool({"anova", path, "--by", "none", "--format", "json"});
+  REQUIRE(r.code == 0);
+  auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["analyses"].size() == 1);
+  CHECK(j["analyses"][0]["response"] == "y");
+  CHECK(j["analyses"][0]["between"]["f"].get<double>() == Approx(0.72 / (2.395 / 6)).epsilon(1e-12));
+  CHECK(j["analyses"][0]["between"]["p"].get<double>() == Approx(0.22783).margin(5e-6));
+  auto text = run_mixtool({"anova", path, "--by", "none"});
+  CHECK_THAT(text.out, Catch::Contains("pg (descriptor: constant within each group)"));
+  CHECK_THAT(text.out, Catch::Contains("temperature_C (factor-like column not in --by)"));
+  // z named: zero variance within groups; y is still analysed, z reported, exit code 2.
+  auto both = run_mixtool({"anova", path, "--by", "none", "--value", "z,y"});
+  CHECK(both.code == 2);
+  CHECK_THAT(both.out, Catch::Contains("ANOVA: y"));
+  CHECK_THAT(both.out, Catch::Contains("Not analysed: z: zero variance within every group"));
+  CHECK_THAT(both.err, Catch::Contains("mixtool: error: z: zero variance within every group"));
+}
+
+TEST_CASE("anova --format csv: one tidy table with the groups, the ANOVA, Brown-Forsythe and Welch", "[cli][anova][csv]") {
+  // R 4.2: d <- data.frame(g = c(rep("A", 5), rep("B", 3)), y = c(4.1, 4.2, 4.0, 4.3, 4.2, 5.1, 5.3, 5.2))
+  //   summary(aov(y ~ g, d))                          # g 1 2.028 F 169 Pr 1.276e-05; Residuals 6 0.072
+  //   car::leveneTest(y ~ factor(g), d, center = median)  # F 0.05769 on 1 and 6, Pr 0.81818
+  //   oneway.test(y ~ g, d)   # F = 182.2921348315, num df 1, denom df 4.858763993253, p 4.87898198244e-05
+  //   mean(d$y[1:5])          # 4.16
+  auto path = cli_temp_file("g,y\nA,4.1\nA,4.2\nA,4.0\nA,4.3\nA,4.2\nB,5.1\nB,5.3\nB,5.2\n");
+  auto r = run_mixtool({"anova", path, "--format", "csv"});
+  REQUIRE(r.code == 0);
+  auto t = mix::io::read_csv(r.out, "out.csv");
+  REQUIRE(t.find("table"));
+  const auto& table = t.column("table");
+  auto row = [&](const std::string& name) {
+    for (std::size_t i = 0; i < t.rows(); ++i)
+      if (table.text(i) == name) return i;
+    FAIL("no row " << name);
+    return std::size_t(0);
+  };
+  const auto g = row("groups");
+  CHECK(t.column("group").text(g) == "A");
+  CHECK(t.column("mean").text(g) == "4.16");  // exact-decimal mean
+  CHECK(t.column("n").value(g) == 5);
+  const auto a = row("anova");
+  CHECK(t.column("source").text(a) == "Between Groups");
+  CHECK(t.column("f").value(a) == Approx(169).epsilon(1e-12));
+  CHECK(t.column("p_value").value(a) == Approx(1.276e-05).epsilon(1e-3));
+  const auto bf = row("brown_forsythe");
+  CHECK(t.column("f").value(bf) == Approx(0.05769).epsilon(1e-4));
+  CHECK(t.column("df2").value(bf) == 6);
+  CHECK(t.column("p_value").value(bf) == Approx(0.81818).epsilon(1e-5));
+  const auto w = row("welch");
+  CHECK(t.column("f").value(w) == Approx(182.2921348315).epsilon(1e-11));
+  CHECK(t.column("df2").value(w) == Approx(4.858763993253).epsilon(1e-11));
+  CHECK(t.column("p_value").value(w) == Approx(4.87898198244e-05).epsilon(1e-9));
+  // Strata are columns of their own (temperature_C = 0), not one text cell.
+  auto s = run_mixtool({"anova", std::string(MIX_SOURCE_DIR) + "/datasets/bbr_creep.csv", "--format", "csv"});
+  REQUIRE(s.code == 0);
+  CHECK_THAT(s.out, Catch::StartsWith("table,response,temperature_C,group,"));
+  CHECK_THAT(s.out, Catch::Contains("\ngroups,stiffness_60s_GPa_mean,0,B34,6,1.53,"));
+  CHECK_THAT(s.out, Catch::Contains("\nanova,stiffness_60s_GPa_mean,-12,,,,,Between Groups,"));
 }
