@@ -47,6 +47,11 @@ endforeach()
 add_test(NAME report_html_chromium
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/html_check.sh $<TARGET_FILE:mixtool> ${PROJECT_SOURCE_DIR})
 set_tests_properties(report_html_chromium PROPERTIES TIMEOUT 600)
+# The printed report: PDF page sizes, nothing wider than the page, no NaN/inf/e-notation,
+# the workbook's sheets (tests/report/print_check.sh).
+add_test(NAME report_print_chromium
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/print_check.sh $<TARGET_FILE:mixtool> ${PROJECT_SOURCE_DIR})
+set_tests_properties(report_print_chromium PROPERTIES TIMEOUT 900)
 # The DEM convergence test compacts twelve small specimens: about 1.5 min in a release build,
 # about 6.5 min under ASan+UBSan (sharing the machine).
 set_tests_properties(test_dem_convergence PROPERTIES TIMEOUT 1800)

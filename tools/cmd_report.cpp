@@ -8,6 +8,7 @@
 #include "mix/error.hpp"
 #include "mix/io/output.hpp"
 #include "mix/report/report.hpp"
+#include "version.hpp"
 
 namespace mixtool {
 namespace {
@@ -18,6 +19,8 @@ struct ReportCliOptions {
   std::string only;
   std::string format;  // "", "md", "html" or "md,html"
   bool no_png = false;
+  bool pdf = false, xlsx = false;
+  std::string paper = "a4";
 };
 
 void run(const ReportCliOptions& o) {
@@ -28,6 +31,10 @@ void run(const ReportCliOptions& o) {
   opt.out = o.out;
   opt.only = split_list(o.only);
   opt.png = !o.no_png;
+  opt.generator = mixtool::version_text;
+  if (o.paper != "a4" && o.paper != "letter")
+    throw mix::InputError(fmt::format("--paper takes a4 or letter, not '{}'", o.paper));
+  opt.paper = o.paper;
   if (!o.format.empty()) {
     opt.html = opt.markdown = false;
     for (const auto& f : split_list(o.format)) {
@@ -36,6 +43,7 @@ void run(const ReportCliOptions& o) {
       else throw mix::InputError(fmt::format("--format for report takes md and/or html, not '{}'", f));
     }
   }
+  if (o.pdf && !opt.html) throw mix::InputError("--pdf prints the HTML report: add html to --format");
   const bool tty = stderr_is_tty();
   auto progress = [tty](const std::string& what) {
     if (tty) std::cerr << "\r\033[K[mixtool report] " << what << std::flush;
@@ -52,10 +60,29 @@ void run(const ReportCliOptions& o) {
   std::cout << fmt::format("wrote {} files under {}/ ({}{}{})\n", report.files.size(), o.out,
                            opt.html ? "index.html" : "", opt.html && opt.markdown ? ", " : "",
                            opt.markdown ? "report.md" : "");
+  // After the report, so that a missing Chromium or libxlsxwriter costs that file only.
+  std::string extra_failed;
+  if (o.pdf) {
+    const auto path = std::filesystem::path(o.out) / "report.pdf";
+    if (mix::report::print_pdf(std::filesystem::path(o.out) / "index.html", path, extra_failed))
+      std::cout << fmt::format("wrote {}\n", path.string());
+  }
+  if (o.xlsx) {
+    const auto path = std::filesystem::path(o.out) / "report.xlsx";
+    try {
+      mix::report::write_xlsx(report, path);
+      std::cout << fmt::format("wrote {}\n", path.string());
+    } catch (const mix::Error& e) {
+      if (!extra_failed.empty()) std::cerr << "mixtool: " << mix::io::printable(extra_failed) << "\n";
+      extra_failed = e.what();
+    }
+  }
   if (report.figures_skipped)
     std::cerr << fmt::format("mixtool: note: gnuplot not found on PATH: {} figures skipped (install the Debian "
                              "package gnuplot-nox to draw them)\n",
                              report.figures_skipped);
+  if (!extra_failed.empty() && (write_failed || failed))
+    std::cerr << "mixtool: " << mix::io::printable(extra_failed) << "\n";
   // A file that could not be written is an I/O error (exit 4) naming it.
   if (write_failed)
     throw mix::IoError(fmt::format("{} of {} report sections failed; {}: {}", failed, report.sections.size(),
@@ -64,6 +91,7 @@ void run(const ReportCliOptions& o) {
     throw mix::Error(fmt::format("{} of {} report sections failed (marked in the report)", failed,
                                  report.sections.size()),
                      mix::ExitCode::failure);
+  if (!extra_failed.empty()) throw mix::Error(extra_failed, mix::ExitCode::failure);
 }
 
 }  // namespace
@@ -76,6 +104,9 @@ void register_report(CLI::App& app) {
   cmd->add_option("--only", o->only, "Sections to build, comma-separated: statistics, mix-design, compaction, mastercurves, dem");
   cmd->add_option("--format", o->format, "Outputs: md, html or md,html (default both)");
   cmd->add_flag("--no-png", o->no_png, "SVG figures only (faster)");
+  cmd->add_flag("--pdf", o->pdf, "Also print index.html to report.pdf with headless Chromium (when installed)");
+  cmd->add_flag("--xlsx", o->xlsx, "Also write every table as a sheet of report.xlsx (libxlsxwriter)");
+  cmd->add_option("--paper", o->paper, "Page size of the print stylesheet and the PDF: a4 or letter")->capture_default_str();
   cmd->callback([o] { run_guarded([&] { run(*o); }); });
 }
 

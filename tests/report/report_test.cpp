@@ -129,3 +129,151 @@ TEST_CASE("unknown report sections are rejected", "[report]") {
   o.only = {"statistics", "nonsense"};
   CHECK_THROWS_WITH(mix::report::build_report(o), Catch::Contains("unknown report section 'nonsense'"));
 }
+
+namespace {
+
+mix::report::Block table_block(mix::io::TextTable t, const std::string& id) {
+  mix::report::Block b;
+  b.kind = mix::report::Block::Kind::table;
+  b.id = id;
+  b.text = t.title;
+  b.table = std::move(t);
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("the HTML and Markdown display rules", "[report][html]") {
+  using mix::io::Cell;
+  mix::report::Report r;
+  r.provenance.generator = "mixtool 9.9.9 (commit abc1234)";
+  r.provenance.date = "2026-12-24 03:40 UTC";
+  r.provenance.inputs.push_back({"datasets/x.csv", 3, "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"});
+  r.provenance.project_name = "mixtool.toml";
+  r.provenance.project_text = "[report]\ntitle = \"<Lab> & co\"\n";
+  mix::report::Section s;
+  s.id = "statistics";
+  s.title = "Statistics at -12 C";
+  mix::report::Block h;
+  h.kind = mix::report::Block::Kind::heading;
+  h.text = "BBR at -24 C";
+  s.blocks.push_back(h);
+  mix::io::TextTable anova;
+  anova.title = "ANOVA";
+  anova.header = {"Source", "SS", "P-value", "Temperature, C", "TDI"};
+  anova.rows.push_back({"Between", Cell::sig(123456.7, 5), Cell::sci(1.41e-3, 2), Cell::integer(-12), Cell::fixed(12.5, 1)});
+  anova.rows.push_back({"Within", Cell::sig(0.012345, 5), Cell::sci(2.0e-9, 2), Cell::integer(0), Cell::fixed(NAN, 1)});
+  s.blocks.push_back(table_block(anova, "anova_x"));
+  // A correlation matrix: row labels are the column names.
+  mix::io::TextTable m;
+  m.title = "Pearson r";
+  m.header = {"variable", "vma_pct", "air_voids_pct", "gmb"};
+  m.rows.push_back({"vma_pct", Cell::fixed(1, 2), "", ""});
+  m.rows.push_back({"air_voids_pct", Cell::fixed(-0.5, 2), Cell::fixed(1, 2), ""});
+  m.rows.push_back({"gmb", Cell::fixed(0.25, 2), Cell::missing(), Cell::fixed(1, 2)});
+  s.blocks.push_back(table_block(m, "correlation_x"));
+  r.sections.push_back(s);
+
+  const std::string html = mix::report::render_html(r);
+  // Numbered tables, a contents list with the subsection, the provenance and appendices.
+  CHECK_THAT(html, Catch::Contains("<b>Table 1.</b> ANOVA"));
+  CHECK_THAT(html, Catch::Contains("<b>Table 2.</b> Pearson r"));
+  CHECK_THAT(html, Catch::Contains("<a href=\"#statistics-0\">BBR at -24 °C</a>"));
+  CHECK_THAT(html, Catch::Contains("mixtool 9.9.9 (commit abc1234)"));
+  CHECK_THAT(html, Catch::Contains("2026-12-24 03:40 UTC"));
+  CHECK_THAT(html, Catch::Contains("ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"));
+  CHECK_THAT(html, Catch::Contains("title = &quot;&lt;Lab&gt; &amp; co&quot;"));
+  CHECK_THAT(html, Catch::Contains("@page{size:A4"));
+  CHECK_THAT(html, Catch::Contains("thead{display:table-header-group}"));
+  // Degrees, one precision per column (SS: 6 decimals for 0.012345, so 123456.700000),
+  // p-values as 0.0014 and < 0.0001, field names as labels, the missing-value dash.
+  CHECK_THAT(html, Catch::Contains("Statistics at −12 °C") || Catch::Contains("Statistics at -12 °C"));
+  CHECK_THAT(html, Catch::Contains("<th>Temperature, °C</th>"));
+  CHECK_THAT(html, Catch::Contains(">123456.700000<"));
+  CHECK_THAT(html, Catch::Contains(">0.012345<"));
+  CHECK_THAT(html, Catch::Contains(">0.0014<"));
+  CHECK_THAT(html, Catch::Contains(">&lt; 0.0001<"));
+  CHECK_THAT(html, Catch::Contains(">−12<"));
+  CHECK(html.find("e+05") == std::string::npos);
+  CHECK(html.find("E-03") == std::string::npos);
+  CHECK(html.find("NaN") == std::string::npos);
+  CHECK_THAT(html, Catch::Contains("<td class=\"num missing\">—</td>"));
+  CHECK_THAT(html, Catch::Contains("— no value:"));
+  CHECK_THAT(html, Catch::Contains("<td>1 VMA, %</td>"));
+  CHECK_THAT(html, Catch::Contains("<td>2 Air voids, %</td>"));
+  CHECK_THAT(html, Catch::Contains("<th>variable</th><th>1</th><th>2</th><th>3</th>"));
+
+  const std::string md = mix::report::render_markdown(r);
+  CHECK_THAT(md, Catch::Contains("**Table 1.** ANOVA"));
+  CHECK_THAT(md, Catch::Contains("| Temperature, °C |"));
+  CHECK_THAT(md, Catch::Contains("| 1 VMA, % |"));
+  CHECK_THAT(md, Catch::Contains("## Appendix A: inputs"));
+  CHECK_THAT(md, Catch::Contains("## Appendix B: project file mixtool.toml"));
+  CHECK(md.find("NaN") == std::string::npos);
+  CHECK(md.find("e+05") == std::string::npos);
+
+  r.provenance.paper = "letter";
+  CHECK_THAT(mix::report::render_html(r), Catch::Contains("@page{size:letter"));
+}
+
+TEST_CASE("the report's provenance: every dataset read with its SHA-256, and the project file", "[report]") {
+  const fs::path dir = fs::temp_directory_path() / ("mixtool_report_prov_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // A project file stand-in: its text is shown, its digest listed ("abc", FIPS 180-4).
+  { std::ofstream(dir / "lab.toml", std::ios::binary) << "abc"; }
+  mix::report::ReportOptions o;
+  o.datasets = fs::path(MIX_SOURCE_DIR) / "datasets";
+  o.out = dir / "out";
+  o.only = {"mastercurves"};
+  o.png = false;
+  o.generator = "mixtool test";
+  o.date = "2026-12-24 00:00 UTC";
+  o.project_file = dir / "lab.toml";
+  const auto report = mix::report::build_report(o);
+  REQUIRE(report.ok());
+  const auto& pv = report.provenance;
+  CHECK(pv.generator == "mixtool test");
+  REQUIRE(pv.inputs.size() == 2);
+  CHECK(pv.inputs[0].path == o.datasets / "estar_diametral.csv");
+  CHECK(pv.inputs[0].bytes == fs::file_size(o.datasets / "estar_diametral.csv"));
+  CHECK(pv.inputs[0].sha256.size() == 64);
+  CHECK(pv.inputs[1].sha256 == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  CHECK(pv.project_name == "lab.toml");
+  CHECK(pv.project_text == "abc");
+  const std::string html = slurp(o.out / "index.html");
+  CHECK_THAT(html, Catch::Contains("Appendix B: project file lab.toml"));
+  CHECK_THAT(html, Catch::Contains(pv.inputs[0].sha256));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("the workbook: one sheet per table", "[report][xlsx]") {
+  if (!mix::report::xlsx_available()) {
+    mix::report::Report r;
+    CHECK_THROWS_WITH(mix::report::write_xlsx(r, "x.xlsx"), Catch::Contains("without libxlsxwriter"));
+    return;
+  }
+  const fs::path dir = fs::temp_directory_path() / ("mixtool_report_xlsx_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  mix::report::ReportOptions o;
+  o.datasets = fs::path(MIX_SOURCE_DIR) / "datasets";
+  o.out = dir;
+  o.only = {"mastercurves"};
+  o.png = false;
+  const auto report = mix::report::build_report(o);
+  mix::report::write_xlsx(report, dir / "report.xlsx");
+  const std::string zip = slurp(dir / "report.xlsx");
+  REQUIRE(zip.size() > 4);
+  CHECK(zip.compare(0, 2, "PK") == 0);
+  std::size_t tables = 0;
+  for (const auto& s : report.sections)
+    for (const auto& b : s.blocks) tables += b.kind == mix::report::Block::Kind::table;
+  // Zip member names are stored uncompressed (local header + central directory).
+  std::set<std::string> sheets;
+  const std::regex sheet_re("xl/worksheets/sheet([0-9]+)\\.xml");
+  for (auto it = std::sregex_iterator(zip.begin(), zip.end(), sheet_re); it != std::sregex_iterator(); ++it)
+    sheets.insert((*it)[1]);
+  CHECK(sheets.size() == tables + 1);
+  CHECK_FALSE(fs::exists(dir / ".report.xlsx.partial"));
+  fs::remove_all(dir);
+}

@@ -103,8 +103,12 @@ void tics(std::ostream& g, const char* axis, const std::vector<std::pair<double,
   const bool literal = std::any_of(list.begin(), list.end(),
                                   [](const auto& tic) { return needs_noenhanced(shown(tic.second)); });
   g << "set " << axis << " (";
-  for (std::size_t i = 0; i < list.size(); ++i)
-    g << (i ? ", " : "") << text(shown(list[i].second), !literal) << " " << num(list[i].first);
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    // A tic label is a format for the tic's value: a literal % is written %%.
+    std::string t;
+    for (char c : shown(list[i].second)) t += c == '%' ? std::string("%%") : std::string(1, c);
+    g << (i ? ", " : "") << text(t, !literal) << " " << num(list[i].first);
+  }
   g << ")" << (literal ? " noenhanced" : "") << "\n";
 }
 
@@ -162,8 +166,19 @@ std::string gnuplot_script(const Figure& fig, const std::string& data_name,
     << "set encoding utf8\n";
   if (!fig.title.empty()) g << "set title " << label(fig.title) << "\n";
   g << "set xlabel " << label(fig.xlabel) << "\nset ylabel " << label(fig.ylabel) << "\n";
-  g << "set grid lc rgb \"#dddddd\"\nset key " << fig.key << " box opaque\n";
-  if (fig.logx) g << "set logscale x\nset format x \"10^{%L}\"\n";
+  // "width 2": the browser's font is wider than gnuplot's estimate of it (a long title
+  // ran over the key's box).
+  g << "set grid lc rgb \"#dddddd\"\nset key " << fig.key << " box opaque width 2\n";
+  if (fig.logx) {
+    // Plain tic numbers (1, 10, 100) over a few decades, powers of ten beyond.
+    double lo = INFINITY, hi = 0;
+    for (const Series& s : fig.series)
+      for (double x : s.x)
+        if (std::isfinite(x) && x > 0) lo = std::min(lo, x), hi = std::max(hi, x);
+    if (fig.xrange) lo = fig.xrange->first, hi = fig.xrange->second;
+    const bool plain = lo >= 1e-3 && hi <= 1e5;
+    g << "set logscale x\nset format x \"" << (plain ? "%g" : "10^{%L}") << "\"\n";
+  }
   if (fig.logy) g << "set logscale y\n";
   if (fig.xrange) g << "set xrange [" << num(fig.xrange->first) << ":" << num(fig.xrange->second) << "]\n";
   if (fig.yrange) g << "set yrange [" << num(fig.yrange->first) << ":" << num(fig.yrange->second) << "]\n";
@@ -179,7 +194,7 @@ std::string gnuplot_script(const Figure& fig, const std::string& data_name,
     for (std::size_t k = 0; k < s.labels.size() && k < s.x.size() && k < s.y.size(); ++k) {
       if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
       g << "set label " << label(s.labels[k]) << " at " << num(s.x[k]) << "," << num(s.y[k])
-        << " center offset 0,0.8 front" << (s.color.empty() ? std::string() : " tc rgb " + text(s.color, false)) << "\n";
+        << (s.font.empty() ? " center offset 0,0.8 front" : " center font " + text(s.font, false) + " front") << (s.color.empty() ? std::string() : " tc rgb " + text(s.color, false)) << "\n";
     }
   }
   g << "plot ";
@@ -197,7 +212,8 @@ std::string gnuplot_script(const Figure& fig, const std::string& data_name,
     } else if (s.style == "filledcurves") {
       g << "using 1:3:4 with filledcurves fs transparent solid 0.2 noborder" << lc << t;
     } else if (s.style == "heatmap") {
-      g << "using 1:2:6 with image" << t;
+      // Vector cells of side 1 centred on (x, y), coloured by z (NaN cells are not drawn).
+      g << "using 1:2:(0.5):(0.5):6 with boxxyerror fs solid 1.0 border lc rgb \"#ffffff\" fc palette" << t;
     } else if (s.style == "labels") {
       g << "using 1:2 with points ps 0" << t;  // the text is in the labels above
     } else if (s.style == "boxes") {

@@ -211,7 +211,17 @@ void dem_section(SectionWriter& w) {
       meas.x.push_back(c.n_meas[i]);
       meas.y.push_back(c.meas[i]);
     }
-    f.series = {pred, meas};
+    io::Series band;  // the spread of the replicate specimens around the mean
+    band.title = fmt::format("DEM mean +/- 1 SD of the {} specimens", kReplicates);
+    band.style = "filledcurves";
+    band.color = pred.color;
+    for (std::size_t i = 0; i < rs.gyration.size() && i < rs.stdev.size(); ++i) {
+      band.x.push_back(rs.gyration[i]);
+      band.y.push_back(rs.mean[i]);
+      band.y_low.push_back(rs.mean[i] - rs.stdev[i]);
+      band.y_high.push_back(rs.mean[i] + rs.stdev[i]);
+    }
+    f.series = {band, pred, meas};
     if (!c.meas_corrected.empty()) {
       io::Series corr;
       corr.title = "the same, corrected to the measured Gmb (AASHTO T 312)";

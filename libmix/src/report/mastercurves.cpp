@@ -83,7 +83,9 @@ void mastercurves_section(SectionWriter& w) {
     std::vector<Cell> pr{set.mix};
     for (std::size_t i = 0; i < std::min<std::size_t>(6, chosen.parameters.size()); ++i) {
       const auto& p = chosen.parameters[i];
-      pr.push_back(Cell(fmt::format("{:.4g} ({:.2g})", p.value, p.std_error)));
+      // No standard error (a parameter held at a limit): the missing-value dash.
+      pr.push_back(Cell(std::isfinite(p.std_error) ? fmt::format("{:.4g} ({:.2g})", p.value, p.std_error)
+                                                   : fmt::format("{:.4g} (—)", p.value)));
     }
     while (pr.size() < 7) pr.push_back("");
     pr.push_back(Cell::fixed(chosen.se_sy, 3));
@@ -141,6 +143,7 @@ void mastercurves_section(SectionWriter& w) {
     w.figure(f, "mastercurve_" + set.mix, fmt::format("{}: measured |E*| shifted to 6 C with the fitted sigmoid", set.mix));
   }
   w.table(models, "mastercurve_shift_models");
+  params.notes.push_back("— in brackets: no standard error, the parameter is held at a limit the data cannot resolve.");
   w.table(params, "mastercurve_parameters");
 
   // Shift factors of every mixture and their figure.
@@ -154,16 +157,25 @@ void mastercurves_section(SectionWriter& w) {
   sf.key = "top right";
   for (std::size_t s = 0; s < fits.size(); ++s) {
     std::vector<Cell> row{data.sets[s].mix};
-    io::Series ser;
+    io::Series ser, curve;  // the fitted factors as markers, the polynomial a_T(T) as a smooth line
     ser.title = data.sets[s].mix;
-    ser.color = kColors[s % 10];
+    ser.style = "points";
+    ser.color = curve.color = kColors[s % 10];
+    curve.style = "lines";
     for (const auto& f : fits[s].shift_factors) {
       row.push_back(Cell::fixed(f.log10_aT, 3));
       ser.x.push_back(f.temperature_C);
       ser.y.push_back(f.log10_aT);
     }
+    if (!ser.x.empty())
+      for (int i = 0; i <= 60; ++i) {
+        const double T = ser.x.front() + (ser.x.back() - ser.x.front()) * i / 60.0;
+        curve.x.push_back(T);
+        curve.y.push_back(mc::log10_shift(fits[s].curve, T));
+      }
     shifts.rows.push_back(row);
     sf.series.push_back(ser);
+    sf.series.push_back(curve);
   }
   w.table(shifts, "mastercurve_shift_factors");
   w.figure(sf, "mastercurve_shift_factors", "Shift factors against temperature for every mixture");

@@ -141,22 +141,27 @@ void mix_design_section(SectionWriter& w) {
   io::TextTable t;
   t.title = "Combined gradation, % passing: Tables 5.7 x 5.8 against Table 5.9, and the optimiser's blend";
   t.header = {"Sieve", "Size, mm", "Tables 5.7 x 5.8", "Rep. SP5 (Table 5.9)", "Difference", "Indiana SP5 (target)",
-              "Optimised blend", "Control points (M 323, 9.5 mm)"};
+              "Optimised blend", "Control point min (M 323, 9.5 mm)", "Control point max"};
   const auto cps = gr::control_points(9.5);
   for (std::size_t i = 0; i < combined.size_mm.size(); ++i) {
     const double d = combined.size_mm[i];
     const auto printed = gr::passing_at(*rep, d);
     const auto target = gr::passing_at(*indiana, d);
     const auto o = gr::passing_at(opt.combined, d);
-    std::string cp = "";
+    // A sieve without a control point is blank; a control point without a lower or
+    // upper limit shows that side as missing (an em dash), never as a number.
+    Cell cp_min, cp_max;
     for (const auto& c : cps)
-      if (std::fabs(c.size_mm - d) < 1e-9)
-        cp = fmt::format("{}-{}", c.min_pct ? fmt::format("{:g}", *c.min_pct) : "", c.max_pct ? fmt::format("{:g}", *c.max_pct) : "");
+      if (std::fabs(c.size_mm - d) < 1e-9) {
+        cp_min = c.min_pct ? Cell::fixed(*c.min_pct, 0) : Cell::missing();
+        cp_max = c.max_pct ? Cell::fixed(*c.max_pct, 0) : Cell::missing();
+      }
     t.rows.push_back({gr::sieve_label(d), Cell::sig(d, 4), Cell::fixed(combined.percent_passing[i], 1),
                       printed ? Cell::fixed(*printed, 1) : Cell("-"),
                       printed ? Cell::fixed(combined.percent_passing[i] - *printed, 2) : Cell(""),
-                      target ? Cell::fixed(*target, 1) : Cell("-"), o ? Cell::fixed(*o, 1) : Cell("-"), cp});
+                      target ? Cell::fixed(*target, 1) : Cell("-"), o ? Cell::fixed(*o, 1) : Cell("-"), cp_min, cp_max});
   }
+  t.notes.push_back("— in the control-point columns: M 323 sets no limit on that side at this sieve.");
   w.table(t, "blend_rep_sp5");
   io::TextTable p;
   p.title = "Stockpile proportions: published (Table 5.8) against the constrained least-squares optimum for Indiana's SP5";

@@ -17,7 +17,12 @@ struct Context {
   Progress progress;
   std::vector<std::filesystem::path>* files = nullptr;
   std::size_t* figures_skipped = nullptr;
+  std::vector<std::filesystem::path>* inputs = nullptr;  // every dataset read, for the provenance
 };
+
+// The report's provenance (provenance.cpp): options.generator, the date, and each
+// input (the datasets read, then options.project_file) with its size and SHA-256.
+Provenance provenance(const ReportOptions& options, const std::vector<std::filesystem::path>& inputs);
 
 class SectionWriter {
  public:
@@ -43,6 +48,13 @@ class SectionWriter {
   const Context& c_;
   std::vector<std::string> prefixes_;
 };
+
+// A column or variable name as written in a data file (`vma_pct`) as a label for
+// tables and figures ("VMA, %"); other text is returned unchanged (html.cpp).
+std::string field_label(const std::string& name);
+
+// The figure with its texts as the tables show them (degrees as °C), html.cpp.
+io::Figure display_figure(io::Figure fig);
 
 // The sections, one source file each.
 void statistics_section(SectionWriter& w);

@@ -148,7 +148,7 @@ io::Figure intervals_figure(const stats::PairwiseResult& r, const std::string& l
   f.extra.push_back("set arrow from 0, graph 0 to 0, graph 1 nohead dt 2 lc rgb '#333333'");
   f.extra.push_back("set ytics font ',8'");
   f.height = std::max(560, int(18 * m + 120));
-  f.key = "outside bottom center horizontal";
+  f.key = "outside top center horizontal";  // below the axis title it overlapped it
   return f;
 }
 
@@ -211,7 +211,7 @@ void anova_section(SectionWriter& w) {
       tab.rows.push_back({"Total", Cell::sig(a.ss_total * sc, 5), maybe(pr(pub ? &pub->total : nullptr, &PublishedRow::ss), 5),
                           Cell::integer((long long)a.df_total), maybe(pr(pub ? &pub->total : nullptr, &PublishedRow::df), 3),
                           "", "", "", "", "", ""});
-      if (sc != 1) tab.notes.push_back(fmt::format("SS and MS in the report's unit (MPa^2 = GPa^2 x {:g}).", sc));
+      if (sc != 1) tab.notes.push_back(fmt::format("SS and MS in the report's unit (MPa² = GPa² x {:.0f}).", sc));
       if (pub && std::isfinite(pub->between.f) && std::isfinite(pub->between.df) && std::isfinite(pub->within.df)) {
         boost::math::fisher_f_distribution<double> fd(pub->between.df, pub->within.df);
         const double p_of_f = boost::math::cdf(boost::math::complement(fd, pub->between.f));
@@ -385,8 +385,11 @@ void correlation_block(SectionWriter& w, double temperature, const std::string& 
   cmp.title = fmt::format("Recomputed against printed coefficients, Table {}", table_id);
   cmp.header = {"Row", "Column", "r", "r (report)", "Difference", "n"};
   std::size_t within = 0, compared = 0;
-  io::Series heat;
+  io::Series heat, values;  // coloured cells, and r printed in each
   heat.style = "heatmap";
+  values.style = "labels";
+  values.color = "#111111";
+  values.font = ",8";
   for (std::size_t i = 0; i < k; ++i) {
     std::vector<Cell> row{vars[i].name};
     for (std::size_t j = 0; j < k; ++j) {
@@ -394,6 +397,11 @@ void correlation_block(SectionWriter& w, double temperature, const std::string& 
       heat.x.push_back(double(j));
       heat.y.push_back(double(k - 1 - i));
       heat.z.push_back(j <= i ? M.r(i, j) : NAN);
+      if (j <= i && std::isfinite(M.r(i, j))) {
+        values.x.push_back(double(j));
+        values.y.push_back(double(k - 1 - i));
+        values.labels.push_back(fmt::format("{:.2f}", M.r(i, j)));
+      }
       if (j > i) {
         row.push_back("");
         continue;
@@ -419,11 +427,11 @@ void correlation_block(SectionWriter& w, double temperature, const std::string& 
   f.title = fmt::format("Pearson correlation at {} C", T);
   f.xlabel = "";
   f.ylabel = "";
-  f.palette = "defined (-1 '#2166ac', 0 '#f7f7f7', 1 '#b2182b')";
+  f.palette = "defined (-1 '#4393c3', 0 '#f7f7f7', 1 '#d6604d')";  // light enough for black text
   f.cbrange = std::make_pair(-1.0, 1.0);
   for (std::size_t i = 0; i < k; ++i) {
-    f.xtics.emplace_back(double(i), vars[i].name);
-    f.ytics.emplace_back(double(k - 1 - i), vars[i].name);
+    f.xtics.emplace_back(double(i), field_label(vars[i].name));
+    f.ytics.emplace_back(double(k - 1 - i), field_label(vars[i].name));
   }
   f.extra = {"set xtics rotate by 45 right font ',9'", "set ytics font ',9'", "unset grid", "set size square", "unset key",
              "set cblabel 'r'"};
@@ -431,9 +439,9 @@ void correlation_block(SectionWriter& w, double temperature, const std::string& 
   f.yrange = std::make_pair(-0.5, double(k) - 0.5);
   f.width = 860;
   f.height = 820;
-  f.series = {heat};
+  f.series = {heat, values};
   w.figure(f, fmt::format("correlation_{}C_heatmap", T),
-           fmt::format("Colour-scaled Pearson correlation matrix at {} C (lower triangle)", T));
+           fmt::format("Pearson correlation matrix at {} C (lower triangle), r printed in each cell", T));
 }
 
 }  // namespace

@@ -21,13 +21,14 @@ struct Series {
   std::vector<std::string> labels;    // optional per-point text labels (style "labels")
   std::vector<double> z;              // cell values for style "heatmap" (x, y = cell centre)
   // gnuplot style: points, lines, linespoints, yerrorbars, xerrorbars, boxes,
-  // labels, filledcurves (y_low..y_high band), heatmap (x, y, z cells; palette in
-  // Figure::palette)
+  // labels, filledcurves (y_low..y_high band), heatmap (x, y, z: unit square cells
+  // drawn as vectors, coloured through Figure::palette; a NaN z leaves the cell empty)
   std::string style = "linespoints";
   std::string color;                  // e.g. "#1f77b4"; empty = gnuplot default cycle
   int point_type = 7;
   double line_width = 1.5;
   std::string dash;                   // e.g. "2" for dashed
+  std::string font;                   // labels: e.g. ",8", centred on the point (default: above it)
 };
 
 struct Figure {
