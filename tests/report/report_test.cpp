@@ -201,7 +201,7 @@ TEST_CASE("the HTML and Markdown display rules", "[report][html]") {
   CHECK_THAT(html, Catch::Contains("— no value:"));
   CHECK_THAT(html, Catch::Contains("<td>1 VMA, %</td>"));
   CHECK_THAT(html, Catch::Contains("<td>2 Air voids, %</td>"));
-  CHECK_THAT(html, Catch::Contains("<th>variable</th><th>1</th><th>2</th><th>3</th>"));
+  CHECK_THAT(html, Catch::Contains("<th>Variable</th><th>1</th><th>2</th><th>3</th>"));
 
   const std::string md = mix::report::render_markdown(r);
   CHECK_THAT(md, Catch::Contains("**Table 1.** ANOVA"));

@@ -184,7 +184,8 @@ void compaction_section(SectionWriter& w) {
   w.table(models, "compaction_models");
   for (auto& [mix, f] : figs) {
     f.extra.push_back("set arrow from 50, graph 0 to 50, graph 1 nohead dt 3 lc rgb '#555555'");
-    f.extra.push_back("set label 'Ndes = 50' at 52, graph 0.05");
+    // At the top, left of the line: the key (bottom right) hid it at the bottom.
+    f.extra.push_back("set label 'Ndesign = 50' at 50, graph 0.96 right offset -0.6,0 front");
     w.figure(f, "compaction_" + mix, fmt::format("{}: %Gmm against gyrations with the best model and locking points", mix));
   }
 

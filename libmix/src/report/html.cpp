@@ -97,7 +97,7 @@ std::string field_label(const std::string& name) {
       {"idt_estar_25Hz", "IDT |E*| at 25 Hz, GPa"},
       {"idt_estar_0_01Hz", "IDT |E*| at 0.01 Hz, GPa"},
       {"scb_fracture_energy", "SCB fracture energy Gf, kJ/m²"},
-      {"scb_fracture_toughness", "SCB fracture toughness KIc, MPa·m^0.5"},
+      {"scb_fracture_toughness", "SCB fracture toughness KIc, MPa·√m"},
       {"binder_content_pct", "Binder content, %"},
       {"design_binder_content_pct", "Design binder content, %"},
       {"gmm", "Gmm"},
@@ -247,6 +247,7 @@ DisplayTable display(const io::TextTable& t) {
       d.rows[i][0].text = fmt::format("{} {}", i + 1, d.rows[i][0].text);
       d.header[i + 1] = fmt::format("{}", i + 1);
     }
+    if (!d.header[0].empty()) d.header[0][0] = static_cast<char>(std::toupper(static_cast<unsigned char>(d.header[0][0])));
     d.notes.push_back("Columns are numbered as the rows.");
   }
   for (const auto& n : t.notes) d.notes.push_back(degrees(n));

@@ -400,7 +400,9 @@ void correlation_block(SectionWriter& w, double temperature, const std::string& 
       if (j <= i && std::isfinite(M.r(i, j))) {
         values.x.push_back(double(j));
         values.y.push_back(double(k - 1 - i));
-        values.labels.push_back(fmt::format("{:.2f}", M.r(i, j)));
+        std::string r = fmt::format("{:.2f}", M.r(i, j));
+        if (r == "-0.00") r = "0.00";
+        values.labels.push_back(r);
       }
       if (j > i) {
         row.push_back("");
@@ -433,7 +435,7 @@ void correlation_block(SectionWriter& w, double temperature, const std::string& 
     f.xtics.emplace_back(double(i), field_label(vars[i].name));
     f.ytics.emplace_back(double(k - 1 - i), field_label(vars[i].name));
   }
-  f.extra = {"set xtics rotate by 45 right font ',9'", "set ytics font ',9'", "unset grid", "set size square", "unset key",
+  f.extra = {"set xtics rotate by 45 right font ',9'", "set ytics font ',9'", "unset grid", "unset key",
              "set cblabel 'r'"};
   f.xrange = std::make_pair(-0.5, double(k) - 0.5);
   f.yrange = std::make_pair(-0.5, double(k) - 0.5);
