@@ -30,6 +30,11 @@ grep -q "wrote $work/a4/report.pdf" "$work/a4.log" || fail "no report.pdf writte
 "$mixtool" report "$src/datasets" -o "$work/letter" --only mastercurves --pdf --paper letter --no-png \
   >"$work/letter.log" || fail "mixtool report --paper letter failed"
 
+# A page size that is neither is refused before anything is written.
+if "$mixtool" report "$src/datasets" -o "$work/a5" --paper a5 2>"$work/a5.err"; then fail "--paper a5 accepted"; fi
+grep -q "paper takes a4 or letter, not 'a5'" "$work/a5.err" || fail "--paper a5: $(cat "$work/a5.err")"
+[ ! -e "$work/a5" ] || fail "--paper a5 created the output directory"
+
 # Page sizes in PostScript points: A4 210 x 297 mm = 595.3 x 841.9, Letter 612 x 792.
 python3 - "$work/a4/report.pdf" 595.3 841.9 "$work/letter/report.pdf" 612 792 <<'PY' || fail "wrong PDF page size"
 import re, sys

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -160,9 +161,11 @@ TEST_CASE("the HTML and Markdown display rules", "[report][html]") {
   s.blocks.push_back(h);
   mix::io::TextTable anova;
   anova.title = "ANOVA";
-  anova.header = {"Source", "SS", "P-value", "Temperature, C", "TDI"};
-  anova.rows.push_back({"Between", Cell::sig(123456.7, 5), Cell::sci(1.41e-3, 2), Cell::integer(-12), Cell::fixed(12.5, 1)});
-  anova.rows.push_back({"Within", Cell::sig(0.012345, 5), Cell::sci(2.0e-9, 2), Cell::integer(0), Cell::fixed(NAN, 1)});
+  anova.header = {"Source", "SS", "P-value", "Temperature, C", "TDI", "Inertial number"};
+  anova.rows.push_back({"Between", Cell::sig(123456.7, 5), Cell::sci(1.41e-3, 2), Cell::integer(-12), Cell::fixed(12.5, 1),
+                        Cell::sci(1.23e-4, 1)});
+  anova.rows.push_back({"Within", Cell::sig(0.012345, 5), Cell::sci(2.0e-9, 2), Cell::integer(0), Cell::fixed(NAN, 1),
+                        Cell::sci(9.96e-7, 1)});
   s.blocks.push_back(table_block(anova, "anova_x"));
   // A correlation matrix: row labels are the column names.
   mix::io::TextTable m;
@@ -194,6 +197,8 @@ TEST_CASE("the HTML and Markdown display rules", "[report][html]") {
   CHECK_THAT(html, Catch::Contains(">0.0014<"));
   CHECK_THAT(html, Catch::Contains(">&lt; 0.0001<"));
   CHECK_THAT(html, Catch::Contains(">−12<"));
+  CHECK_THAT(html, Catch::Contains(">1.2 × 10⁻⁴<"));
+  CHECK_THAT(html, Catch::Contains(">1.0 × 10⁻⁶<"));  // 9.96E-07 rounds up a decade
   CHECK(html.find("e+05") == std::string::npos);
   CHECK(html.find("E-03") == std::string::npos);
   CHECK(html.find("NaN") == std::string::npos);
@@ -275,5 +280,24 @@ TEST_CASE("the workbook: one sheet per table", "[report][xlsx]") {
     sheets.insert((*it)[1]);
   CHECK(sheets.size() == tables + 1);
   CHECK_FALSE(fs::exists(dir / ".report.xlsx.partial"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("--pdf without Chromium: one line saying so, nothing written", "[report][pdf]") {
+  const fs::path dir = fs::temp_directory_path() / ("mixtool_report_nochrome_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "bin");
+  { std::ofstream(dir / "index.html") << "<!DOCTYPE html><title>x</title>"; }
+  const char* old = std::getenv("PATH");
+  const std::string saved = old ? old : "";
+  ::setenv("PATH", (dir / "bin").c_str(), 1);
+  CHECK(mix::report::find_chromium().empty());
+  std::string message;
+  const bool ok = mix::report::print_pdf(dir / "index.html", dir / "report.pdf", message);
+  ::setenv("PATH", saved.c_str(), 1);
+  CHECK_FALSE(ok);
+  CHECK_THAT(message, Catch::Contains("Chromium is not installed"));
+  CHECK(message.find('\n') == std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "report.pdf"));
   fs::remove_all(dir);
 }

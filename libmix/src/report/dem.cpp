@@ -41,6 +41,7 @@ struct Case {
   // The same specimens with the AASHTO T 312 / R 35 correction to their measured Gmb
   // (empty when the measurement is a model curve).
   std::vector<double> meas_corrected;
+  bool measured_is_model = false;  // the "measured" curve is a model (Eq 4.4): drawn as a line
 };
 
 }  // namespace
@@ -134,6 +135,7 @@ void dem_section(SectionWriter& w) {
                                                           p.column("tau_0").value(r), n));
         }
     c.measured_label = "Eq 4.4, Table 4.2 Cat3:N50";
+    c.measured_is_model = true;
     cases.push_back(c);
   }
 
@@ -205,7 +207,8 @@ void dem_section(SectionWriter& w) {
       pred.y.push_back(rs.mean[i]);
     }
     meas.title = c.measured_label;
-    meas.style = "points";
+    meas.style = c.measured_is_model ? "lines" : "points";
+    meas.line_width = 2;
     meas.color = "#1f77b4";
     for (std::size_t i = 0; i < c.n_meas.size(); ++i) {
       meas.x.push_back(c.n_meas[i]);

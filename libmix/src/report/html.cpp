@@ -176,6 +176,18 @@ int shown_decimals(const std::string& t) {
   return std::max(d, 0);
 }
 
+// A very small or large number as "1.2 × 10⁻⁴" (mantissa decimals as shown).
+std::string power_of_ten(double v, int mantissa_decimals) {
+  if (v == 0) return fmt::format("{:.{}f}", 0.0, mantissa_decimals);
+  int e = static_cast<int>(std::floor(std::log10(std::fabs(v))));
+  double m = v / std::pow(10.0, e);
+  if (std::fabs(std::stod(fmt::format("{:.{}f}", m, mantissa_decimals))) >= 10) m /= 10, ++e;  // 9.96 -> 1.0 x 10^(e+1)
+  static const char* sup[] = {"⁰", "¹", "²", "³", "⁴", "⁵", "⁶", "⁷", "⁸", "⁹"};
+  std::string exp = e < 0 ? "⁻" : "";
+  for (char c : std::to_string(std::abs(e))) exp += sup[c - '0'];
+  return fmt::format("{:.{}f} × 10{}", m, mantissa_decimals, exp);
+}
+
 struct DisplayCell {
   std::string text;
   bool numeric = false, missing = false;
@@ -209,6 +221,14 @@ DisplayTable display(const io::TextTable& t) {
     for (const auto& row : t.rows)
       if (c < row.size() && row[c].number && std::isfinite(*row[c].number) && !row[c].is_missing)
         decimals[c] = std::max(decimals[c], std::min(shown_decimals(row[c].text), 6));
+  // Columns of tiny numbers shown in e-notation (an inertial number of 1.2E-04): as
+  // powers of ten, not as 0.000120.
+  std::vector<bool> powers(ncol, false);
+  for (std::size_t c = 0; c < ncol; ++c)
+    for (const auto& row : t.rows)
+      if (c < row.size() && row[c].number && decimals[c] > 4 && !is_p_column(t.header[c]) &&
+          row[c].text.find_first_of("eE") != std::string::npos && std::fabs(*row[c].number) < 1e-3)
+        powers[c] = true;
   bool any_missing = false;
   for (const auto& row : t.rows) {
     std::vector<DisplayCell> out;
@@ -226,6 +246,10 @@ DisplayTable display(const io::TextTable& t) {
         dc.numeric = true;
         if (is_p_column(h)) {
           dc.text = v < 0.00005 ? "< 0.0001" : fmt::format("{:.4f}", v);
+        } else if (c < ncol && powers[c]) {
+          const auto e = cell.text.find_first_of("eE"), dot = cell.text.find('.');
+          const int md = e != std::string::npos && dot != std::string::npos && dot < e ? int(e - dot - 1) : 1;
+          dc.text = power_of_ten(v, md);
         } else {
           const int dd = c < ncol ? decimals[c] : shown_decimals(cell.text);
           dc.text = fmt::format("{:.{}f}", v, dd);
