@@ -161,11 +161,11 @@ TEST_CASE("the HTML and Markdown display rules", "[report][html]") {
   s.blocks.push_back(h);
   mix::io::TextTable anova;
   anova.title = "ANOVA";
-  anova.header = {"Source", "SS", "P-value", "Temperature, C", "TDI", "Inertial number"};
+  anova.header = {"Source", "SS", "P-value", "Temperature, C", "TDI", "Inertial number", "a2, 1/C2"};
   anova.rows.push_back({"Between", Cell::sig(123456.7, 5), Cell::sci(1.41e-3, 2), Cell::integer(-12), Cell::fixed(12.5, 1),
-                        Cell::sci(1.23e-4, 1)});
+                        Cell::sci(1.23e-4, 1), "x"});
   anova.rows.push_back({"Within", Cell::sig(0.012345, 5), Cell::sci(2.0e-9, 2), Cell::integer(0), Cell::fixed(NAN, 1),
-                        Cell::sci(9.96e-7, 1)});
+                        Cell::sci(9.96e-7, 1), "y"});
   s.blocks.push_back(table_block(anova, "anova_x"));
   // A correlation matrix: row labels are the column names.
   mix::io::TextTable m;
@@ -192,6 +192,7 @@ TEST_CASE("the HTML and Markdown display rules", "[report][html]") {
   // p-values as 0.0014 and < 0.0001, field names as labels, the missing-value dash.
   CHECK_THAT(html, Catch::Contains("Statistics at −12 °C") || Catch::Contains("Statistics at -12 °C"));
   CHECK_THAT(html, Catch::Contains("<th>Temperature, °C</th>"));
+  CHECK_THAT(html, Catch::Contains("<th>a2, 1/°C²</th>"));
   CHECK_THAT(html, Catch::Contains(">123456.700000<"));
   CHECK_THAT(html, Catch::Contains(">0.012345<"));
   CHECK_THAT(html, Catch::Contains(">0.0014<"));

@@ -76,7 +76,14 @@ std::string degrees(const std::string& s) {
       const bool after_slash = s[i - 1] == '/' && i >= 2 && is_digit(s[i - 2]);
       const bool after_space = s[i - 1] == ' ' && i >= 2 && (is_digit(s[i - 2]) || s[i - 2] == ',');
       const bool ends = i + 1 == s.size() || !is_alnum(s[i + 1]) || (after_slash && is_digit(s[i + 1]));
-      if ((after_slash || after_space) && ends) out += "°";
+      if ((after_slash || after_space) && ends) {
+        out += "°C";
+        if (after_slash && i + 1 < s.size() && s[i + 1] == '2' && (i + 2 == s.size() || !is_alnum(s[i + 2]))) {
+          out += "²";  // 1/C2 -> 1/°C²
+          ++i;
+        }
+        continue;
+      }
     }
     out += s[i];
   }
@@ -377,7 +384,7 @@ std::string render_html(const Report& report) {
        "main{max-width:1100px;margin:0 auto;padding:1.5em 2em;background:#fff}\n"
        "h1{border-bottom:3px solid #1f4e79;padding-bottom:.3em;color:#1f4e79}h2{color:#1f4e79;border-bottom:1px solid #ccc;margin-top:2em}\n"
        "table{border-collapse:collapse;margin:.6em 0 1.2em;font-size:.88em;max-width:100%}\n"
-       "th,td{border:1px solid #ccc;padding:.25em .5em;overflow-wrap:anywhere}\n"
+       "th,td{border:1px solid #ccc;padding:.25em .5em;overflow-wrap:break-word;hyphens:auto}\n"
        "th{background:#eef3f8;font-weight:600;vertical-align:bottom}td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}\n"
        "caption{caption-side:top;text-align:left;font-weight:600;padding:.3em 0}caption b{color:#1f4e79}\n"
        "table.matrix{font-size:.78em}table.matrix td,table.matrix th{padding:.2em .3em}table.matrix td:first-child{min-width:9em}\n"
