@@ -27,7 +27,9 @@ fail() { echo "print_check: $*" >&2; exit 1; }
 "$mixtool" report "$src/datasets" -o "$work/a4" --only statistics,mix-design,compaction,mastercurves \
   --pdf --xlsx --no-png >"$work/a4.log" || { cat "$work/a4.log" >&2; fail "mixtool report --pdf failed"; }
 grep -q "wrote $work/a4/report.pdf" "$work/a4.log" || fail "no report.pdf written"
-"$mixtool" report "$src/datasets" -o "$work/letter" --only mastercurves --pdf --paper letter --no-png \
+# An output directory whose name is URL syntax (space, '#', '%'): the file URL is encoded.
+letter="$work/letter #1 %20"
+"$mixtool" report "$src/datasets" -o "$letter" --only mastercurves --pdf --paper letter --no-png \
   >"$work/letter.log" || fail "mixtool report --paper letter failed"
 
 # A page size that is neither is refused before anything is written.
@@ -36,7 +38,7 @@ grep -q "paper takes a4 or letter, not 'a5'" "$work/a5.err" || fail "--paper a5:
 [ ! -e "$work/a5" ] || fail "--paper a5 created the output directory"
 
 # Page sizes in PostScript points: A4 210 x 297 mm = 595.3 x 841.9, Letter 612 x 792.
-python3 - "$work/a4/report.pdf" 595.3 841.9 "$work/letter/report.pdf" 612 792 <<'PY' || fail "wrong PDF page size"
+python3 - "$work/a4/report.pdf" 595.3 841.9 "$letter/report.pdf" 612 792 <<'PY' || fail "wrong PDF page size"
 import re, sys
 args = sys.argv[1:]
 for path, w, h in zip(args[0::3], args[1::3], args[2::3]):

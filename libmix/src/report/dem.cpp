@@ -189,7 +189,7 @@ void dem_section(SectionWriter& w) {
     summary.rows.push_back({c.name, c.source, Cell::integer((long long)r.particles), Cell::fixed(r.diameter_mm, 1),
                             Cell::fixed(r.initial_percent_gmm, 2), Cell::fixed(rs.mean.back(), 2),
                             Cell::fixed(c.meas.back(), 2), Cell::fixed(rmse, 2),
-                            c.meas_corrected.empty() ? Cell("-") : Cell::fixed(rmse_corrected, 2),
+                            c.meas_corrected.empty() ? Cell::missing() : Cell::fixed(rmse_corrected, 2),
                             Cell::sci(r.inertial_number, 1),
                             Cell::sci(r.viscous_number, 1), Cell::fixed(100 * r.mean_overlap_ratio, 2),
                             Cell::fixed(wall, 1)});
@@ -237,6 +237,7 @@ void dem_section(SectionWriter& w) {
     const std::string id = c.name.find("Rep") != std::string::npos ? "dem_rep_sp5" : "dem_indiana_cat3_n50";
     w.figure(f, id, fmt::format("{}: DEM prediction against {} (RMSE {:.2f} %Gmm)", c.name, c.measured_label, rmse));
   }
+  summary.notes.push_back("— in the corrected RMSE: the reference is a model curve (Eq 4.4), not specimens to correct.");
   w.table(summary, "dem_predictions");
 }
 

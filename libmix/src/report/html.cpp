@@ -389,6 +389,8 @@ std::string render_html(const Report& report) {
        "caption{caption-side:top;text-align:left;font-weight:600;padding:.3em 0}caption b{color:#1f4e79}\n"
        "table.matrix{font-size:.78em}table.matrix td,table.matrix th{padding:.2em .3em}table.matrix td:first-child{min-width:9em}\n"
        "table.wide{font-size:.8em}\n"
+       "table.rotated th{writing-mode:vertical-rl;transform:rotate(180deg);text-align:left;vertical-align:middle;"
+       "max-height:11em;padding:.4em .2em}\n"
        "figure{margin:1em 0 1.6em}figure img{box-sizing:border-box;max-width:100%;height:auto;border:1px solid #ddd}figcaption{font-size:.9em;color:#444}\n"
        ".failed{background:#fde8e8;border:1px solid #e99;padding:.6em}.note{font-size:.85em;color:#555;margin:.2em 0}\n"
        "nav li{margin:.15em 0}nav ul ul{font-size:.92em}.provenance{font-size:.9em;color:#333}\n"
@@ -435,7 +437,11 @@ std::string render_html(const Report& report) {
         case Block::Kind::paragraph: h << "<p>" << html_escape(degrees(b.text)) << "</p>\n"; break;
         case Block::Kind::table: {
           const DisplayTable d = display(b.table);
-          const char* cls = d.matrix ? " class=\"matrix\"" : d.header.size() > 7 ? " class=\"wide\"" : "";
+          // 12 columns and more (the DEM table's 13) fit A4 with their headers rotated.
+          const char* cls = d.matrix                ? " class=\"matrix\""
+                            : d.header.size() >= 12 ? " class=\"wide rotated\""
+                            : d.header.size() > 7   ? " class=\"wide\""
+                                                    : "";
           h << "<table id=\"table-" << num.of(b) << "\"" << cls << "><caption><b>Table " << num.of(b) << ".</b> "
             << html_escape(d.caption) << "</caption><thead><tr>";
           for (const auto& c : d.header) h << "<th>" << html_escape(c) << "</th>";

@@ -9,7 +9,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
+#include <string_view>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -47,6 +49,19 @@ std::string last_line(const fs::path& log) {
   return last;
 }
 
+// file:// URL of an absolute path, percent-encoded (a '#', '?', '%' or space in a
+// directory name is part of the path, not URL syntax).
+std::string file_url(const fs::path& p) {
+  std::string out = "file://";
+  for (unsigned char c : p.string()) {
+    if (std::isalnum(c) || std::string_view("/-._~").find(static_cast<char>(c)) != std::string_view::npos)
+      out += static_cast<char>(c);
+    else
+      out += fmt::format("%{:02X}", c);
+  }
+  return out;
+}
+
 }  // namespace
 
 bool print_pdf(const fs::path& html, const fs::path& pdf, std::string& message) {
@@ -78,7 +93,7 @@ bool print_pdf(const fs::path& html, const fs::path& pdf, std::string& message) 
                                    "--no-pdf-header-footer",
                                    "--user-data-dir=" + (work / "profile").string(),
                                    "--print-to-pdf=" + partial.string(),
-                                   "file://" + abs_html.string()};
+                                   file_url(abs_html)};
   if (geteuid() == 0) args.insert(args.begin() + 1, "--no-sandbox");  // Chromium refuses root without it
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
