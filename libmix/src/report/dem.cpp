@@ -41,6 +41,7 @@ struct Case {
   // The same specimens with the AASHTO T 312 / R 35 correction to their measured Gmb
   // (empty when the measurement is a model curve).
   std::vector<double> meas_corrected;
+  bool measured_is_model = false;  // the "measured" curve is a model (Eq 4.4): drawn as a line
 };
 
 }  // namespace
@@ -134,6 +135,7 @@ void dem_section(SectionWriter& w) {
                                                           p.column("tau_0").value(r), n));
         }
     c.measured_label = "Eq 4.4, Table 4.2 Cat3:N50";
+    c.measured_is_model = true;
     cases.push_back(c);
   }
 
@@ -187,7 +189,7 @@ void dem_section(SectionWriter& w) {
     summary.rows.push_back({c.name, c.source, Cell::integer((long long)r.particles), Cell::fixed(r.diameter_mm, 1),
                             Cell::fixed(r.initial_percent_gmm, 2), Cell::fixed(rs.mean.back(), 2),
                             Cell::fixed(c.meas.back(), 2), Cell::fixed(rmse, 2),
-                            c.meas_corrected.empty() ? Cell("-") : Cell::fixed(rmse_corrected, 2),
+                            c.meas_corrected.empty() ? Cell::missing() : Cell::fixed(rmse_corrected, 2),
                             Cell::sci(r.inertial_number, 1),
                             Cell::sci(r.viscous_number, 1), Cell::fixed(100 * r.mean_overlap_ratio, 2),
                             Cell::fixed(wall, 1)});
@@ -205,13 +207,24 @@ void dem_section(SectionWriter& w) {
       pred.y.push_back(rs.mean[i]);
     }
     meas.title = c.measured_label;
-    meas.style = "points";
+    meas.style = c.measured_is_model ? "lines" : "points";
+    meas.line_width = 2;
     meas.color = "#1f77b4";
     for (std::size_t i = 0; i < c.n_meas.size(); ++i) {
       meas.x.push_back(c.n_meas[i]);
       meas.y.push_back(c.meas[i]);
     }
-    f.series = {pred, meas};
+    io::Series band;  // the spread of the replicate specimens around the mean
+    band.title = fmt::format("DEM mean +/- 1 SD of the {} specimens", kReplicates);
+    band.style = "filledcurves";
+    band.color = pred.color;
+    for (std::size_t i = 0; i < rs.gyration.size() && i < rs.stdev.size(); ++i) {
+      band.x.push_back(rs.gyration[i]);
+      band.y.push_back(rs.mean[i]);
+      band.y_low.push_back(rs.mean[i] - rs.stdev[i]);
+      band.y_high.push_back(rs.mean[i] + rs.stdev[i]);
+    }
+    f.series = {band, pred, meas};
     if (!c.meas_corrected.empty()) {
       io::Series corr;
       corr.title = "the same, corrected to the measured Gmb (AASHTO T 312)";
@@ -224,6 +237,7 @@ void dem_section(SectionWriter& w) {
     const std::string id = c.name.find("Rep") != std::string::npos ? "dem_rep_sp5" : "dem_indiana_cat3_n50";
     w.figure(f, id, fmt::format("{}: DEM prediction against {} (RMSE {:.2f} %Gmm)", c.name, c.measured_label, rmse));
   }
+  summary.notes.push_back("— in the corrected RMSE: the reference is a model curve (Eq 4.4), not specimens to correct.");
   w.table(summary, "dem_predictions");
 }
 
