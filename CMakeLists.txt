@@ -36,6 +36,7 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED)
+find_package(toml11 3 REQUIRED)  # the project file of `mixtool report` (libtoml11-dev)
 # The Python module (python/): on by default when pybind11 and a Python 3 with NumPy are found.
 include(python/detect.cmake)
 option(MIX_BUILD_PYTHON "Build the Python module mixtool (pybind11)" ${MIX_PYTHON_DEFAULT})

@@ -10,7 +10,7 @@ cd "$(dirname "$0")"
 what=${1:-report}
 
 packages=(build-essential cmake ninja-build pkg-config libeigen3-dev libgsl-dev libboost-dev libfmt-dev
-          libcli11-dev catch2 nlohmann-json3-dev gnuplot-nox libbenchmark-dev
+          libcli11-dev catch2 nlohmann-json3-dev gnuplot-nox libbenchmark-dev libtoml11-dev
           help2man dpkg-dev)  # the man page; dpkg-shlibdeps for cpack -G DEB
 # The Python module (python/) and its tests.
 packages+=(pybind11-dev python3-dev python3-numpy python3-pytest)

@@ -46,7 +46,7 @@ mix_module(gradation   SOURCES src/gradation.cpp src/blend.cpp DEPS Eigen3::Eige
 mix_module(compaction  SOURCES src/compaction.cpp    DEPS mix_fit mix_volumetrics)
 mix_module(mastercurve SOURCES src/mastercurve.cpp   DEPS mix_fit mix_io)
 mix_module(dem         SOURCES src/dem/*.cpp         DEPS Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt mix_fit mix_gradation)
-mix_module(report      SOURCES src/report/*.cpp      DEPS mix_io mix_stats mix_fit mix_volumetrics mix_gradation mix_compaction mix_mastercurve mix_dem)
+mix_module(report      SOURCES src/report/*.cpp      DEPS toml11::toml11 mix_io mix_stats mix_fit mix_volumetrics mix_gradation mix_compaction mix_mastercurve mix_dem)
 
 add_library(libmix INTERFACE)
 target_link_libraries(libmix INTERFACE ${MIX_MODULES})

@@ -1,4 +1,5 @@
-// mixtool report: the whole analysis regenerated from datasets/ into reports/.
+// mixtool report: the studies of a project file (mixtool.toml) written as one report;
+// `mixtool report DIR` reads DIR/mixtool.toml (datasets/ is the UMN reproduction).
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -7,25 +8,32 @@
 #include "cli_common.hpp"
 #include "mix/error.hpp"
 #include "mix/io/output.hpp"
+#include "mix/report/project.hpp"
 #include "mix/report/report.hpp"
 
 namespace mixtool {
 namespace {
 
 struct ReportCliOptions {
-  std::string datasets = "datasets";
-  std::string out = "reports";
+  std::string datasets = "datasets";  // a project file or a folder holding mixtool.toml
+  std::string out;                    // "" = the project's [report] output, else DIR/report
   std::string only;
   std::string format;  // "", "md", "html" or "md,html"
   bool no_png = false;
 };
 
 void run(const ReportCliOptions& o) {
-  if (!std::filesystem::is_directory(o.datasets))
-    throw mix::IoError(fmt::format("{}: not a directory of dataset CSV files", o.datasets));
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(o.datasets, ec))
+    throw mix::IoError(fmt::format("{}: no such project file or folder", o.datasets));
+  if (!fs::is_directory(o.datasets, ec) && fs::path(o.datasets).extension() != ".toml")
+    throw mix::IoError(fmt::format("{}: not a project file (.toml) or a folder holding mixtool.toml", o.datasets));
+  const auto project = mix::report::read_project(o.datasets);
   mix::report::ReportOptions opt;
-  opt.datasets = o.datasets;
-  opt.out = o.out;
+  opt.project = project.file;
+  opt.datasets = project.dir;
+  opt.out = !o.out.empty() ? fs::path(o.out) : project.output ? *project.output : project.dir / "report";
   opt.only = split_list(o.only);
   opt.png = !o.no_png;
   if (!o.format.empty()) {
@@ -49,7 +57,7 @@ void run(const ReportCliOptions& o) {
     failed += s.failed;
     if (s.write_failed && !write_failed) write_failed = &s;
   }
-  std::cout << fmt::format("wrote {} files under {}/ ({}{}{})\n", report.files.size(), o.out,
+  std::cout << fmt::format("wrote {} files under {}/ ({}{}{})\n", report.files.size(), opt.out.string(),
                            opt.html ? "index.html" : "", opt.html && opt.markdown ? ", " : "",
                            opt.markdown ? "report.md" : "");
   if (report.figures_skipped)
@@ -69,11 +77,14 @@ void run(const ReportCliOptions& o) {
 }  // namespace
 
 void register_report(CLI::App& app) {
-  auto* cmd = app.add_subcommand("report", "Run every analysis over the shipped datasets into reports/ (HTML + Markdown)");
+  auto* cmd = app.add_subcommand("report",
+                                 "Write the report of a project file (PROJECT.toml, or DIR/mixtool.toml): HTML, Markdown, "
+                                 "every table as CSV, every figure as SVG + PNG");
   auto o = std::make_shared<ReportCliOptions>();
-  cmd->add_option("datasets", o->datasets, "Directory of dataset CSV files")->capture_default_str();
-  cmd->add_option("-o,--output", o->out, "Output directory")->capture_default_str();
-  cmd->add_option("--only", o->only, "Sections to build, comma-separated: statistics, mix-design, compaction, mastercurves, dem");
+  cmd->add_option("project", o->datasets, "Project file, or a folder holding mixtool.toml (datasets: the UMN reproduction)")
+      ->capture_default_str();
+  cmd->add_option("-o,--output", o->out, "Output directory (default: the project's [report] output, else DIR/report)");
+  cmd->add_option("--only", o->only, "Studies to build, comma-separated ids (UMN: statistics, mix-design, compaction, mastercurves, dem)");
   cmd->add_option("--format", o->format, "Outputs: md, html or md,html (default both)");
   cmd->add_flag("--no-png", o->no_png, "SVG figures only (faster)");
   cmd->callback([o] { run_guarded([&] { run(*o); }); });

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "mix/io/csv.hpp"
+#include "mix/report/project.hpp"
+#include "mix/stats/tukey.hpp"
 #include "mix/report/report.hpp"
 
 namespace mix::report::detail {
@@ -17,6 +19,8 @@ struct Context {
   Progress progress;
   std::vector<std::filesystem::path>* files = nullptr;
   std::size_t* figures_skipped = nullptr;
+  const Project* project = nullptr;     // the project file and the study being built
+  const Study* study = nullptr;
 };
 
 class SectionWriter {
@@ -26,6 +30,8 @@ class SectionWriter {
       : s_(section), c_(context), prefixes_(std::move(file_prefixes)) {}
   void heading(const std::string& text);
   void paragraph(const std::string& text);
+  // One line for the summary of findings at the top of the report.
+  void finding(const std::string& text);
   // Saves tables/<id>.csv (full precision) and adds the table to the section.
   void table(io::TextTable table, const std::string& id);
   // Renders figures/<id>.svg (+ .png, .gp, .dat) and adds it to the section.
@@ -50,5 +56,19 @@ void mix_design_section(SectionWriter& w);
 void compaction_section(SectionWriter& w);
 void mastercurves_section(SectionWriter& w);
 void dem_section(SectionWriter& w);
+
+// The figures of a Tukey comparison (statistics.cpp): means +/- SD with the letters,
+// and the simultaneous intervals of every pair. `unit` "-" = dimensionless.
+io::Figure letters_figure(const stats::PairwiseResult& r, const stats::LetterDisplay& cld, const std::string& label,
+                          const std::string& unit);
+io::Figure intervals_figure(const stats::PairwiseResult& r, const std::string& label, const std::string& unit);
+
+// The studies of a project file (studies.cpp): anova, tukey, pearson, volumetrics,
+// compaction, mastercurve; context().study says which.
+void anova_study(SectionWriter& w);
+void pearson_study(SectionWriter& w);
+void volumetrics_study(SectionWriter& w);
+void compaction_study(SectionWriter& w);
+void mastercurve_study(SectionWriter& w);
 
 }  // namespace mix::report::detail

@@ -88,6 +88,8 @@ std::string slug(std::string s) {
 
 Cell maybe(double v, int sig) { return std::isfinite(v) ? Cell::sig(v, sig) : Cell(""); }
 
+}  // namespace
+
 // Means with SD error bars and the letters above, as in the report's Figures 5.20-5.35 (b).
 io::Figure letters_figure(const stats::PairwiseResult& r, const stats::LetterDisplay& cld, const std::string& label,
                           const std::string& unit) {
@@ -151,6 +153,8 @@ io::Figure intervals_figure(const stats::PairwiseResult& r, const std::string& l
   f.key = "outside bottom center horizontal";
   return f;
 }
+
+namespace {
 
 void anova_section(SectionWriter& w) {
   const auto published = read_published(w.dataset("anova_published.csv"));

@@ -15,9 +15,12 @@
 namespace mix::report {
 
 struct ReportOptions {
+  // The project file (mix/report/project.hpp); empty: the UMN reproduction's
+  // sections over `datasets` (what datasets/mixtool.toml declares).
+  std::filesystem::path project;
   std::filesystem::path datasets = "datasets";
   std::filesystem::path out = "reports";
-  std::vector<std::string> only;        // section ids; empty = all
+  std::vector<std::string> only;        // study ids; empty = all
   bool html = true, markdown = true;
   bool png = true;                      // also render PNG beside every SVG
 };
@@ -33,7 +36,9 @@ struct Block {
 };
 
 struct Section {
-  std::string id, title;
+  std::string id, title, kind;          // the study's id, title and kind
+  std::string notes;                    // the study's notes in the project file
+  std::vector<std::string> findings;    // one line each, for the summary at the top
   std::vector<Block> blocks;
   bool failed = false;
   std::string error;
@@ -41,6 +46,8 @@ struct Section {
 };
 
 struct Report {
+  std::string title = "mixtool report", laboratory, author, date, description;
+  std::string project_file;             // the project file read ("" for the built-in UMN project)
   std::vector<Section> sections;
   std::vector<std::filesystem::path> files;  // everything written
   std::size_t figures_skipped = 0;           // not drawn: gnuplot is not installed
@@ -49,16 +56,20 @@ struct Report {
 
 using Progress = std::function<void(const std::string&)>;
 
-// Section ids in report order: statistics, mix-design, compaction, mastercurves, dem.
+// Section ids of the UMN reproduction in report order: statistics, mix-design,
+// compaction, mastercurves, dem.
 std::vector<std::string> section_ids();
 
-// Builds the sections (a failing section is marked and the rest still run) and
-// writes the outputs. Throws for an unknown section (before creating anything), an
+// Builds one section per study of the project (a failing study is marked with its
+// one-line error and the rest still run) and writes the outputs. Throws for an
+// invalid project file or an unknown study in `only` (before creating anything), an
 // unusable output directory and an index that cannot be written. Every file is
 // written whole or not at all (mix/io/output.hpp); the files a section owns (its
 // table and figure name prefixes) that this run did not write are removed, all of
 // them when the section failed, so no table of an earlier run is left beside the
-// report. Without gnuplot the figures are skipped and counted.
+// report. Study X owns the files named X_*, the UMN sections their fixed prefixes
+// (anova_, correlation_, ...); a file matching several prefixes belongs to the
+// longest. Without gnuplot the figures are skipped and counted.
 Report build_report(const ReportOptions& options, const Progress& progress = {});
 
 // Writers, exposed for tests.
