@@ -505,12 +505,14 @@ void compaction_study(SectionWriter& w) {
     w.progress(fmt::format("{}: {}", s.id, sp.id));
     const auto curve = with_context(in, "specimen " + sp.id, [&] { return compaction::compute_curve(sp); });
     const auto k = compaction::check_criteria(curve, copt);
-    bool ok = true;
+    std::vector<std::string> failed;  // the table's checks (the Superpave 5 target is shown, not judged)
     for (const auto& c : k.checks) {
       crit.rows.push_back({sp.id, c.name, Cell::integer((long long)c.n), opt_fixed(c.value, 2), c.requirement,
                            c.pass ? (*c.pass ? "yes" : "no") : Cell::missing()});
-      ok = ok && c.pass.value_or(true);
+      if (c.name.rfind("Superpave 5", 0) != 0 && c.pass && !*c.pass)
+        failed.push_back(fmt::format("{} {:.2f}, required {}", c.name, c.value, c.requirement));
     }
+    const bool ok = failed.empty();
     pass_all += ok;
     const auto lp = compaction::locking_point(curve, lopt);
     const auto fits = compaction::fit_models(curve, models);
@@ -542,8 +544,9 @@ void compaction_study(SectionWriter& w) {
       fig.series.push_back(line);
     }
     const double at_ndes = compaction::percent_gmm_at(curve, k.ndesign);
-    w.finding(fmt::format("{}: {:.2f} %Gmm at Ndesign = {}; {} the {} criteria{}", sp.id, at_ndes, k.ndesign,
-                          ok ? "meets" : "fails", k.table,
+    w.finding(fmt::format("{}: {:.2f} %Gmm at Ndesign = {}; {} {} criteria{}{}", sp.id, at_ndes, k.ndesign,
+                          ok ? "meets the" : "fails the", k.table,
+                          ok ? "" : fmt::format(" ({})", fmt::join(failed, "; ")),
                           lp.found ? fmt::format("; locking point N = {:g}", lp.n) : ""));
   }
   w.table(crit, s.id + "_criteria");

@@ -1,0 +1,263 @@
+// The project file of `mixtool report` (mix/report/project.hpp): validation with
+// file:line and the nearest key; and the example lab project's report end to end,
+// against R on the same CSV files.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <unistd.h>
+
+#include "mix/error.hpp"
+#include "mix/io/csv.hpp"
+#include "mix/report/project.hpp"
+#include "mix/report/report.hpp"
+
+namespace fs = std::filesystem;
+using mix::report::parse_project;
+
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_project(text, "lab/mixtool.toml");
+  } catch (const mix::InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+void spit(const fs::path& p, const std::string& text) {
+  std::ofstream f(p, std::ios::binary);
+  f << text;
+}
+
+const std::string header = "[report]\ntitle = \"T\"\n\n";  // 3 lines
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// The example project copied to a scratch folder (its report is written there).
+fs::path copy_lab(const std::string& name) {
+  const fs::path d = temp_dir(name);
+  for (const auto& e : fs::directory_iterator(fs::path(MIX_SOURCE_DIR) / "examples" / "lab-project"))
+    if (e.is_regular_file()) fs::copy_file(e.path(), d / e.path().filename());
+  return d;
+}
+
+const mix::report::Section& section(const mix::report::Report& r, const std::string& id) {
+  for (const auto& s : r.sections)
+    if (s.id == id) return s;
+  FAIL("no section " << id);
+  throw;
+}
+
+}  // namespace
+
+TEST_CASE("project file: keys, types and kinds are checked with file:line", "[report][project]") {
+  const std::string study = "[[study]]\nid = \"rut\"\nkind = \"anova\"\ndata = \"rut.csv\"\n";  // lines 4-7
+  SECTION("a valid file") {
+    const auto p = parse_project(header + study + "group = \"mix\"\nstrata = [\"temperature_C\"]\nalpha = 0.01\n",
+                                 "lab/mixtool.toml");
+    REQUIRE(p.studies.size() == 1);
+    CHECK(p.title == "T");
+    CHECK(p.dir == fs::path("lab"));
+    const auto& s = p.studies[0];
+    CHECK(s.line == 4);
+    CHECK(p.text(s, "group") == "mix");
+    CHECK(p.texts(s, "strata") == std::vector<std::string>{"temperature_C"});
+    CHECK(*p.number(s, "alpha") == 0.01);
+    CHECK(p.where(s, "alpha") == "lab/mixtool.toml:10: key 'alpha'");
+  }
+  SECTION("an unknown key names the line and the nearest key") {
+    CHECK(error_of(header + study + "grup = \"mix\"\n") ==
+          "lab/mixtool.toml:8: unknown key 'grup' in study 'rut' (kind anova); did you mean 'group'?");
+    CHECK(error_of(header + study + "zzzzzz = 1\n") ==
+          "lab/mixtool.toml:8: unknown key 'zzzzzz' in study 'rut' (kind anova) (valid keys: id, kind, title, notes, "
+          "data, group, responses, strata, alpha, method, mean, sd, cv, n, sd_type)");
+    CHECK(error_of("[reprot]\ntitle = \"x\"\n" + study) ==
+          "lab/mixtool.toml:1: unknown key 'reprot' in the project file (top level); did you mean 'report'?");
+    CHECK(error_of("[report]\ntitel = \"x\"\n" + study) ==
+          "lab/mixtool.toml:2: unknown key 'titel' in [report]; did you mean 'title'?");
+  }
+  SECTION("a wrong type") {
+    CHECK(error_of(header + study + "alpha = \"0.05\"\n") ==
+          "lab/mixtool.toml:8: key 'alpha' of study 'rut': expected a number, not a text");
+    CHECK(error_of(header + study + "strata = [1, 2]\n") ==
+          "lab/mixtool.toml:8: key 'strata' of study 'rut': expected a list of texts, found an integer in it");
+    CHECK(error_of(header + "[[study]]\nid = \"c\"\nkind = \"compaction\"\ndata = \"c.csv\"\nndesign = 100.5\n") ==
+          "lab/mixtool.toml:8: key 'ndesign' of study 'c': expected an integer, not a number");
+  }
+  SECTION("kinds, ids and required keys") {
+    CHECK(error_of(header + "[[study]]\nid = \"rut\"\nkind = \"anvoa\"\n") ==
+          "lab/mixtool.toml:6: key 'kind': unknown study kind 'anvoa'; did you mean 'anova'?");
+    CHECK(error_of(header + "[[study]]\nid = \"rut\"\nkind = \"anova\"\n") ==
+          "lab/mixtool.toml:4: study 'rut' (kind anova) needs the key 'data'");
+    CHECK(error_of(header + "[[study]]\nkind = \"anova\"\n") == "lab/mixtool.toml:4: [[study]] number 1 has no 'id' key");
+    CHECK(error_of(header + "[[study]]\nid = \"a/b\"\nkind = \"anova\"\n") ==
+          "lab/mixtool.toml:5: key 'id': 'a/b' must be 1 to 64 letters, digits, '-' or '_' (it names the study's files)");
+    CHECK(error_of(header + study + study) == "lab/mixtool.toml:9: key 'id': study 'rut' is already defined at line 4");
+    CHECK(error_of(header) == "lab/mixtool.toml: no [[study]] in the project file");
+  }
+  SECTION("TOML syntax errors are one line with the line number") {
+    const std::string e = error_of(header + study + "group = \"mix\n");
+    CHECK_THAT(e, Catch::StartsWith("lab/mixtool.toml:8: TOML syntax error: "));
+    CHECK(e.find('\n') == std::string::npos);
+    CHECK_THAT(error_of(header + study + "data = \"x.csv\"\n"), Catch::StartsWith("lab/mixtool.toml:8: TOML syntax error: "));
+    CHECK(error_of("a = " + std::string(40, '[') + std::string(40, ']') + "\n") ==
+          "lab/mixtool.toml:1: lists or tables nested deeper than 32 levels");
+  }
+  SECTION("nearest key") {
+    using mix::report::nearest;
+    CHECK(nearest("tref_c", {"tref_C", "model"}) == std::optional<std::string>("tref_C"));
+    CHECK(nearest("respones", {"responses", "strata"}) == std::optional<std::string>("responses"));
+    CHECK_FALSE(nearest("xyz", {"responses", "strata"}));
+  }
+}
+
+TEST_CASE("the shipped project files parse", "[report][project]") {
+  for (const char* f : {"datasets/mixtool.toml", "examples/lab-project/mixtool.toml"}) {
+    INFO(f);
+    const auto p = mix::report::read_project(fs::path(MIX_SOURCE_DIR) / f);
+    CHECK(p.studies.size() >= 5);
+  }
+  CHECK_THROWS_WITH(mix::report::read_project(fs::path(MIX_SOURCE_DIR) / "tests"),
+                    Catch::Contains("no project file mixtool.toml in this folder (write one with 'mixtool init"));
+}
+
+TEST_CASE("the example lab project's report, against R", "[report][project]") {
+  const fs::path dir = copy_lab("mixtool_lab_report");
+  mix::report::ReportOptions o;
+  o.project = dir / "mixtool.toml";
+  o.out = dir / "report";
+  o.png = false;
+  const auto report = mix::report::build_report(o);
+  REQUIRE(report.sections.size() == 6);
+  CHECK(report.ok());
+  CHECK(report.laboratory == "Example Materials Laboratory");
+  std::size_t tables = 0, figures = 0;
+  for (const auto& s : report.sections) {
+    INFO("study " << s.id << ": " << s.error);
+    CHECK_FALSE(s.failed);
+    CHECK_FALSE(s.findings.empty());
+    for (const auto& b : s.blocks) {
+      if (b.kind == mix::report::Block::Kind::table) {
+        // Every table parses back as CSV with its rows and columns.
+        const auto t = mix::io::read_csv_file((o.out / "tables" / (b.id + ".csv")).string());
+        CHECK(t.rows() == b.table.rows.size());
+        CHECK(t.columns.size() == b.table.header.size());
+        CHECK(b.id.rfind(s.id + "_", 0) == 0);
+        ++tables;
+      } else if (b.kind == mix::report::Block::Kind::figure) {
+        const std::string svg = slurp(b.svg);
+        CHECK(svg.find("</svg>") != std::string::npos);
+        std::set<std::string> ids;
+        const std::regex id_re("id=\"gnuplot_plot_([0-9]+)\"");
+        for (auto it = std::sregex_iterator(svg.begin(), svg.end(), id_re); it != std::sregex_iterator(); ++it)
+          ids.insert((*it)[1]);
+        CHECK(ids.size() == b.series);
+        ++figures;
+      }
+    }
+  }
+  // rutting: 2 strata x (groups, ANOVA, letters, pairs) + summary; its: groups, ANOVA; cracking:
+  // matrix, pairs; volumetrics 1; compaction: criteria, indices; stiffness: parameters, fit, shifts.
+  CHECK(tables == 9 + 2 + 2 + 1 + 2 + 3);
+  CHECK(figures == 4 + 1 + 1);  // rutting: letters and intervals per stratum; compaction; stiffness
+
+  // R 4.2: d45 <- subset(read.csv("rut_depth.csv"), temperature_C == 45)
+  //        anova(lm(rut_depth_mm ~ mix, d45)); TukeyHSD(aov(rut_depth_mm ~ mix, d45))
+  const auto a = mix::io::read_csv_file((o.out / "tables" / "rutting_1_anova.csv").string());
+  CHECK(a.column("SS").value(0) == Approx(20.50081875).epsilon(1e-9));
+  CHECK(a.column("SS").value(1) == Approx(1.467875).epsilon(1e-9));
+  CHECK(a.column("F").value(0) == Approx(55.8653).epsilon(1e-5));
+  CHECK(a.column("P-value").value(0) == Approx(2.5337e-07).epsilon(1e-3));
+  const auto pairs = mix::io::read_csv_file((o.out / "tables" / "rutting_1_pairs.csv").string());
+  REQUIRE(pairs.rows() == 6);
+  // R's RAP25-Control is our "Control - RAP25" with the sign reversed.
+  const std::vector<std::pair<double, double>> r_diff_p = {{0.6675, 7.927890275e-02}, {0.9375, 1.189481502e-02},
+                                                           {-1.9575, 2.170389618e-05}, {0.2700, 7.009492070e-01},
+                                                           {-2.6250, 9.860122484e-07}, {-2.8950, 3.363316028e-07}};
+  for (std::size_t i = 0; i < 6; ++i) {
+    CHECK(pairs.column("Difference").value(i) == Approx(-r_diff_p[i].first).margin(1e-9));
+    // R's upper tail is 1 - ptukey: about 1e-9 absolute, so 1e-3 relative at p = 1e-6.
+    CHECK(pairs.column("p adj").value(i) == Approx(r_diff_p[i].second).epsilon(1e-6).margin(1e-9));
+  }
+  // Summary rows (its_summary.csv): F and p by R from the means, SDs and n.
+  const auto its = mix::io::read_csv_file((o.out / "tables" / "its_1_anova.csv").string());
+  CHECK(its.column("F").value(0) == Approx(8.799558344).epsilon(1e-6));
+  CHECK(its.column("P-value").value(0) == Approx(0.0006386796901).epsilon(1e-3));
+  // cor.test(ct_index, fracture_energy_J_m2): r = 0.8515542746, p = 1.914664e-06.
+  const auto cor = mix::io::read_csv_file((o.out / "tables" / "cracking_pairs.csv").string());
+  bool found = false;
+  for (std::size_t r = 0; r < cor.rows(); ++r)
+    if (cor.column("Row").text(r) == "fracture_energy_J_m2" && cor.column("Column").text(r) == "ct_index") {
+      found = true;
+      CHECK(cor.column("r").value(r) == Approx(0.8515542746).epsilon(1e-9));
+      CHECK(cor.column("p").value(r) == Approx(1.914664e-06).epsilon(1e-4));
+    }
+  CHECK(found);
+  // The summary of findings is at the top of both documents.
+  const std::string md = slurp(o.out / "report.md");
+  CHECK(md.find("## Summary of findings") < md.find("## Hamburg wheel-tracking rut depth"));
+  CHECK_THAT(md, Catch::Contains("RAP40-G1: 96.69 %Gmm at Ndesign = 100; fails the aashto criteria"));
+  CHECK_THAT(slurp(o.out / "index.html"), Catch::Contains("<h2>Summary of findings</h2>"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a failing study is marked in place; the others are written; no stale tables", "[report][project]") {
+  const fs::path dir = copy_lab("mixtool_lab_fail");
+  mix::report::ReportOptions o;
+  o.project = dir / "mixtool.toml";
+  o.out = dir / "report";
+  o.png = false;
+  o.only = {"rutting", "its", "cracking"};
+  REQUIRE(mix::report::build_report(o).ok());
+  REQUIRE(fs::exists(o.out / "tables" / "rutting_1_anova.csv"));
+  // The rutting study now names a column that does not exist, the ITS study a missing file.
+  std::string text = slurp(o.project);
+  text.replace(text.find("group = \"mix\""), 13, "group = \"mixture\"");
+  text.replace(text.find("its_summary.csv"), 15, "its_missing.csv");
+  spit(o.project, text);
+  const auto r = mix::report::build_report(o);
+  CHECK_FALSE(r.ok());
+  const auto& rut = section(r, "rutting");
+  REQUIRE(rut.failed);
+  CHECK(rut.error == (dir / "mixtool.toml").string() +
+                         ":17: key 'group': no column 'mixture' in rut_depth.csv (columns: mix, temperature_C, "
+                         "replicate, rut_depth_mm)");
+  const auto& its = section(r, "its");
+  REQUIRE(its.failed);
+  CHECK(its.error == (dir / "mixtool.toml").string() + ":27: key 'data': " + (dir / "its_missing.csv").string() +
+                         ": file not found");
+  CHECK_FALSE(section(r, "cracking").failed);
+  CHECK(fs::exists(o.out / "tables" / "cracking_pairs.csv"));
+  for (const auto& e : fs::directory_iterator(o.out / "tables")) {
+    INFO(e.path());
+    CHECK(e.path().filename().string().rfind("rutting_", 0) != 0);
+    CHECK(e.path().filename().string().rfind("its_", 0) != 0);
+  }
+  const std::string html = slurp(o.out / "index.html");
+  CHECK_THAT(html, Catch::Contains("no column &#39;mixture&#39;") || Catch::Contains("no column 'mixture'"));
+  // An unknown study in `only` creates nothing.
+  mix::report::ReportOptions bad = o;
+  bad.out = dir / "never";
+  bad.only = {"ruting"};
+  CHECK_THROWS_WITH(mix::report::build_report(bad), Catch::Contains("unknown report section 'ruting'") &&
+                                                        Catch::Contains("did you mean 'rutting'?"));
+  CHECK_FALSE(fs::exists(bad.out));
+  fs::remove_all(dir);
+}
