@@ -5,10 +5,10 @@
 #   standalone driver replay_main.cpp, run by ctest (label `fuzz`) on the seed corpus
 #   and a fixed number of deterministic mutations of it.
 # Seeds: fuzz/corpus/<name>/ (committed, small) and, for the CSV-based targets, every
-# datasets/*.csv with the option byte '@' put in front (fuzz_input.hpp), written at
-# configure time into <build>/fuzz/seeds/<name>/.
+# datasets/*.csv with the option byte '@' put in front (fuzz_input.hpp), for `project`
+# the shipped project files, written at configure time into <build>/fuzz/seeds/<name>/.
 
-set(MIX_FUZZ_TARGETS csv gradation summary_stats mastercurve_json)
+set(MIX_FUZZ_TARGETS csv gradation summary_stats mastercurve_json project)
 set(MIX_FUZZ_CSV_TARGETS csv gradation)   # seeded from datasets/*.csv
 set(MIX_FUZZ_REPLAY_RUNS 2000 CACHE STRING "Mutations each fuzz replay test runs")
 
@@ -18,6 +18,10 @@ set(fuzz_libs_summary_stats mix_stats)
 # The saved-fit loader lives in tools/cmd_mastercurve.cpp, which the target includes.
 set(fuzz_libs_mastercurve_json mix_mastercurve mix_io CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 set(fuzz_extra_mastercurve_json ${PROJECT_SOURCE_DIR}/tools/cli_common.cpp)
+set(fuzz_libs_project mix_report)
+# The project target is seeded with the shipped project files too.
+set(fuzz_seed_files_project ${PROJECT_SOURCE_DIR}/datasets/mixtool.toml
+                            ${PROJECT_SOURCE_DIR}/examples/lab-project/mixtool.toml)
 
 file(GLOB dataset_csvs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/datasets/*.csv)
 set(seed_root ${CMAKE_CURRENT_BINARY_DIR}/seeds)
@@ -28,6 +32,11 @@ foreach(name IN LISTS MIX_FUZZ_TARGETS)
   if(committed)
     file(COPY ${committed} DESTINATION ${seed_root}/${name})
   endif()
+  foreach(f IN LISTS fuzz_seed_files_${name})
+    file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${f})
+    string(REPLACE "/" "_" flat ${rel})
+    configure_file(${f} ${seed_root}/${name}/${flat} COPYONLY)
+  endforeach()
   if(name IN_LIST MIX_FUZZ_CSV_TARGETS)
     foreach(csv IN LISTS dataset_csvs)
       get_filename_component(base ${csv} NAME)

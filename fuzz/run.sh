@@ -14,7 +14,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 targets=("$@")
-((${#targets[@]})) || targets=(csv gradation summary_stats mastercurve_json)
+((${#targets[@]})) || targets=(csv gradation summary_stats mastercurve_json project)
 build=build/fuzz
 runs=${FUZZ_RUN_DIR:-$build/run}
 bin=${FUZZ_BIN_DIR:-$build/fuzz}

@@ -64,6 +64,7 @@ void register_compaction(CLI::App& app);
 void register_mastercurve(CLI::App& app);
 void register_dem(CLI::App& app);
 void register_report(CLI::App& app);
+void register_init(CLI::App& app);
 void register_fit(CLI::App& app);
 
 // Wraps a subcommand body: sets the process exit code from mix::Error codes.

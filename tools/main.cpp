@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   register_mastercurve(app);
   register_dem(app);
   register_report(app);
+  register_init(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -145,7 +145,7 @@ TEST_CASE("the example lab project's report, against R", "[report][project]") {
   o.out = dir / "report";
   o.png = false;
   const auto report = mix::report::build_report(o);
-  REQUIRE(report.sections.size() == 6);
+  REQUIRE(report.sections.size() == 7);
   CHECK(report.ok());
   CHECK(report.laboratory == "Example Materials Laboratory");
   std::size_t tables = 0, figures = 0;
@@ -173,10 +173,11 @@ TEST_CASE("the example lab project's report, against R", "[report][project]") {
       }
     }
   }
-  // rutting: 2 strata x (groups, ANOVA, letters, pairs) + summary; its: groups, ANOVA; cracking:
-  // matrix, pairs; volumetrics 1; compaction: criteria, indices; stiffness: parameters, fit, shifts.
-  CHECK(tables == 9 + 2 + 2 + 1 + 2 + 3);
-  CHECK(figures == 4 + 1 + 1);  // rutting: letters and intervals per stratum; compaction; stiffness
+  // rutting: 2 strata x (groups, ANOVA, letters, pairs) + summary; its: groups, ANOVA; cracking-means:
+  // 2 responses x 4 + summary; cracking: matrix, pairs; volumetrics 1; compaction: criteria, indices;
+  // stiffness: parameters, fit, shifts.
+  CHECK(tables == 9 + 2 + 9 + 2 + 1 + 2 + 3);
+  CHECK(figures == 4 + 4 + 1 + 1);  // letters and intervals per analysis; compaction; stiffness
 
   // R 4.2: d45 <- subset(read.csv("rut_depth.csv"), temperature_C == 45)
   //        anova(lm(rut_depth_mm ~ mix, d45)); TukeyHSD(aov(rut_depth_mm ~ mix, d45))
@@ -260,4 +261,28 @@ TEST_CASE("a failing study is marked in place; the others are written; no stale 
                                                         Catch::Contains("did you mean 'rutting'?"));
   CHECK_FALSE(fs::exists(bad.out));
   fs::remove_all(dir);
+}
+
+TEST_CASE("mixtool init proposes the studies the example project declares", "[report][project]") {
+  const fs::path dir = copy_lab("mixtool_lab_init");
+  fs::remove(dir / "mixtool.toml");
+  std::vector<std::string> proposals;
+  const std::string text = mix::report::propose_project(dir, &proposals);
+  const auto proposed = parse_project(text, dir / "mixtool.toml");  // what init writes parses
+  const auto shipped = mix::report::read_project(fs::path(MIX_SOURCE_DIR) / "examples" / "lab-project");
+  // (data, kind, group) of every study, titles and ids aside.
+  auto signature = [](const mix::report::Project& p) {
+    std::multiset<std::string> out;
+    for (const auto& s : p.studies) out.insert(p.text(s, "data") + " " + s.kind + " " + p.text(s, "group"));
+    return out;
+  };
+  CHECK(signature(proposed) == signature(shipped));
+  CHECK(proposals.size() == shipped.studies.size());
+  // The guesses are marked; the specimen labels are not taken as strata.
+  CHECK_THAT(text, Catch::Contains("strata = [\"temperature_C\"]"));
+  CHECK_THAT(text, Catch::Contains("# guessed: none (specimen labels the rows)"));
+  CHECK_THAT(text, Catch::Contains("# nmas_mm = 12.5"));
+  fs::remove_all(dir);
+  CHECK_THROWS_WITH(mix::report::propose_project(fs::path(MIX_SOURCE_DIR) / "docs"),
+                    Catch::Contains("no CSV files to propose studies for"));
 }

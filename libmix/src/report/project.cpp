@@ -166,7 +166,6 @@ class Parser {
                    fmt::format("key '{}'{}: expected a list of texts, found {} in it", key, where, value_kind(e)));
             s.texts.push_back(e.as_string().str);
           }
-          if (s.texts.empty()) fail(s.line, fmt::format("key '{}'{}: empty list", key, where));
         } else {
           wrong();
         }

@@ -67,6 +67,15 @@ Project parse_project(std::string_view text, const std::filesystem::path& file);
 // Reads FILE, or DIR/mixtool.toml for a directory.
 Project read_project(const std::filesystem::path& file_or_dir);
 
+// `mixtool init DIR`: a commented project file proposing one study per CSV file of
+// DIR (sorted by name), from its columns: compaction (gyration + height_mm or
+// percent_gmm), mastercurve (temperature + frequency or time + modulus), volumetrics
+// (gmm + gmb), anova on summary rows (COL_mean + COL_sd or COL_cv + n), otherwise
+// tukey on raw replicates with the roles `mixtool anova` infers, and pearson as well
+// when there are two or more responses. Every inferred value is marked "guessed".
+// `proposals` receives "FILE: KIND" per study. InputError when DIR holds no CSV file.
+std::string propose_project(const std::filesystem::path& dir, std::vector<std::string>* proposals = nullptr);
+
 // The candidate nearest to `word` by edit distance, when it is close enough to be a
 // likely misspelling (at most a third of its letters differ).
 std::optional<std::string> nearest(const std::string& word, const std::vector<std::string>& candidates);
