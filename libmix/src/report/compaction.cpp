@@ -87,6 +87,7 @@ void compaction_section(SectionWriter& w) {
   io::TextTable models;
   models.title = "Curve models fitted to each specimen (RMSE in %Gmm; Akaike weight)";
   models.header = {"Specimen", "Model", "Parameters", "RMSE, %Gmm", "AIC", "Akaike weight", "N to 95 %Gmm (95% CI)"};
+  std::vector<std::string> locked, unlocked;  // for the findings
   std::map<std::string, io::Figure> figs;
   std::map<std::string, int> per_mix;
   for (const auto& m : curves) {
@@ -121,6 +122,8 @@ void compaction_section(SectionWriter& w) {
     if (!lp.found) notes += (notes.empty() ? "" : "; ") + lp.note;
     // Not found / not reached: the missing-value token, the reason in the notes.
     auto opt = [](double v, int d) { return std::isfinite(v) ? Cell::fixed(v, d) : Cell::missing(); };
+    (lp.found ? locked : unlocked)
+        .push_back(lp.found ? fmt::format("{} N = {:g} ({:.2f} %Gmm)", m.specimen, lp.n, lp.percent_gmm) : m.specimen);
     lock.rows.push_back({m.specimen, lp.found ? Cell::fixed(lp.n, 0) : Cell::missing(), opt(lp.percent_gmm, 2),
                          Cell::fixed(idx.slope, 3), opt(idx.cdi, 1), opt(idx.cei, 1), opt(idx.tdi, 1), notes});
     for (const auto& f : fits) {
@@ -181,6 +184,10 @@ void compaction_section(SectionWriter& w) {
   }
   w.table(check, "compaction_recomputed");
   w.table(lock, "compaction_locking_indices");
+  if (!locked.empty()) w.finding(fmt::format("Locking points (report Section 2.3 rule): {}", fmt::join(locked, "; ")));
+  if (!unlocked.empty())
+    w.finding(fmt::format("No locking point by the report's 2-2-3 rule at the recorded 0.1 mm resolution: {}",
+                          fmt::join(unlocked, ", ")));
   w.table(models, "compaction_models");
   for (auto& [mix, f] : figs) {
     f.extra.push_back("set arrow from 50, graph 0 to 50, graph 1 nohead dt 3 lc rgb '#555555'");

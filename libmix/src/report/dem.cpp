@@ -184,6 +184,11 @@ void dem_section(SectionWriter& w) {
     const double rmse = dem::curve_rmse(rs.gyration, rs.mean, c.n_meas, c.meas);
     const double rmse_corrected =
         c.meas_corrected.empty() ? NAN : dem::curve_rmse(rs.gyration, rs.mean, c.n_meas, c.meas_corrected);
+    w.finding(fmt::format("{}: predicted {:.2f} %Gmm at N = {} against {:.2f} measured ({}); RMSE {:.2f} %Gmm{}", c.name,
+                          rs.mean.back(), rs.gyration.back(), c.meas.back(), c.measured_label, rmse,
+                          std::isfinite(rmse_corrected) ? fmt::format(" ({:.2f} against the T 312-corrected curve)",
+                                                                      rmse_corrected)
+                                                        : std::string()));
     summary.rows.push_back({c.name, c.source, Cell::integer((long long)r.particles), Cell::fixed(r.diameter_mm, 1),
                             Cell::fixed(r.initial_percent_gmm, 2), Cell::fixed(rs.mean.back(), 2),
                             Cell::fixed(c.meas.back(), 2), Cell::fixed(rmse, 2),

@@ -88,6 +88,8 @@ void mastercurves_section(SectionWriter& w) {
     while (pr.size() < 7) pr.push_back("");
     pr.push_back(Cell::fixed(chosen.se_sy, 3));
     pr.push_back(Cell::fixed(chosen.r_squared, 4));
+    w.finding(fmt::format("{}: master curve Se/Sy = {:.3f}, R squared = {:.4f} over {} points", set.mix, chosen.se_sy,
+                          chosen.r_squared, chosen.n));
     pr.push_back(Cell::integer(static_cast<long long>(chosen.n)));
     params.rows.push_back(pr);
     for (const auto& p : chosen.points) {

@@ -79,10 +79,23 @@ void volumetrics_block(SectionWriter& w, const VolumetricsFile& vf, std::optiona
   io::TextTable crit;
   crit.title = fmt::format("{}: Superpave volumetric criteria (NMAS {:g} mm, 3-10 million ESALs)", vf.label, vf.nmas_mm);
   crit.header = {"Specimen", "Criterion", "Value", "Minimum", "Maximum", "Pass"};
-  for (const auto& v : results)
-    for (const auto& c : vol::check_criteria(v, vf.nmas_mm, 10.0))
+  std::vector<std::string> failing;
+  for (const auto& v : results) {
+    bool all = true;
+    for (const auto& c : vol::check_criteria(v, vf.nmas_mm, 10.0)) {
       crit.rows.push_back({v.name, c.name, Cell::fixed(c.value, 2), c.min ? Cell::fixed(*c.min, 1) : Cell("-"),
                            c.max ? Cell::fixed(*c.max, 1) : Cell("-"), c.pass ? "pass" : "FAIL"});
+      if (!c.pass) {
+        if (all) failing.push_back(v.name + " (" + c.name);
+        else failing.back() += ", " + c.name;
+        all = false;
+      }
+    }
+    if (!all) failing.back() += ")";
+  }
+  w.finding(fmt::format("{}: {} of {} specimens meet the M 323 volumetric criteria{}", vf.label,
+                        results.size() - failing.size(), results.size(),
+                        failing.empty() ? "" : fmt::format("; failing: {}", fmt::join(failing, "; "))));
   w.table(crit, id.substr(0, id.size() - 4) + "_criteria");
 }
 

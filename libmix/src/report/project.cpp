@@ -232,7 +232,8 @@ class Parser {
         (key == "title" ? s.title : s.notes) = text(key, *val, where);
         continue;
       }
-      auto def = std::find_if(keys->begin(), keys->end(), [&](const KeyDef& d) { return key == d.name; });
+      const std::string& name = key;  // a structured binding is not captured before C++20 in clang 14
+      auto def = std::find_if(keys->begin(), keys->end(), [&](const KeyDef& d) { return name == d.name; });
       if (def == keys->end())
         unknown(val->location().line(), key, valid, fmt::format("study '{}' (kind {})", s.id, s.kind));
       s.settings[key] = setting(key, *val, def->type, where);

@@ -159,6 +159,7 @@ namespace {
 void anova_section(SectionWriter& w) {
   const auto published = read_published(w.dataset("anova_published.csv"));
   std::set<std::string> used;
+  std::vector<std::string> differ, same;  // ANOVA labels, for the findings
   io::TextTable summary;
   summary.title = "Summary: recomputed ANOVA against the published tables";
   summary.header = {"Report table", "Property", "Temperature, C", "F", "F (report)", "p", "p (report)",
@@ -265,6 +266,7 @@ void anova_section(SectionWriter& w) {
       std::set<std::string> distinct_letters;
       for (const auto& l : cld.letters)
         for (char c : l) distinct_letters.insert(std::string(1, c));
+      (a.p < 0.05 ? differ : same).push_back(label);
       summary.rows.push_back({pub ? pub->table : "-", prop.label, tlabel, Cell::fixed(a.f, 3),
                               pub ? maybe(pub->between.f, 4) : Cell(""), Cell::sci(a.p, 2),
                               pub ? maybe(pub->between.p, 3) : Cell(""), a.p < 0.05 ? "yes" : "no",
@@ -272,6 +274,9 @@ void anova_section(SectionWriter& w) {
     }
   }
   w.table(summary, "anova_summary");
+  w.finding(fmt::format("The mixtures' means differ at alpha = 0.05 in {} of {} ANOVAs: {}", differ.size(),
+                        differ.size() + same.size(), fmt::join(differ, "; ")));
+  if (!same.empty()) w.finding(fmt::format("No significant difference: {}", fmt::join(same, "; ")));
   // Published tables that cannot be recomputed from the datasets.
   w.heading("Published ANOVA tables without recomputation");
   w.paragraph(
@@ -415,6 +420,8 @@ void correlation_block(SectionWriter& w, double temperature, const std::string& 
     mat.rows.push_back(row);
   }
   cmp.notes.push_back(fmt::format("{} of {} printed coefficients reproduced to two decimals.", within, compared));
+  w.finding(fmt::format("Correlations at {:g} C: {} of {} printed coefficients (Table {}) reproduced to two decimals",
+                        temperature, within, compared, table_id));
   cmp.notes.push_back("Pbe is printed in the report's matrices but not in Tables 5.12-5.13; it is not recomputed. "
                       "ERRATA 8: the pairs involving Gmb do not reproduce.");
   w.table(mat, fmt::format("correlation_{}C", T));
