@@ -255,7 +255,7 @@ void anova_study(SectionWriter& w) {
         }
         w.table(letters, id + "_letters");
         io::TextTable pairs;
-        pairs.title = fmt::format("{} pairs: {}", stats::method_name(r.method), label);
+        pairs.title = fmt::format("{} pairs: {}", method == "tukey" ? "Tukey HSD" : "Games-Howell", label);
         pairs.header = {"Pair", "Difference", "Lower", "Upper", "p adj", "Significant"};
         std::size_t nsig = 0;
         for (const auto& pr : r.pairs) {
