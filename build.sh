@@ -10,7 +10,7 @@ cd "$(dirname "$0")"
 what=${1:-report}
 
 packages=(build-essential cmake ninja-build pkg-config libeigen3-dev libgsl-dev libboost-dev libfmt-dev
-          libcli11-dev catch2 nlohmann-json3-dev gnuplot-nox libbenchmark-dev
+          libcli11-dev catch2 nlohmann-json3-dev gnuplot-nox libbenchmark-dev libtoml11-dev
           help2man dpkg-dev)  # the man page; dpkg-shlibdeps for cpack -G DEB
 # MPI for `mpirun`/`srun mixtool design` (optional at build time; the suite runs mpirun).
 packages+=(libopenmpi-dev openmpi-bin)

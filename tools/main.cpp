@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   register_dem(app);
   register_report(app);
   register_design(app);
+  register_init(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

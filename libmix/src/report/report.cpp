@@ -1,6 +1,7 @@
 #include "mix/report/report.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cctype>
@@ -48,6 +49,8 @@ void SectionWriter::paragraph(const std::string& text) {
   b.text = text;
   s_.blocks.push_back(std::move(b));
 }
+
+void SectionWriter::finding(const std::string& text) { s_.findings.push_back(text); }
 
 std::string SectionWriter::owned_id(const std::string& label) const {
   const std::string id = file_id(label);
@@ -107,9 +110,63 @@ io::Table SectionWriter::dataset(const std::string& name) const {
 
 namespace {
 
-// Removes the files under tables/ and figures/ whose names start with one of
-// `prefixes` and that are not in `keep` (the files this run wrote for the section).
-void remove_stale(const fs::path& out, const std::vector<std::string>& prefixes, const std::vector<fs::path>& keep) {
+struct Def {
+  std::string kind, id, title;
+  void (*build)(SectionWriter&);
+  std::vector<std::string> prefixes;  // of the table and figure files the section owns
+};
+
+// The UMN reproduction's sections: their default ids, titles and file prefixes.
+const std::vector<Def>& umn_defs() {
+  static const std::vector<Def> defs = {
+      {"umn-statistics", "statistics", "Statistics: ANOVA, Tukey groupings and correlations (report Sections 5.5-5.6)",
+       detail::statistics_section, {"anova_", "correlation_"}},
+      {"umn-mix-design", "mix-design", "Mix design: volumetrics and the Rep. SP5 blend (Tables 5.5-5.11)",
+       detail::mix_design_section, {"volumetrics_", "blend_", "gradation_"}},
+      {"umn-compaction", "compaction", "Gyratory compaction (Tables 4.2, 5.4, 5.10)", detail::compaction_section,
+       {"compaction_"}},
+      {"umn-mastercurves", "mastercurves", "Dynamic modulus master curves (Table 5.18)", detail::mastercurves_section,
+       {"mastercurve_"}},
+      {"umn-dem", "dem", "DEM prediction of the gyratory compaction curve (Chapters 3-4)", detail::dem_section,
+       {"dem_"}},
+  };
+  return defs;
+}
+
+// The runner and file prefixes of a study.
+Def definition(const Study& s) {
+  for (const auto& d : umn_defs())
+    if (d.kind == s.kind) return {d.kind, s.id, s.title == s.id ? d.title : s.title, d.build, d.prefixes};
+  void (*build)(SectionWriter&) = nullptr;
+  if (s.kind == "anova" || s.kind == "tukey") build = detail::anova_study;
+  else if (s.kind == "pearson") build = detail::pearson_study;
+  else if (s.kind == "volumetrics") build = detail::volumetrics_study;
+  else if (s.kind == "compaction") build = detail::compaction_study;
+  else if (s.kind == "mastercurve") build = detail::mastercurve_study;
+  else throw std::logic_error("report: no runner for study kind " + s.kind);
+  return {s.kind, s.id, s.title, build, {s.id + "_"}};
+}
+
+// The UMN reproduction as a project (what datasets/mixtool.toml declares).
+Project umn_project(const fs::path& datasets) {
+  Project p;
+  p.file = datasets / "mixtool.toml";
+  p.dir = datasets;
+  for (const auto& d : umn_defs()) {
+    Study s;
+    s.id = d.id;
+    s.kind = d.kind;
+    s.title = d.title;
+    p.studies.push_back(s);
+  }
+  return p;
+}
+
+// Removes the files under tables/ and figures/ owned by one of `run` (the studies
+// built now: the longest of all the project's prefixes that a name starts with
+// belongs to one of them) and not in `keep` (the files this run wrote).
+void remove_stale(const fs::path& out, const std::vector<Def>& all, const std::vector<std::size_t>& run,
+                  const std::vector<fs::path>& keep) {
   for (const char* sub : {"tables", "figures"}) {
     std::error_code ec;
     const fs::path dir = out / sub;
@@ -118,8 +175,14 @@ void remove_stale(const fs::path& out, const std::vector<std::string>& prefixes,
     for (const auto& e : fs::directory_iterator(dir, ec)) {
       const std::string name = e.path().filename().string();
       if (!e.is_regular_file(ec) || std::find(keep.begin(), keep.end(), e.path()) != keep.end()) continue;
-      if (std::any_of(prefixes.begin(), prefixes.end(), [&](const std::string& p) { return name.rfind(p, 0) == 0; }))
-        stale.push_back(e.path());
+      std::size_t owner = all.size(), longest = 0;
+      for (std::size_t i = 0; i < all.size(); ++i)
+        for (const auto& p : all[i].prefixes)
+          if (name.rfind(p, 0) == 0 && p.size() > longest) {
+            longest = p.size();
+            owner = i;
+          }
+      if (std::find(run.begin(), run.end(), owner) != run.end()) stale.push_back(e.path());
     }
     for (const auto& p : stale) fs::remove(p, ec);
   }
@@ -129,41 +192,50 @@ void remove_stale(const fs::path& out, const std::vector<std::string>& prefixes,
 
 Report build_report(const ReportOptions& options, const Progress& progress) {
   Report report;
+  const Project project = options.project.empty() ? umn_project(options.datasets) : read_project(options.project);
+  std::vector<Def> defs;
+  for (const auto& s : project.studies) defs.push_back(definition(s));
+  std::vector<std::string> ids;
+  for (const auto& d : defs) ids.push_back(d.id);
   for (const auto& id : options.only) {
-    const auto ids = section_ids();
-    if (std::find(ids.begin(), ids.end(), id) == ids.end())
-      throw InputError(fmt::format("unknown report section '{}' (sections: {})", id, fmt::join(ids, ", ")));
+    if (std::find(ids.begin(), ids.end(), id) == ids.end()) {
+      std::string msg = fmt::format("unknown report section '{}' (studies: {})", id, fmt::join(ids, ", "));
+      if (auto n = nearest(id, ids)) msg += fmt::format("; did you mean '{}'?", *n);
+      throw InputError(msg);
+    }
   }
+  report.title = project.title;
+  report.laboratory = project.laboratory;
+  report.author = project.author;
+  report.date = project.date;
+  report.description = project.description;
+  if (!options.project.empty()) report.project_file = project.file.string();
   std::error_code ec;
   fs::create_directories(options.out, ec);
   if (ec || !fs::is_directory(options.out))
     throw IoError(fmt::format("{}: cannot create the output directory", options.out.string()));
   std::vector<fs::path> inputs;
-  Context ctx{options.datasets, options.out, options.png, progress, &report.files, &report.figures_skipped, &inputs};
-  struct Def {
-    std::string id, title;
-    void (*build)(SectionWriter&);
-    std::vector<std::string> prefixes;  // of the table and figure files the section owns
-  };
-  const std::vector<Def> defs = {
-      {"statistics", "Statistics: ANOVA, Tukey groupings and correlations (report Sections 5.5-5.6)",
-       detail::statistics_section, {"anova_", "correlation_"}},
-      {"mix-design", "Mix design: volumetrics and the Rep. SP5 blend (Tables 5.5-5.11)", detail::mix_design_section,
-       {"volumetrics_", "blend_", "gradation_"}},
-      {"compaction", "Gyratory compaction (Tables 4.2, 5.4, 5.10)", detail::compaction_section, {"compaction_"}},
-      {"mastercurves", "Dynamic modulus master curves (Table 5.18)", detail::mastercurves_section, {"mastercurve_"}},
-      {"dem", "DEM prediction of the gyratory compaction curve (Chapters 3-4)", detail::dem_section, {"dem_"}},
-  };
-  for (const auto& d : defs) {
+  std::vector<std::size_t> run;
+  for (std::size_t i = 0; i < defs.size(); ++i) {
+    const auto& d = defs[i];
     if (!options.only.empty() && std::find(options.only.begin(), options.only.end(), d.id) == options.only.end())
       continue;
+    run.push_back(i);
+    const Study& study = project.studies[i];
     Section s;
     s.id = d.id;
     s.title = d.title;
+    s.kind = d.kind;
+    s.notes = study.notes;
     if (progress) progress(fmt::format("section {}", d.id));
-    SectionWriter w(s, ctx, d.prefixes);
+    Context ctx{options.datasets, options.out, options.png, progress, &report.files, &report.figures_skipped,
+                &inputs, &project, &study};
+    const bool umn = d.kind.rfind("umn-", 0) == 0;
     const std::size_t first_file = report.files.size();
     try {
+      if (umn && !options.project.empty())
+        ctx.datasets = study.has("datasets") ? project.existing_path(study, "datasets") : project.dir;
+      SectionWriter w(s, ctx, d.prefixes);
       d.build(w);
     } catch (const Error& e) {
       s.failed = true;
@@ -177,12 +249,16 @@ Report build_report(const ReportOptions& options, const Progress& progress) {
     if (s.failed) {
       report.files.resize(first_file);
       s.blocks.clear();
+      s.findings.clear();
     }
-    remove_stale(options.out, d.prefixes,
-                 std::vector<fs::path>(report.files.begin() + static_cast<std::ptrdiff_t>(first_file), report.files.end()));
     report.sections.push_back(std::move(s));
   }
-  report.provenance = detail::provenance(options, inputs);
+  remove_stale(options.out, defs, run, report.files);
+  {
+    ReportOptions with_project = options;  // the project file read, hashed and shown in Appendix B
+    if (!options.project.empty()) with_project.project_file = project.file;
+    report.provenance = detail::provenance(with_project, inputs);
+  }
   if (options.markdown) {
     const fs::path p = options.out / "report.md";
     io::write_file(p, render_markdown(report));

@@ -88,6 +88,8 @@ std::string slug(std::string s) {
 
 Cell maybe(double v, int sig) { return std::isfinite(v) ? Cell::sig(v, sig) : Cell(""); }
 
+}  // namespace
+
 // Means with SD error bars and the letters above, as in the report's Figures 5.20-5.35 (b).
 io::Figure letters_figure(const stats::PairwiseResult& r, const stats::LetterDisplay& cld, const std::string& label,
                           const std::string& unit) {
@@ -152,9 +154,12 @@ io::Figure intervals_figure(const stats::PairwiseResult& r, const std::string& l
   return f;
 }
 
+namespace {
+
 void anova_section(SectionWriter& w) {
   const auto published = read_published(w.dataset("anova_published.csv"));
   std::set<std::string> used;
+  std::vector<std::string> differ, same;  // ANOVA labels, for the findings
   io::TextTable summary;
   summary.title = "Summary: recomputed ANOVA against the published tables";
   summary.header = {"Report table", "Property", "Temperature, C", "F", "F (report)", "p", "p (report)",
@@ -260,6 +265,7 @@ void anova_section(SectionWriter& w) {
       std::set<std::string> distinct_letters;
       for (const auto& l : cld.letters)
         for (char c : l) distinct_letters.insert(std::string(1, c));
+      (a.p < 0.05 ? differ : same).push_back(label);
       summary.rows.push_back({pub ? pub->table : "-", prop.label, tlabel, Cell::fixed(a.f, 3),
                               pub ? maybe(pub->between.f, 4) : Cell(""), Cell::sci(a.p, 2),
                               pub ? maybe(pub->between.p, 3) : Cell(""), a.p < 0.05 ? "yes" : "no",
@@ -267,6 +273,9 @@ void anova_section(SectionWriter& w) {
     }
   }
   w.table(summary, "anova_summary");
+  w.finding(fmt::format("The mixtures' means differ at alpha = 0.05 in {} of {} ANOVAs: {}", differ.size(),
+                        differ.size() + same.size(), fmt::join(differ, "; ")));
+  if (!same.empty()) w.finding(fmt::format("No significant difference: {}", fmt::join(same, "; ")));
   // Published tables that cannot be recomputed from the datasets.
   w.heading("Published ANOVA tables without recomputation");
   w.paragraph(
@@ -420,6 +429,8 @@ void correlation_block(SectionWriter& w, double temperature, const std::string& 
     mat.rows.push_back(row);
   }
   cmp.notes.push_back(fmt::format("{} of {} printed coefficients reproduced to two decimals.", within, compared));
+  w.finding(fmt::format("Correlations at {:g} C: {} of {} printed coefficients (Table {}) reproduced to two decimals",
+                        temperature, within, compared, table_id));
   cmp.notes.push_back("Pbe is printed in the report's matrices but not in Tables 5.12-5.13; it is not recomputed. "
                       "ERRATA 8: the pairs involving Gmb do not reproduce.");
   w.table(mat, fmt::format("correlation_{}C", T));
