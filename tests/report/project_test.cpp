@@ -188,12 +188,12 @@ TEST_CASE("the example lab project's report, against R", "[report][project]") {
   CHECK(a.column("P-value").value(0) == Approx(2.5337e-07).epsilon(1e-3));
   const auto pairs = mix::io::read_csv_file((o.out / "tables" / "rutting_1_pairs.csv").string());
   REQUIRE(pairs.rows() == 6);
-  // R's RAP25-Control is our "Control - RAP25" with the sign reversed.
+  // In R's order and sign: "RAP25-Control" = mean(RAP25) - mean(Control).
   const std::vector<std::pair<double, double>> r_diff_p = {{0.6675, 7.927890275e-02}, {0.9375, 1.189481502e-02},
                                                            {-1.9575, 2.170389618e-05}, {0.2700, 7.009492070e-01},
                                                            {-2.6250, 9.860122484e-07}, {-2.8950, 3.363316028e-07}};
   for (std::size_t i = 0; i < 6; ++i) {
-    CHECK(pairs.column("Difference").value(i) == Approx(-r_diff_p[i].first).margin(1e-9));
+    CHECK(pairs.column("Difference").value(i) == Approx(r_diff_p[i].first).margin(1e-9));
     // R's upper tail is 1 - ptukey: about 1e-9 absolute, so 1e-3 relative at p = 1e-6.
     CHECK(pairs.column("p adj").value(i) == Approx(r_diff_p[i].second).epsilon(1e-6).margin(1e-9));
   }
