@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -17,7 +19,8 @@ namespace mixtool {
 
 void add_csv_options(CLI::App* cmd, InputOptions& in) {
   cmd->add_option("--delimiter", in.delimiter, "Field delimiter: ',', ';' or 'tab' (default: detected)");
-  cmd->add_option("--decimal", in.decimal, "Decimal separator: '.' or ','")->capture_default_str();
+  cmd->add_option("--decimal", in.decimal,
+                  "Decimal separator: '.' or ',' (default: '.', or detected when fields are separated by ';')");
   cmd->add_flag("--drop-missing", in.drop_missing,
                 "Skip rows with empty/NA cells in the columns used (count reported on stderr)");
 }
@@ -33,6 +36,8 @@ void add_output_options(CLI::App* cmd, OutputOptions& out) {
       ->capture_default_str();
   cmd->add_option("-o,--output", out.output, "Write the output to this file (- = stdout)")
       ->capture_default_str();
+  cmd->add_flag("--csv-comments", out.csv_comments,
+                "CSV: a '# title' line above each table (off: spreadsheets import it as data)");
 }
 
 CLI::App* add_table_command(CLI::App& app, const std::string& name, const std::string& description,
@@ -50,6 +55,10 @@ mix::io::CsvOptions csv_options(const InputOptions& in) {
   else if (in.delimiter == "tab" || in.delimiter == "\\t" || in.delimiter == "\t") o.delimiter = '\t';
   else if (in.delimiter.size() == 1) o.delimiter = in.delimiter[0];
   else throw mix::InputError(fmt::format("--delimiter must be one character or 'tab', not '{}'", in.delimiter));
+  if (in.decimal.empty()) {
+    o.detect_decimal = true;
+    return o;
+  }
   if (in.decimal.size() != 1 || (in.decimal[0] != '.' && in.decimal[0] != ','))
     throw mix::InputError(fmt::format("--decimal must be '.' or ',', not '{}'", in.decimal));
   o.decimal = in.decimal[0];
@@ -57,7 +66,9 @@ mix::io::CsvOptions csv_options(const InputOptions& in) {
 }
 
 mix::io::Table load_table(const std::string& path, const InputOptions& in) {
-  return mix::io::read_csv_file(path, csv_options(in));
+  mix::io::Table t = mix::io::read_csv_file(path, csv_options(in));
+  for (const auto& note : t.notes) std::cerr << "mixtool: " << mix::io::printable(note) << '\n';
+  return t;
 }
 
 mix::io::Table load_table(const InputOptions& in) { return load_table(in.file, in); }
@@ -73,13 +84,15 @@ std::vector<std::size_t> usable_rows(const mix::io::Table& t, const std::vector<
 
 void emit(const mix::io::Document& doc, const OutputOptions& out) {
   const auto format = mix::io::parse_format(out.format);
+  mix::io::RenderOptions options;
+  options.csv_comments = out.csv_comments;
   if (out.output.empty() || out.output == "-") {
-    mix::io::render(doc, format, std::cout);
+    mix::io::render(doc, format, std::cout, options);
     std::cout.flush();
     if (!std::cout) throw mix::IoError(fmt::format("standard output: cannot write ({})", std::strerror(errno)));
     return;
   }
-  mix::io::write_file(out.output, [&](std::ostream& f) { mix::io::render(doc, format, f); });
+  mix::io::write_file(out.output, [&](std::ostream& f) { mix::io::render(doc, format, f, options); });
 }
 
 std::vector<std::string> split_list(const std::string& s) {
@@ -121,5 +134,111 @@ void run_guarded(const std::function<void()>& body) {
 }
 
 int exit_code() { return g_exit_code; }
+
+}  // namespace mixtool
+
+namespace mixtool {
+
+namespace {
+// Optimal string alignment distance: insertions, deletions, substitutions and
+// transpositions of neighbours each cost 1 ("tuky" -> "tukey" is 1).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= n; ++i)
+    for (std::size_t j = 1; j <= m; ++j) {
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (same ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[n][m];
+}
+
+std::vector<std::string> subcommand_names(const CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    if (!sub->get_name().empty()) names.push_back(sub->get_name());
+  return names;
+}
+}  // namespace
+
+std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  bool tie = false;
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_d) {
+      best = c;
+      best_d = d;
+      tie = false;
+    } else if (d == best_d && c != best) {
+      tie = true;
+    }
+  }
+  if (!best.empty() && !tie && best_d <= std::max<std::size_t>(2, word.size() / 3)) return best;
+  // A unique prefix ("tuk" -> "tukey").
+  std::string prefixed;
+  for (const auto& c : candidates)
+    if (word.size() >= 2 && c.size() > word.size() && c.compare(0, word.size(), word) == 0) {
+      if (!prefixed.empty()) return {};
+      prefixed = c;
+    }
+  return prefixed;
+}
+
+std::optional<std::string> unknown_subcommand(const CLI::App& app, int argc, const char* const* argv) {
+  const CLI::App* cur = &app;
+  std::string path;
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.empty() || word[0] == '-') return std::nullopt;  // an option: CLI11 judges it
+    const auto names = subcommand_names(*cur);
+    if (names.empty()) return std::nullopt;
+    const CLI::App* next = nullptr;
+    for (const CLI::App* sub : cur->get_subcommands([](const CLI::App*) { return true; }))
+      if (sub->check_name(word)) next = sub;
+    if (next) {
+      cur = next;
+      path += " " + next->get_name();
+      continue;
+    }
+    // Only where a command must follow: a command's own positional FILE is not one.
+    if (!cur->get_options([](const CLI::Option* o) { return o->get_positional(); }).empty()) return std::nullopt;
+    const std::string suggestion = nearest(word, names);
+    const std::string where = path.empty() ? "" : " for 'mixtool" + path + "'";
+    if (suggestion.empty())
+      return fmt::format("unknown command '{}'{} (commands: {}; run 'mixtool{} --help')", word, where,
+                         fmt::join(names, ", "), path);
+    return fmt::format("unknown command '{}'{}: did you mean '{}'? (run 'mixtool{} --help')", word, where, suggestion,
+                       path);
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> unknown_option(const CLI::App& cmd, int argc, const char* const* argv) {
+  for (int i = 1; i < argc; ++i) {
+    std::string word = argv[i];
+    if (word == "--") break;
+    if (word.size() < 3 || word.compare(0, 2, "--") != 0) continue;
+    if (const auto eq = word.find('='); eq != std::string::npos) word.resize(eq);
+    bool known = false;
+    std::vector<std::string> names;
+    for (const CLI::App* a = &cmd; a; a = a->get_parent()) {
+      if (a->get_option_no_throw(word)) known = true;
+      for (const CLI::Option* o : a->get_options())
+        for (const auto& l : o->get_lnames()) names.push_back("--" + l);
+    }
+    names.push_back("--help");
+    if (known || word == "--help" || word == "--version") continue;
+    const std::string suggestion = nearest(word, names);
+    return fmt::format("unknown option '{}'{}", word,
+                       suggestion.empty() ? std::string() : fmt::format(": did you mean '{}'?", suggestion));
+  }
+  return std::nullopt;
+}
 
 }  // namespace mixtool

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,13 +16,14 @@ namespace mixtool {
 struct InputOptions {
   std::string file;             // "-" = stdin
   std::string delimiter;        // "" = detect; ",", ";", "tab"
-  std::string decimal = ".";
+  std::string decimal;          // "" = '.', or detected with ';' between fields
   bool drop_missing = false;
 };
 
 struct OutputOptions {
   std::string format = "text";
   std::string output = "-";     // file or "-" for stdout
+  bool csv_comments = false;    // --csv-comments: "# title" above each CSV table
 };
 
 // Adds the positional FILE (required unless `optional_file`) and the CSV options.
@@ -65,6 +67,16 @@ void register_mastercurve(CLI::App& app);
 void register_dem(CLI::App& app);
 void register_report(CLI::App& app);
 void register_fit(CLI::App& app);
+
+// The candidate nearest to `word` (edit distance with transpositions, or a unique
+// prefix) when it is close enough to be a likely misspelling; empty otherwise.
+std::string nearest(const std::string& word, const std::vector<std::string>& candidates);
+// Before parsing: the message for a command word that names no subcommand
+// ("unknown command 'tuky' (did you mean 'tukey'?)"), nullopt when there is none.
+std::optional<std::string> unknown_subcommand(const CLI::App& app, int argc, const char* const* argv);
+// After a parse error: the message for the first --option that `cmd` (or a command
+// above it) does not have, with the nearest option it does have.
+std::optional<std::string> unknown_option(const CLI::App& cmd, int argc, const char* const* argv);
 
 // Wraps a subcommand body: sets the process exit code from mix::Error codes.
 void run_guarded(const std::function<void()>& body);

@@ -45,6 +45,13 @@ int main(int argc, char** argv) {
   register_mastercurve(app);
   register_dem(app);
   register_report(app);
+  app.name("mixtool");  // "Usage: mixtool ...", not the path it was run by
+  // A misspelt command is named with the nearest one ("tuky": did you mean 'tukey'?)
+  // before CLI11 reads it as a stray argument ("A subcommand is required").
+  if (auto unknown = unknown_subcommand(app, argc, argv)) {
+    std::cerr << "mixtool: error: " << mix::io::printable(*unknown) << '\n';
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -58,9 +65,18 @@ int main(int argc, char** argv) {
     std::string message = e.what();
     std::replace(message.begin(), message.end(), '\n', ' ');
     while (!message.empty() && message.back() == ' ') message.pop_back();
-    const auto chosen = app.get_subcommands();
-    const std::string help = chosen.empty() ? "run 'mixtool --help' or 'mixtool COMMAND --help'"
-                                            : "run 'mixtool " + chosen.front()->get_name() + " --help'";
+    // The deepest command chosen ("mixtool dem predict --help").
+    std::string path;
+    const CLI::App* chosen = &app;
+    for (;;) {
+      const auto subs = chosen->get_subcommands();
+      if (subs.empty()) break;
+      chosen = subs.front();
+      path += " " + chosen->get_name();
+    }
+    if (auto unknown = unknown_option(*chosen, argc, argv)) message = *unknown;
+    const std::string help = path.empty() ? "run 'mixtool --help' or 'mixtool COMMAND --help'"
+                                          : "run 'mixtool" + path + " --help'";
     std::cerr << "mixtool: error: " << mix::io::printable(message) << " (" << help << ")\n";
     return 2;
   }

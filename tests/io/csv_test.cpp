@@ -378,3 +378,89 @@ TEST_CASE("a directory is not read as a file", "[csv]") {
   CHECK_THROWS_WITH(mix::io::read_file(dir), dir + ": is a directory, not a file");
   CHECK_THROWS_AS(mix::io::read_csv_file(dir), mix::IoError);
 }
+
+// Issue 21, conventions: text stays text, and what spreadsheets export.
+TEST_CASE("labels keep the text they were written with", "[csv][labels]") {
+  // Uniform decimals: a numeric column whose text() is each cell as written.
+  auto t = mix::io::read_csv("table,value\n5.22,1\n5.30,2\n5.40,3\n5.10,4\n", "t.csv");
+  REQUIRE(t.column("table").is_numeric());
+  CHECK(t.column("table").text(1) == "5.30");
+  CHECK(t.column("table").text(2) == "5.40");
+  CHECK(t.column("table").value(2) == 5.4);
+  auto g = mix::io::group_codes(t, 0, {0, 1, 2, 3});
+  CHECK(g.levels == std::vector<std::string>{"5.22", "5.30", "5.40", "5.10"});
+  // Leading zeros, or one number spelt two ways: a text column of labels, still
+  // readable as numbers by a command that needs them.
+  t = mix::io::read_csv("specimen,tab,y\n007,5.1,1\n010,5.10,2\n011,5.4,3\n", "t.csv");
+  CHECK_FALSE(t.column("specimen").is_numeric());
+  CHECK(t.column("specimen").text(0) == "007");
+  CHECK_FALSE(t.column("tab").is_numeric());
+  CHECK(t.column("tab").levels == std::vector<std::string>{"5.1", "5.10", "5.4"});
+  const auto& as_numbers = mix::io::numeric_column(t, "specimen");
+  CHECK(as_numbers.is_numeric());
+  CHECK(as_numbers.value(1) == 10.0);
+  CHECK(mix::io::numeric_column(t, "tab").value(1) == 5.1);
+  // Measurements written with varying decimals stay numbers (shortest text).
+  t = mix::io::read_csv("x\n1.5\n1.25\n2\n", "t.csv");
+  CHECK(t.column("x").is_numeric());
+  CHECK(t.column("x").text(1) == "1.25");
+  CHECK(t.column("x").text(2) == "2");
+}
+
+TEST_CASE("empty trailing header fields are accepted when their column is empty", "[csv][excel]") {
+  auto t = mix::io::read_csv("mix,rut_mm,,\nA,1.5,,\nB,2.5,,\n", "t.csv");
+  CHECK(t.names() == std::vector<std::string>{"mix", "rut_mm"});
+  CHECK(t.rows() == 2);
+  CHECK(t.column("rut_mm").value(1) == 2.5);
+  try {
+    mix::io::read_csv("mix,rut_mm,,\nA,1.5,,\nB,2.5,x,\n", "t.csv");
+    FAIL("no error");
+  } catch (const mix::InputError& e) {
+    CHECK(std::string(e.what()) == "t.csv:3:3: 'x' under a header field that is empty (name the column)");
+  }
+  CHECK_THROWS_WITH(mix::io::read_csv("mix,,rut\nA,,1\n", "t.csv"), "t.csv:1: header field 2 is empty");
+}
+
+TEST_CASE("column names are found without regard to case", "[csv][names]") {
+  auto t = mix::io::read_csv("Mix,Gmb,gmm\nA,2.3,2.4\n", "t.csv");
+  CHECK(t.column_index("mix") == 0);
+  CHECK(t.column_index("GMB") == 1);
+  CHECK(t.column_index("gmm") == 2);
+  // Two columns differing only in case: only the exact name finds one.
+  t = mix::io::read_csv("Gmb,gmb\n1,2\n", "t.csv");
+  CHECK(t.column_index("gmb") == 1);
+  CHECK_FALSE(t.find("GMB").has_value());
+}
+
+TEST_CASE("Windows-1252 is converted to UTF-8 and said so; other bytes are refused", "[csv][encoding]") {
+  // "Température °C" and a µ in cp1252: E9, B0, B5.
+  const std::string text = "mix,Temp\xE9rature \xB0" "C,note\nA,20,5 \xB5m\n";
+  auto t = mix::io::read_csv(text, "t.csv");
+  CHECK(t.names()[1] == "Température °C");
+  CHECK(t.column("note").text(0) == "5 µm");
+  REQUIRE(t.notes.size() == 1);
+  CHECK(t.notes[0] == "t.csv: not UTF-8 (byte 0xE9 at line 1): read as Windows-1252 and converted to UTF-8");
+  // Valid UTF-8 is read as it is, with no note.
+  t = mix::io::read_csv("mix,T °C\nA,20\n", "t.csv");
+  CHECK(t.notes.empty());
+  // 0x81 is undefined in Windows-1252.
+  CHECK_THROWS_WITH(mix::io::read_csv("mix,x\nA\x81,1\n", "t.csv"),
+                    Catch::Contains("t.csv:2: not UTF-8 (byte 0x81 at line 2) and not Windows-1252 either"));
+}
+
+TEST_CASE("with ';' between fields the decimal separator is detected and stated", "[csv][decimal]") {
+  mix::io::CsvOptions o;
+  o.detect_decimal = true;
+  auto t = mix::io::read_csv("mix;rut_mm;n\nA;12,5;3\nB;7,25;4\n", "t.csv", o);
+  CHECK(t.delimiter == ';');
+  CHECK(t.column("rut_mm").value(0) == 12.5);
+  CHECK(t.column("rut_mm").value(1) == 7.25);
+  REQUIRE(t.notes.size() == 1);
+  CHECK(t.notes[0] == "t.csv: fields separated by ';', decimal separator ',' (detected)");
+  t = mix::io::read_csv("mix;rut_mm\nA;12.5\n", "t.csv", o);
+  CHECK(t.column("rut_mm").value(0) == 12.5);
+  CHECK(t.notes.at(0) == "t.csv: fields separated by ';', decimal separator '.' (detected)");
+  // Commas: no detection, no note.
+  t = mix::io::read_csv("mix,rut_mm\nA,12.5\n", "t.csv", o);
+  CHECK(t.notes.empty());
+}

@@ -20,6 +20,7 @@
 #include <iterator>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -48,6 +49,7 @@ bool is_comment_start(std::string_view s) {
 struct Decimal {
   std::int64_t mantissa = 0;
   int exponent = 0;
+  int written = 0;  // digits written after the decimal point; -1 with an exponent
 };
 
 enum class Parsed { number, missing, text };
@@ -104,6 +106,7 @@ bool parse_decimal(std::string_view s, char decimal, Decimal& out, bool& overflo
     }
   }
   bool any = i > int_begin;
+  int written = 0;
   if (i < n && s[i] == decimal) {
     ++i;
     const std::size_t frac_begin = i;
@@ -119,10 +122,12 @@ bool parse_decimal(std::string_view s, char decimal, Decimal& out, bool& overflo
       }
     }
     any = any || i > frac_begin;
+    written = static_cast<int>(i - frac_begin);
   }
   if (!any) return false;
   if (i < n && (s[i] == 'e' || s[i] == 'E')) {
     ++i;
+    written = -1;
     bool eneg = false;
     if (i < n && (s[i] == '+' || s[i] == '-')) eneg = s[i++] == '-';
     if (i >= n) return false;
@@ -136,6 +141,7 @@ bool parse_decimal(std::string_view s, char decimal, Decimal& out, bool& overflo
   if (i != n) return false;
   out.mantissa = negative ? -mant : mant;
   out.exponent = mant == 0 ? 0 : exp;
+  out.written = written;
   return true;
 }
 
@@ -435,7 +441,7 @@ void populate(const void* p, std::size_t bytes) {
 }
 
 // Parses every record `scan` yields into `out` (its arrays, or `slots` when given).
-void parse_records(Scanner& scan, Chunk& out, const std::string& source, char decimal,
+void parse_records(Scanner& scan, Chunk& out, const std::string& source, char decimal, std::size_t unnamed,
                    const Slots* slots = nullptr) {
   const std::size_t ncol = out.columns.size();
   std::vector<std::string_view> fields;
@@ -455,10 +461,15 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
   };
   while (scan.next(fields, line_no)) {
     if (fields.size() != ncol) {
-      // A lone trailing delimiter (Excel) is tolerated when the extra field is empty.
-      if (!(fields.size() == ncol + 1 && trim(fields.back()).empty()))
+      // Fields past the named columns (a lone trailing delimiter, or the columns of
+      // empty trailing header fields) are tolerated when they are empty.
+      if (fields.size() < ncol || fields.size() > ncol + std::max<std::size_t>(1, unnamed))
         throw InputError(fmt::format("{}:{}: {} fields, but the header has {} columns", source,
-                                     line_no, fields.size(), ncol));
+                                     line_no, fields.size(), ncol + unnamed));
+      for (std::size_t k = ncol; k < fields.size(); ++k)
+        if (!trim(fields[k]).empty())
+          throw InputError(fmt::format("{}:{}:{}: '{}' under a header field that is empty (name the column)",
+                                       source, line_no, k + 1, trim(fields[k])));
     }
     if (slots) {
       if (row >= slots->capacity) throw std::logic_error("csv: more records than lines in a stretch");
@@ -491,6 +502,7 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
                                        source, line_no, c.index + 1, c.name, s));
         if (overflow) c.decimals = -1;
         else if (c.decimals >= 0 && -d.exponent > c.decimals) c.decimals = -d.exponent;
+        if (d.written != c.text_decimals) c.text_decimals = c.text_decimals == Column::no_text_decimals ? d.written : -1;
         auto& ref = out.reference[ci];
         if (!ref) {
           ref = d;
@@ -551,6 +563,8 @@ void merge_stretch(Chunk& into, Chunk& part, std::size_t base) {
       }
       c.bad_count += p.bad_count;
       c.decimals = (c.decimals < 0 || p.decimals < 0) ? -1 : std::max(c.decimals, p.decimals);
+      if (c.text_decimals == Column::no_text_decimals) c.text_decimals = p.text_decimals;
+      else if (p.text_decimals != Column::no_text_decimals && p.text_decimals != c.text_decimals) c.text_decimals = -1;
       continue;
     }
     std::vector<std::uint32_t> remap(p.levels.size());
@@ -596,14 +610,26 @@ std::vector<double> Column::values() const {
 }
 
 std::string Column::text(std::size_t row) const {
-  if (is_numeric()) return is_missing(row) ? std::string() : fmt::format("{}", value(row));
+  if (is_numeric()) {
+    if (is_missing(row)) return std::string();
+    const double v = value(row);
+    if (text_decimals >= 0 && text_decimals <= 17 && std::fabs(v) < 1e15) return fmt::format("{:.{}f}", v, text_decimals);
+    return fmt::format("{}", v);
+  }
   return code[row] == missing_code ? std::string() : levels[code[row]];
 }
 
 std::optional<std::size_t> Table::find(std::string_view name) const {
   for (std::size_t i = 0; i < columns.size(); ++i)
     if (columns[i].name == name) return i;
-  return std::nullopt;
+  // Without regard to case, when exactly one column matches so.
+  std::optional<std::size_t> found;
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    if (iequals(columns[i].name, name)) {
+      if (found) return std::nullopt;
+      found = i;
+    }
+  return found;
 }
 
 std::vector<std::string> Table::names() const {
@@ -634,7 +660,7 @@ std::string read_file(const std::string& path) {
   if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
     throw IoError(fmt::format("{}: is a directory, not a file", path));
   std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw IoError(fmt::format("{}: cannot open file", path));
+  if (!f) throw IoError(fmt::format("{}: cannot open file ({})", path, std::strerror(errno)));
   std::string s;
   if (std::fseek(f, 0, SEEK_END) == 0) {
     const long size = std::ftell(f);
@@ -646,7 +672,7 @@ std::string read_file(const std::string& path) {
   while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) s.append(buf, got);
   bool bad = std::ferror(f);
   std::fclose(f);
-  if (bad) throw IoError(fmt::format("{}: read error", path));
+  if (bad) throw IoError(fmt::format("{}: read error ({})", path, std::strerror(errno)));
   return s;
 }
 
@@ -656,7 +682,7 @@ Table read_csv_file(const std::string& path, const CsvOptions& options) {
     // was timed on, that (about 7 ms for 26 MB) beats a MAP_POPULATE mapping, whose
     // pages still cost about 17 ms at first touch.
     int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) throw IoError(fmt::format("{}: cannot open file", path));
+    if (fd < 0) throw IoError(fmt::format("{}: cannot open file ({})", path, std::strerror(errno)));
     struct Close {
       int fd;
       ~Close() { ::close(fd); }
@@ -679,7 +705,7 @@ Table read_csv_file(const std::string& path, const CsvOptions& options) {
       while (got < size) {
         const ssize_t r = ::read(fd, buf.get() + got, size - got);
         if (r < 0 && errno == EINTR) continue;
-        if (r < 0) throw IoError(fmt::format("{}: read error", path));
+        if (r < 0) throw IoError(fmt::format("{}: read error ({})", path, std::strerror(errno)));
         if (r == 0) break;
         got += static_cast<std::size_t>(r);
       }
@@ -690,85 +716,387 @@ Table read_csv_file(const std::string& path, const CsvOptions& options) {
   return read_csv(text, path == "-" ? std::string("<stdin>") : path, options);
 }
 
-Table read_csv(std::string_view text, const std::string& source, const CsvOptions& options) {
+namespace {
+
+// Strips a UTF-8 byte-order mark and checks the separators.
+std::string_view prepare_text(std::string_view text, const CsvOptions& options) {
   if (options.decimal != '.' && options.decimal != ',')
     throw InputError(fmt::format("decimal separator must be '.' or ',', not '{}'", options.decimal));
   if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
       static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF)
     text.remove_prefix(3);
-  Table t;
-  t.source = source;
-  t.delimiter = options.delimiter ? options.delimiter : detect_delimiter(text, options.decimal);
-  if (t.delimiter == options.decimal)
-    throw InputError(fmt::format("{}: delimiter and decimal separator are both '{}'", source,
-                                 options.decimal));
+  return text;
+}
 
+// The header row: one column per named field. Empty fields at the end of the header
+// (a spreadsheet's "mix,rut_mm,,") are dropped, their number returned: their cells
+// must be empty too (parse_records checks).
+std::size_t read_header(Scanner& scan, Table& t, const std::string& source) {
   std::vector<std::string_view> fields;
   std::uint32_t line_no = 0;
-  {
-    Scanner header_scan(text, source, t.delimiter);
-    if (!header_scan.next(fields, line_no)) throw InputError(fmt::format("{}: no header row (the file is empty)", source));
-  }
-  Scanner scan(text, source, t.delimiter);
-  scan.next(fields, line_no);
+  if (!scan.next(fields, line_no)) throw InputError(fmt::format("{}: no header row (the file is empty)", source));
+  std::size_t named = fields.size();
+  while (named > 1 && trim(fields[named - 1]).empty()) --named;
   // Field of each name seen so far: a hash lookup per field, so that a header of a
   // million columns is checked in linear time (a scan of the previous names was quadratic).
   std::unordered_map<std::string_view, std::size_t> field_of;
-  field_of.reserve(fields.size());
-  for (std::size_t i = 0; i < fields.size(); ++i) {
+  field_of.reserve(named);
+  for (std::size_t i = 0; i < named; ++i) {
     const std::string_view name_view = trim(fields[i]);
     if (name_view.empty())
       throw InputError(fmt::format("{}:{}: header field {} is empty", source, line_no, i + 1));
     if (auto [it, fresh] = field_of.emplace(name_view, i); !fresh)
       throw InputError(fmt::format("{}:{}: duplicate column '{}' (fields {} and {})", source, line_no, name_view,
                                    it->second + 1, i + 1));
-    std::string name(name_view);
     Column c;
-    c.name = std::move(name);
+    c.name = std::string(name_view);
     c.index = i;
     t.columns.push_back(std::move(c));
   }
-  const std::size_t ncol = t.columns.size();
-  const Scanner data_start = scan;
+  return fields.size() - named;
+}
 
-  // Pass 1: decide each column's kind from the first rows, and take each numeric
-  // column's centring reference from its first number (every stretch of a parallel
-  // parse must centre on the same one).
-  Chunk main;
-  main.reference.resize(ncol);
-  main.dict.resize(ncol);
-  {
-    Scanner probe = scan;
-    std::vector<std::size_t> numeric(ncol, 0), present(ncol, 0);
-    std::vector<double> first(ncol, 0.0);
-    Decimal d;
-    bool overflow;
-    for (int r = 0; r < 2000 && probe.next(fields, line_no); ++r) {
-      for (std::size_t c = 0; c < std::min(ncol, fields.size()); ++c) {
-        std::string_view s = trim(fields[c]);
-        if (is_missing_token(s)) continue;
-        ++present[c];
-        const bool number = parse_decimal(s, options.decimal, d, overflow);
-        numeric[c] += number || is_infinity_token(s);
-        if (number && !main.reference[c]) {
-          main.reference[c] = d;
-          first[c] = to_double(s, options.decimal);
+// A whole number written with leading zeros ("007", "-01"): a label, not a quantity.
+bool leading_zeros(std::string_view s) {
+  if (!s.empty() && (s.front() == '+' || s.front() == '-')) s.remove_prefix(1);
+  return s.size() >= 2 && s[0] == '0' && s[1] >= '0' && s[1] <= '9';
+}
+
+// Pass 1: each column's kind from the first rows, and each numeric column's centring
+// reference from its first number (every stretch of a parallel parse must centre on
+// the same one). A column of numbers written as labels is text, so that its cells
+// keep the text they were written with: numbers with leading zeros ("007"), or two
+// cells that read as the same number written differently ("5.1" and "5.10").
+void decide_kinds(Scanner probe, Table& t, Chunk& main, char decimal) {
+  const std::size_t ncol = t.columns.size();
+  std::vector<std::string_view> fields;
+  std::uint32_t line_no = 0;
+  std::vector<std::size_t> numeric(ncol, 0), present(ncol, 0);
+  std::vector<double> first(ncol, 0.0);
+  std::vector<char> label(ncol, 0);
+  std::vector<std::unordered_map<double, std::string_view>> spelling(ncol);  // a few distinct values per column
+  Decimal d;
+  bool overflow;
+  for (int r = 0; r < 2000 && probe.next(fields, line_no); ++r) {
+    for (std::size_t c = 0; c < std::min(ncol, fields.size()); ++c) {
+      std::string_view s = trim(fields[c]);
+      if (is_missing_token(s)) continue;
+      ++present[c];
+      const bool number = parse_decimal(s, decimal, d, overflow);
+      numeric[c] += number || is_infinity_token(s);
+      if (number && !main.reference[c]) {
+        main.reference[c] = d;
+        first[c] = to_double(s, decimal);
+      }
+      if (number && !label[c]) {
+        if (leading_zeros(s)) {
+          label[c] = 1;
+        } else if (spelling[c].size() < 64) {
+          const auto [it, fresh] = spelling[c].emplace(to_double(s, decimal), s);
+          if (!fresh && it->second != s) label[c] = 1;
         }
       }
     }
-    for (std::size_t c = 0; c < ncol; ++c) {
-      Column& col = t.columns[c];
-      col.kind = (present[c] == 0 || 2 * numeric[c] > present[c]) ? ColumnKind::numeric : ColumnKind::text;
-      if (col.is_numeric()) col.offset = main.reference[c] ? first[c] : 0.0;
-      else main.reference[c].reset();
+  }
+  for (std::size_t c = 0; c < ncol; ++c) {
+    Column& col = t.columns[c];
+    col.kind = (present[c] == 0 || (2 * numeric[c] > present[c] && !label[c])) ? ColumnKind::numeric : ColumnKind::text;
+    if (col.is_numeric()) col.offset = main.reference[c] ? first[c] : 0.0;
+    else main.reference[c].reset();
+  }
+}
+
+// Pass 2 on `nchunk` threads, each parsing a stretch of the data split at line starts.
+// False (and `main` reset for a serial parse) when any stretch failed.
+bool parse_parallel(std::string_view text, const Table& t, const Scanner& scan, Chunk& main,
+                    const std::vector<Column>& blank, std::size_t nchunk, std::size_t data_begin,
+                    std::size_t unnamed, const std::string& source, const CsvOptions& options) {
+  const std::size_t ncol = main.columns.size();
+  const std::size_t data_bytes = text.size() - data_begin;
+  // Stretches [bound[i], bound[i+1]) start at line starts. Each thread counts the
+  // lines of its stretch (a bound on its records: no quotes); the table's arrays
+  // are then sized once, each thread faults in and fills its own slice, and the
+  // slices are closed up where comment or blank lines left gaps.
+  std::vector<std::size_t> bound(nchunk + 1);
+  bound[0] = data_begin;
+  bound[nchunk] = text.size();
+  for (std::size_t i = 1; i < nchunk; ++i) {
+    const std::size_t nl = text.find('\n', std::max(bound[i - 1], data_begin + data_bytes * i / nchunk));
+    bound[i] = nl == std::string_view::npos ? text.size() : nl + 1;
+  }
+  std::vector<std::size_t> newlines(nchunk), base(nchunk + 1, 0);
+  std::vector<Chunk> part(nchunk);
+  std::vector<Slots> slots(nchunk);
+  std::vector<std::exception_ptr> error(nchunk);
+  std::atomic<bool> failed{false};
+  std::barrier sync(static_cast<std::ptrdiff_t>(nchunk));
+  auto slice = [&](std::size_t i, const void* data, std::size_t size) {
+    populate(static_cast<const char*>(data) + base[i] * size, (base[i + 1] - base[i]) * size);
+  };
+  auto work = [&](std::size_t i) {
+    newlines[i] = count_newlines(text.data() + bound[i], text.data() + bound[i + 1]);
+    sync.arrive_and_wait();  // every count known
+    if (i == 0) {
+      try {
+        for (std::size_t k = 0; k < nchunk; ++k) {
+          // A last record without a line break ends the text.
+          const bool open_end = bound[k + 1] == text.size() && bound[k + 1] > bound[k] && text.back() != '\n';
+          base[k + 1] = base[k] + newlines[k] + (open_end ? 1 : 0);
+        }
+        reserve_rows(main, base[nchunk]);
+      } catch (...) {
+        error[0] = std::current_exception();
+        failed = true;
+      }
+    }
+    sync.arrive_and_wait();  // storage reserved, not touched
+    if (!failed) {
+      for (const auto& c : main.columns)
+        c.is_numeric() ? slice(i, c.deviation.data(), sizeof(double)) : slice(i, c.code.data(), sizeof(std::uint32_t));
+      slice(i, main.line.data(), sizeof(std::uint32_t));
+    }
+    sync.arrive_and_wait();  // pages faulted in, each slice by its thread
+    if (i == 0 && !failed) {
+      try {
+        for (auto& c : main.columns) c.is_numeric() ? c.deviation.resize(base[nchunk]) : c.code.resize(base[nchunk]);
+        main.line.resize(base[nchunk]);
+      } catch (...) {
+        error[0] = std::current_exception();
+        failed = true;
+      }
+    }
+    sync.arrive_and_wait();  // arrays sized
+    if (failed) return;
+    try {
+      Chunk& out = part[i];
+      out.columns = blank;
+      out.reference = main.reference;
+      out.dict.resize(ncol);
+      Slots& sl = slots[i];
+      sl.base = base[i];
+      sl.capacity = base[i + 1] - base[i];
+      sl.line = main.line.data();
+      sl.deviation.assign(ncol, nullptr);
+      sl.code.assign(ncol, nullptr);
+      for (std::size_t c = 0; c < ncol; ++c) {
+        if (main.columns[c].is_numeric()) sl.deviation[c] = main.columns[c].deviation.data();
+        else sl.code[c] = main.columns[c].code.data();
+      }
+      // Line numbers: the stretch's first line is 1 + the newlines before it.
+      std::size_t before = scan.line();
+      for (std::size_t k = 0; k < i; ++k) before += newlines[k];
+      Scanner sc(text.substr(0, bound[i + 1]), source, t.delimiter, bound[i], static_cast<std::uint32_t>(before));
+      sc.set_plain(true);
+      parse_records(sc, out, source, options.decimal, unnamed, &sl);
+    } catch (...) {
+      error[i] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t i = 1; i < nchunk; ++i) {
+    try {
+      pool.emplace_back(work, i);
+    } catch (...) {
+      failed = true;          // no thread: parse serially below
+      sync.arrive_and_drop();  // stand in for the missing participant
     }
   }
+  work(0);
+  for (auto& th : pool) th.join();
+  const bool ok = !failed && std::none_of(error.begin(), error.end(), [](const auto& e) { return bool(e); });
+  if (ok) {
+    // Stretch 0 is the table's start; later ones close up their gaps and fold in.
+    std::size_t rows = 0;
+    for (std::size_t i = 0; i < nchunk; ++i) {
+      if (rows != base[i]) {  // move the stretch down onto the end of the previous one
+        const std::size_t n = part[i].rows;
+        for (auto& c : main.columns) {
+          if (c.is_numeric()) std::copy_n(c.deviation.begin() + base[i], n, c.deviation.begin() + rows);
+          else std::copy_n(c.code.begin() + base[i], n, c.code.begin() + rows);
+        }
+        std::copy_n(main.line.begin() + base[i], n, main.line.begin() + rows);
+      }
+      if (i == 0) {
+        // Its facts are the table's: move them in, keeping the arrays.
+        for (std::size_t c = 0; c < ncol; ++c) {
+          Column& dst = main.columns[c];
+          Column& src = part[0].columns[c];
+          dst.offset = src.offset;
+          dst.decimals = src.decimals;
+          dst.bad_row = src.bad_row;
+          dst.bad_text = std::move(src.bad_text);
+          dst.bad_count = src.bad_count;
+          dst.levels = std::move(src.levels);
+          dst.missing = src.missing;
+        }
+        main.dict = std::move(part[0].dict);
+        main.lossy = std::move(part[0].lossy);
+      } else {
+        merge_stretch(main, part[i], rows);
+      }
+      rows += part[i].rows;
+      part[i] = Chunk();
+    }
+    for (auto& c : main.columns) c.is_numeric() ? c.deviation.resize(rows) : c.code.resize(rows);
+    main.line.resize(rows);
+  } else {
+    // Any error: parse again in one pass, which reports the first error with its line.
+    Chunk serial;
+    serial.columns = blank;
+    serial.reference = std::move(main.reference);
+    serial.dict.resize(ncol);
+    main = std::move(serial);
+    return false;
+  }
+  return true;
+}
+
+// Values of very different magnitude in a column: parse once more with those
+// columns uncentred (reference 0), where every cell is its own rounded value.
+void reparse_uncentred(const Scanner& data_start, Chunk& main, const std::vector<Column>& blank, bool unquoted,
+                       std::size_t estimate, std::size_t unnamed, const std::string& source, char decimal) {
+  Chunk again;
+  again.columns = blank;
+  again.reference = main.reference;
+  for (std::size_t c = 0; c < blank.size(); ++c) {
+    if (!main.lossy[c]) continue;
+    again.reference[c] = Decimal{};
+    again.columns[c].offset = 0.0;
+  }
+  again.dict.resize(blank.size());
+  reserve_rows(again, estimate);
+  Scanner rescan = data_start;
+  rescan.set_plain(unquoted);
+  parse_records(rescan, again, source, decimal, unnamed);
+  main = std::move(again);
+}
+
+// The offset of the first byte that is not part of well-formed UTF-8, if any.
+std::optional<std::size_t> invalid_utf8(std::string_view s) {
+  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+  const std::size_t n = s.size();
+  std::size_t i = 0;
+  while (i < n) {
+    if (n - i >= 8) {  // eight ASCII bytes at a time
+      std::uint64_t v;
+      std::memcpy(&v, p + i, 8);
+      if ((v & 0x8080808080808080ull) == 0) {
+        i += 8;
+        continue;
+      }
+    }
+    const unsigned char c = p[i];
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t len = c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+    if (len == 0 || i + len > n) return i;
+    for (std::size_t k = 1; k < len; ++k)
+      if ((p[i + k] & 0xC0) != 0x80) return i;
+    if ((c == 0xE0 && p[i + 1] < 0xA0) || (c == 0xED && p[i + 1] > 0x9F) || (c == 0xF0 && p[i + 1] < 0x90) ||
+        (c == 0xF4 && p[i + 1] > 0x8F))
+      return i;  // overlong, surrogate or beyond U+10FFFF
+    i += len;
+  }
+  return std::nullopt;
+}
+
+std::uint32_t line_of(std::string_view text, std::size_t offset) {
+  return static_cast<std::uint32_t>(1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
+}
+
+// Windows-1252 (what Excel saves as "CSV" on Western-European Windows) to UTF-8; an
+// InputError at a byte that code page leaves undefined (0x81, 0x8D, 0x8F, 0x90, 0x9D).
+std::string cp1252_to_utf8(std::string_view text, const std::string& source, std::size_t first_bad) {
+  static constexpr std::uint16_t high[32] = {
+      0x20AC, 0, 0x201A, 0x0192, 0x201E, 0x2026, 0x2020, 0x2021, 0x02C6, 0x2030, 0x0160, 0x2039, 0x0152, 0, 0x017D, 0,
+      0, 0x2018, 0x2019, 0x201C, 0x201D, 0x2022, 0x2013, 0x2014, 0x02DC, 0x2122, 0x0161, 0x203A, 0x0153, 0, 0x017E, 0x0178};
+  std::string out;
+  out.reserve(text.size() + text.size() / 8);
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c < 0x80) {
+      out += static_cast<char>(c);
+      continue;
+    }
+    const std::uint32_t u = c < 0xA0 ? high[c - 0x80] : c;
+    if (u == 0)
+      throw InputError(fmt::format("{}:{}: not UTF-8 (byte 0x{:02X} at line {}) and not Windows-1252 either "
+                                   "(byte 0x{:02X} at line {}); save the file as CSV UTF-8",
+                                   source, line_of(text, first_bad), static_cast<unsigned char>(text[first_bad]),
+                                   line_of(text, first_bad), c, line_of(text, i)));
+    if (u < 0x800) {
+      out += static_cast<char>(0xC0 | (u >> 6));
+    } else {
+      out += static_cast<char>(0xE0 | (u >> 12));
+      out += static_cast<char>(0x80 | ((u >> 6) & 0x3F));
+    }
+    out += static_cast<char>(0x80 | (u & 0x3F));
+  }
+  return out;
+}
+
+// With ';' between fields, the numbers of the first lines say which decimal separator
+// the file uses: ',' when more cells read as numbers with a comma than with a point.
+char detect_decimal(std::string_view text, const std::string& source, char delimiter) {
+  Scanner scan(text, source, delimiter);
+  std::vector<std::string_view> fields;
+  std::uint32_t line_no = 0;
+  std::size_t comma = 0, point = 0;
+  Decimal d;
+  bool overflow;
+  scan.next(fields, line_no);  // the header
+  for (int r = 0; r < 200 && scan.next(fields, line_no); ++r)
+    for (std::string_view f : fields) {
+      f = trim(f);
+      if (f.find(',') != std::string_view::npos && parse_decimal(f, ',', d, overflow)) ++comma;
+      else if (f.find('.') != std::string_view::npos && parse_decimal(f, '.', d, overflow)) ++point;
+    }
+  return comma > point ? ',' : '.';
+}
+
+}  // namespace
+
+Table read_csv(std::string_view text, const std::string& source, const CsvOptions& given) {
+  if (const auto bad = invalid_utf8(given.encoding_checked ? std::string_view() : text)) {
+    const std::string converted = cp1252_to_utf8(text, source, *bad);
+    CsvOptions again = given;
+    again.encoding_checked = true;
+    Table t = read_csv(converted, source, again);
+    t.notes.insert(t.notes.begin(),
+                   fmt::format("{}: not UTF-8 (byte 0x{:02X} at line {}): read as Windows-1252 and converted to UTF-8",
+                               source, static_cast<unsigned char>(text[*bad]), line_of(text, *bad)));
+    return t;
+  }
+  CsvOptions options = given;
+  text = prepare_text(text, options);
+  Table t;
+  t.source = source;
+  t.delimiter = options.delimiter ? options.delimiter : detect_delimiter(text, options.decimal);
+  if (options.detect_decimal && t.delimiter == ';') {
+    options.decimal = detect_decimal(text, source, t.delimiter);
+    t.notes.push_back(fmt::format("{}: fields separated by ';', decimal separator '{}' (detected)", source,
+                                  options.decimal));
+  }
+  if (t.delimiter == options.decimal)
+    throw InputError(fmt::format("{}: delimiter and decimal separator are both '{}'", source,
+                                 options.decimal));
+  Scanner scan(text, source, t.delimiter);
+  const std::size_t unnamed = read_header(scan, t, source);
+  const std::size_t ncol = t.columns.size();
+  const Scanner data_start = scan;
+
+  Chunk main;
+  main.reference.resize(ncol);
+  main.dict.resize(ncol);
+  decide_kinds(scan, t, main, options.decimal);
   main.columns = std::move(t.columns);
   const std::vector<Column> blank = main.columns;  // metadata only, no cells yet
 
-  // Pass 2: parse everything, in `nchunk` stretches split at line starts on as many
-  // threads when the data is large, holds no quote (a quoted field may span lines)
-  // and every numeric column's reference is known.
+  // Pass 2: parse everything, in `nchunk` stretches on as many threads when the data
+  // is large, holds no quote (a quoted field may span lines) and every numeric
+  // column's reference is known.
   const std::size_t data_begin = scan.pos(), data_bytes = text.size() - data_begin;
   const bool unquoted = std::memchr(text.data() + data_begin, '"', data_bytes) == nullptr;
   std::size_t nchunk = 1;
@@ -782,170 +1110,21 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
     if (!references || !unquoted) nchunk = 1;
   }
   const std::size_t estimate = std::max<std::size_t>(16, text.size() / std::max<std::size_t>(1, 6 * ncol));
-  if (nchunk > 1) {
-    // Stretches [bound[i], bound[i+1]) start at line starts. Each thread counts the
-    // lines of its stretch (a bound on its records: no quotes); the table's arrays
-    // are then sized once, each thread faults in and fills its own slice, and the
-    // slices are closed up where comment or blank lines left gaps.
-    std::vector<std::size_t> bound(nchunk + 1);
-    bound[0] = data_begin;
-    bound[nchunk] = text.size();
-    for (std::size_t i = 1; i < nchunk; ++i) {
-      const std::size_t nl = text.find('\n', std::max(bound[i - 1], data_begin + data_bytes * i / nchunk));
-      bound[i] = nl == std::string_view::npos ? text.size() : nl + 1;
-    }
-    std::vector<std::size_t> newlines(nchunk), base(nchunk + 1, 0);
-    std::vector<Chunk> part(nchunk);
-    std::vector<Slots> slots(nchunk);
-    std::vector<std::exception_ptr> error(nchunk);
-    std::atomic<bool> failed{false};
-    std::barrier sync(static_cast<std::ptrdiff_t>(nchunk));
-    auto slice = [&](std::size_t i, const void* data, std::size_t size) {
-      populate(static_cast<const char*>(data) + base[i] * size, (base[i + 1] - base[i]) * size);
-    };
-    auto work = [&](std::size_t i) {
-      newlines[i] = count_newlines(text.data() + bound[i], text.data() + bound[i + 1]);
-      sync.arrive_and_wait();  // every count known
-      if (i == 0) {
-        try {
-          for (std::size_t k = 0; k < nchunk; ++k) {
-            // A last record without a line break ends the text.
-            const bool open_end = bound[k + 1] == text.size() && bound[k + 1] > bound[k] && text.back() != '\n';
-            base[k + 1] = base[k] + newlines[k] + (open_end ? 1 : 0);
-          }
-          reserve_rows(main, base[nchunk]);
-        } catch (...) {
-          error[0] = std::current_exception();
-          failed = true;
-        }
-      }
-      sync.arrive_and_wait();  // storage reserved, not touched
-      if (!failed) {
-        for (const auto& c : main.columns)
-          c.is_numeric() ? slice(i, c.deviation.data(), sizeof(double)) : slice(i, c.code.data(), sizeof(std::uint32_t));
-        slice(i, main.line.data(), sizeof(std::uint32_t));
-      }
-      sync.arrive_and_wait();  // pages faulted in, each slice by its thread
-      if (i == 0 && !failed) {
-        try {
-          for (auto& c : main.columns) c.is_numeric() ? c.deviation.resize(base[nchunk]) : c.code.resize(base[nchunk]);
-          main.line.resize(base[nchunk]);
-        } catch (...) {
-          error[0] = std::current_exception();
-          failed = true;
-        }
-      }
-      sync.arrive_and_wait();  // arrays sized
-      if (failed) return;
-      try {
-        Chunk& out = part[i];
-        out.columns = blank;
-        out.reference = main.reference;
-        out.dict.resize(ncol);
-        Slots& sl = slots[i];
-        sl.base = base[i];
-        sl.capacity = base[i + 1] - base[i];
-        sl.line = main.line.data();
-        sl.deviation.assign(ncol, nullptr);
-        sl.code.assign(ncol, nullptr);
-        for (std::size_t c = 0; c < ncol; ++c) {
-          if (main.columns[c].is_numeric()) sl.deviation[c] = main.columns[c].deviation.data();
-          else sl.code[c] = main.columns[c].code.data();
-        }
-        // Line numbers: the stretch's first line is 1 + the newlines before it.
-        std::size_t before = scan.line();
-        for (std::size_t k = 0; k < i; ++k) before += newlines[k];
-        Scanner sc(text.substr(0, bound[i + 1]), source, t.delimiter, bound[i], static_cast<std::uint32_t>(before));
-        sc.set_plain(true);
-        parse_records(sc, out, source, options.decimal, &sl);
-      } catch (...) {
-        error[i] = std::current_exception();
-      }
-    };
-    std::vector<std::thread> pool;
-    for (std::size_t i = 1; i < nchunk; ++i) {
-      try {
-        pool.emplace_back(work, i);
-      } catch (...) {
-        failed = true;          // no thread: parse serially below
-        sync.arrive_and_drop();  // stand in for the missing participant
-      }
-    }
-    work(0);
-    for (auto& th : pool) th.join();
-    const bool ok = !failed && std::none_of(error.begin(), error.end(), [](const auto& e) { return bool(e); });
-    if (ok) {
-      // Stretch 0 is the table's start; later ones close up their gaps and fold in.
-      std::size_t rows = 0;
-      for (std::size_t i = 0; i < nchunk; ++i) {
-        if (rows != base[i]) {  // move the stretch down onto the end of the previous one
-          const std::size_t n = part[i].rows;
-          for (auto& c : main.columns) {
-            if (c.is_numeric()) std::copy_n(c.deviation.begin() + base[i], n, c.deviation.begin() + rows);
-            else std::copy_n(c.code.begin() + base[i], n, c.code.begin() + rows);
-          }
-          std::copy_n(main.line.begin() + base[i], n, main.line.begin() + rows);
-        }
-        if (i == 0) {
-          // Its facts are the table's: move them in, keeping the arrays.
-          for (std::size_t c = 0; c < ncol; ++c) {
-            Column& dst = main.columns[c];
-            Column& src = part[0].columns[c];
-            dst.offset = src.offset;
-            dst.decimals = src.decimals;
-            dst.bad_row = src.bad_row;
-            dst.bad_text = std::move(src.bad_text);
-            dst.bad_count = src.bad_count;
-            dst.levels = std::move(src.levels);
-            dst.missing = src.missing;
-          }
-          main.dict = std::move(part[0].dict);
-          main.lossy = std::move(part[0].lossy);
-        } else {
-          merge_stretch(main, part[i], rows);
-        }
-        rows += part[i].rows;
-        part[i] = Chunk();
-      }
-      for (auto& c : main.columns) c.is_numeric() ? c.deviation.resize(rows) : c.code.resize(rows);
-      main.line.resize(rows);
-    } else {
-      // Any error: parse again in one pass, which reports the first error with its line.
-      Chunk serial;
-      serial.columns = blank;
-      serial.reference = std::move(main.reference);
-      serial.dict.resize(ncol);
-      main = std::move(serial);
-      nchunk = 1;
-    }
-  }
+  if (nchunk > 1 && !parse_parallel(text, t, scan, main, blank, nchunk, data_begin, unnamed, source, options))
+    nchunk = 1;
   if (nchunk == 1) {
     reserve_rows(main, estimate);
     scan.set_plain(unquoted);
-    parse_records(scan, main, source, options.decimal);
+    parse_records(scan, main, source, options.decimal, unnamed);
   }
   if (std::any_of(main.lossy.begin(), main.lossy.end(), [](char l) { return l != 0; })) {
-    // Values of very different magnitude in a column: parse once more with those
-    // columns uncentred (reference 0), where every cell is its own rounded value.
-    Chunk again;
-    again.columns = blank;
-    again.reference = main.reference;
-    for (std::size_t c = 0; c < ncol; ++c) {
-      if (!main.lossy[c]) continue;
-      again.reference[c] = Decimal{};
-      again.columns[c].offset = 0.0;
-    }
-    again.dict.resize(ncol);
-    reserve_rows(again, estimate);
-    Scanner rescan = data_start;
-    rescan.set_plain(unquoted);
-    parse_records(rescan, again, source, options.decimal);
-    main = std::move(again);
+    reparse_uncentred(data_start, main, blank, unquoted, estimate, unnamed, source, options.decimal);
     nchunk = 1;
   }
   t.columns = std::move(main.columns);
   t.line = std::move(main.line);
   t.parse_chunks = nchunk;
+  t.decimal = options.decimal;
   if (t.rows() == 0) throw InputError(fmt::format("{}: header but no data rows", source));
   return t;
 }
@@ -967,9 +1146,36 @@ std::string not_a_number(std::string_view cell) {
 }
 }  // namespace
 
+namespace {
+// A text column whose every cell is a number (labels such as "007" or "5.10" typed as
+// text to keep their spelling) read as numbers, once, for a command that needs them.
+const Column* numbers_of_labels(const Table& t, const Column& c) {
+  if (c.numeric_view) return c.numeric_view.get();
+  const char decimal = t.decimal;
+  Decimal d;
+  bool overflow;
+  for (const auto& level : c.levels)
+    if (!parse_decimal(level, decimal, d, overflow) || std::isnan(to_double(level, decimal))) return nullptr;
+  auto v = std::make_shared<Column>();
+  v->name = c.name;
+  v->index = c.index;
+  v->kind = ColumnKind::numeric;
+  v->decimals = -1;
+  v->text_decimals = -1;
+  v->missing = c.missing;
+  v->deviation.resize(c.code.size());
+  for (std::size_t r = 0; r < c.code.size(); ++r)
+    v->deviation[r] = c.code[r] == missing_code ? kNaN : to_double(c.levels[c.code[r]], decimal);
+  c.numeric_view = std::move(v);
+  return c.numeric_view.get();
+}
+}  // namespace
+
 const Column& numeric_column(const Table& t, std::string_view name) {
   const std::size_t ci = t.column_index(name);
   const Column& c = t.columns[ci];
+  if (!c.is_numeric())
+    if (const Column* v = numbers_of_labels(t, c)) return *v;
   if (!c.is_numeric()) {
     // The column was typed as text because most of its first cells are not numbers:
     // name the first such cell, and say how many there are when some cells are numbers.
@@ -1052,7 +1258,7 @@ Grouping group_codes(const Table& t, std::size_t column, const std::vector<std::
     if (c.is_missing(r)) throw InputError(fmt::format("{}: missing group label", t.where(r, column)));
     double v = c.value(r);
     auto [it, fresh] = seen.emplace(v, static_cast<std::uint32_t>(g.levels.size()));
-    if (fresh) g.levels.push_back(fmt::format("{}", v));
+    if (fresh) g.levels.push_back(c.text(r));
     g.code.push_back(it->second);
   }
   return g;

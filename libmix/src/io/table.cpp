@@ -31,7 +31,7 @@ std::string_view format_name(Format f) {
 
 namespace {
 std::string nonfinite(double v) {
-  if (std::isnan(v)) return "NaN";
+  if (std::isnan(v)) return "—";  // a value that does not exist: the missing token
   return v > 0 ? "Inf" : "-Inf";
 }
 }  // namespace
@@ -40,6 +40,7 @@ Cell Cell::fixed(double v, int decimals) {
   Cell c;
   c.number = v;
   c.text = std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : nonfinite(v);
+  c.is_missing = std::isnan(v);
   if (c.text.size() > 1 && c.text[0] == '-' && c.text.find_first_not_of("-0.") == std::string::npos)
     c.text.erase(0, 1);  // no "-0.00"
   return c;
@@ -49,6 +50,7 @@ Cell Cell::sig(double v, int significant) {
   Cell c;
   c.number = v;
   c.text = std::isfinite(v) ? fmt::format("{:.{}g}", v, significant) : nonfinite(v);
+  c.is_missing = std::isnan(v);
   return c;
 }
 
@@ -56,6 +58,7 @@ Cell Cell::sci(double v, int decimals) {
   Cell c;
   c.number = v;
   c.text = std::isfinite(v) ? fmt::format("{:.{}E}", v, decimals) : nonfinite(v);
+  c.is_missing = std::isnan(v);
   return c;
 }
 
@@ -85,9 +88,44 @@ std::string csv_escape(std::string_view s, char delimiter) {
   return out;
 }
 
+namespace {
+// Characters outside ASCII that the tables and notes carry, as LaTeX that the
+// default pdflatex (texlive-latex-base, no extra packages) sets.
+struct TexGlyph {
+  std::string_view utf8, tex;
+};
+constexpr TexGlyph kTexGlyphs[] = {
+    {"°C", "$^{\\circ}$C"}, {"°", "$^{\\circ}$"}, {"≤", "$\\le$"}, {"≥", "$\\ge$"}, {"±", "$\\pm$"},
+    {"²", "$^{2}$"}, {"³", "$^{3}$"}, {"¹", "$^{1}$"}, {"⁴", "$^{4}$"}, {"⁻", "$^{-}$"}, {"ᵀ", "$^{T}$"},
+    {"½", "$\\frac{1}{2}$"}, {"×", "$\\times$"}, {"·", "$\\cdot$"}, {"−", "$-$"}, {"—", "---"}, {"–", "--"},
+    {"…", "\\ldots{}"}, {"→", "$\\to$"}, {"≈", "$\\approx$"}, {"≠", "$\\neq$"}, {"≡", "$\\equiv$"},
+    {"≫", "$\\gg$"}, {"≪", "$\\ll$"}, {"∞", "$\\infty$"}, {"√", "$\\surd$"}, {"∝", "$\\propto$"},
+    {"∫", "$\\int$"}, {"‖", "$\\|$"}, {"∥", "$\\parallel$"}, {"⊥", "$\\perp$"}, {"Σ", "$\\Sigma$"},
+    {"Δ", "$\\Delta$"}, {"Ω", "$\\Omega$"}, {"α", "$\\alpha$"}, {"β", "$\\beta$"}, {"γ", "$\\gamma$"},
+    {"δ", "$\\delta$"}, {"ε", "$\\varepsilon$"}, {"η", "$\\eta$"}, {"θ", "$\\theta$"}, {"κ", "$\\kappa$"},
+    {"λ", "$\\lambda$"}, {"μ", "$\\mu$"}, {"µ", "$\\mu$"}, {"ν", "$\\nu$"}, {"ξ", "$\\xi$"}, {"π", "$\\pi$"},
+    {"ρ", "$\\rho$"}, {"σ", "$\\sigma$"}, {"τ", "$\\tau$"}, {"φ", "$\\varphi$"}, {"χ", "$\\chi$"},
+    {"ψ", "$\\psi$"}, {"ω", "$\\omega$"}, {"’", "'"}, {"‘", "`"}, {"“", "``"}, {"”", "''"}, {"é", "\\'e"},
+    {"\xC2\xA0", "~"},
+};
+}  // namespace
+
 std::string tex_escape(std::string_view s) {
   std::string out;
-  for (char ch : s) {
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char ch = s[i];
+    if (static_cast<unsigned char>(ch) >= 0x80) {
+      bool done = false;
+      for (const auto& g : kTexGlyphs)
+        if (s.substr(i, g.utf8.size()) == g.utf8) {
+          out += g.tex;
+          i += g.utf8.size() - 1;
+          done = true;
+          break;
+        }
+      if (!done) out += ch;  // a letter pdflatex's utf8 input knows (ü, ñ) or the author's choice
+      continue;
+    }
     switch (ch) {
       case '&': case '%': case '$': case '#': case '_': case '{': case '}':
         out += '\\';
@@ -117,8 +155,71 @@ nlohmann::json json_number(double v) {
 }
 
 namespace {
+void json_write(const nlohmann::json& j, std::string& out, int indent, int depth) {
+  const std::string pad(static_cast<std::size_t>(indent * (depth + 1)), ' ');
+  const std::string close(static_cast<std::size_t>(indent * depth), ' ');
+  switch (j.type()) {
+    case nlohmann::json::value_t::object: {
+      if (j.empty()) {
+        out += "{}";
+        return;
+      }
+      out += "{\n";
+      bool first = true;
+      for (auto it = j.begin(); it != j.end(); ++it) {
+        if (!first) out += ",\n";
+        first = false;
+        out += pad;
+        out += nlohmann::json(it.key()).dump();
+        out += ": ";
+        json_write(it.value(), out, indent, depth + 1);
+      }
+      out += "\n" + close + "}";
+      return;
+    }
+    case nlohmann::json::value_t::array: {
+      if (j.empty()) {
+        out += "[]";
+        return;
+      }
+      out += "[\n";
+      for (std::size_t k = 0; k < j.size(); ++k) {
+        if (k) out += ",\n";
+        out += pad;
+        json_write(j[k], out, indent, depth + 1);
+      }
+      out += "\n" + close + "]";
+      return;
+    }
+    case nlohmann::json::value_t::number_float: {
+      const double v = j.get<double>();
+      if (!std::isfinite(v)) out += "null";
+      else if (v == std::trunc(v) && std::fabs(v) < 9007199254740992.0) out += fmt::format("{}", static_cast<long long>(v));
+      else out += fmt::format("{}", v);
+      return;
+    }
+    default: out += j.dump();
+  }
+}
+}  // namespace
+
+std::string json_text(const nlohmann::json& j, int indent) {
+  std::string out;
+  json_write(j, out, indent, 0);
+  return out;
+}
+
+namespace {
 
 bool looks_numeric(const Cell& c) { return c.number.has_value(); }
+
+// The missing token of every format: Cell::missing(), a NaN, or a bare "-" that a
+// command wrote for "no value".
+bool missing(const Cell& c) {
+  return c.is_missing || (c.number && std::isnan(*c.number)) || (!c.number && c.text == "-");
+}
+const std::string kDash = "—";
+const std::string& shown(const Cell& c) { return missing(c) ? kDash : c.text; }
 
 // Display width in code points (the tables carry °, ², ± etc.).
 std::size_t width(std::string_view s) {
@@ -134,8 +235,8 @@ void render_text(const TextTable& t, std::ostream& out) {
   for (std::size_t c = 0; c < ncol; ++c) w[c] = width(t.header[c]);
   for (const auto& row : t.rows)
     for (std::size_t c = 0; c < std::min(ncol, row.size()); ++c) {
-      w[c] = std::max(w[c], width(row[c].text));
-      if (!row[c].text.empty() && !looks_numeric(row[c]) && !row[c].is_missing) numeric[c] = false;
+      w[c] = std::max(w[c], width(shown(row[c])));
+      if (!row[c].text.empty() && !looks_numeric(row[c]) && !missing(row[c])) numeric[c] = false;
     }
   auto pad = [&](const std::string& s, std::size_t c, bool right) {
     std::string fill(w[c] - std::min(w[c], width(s)), ' ');
@@ -154,7 +255,7 @@ void render_text(const TextTable& t, std::ostream& out) {
   for (const auto& row : t.rows) {
     line.clear();
     for (std::size_t c = 0; c < ncol; ++c) {
-      const std::string& s = c < row.size() ? row[c].text : std::string();
+      const std::string s = c < row.size() ? shown(row[c]) : std::string();
       line += (c ? "  " : "") + pad(s, c, numeric[c] && c > 0);
     }
     while (!line.empty() && line.back() == ' ') line.pop_back();
@@ -170,9 +271,9 @@ void render_csv(const TextTable& t, std::ostream& out) {
     for (std::size_t c = 0; c < row.size(); ++c) {
       if (c) out << ',';
       const Cell& cell = row[c];
-      if (cell.is_missing) continue;  // an empty cell
+      if (missing(cell)) continue;  // an empty cell
       if (cell.number && std::isfinite(*cell.number)) out << fmt::format("{}", *cell.number);
-      else if (cell.number) out << "NA";
+      else if (cell.number) out << (*cell.number > 0 ? "inf" : "-inf");
       else out << csv_escape(cell.text);
     }
     out << '\n';
@@ -189,7 +290,7 @@ void render_md(const TextTable& t, std::ostream& out) {
   for (const auto& row : t.rows) {
     out << '|';
     for (std::size_t c = 0; c < t.header.size(); ++c)
-      out << ' ' << md_escape(c < row.size() ? row[c].text : "") << " |";
+      out << ' ' << md_escape(c < row.size() ? shown(row[c]) : "") << " |";
     out << '\n';
   }
   if (!t.notes.empty()) {
@@ -206,7 +307,7 @@ void render_tex(const TextTable& t, std::ostream& out) {
   out << " \\\\\n\\hline\n";
   for (const auto& row : t.rows) {
     for (std::size_t c = 0; c < t.header.size(); ++c)
-      out << (c ? " & " : "") << (c < row.size() && row[c].is_missing ? "---" : tex_escape(c < row.size() ? row[c].text : ""));
+      out << (c ? " & " : "") << (c < row.size() && missing(row[c]) ? "---" : tex_escape(c < row.size() ? row[c].text : ""));
     out << " \\\\\n";
   }
   out << "\\hline\n\\end{tabular}\n";
@@ -226,9 +327,9 @@ void render_table(const TextTable& table, Format format, std::ostream& out) {
   }
 }
 
-void render(const Document& doc, Format format, std::ostream& out) {
+void render(const Document& doc, Format format, std::ostream& out, const RenderOptions& options) {
   if (format == Format::json) {
-    out << doc.json.dump(2) << '\n';
+    out << json_text(doc.json) << '\n';
     return;
   }
   if (format == Format::text || format == Format::md)
@@ -238,7 +339,7 @@ void render(const Document& doc, Format format, std::ostream& out) {
   for (const auto& t : doc.tables) {
     if (!first) out << '\n';
     first = false;
-    if (format == Format::csv && doc.tables.size() > 1 && !t.title.empty()) out << "# " << t.title << '\n';
+    if (format == Format::csv && options.csv_comments && !t.title.empty()) out << "# " << t.title << '\n';
     render_table(t, format, out);
   }
   if (format == Format::text || format == Format::md) {

@@ -1,12 +1,17 @@
 #pragma once
 // CSV as laboratories export it: header row; ',' ';' or tab delimiter (detected);
-// decimal point or comma; RFC 4180 quoting; UTF-8 BOM; CRLF; blank lines and '#'
-// comment lines skipped. Numeric cells are centred exactly while parsing: each
+// decimal point or comma (detected with ';'); RFC 4180 quoting; UTF-8 with or
+// without BOM, or Windows-1252 converted to UTF-8 (another encoding is refused); CRLF; blank lines and '#'
+// comment lines skipped. Text stays text: a column is numeric when most of its first
+// 2000 cells are numbers, except that numbers written as labels — with leading zeros
+// ("007") or one number spelt two ways ("5.1" and "5.10") — make a text column, whose
+// cells keep their spelling. Numeric cells are centred exactly while parsing: each
 // value is stored as offset + deviation, where the deviation from the column's
 // first value is computed on the decimal digits in integer arithmetic, so that
 // data with many constant leading digits (NIST SmLs07-09) keep exact deviations.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -17,6 +22,11 @@ namespace mix::io {
 struct CsvOptions {
   char delimiter = 0;    // 0 = detect from the header among ',', ';', '\t'
   char decimal = '.';    // '.' or ','
+  // With ';' between fields, choose the decimal separator from the numbers of the
+  // first lines instead ("12,5" as spreadsheets in much of Europe write it); the
+  // choice is stated in Table::notes.
+  bool detect_decimal = false;
+  bool encoding_checked = false;  // the text is known to be UTF-8 (set internally)
   // Parse threads: 0 = automatic (up to one per core, at most 8, about 1 MiB of data
   // each), 1 = one pass. The result is the same either way; a parallel parse is only
   // tried when the data after the header is at least parallel_min_bytes and holds
@@ -39,6 +49,10 @@ struct Column {
   // reads back as the double nearest 0.01 (what from_chars would give).
   double offset = 0.0;
   int decimals = 0;          // most digits after the decimal point in any cell; -1 = unknown
+  // Digits every cell was written with after the decimal point ("5.10", "5.40": 2), so
+  // that text() gives the cells as written; -1 when they differ or use an exponent.
+  static constexpr int no_text_decimals = -2;
+  int text_decimals = no_text_decimals;
   std::vector<double> deviation;
   // First cell of a numeric column that is not a number (the column is unusable).
   std::optional<std::size_t> bad_row;
@@ -51,11 +65,17 @@ struct Column {
 
   std::size_t missing = 0;  // empty / NA / NaN cells
 
+  // A text column of numbers (labels kept as written, see read_csv) read as numbers
+  // by numeric_column the first time a command uses it so; empty until then.
+  mutable std::shared_ptr<const Column> numeric_view;
+
   bool is_numeric() const { return kind == ColumnKind::numeric; }
   bool is_missing(std::size_t row) const;
   double value(std::size_t row) const;
   std::vector<double> values() const;
-  // Text of a cell (text columns) or its shortest round-trip form (numeric).
+  // Text of a cell: as written for text columns; for numeric columns the number with
+  // the column's text_decimals ("5.40" stays "5.40"), or its shortest round-trip form
+  // when the cells were written with different decimals.
   std::string text(std::size_t row) const;
 };
 
@@ -64,9 +84,15 @@ struct Table {
   std::vector<Column> columns;
   std::vector<std::uint32_t> line;    // 1-based file line of every data row
   char delimiter = ',';
+  char decimal = '.';
   std::size_t parse_chunks = 1;       // stretches the data was parsed in (1 = one pass)
+  // What the reader decided for the user to know (a detected decimal comma, a file
+  // converted from Windows-1252): one line each, naming the file.
+  std::vector<std::string> notes;
 
   std::size_t rows() const { return line.size(); }
+  // The column of that name: exactly, else without regard to ASCII case when only
+  // one column matches so ("Gmb" finds "gmb").
   std::optional<std::size_t> find(std::string_view name) const;
   // Throws InputError naming the file and listing the columns present.
   const Column& column(std::string_view name) const;
@@ -84,7 +110,8 @@ std::string read_file(const std::string& path);
 // Column names as the commands match them: equal without regard to ASCII case.
 bool iequals(std::string_view a, std::string_view b);
 
-// Numeric column or InputError naming the first non-numeric cell.
+// Numeric column or InputError naming the first non-numeric cell. A text column
+// whose every cell is a number (labels such as "007") is read as numbers.
 const Column& numeric_column(const Table& t, std::string_view name);
 
 // Rows in which none of the given columns is missing. With drop_missing false, the

@@ -30,7 +30,8 @@ struct Cell {
   static Cell blank() { return Cell(); }
   // A value that does not exist (an index the curve never reaches, no locking point):
   // an em dash in text and Markdown, "---" in LaTeX, an empty cell in CSV (JSON: null).
-  // It does not make a numeric column left-aligned.
+  // It does not make a numeric column left-aligned. A NaN number and a bare "-" text
+  // cell are rendered the same way: one missing token per format.
   static Cell missing();
   bool is_missing = false;
 };
@@ -50,7 +51,12 @@ struct Document {
   nlohmann::json json;                 // the --format json payload
 };
 
-void render(const Document& doc, Format format, std::ostream& out);
+struct RenderOptions {
+  // CSV: a "# title" line above each table (spreadsheets import it as data, so only
+  // on request: --csv-comments). Without it, tables are separated by a blank line.
+  bool csv_comments = false;
+};
+void render(const Document& doc, Format format, std::ostream& out, const RenderOptions& options = {});
 void render_table(const TextTable& table, Format format, std::ostream& out);
 
 std::string csv_escape(std::string_view s, char delimiter = ',');
@@ -59,5 +65,9 @@ std::string md_escape(std::string_view s);
 
 // JSON number or null for NaN/inf (JSON has no NaN).
 nlohmann::json json_number(double v);
+// JSON text as --format json prints it: every number in its shortest form that
+// reads back to the same double (fmt's "{}"), so a whole number is an integer
+// ("df": 2, not 2.0); NaN and infinities are null; indented by `indent`.
+std::string json_text(const nlohmann::json& j, int indent = 2);
 
 }  // namespace mix::io
