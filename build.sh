@@ -14,8 +14,8 @@ packages=(build-essential cmake ninja-build pkg-config libeigen3-dev libgsl-dev 
           help2man dpkg-dev)  # the man page; dpkg-shlibdeps for cpack -G DEB
 # The Python module (python/) and its tests.
 packages+=(pybind11-dev python3-dev python3-numpy python3-pytest)
-# The test suite opens the report in headless Chromium.
-[ "$what" = test ] && packages+=(chromium)
+# The test suite opens the report in headless Chromium and compiles TeX output with pdflatex.
+[ "$what" = test ] && packages+=(chromium texlive-latex-base)
 # The fuzz targets: clang with libFuzzer, and clang's OpenMP runtime (libmix's DEM).
 [ "$what" = fuzz ] && packages+=(clang-14 libclang-rt-14-dev libomp-14-dev)
 missing=()

@@ -387,7 +387,19 @@ TEST_CASE("Tidy table reading: columns, units, file:line errors", "[mastercurve]
     CHECK_THAT(e.what(), Catch::Contains("e.csv:2:4 (column 'estar_GPa'): |E*| must be positive, not -1.2"));
   }
   CHECK_THROWS_WITH(points_from_table(read_csv("temperature_C,frequency_Hz,E\n6,10,1\n", "x.csv")),
-                    Catch::Contains("needs a estar_GPa or estar_MPa column"));
+                    Catch::Contains("needs a estar_GPa / estar_MPa / estar_ksi / estar_psi column (modulus in GPa, "
+                                    "MPa, ksi or psi)"));
+  // Issue 21: |E*| in psi, ksi, MPa or GPa by the column's suffix, in any case; the fit
+  // is in log10 of the modulus, so in that unit.
+  for (const char* unit : {"psi", "ksi", "MPa", "GPa"}) {
+    INFO(unit);
+    auto d = points_from_table(read_csv(fmt::format("Mix,Temperature_C,frequency_hz,EStar_{}\nA,6,10,1450\nA,6,1,900\n", unit), "u.csv"));
+    CHECK(d.unit == unit);
+    CHECK_FALSE(d.creep);
+    REQUIRE(d.sets.size() == 1);
+    CHECK(d.sets[0].points[0].modulus == 1450.0);
+  }
+  CHECK(points_from_table(read_csv("temperature_C,time_s,stiffness_psi\n-12,8,900\n-12,60,500\n", "s.csv")).unit == "psi");
 }
 
 TEST_CASE("A constant modulus and temperatures at or below absolute zero are refused", "[mastercurve][errors]") {

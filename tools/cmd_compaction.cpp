@@ -11,6 +11,8 @@
 #include <optional>
 
 #include "cli_common.hpp"
+#include "mix/io/compaction_table.hpp"
+#include "mix/io/output.hpp"
 #include "mix/compaction.hpp"
 #include "mix/error.hpp"
 #include "mix/io/figure.hpp"
@@ -102,7 +104,9 @@ struct Loaded {
 };
 
 Loaded load(const CompactionOptions& o) {
-  auto t = load_table(o.in);
+  std::vector<std::string> notes;  // heights in inches, a wide table (mix/io/compaction_table.hpp)
+  auto t = mix::io::compaction_long_form(load_table(o.in), notes);
+  for (const auto& n : notes) std::cerr << "mixtool: " << mix::io::printable(n) << '\n';
   Loaded L;
   L.source = t.source;
   auto n_col = find_any(t, {"N", "n", "gyration", "gyrations", "gyration_number"});
@@ -564,7 +568,7 @@ void run(const CompactionOptions& o) {
   out.checks.notes.push_back("%Gmm between recorded gyrations is interpolated in log N; Superpave 5 targets 95.0 %Gmm "
                              "(5 % air voids) at Ndesign.");
   out.indices.notes.push_back("CDI: Ninitial to 92 %Gmm; CEI: N = 8 to 92 %Gmm; TDI: 92 to 98 %Gmm; areas above the "
-                              "start of each interval (see docs/json.md).");
+                              "start of each interval (see docs/json/README.md).");
   for (int n : out.ndes_seen)
     out.fig.extra.push_back(fmt::format("set arrow from {0},graph 0 to {0},graph 1 nohead dt 2 lc rgb \"#555555\"\n"
                                         "set label \"N_{{des}} = {0}\" at {0},graph 0.96 right offset -0.5,0 font \",10\"",

@@ -1084,16 +1084,19 @@ Fit fit_master_curve(const std::vector<Point>& points, const Options& options, c
 
 TableData points_from_table(const io::Table& t, bool drop_missing) {
   TableData out;
-  const auto x_col = t.find("frequency_Hz") ? t.find("frequency_Hz") : t.find("time_s");
+  const auto f_col = t.find("frequency_Hz");  // names match without regard to case
+  const auto x_col = f_col ? f_col : t.find("time_s");
   if (!x_col)
     throw InputError(fmt::format("{}: needs a frequency_Hz column (|E*|) or a time_s column (creep stiffness); "
                                  "columns present: {}",
                                  t.source, fmt::join(t.names(), ", ")));
-  out.x_column = t.columns[*x_col].name;
-  out.creep = out.x_column == "time_s";
+  out.creep = !f_col;
+  out.x_column = out.creep ? "time_s" : "frequency_Hz";
+  // The modulus in the unit its column's suffix names; the fit is in log10 of it, so
+  // the results are in that unit too.
   const std::vector<std::string> candidates =
-      out.creep ? std::vector<std::string>{"stiffness_GPa", "stiffness_MPa"}
-                : std::vector<std::string>{"estar_GPa", "estar_MPa"};
+      out.creep ? std::vector<std::string>{"stiffness_GPa", "stiffness_MPa", "stiffness_ksi", "stiffness_psi"}
+                : std::vector<std::string>{"estar_GPa", "estar_MPa", "estar_ksi", "estar_psi"};
   std::optional<std::size_t> y_col;
   for (const auto& c : candidates)
     if ((y_col = t.find(c))) {
@@ -1102,8 +1105,8 @@ TableData points_from_table(const io::Table& t, bool drop_missing) {
       break;
     }
   if (!y_col)
-    throw InputError(fmt::format("{}: needs a {} or {} column; columns present: {}", t.source, candidates[0],
-                                 candidates[1], fmt::join(t.names(), ", ")));
+    throw InputError(fmt::format("{}: needs a {} column (modulus in GPa, MPa, ksi or psi); columns present: {}",
+                                 t.source, fmt::join(candidates, " / "), fmt::join(t.names(), ", ")));
   const std::size_t T_col = t.column_index("temperature_C");
   for (std::size_t c : {T_col, *x_col, *y_col}) io::numeric_column(t, t.columns[c].name);
   const auto mix_col = t.find("mix");

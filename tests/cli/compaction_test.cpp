@@ -77,8 +77,10 @@ TEST_CASE("compaction: measured Gmb correction, criteria and the text report", "
   CHECK(t.out.find("SP5-1") == std::string::npos);
   auto c = run_mixtool({"compaction", loose, "--gmm", gmm_all, "--gmb-final", gmb_all, "--no-figure", "--format", "csv"});
   REQUIRE(c.code == 0);
-  CHECK(c.out.find("# %Gmm by gyration") != std::string::npos);
-  CHECK(c.out.find("Specimen,N,") != std::string::npos);
+  CHECK(c.out.rfind("Specimen,N,", 0) == 0);  // no "# title" line (issue 21) unless --csv-comments
+  c = run_mixtool({"compaction", loose, "--gmm", gmm_all, "--gmb-final", gmb_all, "--no-figure", "--format", "csv",
+                   "--csv-comments"});
+  CHECK(c.out.rfind("# %Gmm by gyration\nSpecimen,N,", 0) == 0);
 }
 
 TEST_CASE("compaction: %Gmm input, a locking point and the figure", "[cli][compaction]") {

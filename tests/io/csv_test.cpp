@@ -389,17 +389,35 @@ TEST_CASE("labels keep the text they were written with", "[csv][labels]") {
   CHECK(t.column("table").value(2) == 5.4);
   auto g = mix::io::group_codes(t, 0, {0, 1, 2, 3});
   CHECK(g.levels == std::vector<std::string>{"5.22", "5.30", "5.40", "5.10"});
-  // Leading zeros, or one number spelt two ways: a text column of labels, still
-  // readable as numbers by a command that needs them.
-  t = mix::io::read_csv("specimen,tab,y\n007,5.1,1\n010,5.10,2\n011,5.4,3\n", "t.csv");
-  CHECK_FALSE(t.column("specimen").is_numeric());
-  CHECK(t.column("specimen").text(0) == "007");
-  CHECK_FALSE(t.column("tab").is_numeric());
-  CHECK(t.column("tab").levels == std::vector<std::string>{"5.1", "5.10", "5.4"});
-  const auto& as_numbers = mix::io::numeric_column(t, "specimen");
-  CHECK(as_numbers.is_numeric());
-  CHECK(as_numbers.value(1) == 10.0);
+  // Leading zeros, or one number spelt two ways: numbers that keep each cell's text
+  // for labels and groups ("5.1" and "5.10" are two groups).
+  t = mix::io::read_csv("specimen,tab,y\n007,5.1,1\n010,5.10,2\n011,5.4,3\n011,5.10,4\n", "t.csv");
+  const auto& spec = t.column("specimen");
+  CHECK(spec.is_numeric());
+  CHECK(spec.spelled);
+  CHECK(spec.text(0) == "007");
+  CHECK(spec.value(1) == 10.0);
   CHECK(mix::io::numeric_column(t, "tab").value(1) == 5.1);
+  CHECK(t.column("tab").text(1) == "5.10");
+  g = mix::io::group_codes(t, 1, {0, 1, 2, 3});
+  CHECK(g.levels == std::vector<std::string>{"5.1", "5.10", "5.4"});
+  CHECK(g.code == std::vector<std::uint32_t>{0, 1, 2, 1});
+  CHECK_FALSE(t.column("y").spelled);
+  // The same through a parallel parse (stretches of about 1 KiB on 4 threads).
+  std::string big = "specimen,table,y\n";
+  for (int i = 0; i < 3000; ++i) big += fmt::format("{:03d},5.{}0,{}\n", i % 50, i % 5, i);
+  mix::io::CsvOptions par;
+  par.threads = 4;
+  par.parallel_min_bytes = 1024;
+  t = mix::io::read_csv(big, "big.csv", par);
+  REQUIRE(t.parse_chunks == 4);
+  CHECK(t.column("specimen").text(2999) == "049");
+  CHECK(t.column("table").text(2999) == "5.40");
+  CHECK(t.column("table").text(5) == "5.00");
+  CHECK(t.column("specimen").value(2999) == 49.0);
+  g = mix::io::group_codes(t, 0, [] { std::vector<std::size_t> r(3000); for (std::size_t i = 0; i < r.size(); ++i) r[i] = i; return r; }());
+  CHECK(g.levels.size() == 50);
+  CHECK(g.levels[7] == "007");
   // Measurements written with varying decimals stay numbers (shortest text).
   t = mix::io::read_csv("x\n1.5\n1.25\n2\n", "t.csv");
   CHECK(t.column("x").is_numeric());

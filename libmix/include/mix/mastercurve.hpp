@@ -161,7 +161,7 @@ struct Dataset {
 
 struct TableData {
   bool creep = false;
-  std::string unit;                    // "GPa" or "MPa"
+  std::string unit;                    // "GPa", "MPa", "ksi" or "psi" (the modulus column's suffix)
   std::string modulus_column, x_column;
   std::vector<Dataset> sets;
   std::size_t dropped = 0;             // incomplete rows skipped (drop_missing)

@@ -405,7 +405,7 @@ struct Slots {
 void reserve_rows(Chunk& c, std::size_t rows) {
   for (auto& col : c.columns) {
     if (col.is_numeric()) reserve_huge(col.deviation, rows);
-    else reserve_huge(col.code, rows);
+    if (col.has_codes()) reserve_huge(col.code, rows);
   }
   reserve_huge(c.line, rows);
 }
@@ -459,6 +459,23 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
     if (slots) slots->code[ci][slots->base + row] = k;
     else c.code.push_back(k);
   };
+  // The code of a cell's text among the column's levels (a new level when unseen).
+  auto intern = [&](Column& c, std::size_t ci, std::string_view s) {
+    std::uint32_t& cached = cache[ci].code[LevelCache::slot(s)];
+    if (cached != missing_code && same_text(c.levels[cached], s)) return cached;
+    auto& m = out.dict[ci];
+    auto it = m.find(s);
+    std::uint32_t code;
+    if (it == m.end()) {
+      code = static_cast<std::uint32_t>(c.levels.size());
+      c.levels.emplace_back(s);
+      m.emplace(std::string(s), code);
+    } else {
+      code = it->second;
+    }
+    cached = code;
+    return code;
+  };
   while (scan.next(fields, line_no)) {
     if (fields.size() != ncol) {
       // Fields past the named columns (a lone trailing delimiter, or the columns of
@@ -483,9 +500,10 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
       if (is_missing_token(s)) {
         ++c.missing;
         if (c.is_numeric()) put_deviation(c, ci, kNaN);
-        else put_code(c, ci, missing_code);
+        if (c.has_codes()) put_code(c, ci, missing_code);
         continue;
       }
+      if (c.spelled) put_code(c, ci, intern(c, ci, s));
       if (c.is_numeric()) {
         if (!parse_decimal(s, decimal, d, overflow)) {
           if (!c.bad_row) {
@@ -522,23 +540,7 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
         }
         put_deviation(c, ci, v);
       } else {
-        std::uint32_t& cached = cache[ci].code[LevelCache::slot(s)];
-        if (cached != missing_code && same_text(c.levels[cached], s)) {
-          put_code(c, ci, cached);
-          continue;
-        }
-        auto& m = out.dict[ci];
-        auto it = m.find(s);
-        std::uint32_t code;
-        if (it == m.end()) {
-          code = static_cast<std::uint32_t>(c.levels.size());
-          c.levels.emplace_back(s);
-          m.emplace(std::string(s), code);
-        } else {
-          code = it->second;
-        }
-        cached = code;
-        put_code(c, ci, code);
+        put_code(c, ci, intern(c, ci, s));
       }
     }
     ++row;
@@ -565,7 +567,7 @@ void merge_stretch(Chunk& into, Chunk& part, std::size_t base) {
       c.decimals = (c.decimals < 0 || p.decimals < 0) ? -1 : std::max(c.decimals, p.decimals);
       if (c.text_decimals == Column::no_text_decimals) c.text_decimals = p.text_decimals;
       else if (p.text_decimals != Column::no_text_decimals && p.text_decimals != c.text_decimals) c.text_decimals = -1;
-      continue;
+      if (!c.spelled) continue;
     }
     std::vector<std::uint32_t> remap(p.levels.size());
     bool identity = true;
@@ -610,7 +612,7 @@ std::vector<double> Column::values() const {
 }
 
 std::string Column::text(std::size_t row) const {
-  if (is_numeric()) {
+  if (is_numeric() && !spelled) {
     if (is_missing(row)) return std::string();
     const double v = value(row);
     if (text_decimals >= 0 && text_decimals <= 17 && std::fabs(v) < 1e15) return fmt::format("{:.{}f}", v, text_decimals);
@@ -764,9 +766,9 @@ bool leading_zeros(std::string_view s) {
 
 // Pass 1: each column's kind from the first rows, and each numeric column's centring
 // reference from its first number (every stretch of a parallel parse must centre on
-// the same one). A column of numbers written as labels is text, so that its cells
-// keep the text they were written with: numbers with leading zeros ("007"), or two
-// cells that read as the same number written differently ("5.1" and "5.10").
+// the same one). A numeric column of numbers written as labels also keeps each cell's
+// text (Column::spelled): numbers with leading zeros ("007"), or two cells that read as
+// the same number written differently ("5.1" and "5.10").
 void decide_kinds(Scanner probe, Table& t, Chunk& main, char decimal) {
   const std::size_t ncol = t.columns.size();
   std::vector<std::string_view> fields;
@@ -800,7 +802,8 @@ void decide_kinds(Scanner probe, Table& t, Chunk& main, char decimal) {
   }
   for (std::size_t c = 0; c < ncol; ++c) {
     Column& col = t.columns[c];
-    col.kind = (present[c] == 0 || (2 * numeric[c] > present[c] && !label[c])) ? ColumnKind::numeric : ColumnKind::text;
+    col.kind = (present[c] == 0 || 2 * numeric[c] > present[c]) ? ColumnKind::numeric : ColumnKind::text;
+    col.spelled = col.is_numeric() && label[c];
     if (col.is_numeric()) col.offset = main.reference[c] ? first[c] : 0.0;
     else main.reference[c].reset();
   }
@@ -851,14 +854,19 @@ bool parse_parallel(std::string_view text, const Table& t, const Scanner& scan, 
     }
     sync.arrive_and_wait();  // storage reserved, not touched
     if (!failed) {
-      for (const auto& c : main.columns)
-        c.is_numeric() ? slice(i, c.deviation.data(), sizeof(double)) : slice(i, c.code.data(), sizeof(std::uint32_t));
+      for (const auto& c : main.columns) {
+        if (c.is_numeric()) slice(i, c.deviation.data(), sizeof(double));
+        if (c.has_codes()) slice(i, c.code.data(), sizeof(std::uint32_t));
+      }
       slice(i, main.line.data(), sizeof(std::uint32_t));
     }
     sync.arrive_and_wait();  // pages faulted in, each slice by its thread
     if (i == 0 && !failed) {
       try {
-        for (auto& c : main.columns) c.is_numeric() ? c.deviation.resize(base[nchunk]) : c.code.resize(base[nchunk]);
+        for (auto& c : main.columns) {
+          if (c.is_numeric()) c.deviation.resize(base[nchunk]);
+          if (c.has_codes()) c.code.resize(base[nchunk]);
+        }
         main.line.resize(base[nchunk]);
       } catch (...) {
         error[0] = std::current_exception();
@@ -880,7 +888,7 @@ bool parse_parallel(std::string_view text, const Table& t, const Scanner& scan, 
       sl.code.assign(ncol, nullptr);
       for (std::size_t c = 0; c < ncol; ++c) {
         if (main.columns[c].is_numeric()) sl.deviation[c] = main.columns[c].deviation.data();
-        else sl.code[c] = main.columns[c].code.data();
+        if (main.columns[c].has_codes()) sl.code[c] = main.columns[c].code.data();
       }
       // Line numbers: the stretch's first line is 1 + the newlines before it.
       std::size_t before = scan.line();
@@ -912,7 +920,7 @@ bool parse_parallel(std::string_view text, const Table& t, const Scanner& scan, 
         const std::size_t n = part[i].rows;
         for (auto& c : main.columns) {
           if (c.is_numeric()) std::copy_n(c.deviation.begin() + base[i], n, c.deviation.begin() + rows);
-          else std::copy_n(c.code.begin() + base[i], n, c.code.begin() + rows);
+          if (c.has_codes()) std::copy_n(c.code.begin() + base[i], n, c.code.begin() + rows);
         }
         std::copy_n(main.line.begin() + base[i], n, main.line.begin() + rows);
       }
@@ -923,6 +931,7 @@ bool parse_parallel(std::string_view text, const Table& t, const Scanner& scan, 
           Column& src = part[0].columns[c];
           dst.offset = src.offset;
           dst.decimals = src.decimals;
+          dst.text_decimals = src.text_decimals;
           dst.bad_row = src.bad_row;
           dst.bad_text = std::move(src.bad_text);
           dst.bad_count = src.bad_count;
@@ -937,7 +946,10 @@ bool parse_parallel(std::string_view text, const Table& t, const Scanner& scan, 
       rows += part[i].rows;
       part[i] = Chunk();
     }
-    for (auto& c : main.columns) c.is_numeric() ? c.deviation.resize(rows) : c.code.resize(rows);
+    for (auto& c : main.columns) {
+      if (c.is_numeric()) c.deviation.resize(rows);
+      if (c.has_codes()) c.code.resize(rows);
+    }
     main.line.resize(rows);
   } else {
     // Any error: parse again in one pass, which reports the first error with its line.
@@ -1124,7 +1136,6 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
   t.columns = std::move(main.columns);
   t.line = std::move(main.line);
   t.parse_chunks = nchunk;
-  t.decimal = options.decimal;
   if (t.rows() == 0) throw InputError(fmt::format("{}: header but no data rows", source));
   return t;
 }
@@ -1146,36 +1157,9 @@ std::string not_a_number(std::string_view cell) {
 }
 }  // namespace
 
-namespace {
-// A text column whose every cell is a number (labels such as "007" or "5.10" typed as
-// text to keep their spelling) read as numbers, once, for a command that needs them.
-const Column* numbers_of_labels(const Table& t, const Column& c) {
-  if (c.numeric_view) return c.numeric_view.get();
-  const char decimal = t.decimal;
-  Decimal d;
-  bool overflow;
-  for (const auto& level : c.levels)
-    if (!parse_decimal(level, decimal, d, overflow) || std::isnan(to_double(level, decimal))) return nullptr;
-  auto v = std::make_shared<Column>();
-  v->name = c.name;
-  v->index = c.index;
-  v->kind = ColumnKind::numeric;
-  v->decimals = -1;
-  v->text_decimals = -1;
-  v->missing = c.missing;
-  v->deviation.resize(c.code.size());
-  for (std::size_t r = 0; r < c.code.size(); ++r)
-    v->deviation[r] = c.code[r] == missing_code ? kNaN : to_double(c.levels[c.code[r]], decimal);
-  c.numeric_view = std::move(v);
-  return c.numeric_view.get();
-}
-}  // namespace
-
 const Column& numeric_column(const Table& t, std::string_view name) {
   const std::size_t ci = t.column_index(name);
   const Column& c = t.columns[ci];
-  if (!c.is_numeric())
-    if (const Column* v = numbers_of_labels(t, c)) return *v;
   if (!c.is_numeric()) {
     // The column was typed as text because most of its first cells are not numbers:
     // name the first such cell, and say how many there are when some cells are numbers.
@@ -1232,14 +1216,14 @@ Grouping group_codes(const Table& t, std::size_t column, const std::vector<std::
   const Column& c = t.columns[column];
   Grouping g;
   g.code.reserve(rows.size());
-  if (!c.is_numeric() && c.missing == 0 && rows.size() == t.rows() &&
+  if (c.has_codes() && c.missing == 0 && rows.size() == t.rows() &&
       (rows.empty() || (rows.front() == 0 && rows.back() == t.rows() - 1))) {
     // All rows in order: the reader's codes already number levels by first appearance.
     g.levels = c.levels;
     g.code = c.code;
     return g;
   }
-  if (!c.is_numeric()) {
+  if (c.has_codes()) {
     // Renumber in order of first appearance among the selected rows.
     std::vector<std::uint32_t> remap(c.levels.size(), missing_code);
     for (std::size_t r : rows) {

@@ -3,15 +3,15 @@
 // decimal point or comma (detected with ';'); RFC 4180 quoting; UTF-8 with or
 // without BOM, or Windows-1252 converted to UTF-8 (another encoding is refused); CRLF; blank lines and '#'
 // comment lines skipped. Text stays text: a column is numeric when most of its first
-// 2000 cells are numbers, except that numbers written as labels — with leading zeros
-// ("007") or one number spelt two ways ("5.1" and "5.10") — make a text column, whose
-// cells keep their spelling. Numeric cells are centred exactly while parsing: each
+// 2000 cells are numbers; its cells print as written when they all have the same
+// decimals ("5.40"), and a column of numbers written as labels — with leading zeros
+// ("007") or one number spelt two ways ("5.1" and "5.10") — keeps each cell's text
+// (Column::spelled) for labels and groups. Numeric cells are centred exactly while parsing: each
 // value is stored as offset + deviation, where the deviation from the column's
 // first value is computed on the decimal digits in integer arithmetic, so that
 // data with many constant leading digits (NIST SmLs07-09) keep exact deviations.
 #include <cstddef>
 #include <cstdint>
-#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -59,15 +59,16 @@ struct Column {
   std::string bad_text;
   std::size_t bad_count = 0;
 
-  // Text columns: dictionary codes into levels (in order of first appearance).
+  // Text (and spelled) columns: dictionary codes into levels (in order of first appearance).
   std::vector<std::uint32_t> code;
   std::vector<std::string> levels;
 
   std::size_t missing = 0;  // empty / NA / NaN cells
 
-  // A text column of numbers (labels kept as written, see read_csv) read as numbers
-  // by numeric_column the first time a command uses it so; empty until then.
-  mutable std::shared_ptr<const Column> numeric_view;
+  // A numeric column of numbers written as labels ("007", or "5.1" beside "5.10"): it
+  // also keeps each cell's text in code/levels, which text() and group_codes use.
+  bool spelled = false;
+  bool has_codes() const { return !is_numeric() || spelled; }
 
   bool is_numeric() const { return kind == ColumnKind::numeric; }
   bool is_missing(std::size_t row) const;
@@ -84,7 +85,6 @@ struct Table {
   std::vector<Column> columns;
   std::vector<std::uint32_t> line;    // 1-based file line of every data row
   char delimiter = ',';
-  char decimal = '.';
   std::size_t parse_chunks = 1;       // stretches the data was parsed in (1 = one pass)
   // What the reader decided for the user to know (a detected decimal comma, a file
   // converted from Windows-1252): one line each, naming the file.
@@ -110,8 +110,7 @@ std::string read_file(const std::string& path);
 // Column names as the commands match them: equal without regard to ASCII case.
 bool iequals(std::string_view a, std::string_view b);
 
-// Numeric column or InputError naming the first non-numeric cell. A text column
-// whose every cell is a number (labels such as "007") is read as numbers.
+// Numeric column or InputError naming the first non-numeric cell.
 const Column& numeric_column(const Table& t, std::string_view name);
 
 // Rows in which none of the given columns is missing. With drop_missing false, the
