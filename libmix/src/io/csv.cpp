@@ -484,9 +484,13 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
         throw InputError(fmt::format("{}:{}: {} fields, but the header has {} columns", source,
                                      line_no, fields.size(), ncol + unnamed));
       for (std::size_t k = ncol; k < fields.size(); ++k)
-        if (!trim(fields[k]).empty())
+        if (!trim(fields[k]).empty()) {
+          if (unnamed == 0)
+            throw InputError(fmt::format("{}:{}: {} fields, but the header has {} columns", source, line_no,
+                                         fields.size(), ncol));
           throw InputError(fmt::format("{}:{}:{}: '{}' under a header field that is empty (name the column)",
                                        source, line_no, k + 1, trim(fields[k])));
+        }
     }
     if (slots) {
       if (row >= slots->capacity) throw std::logic_error("csv: more records than lines in a stretch");
