@@ -32,10 +32,13 @@
 #include <unistd.h>
 
 #include "mix/error.hpp"
-#include "io/memory.hpp"  // libmix/src: implementation header, not installed
+#include "detail/memory.hpp"  // libmix/src: implementation header, not installed
 
 namespace mix::io {
 namespace {
+
+using detail::advise_huge_pages;
+using detail::reserve_huge;
 
 __extension__ typedef __int128 int128;
 

@@ -10,7 +10,7 @@
 #include <span>
 
 #include "mix/error.hpp"
-#include "io/memory.hpp"  // libmix/src: implementation header, not installed
+#include "detail/memory.hpp"  // libmix/src: implementation header, not installed
 
 namespace mix::stats {
 namespace {
@@ -296,7 +296,7 @@ VarianceTest brown_forsythe(std::span<const double> values, std::span<const std:
   }
   for (std::size_t g = 0; g < k; ++g) start[g + 1] += start[g];
   std::unique_ptr<double[]> sorted(new double[values.size()]);  // not zero-filled: every slot is written
-  io::advise_huge_pages(sorted.get(), values.size() * sizeof(double));
+  detail::advise_huge_pages(sorted.get(), values.size() * sizeof(double));
   {
     std::vector<std::size_t> next(start.begin(), start.end() - 1);
     for (std::size_t i = 0; i < values.size(); ++i) sorted[next[group[i]]++] = values[i];

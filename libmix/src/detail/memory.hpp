@@ -4,7 +4,8 @@
 // filled page by page spends 40 ms in page faults; with 2 MiB pages it is a handful
 // of faults. The hint only marks the address range (MADV_HUGEPAGE, honoured when
 // /sys/kernel/mm/transparent_hugepage/enabled is "madvise" or "always") and is
-// harmless where huge pages are unavailable.
+// harmless where huge pages are unavailable. Shared by the CSV reader and the
+// statistics (a detail of libmix/src, not installed, in no module's layer).
 #include <sys/mman.h>
 
 #include <cstddef>
@@ -12,7 +13,7 @@
 #include <iterator>
 #include <vector>
 
-namespace mix::io {
+namespace mix::detail {
 
 // Marks the 2 MiB-aligned interior of [p, p + bytes) for huge pages; small ranges
 // (under 4 MiB) are left alone.
@@ -41,4 +42,4 @@ void reserve_huge(std::vector<T, A>& v, std::size_t n) {
   v.swap(w);
 }
 
-}  // namespace mix::io
+}  // namespace mix::detail
