@@ -461,6 +461,9 @@ TEST_CASE("Windows-1252 is converted to UTF-8 and said so; other bytes are refus
   // Valid UTF-8 is read as it is, with no note.
   t = mix::io::read_csv("mix,T °C\nA,20\n", "t.csv");
   CHECK(t.notes.empty());
+  // UTF-16 (a byte-order mark FF FE) is refused, not converted into mojibake.
+  CHECK_THROWS_WITH(mix::io::read_csv(std::string("\xFF\xFEm\0i\0x\0", 8), "u.csv"),
+                    "u.csv: the file is UTF-16 (Excel's \"Unicode Text\"), not CSV text; save it as CSV UTF-8");
   // 0x81 is undefined in Windows-1252.
   CHECK_THROWS_WITH(mix::io::read_csv("mix,x\nA\x81,1\n", "t.csv"),
                     Catch::Contains("t.csv:2: not UTF-8 (byte 0x81 at line 2) and not Windows-1252 either"));

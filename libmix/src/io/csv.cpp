@@ -1078,6 +1078,10 @@ char detect_decimal(std::string_view text, const std::string& source, char delim
 }  // namespace
 
 Table read_csv(std::string_view text, const std::string& source, const CsvOptions& given) {
+  if (text.size() >= 2 && ((static_cast<unsigned char>(text[0]) == 0xFF && static_cast<unsigned char>(text[1]) == 0xFE) ||
+                           (static_cast<unsigned char>(text[0]) == 0xFE && static_cast<unsigned char>(text[1]) == 0xFF)))
+    throw InputError(fmt::format("{}: the file is UTF-16 (Excel's \"Unicode Text\"), not CSV text; save it as CSV UTF-8",
+                                 source));
   if (const auto bad = invalid_utf8(given.encoding_checked ? std::string_view() : text)) {
     const std::string converted = cp1252_to_utf8(text, source, *bad);
     CsvOptions again = given;
