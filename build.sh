@@ -18,8 +18,9 @@ packages+=(libopenmpi-dev openmpi-bin)
 packages+=(pybind11-dev python3-dev python3-numpy python3-pytest)
 # `mixtool report --xlsx` (optional at build time; without it --xlsx says so).
 packages+=(libxlsxwriter-dev)
-# The test suite opens the report in headless Chromium and reads the PDF's text.
-[ "$what" = test ] && packages+=(chromium poppler-utils)
+# The test suite opens the report in headless Chromium, reads the PDF's text and
+# compiles TeX output with pdflatex.
+[ "$what" = test ] && packages+=(chromium poppler-utils texlive-latex-base)
 # The fuzz targets: clang with libFuzzer, and clang's OpenMP runtime (libmix's DEM).
 [ "$what" = fuzz ] && packages+=(clang-14 libclang-rt-14-dev libomp-14-dev)
 missing=()
