@@ -291,7 +291,7 @@ VarianceTest brown_forsythe(std::span<const double> values, std::span<const std:
   }
   for (std::size_t g = 0; g < k; ++g) start[g + 1] += start[g];
   std::unique_ptr<double[]> sorted(new double[values.size()]);  // not zero-filled: every slot is written
-  detail::advise_huge_pages(sorted.get(), values.size() * sizeof(double));
+  mix::detail::advise_huge_pages(sorted.get(), values.size() * sizeof(double));
   {
     std::vector<std::size_t> next(start.begin(), start.end() - 1);
     for (std::size_t i = 0; i < values.size(); ++i) sorted[next[group[i]]++] = values[i];
