@@ -756,3 +756,10 @@ TEST_CASE("locking-point settings must be finite", "[compaction][locking]") {
     CHECK_THROWS_AS(locking_point(c, r), mix::InputError);
   }
 }
+
+TEST_CASE("Eq 4.4 with Table 4.2 Cat3:N50 reaches about 95 % at N = 50 (Section 4.6.1, the DEM's calibration target)", "[compaction][eq44]") {
+  const double phi50 = mix::compaction::eq44_percent_gmm(50, 0.7585, 4.571, 42.06) / 100;
+  CHECK(phi50 == Approx(1 - 0.2415 / (1 + 4.571 * std::log(1 + 50 / 42.06))).epsilon(1e-12));
+  CHECK(phi50 == Approx(0.95).margin(0.005));
+  CHECK(mix::compaction::eq44_percent_gmm(0, 0.7585, 4.571, 42.06) == Approx(75.85).epsilon(1e-12));
+}

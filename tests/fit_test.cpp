@@ -251,3 +251,55 @@ TEST_CASE("NIST BoxBOD start 1: plain LM without fallback fails loudly, not sile
   CHECK(r.converged);
   CHECK(nist::lre(r.p[0], d.certified[0]) >= 6);
 }
+
+TEST_CASE("Nelder-Mead finds Rosenbrock's minimum (1, 1) from the classical start (-1.2, 1)", "[fit][nelder_mead]") {
+  // f = 100 (y - x^2)^2 + (1 - x)^2, minimum 0 at (1, 1) (Rosenbrock 1960; Nelder & Mead 1965)
+  int calls = 0;
+  auto rosen = [&](const std::vector<double>& p) {
+    ++calls;
+    return 100 * (p[1] - p[0] * p[0]) * (p[1] - p[0] * p[0]) + (1 - p[0]) * (1 - p[0]);
+  };
+  mix::fit::SimplexOptions o;
+  o.max_evaluations = 4000;
+  o.initial_step = 0.5;
+  o.ftol = 1e-20;
+  const auto r = mix::fit::nelder_mead(rosen, {-1.2, 1.0}, o);
+  CHECK(r.converged);
+  CHECK(r.x[0] == Approx(1.0).margin(1e-4));
+  CHECK(r.x[1] == Approx(1.0).margin(2e-4));
+  CHECK(r.f < 1e-8);
+  CHECK(r.evaluations == calls);
+  CHECK(r.evaluations <= o.max_evaluations);
+}
+
+TEST_CASE("Nelder-Mead keeps its evaluation budget, takes non-finite values as bad points, names bad options",
+          "[fit][nelder_mead]") {
+  int calls = 0;
+  // a parabola with its minimum at 3, undefined (NaN) below 0
+  auto f = [&](const std::vector<double>& x) {
+    ++calls;
+    return x[0] < 0 ? std::nan("") : (x[0] - 3) * (x[0] - 3);
+  };
+  mix::fit::SimplexOptions o;
+  o.max_evaluations = 7;
+  const auto r = mix::fit::nelder_mead(f, {0.2}, o);
+  CHECK(calls == 7);
+  CHECK(r.evaluations == 7);
+  CHECK_FALSE(r.converged);
+  CHECK(r.f == Approx((r.x[0] - 3) * (r.x[0] - 3)));
+  CHECK(r.f < (0.2 - 3) * (0.2 - 3));  // it moved downhill
+  o.max_evaluations = 200;
+  o.ftol = 1e-16;
+  const auto r2 = mix::fit::nelder_mead(f, {0.2}, o);
+  CHECK(r2.converged);
+  CHECK(r2.x[0] == Approx(3.0).margin(1e-6));
+  auto r3 = mix::fit::nelder_mead([](const std::vector<double>& x) { return x[0] < 1 ? INFINITY : x[0]; }, {2.0}, o);
+  CHECK(r3.x[0] >= 1.0);
+  mix::fit::SimplexOptions bad;
+  bad.max_evaluations = 2;
+  CHECK_THROWS_WITH(mix::fit::nelder_mead(f, {0.0, 0.0}, bad), Catch::StartsWith("SimplexOptions::max_evaluations"));
+  bad = {};
+  bad.initial_step = 0;
+  CHECK_THROWS_WITH(mix::fit::nelder_mead(f, {0.0}, bad), Catch::StartsWith("SimplexOptions::initial_step"));
+  CHECK_THROWS_AS(mix::fit::nelder_mead(f, {}, {}), mix::InputError);
+}

@@ -9,10 +9,13 @@
 #include <fstream>
 #include <iostream>
 #include <array>
+#include <cctype>
+#include <string_view>
 #include <map>
 #include <memory>
 
 #include "cli_common.hpp"
+#include "mix/compaction.hpp"
 #include "mix/dem/gyratory.hpp"
 #include "mix/gradation.hpp"
 #include "mix/error.hpp"
@@ -26,19 +29,90 @@ namespace dem = mix::dem;
 
 const dem::GyratorySettings kDefaults{};  // the library's calibrated defaults, shown by --help
 
+// The library's messages name the fields of its request structs (MixDesign,
+// GyratorySettings, CalibrationSettings); the CLI speaks in flags. The one table:
+constexpr std::array<std::pair<std::string_view, std::string_view>, 24> kFieldFlags{{
+    {"pb_pct", "--pb"},
+    {"gsb", "--gsb"},
+    {"gb", "--gb"},
+    {"gmm", "--gmm"},
+    {"coarse_cut_mm", "--cut-mm"},
+    {"gyrations", "--gyrations"},
+    {"particles", "--particles"},
+    {"diameter_mm", "--diameter-mm"},
+    {"extrapolation.target_diameter_mm", "--diameter-mm"},
+    {"shape_ratio", "--shape-ratio"},
+    {"viscosity_cP", "--viscosity-cP"},
+    {"lubrication", "--lubrication"},
+    {"fam_scale", "--fam-scale"},
+    {"air_dilation", "--air-dilation"},
+    {"fines_jamming_fraction", "--fines-jamming"},
+    {"material.friction", "--friction"},
+    {"material.wall_friction", "--wall-friction"},
+    {"time_compression", "--time-compression"},
+    {"stiffness_reduction", "--stiffness-reduction"},
+    {"dt_fraction", "--dt-fraction"},
+    {"replicates", "--replicates"},
+    {"threads", "--threads"},
+    {"initial_step", "--initial-step"},
+    {"max_evaluations", "--max-evaluations"},
+}};
+
+// A field name becomes its flag where it names a setting: as a whole word followed by
+// its value, "(now …)", "=", ">" or "<" (so prose such as "different gyrations" stays).
+std::string flags_for_fields(const std::string& msg) {
+  auto ident = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.'; };
+  std::string out;
+  std::size_t i = 0;
+  while (i < msg.size()) {
+    if (!ident(msg[i]) || (i > 0 && ident(msg[i - 1]))) {
+      out += msg[i++];
+      continue;
+    }
+    std::size_t j = i;
+    while (j < msg.size() && ident(msg[j])) ++j;
+    std::string_view word(msg.data() + i, j - i);
+    while (!word.empty() && word.back() == '.') word.remove_suffix(1);  // a full stop is not part of it
+    const std::size_t end = i + word.size();
+    std::string_view flag;
+    for (const auto& [field, f] : kFieldFlags)
+      if (field == word) flag = f;
+    const bool valued = end + 1 < msg.size() && msg[end] == ' ' &&
+                        (std::isdigit(static_cast<unsigned char>(msg[end + 1])) ||
+                         std::string_view("-+(=<>").find(msg[end + 1]) != std::string_view::npos ||
+                         msg.compare(end + 1, 3, "nan") == 0 || msg.compare(end + 1, 3, "inf") == 0);
+    out += (!flag.empty() && valued) ? std::string(flag) : std::string(word);
+    i = end;
+  }
+  return out;
+}
+
+// Runs a library call with its errors restated in flags (same type, same exit code).
+template <class F>
+void in_cli_terms(F&& body) {
+  try {
+    body();
+  } catch (const mix::InputError& e) {
+    throw mix::InputError(flags_for_fields(e.what()));
+  } catch (const mix::NumericalError& e) {
+    throw mix::NumericalError(flags_for_fields(e.what()));
+  }
+}
+
 struct DemOptions {
   InputOptions in;
   OutputOptions out;
   std::string gradation, blend;
   double pb = 0, gsb = 0, gb = 0, gmm = 0, cut_mm = 2.36;
   int gyrations = 100;
-  std::size_t particles = 300;  // the size the defaults were calibrated at
+  std::size_t particles = kDefaults.particles;  // the size the defaults were calibrated at
   double diameter_mm = 0;
   std::string shape = "composite";
-  double shape_ratio = 0.5;
-  double viscosity_cp = 250;
+  double shape_ratio = kDefaults.shape_ratio;
+  double viscosity_cp = kDefaults.viscosity_cP;
   std::string lubrication = "fam";
-  double air_dilation = 1.0;
+  double air_dilation = kDefaults.air_dilation;
+  double fines_jamming = kDefaults.fines_jamming_fraction;
   double fam_scale = kDefaults.fam_scale, friction = kDefaults.material.friction;
   double wall_friction = kDefaults.material.wall_friction, restitution = kDefaults.material.restitution;
   double time_compression = kDefaults.time_compression, stiffness_reduction = kDefaults.stiffness_reduction;
@@ -147,7 +221,7 @@ Measured load_measured(const DemOptions& o, int gyrations) {
         throw mix::InputError(fmt::format("{}: tau_0 {} must be positive", t.where(r, tau.index), tau.value(r)));
       for (int n = 1; n <= gyrations; ++n) {
         m.n.push_back(n);
-        m.percent_gmm.push_back(100.0 * dem::compaction_model_phi(phi0.value(r), b.value(r), tau.value(r), n));
+        m.percent_gmm.push_back(mix::compaction::eq44_percent_gmm(n, phi0.value(r), b.value(r), tau.value(r)));
       }
       m.label = fmt::format("{} {} (Eq 4.4)", t.source, o.curve);
     }
@@ -173,6 +247,7 @@ dem::GyratorySettings settings_from(const DemOptions& o) {
   s.viscosity_cP = o.viscosity_cp;
   s.fam_scale = o.fam_scale;
   s.air_dilation = o.air_dilation;
+  s.fines_jamming_fraction = o.fines_jamming;
   s.material.friction = o.friction;
   s.material.wall_friction = o.wall_friction;
   s.material.restitution = o.restitution;
@@ -615,6 +690,10 @@ void add_common(CLI::App* cmd, DemOptions& o) {
   cmd->add_option("--air-dilation", o.air_dilation,
                   "FAM air dilation x_air = beta V_air/V_FAM (FAM volume conservation); 0 = flow dilation only")
       ->capture_default_str();
+  cmd->add_option("--fines-jamming", o.fines_jamming,
+                  "Solid fraction phi* at which the FAM's fines jam: x_air = beta [phi* (V_FAM + V_air)/V_fines - 1]; "
+                  "0 = x_air = beta V_air/V_FAM")
+      ->capture_default_str();
   cmd->add_option("--friction", o.friction, "Particle-particle friction coefficient")->capture_default_str();
   cmd->add_option("--wall-friction", o.wall_friction, "Particle-wall friction coefficient")->capture_default_str();
   cmd->add_option("--restitution", o.restitution, "Coefficient of restitution")->capture_default_str();
@@ -645,7 +724,7 @@ void register_dem(CLI::App& app) {
   predict->callback([po, predict] {
     apply_full_size(*po, predict);
     if (predict->get_option("--particles")->count() > 0) po->extrapolate_from = "none";  // one mould of that size
-    run_guarded([&] { run_predict(*po); });
+    run_guarded([&] { in_cli_terms([&] { run_predict(*po); }); });
   });
 
   auto co = std::make_shared<DemOptions>();
@@ -663,7 +742,7 @@ void register_dem(CLI::App& app) {
   cal->callback([co, cal] {
     apply_full_size(*co, cal);
     if (cal->get_option("--particles")->count() > 0) co->extrapolate_from = "none";
-    run_guarded([&] { run_calibrate(*co); });
+    run_guarded([&] { in_cli_terms([&] { run_calibrate(*co); }); });
   });
 }
 

@@ -599,6 +599,10 @@ const std::vector<ModelKind>& all_models() {
   return k;
 }
 
+double eq44_percent_gmm(double n, double phi0, double b, double tau0) {
+  return 100.0 * (1.0 - (1.0 - phi0) / (1.0 + b * std::log1p(n / tau0)));  // Eq 4.4
+}
+
 fit::Model make_model(ModelKind kind) {
   fit::Model m;
   m.name = model_name(kind);
@@ -606,7 +610,7 @@ fit::Model make_model(ModelKind kind) {
   switch (kind) {
     case ModelKind::eq44:
       m.names = {"phi0", "B", "tau0"};
-      m.f = [](double N, const Vector& p) { return 100.0 * (1.0 - (1.0 - p[0]) / (1.0 + p[1] * std::log1p(N / p[2]))); };
+      m.f = [](double N, const Vector& p) { return eq44_percent_gmm(N, p[0], p[1], p[2]); };
       m.gradient = [](double N, const Vector& p, Eigen::Ref<Vector> g) {
         const double L = std::log1p(N / p[2]), D = 1.0 + p[1] * L;
         const double dL = -N / (p[2] * (p[2] + N));

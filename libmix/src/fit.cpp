@@ -11,6 +11,8 @@
 #include <exception>
 #include <memory>
 #include <mutex>
+#include <numeric>
+#include <limits>
 
 #include "mix/error.hpp"
 
@@ -639,6 +641,90 @@ double delta_method_se(const std::function<double(const Vector&)>& fn, const Res
 
 double prediction_se(const Model& model, const Result& result, double x) {
   return delta_method_se([&](const Vector& p) { return model.f(x, p); }, result);
+}
+
+SimplexResult nelder_mead(const ObjectiveFn& objective, const std::vector<double>& x0, const SimplexOptions& o) {
+  const std::size_t d = x0.size();
+  if (d == 0) throw InputError("nelder_mead: x0 is empty (no parameter to fit)");
+  if (!(o.initial_step > 0.0 && std::isfinite(o.initial_step)))
+    throw InputError(fmt::format("SimplexOptions::initial_step {}: must be positive and finite", o.initial_step));
+  if (o.max_evaluations < int(d) + 1)
+    throw InputError(fmt::format("SimplexOptions::max_evaluations {}: the starting simplex of {} parameter(s) takes {}",
+                                 o.max_evaluations, d, d + 1));
+  if (!(o.ftol >= 0.0)) throw InputError(fmt::format("SimplexOptions::ftol {}: must be ≥ 0", o.ftol));
+  SimplexResult out;
+  out.f = std::numeric_limits<double>::infinity();
+  auto f = [&](const std::vector<double>& x) {
+    double v = objective(x);
+    if (!std::isfinite(v)) v = std::numeric_limits<double>::infinity();
+    ++out.evaluations;
+    if (out.x.empty() || v < out.f) {
+      out.f = v;
+      out.x = x;
+    }
+    return v;
+  };
+  std::vector<std::vector<double>> simplex{x0};
+  for (std::size_t i = 0; i < d; ++i) {
+    auto x = x0;
+    x[i] += o.initial_step;
+    simplex.push_back(x);
+  }
+  std::vector<double> fv;
+  for (const auto& x : simplex) fv.push_back(f(x));
+  const int budget = o.max_evaluations;
+  while (out.evaluations < budget) {
+    std::vector<std::size_t> idx(d + 1);
+    std::iota(idx.begin(), idx.end(), 0);
+    std::sort(idx.begin(), idx.end(), [&](auto a, auto b) { return fv[a] < fv[b]; });
+    const std::size_t hi = idx[d], lo = idx[0], second = idx[d - 1];
+    if (o.ftol > 0 && fv[hi] - fv[lo] <= o.ftol) {
+      out.converged = true;
+      break;
+    }
+    std::vector<double> c(d, 0.0);  // centroid of all but the worst
+    for (std::size_t k = 0; k < d; ++k)
+      if (idx[k] != hi)
+        for (std::size_t j = 0; j < d; ++j) c[j] += simplex[idx[k]][j] / double(d);
+    if (d == 1) c = simplex[lo];
+    auto along = [&](double t) {
+      std::vector<double> x(d);
+      for (std::size_t j = 0; j < d; ++j) x[j] = c[j] + t * (simplex[hi][j] - c[j]);
+      return x;
+    };
+    const auto xr = along(-1.0);
+    const double fr = f(xr);
+    if (fr < fv[lo]) {
+      if (out.evaluations >= budget) break;
+      const auto xe = along(-2.0);
+      const double fe = f(xe);
+      if (fe < fr) {
+        simplex[hi] = xe;
+        fv[hi] = fe;
+      } else {
+        simplex[hi] = xr;
+        fv[hi] = fr;
+      }
+    } else if (fr < fv[second]) {
+      simplex[hi] = xr;
+      fv[hi] = fr;
+    } else {
+      if (out.evaluations >= budget) break;
+      const auto xc = along(fr < fv[hi] ? -0.5 : 0.5);
+      const double fc = f(xc);
+      if (fc < std::min(fr, fv[hi])) {
+        simplex[hi] = xc;
+        fv[hi] = fc;
+      } else {
+        for (std::size_t k = 1; k <= d && out.evaluations < budget; ++k) {
+          const std::size_t i = idx[k];
+          for (std::size_t j = 0; j < d; ++j) simplex[i][j] = simplex[lo][j] + 0.5 * (simplex[i][j] - simplex[lo][j]);
+          fv[i] = f(simplex[i]);
+        }
+      }
+    }
+  }
+  return out;
 }
 
 }  // namespace mix::fit

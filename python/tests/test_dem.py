@@ -50,7 +50,9 @@ def test_dem_bad_inputs_raise_with_the_library_message():
         mixtool.dem.predict(rep_sp5(), **{**MIX, "gmm": 9.0}, **TINY)
     stderr, code = run_cli("dem", "predict", "--gradation", "datasets/sp5_gradations.csv", "--blend", "rep_sp5",
                            "--pb", "5.7", "--gsb", "2.72", "--gb", "1.03", "--gmm", "9.0", ok=False)
-    assert str(e.value) in stderr and code == 2
+    # the library names the field (gmm), the CLI its flag (--gmm): otherwise the same message
+    assert str(e.value).startswith("gmm 9")
+    assert "--" + str(e.value) in stderr and code == 2
     with pytest.raises(mixtool.InputError, match="shape"):
         mixtool.dem.predict(rep_sp5(), **MIX, **{**TINY, "shape": "cube"})
 

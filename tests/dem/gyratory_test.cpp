@@ -46,13 +46,6 @@ GyratorySettings small(int gyrations) {
 }
 }  // namespace
 
-TEST_CASE("Eq 4.4 with Table 4.2 Cat3:N50 reaches about 95 % at N = 50 (Section 4.6.1)", "[dem][gyratory]") {
-  const double phi50 = compaction_model_phi(0.7585, 4.571, 42.06, 50);
-  CHECK(phi50 == Approx(1 - 0.2415 / (1 + 4.571 * std::log(1 + 50 / 42.06))).epsilon(1e-12));
-  CHECK(phi50 == Approx(0.95).margin(0.005));
-  CHECK(compaction_model_phi(0.7585, 4.571, 42.06, 0) == Approx(0.7585).epsilon(1e-12));
-}
-
 // The issue asks for 0.62–0.64 (random close packing; Silbert et al. 2002 find 0.64 for
 // gravity-deposited frictionless spheres). The mould is 20 d wide: in a 10 d mould the
 // wall layering reaches the axis and the core crystallises to 0.65. Measured 5 d from the
@@ -261,10 +254,36 @@ TEST_CASE("bad inputs are rejected with a message", "[dem][gyratory]") {
   s.particles = 5;
   CHECK_THROWS_WITH(simulate_gyratory(mix, s), Catch::Contains("particles"));
   mix.pb_pct = 30;
-  CHECK_THROWS_WITH(simulate_gyratory(mix, small(1)), Catch::Contains("--pb"));
+  CHECK_THROWS_WITH(simulate_gyratory(mix, small(1)), Catch::StartsWith("pb_pct"));
 }
 
-TEST_CASE("non-finite and out-of-range settings are rejected naming the option", "[dem][gyratory]") {
+TEST_CASE("the FAM air dilation: Eq 3.12's (phi* - phi)/phi for the fines, V_air/V_FAM at phi* = V_fines/V_FAM",
+          "[dem][gyratory]") {
+  const auto mix = indiana_n50();
+  const MixVolumes v = mix_volumes(mix);
+  GyratorySettings s;
+  s.fines_jamming_fraction = 0;  // the mix's own fraction: x_air = beta V_air/V_FAM
+  CHECK(fam_air_dilation(v, s, 0.185) == Approx(0.185).epsilon(1e-12));
+  CHECK(fam_air_dilation(v, s, -0.01) == 0.0);
+  s.fines_jamming_fraction = v.fines_fraction_of_fam;
+  CHECK(fam_air_dilation(v, s, 0.185) == Approx(0.185).epsilon(1e-12));
+  // phi = V_fines/(V_FAM + V_air) = 13.303863/(17.802221 × 1.1) = 0.679377 (V_fines = 94 × 0.381/2.692,
+  // V_FAM = 100/2.537 − 94 × 0.619/2.692, by hand); phi* = 0.70 -> x = 0.70/0.679377 − 1 = 0.030356
+  s.fines_jamming_fraction = 0.70;
+  CHECK(fam_air_dilation(v, s, 0.1) == Approx(0.030356).epsilon(2e-5));
+  // jammed: fewer voids than the fines need at phi* -> no air dilation left (flow dilation only)
+  CHECK(fam_air_dilation(v, s, 0.02) == 0.0);
+  s.air_dilation = 2;
+  CHECK(fam_air_dilation(v, s, 0.1) == Approx(2 * 0.030356).epsilon(2e-5));
+  // more binder at the same air: a more dilute FAM, farther from jamming
+  auto richer = mix;
+  richer.pb_pct = 6.5;
+  richer.gmm = 2.517;
+  s.air_dilation = 1;
+  CHECK(fam_air_dilation(mix_volumes(richer), s, 0.1) > fam_air_dilation(v, s, 0.1));
+}
+
+TEST_CASE("non-finite and out-of-range settings are rejected naming the field", "[dem][gyratory]") {
   // Each of these used to run (k = inf gave an empty curve with exit 0, --cut-mm 0 never
   // finished, --wall-friction 1e308 ended as 'escaped the mould').
   const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
@@ -277,15 +296,16 @@ TEST_CASE("non-finite and out-of-range settings are rejected naming the option",
     std::vector<double> bad;
   };
   const std::vector<Case> cases = {
-      {"--time-compression", [](MixDesign&, GyratorySettings& s, double v) { s.time_compression = v; }, {inf, nan, 0.5, 1e6}},
-      {"--stiffness-reduction", [](MixDesign&, GyratorySettings& s, double v) { s.stiffness_reduction = v; }, {inf, nan, 0, 1e6}},
-      {"--viscosity-cP", [](MixDesign&, GyratorySettings& s, double v) { s.viscosity_cP = v; }, {inf, nan, 0, -1}},
-      {"--fam-scale", [](MixDesign&, GyratorySettings& s, double v) { s.fam_scale = v; }, {inf, nan, 0, -1, 1e308}},
-      {"--air-dilation", [](MixDesign&, GyratorySettings& s, double v) { s.air_dilation = v; }, {inf, nan, -1}},
-      {"--friction", [](MixDesign&, GyratorySettings& s, double v) { s.material.friction = v; }, {inf, nan, -0.1, 3}},
-      {"--wall-friction", [](MixDesign&, GyratorySettings& s, double v) { s.material.wall_friction = v; }, {1e308, nan, -0.1}},
-      {"--diameter-mm", [](MixDesign&, GyratorySettings& s, double v) { s.diameter_mm = v; }, {1e9, nan, -5, inf}},
-      {"--cut-mm", [](MixDesign& m, GyratorySettings&, double v) { m.coarse_cut_mm = v; }, {0, 0.01, nan, inf}},
+      {"time_compression", [](MixDesign&, GyratorySettings& s, double v) { s.time_compression = v; }, {inf, nan, 0.5, 1e6}},
+      {"stiffness_reduction", [](MixDesign&, GyratorySettings& s, double v) { s.stiffness_reduction = v; }, {inf, nan, 0, 1e6}},
+      {"viscosity_cP", [](MixDesign&, GyratorySettings& s, double v) { s.viscosity_cP = v; }, {inf, nan, 0, -1}},
+      {"fam_scale", [](MixDesign&, GyratorySettings& s, double v) { s.fam_scale = v; }, {inf, nan, 0, -1, 1e308}},
+      {"air_dilation", [](MixDesign&, GyratorySettings& s, double v) { s.air_dilation = v; }, {inf, nan, -1}},
+      {"material.friction", [](MixDesign&, GyratorySettings& s, double v) { s.material.friction = v; }, {inf, nan, -0.1, 3}},
+      {"material.wall_friction", [](MixDesign&, GyratorySettings& s, double v) { s.material.wall_friction = v; }, {1e308, nan, -0.1}},
+      {"diameter_mm", [](MixDesign&, GyratorySettings& s, double v) { s.diameter_mm = v; }, {1e9, nan, -5, inf}},
+      {"coarse_cut_mm", [](MixDesign& m, GyratorySettings&, double v) { m.coarse_cut_mm = v; }, {0, 0.01, nan, inf}},
+      {"fines_jamming_fraction", [](MixDesign&, GyratorySettings& s, double v) { s.fines_jamming_fraction = v; }, {-0.1, 0.2, 0.99, nan, inf}},
   };
   for (const auto& c : cases)
     for (double v : c.bad) {
@@ -344,7 +364,7 @@ TEST_CASE("calibrate rejects an empty fit and a bad initial step", "[dem][gyrato
   cs.fit_fam_scale = true;
   for (double step : {0.0, -0.2, 5.0, std::nan("")}) {
     cs.initial_step = step;
-    CHECK_THROWS_WITH(calibrate(mix, s, {1}, {80.0}, cs), Catch::Contains("--initial-step"));
+    CHECK_THROWS_WITH(calibrate(mix, s, {1}, {80.0}, cs), Catch::StartsWith("initial_step"));
   }
 }
 

@@ -154,6 +154,9 @@ TEST_CASE("mix volumes per 100 g (Indiana Cat 3 N50, Table 4.1)", "[dem][particl
   CHECK(v.v_ca == Approx(94.0 * 0.619 / 2.692).epsilon(1e-9));
   CHECK(v.v_fam == Approx(100.0 / 2.537 - 94.0 * 0.619 / 2.692).epsilon(1e-9));
   CHECK(v.phi_vol == Approx(1.2142).epsilon(1e-3));
+  // fines V_fines = 94 × 0.381 / 2.692 = 13.304 cm³ of the 17.80 cm³ of FAM (by hand)
+  CHECK(v.v_fines == Approx(94.0 * 0.381 / 2.692).epsilon(1e-9));
+  CHECK(v.fines_fraction_of_fam == Approx(13.3039 / 17.8025).epsilon(1e-4));
   mix.gmm = 5.0;
-  CHECK_THROWS_WITH(mix_volumes(mix), Catch::Contains("--gmm"));
+  CHECK_THROWS_WITH(mix_volumes(mix), Catch::StartsWith("gmm"));
 }

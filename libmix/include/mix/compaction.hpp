@@ -223,6 +223,10 @@ std::string model_name(ModelKind kind);
 ModelKind parse_model(const std::string& name);  // eq44 | loglinear | kww | invlog
 const std::vector<ModelKind>& all_models();
 
+// Report Eq. 4.4, the one implementation (the eq44 model, the DEM's calibration target):
+// %Gmm(N) = 100 [1 - (1 - phi0) / (1 + B ln(1 + N/tau0))], phi0 a fraction, N in gyrations.
+double eq44_percent_gmm(double n, double phi0, double b, double tau0);
+
 // mix::fit model of a kind (parameters in %Gmm units; phi0 of Eq. 4.4 as a fraction).
 fit::Model make_model(ModelKind kind);
 

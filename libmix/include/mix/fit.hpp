@@ -143,4 +143,29 @@ double prediction_se(const Model& model, const Result& result, double x);
 // Student t quantile t_{q, dof} (q in (0,1)), Boost.Math.
 double student_t_quantile(double q, double dof);
 
+// ---- derivative-free minimisation: Nelder–Mead ---------------------------------------
+// minimise f(x), x in R^d, from the simplex {x0, x0 + step e_1, ..., x0 + step e_d} with
+// the standard coefficients (reflection 1, expansion 2, contraction 0.5, shrink 0.5;
+// Nelder & Mead 1965), for expensive or noisy objectives (the DEM calibration): the
+// evaluation budget is a hard limit, and reflection is taken against the best vertex
+// when d = 1. Work in unconstrained coordinates (log, logit) for bounded parameters.
+//
+// Failure policy: bad options throw InputError naming the field; an objective value
+// that is not finite is taken as +inf (a bad point, not an error); the search never
+// throws for running out of budget — it returns the best point seen with
+// converged = false, and the caller decides.
+using ObjectiveFn = std::function<double(const std::vector<double>& x)>;
+struct SimplexOptions {
+  int max_evaluations = 200;  // including the d + 1 of the starting simplex
+  double initial_step = 0.5;  // edge of the starting simplex, in x's units
+  double ftol = 0.0;          // converged when max f − min f over the simplex ≤ ftol (0 = run the budget)
+};
+struct SimplexResult {
+  std::vector<double> x;      // best point evaluated
+  double f = NAN;             // f(x)
+  int evaluations = 0;
+  bool converged = false;     // the simplex spread in f fell to ftol (false: budget spent)
+};
+SimplexResult nelder_mead(const ObjectiveFn& f, const std::vector<double>& x0, const SimplexOptions& options = {});
+
 }  // namespace mix::fit

@@ -16,6 +16,7 @@
 
 #include "engine.hpp"
 #include "mix/error.hpp"
+#include "mix/fit.hpp"
 
 namespace mix::dem {
 
@@ -127,17 +128,17 @@ void check_gyration(const GyratoryResult& r, const RunChecks& c, const GyratoryS
   if (!(std::fabs(p - target) <= c.pressure_tolerance * target))
     throw NumericalError(fmt::format(
         "DEM check failed: the plate pressure averaged {:.1f} kPa over gyration {}, more than {:g} % off the {:g} kPa "
-        "target (the servo cannot hold the load); lower --time-compression (now {:g}) or --stiffness-reduction (now {:g})",
+        "target (the servo cannot hold the load); lower time_compression (now {:g}) or stiffness_reduction (now {:g})",
         p, n, 100 * c.pressure_tolerance, target, st.time_compression, st.stiffness_reduction));
   if (!(mean_overlap <= c.max_mean_overlap) || !(max_overlap <= c.max_overlap))
     throw NumericalError(fmt::format(
         "DEM check failed: the particle overlaps reach {:.2f} % of d on average and {:.1f} % at most by gyration {} "
-        "(limits {:g} % and {:g} %): the particles are too soft; lower --stiffness-reduction (now {:g})",
+        "(limits {:g} % and {:g} %): the particles are too soft; lower stiffness_reduction (now {:g})",
         100 * mean_overlap, 100 * max_overlap, n, 100 * c.max_mean_overlap, 100 * c.max_overlap, st.stiffness_reduction));
   if (!(r.percent_gmm.back() <= c.max_percent_gmm))
     throw NumericalError(fmt::format(
         "DEM check failed: the specimen reached {:.2f} %Gmm at gyration {}, denser than voidless mix (not physical): the "
-        "FAM volume is not conserved with these settings; use --lubrication fam with --air-dilation > 0",
+        "FAM volume is not conserved with these settings; use lubrication = fam with air_dilation > 0",
         r.percent_gmm.back(), n));
 }
 
@@ -183,10 +184,10 @@ double top_of_bed(const Engine& e) {
 }  // namespace
 
 MixVolumes mix_volumes(const MixDesign& mix) {
-  if (!(mix.pb_pct > 0 && mix.pb_pct < 20)) throw InputError(fmt::format("--pb {} %: binder content must be in (0, 20) % of the mix", mix.pb_pct));
-  if (!(mix.gsb > 1.5 && mix.gsb < 4)) throw InputError(fmt::format("--gsb {}: aggregate bulk specific gravity must be in (1.5, 4)", mix.gsb));
-  if (!(mix.gb > 0.8 && mix.gb < 1.3)) throw InputError(fmt::format("--gb {}: binder specific gravity must be in (0.8, 1.3)", mix.gb));
-  if (!(mix.gmm > 1.5 && mix.gmm < 4)) throw InputError(fmt::format("--gmm {}: maximum specific gravity must be in (1.5, 4)", mix.gmm));
+  if (!(mix.pb_pct > 0 && mix.pb_pct < 20)) throw InputError(fmt::format("pb_pct {} %: binder content must be in (0, 20) % of the mix", mix.pb_pct));
+  if (!(mix.gsb > 1.5 && mix.gsb < 4)) throw InputError(fmt::format("gsb {}: aggregate bulk specific gravity must be in (1.5, 4)", mix.gsb));
+  if (!(mix.gb > 0.8 && mix.gb < 1.3)) throw InputError(fmt::format("gb {}: binder specific gravity must be in (0.8, 1.3)", mix.gb));
+  if (!(mix.gmm > 1.5 && mix.gmm < 4)) throw InputError(fmt::format("gmm {}: maximum specific gravity must be in (1.5, 4)", mix.gmm));
   MixVolumes v;
   const double passing = percent_passing_at(mix.gradation, mix.coarse_cut_mm);
   v.coarse_fraction_of_aggregate = 1.0 - passing / 100.0;
@@ -199,11 +200,17 @@ MixVolumes mix_volumes(const MixDesign& mix) {
     throw InputError(fmt::format("DEM: Gmm {} leaves no volume for the FAM (100/Gmm = {:.2f} cm³ < V_ca = {:.2f} cm³ per 100 g)",
                                  mix.gmm, 100.0 / mix.gmm, v.v_ca));
   v.phi_vol = v.v_ca / v.v_fam;
+  v.v_fines = ps * (1.0 - v.coarse_fraction_of_aggregate) / mix.gsb;
+  v.fines_fraction_of_fam = v.v_fines / v.v_fam;
   return v;
 }
 
-double compaction_model_phi(double phi0, double b, double tau0, double n) {
-  return 1.0 - (1.0 - phi0) / (1.0 + b * std::log(1.0 + n / tau0));  // Eq 4.4
+double fam_air_dilation(const MixVolumes& v, const GyratorySettings& st, double air_per_fam) {
+  const double a = std::max(air_per_fam, 0.0);
+  if (!(st.fines_jamming_fraction > 0)) return st.air_dilation * a;
+  if (!(v.fines_fraction_of_fam > 0)) return 0.0;  // no fines: nothing to jam
+  // Eq 3.12's x = (φc − φ)/φ with φ = V_fines/(V_FAM + V_air), φc = φ*
+  return st.air_dilation * std::max(0.0, st.fines_jamming_fraction * (1.0 + a) / v.fines_fraction_of_fam - 1.0);
 }
 
 double curve_rmse(const std::vector<int>& n_pred, const std::vector<double>& pred, const std::vector<int>& n_meas,
@@ -223,54 +230,65 @@ double curve_rmse(const std::vector<int>& n_pred, const std::vector<double>& pre
 void validate_settings(const MixDesign& mix, const GyratorySettings& st) {
   // Every bound is also a finiteness check (NaN fails each comparison).
   auto in = [](double v, double lo, double hi) { return v >= lo && v <= hi; };
-  if (st.gyrations < 1 || st.gyrations > 1000) throw InputError(fmt::format("--gyrations {}: need 1..1000", st.gyrations));
+  if (st.gyrations < 1 || st.gyrations > 1000) throw InputError(fmt::format("gyrations {}: need 1..1000", st.gyrations));
   // The ranges the convergence study covers (README): k halved from 400 moves the curve
   // by 0.19 %Gmm, larger k were not shown converged; E/1 … E/100 were simulated.
   if (!in(st.time_compression, 1, 400))
-    throw InputError(fmt::format("--time-compression {}: the factor k must be in [1, 400] (halving k = 400 moves the "
+    throw InputError(fmt::format("time_compression {}: the factor k must be in [1, 400] (halving k = 400 moves the "
                                  "curve by 0.19 %Gmm; larger k are not shown to converge)",
                                  st.time_compression));
   if (!in(st.stiffness_reduction, 1, 100))
-    throw InputError(fmt::format("--stiffness-reduction {}: must be in [1, 100] (E/100 already overlaps 2 % of d and "
+    throw InputError(fmt::format("stiffness_reduction {}: must be in [1, 100] (E/100 already overlaps 2 % of d and "
                                  "packs 1.7 %Gmm denser than the full modulus)",
                                  st.stiffness_reduction));
   if (!(st.viscosity_cP > 0 && st.viscosity_cP <= 1e9))
-    throw InputError(fmt::format("--viscosity-cP {}: must be in (0, 1e9] cP", st.viscosity_cP));
+    throw InputError(fmt::format("viscosity_cP {}: must be in (0, 1e9] cP", st.viscosity_cP));
   if (!(st.fam_scale > 0 && st.fam_scale <= 1e12))
-    throw InputError(fmt::format("--fam-scale {}: must be in (0, 1e12]", st.fam_scale));
-  if (!in(st.air_dilation, 0, 100)) throw InputError(fmt::format("--air-dilation {}: must be in [0, 100]", st.air_dilation));
+    throw InputError(fmt::format("fam_scale {}: must be in (0, 1e12]", st.fam_scale));
+  if (!in(st.air_dilation, 0, 100)) throw InputError(fmt::format("air_dilation {}: must be in [0, 100]", st.air_dilation));
+  if (!(st.fines_jamming_fraction == 0 || in(st.fines_jamming_fraction, 0.3, 0.95)))
+    throw InputError(fmt::format("fines_jamming_fraction {}: the fines' jamming solid fraction must be in [0.3, 0.95] "
+                                 "(0 = the FAM's own V_fines/V_FAM)",
+                                 st.fines_jamming_fraction));
   if (!(st.shape_ratio > 0 && st.shape_ratio <= 1))
-    throw InputError(fmt::format("--shape-ratio {}: the composite's R2/R1 must be in (0, 1]", st.shape_ratio));
+    throw InputError(fmt::format("shape_ratio {}: the composite's R2/R1 must be in (0, 1]", st.shape_ratio));
   if (st.fam_max_iterations < 1 || st.fam_max_iterations > 1000)
     throw InputError(fmt::format("fam_max_iterations {}: need 1..1000", st.fam_max_iterations));
   if (!(st.dt_fraction > 0 && st.dt_fraction <= 0.3))
-    throw InputError(fmt::format("--dt-fraction {}: the time step must be in (0, 0.3] of the Rayleigh time", st.dt_fraction));
-  if (!in(st.material.friction, 0, 2)) throw InputError(fmt::format("--friction {}: must be in [0, 2]", st.material.friction));
+    throw InputError(fmt::format("dt_fraction {}: the time step must be in (0, 0.3] of the Rayleigh time", st.dt_fraction));
+  if (!in(st.material.friction, 0, 2)) throw InputError(fmt::format("material.friction {}: must be in [0, 2]", st.material.friction));
   if (!in(st.material.wall_friction, 0, 2))
-    throw InputError(fmt::format("--wall-friction {}: must be in [0, 2]", st.material.wall_friction));
+    throw InputError(fmt::format("material.wall_friction {}: must be in [0, 2]", st.material.wall_friction));
   if (!in(st.diameter_mm, 0, 500))
-    throw InputError(fmt::format("--diameter-mm {}: a mould diameter must be in (0, 500] mm (0 = from the particle count)",
+    throw InputError(fmt::format("diameter_mm {}: a mould diameter must be in (0, 500] mm (0 = from the particle count)",
                                  st.diameter_mm));
   if (!st.extrapolation.particles.empty() && !(st.extrapolation.target_diameter_mm > 0 && st.extrapolation.target_diameter_mm <= 500))
-    throw InputError(fmt::format("--diameter-mm {}: the extrapolation's target diameter must be in (0, 500] mm",
+    throw InputError(fmt::format("extrapolation.target_diameter_mm {}: the extrapolation's target diameter must be in (0, 500] mm",
                                  st.extrapolation.target_diameter_mm));
   // Finer explicit particles are the mineral filler of the FAM, and the time step
   // shrinks with the smallest radius (t_R ∝ R).
   if (!in(mix.coarse_cut_mm, 0.075, 100))
-    throw InputError(fmt::format("--cut-mm {}: the cut sieve must be in [0.075, 100] mm", mix.coarse_cut_mm));
+    throw InputError(fmt::format("coarse_cut_mm {}: the cut sieve must be in [0.075, 100] mm", mix.coarse_cut_mm));
   if (!in(st.pressure_kPa, 1, 10000) || !in(st.tilt_deg, 0.1, 10) || !in(st.rpm, 1, 1000) || !in(st.height_ratio, 0.1, 10))
     throw InputError("DEM: the compactor's pressure, tilt, speed or specimen height ratio is out of range");
 }
 
-GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& st) {
-  const auto t_start = std::chrono::steady_clock::now();
-  validate_settings(mix, st);
-  const MixVolumes vol = mix_volumes(mix);
-  const auto classes = coarse_size_classes(mix.gradation, mix.coarse_cut_mm);
-  const double npv = particles_per_volume(classes);
+namespace {
+// The specimen: mould and particle count (from the diameter, or the diameter from the
+// count), the particle sizes, the FAM volume (V_FAM = V_ca/φ_vol) and coating (Eq 4.5).
+struct Specimen {
+  MixVolumes vol;
+  std::size_t n = 0;
+  double dmould = 0;
+  std::vector<double> diam;
+  double v_ca = 0, v_fam = 0, d_mean = 0, dmin = 0, coating = 0;
+};
 
-  GyratoryResult res;
-  res.phi_vol = vol.phi_vol;
+// The mould diameter (m) and particle count: the count from the diameter, or the
+// diameter from the count (voidless volume k D³ holding V_ca = φ_vol/(1 + φ_vol) of it).
+std::pair<double, std::size_t> mould_and_count(const MixVolumes& vol, const GyratorySettings& st,
+                                               const std::vector<SizeClass>& classes) {
+  const double npv = particles_per_volume(classes);
   double dmould = 0;
   std::size_t n = 0;
   const double k_vol = pi / 4.0 * st.height_ratio;  // voidless volume = k D³
@@ -289,11 +307,20 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   }
   if (n < 20) throw InputError(fmt::format("DEM: only {} particles; use at least 20 (or a larger mould)", n));
   if (n > 400000) throw InputError(fmt::format("DEM: {} particles is beyond this engine's intended size", n));
+  return {dmould, n};
+}
 
-  std::mt19937_64 rng(st.seed);
-  const auto diam = sample_diameters(classes, n, rng);
+Specimen size_specimen(const MixDesign& mix, const GyratorySettings& st, std::mt19937_64& rng, GyratoryResult& res) {
+  Specimen sp;
+  sp.vol = mix_volumes(mix);
+  const MixVolumes& vol = sp.vol;
+  const auto classes = coarse_size_classes(mix.gradation, mix.coarse_cut_mm);
+  res.phi_vol = vol.phi_vol;
+  const auto [dmould, n] = mould_and_count(vol, st, classes);
+
+  sp.diam = sample_diameters(classes, n, rng);
   double v_ca = 0, dsum = 0, dmin = 1e9, dmax = 0;
-  for (double d : diam) {
+  for (double d : sp.diam) {
     v_ca += pi / 6.0 * d * d * d;
     dsum += d;
     dmin = std::min(dmin, d);
@@ -308,7 +335,24 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   res.d_mean_mm = d_mean * 1e3;
   res.coating_mm = coating * 1e3;
   res.coarse_cut_mm = mix.coarse_cut_mm;
+  sp.n = n;
+  sp.dmould = dmould;
+  sp.v_ca = v_ca;
+  sp.v_fam = v_fam;
+  sp.d_mean = d_mean;
+  sp.dmin = dmin;
+  sp.coating = coating;
+  return sp;
+}
 
+// The compaction's numerics and time scales, and the quasi-static check of Eq 3.7.
+struct Numerics {
+  Material mat, mat_prep;
+  double dt_prep = 0, dt = 0, t_gyr = 0, p_target = 0, theta = 0, eta_f = 0, shear_rate = 0;
+};
+
+Numerics set_numerics(const GyratorySettings& st, const Specimen& sp, GyratoryResult& res) {
+  const double dmin = sp.dmin, d_mean = sp.d_mean;
   // Compaction numerics (stiffness reduction, step) are the user's; the specimen is
   // prepared with fixed ones (E/100, 0.2 t_R), so that a convergence study compacts
   // the same loose specimen.
@@ -332,16 +376,18 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   if (!(res.inertial_number <= chk.max_inertial_number))
     throw NumericalError(fmt::format(
         "DEM check failed: inertial number I = {:.3g} exceeds {:g}, the flow is not quasi-static (Eq 3.7 at the "
-        "gyratory shear rate); lower --time-compression (now {:g}; I grows like k)",
+        "gyratory shear rate); lower time_compression (now {:g}; I grows like k)",
         res.inertial_number, chk.max_inertial_number, st.time_compression));
+  return {mat, mat_prep, dt_prep, dt, t_gyr, p_target, theta, eta_f, shear_rate};
+}
 
-  EngineConfig cfg;
-  cfg.material = mat_prep;
-  cfg.dt = dt_prep;
-  cfg.threads = st.threads;
-  cfg.lubrication.model = LubricationModel::none;
-  cfg.skin = 0.5 * dmin;  // measured: 15 % faster than 0.15 d_min (fewer list builds), 0.9 slower again
-  Engine eng(cfg);
+// Specimen preparation: the bodies placed loose in the mould, then gravity settling with
+// the coating gaps (Section 4.6.2). Returns the progress estimate of the whole run (steps).
+double prepare_specimen(Engine& eng, const Specimen& sp, const Numerics& nu, const GyratorySettings& st,
+                        std::mt19937_64& rng, GyratoryResult& res, std::chrono::steady_clock::time_point t_start) {
+  const auto& diam = sp.diam;
+  const std::size_t n = sp.n;
+  const double coating = sp.coating, d_mean = sp.d_mean, dt_prep = nu.dt_prep, dt = nu.dt, t_gyr = nu.t_gyr;
   // bodies
   std::vector<double> bound;
   std::vector<CompositeGeometry> geo;
@@ -354,7 +400,7 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
       bound.push_back(0.5 * d + coating);
     }
   }
-  const double rc = 0.5 * dmould;
+  const double rc = 0.5 * sp.dmould;
   auto pos = place_loose(bound, rc, 0.40, rng);
   for (std::size_t i = 0; i < n; ++i) {
     if (st.shape == Shape::composite) eng.add_composite(pos[i], random_quaternion(rng), geo[i]);
@@ -362,7 +408,6 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   }
   res.spheres = eng.spheres();
 
-  // --- specimen preparation: gravity settling with the coating gaps (Section 4.6.2)
   Mould& mo = eng.mould();
   mo.cylinder = true;
   mo.radius = rc;
@@ -402,8 +447,30 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
     throw NumericalError(fmt::format("DEM: the specimen did not settle within {:.3g} s of simulated time", eng.time()));
   res.settle_steps = settle;
   res.settle_wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return total_est;
+}
 
-  // --- compaction
+// Running sums of the compaction that the result's diagnostics need.
+struct CompactionSums {
+  double ov_sum = 0, ov_max = 0, cpp_sum = 0;
+  std::size_t ov_cnt = 0, cpp_cnt = 0;
+};
+
+// Compaction (Section 4.6.2, AASHTO T 312): the FAM law switched on, the bottom plate
+// servo-controlled to the pressure, the mould axis precessing; %Gmm (Eq 4.6) and the run
+// checks at the end of every gyration.
+CompactionSums compact(Engine& eng, const Specimen& sp, const Numerics& nu, const GyratorySettings& st,
+                       double total_est, GyratoryResult& res) {
+  const std::size_t n = sp.n;
+  const MixVolumes& vol = sp.vol;
+  const double v_ca = sp.v_ca, v_fam = sp.v_fam, d_mean = sp.d_mean, coating = sp.coating, rc = 0.5 * sp.dmould;
+  const double dmould = sp.dmould, dt = nu.dt, t_gyr = nu.t_gyr, p_target = nu.p_target, theta = nu.theta;
+  const double eta_f = nu.eta_f, shear_rate = nu.shear_rate;
+  const Material& mat = nu.mat;
+  const RunChecks& chk = st.checks;
+  Mould& mo = eng.mould();
+  // the settling's own step budget, for the progress fraction
+  const double settle_share = total_est - double(st.gyrations + 1) * t_gyr / dt;
   eng.clear_velocities();
   eng.set_gravity({0, 0, -9.81});
   eng.set_material(mat);  // pair constants follow at the list rebuild below
@@ -413,8 +480,6 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   mo.top = true;
   mo.z_top = z_top;
   mo.v_top = 0;
-  double v_fam_check = v_fam;
-  (void)v_fam_check;
   auto percent_gmm = [&](double tilt) {
     const double a0 = pi * rc * rc / std::cos(tilt);  // horizontal section of the tilted mould
     return 100.0 * (v_ca + v_fam) / (a0 * (mo.z_top - mo.z_bottom));  // Eq 4.6
@@ -479,7 +544,7 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
     eng.set_lubrication_pressure(std::max(p_now, 1e3));
     // FAM air dilation from the current specimen volume (Eq 4.6 volumes)
     const double v_air = pi * rc * rc / std::cos(tilt) * (mo.z_top - mo.z_bottom) - (v_ca + v_fam);
-    eng.set_air_dilation(st.air_dilation * std::max(v_air, 0.0) / v_fam);
+    eng.set_air_dilation(fam_air_dilation(vol, st, v_air / v_fam));
     eng.run(1);
     // servo: plate of the specimen's mass, driven by (p A − load), viscous relaxation
     const double load = eng.loads().bottom;
@@ -517,10 +582,18 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
     }
     if (done % 500 == 0) {
       eng.check_health(50.0);
-      if (st.progress) st.progress((double(max_settle) * 0.4 + double(done)) / total_est, "compaction");
+      if (st.progress) st.progress((settle_share + double(done)) / total_est, "compaction");
     }
   }
-  eng.check_health(50.0);
+  return {ov_sum, ov_max, cpp_sum, ov_cnt, cpp_cnt};
+}
+
+// The run's diagnostics: costs, overlaps, contacts, FAM solver terminations.
+void finish_result(const Engine& eng, const GyratorySettings& st, const CompactionSums& cs, GyratoryResult& res,
+                   std::chrono::steady_clock::time_point t_start) {
+  const RunChecks& chk = st.checks;
+  const double ov_sum = cs.ov_sum, ov_max = cs.ov_max, cpp_sum = cs.cpp_sum;
+  const std::size_t ov_cnt = cs.ov_cnt, cpp_cnt = cs.cpp_cnt;
   for (double g : res.percent_gmm)
     if (!std::isfinite(g) || g <= 0 || g > 130)
       throw NumericalError(fmt::format("DEM: implausible %Gmm {:.3g} (the run diverged)", g));
@@ -537,6 +610,27 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
   res.fam_breakdown = fs.breakdown;
   res.fam_solver_flagged = fs.solves > 0 && double(fs.iteration_limit + fs.breakdown) >
                                                 chk.max_solver_limit_fraction * double(fs.solves);
+}
+}  // namespace
+
+GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& st) {
+  const auto t_start = std::chrono::steady_clock::now();
+  validate_settings(mix, st);
+  GyratoryResult res;
+  std::mt19937_64 rng(st.seed);
+  const Specimen sp = size_specimen(mix, st, rng, res);
+  const Numerics nu = set_numerics(st, sp, res);
+  EngineConfig cfg;
+  cfg.material = nu.mat_prep;
+  cfg.dt = nu.dt_prep;
+  cfg.threads = st.threads;
+  cfg.lubrication.model = LubricationModel::none;
+  cfg.skin = 0.5 * sp.dmin;  // measured: 15 % faster than 0.15 d_min (fewer list builds), 0.9 slower again
+  Engine eng(cfg);
+  const double total_est = prepare_specimen(eng, sp, nu, st, rng, res, t_start);
+  const CompactionSums sums = compact(eng, sp, nu, st, total_est, res);
+  eng.check_health(50.0);
+  finish_result(eng, st, sums, res, t_start);
   return res;
 }
 
@@ -633,7 +727,7 @@ void summarise_replicates(ReplicateSummary& s) {
 }
 
 ReplicateSummary simulate_replicates(const MixDesign& mix, const GyratorySettings& settings, int replicates) {
-  if (replicates < 1) throw InputError("--replicates must be at least 1");
+  if (replicates < 1) throw InputError(fmt::format("replicates {}: must be at least 1", replicates));
   const auto& ex = settings.extrapolation.particles;
   if (ex.size() == 1) throw InputError("mould extrapolation needs at least two mould sizes");
   // The specimens: replicate-major, each mould of an extrapolation one specimen.
@@ -650,19 +744,29 @@ ReplicateSummary simulate_replicates(const MixDesign& mix, const GyratorySetting
       weight[i] = double(st.particles);
     }
   }
-  // Threads: specimens in parallel, one thread each, when there are at least as many
-  // specimens as threads; otherwise one specimen at a time with all of them. Results do
-  // not depend on the thread count (engine.hpp), so the plan changes only the wall time.
+  // Threads (docs/dem/model.md, Threads): specimens in parallel, one thread each, one
+  // worker per specimen at most. Spare threads (fewer specimens than threads) go within
+  // the specimens only from kThreadedParticles particles on: at 300 and 1000 particles a
+  // second thread inside one specimen cost more than it gained (1 thread 8.4 s against 16.1
+  // s with passive waits at 300 particles). Results do not depend on the thread count
+  // (engine.hpp), so the plan changes only the wall time.
+  constexpr std::size_t kThreadedParticles = 20000;
   const int threads = std::max(1, settings.threads);
-  const bool parallel_specimens = threads > 1 && n >= std::size_t(threads);
-  const int workers = parallel_specimens ? threads : 1;
+  const int workers = int(std::min<std::size_t>(std::size_t(threads), n));
+  validate_settings(mix, settings);
+  const MixVolumes volumes = mix_volumes(mix);
+  const auto classes = coarse_size_classes(mix.gradation, mix.coarse_cut_mm);
+  auto inner_threads = [&](const GyratorySettings& st) {
+    if (workers >= threads) return 1;
+    return mould_and_count(volumes, st, classes).second >= kThreadedParticles ? threads / workers : 1;
+  };
   std::mutex mu;  // serialises the callbacks
   std::vector<double> frac(n, 0.0);
   double wsum = 0;
   for (double w : weight) wsum += w;
   for (std::size_t i = 0; i < n; ++i) {
     GyratorySettings& st = spec[i];
-    st.threads = parallel_specimens ? 1 : threads;
+    st.threads = inner_threads(st);
     if (settings.progress) {
       const std::string suffix = ex.empty() ? std::string() : fmt::format(" ({} particles)", st.particles);
       st.progress = [&, i, suffix](double f, const std::string& phase) {
@@ -728,15 +832,15 @@ CalibrationResult calibrate(const MixDesign& mix, const GyratorySettings& start,
   if (cs.fit_shape_ratio) which.push_back(2);
   if (which.empty()) throw InputError("calibrate: choose at least one parameter to fit");
   if (!(cs.initial_step > 0.0 && cs.initial_step <= 3.0))
-    throw InputError(fmt::format("--initial-step {}: the starting simplex step must be in (0, 3] (log/logit units)", cs.initial_step));
+    throw InputError(fmt::format("initial_step {}: the starting simplex step must be in (0, 3] (log/logit units)", cs.initial_step));
   const int simplex_size = int(which.size()) + 1;
   if (cs.max_evaluations < simplex_size || cs.max_evaluations > 10000)
-    throw InputError(fmt::format("--max-evaluations {}: need {}..10000 (the starting simplex of {} parameter(s) takes {})",
+    throw InputError(fmt::format("max_evaluations {}: need {}..10000 (the starting simplex of {} parameter(s) takes {})",
                                  cs.max_evaluations, simplex_size, which.size(), simplex_size));
-  if (!(cs.replicates >= 1)) throw InputError("--replicates must be at least 1");
+  if (!(cs.replicates >= 1)) throw InputError(fmt::format("replicates {}: must be at least 1", cs.replicates));
   validate_settings(mix, start);
   // The search runs in log(μ): a frictionless start could never move.
-  if (cs.fit_friction && !(start.material.friction > 0)) throw InputError("calibrate: fitting friction needs a starting --friction > 0");
+  if (cs.fit_friction && !(start.material.friction > 0)) throw InputError("calibrate: fitting friction needs a starting material.friction > 0");
   auto to_settings = [&](const std::vector<double>& x) {
     GyratorySettings s = start;
     for (std::size_t i = 0; i < which.size(); ++i) {
@@ -772,63 +876,16 @@ CalibrationResult calibrate(const MixDesign& mix, const GyratorySettings& start,
     }
     return rmse;
   };
-  const std::size_t d = which.size();
   std::vector<double> x0;
   for (int w : which) {
     if (w == 0) x0.push_back(std::log(start.fam_scale));
     if (w == 1) x0.push_back(std::log(start.material.friction));
     if (w == 2) x0.push_back(std::log(start.shape_ratio / (1.0 - std::min(start.shape_ratio, 0.999))));
   }
-  // Nelder–Mead (standard coefficients 1, 2, 0.5, 0.5)
-  std::vector<std::vector<double>> simplex{x0};
-  for (std::size_t i = 0; i < d; ++i) {
-    auto x = x0;
-    x[i] += cs.initial_step;
-    simplex.push_back(x);
-  }
-  std::vector<double> f;
-  for (const auto& x : simplex) f.push_back(objective(x));
-  while (out.evaluations < cs.max_evaluations) {
-    std::vector<std::size_t> idx(d + 1);
-    std::iota(idx.begin(), idx.end(), 0);
-    std::sort(idx.begin(), idx.end(), [&](auto a, auto b) { return f[a] < f[b]; });
-    const std::size_t hi = idx[d], lo = idx[0], second = idx[d - 1];
-    std::vector<double> c(d, 0.0);
-    for (std::size_t k = 0; k < d; ++k)
-      if (idx[k] != hi)
-        for (std::size_t j = 0; j < d; ++j) c[j] += simplex[idx[k]][j] / double(d);
-    if (d == 1) c = simplex[lo];
-    auto along = [&](double t) {
-      std::vector<double> x(d);
-      for (std::size_t j = 0; j < d; ++j) x[j] = c[j] + t * (simplex[hi][j] - c[j]);
-      return x;
-    };
-    const auto xr = along(-1.0);
-    const double fr = objective(xr);
-    if (fr < f[lo]) {
-      if (out.evaluations >= cs.max_evaluations) { simplex[hi] = xr; f[hi] = fr; break; }
-      const auto xe = along(-2.0);
-      const double fe = objective(xe);
-      if (fe < fr) { simplex[hi] = xe; f[hi] = fe; } else { simplex[hi] = xr; f[hi] = fr; }
-    } else if (fr < f[second]) {
-      simplex[hi] = xr;
-      f[hi] = fr;
-    } else {
-      if (out.evaluations >= cs.max_evaluations) break;
-      const auto xc = along(fr < f[hi] ? -0.5 : 0.5);
-      const double fc = objective(xc);
-      if (fc < std::min(fr, f[hi])) {
-        simplex[hi] = xc;
-        f[hi] = fc;
-      } else {
-        for (std::size_t k = 1; k <= d && out.evaluations < cs.max_evaluations; ++k) {
-          const std::size_t i = idx[k];
-          for (std::size_t j = 0; j < d; ++j) simplex[i][j] = simplex[lo][j] + 0.5 * (simplex[i][j] - simplex[lo][j]);
-          f[i] = objective(simplex[i]);
-        }
-      }
-    }
-  }
+  fit::SimplexOptions so;
+  so.max_evaluations = cs.max_evaluations;
+  so.initial_step = cs.initial_step;
+  fit::nelder_mead(objective, x0, so);  // the best point is kept by the objective, with its curves
   return out;
 }
 

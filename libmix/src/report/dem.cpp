@@ -130,8 +130,8 @@ void dem_section(SectionWriter& w) {
       if (p.column("curve").text(r) == "Cat3:N50")
         for (int n = 1; n <= kGyrations; ++n) {
           c.n_meas.push_back(n);
-          c.meas.push_back(100 * dem::compaction_model_phi(p.column("phi_0").value(r), p.column("b").value(r),
-                                                          p.column("tau_0").value(r), n));
+          c.meas.push_back(compaction::eq44_percent_gmm(n, p.column("phi_0").value(r), p.column("b").value(r),
+                                                        p.column("tau_0").value(r)));
         }
     c.measured_label = "Eq 4.4, Table 4.2 Cat3:N50";
     cases.push_back(c);

@@ -27,10 +27,14 @@ struct MixDesign {
 
 // Volumes per 100 g of mix (cm³): coarse aggregate V_ca = Ps·(1 − P_cut)/Gsb, voidless
 // mix 100/Gmm, FAM V_FAM = 100/Gmm − V_ca (fines + binder, absorption included through Gmm).
+// The fines (aggregate passing the cut sieve) V_fines = Ps·P_cut/Gsb, so that
+// V_FAM − V_fines is the effective (unabsorbed) binder.
 struct MixVolumes {
   double coarse_fraction_of_aggregate = 0;  // retained on the cut sieve
   double v_ca = 0, v_fam = 0, v_binder = 0;
+  double v_fines = 0;
   double phi_vol = 0;  // V_ca / V_FAM (Eq 4.5)
+  double fines_fraction_of_fam = 0;  // V_fines / V_FAM: the solid fraction of the voidless FAM
 };
 MixVolumes mix_volumes(const MixDesign& mix);  // throws InputError on impossible inputs
 
@@ -84,6 +88,11 @@ struct GyratorySettings {
   // β of the FAM air dilation x_air = β V_air/V_FAM (volume conservation: the air voids
   // are in the FAM, which jams as they close); 0 = the report's flow-only dilation.
   double air_dilation = 1.0;
+  // φ*, the solid fraction at which the fines of the FAM jam (Eq 3.12's φc for the FAM
+  // as a suspension of fines in binder): x_air = β [φ* (V_FAM + V_air)/V_fines − 1]₊, so
+  // the binder and fines contents set how far the FAM is from jamming. 0 = x_air = β
+  // V_air/V_FAM (the same law with φ* equal to each mix's own V_fines/V_FAM).
+  double fines_jamming_fraction = 0;
   double roughness_fraction = 0.05;  // roughness t as a fraction of the coating thickness
   double time_compression = 400;  // k: a 2 s gyration lasts 2/k s; η_f ÷ k keeps Iv
   double stiffness_reduction = 5;    // E ÷ this (E/5: within ~0.3 %Gmm of the full modulus; README)
@@ -146,15 +155,14 @@ struct GyratoryResult {
 // Throws InputError naming the option when a setting is non-finite or out of its range
 // (simulate_gyratory calls it; callers may check before starting long work).
 void validate_settings(const MixDesign& mix, const GyratorySettings& settings);
+// The FAM's air dilation x_air (fines_jamming_fraction above) at air voids V_air = a V_FAM.
+double fam_air_dilation(const MixVolumes& volumes, const GyratorySettings& settings, double air_per_fam);
 GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& settings);
 
 // The 1/D law fitted per gyration (and to the loose and N = 0 densities) across `runs`,
 // specimens of one mix in different moulds, evaluated at target_diameter_mm. Heights are
 // scaled from the largest mould (h ∝ D/φ), pressures averaged, run costs summed.
 GyratoryResult extrapolate_in_diameter(const std::vector<GyratoryResult>& runs, double target_diameter_mm);
-
-// Eq 4.4: φ(N) = 1 − (1 − φ0)/(1 + B ln(1 + N/τ0)), N in gyrations.
-double compaction_model_phi(double phi0, double b, double tau0, double n);
 
 // Root-mean-square difference over the gyrations present in both (N ≥ 1).
 double curve_rmse(const std::vector<int>& n_pred, const std::vector<double>& pred,
