@@ -75,3 +75,5 @@ endif()
 # (docs/dem/model.md, Threads).
 set_tests_properties(test_dem_gyratory test_dem_gyratory_trials test_dem_convergence test_dem_contact
                      test_dem_lubrication PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
+# Minutes-long DEM studies at reduced size (docs/dem/validation.md): label `long`.
+set_tests_properties(test_dem_binder_response PROPERTIES LABELS long TIMEOUT 1800 ENVIRONMENT OMP_WAIT_POLICY=passive)

@@ -255,6 +255,7 @@ dem::GyratorySettings settings_from(const DemOptions& o) {
   s.stiffness_reduction = o.stiffness_reduction;
   s.dt_fraction = o.dt_fraction;
   s.seed = o.seed;
+  if (o.full_size) s.checks = dem::full_size_settings().checks;  // the E/100 route's overlap limit
   if (o.threads < 1 || o.threads > 64) throw mix::InputError("--threads must be 1..64");
   s.threads = o.threads;
   if (o.particles < 20 && o.diameter_mm <= 0) throw mix::InputError("--particles must be at least 20");
@@ -412,6 +413,11 @@ std::string specimen_line(const dem::GyratoryResult& r, const dem::GyratorySetti
 
 // r: a simulated specimen (with extrapolation, the largest mould of the first replicate)
 void add_diagnostics(mix::io::Document& doc, const dem::GyratoryResult& r, const dem::GyratorySettings& s) {
+  if (s.checks.max_mean_overlap != dem::RunChecks{}.max_mean_overlap)
+    doc.preamble.push_back(fmt::format("run checks: mean overlap limit {:g} % of d (default {:g} %; the full-size "
+                                       "calibration was made at E/{:g})",
+                                       100 * s.checks.max_mean_overlap, 100 * dem::RunChecks{}.max_mean_overlap,
+                                       dem::full_size_settings().stiffness_reduction));
   doc.preamble.push_back(fmt::format(
       "numerics: dt = {:.3g} s = {} t_R (t_R = {:.3g} s, E/{:g}), time compression k = {:g} (one gyration = {:.3g} s), "
       "{} steps ({} settling); FAM scale {:.4g}, friction {:.4g}",

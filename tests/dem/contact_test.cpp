@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "mix/dem/contact.hpp"
+#include "dem/contact.hpp"  // private header (libmix/src)
 #include "dem/engine.hpp"  // private header (libmix/src)
 
 using namespace mix::dem;

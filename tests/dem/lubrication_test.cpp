@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "dem/engine.hpp"  // private header (libmix/src)
-#include "mix/dem/lubrication.hpp"
+#include "dem/lubrication.hpp"  // private header (libmix/src)
 
 using namespace mix::dem;
 constexpr double pi = std::numbers::pi;

@@ -8,7 +8,7 @@
 #include <random>
 
 #include "mix/dem/gyratory.hpp"
-#include "mix/dem/particles.hpp"
+#include "dem/particles.hpp"  // private header (libmix/src)
 
 using namespace mix::dem;
 constexpr double pi = std::numbers::pi;

@@ -1,4 +1,4 @@
-#include "mix/dem/contact.hpp"
+#include "contact.hpp"
 
 #include <cmath>
 #include <numbers>

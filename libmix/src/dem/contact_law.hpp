@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "mix/dem/contact.hpp"
-#include "mix/dem/lubrication.hpp"
+#include "contact.hpp"
+#include "lubrication.hpp"
 #include "vec.hpp"
 
 namespace mix::dem::detail {

@@ -14,9 +14,9 @@
 
 #include "contact_law.hpp"
 #include "fam_solver.hpp"
-#include "mix/dem/contact.hpp"
-#include "mix/dem/lubrication.hpp"
-#include "mix/dem/particles.hpp"
+#include "contact.hpp"
+#include "lubrication.hpp"
+#include "particles.hpp"
 #include "neighbour_list.hpp"
 #include "walls.hpp"
 

@@ -1,4 +1,4 @@
-#include "mix/dem/lubrication.hpp"
+#include "lubrication.hpp"
 
 #include <algorithm>
 #include <limits>

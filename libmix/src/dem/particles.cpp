@@ -1,4 +1,4 @@
-#include "mix/dem/particles.hpp"
+#include "particles.hpp"
 
 #include <fmt/format.h>
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "contact_law.hpp"
-#include "mix/dem/contact.hpp"
+#include "contact.hpp"
 #include "vec.hpp"
 
 namespace mix::dem {

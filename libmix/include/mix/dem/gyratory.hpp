@@ -10,9 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "mix/dem/contact.hpp"
-#include "mix/dem/lubrication.hpp"
-#include "mix/dem/particles.hpp"
+#include "mix/dem/types.hpp"
 
 namespace mix::dem {
 
@@ -106,9 +104,10 @@ struct GyratorySettings {
   Material material{2650.0, 29e9, 0.20, 0.2, 0.1266, 0.1};
   std::uint64_t seed = 1;
   // Threads: simulate_gyratory uses them within the specimen; simulate_replicates runs
-  // its specimens in parallel, one thread each, when there are at least as many
-  // specimens as threads, and within each specimen otherwise. Results are bitwise the
-  // same for every thread count (fixed-order sums).
+  // its specimens in parallel, one thread each (at most one worker per specimen), and
+  // gives spare threads to the specimens only from 20 000 particles on (below that a
+  // second thread inside a specimen was measured slower). Results are bitwise the same
+  // for every thread count (fixed-order sums).
   int threads = 1;
   RunChecks checks;
   int fam_max_iterations = 40;    // conjugate-gradient iterations per FAM solve (1..1000)
@@ -119,8 +118,9 @@ struct GyratorySettings {
 };
 
 // The full-size (150 mm) route: the 1/D extrapolation from 300- and 2000-particle moulds
-// with its own Cat 3 N50 calibration (FAM scale 3.422e6, μ = 0.4569; README), since a
-// calibration holds only for the mould it was made in. Other settings as `base`.
+// with its own Cat 3 N50 calibration (FAM scale 3.422e6, μ = 0.4569, made at E/100), since
+// a calibration holds only for the mould it was made in; the mean-overlap limit is raised to
+// the 2.5 % of d that E/100 needs (RunChecks). Other settings as `base`.
 GyratorySettings full_size_settings(GyratorySettings base = {});
 
 struct GyratoryResult {

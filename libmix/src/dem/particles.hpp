@@ -6,9 +6,10 @@
 #include <random>
 #include <vector>
 
+#include "mix/dem/types.hpp"
+
 namespace mix::dem {
 
-enum class Shape { sphere, composite };
 
 // Non-sphericity S = 1 - L/(2R) of a composite particle, Eq 4.1, with
 // L = max(R1 + R2 + R1/√2, 2R1) and R = R1 + 0.5 R2; ratio = R2/R1.
@@ -37,11 +38,6 @@ struct MonteCarloMass {
 };
 MonteCarloMass monte_carlo_composite(double r1, double r2, std::size_t samples, std::uint64_t seed);
 
-// Cumulative gradation: sieve openings (mm) and percent passing, any order.
-struct Gradation {
-  std::vector<double> sieve_mm;
-  std::vector<double> percent_passing;
-};
 
 // Mass fractions of the coarse intervals [lower, upper) retained above `cut_mm`,
 // from the gradation; the interval above the largest sieve with < 100 % passing is

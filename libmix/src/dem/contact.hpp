@@ -4,16 +4,10 @@
 // with k_n = 4/3 E* √R*, k_t = 8 G* √R* (Mindlin) and η from the coefficient of
 // restitution. The damping constant is obtained by solving the dimensionless impact
 // problem once, so that a binary collision rebounds with exactly the requested e.
+#include "mix/dem/types.hpp"
+
 namespace mix::dem {
 
-struct Material {
-  double density = 2650.0;     // kg/m³ (Section 3.2)
-  double youngs = 29e9;        // Pa
-  double poisson = 0.20;
-  double restitution = 0.2;    // coefficient of restitution, Section 3.2 "around 0.2"
-  double friction = 0.1;       // particle–particle μ (Section 4.6.2, Foerster et al.)
-  double wall_friction = 0.1;  // particle–wall μ
-};
 
 inline double shear_modulus(double youngs, double poisson) { return youngs / (2.0 * (1.0 + poisson)); }
 // Effective moduli of two bodies of the same material: 1/E* = 2(1-ν²)/E, 1/G* = 2(2-ν)/G.

@@ -7,6 +7,8 @@
 // so only the mobility 1/c (finite everywhere, zero where c is unbounded) is returned.
 #include <cmath>
 
+#include "mix/dem/types.hpp"
+
 namespace mix::dem {
 
 // μ_eff(I, Iv) = μ1 + (μ2−μ1)/(1 + I0/I) + μ3/(1 + I1/Iv)   (Eq 3.11, constants Eq 4.3)
@@ -42,7 +44,6 @@ inline double viscous_number(double eta_f, double shear_rate, double pressure) {
 // FAM coating thickness, Eq 4.5: t_c = [(1 + 1/φ_vol)^(1/3) − 1] R_a with φ_vol = V_ca/V_FAM.
 double coating_thickness(double phi_vol, double mean_radius);
 
-enum class LubricationModel { none, fam, newtonian };
 
 struct LubricationLaw {
   LubricationModel model = LubricationModel::fam;
