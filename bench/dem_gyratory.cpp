@@ -38,6 +38,10 @@ int main(int argc, char** argv) {
   st.threads = threads;
   st.stiffness_reduction = 100;  // the numerics of the issue's 60 s target (E/100), not the prediction default
   st.fam_scale = fam_scale;
+  // a speed measurement, not a prediction: E/100 overlaps 1.8 % of d on average and the
+  // FAM-less skeleton packs past 100 %Gmm, so the run checks (issue 22) are off here
+  st.checks.max_mean_overlap = st.checks.max_overlap = 1.0;
+  st.checks.max_percent_gmm = 1e9;
   st.roughness_fraction = roughness;
   st.air_dilation = air;
   st.lubrication = lub == "none" ? LubricationModel::none

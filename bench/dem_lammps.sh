@@ -44,6 +44,9 @@ fix             wall all wall/gran/region granular hertz/material 2.9e8 0.2 0.2 
 neighbor        0.00118 bin
 neigh_modify    delay 0 every 1 check yes
 timestep        5.7e-6
+compute         cn all contact/atom
+compute         cnm all reduce ave c_cn
+thermo_style    custom step atoms c_cnm
 thermo          5000
 run             40000
 reset_timestep  0
@@ -55,7 +58,8 @@ for ((k = 1; k <= repeats; k++)); do
   loop=$(grep 'Loop time of' "$work/log.lammps" | tail -1)
   secs=$(echo "$loop" | awk '{print $4}')
   n=$(natoms "$work/log.lammps")
-  awk -v n="$n" -v s="$secs" -v t="$steps" 'BEGIN { printf "LAMMPS  %d spheres, %d steps: %.2f s, %.3g particle-steps/s\n", n, t, s, n * t / s }'
+  cn=$(grep -B1 'Loop time of' "$work/log.lammps" | tail -2 | head -1 | awk '{print $3}')
+  awk -v n="$n" -v s="$secs" -v t="$steps" -v c="$cn" 'BEGIN { printf "LAMMPS  %d spheres, %d steps: %.2f s, %.3g particle-steps/s, %.2f contacts per particle at the end\n", n, t, s, n * t / s, c }'
   OMP_NUM_THREADS=1 "$build/bench/dem-gyratory" 1000 10 sphere 1 none |
-    awk '/during compaction/ { sub(/.*overall, /, ""); print "mixtool 1000 spheres, compaction: " $0 }'
+    awk '/contacts per particle/ { c = $0; sub(/.*builds, /, "", c) } /particle-steps\/s/ { sub(/.*overall, /, ""); print "mixtool 1000 spheres: " $0 ", " c }'
 done
