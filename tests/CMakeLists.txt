@@ -75,3 +75,11 @@ endif()
 # (docs/dem/model.md, Threads).
 set_tests_properties(test_dem_gyratory test_dem_gyratory_trials test_dem_convergence test_dem_contact
                      test_dem_lubrication PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
+
+# Every `$ mixtool ...` command in README.md runs with its documented exit status and output,
+# and every option the README and the docs name exists in that subcommand's --help.
+file(GLOB MIX_DOC_PAGES ${PROJECT_SOURCE_DIR}/docs/*.md ${PROJECT_SOURCE_DIR}/docs/dem/*.md)
+add_test(NAME readme_commands
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/readme_commands.py $<TARGET_FILE:mixtool>
+                 ${PROJECT_SOURCE_DIR} ${MIX_DOC_PAGES})
+set_tests_properties(readme_commands PROPERTIES TIMEOUT 1200 ENVIRONMENT OMP_WAIT_POLICY=passive)
