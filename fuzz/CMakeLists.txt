@@ -15,9 +15,7 @@ set(MIX_FUZZ_REPLAY_RUNS 2000 CACHE STRING "Mutations each fuzz replay test runs
 set(fuzz_libs_csv mix_io)
 set(fuzz_libs_gradation mix_gradation mix_io)
 set(fuzz_libs_summary_stats mix_stats)
-# The saved-fit loader lives in tools/cmd_mastercurve.cpp, which the target includes.
-set(fuzz_libs_mastercurve_json mix_mastercurve mix_io CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
-set(fuzz_extra_mastercurve_json ${PROJECT_SOURCE_DIR}/tools/cli_common.cpp)
+set(fuzz_libs_mastercurve_json mix_mastercurve)
 
 file(GLOB dataset_csvs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/datasets/*.csv)
 set(seed_root ${CMAKE_CURRENT_BINARY_DIR}/seeds)

@@ -1,17 +1,15 @@
 // Fuzz target: the saved master-curve fit that `mixtool mastercurve FIT.json --predict`
-// reads. The loader, load_saved(), is in tools/cmd_mastercurve.cpp (anonymous
-// namespace, not in libmix), so this target compiles that translation unit in
-// (#include below) and calls it on the input written to a temporary file, then hands
-// every curve it accepts to the library's mix::mastercurve::predict, which checks the
-// curve again. Errors must be mix::Error; a prediction returned must be finite and
-// its interval must hold it.
+// reads, mix::mastercurve::load, then every curve it accepts handed to
+// mix::mastercurve::predict, which checks the curve again. Errors must be mix::Error; a
+// prediction returned must be finite and its interval must hold it.
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <string>
-#include <unistd.h>
+#include <string_view>
 
-#include "cmd_mastercurve.cpp"  // NOLINT: the loader under test (see above)
+#include "mix/error.hpp"
+#include "mix/mastercurve.hpp"
 
 namespace {
 
@@ -20,28 +18,12 @@ namespace {
   std::abort();
 }
 
-const std::string& scratch_path() {
-  // Never destroyed, so that the atexit handler can still remove the file.
-  static const std::string* path = [] {
-    const char* dir = std::getenv("TMPDIR");
-    auto* p = new std::string(std::string(dir && *dir ? dir : "/tmp") + "/mixtool_fuzz_fit_" +
-                              std::to_string(::getpid()) + ".json");
-    std::atexit([] { std::remove(scratch_path().c_str()); });
-    return p;
-  }();
-  return *path;
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string& path = scratch_path();
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) broken("cannot write the scratch file");
-  if (size && std::fwrite(data, 1, size, f) != size) broken("short write of the scratch file");
-  std::fclose(f);
   try {
-    const auto curves = mixtool::load_saved(path);
+    const auto curves =
+        mix::mastercurve::load(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.json");
     for (const auto& n : curves) {
       for (double T : {-20.0, 4.4, 21.1, 54.4}) {
         for (double x : {0.01, 1.0, 25.0, 60.0}) {

@@ -44,7 +44,7 @@ mix_module(fit         SOURCES src/fit.cpp           DEPS GSL::gsl Eigen3::Eigen
 mix_module(volumetrics SOURCES src/volumetrics.cpp   DEPS mix_io)
 mix_module(gradation   SOURCES src/gradation.cpp src/blend.cpp DEPS Eigen3::Eigen mix_io)
 mix_module(compaction  SOURCES src/compaction.cpp    DEPS mix_fit mix_volumetrics)
-mix_module(mastercurve SOURCES src/mastercurve.cpp   DEPS mix_fit mix_io)
+mix_module(mastercurve SOURCES src/mastercurve.cpp src/mastercurve_file.cpp DEPS mix_fit mix_io)
 mix_module(dem         SOURCES src/dem/*.cpp         DEPS Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt mix_fit mix_gradation)
 mix_module(report      SOURCES src/report/*.cpp      DEPS mix_io mix_stats mix_fit mix_volumetrics mix_gradation mix_compaction mix_mastercurve mix_dem)
 

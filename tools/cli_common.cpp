@@ -9,6 +9,8 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <string_view>
+#include <utility>
 
 #include "mix/error.hpp"
 #include "mix/io/output.hpp"
@@ -101,11 +103,36 @@ int g_exit_code = 0;
 
 // Every error is one line: a label quoted into the message keeps its line breaks and
 // other control characters as \n, \xHH (mix::printable).
+namespace {
+
+// Request-struct field (as a library message names it) -> what sets it on the command
+// line. A fragment is replaced wherever it occurs, so each is specific to one message
+// form (the field name with its struct, and the words around it where the CLI says more).
+constexpr std::pair<std::string_view, std::string_view> field_flags[] = {
+    // mix::compaction::Specimen
+    {"(Specimen::gmm)", "(use --gmm or a 'gmm' column)"},
+    {"(Specimen::mass_g)", "(--mass-g or a 'mass_g' column)"},
+    {"(Specimen::gmb_final)", "(--gmb-final)"},
+    // mix::mastercurve::Options and the saved-fit file
+    {"Options::shift ", "--shift "},
+    {"Options::tref_C ", "--tref "},
+    {"(write the file with mix::mastercurve::save)", "(write the file with mixtool mastercurve --save)"},
+};
+
+}  // namespace
+
+std::string with_flags(std::string message) {
+  for (const auto& [field, flag] : field_flags)
+    for (auto at = message.find(field); at != std::string::npos; at = message.find(field, at + flag.size()))
+      message.replace(at, field.size(), flag);
+  return message;
+}
+
 void run_guarded(const std::function<void()>& body) {
   try {
     body();
   } catch (const mix::Error& e) {
-    std::cerr << "mixtool: error: " << mix::io::printable(e.what()) << '\n';
+    std::cerr << "mixtool: error: " << mix::io::printable(with_flags(e.what())) << '\n';
     g_exit_code = static_cast<int>(e.code());
   } catch (const std::filesystem::filesystem_error& e) {
     // e.g. --vtk or -o under a path that is a file: an I/O problem, named by its path

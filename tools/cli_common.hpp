@@ -66,6 +66,11 @@ void register_dem(CLI::App& app);
 void register_report(CLI::App& app);
 void register_fit(CLI::App& app);
 
+// Library errors name the field of the request struct ("Options::tref_C"), not a flag:
+// `with_flags` rewrites them into the command line's terms through one table
+// (cli_common.cpp), which run_guarded applies to every error it prints.
+std::string with_flags(std::string message);
+
 // Wraps a subcommand body: sets the process exit code from mix::Error codes.
 void run_guarded(const std::function<void()>& body);
 

@@ -40,17 +40,15 @@ struct MasterOptions {
   double creep_time = 60.0;
 };
 
-constexpr const char* fit_format_name = "mixtool-mastercurve-fit";
-
-struct Named {
-  std::string mix;
-  mc::Curve curve;
-};
+using Named = mc::NamedCurve;
 
 std::string temp_text(double t) { return fmt::format("{:g}", t); }
 
-// ---- saved fit (JSON) --------------------------------------------------------------
+// ---- saved fit (mix::mastercurve::save / load) -----------------------------------------
 
+std::vector<Named> load_saved(const std::string& path) { return mc::load(mix::io::read_file(path), path); }
+
+// The covariance in the --format json output.
 nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
   nlohmann::json a = nlohmann::json::array();
   for (Eigen::Index i = 0; i < m.rows(); ++i) {
@@ -59,125 +57,6 @@ nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
     a.push_back(row);
   }
   return a;
-}
-
-nlohmann::json saved_json(const std::vector<Named>& curves, bool creep) {
-  nlohmann::json j;
-  j["format"] = fit_format_name;
-  j["version"] = 1;
-  j["kind"] = creep ? "creep" : "estar";
-  const auto& c0 = curves.front().curve;
-  j["model"] = std::string(mc::model_name(c0.model));
-  j["shift"] = std::string(mc::shift_name(c0.shift));
-  j["tref_C"] = c0.tref_C;
-  j["unit"] = c0.unit;
-  j["curves"] = nlohmann::json::array();
-  for (const auto& n : curves) {
-    nlohmann::json c;
-    c["mix"] = n.mix;
-    c["names"] = n.curve.names;
-    nlohmann::json v = nlohmann::json::array();
-    for (Eigen::Index i = 0; i < n.curve.p.size(); ++i) v.push_back(json_number(n.curve.p[i]));
-    c["values"] = v;
-    c["covariance"] = matrix_json(n.curve.covariance);
-    c["dof"] = n.curve.dof;
-    c["shift_temperatures_C"] = n.curve.shift_temperatures_C;
-    j["curves"].push_back(c);
-  }
-  return j;
-}
-
-std::vector<Named> load_saved(const std::string& path) {
-  const std::string text = mix::io::read_file(path);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw mix::InputError(fmt::format("{}: not a JSON master curve fit ({})", path, e.what()));
-  }
-  auto need = [&](const nlohmann::json& o, const char* key, const std::string& where) -> const nlohmann::json& {
-    if (!o.is_object() || !o.contains(key))
-      throw mix::InputError(fmt::format("{}: {} has no \"{}\" (write the file with mixtool mastercurve --save)", path, where, key));
-    return o.at(key);
-  };
-  try {
-    if (need(j, "format", "the fit file").get<std::string>() != fit_format_name)
-      throw mix::InputError(fmt::format("{}: \"format\" must be \"{}\"", path, fit_format_name));
-    if (need(j, "version", "the fit file").get<int>() != 1)
-      throw mix::InputError(fmt::format("{}: unsupported fit file version (this mixtool reads version 1)", path));
-    const auto model = mc::parse_model(need(j, "model", "the fit file").get<std::string>());
-    const auto shift = mc::parse_shift(need(j, "shift", "the fit file").get<std::string>());
-    // Every number of the file is checked where it is read, and named by its JSON path:
-    // a hand-edited or truncated fit must not turn into NaN predictions.
-    auto number = [&](const nlohmann::json& v, const std::string& field) {
-      if (!v.is_number() || !std::isfinite(v.get<double>()))
-        throw mix::InputError(fmt::format("{}: {} must be a finite number, not {}", path, field, v.dump()));
-      return v.get<double>();
-    };
-    auto temperature = [&](const nlohmann::json& v, const std::string& field) {
-      const double T = number(v, field);
-      if (!(T > -273.15))
-        throw mix::InputError(fmt::format("{}: {} = {:g} °C is at or below absolute zero", path, field, T));
-      return T;
-    };
-    const double tref = temperature(need(j, "tref_C", "the fit file"), "\"tref_C\"");
-    const std::string unit = need(j, "unit", "the fit file").get<std::string>();
-    std::vector<Named> out;
-    std::size_t ci = 0;
-    for (const auto& c : need(j, "curves", "the fit file")) {
-      Named n;
-      n.mix = need(c, "mix", "a curve").get<std::string>();
-      const std::string where = "curve '" + n.mix + "'";
-      const std::string field = fmt::format("curves[{}]", ci++);
-      n.curve.model = model;
-      n.curve.shift = shift;
-      n.curve.tref_C = tref;
-      n.curve.unit = unit;
-      n.curve.names = need(c, "names", where).get<std::vector<std::string>>();
-      const auto& temps = need(c, "shift_temperatures_C", where);
-      if (!temps.is_array())
-        throw mix::InputError(fmt::format("{}: {}.shift_temperatures_C must be an array", path, field));
-      for (std::size_t i = 0; i < temps.size(); ++i)
-        n.curve.shift_temperatures_C.push_back(temperature(temps[i], fmt::format("{}.shift_temperatures_C[{}]", field, i)));
-      const std::size_t expected = mc::parameter_count(model, shift, n.curve.shift_temperatures_C.size());
-      if (n.curve.names.size() != expected)
-        throw mix::InputError(fmt::format("{}: {}: {} parameter names, but the {} curve with {} shift factors has {}",
-                                          path, where, n.curve.names.size(), mc::model_name(model),
-                                          mc::shift_name(shift), expected));
-      const auto& vals = need(c, "values", where);
-      const auto k = static_cast<Eigen::Index>(n.curve.names.size());
-      if (!vals.is_array() || static_cast<Eigen::Index>(vals.size()) != k)
-        throw mix::InputError(fmt::format("{}: {}: {} values for {} names", path, where, vals.size(), k));
-      n.curve.p.resize(k);
-      for (Eigen::Index i = 0; i < k; ++i)
-        n.curve.p[i] = number(vals[static_cast<std::size_t>(i)],
-                              fmt::format("{}.values[{}] ('{}')", field, i, n.curve.names[static_cast<std::size_t>(i)]));
-      const auto& cov = need(c, "covariance", where);
-      n.curve.covariance = Eigen::MatrixXd::Constant(k, k, NAN);
-      if (!cov.is_array() || static_cast<Eigen::Index>(cov.size()) != k)
-        throw mix::InputError(fmt::format("{}: {}: covariance must be {} x {}", path, where, k, k));
-      for (Eigen::Index a = 0; a < k; ++a) {
-        const auto& row = cov[static_cast<std::size_t>(a)];
-        if (!row.is_array() || static_cast<Eigen::Index>(row.size()) != k)
-          throw mix::InputError(fmt::format("{}: {}: covariance must be {} x {}", path, where, k, k));
-        for (Eigen::Index b = 0; b < k; ++b)
-          n.curve.covariance(a, b) =
-              number(row[static_cast<std::size_t>(b)], fmt::format("{}.covariance[{}][{}]", field, a, b));
-        if (n.curve.covariance(a, a) < 0)
-          throw mix::InputError(fmt::format("{}: {}.covariance[{}][{}] is a variance and cannot be negative ({:g})",
-                                            path, field, a, a, n.curve.covariance(a, a)));
-      }
-      const auto& dof = need(c, "dof", where);
-      if (!dof.is_number_unsigned() || dof.get<std::size_t>() < 1)
-        throw mix::InputError(fmt::format("{}: {}.dof must be a whole number >= 1, not {}", path, field, dof.dump()));
-      n.curve.dof = dof.get<std::size_t>();
-      out.push_back(std::move(n));
-    }
-    if (out.empty()) throw mix::InputError(fmt::format("{}: the fit file holds no curves", path));
-    return out;
-  } catch (const nlohmann::json::exception& e) {
-    throw mix::InputError(fmt::format("{}: malformed master curve fit ({})", path, e.what()));
-  }
 }
 
 // A saved fit is recognised by its extension (FILE.json); anything else is a CSV.
@@ -566,7 +445,7 @@ void run(const MasterOptions& o) {
   for (const auto& [mix, f] : fits) named.push_back({mix, f.curve});
   if (!o.predict.empty()) add_predictions(doc, named, creep, parse_predictions(o.predict, creep));
   if (!o.save.empty()) {
-    mix::io::write_file(o.save, saved_json(named, creep).dump(2) + "\n");
+    mix::io::write_file(o.save, mc::save(named));
     doc.notes.push_back(fmt::format("Fit saved to {} (evaluate with: mixtool mastercurve {} --predict T,{}).", o.save, o.save,
                                     creep ? "t" : "f"));
   }

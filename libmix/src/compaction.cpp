@@ -96,11 +96,11 @@ Curve compute_curve(const Specimen& s) {
                                      num(c.N[i])));
     }
     if (!s.gmm)
-      throw InputError(fmt::format("{}: heights given but no Gmm (use --gmm or a 'gmm' column)", at("")));
+      throw InputError(fmt::format("{}: heights given but no Gmm (Specimen::gmm)", at("")));
     check(Field::gmm, *s.gmm, o.gmm);
     if (!s.mass_g && !s.gmb_final)
-      throw InputError(fmt::format("{}: heights given but neither the specimen mass (--mass-g or a 'mass_g' "
-                                   "column) nor the measured final Gmb (--gmb-final); %Gmm cannot be computed",
+      throw InputError(fmt::format("{}: heights given but neither the specimen mass (Specimen::mass_g) nor the "
+                                   "measured final Gmb (Specimen::gmb_final); %Gmm cannot be computed",
                                    at("")));
     if (s.mass_g) check(Field::mass, *s.mass_g, o.mass_g);
     check(Field::diameter, s.diameter_mm, o.diameter_mm);

@@ -210,7 +210,7 @@ double shift_value(const Curve& cv, const double* s, double T) {
       std::string known = temperature_text(cv.tref_C);
       for (double t : cv.shift_temperatures_C) known += ", " + temperature_text(t);
       throw InputError(fmt::format("free shift factors are known only at the tested temperatures ({} °C), not at {} °C; "
-                                   "refit with --shift polynomial, wlf, arrhenius or kaelble to interpolate",
+                                   "refit with Options::shift polynomial, wlf, arrhenius or kaelble to interpolate",
                                    known, temperature_text(T)));
     }
     case Shift::polynomial: return s[0] * d + s[1] * d * d;
@@ -797,7 +797,7 @@ Fit fit_master_curve(const std::vector<Point>& points, const Options& options, c
   for (double T : d.temps) tested += (tested.empty() ? "" : ", ") + temperature_text(T);
   if (options.shift == Shift::free && !tref_tested)
     throw InputError(fmt::format("{}: free shift factors need the reference temperature {} °C among the tested "
-                                 "temperatures ({} °C); choose --tref from these or a parametric shift model",
+                                 "temperatures ({} °C); choose Options::tref_C from these or a parametric shift model",
                                  label, temperature_text(options.tref_C), tested));
   if (nt < needed_temperatures(options.shift, nt))
     throw InputError(fmt::format("{}: the {} shift model needs at least {} test temperatures, the data have {} ({} °C)",
@@ -813,7 +813,7 @@ Fit fit_master_curve(const std::vector<Point>& points, const Options& options, c
     if (dist.size() < 2)
       throw InputError(fmt::format("{}: the kaelble shift model cannot separate C1 and C2 when the tested "
                                    "temperatures ({} °C) lie at only one distance from Tref = {} °C; choose another "
-                                   "--tref or shift model",
+                                   "Options::tref_C or shift model",
                                    label, tested, temperature_text(options.tref_C)));
   }
   if (options.shift == Shift::free)

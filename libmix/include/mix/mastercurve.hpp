@@ -171,4 +171,25 @@ struct TableData {
 // drop_missing) and non-positive frequency/time/modulus.
 TableData points_from_table(const io::Table& table, bool drop_missing = false);
 
+// ---- saved fits ----------------------------------------------------------------------
+// The file `mixtool mastercurve --save` writes and `--predict` reads (docs/json.md:
+// format "mixtool-mastercurve-fit", version 1): the curves of one fit, one per mix,
+// sharing the model, shift model, Tref and unit. Text in, text out (no file I/O).
+struct NamedCurve {
+  std::string mix;
+  Curve curve;
+};
+
+// The JSON text (2-space indented, newline-terminated) of `curves`, which must not be
+// empty; the model, shift, Tref and unit are those of the first curve. Non-finite
+// numbers are written as null (and refused by load).
+std::string save(const std::vector<NamedCurve>& curves);
+
+// Parses a saved fit. `source` names it in errors (a path, "-"). Every field is checked
+// where it is read: InputError naming the JSON path (e.g. "curves[1].covariance[0][2]")
+// for a value that is not a finite number, a temperature at or below -273.15 °C, a
+// negative variance, a dof that is not a whole number >= 1, parameter names that do
+// not match the model, and for a file with no curves.
+std::vector<NamedCurve> load(std::string_view text, const std::string& source);
+
 }  // namespace mix::mastercurve
