@@ -115,7 +115,8 @@ constexpr std::pair<std::string_view, std::string_view> field_flags[] = {
     {"(Specimen::gmb_final)", "(--gmb-final)"},
     // mix::mastercurve::Options and the saved-fit file
     {"Options::shift ", "--shift "},
-    {"Options::tref_C ", "--tref "},
+    {"a reference temperature (Options::tref_C)", "--tref"},
+    {"another reference temperature (Options::tref_C)", "another --tref"},
     {"(write the file with mix::mastercurve::save)", "(write the file with mixtool mastercurve --save)"},
 };
 

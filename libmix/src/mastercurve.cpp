@@ -746,7 +746,14 @@ Prediction predict(const Curve& curve, double temperature_C, double x) {
 
 // ---- fitting --------------------------------------------------------------------
 
-Fit fit_master_curve(const std::vector<Point>& points, const Options& options, const std::string& label) {
+namespace {
+
+// fit_master_curve in its steps: the checked data, the curve to fit, starting values,
+// the fit with parameters the data cannot resolve held at stated limits, the results.
+
+// The points in log10 form with their temperatures; InputError for a point that is not
+// physical, NumericalError when the modulus does not vary.
+Data checked_data(const std::vector<Point>& points, const Options& options, const std::string& label) {
   const bool creep = is_creep(options.model);
   const char* xname = creep ? "time" : "frequency";
   const char* yname = creep ? "creep stiffness" : "|E*|";
@@ -785,8 +792,13 @@ Fit fit_master_curve(const std::vector<Point>& points, const Options& options, c
   d.temps.erase(std::unique(d.temps.begin(), d.temps.end()), d.temps.end());
   for (double T : d.T)
     d.ti.push_back(static_cast<std::size_t>(std::lower_bound(d.temps.begin(), d.temps.end(), T) - d.temps.begin()));
-  const std::size_t nt = d.temps.size();
+  return d;
+}
 
+// The curve to fit (model, shift model, parameter names), after the checks that the
+// tested temperatures and the number of points can determine it.
+Curve target_curve(const Data& d, const Options& options, const std::string& label) {
+  const std::size_t nt = d.temps.size();
   Curve cv;
   cv.model = options.model;
   cv.shift = options.shift;
@@ -797,7 +809,7 @@ Fit fit_master_curve(const std::vector<Point>& points, const Options& options, c
   for (double T : d.temps) tested += (tested.empty() ? "" : ", ") + temperature_text(T);
   if (options.shift == Shift::free && !tref_tested)
     throw InputError(fmt::format("{}: free shift factors need the reference temperature {} °C among the tested "
-                                 "temperatures ({} °C); choose Options::tref_C from these or a parametric shift model",
+                                 "temperatures ({} °C); choose a reference temperature (Options::tref_C) from these or a parametric shift model",
                                  label, temperature_text(options.tref_C), tested));
   if (nt < needed_temperatures(options.shift, nt))
     throw InputError(fmt::format("{}: the {} shift model needs at least {} test temperatures, the data have {} ({} °C)",
@@ -813,7 +825,7 @@ Fit fit_master_curve(const std::vector<Point>& points, const Options& options, c
     if (dist.size() < 2)
       throw InputError(fmt::format("{}: the kaelble shift model cannot separate C1 and C2 when the tested "
                                    "temperatures ({} °C) lie at only one distance from Tref = {} °C; choose another "
-                                   "Options::tref_C or shift model",
+                                   "reference temperature (Options::tref_C) or shift model",
                                    label, tested, temperature_text(options.tref_C)));
   }
   if (options.shift == Shift::free)
@@ -826,11 +838,23 @@ Fit fit_master_curve(const std::vector<Point>& points, const Options& options, c
     throw InputError(fmt::format("{}: {} data points cannot determine the {} parameters of the {} curve with {} shift "
                                  "factors (at least {} points are needed)",
                                  label, d.n(), k, model_name(options.model), shift_name(options.shift), k + 1));
+  return cv;
+}
 
-  // Starting values. (1) shift estimates per temperature from pairwise overlap,
-  // relative to Tref or the tested temperature nearest to it; (2) curve start on the
-  // shifted data; (3) a free-shift fit refines the per-temperature shifts; (4) the
-  // chosen shift model is fitted to them and everything is refined together.
+// Staged estimates of the shifts per tested temperature and of the curve parameters
+// (in the staging shape: sigmoid for richards), one pair per stage that succeeded.
+struct Staging {
+  std::vector<std::vector<double>> shift_sets;
+  std::vector<Vector> curve_starts;
+};
+
+// Starting values. (1) shift estimates per temperature from pairwise overlap,
+// relative to Tref or the tested temperature nearest to it; (2) curve start on the
+// shifted data; (3) a free-shift fit refines the per-temperature shifts; (4) the
+// chosen shift model is fitted to them (full_starts) and everything refined together.
+Staging staged_estimates(const Data& d, const Curve& cv, const Options& options) {
+  const std::size_t nt = d.temps.size();
+  const bool creep = is_creep(options.model);
   std::size_t ref = 0;
   for (std::size_t j = 1; j < nt; ++j)
     if (std::abs(d.temps[j] - options.tref_C) < std::abs(d.temps[ref] - options.tref_C)) ref = j;
@@ -848,74 +872,79 @@ Fit fit_master_curve(const std::vector<Point>& points, const Options& options, c
   free_cv.names = curve_names(stage_model);
   for (auto& nm : shift_names(Shift::free, free_cv.shift_temperatures_C)) free_cv.names.push_back(nm);
 
-  std::vector<std::vector<double>> shift_sets{s0};
-  std::vector<Vector> curve_starts;
-  {
-    const Vector c0 = curve_start(stage_model, reduced_with(cv, d, s0), d.ly);
-    curve_starts.push_back(c0);
-    if (d.n() > free_cv.names.size()) {
-      Vector st(static_cast<Index>(free_cv.names.size()));
-      st.head(static_cast<Index>(curve_size(stage_model))) = c0;
-      double cst = 0.0;
-      st.tail(static_cast<Index>(free_cv.shift_temperatures_C.size())) = shift_start(free_cv, d, s0, false, &cst);
-      fit::Options o = fit_options();
-      o.throw_on_failure = false;
-      auto pr = make_problem(free_cv, d);
-      auto r = fit::least_squares(pr, st, o);
-      if (r.converged && r.p.allFinite()) {
-        std::vector<double> s1(nt, 0.0);
-        for (std::size_t j = 0; j < nt; ++j)
-          s1[j] = shift_value(free_cv, r.p.data() + curve_size(stage_model), d.temps[j]);
-        shift_sets.push_back(s1);
-        curve_starts.push_back(r.p.head(static_cast<Index>(curve_size(stage_model))));
+  Staging st{{s0}, {}};
+  const Vector c0 = curve_start(stage_model, reduced_with(cv, d, s0), d.ly);
+  st.curve_starts.push_back(c0);
+  if (d.n() > free_cv.names.size()) {
+    Vector start(static_cast<Index>(free_cv.names.size()));
+    start.head(static_cast<Index>(curve_size(stage_model))) = c0;
+    double cst = 0.0;
+    start.tail(static_cast<Index>(free_cv.shift_temperatures_C.size())) = shift_start(free_cv, d, s0, false, &cst);
+    fit::Options o = fit_options();
+    o.throw_on_failure = false;
+    auto pr = make_problem(free_cv, d);
+    auto r = fit::least_squares(pr, start, o);
+    if (r.converged && r.p.allFinite()) {
+      std::vector<double> s1(nt, 0.0);
+      for (std::size_t j = 0; j < nt; ++j)
+        s1[j] = shift_value(free_cv, r.p.data() + curve_size(stage_model), d.temps[j]);
+      st.shift_sets.push_back(s1);
+      st.curve_starts.push_back(r.p.head(static_cast<Index>(curve_size(stage_model))));
+    }
+  }
+  return st;
+}
+
+// Full starts for the curve `target` from the staged estimates.
+std::vector<Vector> starts_for(const Curve& target, const Data& d, const Staging& st, bool tref_tested) {
+  const bool creep = is_creep(target.model);
+  std::vector<Vector> starts;
+  const std::size_t ncs = curve_size(target.model);
+  for (std::size_t a = 0; a < st.shift_sets.size(); ++a) {
+    double cst = 0.0;
+    const Vector sh = shift_start(target, d, st.shift_sets[a], !tref_tested && target.shift != Shift::free, &cst);
+    Vector c = st.curve_starts[std::min(a, st.curve_starts.size() - 1)];
+    // Parametric shifts differ from the estimates by a constant cst: move the curve.
+    // E*: X_param = X_est - cst; creep: X_param = X_est + cst.
+    Vector full(static_cast<Index>(target.names.size()));
+    const double dx = creep ? cst : -cst;
+    Vector cc(static_cast<Index>(ncs));
+    cc.head(c.size()) = c;
+    if (target.model == Model::richards) cc[4] = 1.0;
+    switch (target.model) {
+      case Model::sigmoid:
+      case Model::richards: cc[2] = c[2] - c[3] * dx; break;  // beta + gamma X constant
+      case Model::cam: cc[1] = c[1] + dx; break;
+      case Model::power: cc[0] = c[0] - c[1] * dx; break;
+      case Model::polynomial: {
+        // y(L) = A + B L + C L^2 with L -> L - dx
+        cc[0] = c[0] - c[1] * dx + c[2] * dx * dx;
+        cc[1] = c[1] - 2.0 * c[2] * dx;
+        break;
+      }
+    }
+    full.head(static_cast<Index>(ncs)) = cc;
+    full.tail(sh.size()) = sh;
+    starts.push_back(full);
+    if (target.model == Model::richards) {
+      for (double lam : {0.5, 2.0}) {
+        Vector f2 = full;
+        f2[4] = lam;
+        starts.push_back(f2);
       }
     }
   }
+  return starts;
+}
 
-  // Full starts for the requested model.
-  auto build_starts = [&](const Curve& target) {
-    std::vector<Vector> starts;
-    const std::size_t ncs = curve_size(target.model);
-    for (std::size_t a = 0; a < shift_sets.size(); ++a) {
-      double cst = 0.0;
-      const Vector sh = shift_start(target, d, shift_sets[a], !tref_tested && target.shift != Shift::free, &cst);
-      Vector c = curve_starts[std::min(a, curve_starts.size() - 1)];
-      // Parametric shifts differ from the estimates by a constant cst: move the curve.
-      // E*: X_param = X_est - cst; creep: X_param = X_est + cst.
-      Vector full(static_cast<Index>(target.names.size()));
-      const double dx = creep ? cst : -cst;
-      Vector cc(static_cast<Index>(ncs));
-      cc.head(c.size()) = c;
-      if (target.model == Model::richards) cc[4] = 1.0;
-      switch (target.model) {
-        case Model::sigmoid:
-        case Model::richards: cc[2] = c[2] - c[3] * dx; break;  // beta + gamma X constant
-        case Model::cam: cc[1] = c[1] + dx; break;
-        case Model::power: cc[0] = c[0] - c[1] * dx; break;
-        case Model::polynomial: {
-          // y(L) = A + B L + C L^2 with L -> L - dx
-          cc[0] = c[0] - c[1] * dx + c[2] * dx * dx;
-          cc[1] = c[1] - 2.0 * c[2] * dx;
-          break;
-        }
-      }
-      full.head(static_cast<Index>(ncs)) = cc;
-      full.tail(sh.size()) = sh;
-      starts.push_back(full);
-      if (target.model == Model::richards) {
-        for (double lam : {0.5, 2.0}) {
-          Vector f2 = full;
-          f2[4] = lam;
-          starts.push_back(f2);
-        }
-      }
-    }
-    return starts;
-  };
-
-  std::vector<Vector> starts = build_starts(cv);
+// Every start for `cv`; for richards a sigmoid fit with the same shift model first
+// (lambda = 1), the natural start.
+std::vector<Vector> full_starts(const Curve& cv, const Data& d, const Options& options) {
+  const bool tref_tested = std::find(d.temps.begin(), d.temps.end(), options.tref_C) != d.temps.end();
+  const Staging st = staged_estimates(d, cv, options);
+  std::vector<Vector> starts = starts_for(cv, d, st, tref_tested);
   if (options.model == Model::richards) {
-    // A sigmoid fit with the same shift model is the natural start (lambda = 1).
+    const std::size_t k = cv.names.size();
     Curve sg = cv;
     sg.model = Model::sigmoid;
     sg.names = curve_names(Model::sigmoid);
@@ -923,7 +952,7 @@ Fit fit_master_curve(const std::vector<Point>& points, const Options& options, c
     fit::Options o = fit_options();
     o.throw_on_failure = false;
     auto pr = make_problem(sg, d);
-    auto r = fit::least_squares(pr, build_starts(sg), o);
+    auto r = fit::least_squares(pr, starts_for(sg, d, st, tref_tested), o);
     if (r.converged) {
       Vector full(static_cast<Index>(k));
       full.head(4) = r.p.head(4);
@@ -932,11 +961,23 @@ Fit fit_master_curve(const std::vector<Point>& points, const Options& options, c
       starts.insert(starts.begin(), full);
     }
   }
+  return starts;
+}
 
-  // The data may not determine every parameter: a sigmoid whose lower asymptote runs
-  // away (the tested temperatures do not reach the rubbery plateau), or WLF/Kaelble
-  // shift factors without convex curvature (C2 -> infinity). Such a parameter is held
-  // at a stated limit and the fit repeated; the result says so.
+// The fit, and which parameters it holds fixed (with the notes saying so).
+struct HeldFit {
+  fit::Result result;
+  std::vector<bool> held;
+  std::vector<std::string> notes;
+};
+
+// The data may not determine every parameter: a sigmoid whose lower asymptote runs
+// away (the tested temperatures do not reach the rubbery plateau), or WLF/Kaelble
+// shift factors without convex curvature (C2 -> infinity). Such a parameter is held
+// at a stated limit and the fit repeated; the result says so.
+HeldFit fit_holding_unresolved(const Curve& cv, const Data& d, const std::vector<Vector>& starts, const Options& options,
+                               const std::string& label) {
+  const std::size_t k = cv.names.size();
   const bool sig = options.model == Model::sigmoid || options.model == Model::richards;
   const bool c2 = options.shift == Shift::wlf || options.shift == Shift::kaelble;
   const double ymin = *std::min_element(d.ly.begin(), d.ly.end());
@@ -961,8 +1002,7 @@ Fit fit_master_curve(const std::vector<Point>& points, const Options& options, c
       plans.back()[c2_index] = true;
     }
   }
-  fit::Result res;
-  std::vector<bool> used_plan;
+  HeldFit out;
   std::string why;
   for (const auto& plan : plans) {
     std::vector<Vector> st = starts;
@@ -986,29 +1026,38 @@ Fit fit_master_curve(const std::vector<Point>& points, const Options& options, c
       continue;
     }
     if (plausible(r, plan)) {
-      res = r;
-      used_plan = plan;
+      out.result = r;
+      out.held = plan;
       break;
     }
     if (!r.converged) why = r.message;
   }
-  if (used_plan.empty())
+  if (out.held.empty())
     throw NumericalError(fmt::format("{}: {} curve with {} shift factors: the fit did not converge ({}){}", label,
                                      model_name(options.model), shift_name(options.shift), why,
                                      options.model == Model::richards
                                          ? "; the data may not determine the Richards lambda, try the sigmoid"
                                          : ""));
-  Fit out;
-  if (sig && used_plan[0])
+  if (sig && out.held[0])
     out.notes.push_back(fmt::format("delta held at {:.4g} ({} decades below the lowest measured modulus): the data "
                                     "do not reach the lower asymptote",
                                     delta_min, delta_span));
-  if (c2 && used_plan[c2_index])
+  if (c2 && out.held[c2_index])
     out.notes.push_back(fmt::format("C2 held at {:g} °C: the shift factors show no {} curvature (C1, C2 -> infinity, "
                                     "a straight line in T)",
                                     c2_upper, shift_name(options.shift)));
+  return out;
+}
 
-  // ---- results ----
+// The fitted curve with its statistics, parameters, shift factors and points.
+Fit fit_results(const std::vector<Point>& points, const Options& options, const std::string& label, const Data& d,
+                Curve cv, const HeldFit& held) {
+  const bool creep = is_creep(options.model);
+  const auto& res = held.result;
+  const std::size_t k = cv.names.size();
+  const std::size_t nt = d.temps.size();
+  Fit out;
+  out.notes = held.notes;
   cv.p = res.p;
   cv.covariance = res.covariance;
   cv.dof = res.dof;
@@ -1042,7 +1091,7 @@ Fit fit_master_curve(const std::vector<Point>& points, const Options& options, c
     prm.value = res.p[static_cast<Index>(j)];
     prm.std_error = res.se[static_cast<Index>(j)];
     prm.at_bound = j < res.at_bound.size() && res.at_bound[j];
-    prm.fixed = used_plan[j];
+    prm.fixed = held.held[j];
     if (prm.fixed) prm.std_error = NAN;
     out.parameters.push_back(prm);
   }
@@ -1078,6 +1127,16 @@ Fit fit_master_curve(const std::vector<Point>& points, const Options& options, c
     out.points.push_back(pf);
   }
   return out;
+}
+
+}  // namespace
+
+Fit fit_master_curve(const std::vector<Point>& points, const Options& options, const std::string& label) {
+  const Data d = checked_data(points, options, label);
+  const Curve cv = target_curve(d, options, label);
+  const auto starts = full_starts(cv, d, options);
+  const HeldFit held = fit_holding_unresolved(cv, d, starts, options, label);
+  return fit_results(points, options, label, d, cv, held);
 }
 
 // ---- tidy tables ------------------------------------------------------------------
