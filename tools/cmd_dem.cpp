@@ -56,44 +56,31 @@ struct DemOptions {
   double initial_step = 0.5;
 };
 
+// The gradation reader of `mixtool gradation` (mix::gradation::gradations_from_table),
+// grouped by the 'blend' column when there is one (else as `gradation` groups, by
+// stockpile, mix, name, ...); the DEM takes one gradation, chosen by --blend.
 dem::Gradation load_gradation(const DemOptions& o) {
   const auto t = load_table(o.gradation, o.in);
-  const auto& sieve = mix::io::numeric_column(t, "sieve_mm");
-  const auto& pass = mix::io::numeric_column(t, "percent_passing");
-  std::vector<std::size_t> rows;
-  if (auto bc = t.find("blend")) {
-    const auto& col = t.columns[*bc];
-    std::vector<std::string> names;
-    for (std::size_t r = 0; r < t.rows(); ++r) {
-      const auto name = col.text(r);
-      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
-    }
-    std::string pick = o.blend;
-    if (pick.empty()) {
-      if (names.size() > 1)
-        throw mix::InputError(fmt::format("{}: several blends ({}); choose one with --blend", t.source, fmt::join(names, ", ")));
-      pick = names.front();
-    }
-    for (std::size_t r = 0; r < t.rows(); ++r)
-      if (col.text(r) == pick) rows.push_back(r);
-    if (rows.empty())
-      throw mix::InputError(fmt::format("{}: no blend '{}' (have {})", t.source, pick, fmt::join(names, ", ")));
-  } else {
-    if (!o.blend.empty()) throw mix::InputError(fmt::format("{}: --blend given but the file has no 'blend' column", t.source));
-    for (std::size_t r = 0; r < t.rows(); ++r) rows.push_back(r);
+  const bool has_blend = t.find("blend").has_value();
+  const auto set = mix::gradation::gradations_from_table(t, has_blend ? "blend" : "");
+  if (!has_blend && !o.blend.empty() && set.gradations.size() == 1)
+    throw mix::InputError(fmt::format("{}: --blend given but the file has no 'blend' column", t.source));
+  std::vector<std::string> names;
+  for (const auto& g : set.gradations) names.push_back(g.name);
+  std::string pick = o.blend;
+  if (pick.empty()) {
+    if (names.size() > 1)
+      throw mix::InputError(fmt::format("{}: several {} ({}); choose one with --blend", t.source,
+                                        has_blend ? "blends" : "gradations", fmt::join(names, ", ")));
+    pick = names.front();
   }
+  const auto it = std::find(names.begin(), names.end(), pick);
+  if (it == names.end())
+    throw mix::InputError(fmt::format("{}: no blend '{}' (have {})", t.source, pick, fmt::join(names, ", ")));
+  const auto& chosen = set.gradations[static_cast<std::size_t>(it - names.begin())];
   dem::Gradation g;
-  for (std::size_t r : rows) {
-    if (sieve.is_missing(r) || pass.is_missing(r))
-      throw mix::InputError(fmt::format("{}: missing sieve or percent passing", t.where(r, sieve.index)));
-    g.sieve_mm.push_back(sieve.value(r));
-    g.percent_passing.push_back(pass.value(r));
-  }
-  if (auto why = mix::gradation::nothing_passes(g.percent_passing)) {
-    // Named at the largest sieve's cell.
-    const auto largest = std::max_element(g.sieve_mm.begin(), g.sieve_mm.end()) - g.sieve_mm.begin();
-    throw mix::InputError(fmt::format("{}: {}", t.where(rows[static_cast<std::size_t>(largest)], pass.index), *why));
-  }
+  g.sieve_mm = chosen.size_mm;
+  g.percent_passing = chosen.percent_passing;
   return g;
 }
 

@@ -209,9 +209,38 @@ TEST_CASE("dem predict: 0 % passing on every sieve is bad input naming the cell 
   args.erase(args.begin() + 4, args.begin() + 6);  // --blend rep_sp5
   const auto r = run_mixtool(args);
   CHECK(r.code == 2);
-  CHECK(r.err == "mixtool: error: " + path + ":3:2 (column 'percent_passing'): 0 % passes every sieve: there is no "
-                 "material to grade (is this % retained, or an empty record?)\n");
+  // The reader of `mixtool gradation`: the gradation is named by the file's stem.
+  const std::string stem = std::filesystem::path(path).stem().string();
+  CHECK(r.err == "mixtool: error: " + path + ":3:2 (column 'percent_passing'): gradation '" + stem +
+                 "': 0 % passes every sieve: there is no material to grade (is this % retained, or an empty "
+                 "record?)\n");
   std::remove(path.c_str());
+}
+
+TEST_CASE("dem predict reads gradations as mixtool gradation does", "[cli][dem]") {
+  // A % passing that grows on a smaller sieve is named by its cell.
+  const std::string up = cli_temp_file("sieve_mm,percent_passing\n12.5,100\n9.5,90\n4.75,95\n2.36,40\n");
+  auto args = base({"--particles", "20", "--gyrations", "1", "--replicates", "1"});
+  args[3] = up;
+  args.erase(args.begin() + 4, args.begin() + 6);  // --blend rep_sp5
+  auto r = run_mixtool(args);
+  CHECK(r.code == 2);
+  CHECK(r.err.find(up + ":4:2 (column 'percent_passing'): gradation '") == 16);
+  CHECK(r.err.find("95 % passing the 4.75 mm (#4) sieve exceeds 90 % passing the larger 9.5 mm") != std::string::npos);
+  std::remove(up.c_str());
+  // Gradations grouped by another column than 'blend' are chosen by --blend.
+  const std::string two = cli_temp_file(
+      "mix,sieve_mm,percent_passing\nA,12.5,100\nA,9.5,90\nA,4.75,60\nA,2.36,40\n"
+      "B,12.5,100\nB,9.5,80\nB,4.75,50\nB,2.36,30\n");
+  args[3] = two;
+  r = run_mixtool(args);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("several gradations (A, B); choose one with --blend") != std::string::npos);
+  args.insert(args.begin() + 4, {"--blend", "C"});
+  r = run_mixtool(args);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("no blend 'C' (have A, B)") != std::string::npos);
+  std::remove(two.c_str());
 }
 
 TEST_CASE("dem predict --measured: impossible measured values name the cell", "[cli][dem]") {
