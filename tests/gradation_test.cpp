@@ -234,3 +234,15 @@ TEST_CASE("Bailey NMPS validated: positive, finite, within the method's control 
   const auto sand = g::make_gradation("sand", {4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075}, {100, 95, 70, 45, 25, 10, 4});
   CHECK_THROWS_AS(g::bailey_ratios(sand), mix::InputError);
 }
+
+TEST_CASE("same_sieve: one sieve-equality test, relative 1e-6 (absolute 1e-6 mm below 1 mm)", "[gradation]") {
+  using mix::gradation::same_sieve;
+  CHECK(same_sieve(0.075, 0.075));
+  CHECK(same_sieve(mix::gradation::parse_sieve("#200"), 0.075));
+  CHECK(same_sieve(0.075, 0.075 + 0.9e-6));
+  CHECK_FALSE(same_sieve(0.075, 0.075 + 1.1e-6));
+  CHECK(same_sieve(12.5, 12.5 + 12.5e-6 * 0.99));
+  CHECK_FALSE(same_sieve(12.5, 12.5 + 12.5e-6 * 1.01));
+  CHECK_FALSE(same_sieve(4.75, 2.36));
+  CHECK(same_sieve(9.5, 9.5 - 9.5e-6 * 0.5) == same_sieve(9.5 - 9.5e-6 * 0.5, 9.5));
+}

@@ -29,8 +29,6 @@ struct Options {
   std::optional<double> nmas;
 };
 
-bool same(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::max(a, b)); }
-
 double parse_number(const std::string& s, const std::string& what) {
   try {
     std::size_t used = 0;
@@ -111,7 +109,7 @@ void run(const Options& o) {
     const double d = gr::parse_sieve(item.substr(0, colon));
     const double w = parse_number(item.substr(colon + 1), "--weights");
     if (w < 0) throw mix::InputError(fmt::format("--weights: weight {} of sieve {} is negative", w, d));
-    auto it = std::find_if(targets.begin(), targets.end(), [&](const bl::Target& t) { return same(t.size_mm, d); });
+    auto it = std::find_if(targets.begin(), targets.end(), [&](const bl::Target& t) { return gr::same_sieve(t.size_mm, d); });
     if (it == targets.end()) throw mix::InputError(fmt::format("--weights: the target has no {:g} mm sieve", d));
     it->weight = w;
   }
@@ -218,7 +216,7 @@ void run(const Options& o) {
     const double d = sizes[i];
     std::vector<Cell> row{Cell(gr::sieve_label(d)), Cell::sig(d, 4)};
     row[1].text = fmt::format("{:g}", d);
-    auto t = std::find_if(targets.begin(), targets.end(), [&](const bl::Target& x) { return same(x.size_mm, d); });
+    auto t = std::find_if(targets.begin(), targets.end(), [&](const bl::Target& x) { return gr::same_sieve(x.size_mm, d); });
     if (!targets.empty()) {
       if (band_target) {
         row.push_back(t == targets.end() ? Cell("") : Cell::fixed(t->low_pct, 0));
@@ -290,7 +288,7 @@ void run(const Options& o) {
     nlohmann::json dev = nlohmann::json::array(), cps = nlohmann::json::array();
     for (std::size_t i = 0; i < e.result.combined.size_mm.size(); ++i) {
       const double d = e.result.combined.size_mm[i], c = e.result.combined.percent_passing[i];
-      auto t = std::find_if(targets.begin(), targets.end(), [&](const bl::Target& x) { return same(x.size_mm, d); });
+      auto t = std::find_if(targets.begin(), targets.end(), [&](const bl::Target& x) { return gr::same_sieve(x.size_mm, d); });
       dev.push_back(t == targets.end() ? nlohmann::json() : nlohmann::json(c - std::clamp(c, t->low_pct, t->high_pct)));
     }
     for (const auto& c : e.control)

@@ -29,8 +29,6 @@ struct Options {
   std::string figure_formats = "svg";
 };
 
-bool same(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::max(a, b)); }
-
 std::string size_text(double d) { return fmt::format("{:g}", d); }
 
 struct Analysis {
@@ -105,7 +103,7 @@ void run(const Options& o) {
   // Union of sieves (gradations and control points), largest first.
   std::vector<double> sieves;
   auto add = [&](double d) {
-    if (std::none_of(sieves.begin(), sieves.end(), [&](double s) { return same(s, d); })) sieves.push_back(d);
+    if (std::none_of(sieves.begin(), sieves.end(), [&](double s) { return gr::same_sieve(s, d); })) sieves.push_back(d);
   };
   for (const auto& a : all)
     for (double d : a.g.size_mm) add(d);
@@ -127,14 +125,14 @@ void run(const Options& o) {
     std::vector<Cell> row{Cell(gr::sieve_label(d)), Cell::sig(d, 4)};
     row[1].text = size_text(d);
     for (const auto& a : all) {
-      auto it = std::find_if(a.g.size_mm.begin(), a.g.size_mm.end(), [&](double s) { return same(s, d); });
+      auto it = std::find_if(a.g.size_mm.begin(), a.g.size_mm.end(), [&](double s) { return gr::same_sieve(s, d); });
       row.push_back(it == a.g.size_mm.end()
                         ? Cell("-")
                         : Cell::fixed(a.g.percent_passing[static_cast<std::size_t>(it - a.g.size_mm.begin())], 1));
     }
     if (mdl_size) row.push_back(Cell::fixed(gr::max_density_passing(d, *mdl_size), 1));
     if (!points.empty()) {
-      auto it = std::find_if(points.begin(), points.end(), [&](const gr::ControlPoint& p) { return same(p.size_mm, d); });
+      auto it = std::find_if(points.begin(), points.end(), [&](const gr::ControlPoint& p) { return gr::same_sieve(p.size_mm, d); });
       if (it == points.end()) {
         row.push_back(Cell(""));
         row.push_back(Cell(""));

@@ -10,11 +10,9 @@
 namespace mix::blend {
 namespace {
 
-bool same_size(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::max(a, b)); }
-
 std::optional<std::size_t> find_sieve(const gradation::Gradation& g, double d) {
   for (std::size_t i = 0; i < g.size_mm.size(); ++i)
-    if (same_size(g.size_mm[i], d)) return i;
+    if (gradation::same_sieve(g.size_mm[i], d)) return i;
   return std::nullopt;
 }
 

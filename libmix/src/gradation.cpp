@@ -14,9 +14,10 @@
 #include "mix/io/csv.hpp"
 
 namespace mix::gradation {
-namespace {
 
-bool same_size(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::max(a, b)); }
+bool same_sieve(double a_mm, double b_mm) { return std::abs(a_mm - b_mm) <= 1e-6 * std::max(1.0, std::max(a_mm, b_mm)); }
+
+namespace {
 
 // Superpave sieve series (M 323): the steps NMAS and maximum size move along.
 const double kSuperpaveSeries[] = {63.0, 50.0, 37.5, 25.0, 19.0, 12.5, 9.5, 4.75,
@@ -68,7 +69,7 @@ std::optional<double> parse_inches(std::string_view s) {
 
 std::string describe(double size_mm) {
   for (const auto& s : standard_sieves())
-    if (same_size(s.size_mm, size_mm)) return fmt::format("{} mm ({})", s.size_mm, s.name);
+    if (same_sieve(s.size_mm, size_mm)) return fmt::format("{} mm ({})", s.size_mm, s.name);
   return fmt::format("{} mm", size_mm);
 }
 
@@ -139,7 +140,7 @@ double parse_sieve(std::string_view text) {
 
 std::string sieve_label(double size_mm) {
   for (const auto& s : standard_sieves())
-    if (same_size(s.size_mm, size_mm)) return s.name;
+    if (same_sieve(s.size_mm, size_mm)) return s.name;
   return fmt::format("{} mm", size_mm);
 }
 
@@ -178,7 +179,7 @@ std::vector<GradationProblem> check_gradation(const std::vector<double>& size_mm
   }
   for (std::size_t k = 1; k < order.size(); ++k) {
     const std::size_t big = order[k - 1], small = order[k];
-    if (same_size(size_mm[big], size_mm[small]))
+    if (same_sieve(size_mm[big], size_mm[small]))
       out.push_back({small, fmt::format("the {} sieve is listed twice", describe(size_mm[small]))});
     else if (passing[small] > passing[big] + tolerance)
       out.push_back({small, fmt::format("{} % passing the {} sieve exceeds {} % passing the larger {} sieve; % "
@@ -208,7 +209,7 @@ Gradation make_gradation(std::string name, std::vector<double> size_mm, std::vec
 std::optional<double> passing_at(const Gradation& g, double d) {
   if (g.size_mm.empty()) return std::nullopt;
   for (std::size_t i = 0; i < g.size_mm.size(); ++i)
-    if (same_size(g.size_mm[i], d)) return g.percent_passing[i];
+    if (same_sieve(g.size_mm[i], d)) return g.percent_passing[i];
   if (d > g.size_mm.front()) {
     if (g.percent_passing.front() >= 100.0) return 100.0;
     return std::nullopt;
@@ -262,22 +263,22 @@ double max_density_passing(double size_mm, double maximum_size_mm) {
 std::vector<ControlPoint> control_points(double nmas) {
   using P = ControlPoint;
   const std::optional<double> none;
-  if (same_size(nmas, 37.5))
+  if (same_sieve(nmas, 37.5))
     return {P{50.0, 100.0, 100.0}, P{37.5, 90.0, 100.0}, P{25.0, none, 90.0}, P{2.36, 15.0, 41.0},
             P{0.075, 0.0, 6.0}};
-  if (same_size(nmas, 25.0))
+  if (same_sieve(nmas, 25.0))
     return {P{37.5, 100.0, 100.0}, P{25.0, 90.0, 100.0}, P{19.0, none, 90.0}, P{2.36, 19.0, 45.0},
             P{0.075, 1.0, 7.0}};
-  if (same_size(nmas, 19.0))
+  if (same_sieve(nmas, 19.0))
     return {P{25.0, 100.0, 100.0}, P{19.0, 90.0, 100.0}, P{12.5, none, 90.0}, P{2.36, 23.0, 49.0},
             P{0.075, 2.0, 8.0}};
-  if (same_size(nmas, 12.5))
+  if (same_sieve(nmas, 12.5))
     return {P{19.0, 100.0, 100.0}, P{12.5, 90.0, 100.0}, P{9.5, none, 90.0}, P{2.36, 28.0, 58.0},
             P{0.075, 2.0, 10.0}};
-  if (same_size(nmas, 9.5))
+  if (same_sieve(nmas, 9.5))
     return {P{12.5, 100.0, 100.0}, P{9.5, 90.0, 100.0}, P{4.75, none, 90.0}, P{2.36, 32.0, 67.0},
             P{0.075, 2.0, 10.0}};
-  if (same_size(nmas, 4.75))
+  if (same_sieve(nmas, 4.75))
     return {P{12.5, 100.0, 100.0}, P{9.5, 95.0, 100.0}, P{4.75, 90.0, 100.0}, P{1.18, 30.0, 60.0},
             P{0.075, 6.0, 12.0}};
   throw InputError(fmt::format("NMAS {} mm has no control points (AASHTO M 323: 37.5, 25, 19, 12.5, 9.5, 4.75 mm)",
@@ -290,7 +291,7 @@ std::vector<ControlCheck> check_control_points(const Gradation& g, double nmas) 
     ControlCheck c;
     c.point = p;
     for (std::size_t i = 0; i < g.size_mm.size(); ++i)
-      if (same_size(g.size_mm[i], p.size_mm)) c.passing = g.percent_passing[i];
+      if (same_sieve(g.size_mm[i], p.size_mm)) c.passing = g.percent_passing[i];
     // A control sieve above the largest listed one passes 100 % when that sieve does.
     if (!c.passing && !g.size_mm.empty() && p.size_mm > g.size_mm.front() && g.percent_passing.front() >= 100.0)
       c.passing = 100.0;
@@ -416,7 +417,7 @@ Gradation combine(const std::vector<Gradation>& stockpiles, const std::vector<do
     bool everywhere = true;
     for (std::size_t j = 0; j < stockpiles.size() && everywhere; ++j) {
       const auto& s = stockpiles[j];
-      auto it = std::find_if(s.size_mm.begin(), s.size_mm.end(), [&](double x) { return same_size(x, d); });
+      auto it = std::find_if(s.size_mm.begin(), s.size_mm.end(), [&](double x) { return same_sieve(x, d); });
       if (it == s.size_mm.end()) everywhere = false;
       else sum += proportions[j] * s.percent_passing[static_cast<std::size_t>(it - s.size_mm.begin())];
     }

@@ -30,6 +30,11 @@ double parse_sieve(std::string_view text);
 // The US designation of a standard sieve ("#4", "1/2\""), or "<size> mm".
 std::string sieve_label(double size_mm);
 
+// Whether two sieve openings (mm) are the same sieve: equal within 1e-6 relative (and
+// 1e-6 mm below 1 mm), so that 0.075 read from "#200" and from "0.075" match. The one
+// sieve-equality test of the library and the CLI.
+bool same_sieve(double a_mm, double b_mm);
+
 struct Gradation {
   std::string name;
   std::vector<double> size_mm;          // strictly decreasing
