@@ -246,3 +246,42 @@ TEST_CASE("same_sieve: one sieve-equality test, relative 1e-6 (absolute 1e-6 mm 
   CHECK_FALSE(same_sieve(4.75, 2.36));
   CHECK(same_sieve(9.5, 9.5 - 9.5e-6 * 0.5) == same_sieve(9.5 - 9.5e-6 * 0.5, 9.5));
 }
+
+TEST_CASE("summarize: the properties of mixtool gradation in one call, options checked by field", "[gradation]") {
+  using namespace mix::gradation;
+  // Rep. SP5, Table 5.9.
+  Gradation g{"rep_sp5", {12.5, 9.5, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075},
+              {98.9, 90.7, 55.7, 42.2, 30.5, 18.6, 8.6, 4.3, 2.5}};
+  SummaryOptions o;
+  o.pbe_pct = 5.2;
+  o.gb = 1.03;
+  o.pb_pct = 5.7;
+  const auto all = summarize({g}, o);
+  REQUIRE(all.size() == 1);
+  const auto& s = all[0];
+  // 4.75 mm is the first sieve to retain more than 10 % (44.3 %): NMAS one sieve larger.
+  REQUIRE(s.nmas_mm);
+  CHECK(*s.nmas_mm == 9.5);
+  CHECK(*s.maximum_size_mm == 12.5);
+  CHECK(s.control_nmas_mm == 9.5);
+  CHECK_FALSE(all_pass(s.control));  // 98.9 % on 12.5 mm, where M 323 asks 100
+  REQUIRE(s.surface_area_m2_per_kg);
+  REQUIRE(s.film_thickness_um);
+  // Film thickness = 1000 (Pbe/Gb) / (SA Ps), MS-2.
+  CHECK(*s.film_thickness_um == Approx(1000.0 * (5.2 / 1.03) / (*s.surface_area_m2_per_kg * (100.0 - 5.7))));
+  // The fineness modulus needs the 75 mm sieve, unknown when the top sieve passes < 100 %.
+  CHECK_FALSE(s.fineness_modulus);
+  REQUIRE(s.notes.size() == 1);
+  CHECK(s.notes[0].rfind("rep_sp5: fineness modulus not computed: ", 0) == 0);
+
+  SummaryOptions bad;
+  bad.pbe_pct = 5.0;
+  CHECK_THROWS_WITH(summarize({g}, bad),
+                    "SummaryOptions::pbe_pct needs SummaryOptions::gb (binder specific gravity) for the film thickness");
+  SummaryOptions nmps;
+  nmps.nmps_mm = 2.0;
+  CHECK_THROWS_WITH(summarize({g}, nmps), Catch::StartsWith("SummaryOptions::nmps_mm: "));
+  SummaryOptions nmas;
+  nmas.nmas_mm = 7.0;
+  CHECK_THROWS_AS(summarize({g}, nmas), mix::InputError);
+}

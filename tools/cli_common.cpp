@@ -113,6 +113,9 @@ constexpr std::pair<std::string_view, std::string_view> field_flags[] = {
     {"(Specimen::gmm)", "(use --gmm or a 'gmm' column)"},
     {"(Specimen::mass_g)", "(--mass-g or a 'mass_g' column)"},
     {"(Specimen::gmb_final)", "(--gmb-final)"},
+    // mix::gradation::SummaryOptions
+    {"SummaryOptions::nmps_mm: ", "--nmps: "},
+    {"SummaryOptions::pbe_pct needs SummaryOptions::gb", "--pbe needs --gb"},
     // mix::mastercurve::Options and the saved-fit file
     {"Options::shift ", "--shift "},
     {"a reference temperature (Options::tref_C)", "--tref"},

@@ -31,25 +31,7 @@ struct Options {
 
 std::string size_text(double d) { return fmt::format("{:g}", d); }
 
-struct Analysis {
-  gr::Gradation g;
-  std::optional<double> nmas, max_size, nmps, fm, sa, film;
-  double control_nmas = 0.0;
-  std::vector<gr::ControlCheck> control;
-  std::optional<gr::Bailey> bailey;
-  std::vector<std::string> notes;
-};
-
-// Runs f; an InputError becomes a note and an empty value.
-template <class F>
-auto attempt(Analysis& a, const char* what, F f) -> std::optional<decltype(f())> {
-  try {
-    return f();
-  } catch (const mix::InputError& e) {
-    a.notes.push_back(fmt::format("{}: {} not computed: {}", a.g.name, what, e.what()));
-    return std::nullopt;
-  }
-}
+using Analysis = gr::Summary;
 
 nlohmann::json opt_json(const std::optional<double>& v) { return v ? mix::io::json_number(*v) : nlohmann::json(); }
 
@@ -60,43 +42,19 @@ void run(const Options& o) {
   const std::string source = o.in.file == "-" ? std::string("<stdin>") : o.in.file;
   const auto t = mix::io::read_csv(text, source, csv_options(o.in));
   const auto set = gr::gradations_from_table(t, o.group);
-  if (o.nmas) gr::control_points(*o.nmas);  // validates --nmas
-  if (o.nmps) {
-    try {
-      gr::check_bailey_nmps(*o.nmps);
-    } catch (const mix::InputError& e) {
-      throw mix::InputError(fmt::format("--nmps: {}", e.what()));
-    }
-  }
-  if (o.pbe && !o.gb) throw mix::InputError("--pbe needs --gb (binder specific gravity) for the film thickness");
-
-  std::vector<Analysis> all;
-  for (const auto& g : set.gradations) {
-    Analysis a;
-    a.g = g;
-    a.nmas = attempt(a, "NMAS", [&] { return gr::nominal_maximum_size(g); });
-    a.max_size = attempt(a, "maximum size", [&] { return gr::maximum_size(g); });
-    a.nmps = attempt(a, "NMPS", [&] { return gr::nominal_maximum_particle_size(g); });
-    a.control_nmas = o.nmas ? *o.nmas : a.nmas.value_or(0.0);
-    if (a.control_nmas > 0.0) {
-      auto c = attempt(a, "control points", [&] { return gr::check_control_points(g, a.control_nmas); });
-      if (c) a.control = *c;
-    }
-    a.bailey = attempt(a, "Bailey ratios", [&] { return gr::bailey_ratios(g, o.nmps); });
-    a.fm = attempt(a, "fineness modulus", [&] { return gr::fineness_modulus(g); });
-    a.sa = attempt(a, "surface area", [&] { return gr::surface_area(g); });
-    if (o.pbe && a.sa) {
-      const double ps = o.pb ? 100.0 - *o.pb : 100.0 - *o.pbe;
-      a.film = gr::film_thickness_um(*o.pbe, *o.gb, *a.sa, ps);
-    }
-    all.push_back(std::move(a));
-  }
+  gr::SummaryOptions so;
+  so.nmas_mm = o.nmas;
+  so.nmps_mm = o.nmps;
+  so.pbe_pct = o.pbe;
+  so.pb_pct = o.pb;
+  so.gb = o.gb;
+  const std::vector<Analysis> all = gr::summarize(set.gradations, so);
 
   // Maximum size for the maximum density line: from --nmas, else the first gradation.
   std::optional<double> mdl_size;
   if (o.nmas) mdl_size = gr::next_larger_sieve(*o.nmas);
-  else if (all.front().max_size) mdl_size = all.front().max_size;
-  const double control_nmas = all.front().control_nmas;
+  else if (all.front().maximum_size_mm) mdl_size = all.front().maximum_size_mm;
+  const double control_nmas = all.front().control_nmas_mm;
   std::vector<gr::ControlPoint> points;
   if (control_nmas > 0.0) points = gr::control_points(control_nmas);
 
@@ -106,7 +64,7 @@ void run(const Options& o) {
     if (std::none_of(sieves.begin(), sieves.end(), [&](double s) { return gr::same_sieve(s, d); })) sieves.push_back(d);
   };
   for (const auto& a : all)
-    for (double d : a.g.size_mm) add(d);
+    for (double d : a.gradation.size_mm) add(d);
   for (const auto& p : points) add(p.size_mm);
   std::sort(sieves.begin(), sieves.end(), std::greater<>());
 
@@ -115,7 +73,7 @@ void run(const Options& o) {
   gt.title = fmt::format("Gradation, % passing ({})", t.source);
   gt.id = "gradation";
   gt.header = {"Sieve", "Size, mm"};
-  for (const auto& a : all) gt.header.push_back(a.g.name + ", %");
+  for (const auto& a : all) gt.header.push_back(a.gradation.name + ", %");
   if (mdl_size) gt.header.push_back(fmt::format("Max density line (D = {:g} mm), %", *mdl_size));
   if (!points.empty()) {
     gt.header.push_back(fmt::format("Control min ({:g} mm NMAS), %", control_nmas));
@@ -125,10 +83,10 @@ void run(const Options& o) {
     std::vector<Cell> row{Cell(gr::sieve_label(d)), Cell::sig(d, 4)};
     row[1].text = size_text(d);
     for (const auto& a : all) {
-      auto it = std::find_if(a.g.size_mm.begin(), a.g.size_mm.end(), [&](double s) { return gr::same_sieve(s, d); });
-      row.push_back(it == a.g.size_mm.end()
+      auto it = std::find_if(a.gradation.size_mm.begin(), a.gradation.size_mm.end(), [&](double s) { return gr::same_sieve(s, d); });
+      row.push_back(it == a.gradation.size_mm.end()
                         ? Cell("-")
-                        : Cell::fixed(a.g.percent_passing[static_cast<std::size_t>(it - a.g.size_mm.begin())], 1));
+                        : Cell::fixed(a.gradation.percent_passing[static_cast<std::size_t>(it - a.gradation.size_mm.begin())], 1));
     }
     if (mdl_size) row.push_back(Cell::fixed(gr::max_density_passing(d, *mdl_size), 1));
     if (!points.empty()) {
@@ -150,7 +108,7 @@ void run(const Options& o) {
   pt.title = "Gradation properties";
   pt.id = "gradation_properties";
   pt.header = {"Property"};
-  for (const auto& a : all) pt.header.push_back(a.g.name);
+  for (const auto& a : all) pt.header.push_back(a.gradation.name);
   auto prop = [&](const std::string& label, const std::function<Cell(const Analysis&)>& f) {
     std::vector<Cell> row{Cell(label)};
     for (const auto& a : all) row.push_back(f(a));
@@ -163,9 +121,9 @@ void run(const Options& o) {
     c.text = size_text(*v);
     return c;
   };
-  prop("NMAS (Superpave), mm", [&](const Analysis& a) { return size_cell(a.nmas); });
-  prop("Maximum size (Superpave), mm", [&](const Analysis& a) { return size_cell(a.max_size); });
-  prop("NMPS (Bailey), mm", [&](const Analysis& a) { return size_cell(a.nmps); });
+  prop("NMAS (Superpave), mm", [&](const Analysis& a) { return size_cell(a.nmas_mm); });
+  prop("Maximum size (Superpave), mm", [&](const Analysis& a) { return size_cell(a.maximum_size_mm); });
+  prop("NMPS (Bailey), mm", [&](const Analysis& a) { return size_cell(a.nmps_mm); });
   prop("Control points (M 323)", [&](const Analysis& a) {
     if (a.control.empty()) return Cell("-");
     std::string failed, unlisted;
@@ -173,8 +131,8 @@ void run(const Options& o) {
       if (!c.passing) unlisted += (unlisted.empty() ? "" : " ") + size_text(c.point.size_mm);
       else if (!c.pass) failed += (failed.empty() ? "" : " ") + size_text(c.point.size_mm);
     }
-    std::string text = failed.empty() ? fmt::format("pass ({:g} mm)", a.control_nmas)
-                                      : fmt::format("FAIL at {} mm ({:g} mm NMAS)", failed, a.control_nmas);
+    std::string text = failed.empty() ? fmt::format("pass ({:g} mm)", a.control_nmas_mm)
+                                      : fmt::format("FAIL at {} mm ({:g} mm NMAS)", failed, a.control_nmas_mm);
     if (!unlisted.empty()) text += "; not listed: " + unlisted + " mm";
     return Cell(text);
   });
@@ -186,10 +144,10 @@ void run(const Options& o) {
                                        a.bailey->scs_mm, a.bailey->tcs_mm))
                     : Cell("-");
   });
-  prop("Fineness modulus", [&](const Analysis& a) { return opt_cell(a.fm, 2); });
-  prop("Surface area, m2/kg", [&](const Analysis& a) { return opt_cell(a.sa, 2); });
-  prop("P0.075, %", [&](const Analysis& a) { return opt_cell(gr::passing_at(a.g, 0.075), 1); });
-  if (o.pbe) prop("Film thickness, um", [&](const Analysis& a) { return opt_cell(a.film, 1); });
+  prop("Fineness modulus", [&](const Analysis& a) { return opt_cell(a.fineness_modulus, 2); });
+  prop("Surface area, m2/kg", [&](const Analysis& a) { return opt_cell(a.surface_area_m2_per_kg, 2); });
+  prop("P0.075, %", [&](const Analysis& a) { return opt_cell(gr::passing_at(a.gradation, 0.075), 1); });
+  if (o.pbe) prop("Film thickness, um", [&](const Analysis& a) { return opt_cell(a.film_thickness_um, 1); });
   for (const auto& a : all)
     for (const auto& n : a.notes) pt.notes.push_back(n);
   doc.tables.push_back(std::move(pt));
@@ -244,10 +202,10 @@ void run(const Options& o) {
     }
     for (const auto& a : all) {
       mix::io::Series s;
-      s.title = a.g.name;
-      for (std::size_t i = 0; i < a.g.size_mm.size(); ++i) {
-        s.x.push_back(std::pow(a.g.size_mm[i], 0.45));
-        s.y.push_back(a.g.percent_passing[i]);
+      s.title = a.gradation.name;
+      for (std::size_t i = 0; i < a.gradation.size_mm.size(); ++i) {
+        s.x.push_back(std::pow(a.gradation.size_mm[i], 0.45));
+        s.y.push_back(a.gradation.percent_passing[i]);
       }
       fig.series.push_back(std::move(s));
     }
@@ -272,7 +230,7 @@ void run(const Options& o) {
                      {"passing_pct", opt_json(c.passing)},
                      {"pass", c.pass}});
     nlohmann::json mdl = nlohmann::json::array();
-    for (double d : a.g.size_mm) mdl.push_back(mdl_size ? mix::io::json_number(gr::max_density_passing(d, *mdl_size))
+    for (double d : a.gradation.size_mm) mdl.push_back(mdl_size ? mix::io::json_number(gr::max_density_passing(d, *mdl_size))
                                                         : nlohmann::json());
     nlohmann::json bailey;
     if (a.bailey)
@@ -280,21 +238,21 @@ void run(const Options& o) {
                 {"pcs_mm", a.bailey->pcs_mm},       {"scs_mm", a.bailey->scs_mm},
                 {"tcs_mm", a.bailey->tcs_mm},       {"ca_ratio", a.bailey->ca_ratio},
                 {"fac_ratio", a.bailey->fac_ratio}, {"faf_ratio", a.bailey->faf_ratio}};
-    js.push_back({{"name", a.g.name},
-                  {"sieves_mm", a.g.size_mm},
-                  {"percent_passing", a.g.percent_passing},
-                  {"nmas_mm", opt_json(a.nmas)},
-                  {"maximum_size_mm", opt_json(a.max_size)},
-                  {"nmps_mm", opt_json(a.nmps)},
-                  {"control_nmas_mm", a.control_nmas > 0 ? nlohmann::json(a.control_nmas) : nlohmann::json()},
+    js.push_back({{"name", a.gradation.name},
+                  {"sieves_mm", a.gradation.size_mm},
+                  {"percent_passing", a.gradation.percent_passing},
+                  {"nmas_mm", opt_json(a.nmas_mm)},
+                  {"maximum_size_mm", opt_json(a.maximum_size_mm)},
+                  {"nmps_mm", opt_json(a.nmps_mm)},
+                  {"control_nmas_mm", a.control_nmas_mm > 0 ? nlohmann::json(a.control_nmas_mm) : nlohmann::json()},
                   {"control_points", cps},
                   {"control_points_pass", a.control.empty() ? nlohmann::json() : nlohmann::json(gr::all_pass(a.control))},
                   {"max_density_line_pct", mdl},
                   {"bailey", bailey},
-                  {"fineness_modulus", opt_json(a.fm)},
-                  {"surface_area_m2_per_kg", opt_json(a.sa)},
-                  {"p0075_pct", opt_json(gr::passing_at(a.g, 0.075))},
-                  {"film_thickness_um", opt_json(a.film)},
+                  {"fineness_modulus", opt_json(a.fineness_modulus)},
+                  {"surface_area_m2_per_kg", opt_json(a.surface_area_m2_per_kg)},
+                  {"p0075_pct", opt_json(gr::passing_at(a.gradation, 0.075))},
+                  {"film_thickness_um", opt_json(a.film_thickness_um)},
                   {"notes", a.notes}});
   }
   doc.json = {{"command", "gradation"},

@@ -575,4 +575,56 @@ GradationSet gradations_from_table(const io::Table& t, const std::string& group_
   return out;
 }
 
+// ---- summary ---------------------------------------------------------------------------
+
+namespace {
+
+// Runs f; an InputError becomes a note and an empty value.
+template <class F>
+auto attempt(Summary& a, const char* what, F f) -> std::optional<decltype(f())> {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    a.notes.push_back(fmt::format("{}: {} not computed: {}", a.gradation.name, what, e.what()));
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+std::vector<Summary> summarize(const std::vector<Gradation>& gradations, const SummaryOptions& o) {
+  if (o.nmas_mm) control_points(*o.nmas_mm);  // validates the NMAS
+  if (o.nmps_mm) {
+    try {
+      check_bailey_nmps(*o.nmps_mm);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("SummaryOptions::nmps_mm: {}", e.what()));
+    }
+  }
+  if (o.pbe_pct && !o.gb)
+    throw InputError("SummaryOptions::pbe_pct needs SummaryOptions::gb (binder specific gravity) for the film thickness");
+  std::vector<Summary> all;
+  for (const auto& g : gradations) {
+    Summary a;
+    a.gradation = g;
+    a.nmas_mm = attempt(a, "NMAS", [&] { return nominal_maximum_size(g); });
+    a.maximum_size_mm = attempt(a, "maximum size", [&] { return maximum_size(g); });
+    a.nmps_mm = attempt(a, "NMPS", [&] { return nominal_maximum_particle_size(g); });
+    a.control_nmas_mm = o.nmas_mm ? *o.nmas_mm : a.nmas_mm.value_or(0.0);
+    if (a.control_nmas_mm > 0.0) {
+      auto c = attempt(a, "control points", [&] { return check_control_points(g, a.control_nmas_mm); });
+      if (c) a.control = *c;
+    }
+    a.bailey = attempt(a, "Bailey ratios", [&] { return bailey_ratios(g, o.nmps_mm); });
+    a.fineness_modulus = attempt(a, "fineness modulus", [&] { return fineness_modulus(g); });
+    a.surface_area_m2_per_kg = attempt(a, "surface area", [&] { return surface_area(g); });
+    if (o.pbe_pct && a.surface_area_m2_per_kg) {
+      const double ps = o.pb_pct ? 100.0 - *o.pb_pct : 100.0 - *o.pbe_pct;
+      a.film_thickness_um = film_thickness_um(*o.pbe_pct, *o.gb, *a.surface_area_m2_per_kg, ps);
+    }
+    all.push_back(std::move(a));
+  }
+  return all;
+}
+
 }  // namespace mix::gradation

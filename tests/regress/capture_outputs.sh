@@ -32,6 +32,8 @@ run gradation_fig gradation $d/sp5_gradations.csv --figure fig/sp5 --figure-form
 run gradation_badgroup gradation $d/sp5_gradations.csv --group sieve_mm
 run gradation_badnmps gradation $d/sp5_gradations.csv --nmps 2
 run gradation_badpbe gradation $d/sp5_gradations.csv --pbe 5 --gb 0
+run gradation_pbe_nogb gradation $d/sp5_gradations.csv --pbe 5
+run gradation_badnmas gradation $d/sp5_gradations.csv --nmas 7
 # blend
 run blend_given blend $d/stockpile_gradations.csv --proportions 11,12,39,38
 run blend_target blend $d/stockpile_gradations.csv --target $d/indiana_sp5_mix_design.csv --proportions 11,12,39,38

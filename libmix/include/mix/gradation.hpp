@@ -147,4 +147,31 @@ struct GradationSet {
 };
 GradationSet gradations_from_table(const io::Table& t, const std::string& group_column = {});
 
+// ---- summary ---------------------------------------------------------------------------
+// Everything `mixtool gradation` reports for a gradation, in one call.
+struct SummaryOptions {
+  std::optional<double> nmas_mm;  // NMAS for the control points (default: each gradation's own)
+  std::optional<double> nmps_mm;  // NMPS for the Bailey control sieves (default: each gradation's own)
+  // Film thickness (with pbe_pct and gb): Ps = 100 - pb_pct, or 100 - pbe_pct without pb_pct.
+  std::optional<double> pbe_pct, pb_pct, gb;
+};
+
+// A property that cannot be computed for this gradation (no sieve retains 10 %, a
+// sieve missing for the fineness modulus, ...) is empty, with a note saying why:
+// "NAME: WHAT not computed: WHY".
+struct Summary {
+  Gradation gradation;
+  std::optional<double> nmas_mm, maximum_size_mm, nmps_mm;
+  double control_nmas_mm = 0.0;  // the NMAS the control points were judged at; 0: none
+  std::vector<ControlCheck> control;
+  std::optional<Bailey> bailey;
+  std::optional<double> fineness_modulus, surface_area_m2_per_kg, film_thickness_um;
+  std::vector<std::string> notes;
+};
+
+// Checks the options (InputError naming the SummaryOptions field: an NMAS without
+// control points, an NMPS outside check_bailey_nmps, pbe_pct without gb), then
+// summarises each gradation.
+std::vector<Summary> summarize(const std::vector<Gradation>& gradations, const SummaryOptions& options);
+
 }  // namespace mix::gradation
