@@ -35,51 +35,45 @@ using Analysis = gr::Summary;
 
 nlohmann::json opt_json(const std::optional<double>& v) { return v ? mix::io::json_number(*v) : nlohmann::json(); }
 
-void run(const Options& o) {
-  (void)mix::io::figure_formats(o.figure_formats);  // checked even when no figure is asked for
-  if (!o.figure.empty()) mix::io::require_gnuplot("--figure");
-  const std::string text = mix::io::read_file(o.in.file);
-  const std::string source = o.in.file == "-" ? std::string("<stdin>") : o.in.file;
-  const auto t = mix::io::read_csv(text, source, csv_options(o.in));
-  const auto set = gr::gradations_from_table(t, o.group);
-  gr::SummaryOptions so;
-  so.nmas_mm = o.nmas;
-  so.nmps_mm = o.nmps;
-  so.pbe_pct = o.pbe;
-  so.pb_pct = o.pb;
-  so.gb = o.gb;
-  const std::vector<Analysis> all = gr::summarize(set.gradations, so);
-
-  // Maximum size for the maximum density line: from --nmas, else the first gradation.
-  std::optional<double> mdl_size;
-  if (o.nmas) mdl_size = gr::next_larger_sieve(*o.nmas);
-  else if (all.front().maximum_size_mm) mdl_size = all.front().maximum_size_mm;
-  const double control_nmas = all.front().control_nmas_mm;
+// The sieves and reference lines the table and the chart share.
+struct Layout {
+  std::optional<double> mdl_size;       // maximum size of the maximum density line
+  double control_nmas = 0.0;            // NMAS of the control points shown; 0: none
   std::vector<gr::ControlPoint> points;
-  if (control_nmas > 0.0) points = gr::control_points(control_nmas);
+  std::vector<double> sieves;           // union of the gradations' and control points' sieves, largest first
+};
 
-  // Union of sieves (gradations and control points), largest first.
-  std::vector<double> sieves;
+Layout layout(const std::vector<Analysis>& all, const Options& o) {
+  Layout l;
+  // Maximum size for the maximum density line: from --nmas, else the first gradation.
+  if (o.nmas) l.mdl_size = gr::next_larger_sieve(*o.nmas);
+  else if (all.front().maximum_size_mm) l.mdl_size = all.front().maximum_size_mm;
+  l.control_nmas = all.front().control_nmas_mm;
+  if (l.control_nmas > 0.0) l.points = gr::control_points(l.control_nmas);
   auto add = [&](double d) {
-    if (std::none_of(sieves.begin(), sieves.end(), [&](double s) { return gr::same_sieve(s, d); })) sieves.push_back(d);
+    if (std::none_of(l.sieves.begin(), l.sieves.end(), [&](double s) { return gr::same_sieve(s, d); }))
+      l.sieves.push_back(d);
   };
   for (const auto& a : all)
     for (double d : a.gradation.size_mm) add(d);
-  for (const auto& p : points) add(p.size_mm);
-  std::sort(sieves.begin(), sieves.end(), std::greater<>());
+  for (const auto& p : l.points) add(p.size_mm);
+  std::sort(l.sieves.begin(), l.sieves.end(), std::greater<>());
+  return l;
+}
 
-  mix::io::Document doc;
+// % passing per sieve, one column per gradation, with the reference lines.
+mix::io::TextTable gradation_table(const std::vector<Analysis>& all, const Layout& l, const std::string& source) {
   mix::io::TextTable gt;
-  gt.title = fmt::format("Gradation, % passing ({})", t.source);
+  gt.title = fmt::format("Gradation, % passing ({})", source);
   gt.id = "gradation";
   gt.header = {"Sieve", "Size, mm"};
   for (const auto& a : all) gt.header.push_back(a.gradation.name + ", %");
-  if (mdl_size) gt.header.push_back(fmt::format("Max density line (D = {:g} mm), %", *mdl_size));
-  if (!points.empty()) {
-    gt.header.push_back(fmt::format("Control min ({:g} mm NMAS), %", control_nmas));
+  if (l.mdl_size) gt.header.push_back(fmt::format("Max density line (D = {:g} mm), %", *l.mdl_size));
+  if (!l.points.empty()) {
+    gt.header.push_back(fmt::format("Control min ({:g} mm NMAS), %", l.control_nmas));
     gt.header.push_back("Control max, %");
   }
-  for (double d : sieves) {
+  for (double d : l.sieves) {
     std::vector<Cell> row{Cell(gr::sieve_label(d)), Cell::sig(d, 4)};
     row[1].text = size_text(d);
     for (const auto& a : all) {
@@ -88,10 +82,10 @@ void run(const Options& o) {
                         ? Cell("-")
                         : Cell::fixed(a.gradation.percent_passing[static_cast<std::size_t>(it - a.gradation.size_mm.begin())], 1));
     }
-    if (mdl_size) row.push_back(Cell::fixed(gr::max_density_passing(d, *mdl_size), 1));
-    if (!points.empty()) {
-      auto it = std::find_if(points.begin(), points.end(), [&](const gr::ControlPoint& p) { return gr::same_sieve(p.size_mm, d); });
-      if (it == points.end()) {
+    if (l.mdl_size) row.push_back(Cell::fixed(gr::max_density_passing(d, *l.mdl_size), 1));
+    if (!l.points.empty()) {
+      auto it = std::find_if(l.points.begin(), l.points.end(), [&](const gr::ControlPoint& p) { return gr::same_sieve(p.size_mm, d); });
+      if (it == l.points.end()) {
         row.push_back(Cell(""));
         row.push_back(Cell(""));
       } else {
@@ -101,9 +95,11 @@ void run(const Options& o) {
     }
     gt.rows.push_back(std::move(row));
   }
-  doc.tables.push_back(std::move(gt));
+  return gt;
+}
 
-  // Properties, one column per gradation.
+// The properties, one column per gradation, with the notes.
+mix::io::TextTable properties_table(const std::vector<Analysis>& all, const Options& o) {
   mix::io::TextTable pt;
   pt.title = "Gradation properties";
   pt.id = "gradation_properties";
@@ -150,76 +146,77 @@ void run(const Options& o) {
   if (o.pbe) prop("Film thickness, um", [&](const Analysis& a) { return opt_cell(a.film_thickness_um, 1); });
   for (const auto& a : all)
     for (const auto& n : a.notes) pt.notes.push_back(n);
-  doc.tables.push_back(std::move(pt));
+  return pt;
+}
 
-  // The 0.45-power chart.
-  nlohmann::json fig_json;
-  if (!o.figure.empty()) {
-    mix::io::Figure fig;
-    fig.title = "Gradation chart (0.45 power)";
-    // The label carries enhanced-text markup (a superscript), so it is a raw line.
-    fig.extra.push_back("set xlabel 'Sieve size, mm (axis scaled to size^{0.45})'");
-    fig.ylabel = "Percent passing, %";
-    fig.yrange = std::pair{0.0, 100.0};
-    const double top = mdl_size ? *mdl_size : sieves.front();
-    fig.xrange = std::pair{0.0, std::pow(std::max(top, sieves.front()), 0.45) * 1.03};
-    for (double d : sieves) fig.xtics.emplace_back(std::pow(d, 0.45), size_text(d));
-    fig.extra.push_back("set xtics rotate by -60");
-    fig.key = "bottom right";
-    if (mdl_size) {
-      mix::io::Series s;
-      s.title = fmt::format("Maximum density line (D = {:g} mm)", *mdl_size);
-      s.style = "lines";
-      s.dash = "2";
-      s.color = "#555555";
-      s.x = {0.0, std::pow(*mdl_size, 0.45)};
-      s.y = {0.0, 100.0};
-      fig.series.push_back(std::move(s));
-    }
-    if (!points.empty()) {
-      // Two-sided bands as bars; single limits (100, "90 max") as marks.
-      mix::io::Series bands, marks;
-      bands.title = fmt::format("M 323 control points ({:g} mm NMAS)", control_nmas);
-      bands.style = "yerrorbars";
-      bands.color = marks.color = "#d62728";
-      bands.point_type = 0;
-      marks.style = "points";
-      marks.point_type = 2;
-      for (const auto& p : points) {
-        const double x = std::pow(p.size_mm, 0.45);
-        if (p.min_pct && p.max_pct && *p.min_pct < *p.max_pct) {
-          bands.x.push_back(x);
-          bands.y.push_back(0.5 * (*p.min_pct + *p.max_pct));
-          bands.y_low.push_back(*p.min_pct);
-          bands.y_high.push_back(*p.max_pct);
-        } else {
-          marks.x.push_back(x);
-          marks.y.push_back(p.max_pct ? *p.max_pct : *p.min_pct);
-        }
-      }
-      fig.series.push_back(std::move(bands));
-      fig.series.push_back(std::move(marks));
-    }
-    for (const auto& a : all) {
-      mix::io::Series s;
-      s.title = a.gradation.name;
-      for (std::size_t i = 0; i < a.gradation.size_mm.size(); ++i) {
-        s.x.push_back(std::pow(a.gradation.size_mm[i], 0.45));
-        s.y.push_back(a.gradation.percent_passing[i]);
-      }
-      fig.series.push_back(std::move(s));
-    }
-    std::filesystem::path stem(o.figure);
-    if (stem.has_extension()) stem.replace_extension();
-    const auto files = mix::io::write_figure(fig, stem, mix::io::figure_formats(o.figure_formats));
-    doc.notes.push_back(fmt::format("Figure: {} (gnuplot script {}, data {})",
-                                    files.images.empty() ? std::string("-") : files.images.front().string(),
-                                    files.script.string(), files.data.string()));
-    nlohmann::json images = nlohmann::json::array();
-    for (const auto& p : files.images) images.push_back(p.string());
-    fig_json = {{"images", images}, {"script", files.script.string()}, {"data", files.data.string()}};
+// The 0.45-power chart (--figure): the note on the document and its JSON.
+nlohmann::json write_chart(const std::vector<Analysis>& all, const Layout& l, const Options& o, mix::io::Document& doc) {
+  mix::io::Figure fig;
+  fig.title = "Gradation chart (0.45 power)";
+  // The label carries enhanced-text markup (a superscript), so it is a raw line.
+  fig.extra.push_back("set xlabel 'Sieve size, mm (axis scaled to size^{0.45})'");
+  fig.ylabel = "Percent passing, %";
+  fig.yrange = std::pair{0.0, 100.0};
+  const double top = l.mdl_size ? *l.mdl_size : l.sieves.front();
+  fig.xrange = std::pair{0.0, std::pow(std::max(top, l.sieves.front()), 0.45) * 1.03};
+  for (double d : l.sieves) fig.xtics.emplace_back(std::pow(d, 0.45), size_text(d));
+  fig.extra.push_back("set xtics rotate by -60");
+  fig.key = "bottom right";
+  if (l.mdl_size) {
+    mix::io::Series s;
+    s.title = fmt::format("Maximum density line (D = {:g} mm)", *l.mdl_size);
+    s.style = "lines";
+    s.dash = "2";
+    s.color = "#555555";
+    s.x = {0.0, std::pow(*l.mdl_size, 0.45)};
+    s.y = {0.0, 100.0};
+    fig.series.push_back(std::move(s));
   }
+  if (!l.points.empty()) {
+    // Two-sided bands as bars; single limits (100, "90 max") as marks.
+    mix::io::Series bands, marks;
+    bands.title = fmt::format("M 323 control points ({:g} mm NMAS)", l.control_nmas);
+    bands.style = "yerrorbars";
+    bands.color = marks.color = "#d62728";
+    bands.point_type = 0;
+    marks.style = "points";
+    marks.point_type = 2;
+    for (const auto& p : l.points) {
+      const double x = std::pow(p.size_mm, 0.45);
+      if (p.min_pct && p.max_pct && *p.min_pct < *p.max_pct) {
+        bands.x.push_back(x);
+        bands.y.push_back(0.5 * (*p.min_pct + *p.max_pct));
+        bands.y_low.push_back(*p.min_pct);
+        bands.y_high.push_back(*p.max_pct);
+      } else {
+        marks.x.push_back(x);
+        marks.y.push_back(p.max_pct ? *p.max_pct : *p.min_pct);
+      }
+    }
+    fig.series.push_back(std::move(bands));
+    fig.series.push_back(std::move(marks));
+  }
+  for (const auto& a : all) {
+    mix::io::Series s;
+    s.title = a.gradation.name;
+    for (std::size_t i = 0; i < a.gradation.size_mm.size(); ++i) {
+      s.x.push_back(std::pow(a.gradation.size_mm[i], 0.45));
+      s.y.push_back(a.gradation.percent_passing[i]);
+    }
+    fig.series.push_back(std::move(s));
+  }
+  std::filesystem::path stem(o.figure);
+  if (stem.has_extension()) stem.replace_extension();
+  const auto files = mix::io::write_figure(fig, stem, mix::io::figure_formats(o.figure_formats));
+  doc.notes.push_back(fmt::format("Figure: {} (gnuplot script {}, data {})",
+                                  files.images.empty() ? std::string("-") : files.images.front().string(),
+                                  files.script.string(), files.data.string()));
+  nlohmann::json images = nlohmann::json::array();
+  for (const auto& p : files.images) images.push_back(p.string());
+  return {{"images", images}, {"script", files.script.string()}, {"data", files.data.string()}};
+}
 
+nlohmann::json gradations_json(const std::vector<Analysis>& all, const Layout& l) {
   nlohmann::json js = nlohmann::json::array();
   for (const auto& a : all) {
     nlohmann::json cps = nlohmann::json::array();
@@ -230,7 +227,7 @@ void run(const Options& o) {
                      {"passing_pct", opt_json(c.passing)},
                      {"pass", c.pass}});
     nlohmann::json mdl = nlohmann::json::array();
-    for (double d : a.gradation.size_mm) mdl.push_back(mdl_size ? mix::io::json_number(gr::max_density_passing(d, *mdl_size))
+    for (double d : a.gradation.size_mm) mdl.push_back(l.mdl_size ? mix::io::json_number(gr::max_density_passing(d, *l.mdl_size))
                                                         : nlohmann::json());
     nlohmann::json bailey;
     if (a.bailey)
@@ -255,10 +252,33 @@ void run(const Options& o) {
                   {"film_thickness_um", opt_json(a.film_thickness_um)},
                   {"notes", a.notes}});
   }
+  return js;
+}
+
+void run(const Options& o) {
+  (void)mix::io::figure_formats(o.figure_formats);  // checked even when no figure is asked for
+  if (!o.figure.empty()) mix::io::require_gnuplot("--figure");
+  const std::string text = mix::io::read_file(o.in.file);
+  const std::string source = o.in.file == "-" ? std::string("<stdin>") : o.in.file;
+  const auto t = mix::io::read_csv(text, source, csv_options(o.in));
+  const auto set = gr::gradations_from_table(t, o.group);
+  gr::SummaryOptions so;
+  so.nmas_mm = o.nmas;
+  so.nmps_mm = o.nmps;
+  so.pbe_pct = o.pbe;
+  so.pb_pct = o.pb;
+  so.gb = o.gb;
+  const std::vector<Analysis> all = gr::summarize(set.gradations, so);
+  const Layout l = layout(all, o);
+
+  mix::io::Document doc;
+  doc.tables.push_back(gradation_table(all, l, t.source));
+  doc.tables.push_back(properties_table(all, o));
+  const nlohmann::json fig_json = o.figure.empty() ? nlohmann::json() : write_chart(all, l, o, doc);
   doc.json = {{"command", "gradation"},
               {"source", t.source},
-              {"max_density_size_mm", opt_json(mdl_size)},
-              {"gradations", js},
+              {"max_density_size_mm", opt_json(l.mdl_size)},
+              {"gradations", gradations_json(all, l)},
               {"figure", fig_json}};
   emit(doc, o.out);
 }
