@@ -113,10 +113,24 @@ void check_options(const Options& o) {
     throw mix::InputError(fmt::format("--target-va {}: target air voids must be in (0, 100) %", *o.target_va));
 }
 
-void run(const Options& o) {
-  check_options(o);
-  const auto t = load_table(o.in);
-  const Columns cols = map_columns(t);
+// One analysed specimen: its volumetrics, criteria and estimates at the target voids.
+struct Specimen {
+  vol::Volumetrics v;
+  std::size_t row;
+  std::vector<vol::Criterion> criteria;
+  std::optional<vol::Estimate> estimate;
+  std::optional<vol::RegressedDesign> regressed;
+};
+
+// The analysed specimens, and those left out by --skip-invalid (notes and JSON).
+struct Analysed {
+  std::vector<Specimen> specimens;
+  nlohmann::json skipped = nlohmann::json::array();
+  std::vector<std::string> skipped_notes;
+};
+
+// Checks that the file has a volumetric column at all.
+void require_volumetric_column(const mix::io::Table& t, const Columns& cols) {
   bool any_input = false;
   for (const char* f : {"gmm", "gmb", "pb_pct", "gsb", "gse", "vma_pct", "vtm_pct"}) any_input |= cols.index.count(f) > 0;
   if (!any_input) {
@@ -126,17 +140,15 @@ void run(const Options& o) {
                                       "columns: {})",
                                       t.source, names));
   }
+}
 
-  struct Specimen {
-    vol::Volumetrics v;
-    std::size_t row;
-    std::vector<vol::Criterion> criteria;
-    std::optional<vol::Estimate> estimate;
-    std::optional<vol::RegressedDesign> regressed;
-  };
-  std::vector<Specimen> specimens;
-  nlohmann::json skipped = nlohmann::json::array();
-  std::vector<std::string> skipped_notes;
+// Every row analysed: inputs checked (named by cell or option), defaults from the
+// command line, criteria and the estimates at --target-va.
+Analysed analyse_rows(const mix::io::Table& t, const Columns& cols, const Options& o) {
+  Analysed out;
+  auto& specimens = out.specimens;
+  auto& skipped = out.skipped;
+  auto& skipped_notes = out.skipped_notes;
 
   for (std::size_t r = 0; r < t.rows(); ++r) {
     vol::SpecimenInput in = vol::specimen_input(t, cols.index, r);
@@ -197,9 +209,11 @@ void run(const Options& o) {
     specimens.push_back(std::move(s));
   }
   if (specimens.empty()) throw mix::InputError(fmt::format("{}: no valid specimen left", t.source));
+  return out;
+}
 
-  mix::io::Document doc;
-  // Main table: one column per specimen (Table 5.5), or one row per specimen.
+// Main table: one column per specimen (Table 5.5), or one row per specimen.
+mix::io::TextTable main_table(const mix::io::Table& t, const std::vector<Specimen>& specimens, const Options& o) {
   mix::io::TextTable main;
   main.title = fmt::format("Volumetric properties ({})", t.source);
   main.id = "volumetrics";
@@ -244,55 +258,56 @@ void run(const Options& o) {
     for (const auto& d : s.v.discrepancies)
       main.notes.push_back(fmt::format("{}: {} stated {} but {} from {}", s.v.name, d.field, d.given,
                                        fmt::format("{:.4g}", d.computed), d.basis));
-  doc.tables.push_back(std::move(main));
+  return main;
+}
 
-  // Criteria.
+// The M 323 criteria, when any specimen has them.
+std::optional<mix::io::TextTable> criteria_table(const std::vector<Specimen>& specimens) {
   bool any_criteria = false;
   for (const auto& s : specimens) any_criteria |= !s.criteria.empty();
-  if (any_criteria) {
-    mix::io::TextTable ct;
-    ct.title = "Volumetric criteria (AASHTO M 323)";
-    ct.id = "volumetrics_criteria";
-    ct.header = {"Specimen", "Criterion", "Value", "Min", "Max", "Result"};
-    for (const auto& s : specimens)
-      for (const auto& c : s.criteria) {
-        const int dec = c.name == "dust_proportion" ? 2 : 1;
-        ct.rows.push_back({Cell(s.v.name), Cell(c.name), Cell::fixed(c.value, dec),
-                           c.min ? Cell::fixed(*c.min, dec) : Cell("-"), c.max ? Cell::fixed(*c.max, dec) : Cell("-"),
-                           Cell(c.pass ? "pass" : "FAIL")});
-      }
-    doc.tables.push_back(std::move(ct));
-  }
-
-  // Estimates at the target air voids.
-  if (o.target_va) {
-    mix::io::TextTable et;
-    et.title = fmt::format("Estimated at Va = {} % (MS-2 relations) and regressed air voids", *o.target_va);
-    et.id = "volumetrics_estimate";
-    et.header = {"Specimen",   "Pb est, %", "Gmm at Pb est", "VMA est, %",      "VFA est, %",
-                 "Pbe est, %", "DP est",    "Regressed Pb, %", "Added binder, %"};
-    for (const auto& s : specimens) {
-      if (!s.estimate) {
-        et.rows.push_back({Cell(s.v.name), "-", "-", "-", "-", "-", "-", "-", "-"});
-        continue;
-      }
-      const auto& e = *s.estimate;
-      const auto gmm = estimate_gmm(s.v, e);
-      et.rows.push_back({Cell(s.v.name), Cell::fixed(e.pb_pct, 2), gmm ? Cell::fixed(*gmm, 3) : Cell("-"),
-                         Cell::fixed(e.vma_pct, 2), Cell::fixed(e.vfa_pct, 2),
-                         e.pbe_pct ? Cell::fixed(*e.pbe_pct, 2) : Cell("-"),
-                         e.dust_proportion ? Cell::fixed(*e.dust_proportion, 2) : Cell("-"),
-                         s.regressed ? Cell::fixed(s.regressed->pb_pct, 2) : Cell("-"),
-                         s.regressed ? Cell::fixed(s.regressed->added_binder_pct, 2) : Cell("-")});
+  if (!any_criteria) return std::nullopt;
+  mix::io::TextTable ct;
+  ct.title = "Volumetric criteria (AASHTO M 323)";
+  ct.id = "volumetrics_criteria";
+  ct.header = {"Specimen", "Criterion", "Value", "Min", "Max", "Result"};
+  for (const auto& s : specimens)
+    for (const auto& c : s.criteria) {
+      const int dec = c.name == "dust_proportion" ? 2 : 1;
+      ct.rows.push_back({Cell(s.v.name), Cell(c.name), Cell::fixed(c.value, dec),
+                         c.min ? Cell::fixed(*c.min, dec) : Cell("-"), c.max ? Cell::fixed(*c.max, dec) : Cell("-"),
+                         Cell(c.pass ? "pass" : "FAIL")});
     }
-    et.notes.push_back("Pb est = Pb + 0.4 (Va - Va,target); VMA est = VMA + C (Va,target - Va), C = 0.1 below the "
-                       "target, 0.2 at or above it (MS-2). Regressed: binder added at constant VMA fills the voids "
-                       "down to the target (only for Va >= target).");
-    doc.tables.push_back(std::move(et));
-  }
-  for (const auto& n : skipped_notes) doc.notes.push_back(n);
+  return ct;
+}
 
-  // JSON.
+// Estimates at the target air voids (--target-va).
+mix::io::TextTable estimate_table(const std::vector<Specimen>& specimens, const Options& o) {
+  mix::io::TextTable et;
+  et.title = fmt::format("Estimated at Va = {} % (MS-2 relations) and regressed air voids", *o.target_va);
+  et.id = "volumetrics_estimate";
+  et.header = {"Specimen",   "Pb est, %", "Gmm at Pb est", "VMA est, %",      "VFA est, %",
+               "Pbe est, %", "DP est",    "Regressed Pb, %", "Added binder, %"};
+  for (const auto& s : specimens) {
+    if (!s.estimate) {
+      et.rows.push_back({Cell(s.v.name), "-", "-", "-", "-", "-", "-", "-", "-"});
+      continue;
+    }
+    const auto& e = *s.estimate;
+    const auto gmm = estimate_gmm(s.v, e);
+    et.rows.push_back({Cell(s.v.name), Cell::fixed(e.pb_pct, 2), gmm ? Cell::fixed(*gmm, 3) : Cell("-"),
+                       Cell::fixed(e.vma_pct, 2), Cell::fixed(e.vfa_pct, 2),
+                       e.pbe_pct ? Cell::fixed(*e.pbe_pct, 2) : Cell("-"),
+                       e.dust_proportion ? Cell::fixed(*e.dust_proportion, 2) : Cell("-"),
+                       s.regressed ? Cell::fixed(s.regressed->pb_pct, 2) : Cell("-"),
+                       s.regressed ? Cell::fixed(s.regressed->added_binder_pct, 2) : Cell("-")});
+  }
+  et.notes.push_back("Pb est = Pb + 0.4 (Va - Va,target); VMA est = VMA + C (Va,target - Va), C = 0.1 below the "
+                     "target, 0.2 at or above it (MS-2). Regressed: binder added at constant VMA fills the voids "
+                     "down to the target (only for Va >= target).");
+  return et;
+}
+
+nlohmann::json specimens_json(const mix::io::Table& t, const std::vector<Specimen>& specimens) {
   nlohmann::json js = nlohmann::json::array();
   for (const auto& s : specimens) {
     nlohmann::json values = nlohmann::json::object(), origins = nlohmann::json::object();
@@ -335,7 +350,23 @@ void run(const Options& o) {
     }
     js.push_back(std::move(j));
   }
-  doc.json = {{"command", "volumetrics"}, {"source", t.source}, {"specimens", js}, {"skipped", skipped}};
+  return js;
+}
+
+void run(const Options& o) {
+  check_options(o);
+  const auto t = load_table(o.in);
+  const Columns cols = map_columns(t);
+  require_volumetric_column(t, cols);
+  const Analysed a = analyse_rows(t, cols, o);
+
+  mix::io::Document doc;
+  doc.tables.push_back(main_table(t, a.specimens, o));
+  if (auto ct = criteria_table(a.specimens)) doc.tables.push_back(std::move(*ct));
+  if (o.target_va) doc.tables.push_back(estimate_table(a.specimens, o));
+  for (const auto& n : a.skipped_notes) doc.notes.push_back(n);
+  doc.json = {{"command", "volumetrics"}, {"source", t.source}, {"specimens", specimens_json(t, a.specimens)},
+              {"skipped", a.skipped}};
   emit(doc, o.out);
 }
 
