@@ -62,20 +62,25 @@ std::optional<double> combined_gravity(const std::vector<std::optional<double>>&
   return mix::volumetrics::combined_specific_gravity(p, gv);
 }
 
-void run(const Options& o) {
+// The request is one of: check --proportions, optimise to --target or --band, or both.
+void check_request(const Options& o) {
   if (o.proportions.empty() && o.target.empty() && !o.band)
     throw mix::InputError("blend: give --proportions to check a blend, or --target FILE / --band to optimise one");
   if (!o.target.empty() && o.band) throw mix::InputError("blend: --target and --band are alternatives; give one");
   if (o.band && !o.nmas) throw mix::InputError("blend: --band needs --nmas (the control points depend on the NMAS)");
-  const auto set = load_gradations(o.in.file, o.in, o.group);
-  const auto& piles = set.gradations;
-  const std::size_t n = piles.size();
-  const std::string source = o.in.file == "-" ? std::string("<stdin>") : o.in.file;
+}
 
-  // Target: a gradation or the control-point band.
+// The target of the optimisation: the sieves of a gradation (--target, --target-group)
+// or the control-point band (--band --nmas), with --weights applied; empty without one.
+struct TargetSpec {
   std::vector<bl::Target> targets;
-  std::string target_name;
-  std::optional<gr::Gradation> target_gradation;
+  std::string name;
+};
+
+TargetSpec load_target(const Options& o) {
+  TargetSpec spec;
+  auto& targets = spec.targets;
+  auto& target_name = spec.name;
   if (!o.target.empty()) {
     auto ts = load_gradations(o.target, o.in, "");
     std::size_t k = 0;
@@ -94,9 +99,8 @@ void run(const Options& o) {
       throw mix::InputError(
           fmt::format("{}: {} gradations ({}); choose one with --target-group", o.target, ts.gradations.size(), names));
     }
-    target_gradation = ts.gradations[k];
     target_name = ts.gradations[k].name;
-    targets = bl::point_targets(*target_gradation, ts.weights[k]);
+    targets = bl::point_targets(ts.gradations[k], ts.weights[k]);
   } else if (o.band) {
     targets = bl::band_targets(*o.nmas);
     target_name = fmt::format("M 323 control points, {:g} mm NMAS", *o.nmas);
@@ -113,10 +117,14 @@ void run(const Options& o) {
     if (it == targets.end()) throw mix::InputError(fmt::format("--weights: the target has no {:g} mm sieve", d));
     it->weight = w;
   }
-  // --bounds NAME:LO:HI,... (LO or HI may be empty).
+  return spec;
+}
+
+// --bounds NAME:LO:HI,... (LO or HI may be empty): one range per stockpile, or none.
+std::vector<bl::Bounds> parse_bounds(const std::vector<gr::Gradation>& piles, const Options& o) {
   std::vector<bl::Bounds> bounds;
   if (!o.bounds.empty()) {
-    bounds.assign(n, bl::Bounds{});
+    bounds.assign(piles.size(), bl::Bounds{});
     for (const auto& item : split_list(o.bounds)) {
       auto c2 = item.rfind(':');
       auto c1 = c2 == std::string::npos || c2 == 0 ? std::string::npos : item.rfind(':', c2 - 1);
@@ -137,8 +145,21 @@ void run(const Options& o) {
                                           b.upper_pct, name));
     }
   }
+  return bounds;
+}
 
+// The optimised and/or the given blend, with the control points judged at --nmas (else
+// the NMAS of the first blend) and the combined gravities.
+struct Blends {
   std::vector<Evaluated> blends;
+  std::optional<double> nmas;
+};
+
+Blends evaluate_blends(const gr::GradationSet& set, const std::vector<bl::Target>& targets,
+                       const std::vector<bl::Bounds>& bounds, const Options& o) {
+  const auto& piles = set.gradations;
+  Blends out;
+  auto& blends = out.blends;
   if (!targets.empty()) {
     Evaluated e;
     e.name = "optimised";
@@ -148,11 +169,11 @@ void run(const Options& o) {
   if (!o.proportions.empty()) {
     std::vector<double> p;
     for (const auto& s : split_list(o.proportions)) p.push_back(parse_number(s, "--proportions"));
-    if (p.size() != n) {
+    if (p.size() != piles.size()) {
       std::string names;
       for (const auto& g : piles) names += (names.empty() ? "" : ", ") + g.name;
       throw mix::InputError(
-          fmt::format("--proportions: {} values for {} stockpiles ({})", p.size(), n, names));
+          fmt::format("--proportions: {} values for {} stockpiles ({})", p.size(), piles.size(), names));
     }
     Evaluated e;
     e.name = "given";
@@ -164,7 +185,8 @@ void run(const Options& o) {
     blends.push_back(std::move(e));
   }
   // Control points: --nmas, else the NMAS of the first blend.
-  std::optional<double> nmas = o.nmas;
+  auto& nmas = out.nmas;
+  nmas = o.nmas;
   if (!nmas) {
     try {
       nmas = gr::nominal_maximum_size(blends.front().result.combined);
@@ -176,29 +198,33 @@ void run(const Options& o) {
     e.gsb = combined_gravity(set.gsb, e.result.proportions_pct);
     e.gsa = combined_gravity(set.gsa, e.result.proportions_pct);
   }
+  return out;
+}
 
-  mix::io::Document doc;
-  if (!target_name.empty()) doc.preamble.push_back(fmt::format("Target: {}", target_name));
+mix::io::TextTable proportions_table(const std::vector<gr::Gradation>& piles, const std::vector<bl::Bounds>& bounds,
+                                     const std::vector<Evaluated>& blends, const std::string& source) {
   mix::io::TextTable pt;
   pt.title = fmt::format("Blend proportions ({})", source);
   pt.id = "blend_proportions";
   pt.header = {"Stockpile"};
   if (!bounds.empty()) pt.header.push_back("Bounds, %");
   for (const auto& e : blends) pt.header.push_back(e.name + ", %");
-  for (std::size_t j = 0; j < n; ++j) {
+  for (std::size_t j = 0; j < piles.size(); ++j) {
     std::vector<Cell> row{Cell(piles[j].name)};
     if (!bounds.empty()) row.push_back(Cell(fmt::format("{:g}-{:g}", bounds[j].lower_pct, bounds[j].upper_pct)));
     for (const auto& e : blends) row.push_back(Cell::fixed(e.result.proportions_pct[j], 1));
     pt.rows.push_back(std::move(row));
   }
-  doc.tables.push_back(std::move(pt));
+  return pt;
+}
 
-  // Combined gradation and deviations.
+// Combined gradation and deviations.
+mix::io::TextTable gradation_table(const std::vector<bl::Target>& targets, const std::vector<Evaluated>& blends,
+                                   bool band_target) {
   mix::io::TextTable ct;
   ct.title = "Combined gradation, % passing";
   ct.id = "blend_gradation";
   ct.header = {"Sieve", "Size, mm"};
-  const bool band_target = o.band;
   if (!targets.empty()) {
     if (band_target) {
       ct.header.push_back("Band min, %");
@@ -238,8 +264,12 @@ void run(const Options& o) {
     for (double d : blends.front().result.unused_sieves_mm) s += (s.empty() ? "" : ", ") + fmt::format("{:g}", d);
     ct.notes.push_back(fmt::format("Target sieves not listed by every stockpile, left out: {} mm", s));
   }
-  doc.tables.push_back(std::move(ct));
+  return ct;
+}
 
+mix::io::TextTable summary_table(const std::vector<bl::Target>& targets, const Blends& b, bool band_target) {
+  const auto& blends = b.blends;
+  const auto& nmas = b.nmas;
   mix::io::TextTable st;
   st.title = "Blend summary";
   st.id = "blend_summary";
@@ -271,8 +301,15 @@ void run(const Options& o) {
   if (!targets.empty())
     st.notes.push_back("Optimised by constrained least squares (active-set QP): proportions >= 0, within bounds, "
                        "summing to 100 %.");
-  doc.tables.push_back(std::move(st));
+  return st;
+}
 
+nlohmann::json blend_json(const std::vector<gr::Gradation>& piles, const TargetSpec& target, const Blends& b,
+                          const std::string& source, bool band_target) {
+  const auto& targets = target.targets;
+  const auto& target_name = target.name;
+  const auto& blends = b.blends;
+  const auto& nmas = b.nmas;
   auto opt = [](const std::optional<double>& v) { return v ? mix::io::json_number(*v) : nlohmann::json(); };
   nlohmann::json names = nlohmann::json::array();
   for (const auto& g : piles) names.push_back(g.name);
@@ -309,12 +346,29 @@ void run(const Options& o) {
                   {"combined_gsa", opt(e.gsa)},
                   {"iterations", e.name == "optimised" ? nlohmann::json(e.result.iterations) : nlohmann::json()}});
   }
-  doc.json = {{"command", "blend"},
+  return {{"command", "blend"},
               {"source", source},
               {"stockpiles", names},
               {"control_nmas_mm", opt(nmas)},
               {"target", jt},
               {"blends", jb}};
+}
+
+void run(const Options& o) {
+  check_request(o);
+  const auto set = load_gradations(o.in.file, o.in, o.group);
+  const auto& piles = set.gradations;
+  const std::string source = o.in.file == "-" ? std::string("<stdin>") : o.in.file;
+  const TargetSpec target = load_target(o);
+  const auto bounds = parse_bounds(piles, o);
+  const Blends b = evaluate_blends(set, target.targets, bounds, o);
+
+  mix::io::Document doc;
+  if (!target.name.empty()) doc.preamble.push_back(fmt::format("Target: {}", target.name));
+  doc.tables.push_back(proportions_table(piles, bounds, b.blends, source));
+  doc.tables.push_back(gradation_table(target.targets, b.blends, o.band));
+  doc.tables.push_back(summary_table(target.targets, b, o.band));
+  doc.json = blend_json(piles, target, b, source, o.band);
   emit(doc, o.out);
 }
 

@@ -44,6 +44,15 @@ run blend_weights blend $d/stockpile_gradations.csv --target $d/indiana_sp5_mix_
 run blend_badsum blend $d/stockpile_gradations.csv --proportions 11,12,39,30
 run blend_badcount blend $d/stockpile_gradations.csv --proportions 50,50
 run blend_nothing blend $d/stockpile_gradations.csv
+run blend_both blend $d/stockpile_gradations.csv --band --nmas 9.5 --target $d/sp5_gradations.csv
+run blend_band_nonmas blend $d/stockpile_gradations.csv --band
+run blend_twotargets blend $d/stockpile_gradations.csv --target $d/sp5_gradations.csv
+run blend_notarget blend $d/stockpile_gradations.csv --target $d/sp5_gradations.csv --target-group nope
+run blend_badweights blend $d/stockpile_gradations.csv --target $d/indiana_sp5_mix_design.csv --weights 7:2
+run blend_badweights2 blend $d/stockpile_gradations.csv --target $d/indiana_sp5_mix_design.csv --weights 4.75
+run blend_badbounds blend $d/stockpile_gradations.csv --band --nmas 9.5 --bounds nope:1:2
+run blend_badbounds2 blend $d/stockpile_gradations.csv --band --nmas 9.5 --bounds rock_fines:60:50
+run blend_bounds_given blend $d/stockpile_gradations.csv --target $d/indiana_sp5_mix_design.csv --bounds natural_sand:20: --proportions 11,12,39,38
 # volumetrics
 for v in volumetrics_rep_sp5 volumetrics_rg3 volumetrics_sp5 indiana_sp5_designs mixtures; do
   run vol_$v volumetrics $d/$v.csv
