@@ -29,12 +29,12 @@ struct CompactionOptions {
   std::optional<int> ndes, nini, nmax;
   std::optional<double> traffic;
   std::string criteria = "aashto";
-  double tolerance = 1.0;
+  double tolerance = cp::CriteriaOptions{}.ndesign_tolerance;  // defaults from the library structs
   std::string models = "all";
   std::string targets = "95";
   std::string locking = "pine";
-  double resolution = 0.0;
-  double locking_rate = 0.05;
+  double resolution = cp::LockingOptions{}.resolution_mm;
+  double locking_rate = cp::LockingOptions{}.rate_mm;
   std::string specimen;
   std::string figure;
   bool no_figure = false;

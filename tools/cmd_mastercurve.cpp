@@ -37,7 +37,7 @@ struct MasterOptions {
   std::string figure_format = "svg";
   std::string save;
   std::vector<std::string> predict;
-  double creep_time = 60.0;
+  double creep_time = mc::Options{}.creep_time_s;  // the library default
 };
 
 using Named = mc::NamedCurve;
