@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Mould-size study behind `mixtool dem predict --extrapolate-from` (README, DEM section):
+# Mould-size study behind `mixtool dem predict --extrapolate-from` (docs/dem/validation.md):
 # the Rep. SP5 mix (Table 5.9 gradation, Table 5.11 volumetrics) in single moulds of
 # 300 / 1000 / 2000 / 4000 composite particles (D = 40 / 60 / 75 / 95 mm), seeds 1..3,
 # and one specimen in the full 150 mm mould (about 16 000 particles, ~10 min on one
@@ -13,7 +13,7 @@ threads=${3:-1}
 full=${4:-1}
 common=(dem predict --gradation datasets/sp5_gradations.csv --blend rep_sp5 --pb 5.7 --gsb 2.72 --gb 1.03
         --gmm 2.504 --gyrations "$gyrations" --threads "$threads" --format csv
-        --stiffness-reduction 100 --fam-scale 2e6 --friction 0.165)  # the numerics the README table was run with
+        --stiffness-reduction 100 --fam-scale 2e6 --friction 0.165)  # the numerics the docs/dem/validation.md table was run with
 here=${here:-$(cd "$(dirname "$0")" && pwd)}
 # shellcheck source=dem_rows.sh
 source "$here/dem_rows.sh"

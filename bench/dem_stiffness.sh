@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Stiffness study behind the default `--stiffness-reduction 5` (README, DEM section): the
+# Stiffness study behind the default `--stiffness-reduction 5` (docs/dem/validation.md): the
 # same Rep. SP5 specimens (Table 5.9 gradation, Table 5.11 volumetrics; 300 composite
 # particles, seeds 1..2, the loose specimen prepared with fixed numerics) compacted with
 # Young's modulus divided by 100, 50, 25, 12.5, 6.25, 4, 2 and 1 (the full 29 GPa).
