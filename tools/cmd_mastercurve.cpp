@@ -286,39 +286,34 @@ void run_predict_saved(const MasterOptions& o) {
   emit(doc, o.out);
 }
 
-void run(const MasterOptions& o) {
-  (void)mix::io::figure_formats(o.figure_format);  // checked even when no figure is asked for
-  if (!o.figures.empty()) mix::io::require_gnuplot("--figures");
-  if (looks_like_json(o.in.file)) {
-    if (o.predict.empty())
-      throw mix::InputError(fmt::format("{}: a saved fit is only read with --predict T,f", o.in.file));
-    run_predict_saved(o);
-    return;
-  }
-  const auto table = load_table(o.in);
-  const auto data = mc::points_from_table(table, o.in.drop_missing);
-  if (data.dropped) std::cerr << fmt::format("mixtool: {}: dropped {} row(s) with missing values\n", table.source, data.dropped);
-  const bool creep = data.creep;
-
-  mc::Options fo;
-  fo.model = o.model.empty() ? (creep ? mc::Model::power : mc::Model::sigmoid) : mc::parse_model(o.model);
-  if (mc::is_creep(fo.model) != creep)
-    throw mix::InputError(fmt::format("{}: --model {} is for {} data, but the file has a {} column", table.source, o.model,
-                                      creep ? "|E*|" : "creep", data.x_column));
-  fo.unit = data.unit;
-  fo.creep_time_s = o.creep_time;
-  if (!(o.creep_time > 0)) throw mix::InputError("--creep-time must be positive");
-
+// The curves asked for (--mix), in the order given; every curve of the file without it.
+std::vector<mc::Dataset> selected_sets(const mc::TableData& data, const MasterOptions& o, const std::string& source) {
   std::vector<mc::Dataset> sets = data.sets;
   if (!o.mixes.empty()) {
     std::vector<mc::Dataset> keep;
     for (const auto& m : split_list(o.mixes)) {
       auto it = std::find_if(sets.begin(), sets.end(), [&](const mc::Dataset& d) { return d.mix == m; });
-      if (it == sets.end()) throw mix::InputError(fmt::format("{}: no rows for mix '{}'", table.source, m));
+      if (it == sets.end()) throw mix::InputError(fmt::format("{}: no rows for mix '{}'", source, m));
       keep.push_back(*it);
     }
     sets = keep;
   }
+  return sets;
+}
+
+// The fitting options from the command line and the data: the model by data kind, the
+// shift model and Tref defaulting for a single temperature.
+mc::Options fitting_options(const MasterOptions& o, const mc::TableData& data, const std::vector<mc::Dataset>& sets,
+                            const std::string& source) {
+  const bool creep = data.creep;
+  mc::Options fo;
+  fo.model = o.model.empty() ? (creep ? mc::Model::power : mc::Model::sigmoid) : mc::parse_model(o.model);
+  if (mc::is_creep(fo.model) != creep)
+    throw mix::InputError(fmt::format("{}: --model {} is for {} data, but the file has a {} column", source, o.model,
+                                      creep ? "|E*|" : "creep", data.x_column));
+  fo.unit = data.unit;
+  fo.creep_time_s = o.creep_time;
+  if (!(o.creep_time > 0)) throw mix::InputError("--creep-time must be positive");
   std::set<double> temps;
   for (const auto& s : sets)
     for (const auto& p : s.points) temps.insert(p.temperature_C);
@@ -326,12 +321,22 @@ void run(const MasterOptions& o) {
   fo.shift = o.shift.empty() ? (temps.size() == 1 ? mc::Shift::free : mc::Shift::polynomial) : mc::parse_shift(o.shift);
   if (o.tref) fo.tref_C = *o.tref;
   else if (temps.size() == 1) fo.tref_C = *temps.begin();
-  else throw mix::InputError(fmt::format("{}: --tref is required: the data have {} test temperatures", table.source, temps.size()));
+  else throw mix::InputError(fmt::format("{}: --tref is required: the data have {} test temperatures", source, temps.size()));
+  return fo;
+}
 
-  // A curve the data cannot support (NumericalError) does not stop the others: the
-  // rest are printed and the command then fails with exit code 3 naming it.
+// The curves fitted, and the reasons of those that could not be.
+struct Fitted {
   std::vector<std::pair<std::string, mc::Fit>> fits;
   std::vector<std::string> failed;
+};
+
+Fitted fit_all(const std::vector<mc::Dataset>& sets, const mc::Options& fo) {
+  // A curve the data cannot support (NumericalError) does not stop the others: the
+  // rest are printed and the command then fails with exit code 3 naming it.
+  Fitted out;
+  auto& fits = out.fits;
+  auto& failed = out.failed;
   for (const auto& s : sets) {
     try {
       fits.emplace_back(s.mix, mc::fit_master_curve(s.points, fo, s.mix));
@@ -340,12 +345,15 @@ void run(const MasterOptions& o) {
     }
   }
   if (fits.empty()) throw mix::NumericalError(failed.size() == 1 ? failed.front() : fmt::format("no curve could be fitted: {}", fmt::join(failed, "; ")));
+  return out;
+}
 
-  // ---- document ----
-  mix::io::Document doc;
-  doc.preamble.push_back(fmt::format("mixtool mastercurve: {} ({} in {}; {} master curve, {} shift factors, Tref = {} °C)",
-                                     table.source, creep ? "creep stiffness" : "|E*|", data.unit, mc::model_name(fo.model),
-                                     mc::shift_name(fo.shift), temp_text(fo.tref_C)));
+// The parameter, statistics and shift-factor tables (and the points with --residuals)
+// into `doc`; returns the curves' JSON.
+nlohmann::json add_fit_tables(mix::io::Document& doc, const Fitted& fitted, const mc::TableData& data,
+                              const MasterOptions& o) {
+  const bool creep = data.creep;
+  const auto& fits = fitted.fits;
   mix::io::TextTable params, stats, shifts, resid;
   params.title = "Master curve parameters";
   params.id = "parameters";
@@ -432,6 +440,33 @@ void run(const MasterOptions& o) {
   stats.notes.push_back("Se = sqrt(SSR / (n - p)), Sy = SD of log10 modulus; Se/Sy <= 0.35 is a good fit (Pellinen & Witczak 2002)");
   doc.tables = {params, stats, shifts};
   if (o.residuals) doc.tables.push_back(resid);
+  return jcurves;
+}
+
+void run(const MasterOptions& o) {
+  (void)mix::io::figure_formats(o.figure_format);  // checked even when no figure is asked for
+  if (!o.figures.empty()) mix::io::require_gnuplot("--figures");
+  if (looks_like_json(o.in.file)) {
+    if (o.predict.empty())
+      throw mix::InputError(fmt::format("{}: a saved fit is only read with --predict T,f", o.in.file));
+    run_predict_saved(o);
+    return;
+  }
+  const auto table = load_table(o.in);
+  const auto data = mc::points_from_table(table, o.in.drop_missing);
+  if (data.dropped) std::cerr << fmt::format("mixtool: {}: dropped {} row(s) with missing values\n", table.source, data.dropped);
+  const bool creep = data.creep;
+  const auto sets = selected_sets(data, o, table.source);
+  const mc::Options fo = fitting_options(o, data, sets, table.source);
+  const Fitted fitted = fit_all(sets, fo);
+  const auto& fits = fitted.fits;
+  const auto& failed = fitted.failed;
+
+  mix::io::Document doc;
+  doc.preamble.push_back(fmt::format("mixtool mastercurve: {} ({} in {}; {} master curve, {} shift factors, Tref = {} °C)",
+                                     table.source, creep ? "creep stiffness" : "|E*|", data.unit, mc::model_name(fo.model),
+                                     mc::shift_name(fo.shift), temp_text(fo.tref_C)));
+  const nlohmann::json jcurves = add_fit_tables(doc, fitted, data, o);
   doc.json["source"] = table.source;
   doc.json["kind"] = creep ? "creep" : "estar";
   doc.json["model"] = std::string(mc::model_name(fo.model));
