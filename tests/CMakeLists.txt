@@ -82,3 +82,11 @@ set_tests_properties(test_dem_gyratory test_dem_gyratory_trials test_dem_converg
                      test_dem_lubrication PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
 # Minutes-long DEM studies at reduced size (docs/dem/validation.md): label `long`.
 set_tests_properties(test_dem_binder_response PROPERTIES LABELS long TIMEOUT 1800 ENVIRONMENT OMP_WAIT_POLICY=passive)
+
+# Every `$ mixtool ...` command in README.md runs with its documented exit status and output,
+# and every option the README and the docs name exists in that subcommand's --help.
+file(GLOB MIX_DOC_PAGES ${PROJECT_SOURCE_DIR}/docs/*.md ${PROJECT_SOURCE_DIR}/docs/dem/*.md)
+add_test(NAME readme_commands
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/readme_commands.py $<TARGET_FILE:mixtool>
+                 ${PROJECT_SOURCE_DIR} ${MIX_DOC_PAGES})
+set_tests_properties(readme_commands PROPERTIES TIMEOUT 1200 ENVIRONMENT OMP_WAIT_POLICY=passive)

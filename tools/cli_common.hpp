@@ -80,6 +80,10 @@ std::optional<std::string> unknown_subcommand(const CLI::App& app, int argc, con
 // After a parse error: the message for the first --option that `cmd` (or a command
 // above it) does not have, with the nearest option it does have.
 std::optional<std::string> unknown_option(const CLI::App& cmd, int argc, const char* const* argv);
+// Library errors name the field of the request struct ("Options::tref_C"), not a flag:
+// `with_flags` rewrites them into the command line's terms through one table
+// (cli_common.cpp), which run_guarded applies to every error it prints.
+std::string with_flags(std::string message);
 
 // Wraps a subcommand body: sets the process exit code from mix::Error codes.
 void run_guarded(const std::function<void()>& body);

@@ -37,20 +37,18 @@ struct MasterOptions {
   std::string figure_format = "svg";
   std::string save;
   std::vector<std::string> predict;
-  double creep_time = 60.0;
+  double creep_time = mc::Options{}.creep_time_s;  // the library default
 };
 
-constexpr const char* fit_format_name = "mixtool-mastercurve-fit";
-
-struct Named {
-  std::string mix;
-  mc::Curve curve;
-};
+using Named = mc::NamedCurve;
 
 std::string temp_text(double t) { return fmt::format("{:g}", t); }
 
-// ---- saved fit (JSON) --------------------------------------------------------------
+// ---- saved fit (mix::mastercurve::save / load) -----------------------------------------
 
+std::vector<Named> load_saved(const std::string& path) { return mc::load(mix::io::read_file(path), path); }
+
+// The covariance in the --format json output.
 nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
   nlohmann::json a = nlohmann::json::array();
   for (Eigen::Index i = 0; i < m.rows(); ++i) {
@@ -59,125 +57,6 @@ nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
     a.push_back(row);
   }
   return a;
-}
-
-nlohmann::json saved_json(const std::vector<Named>& curves, bool creep) {
-  nlohmann::json j;
-  j["format"] = fit_format_name;
-  j["version"] = 1;
-  j["kind"] = creep ? "creep" : "estar";
-  const auto& c0 = curves.front().curve;
-  j["model"] = std::string(mc::model_name(c0.model));
-  j["shift"] = std::string(mc::shift_name(c0.shift));
-  j["tref_C"] = c0.tref_C;
-  j["unit"] = c0.unit;
-  j["curves"] = nlohmann::json::array();
-  for (const auto& n : curves) {
-    nlohmann::json c;
-    c["mix"] = n.mix;
-    c["names"] = n.curve.names;
-    nlohmann::json v = nlohmann::json::array();
-    for (Eigen::Index i = 0; i < n.curve.p.size(); ++i) v.push_back(json_number(n.curve.p[i]));
-    c["values"] = v;
-    c["covariance"] = matrix_json(n.curve.covariance);
-    c["dof"] = n.curve.dof;
-    c["shift_temperatures_C"] = n.curve.shift_temperatures_C;
-    j["curves"].push_back(c);
-  }
-  return j;
-}
-
-std::vector<Named> load_saved(const std::string& path) {
-  const std::string text = mix::io::read_file(path);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw mix::InputError(fmt::format("{}: not a JSON master curve fit ({})", path, e.what()));
-  }
-  auto need = [&](const nlohmann::json& o, const char* key, const std::string& where) -> const nlohmann::json& {
-    if (!o.is_object() || !o.contains(key))
-      throw mix::InputError(fmt::format("{}: {} has no \"{}\" (write the file with mixtool mastercurve --save)", path, where, key));
-    return o.at(key);
-  };
-  try {
-    if (need(j, "format", "the fit file").get<std::string>() != fit_format_name)
-      throw mix::InputError(fmt::format("{}: \"format\" must be \"{}\"", path, fit_format_name));
-    if (need(j, "version", "the fit file").get<int>() != 1)
-      throw mix::InputError(fmt::format("{}: unsupported fit file version (this mixtool reads version 1)", path));
-    const auto model = mc::parse_model(need(j, "model", "the fit file").get<std::string>());
-    const auto shift = mc::parse_shift(need(j, "shift", "the fit file").get<std::string>());
-    // Every number of the file is checked where it is read, and named by its JSON path:
-    // a hand-edited or truncated fit must not turn into NaN predictions.
-    auto number = [&](const nlohmann::json& v, const std::string& field) {
-      if (!v.is_number() || !std::isfinite(v.get<double>()))
-        throw mix::InputError(fmt::format("{}: {} must be a finite number, not {}", path, field, v.dump()));
-      return v.get<double>();
-    };
-    auto temperature = [&](const nlohmann::json& v, const std::string& field) {
-      const double T = number(v, field);
-      if (!(T > -273.15))
-        throw mix::InputError(fmt::format("{}: {} = {:g} °C is at or below absolute zero", path, field, T));
-      return T;
-    };
-    const double tref = temperature(need(j, "tref_C", "the fit file"), "\"tref_C\"");
-    const std::string unit = need(j, "unit", "the fit file").get<std::string>();
-    std::vector<Named> out;
-    std::size_t ci = 0;
-    for (const auto& c : need(j, "curves", "the fit file")) {
-      Named n;
-      n.mix = need(c, "mix", "a curve").get<std::string>();
-      const std::string where = "curve '" + n.mix + "'";
-      const std::string field = fmt::format("curves[{}]", ci++);
-      n.curve.model = model;
-      n.curve.shift = shift;
-      n.curve.tref_C = tref;
-      n.curve.unit = unit;
-      n.curve.names = need(c, "names", where).get<std::vector<std::string>>();
-      const auto& temps = need(c, "shift_temperatures_C", where);
-      if (!temps.is_array())
-        throw mix::InputError(fmt::format("{}: {}.shift_temperatures_C must be an array", path, field));
-      for (std::size_t i = 0; i < temps.size(); ++i)
-        n.curve.shift_temperatures_C.push_back(temperature(temps[i], fmt::format("{}.shift_temperatures_C[{}]", field, i)));
-      const std::size_t expected = mc::parameter_count(model, shift, n.curve.shift_temperatures_C.size());
-      if (n.curve.names.size() != expected)
-        throw mix::InputError(fmt::format("{}: {}: {} parameter names, but the {} curve with {} shift factors has {}",
-                                          path, where, n.curve.names.size(), mc::model_name(model),
-                                          mc::shift_name(shift), expected));
-      const auto& vals = need(c, "values", where);
-      const auto k = static_cast<Eigen::Index>(n.curve.names.size());
-      if (!vals.is_array() || static_cast<Eigen::Index>(vals.size()) != k)
-        throw mix::InputError(fmt::format("{}: {}: {} values for {} names", path, where, vals.size(), k));
-      n.curve.p.resize(k);
-      for (Eigen::Index i = 0; i < k; ++i)
-        n.curve.p[i] = number(vals[static_cast<std::size_t>(i)],
-                              fmt::format("{}.values[{}] ('{}')", field, i, n.curve.names[static_cast<std::size_t>(i)]));
-      const auto& cov = need(c, "covariance", where);
-      n.curve.covariance = Eigen::MatrixXd::Constant(k, k, NAN);
-      if (!cov.is_array() || static_cast<Eigen::Index>(cov.size()) != k)
-        throw mix::InputError(fmt::format("{}: {}: covariance must be {} x {}", path, where, k, k));
-      for (Eigen::Index a = 0; a < k; ++a) {
-        const auto& row = cov[static_cast<std::size_t>(a)];
-        if (!row.is_array() || static_cast<Eigen::Index>(row.size()) != k)
-          throw mix::InputError(fmt::format("{}: {}: covariance must be {} x {}", path, where, k, k));
-        for (Eigen::Index b = 0; b < k; ++b)
-          n.curve.covariance(a, b) =
-              number(row[static_cast<std::size_t>(b)], fmt::format("{}.covariance[{}][{}]", field, a, b));
-        if (n.curve.covariance(a, a) < 0)
-          throw mix::InputError(fmt::format("{}: {}.covariance[{}][{}] is a variance and cannot be negative ({:g})",
-                                            path, field, a, a, n.curve.covariance(a, a)));
-      }
-      const auto& dof = need(c, "dof", where);
-      if (!dof.is_number_unsigned() || dof.get<std::size_t>() < 1)
-        throw mix::InputError(fmt::format("{}: {}.dof must be a whole number >= 1, not {}", path, field, dof.dump()));
-      n.curve.dof = dof.get<std::size_t>();
-      out.push_back(std::move(n));
-    }
-    if (out.empty()) throw mix::InputError(fmt::format("{}: the fit file holds no curves", path));
-    return out;
-  } catch (const nlohmann::json::exception& e) {
-    throw mix::InputError(fmt::format("{}: malformed master curve fit ({})", path, e.what()));
-  }
 }
 
 // A saved fit is recognised by its extension (FILE.json); anything else is a CSV.
@@ -407,39 +286,34 @@ void run_predict_saved(const MasterOptions& o) {
   emit(doc, o.out);
 }
 
-void run(const MasterOptions& o) {
-  (void)mix::io::figure_formats(o.figure_format);  // checked even when no figure is asked for
-  if (!o.figures.empty()) mix::io::require_gnuplot("--figures");
-  if (looks_like_json(o.in.file)) {
-    if (o.predict.empty())
-      throw mix::InputError(fmt::format("{}: a saved fit is only read with --predict T,f", o.in.file));
-    run_predict_saved(o);
-    return;
-  }
-  const auto table = load_table(o.in);
-  const auto data = mc::points_from_table(table, o.in.drop_missing);
-  if (data.dropped) std::cerr << fmt::format("mixtool: {}: dropped {} row(s) with missing values\n", table.source, data.dropped);
-  const bool creep = data.creep;
-
-  mc::Options fo;
-  fo.model = o.model.empty() ? (creep ? mc::Model::power : mc::Model::sigmoid) : mc::parse_model(o.model);
-  if (mc::is_creep(fo.model) != creep)
-    throw mix::InputError(fmt::format("{}: --model {} is for {} data, but the file has a {} column", table.source, o.model,
-                                      creep ? "|E*|" : "creep", data.x_column));
-  fo.unit = data.unit;
-  fo.creep_time_s = o.creep_time;
-  if (!(o.creep_time > 0)) throw mix::InputError("--creep-time must be positive");
-
+// The curves asked for (--mix), in the order given; every curve of the file without it.
+std::vector<mc::Dataset> selected_sets(const mc::TableData& data, const MasterOptions& o, const std::string& source) {
   std::vector<mc::Dataset> sets = data.sets;
   if (!o.mixes.empty()) {
     std::vector<mc::Dataset> keep;
     for (const auto& m : split_list(o.mixes)) {
       auto it = std::find_if(sets.begin(), sets.end(), [&](const mc::Dataset& d) { return d.mix == m; });
-      if (it == sets.end()) throw mix::InputError(fmt::format("{}: no rows for mix '{}'", table.source, m));
+      if (it == sets.end()) throw mix::InputError(fmt::format("{}: no rows for mix '{}'", source, m));
       keep.push_back(*it);
     }
     sets = keep;
   }
+  return sets;
+}
+
+// The fitting options from the command line and the data: the model by data kind, the
+// shift model and Tref defaulting for a single temperature.
+mc::Options fitting_options(const MasterOptions& o, const mc::TableData& data, const std::vector<mc::Dataset>& sets,
+                            const std::string& source) {
+  const bool creep = data.creep;
+  mc::Options fo;
+  fo.model = o.model.empty() ? (creep ? mc::Model::power : mc::Model::sigmoid) : mc::parse_model(o.model);
+  if (mc::is_creep(fo.model) != creep)
+    throw mix::InputError(fmt::format("{}: --model {} is for {} data, but the file has a {} column", source, o.model,
+                                      creep ? "|E*|" : "creep", data.x_column));
+  fo.unit = data.unit;
+  fo.creep_time_s = o.creep_time;
+  if (!(o.creep_time > 0)) throw mix::InputError("--creep-time must be positive");
   std::set<double> temps;
   for (const auto& s : sets)
     for (const auto& p : s.points) temps.insert(p.temperature_C);
@@ -447,12 +321,22 @@ void run(const MasterOptions& o) {
   fo.shift = o.shift.empty() ? (temps.size() == 1 ? mc::Shift::free : mc::Shift::polynomial) : mc::parse_shift(o.shift);
   if (o.tref) fo.tref_C = *o.tref;
   else if (temps.size() == 1) fo.tref_C = *temps.begin();
-  else throw mix::InputError(fmt::format("{}: --tref is required: the data have {} test temperatures", table.source, temps.size()));
+  else throw mix::InputError(fmt::format("{}: --tref is required: the data have {} test temperatures", source, temps.size()));
+  return fo;
+}
 
-  // A curve the data cannot support (NumericalError) does not stop the others: the
-  // rest are printed and the command then fails with exit code 3 naming it.
+// The curves fitted, and the reasons of those that could not be.
+struct Fitted {
   std::vector<std::pair<std::string, mc::Fit>> fits;
   std::vector<std::string> failed;
+};
+
+Fitted fit_all(const std::vector<mc::Dataset>& sets, const mc::Options& fo) {
+  // A curve the data cannot support (NumericalError) does not stop the others: the
+  // rest are printed and the command then fails with exit code 3 naming it.
+  Fitted out;
+  auto& fits = out.fits;
+  auto& failed = out.failed;
   for (const auto& s : sets) {
     try {
       fits.emplace_back(s.mix, mc::fit_master_curve(s.points, fo, s.mix));
@@ -461,12 +345,15 @@ void run(const MasterOptions& o) {
     }
   }
   if (fits.empty()) throw mix::NumericalError(failed.size() == 1 ? failed.front() : fmt::format("no curve could be fitted: {}", fmt::join(failed, "; ")));
+  return out;
+}
 
-  // ---- document ----
-  mix::io::Document doc;
-  doc.preamble.push_back(fmt::format("mixtool mastercurve: {} ({} in {}; {} master curve, {} shift factors, Tref = {} °C)",
-                                     table.source, creep ? "creep stiffness" : "|E*|", data.unit, mc::model_name(fo.model),
-                                     mc::shift_name(fo.shift), temp_text(fo.tref_C)));
+// The parameter, statistics and shift-factor tables (and the points with --residuals)
+// into `doc`; returns the curves' JSON.
+nlohmann::json add_fit_tables(mix::io::Document& doc, const Fitted& fitted, const mc::TableData& data,
+                              const MasterOptions& o) {
+  const bool creep = data.creep;
+  const auto& fits = fitted.fits;
   mix::io::TextTable params, stats, shifts, resid;
   params.title = "Master curve parameters";
   params.id = "parameters";
@@ -553,6 +440,33 @@ void run(const MasterOptions& o) {
   stats.notes.push_back("Se = sqrt(SSR / (n - p)), Sy = SD of log10 modulus; Se/Sy <= 0.35 is a good fit (Pellinen & Witczak 2002)");
   doc.tables = {params, stats, shifts};
   if (o.residuals) doc.tables.push_back(resid);
+  return jcurves;
+}
+
+void run(const MasterOptions& o) {
+  (void)mix::io::figure_formats(o.figure_format);  // checked even when no figure is asked for
+  if (!o.figures.empty()) mix::io::require_gnuplot("--figures");
+  if (looks_like_json(o.in.file)) {
+    if (o.predict.empty())
+      throw mix::InputError(fmt::format("{}: a saved fit is only read with --predict T,f", o.in.file));
+    run_predict_saved(o);
+    return;
+  }
+  const auto table = load_table(o.in);
+  const auto data = mc::points_from_table(table, o.in.drop_missing);
+  if (data.dropped) std::cerr << fmt::format("mixtool: {}: dropped {} row(s) with missing values\n", table.source, data.dropped);
+  const bool creep = data.creep;
+  const auto sets = selected_sets(data, o, table.source);
+  const mc::Options fo = fitting_options(o, data, sets, table.source);
+  const Fitted fitted = fit_all(sets, fo);
+  const auto& fits = fitted.fits;
+  const auto& failed = fitted.failed;
+
+  mix::io::Document doc;
+  doc.preamble.push_back(fmt::format("mixtool mastercurve: {} ({} in {}; {} master curve, {} shift factors, Tref = {} °C)",
+                                     table.source, creep ? "creep stiffness" : "|E*|", data.unit, mc::model_name(fo.model),
+                                     mc::shift_name(fo.shift), temp_text(fo.tref_C)));
+  const nlohmann::json jcurves = add_fit_tables(doc, fitted, data, o);
   doc.json["source"] = table.source;
   doc.json["kind"] = creep ? "creep" : "estar";
   doc.json["model"] = std::string(mc::model_name(fo.model));
@@ -566,7 +480,7 @@ void run(const MasterOptions& o) {
   for (const auto& [mix, f] : fits) named.push_back({mix, f.curve});
   if (!o.predict.empty()) add_predictions(doc, named, creep, parse_predictions(o.predict, creep));
   if (!o.save.empty()) {
-    mix::io::write_file(o.save, saved_json(named, creep).dump(2) + "\n");
+    mix::io::write_file(o.save, mc::save(named));
     doc.notes.push_back(fmt::format("Fit saved to {} (evaluate with: mixtool mastercurve {} --predict T,{}).", o.save, o.save,
                                     creep ? "t" : "f"));
   }

@@ -30,6 +30,11 @@ double parse_sieve(std::string_view text);
 // The US designation of a standard sieve ("#4", "1/2\""), or "<size> mm".
 std::string sieve_label(double size_mm);
 
+// Whether two sieve openings (mm) are the same sieve: equal within 1e-6 relative (and
+// 1e-6 mm below 1 mm), so that 0.075 read from "#200" and from "0.075" match. The one
+// sieve-equality test of the library and the CLI.
+bool same_sieve(double a_mm, double b_mm);
+
 struct Gradation {
   std::string name;
   std::vector<double> size_mm;          // strictly decreasing
@@ -141,5 +146,32 @@ struct GradationSet {
   std::vector<std::uint32_t> first_line;      // file line of each gradation's first row
 };
 GradationSet gradations_from_table(const io::Table& t, const std::string& group_column = {});
+
+// ---- summary ---------------------------------------------------------------------------
+// Everything `mixtool gradation` reports for a gradation, in one call.
+struct SummaryOptions {
+  std::optional<double> nmas_mm;  // NMAS for the control points (default: each gradation's own)
+  std::optional<double> nmps_mm;  // NMPS for the Bailey control sieves (default: each gradation's own)
+  // Film thickness (with pbe_pct and gb): Ps = 100 - pb_pct, or 100 - pbe_pct without pb_pct.
+  std::optional<double> pbe_pct, pb_pct, gb;
+};
+
+// A property that cannot be computed for this gradation (no sieve retains 10 %, a
+// sieve missing for the fineness modulus, ...) is empty, with a note saying why:
+// "NAME: WHAT not computed: WHY".
+struct Summary {
+  Gradation gradation;
+  std::optional<double> nmas_mm, maximum_size_mm, nmps_mm;
+  double control_nmas_mm = 0.0;  // the NMAS the control points were judged at; 0: none
+  std::vector<ControlCheck> control;
+  std::optional<Bailey> bailey;
+  std::optional<double> fineness_modulus, surface_area_m2_per_kg, film_thickness_um;
+  std::vector<std::string> notes;
+};
+
+// Checks the options (InputError naming the SummaryOptions field: an NMAS without
+// control points, an NMPS outside check_bailey_nmps, pbe_pct without gb), then
+// summarises each gradation.
+std::vector<Summary> summarize(const std::vector<Gradation>& gradations, const SummaryOptions& options);
 
 }  // namespace mix::gradation
