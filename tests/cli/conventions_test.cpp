@@ -191,12 +191,12 @@ TEST_CASE("labels are printed as written: 007, 5.10", "[cli][labels]") {
   const std::string csv = "specimen,y\n007,1.0\n007,2.0\n007,1.5\n010,3.0\n010,5.0\n010,4.1\n";
   auto r = run_mixtool({"tukey", "-", "--group", "specimen", "--format", "csv"}, csv);
   REQUIRE(r.code == 0);
-  CHECK(r.out.find(",007,010,") != std::string::npos);
+  CHECK(r.out.find(",010,007,") != std::string::npos);  // R's order: 010-007
   const std::string tables = "table,y\n5.10,1.0\n5.10,2.0\n5.10,1.5\n5.20,3.0\n5.20,5.0\n5.20,4.1\n5.40,2\n5.40,2.5\n";
   r = run_mixtool({"tukey", "-", "--group", "table", "--format", "csv"}, tables);
   REQUIRE(r.code == 0);
-  CHECK(r.out.find(",5.10,5.20,") != std::string::npos);
-  CHECK(r.out.find(",5.20,5.40,") != std::string::npos);
+  CHECK(r.out.find(",5.20,5.10,") != std::string::npos);
+  CHECK(r.out.find(",5.40,5.20,") != std::string::npos);
   CHECK(r.out.find("5.1,") == std::string::npos);
   CHECK(r.out.find("5.4,") == std::string::npos);
 }

@@ -53,5 +53,5 @@ TEST_CASE("anova on a shipped raw-replicate file needs no options", "[cli][repor
   CHECK(r.code == 0);
   CHECK(r.err.empty());
   // R: anova(lm(rut_depth_mm ~ mix, subset(read.csv("rut_depth.csv"), temperature_C == 45)))
-  CHECK_THAT(r.out, Catch::Contains("rut_depth_mm,temperature_C = 45,Between Groups,20.5008187"));
+  CHECK_THAT(r.out, Catch::Contains("anova,rut_depth_mm,45,,,,,Between Groups,20.50081875,3,"));
 }

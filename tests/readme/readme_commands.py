@@ -23,10 +23,13 @@ import tempfile
 
 OPTION = re.compile(r"(?<![\w-])--[A-Za-z][A-Za-z0-9-]*")
 SUBCOMMANDS = ["anova", "tukey", "pearson", "compaction", "mastercurve", "volumetrics",
-               "gradation", "blend", "report", "dem predict", "dem calibrate"]
+               "gradation", "blend", "report", "init", "design", "dem predict", "dem calibrate"]
 # Options of other programs that the docs name in passing (cmake --install, ctest, cpack).
 OTHER_PROGRAMS = {"--prefix", "--component", "--install", "--preset", "--build", "--target",
-                  "--test-dir", "--output-on-failure"}
+                  "--test-dir", "--output-on-failure",
+                  "--oversubscribe",                                  # mpirun
+                  "--headless", "--dump-dom", "--print-to-pdf", "--no-sandbox",  # chromium
+                  "--formt"}  # docs/io.md's example of a misspelt option
 
 
 def helps(mixtool):

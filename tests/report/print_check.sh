@@ -108,7 +108,10 @@ PY
 # The PDF's text, when poppler-utils is installed.
 if command -v pdftotext >/dev/null; then
   pdftotext "$work/a4/report.pdf" "$work/a4.txt"
-  if grep -nEi '\b(nan|inf|infinity)\b|[0-9][eE][+-]?[0-9]' "$work/a4.txt" | head; then fail "NaN/inf/e-notation in the PDF text"; fi
+  # The SHA-256 digests of Appendix A (wrapped into hex runs of 8+ characters) are not numbers.
+  if sed -E 's/\b[0-9a-f]{8,}\b//g' "$work/a4.txt" | grep -nEi '\b(nan|inf|infinity)\b|[0-9][eE][+-]?[0-9]' | head; then
+    fail "NaN/inf/e-notation in the PDF text"
+  fi
   grep -q "Appendix A" "$work/a4.txt" || fail "the PDF text has no Appendix A"
 else
   echo "print_check: pdftotext not installed (poppler-utils): PDF text not checked, the DOM text was"
