@@ -1,4 +1,4 @@
-// The saved master-curve fit (docs/json.md, "Saved fit"): mix::mastercurve::save / load.
+// The saved master-curve fit (docs/json/README.md, "Saved fit"): mix::mastercurve::save / load.
 #include <fmt/format.h>
 
 #include <cmath>

@@ -4,7 +4,8 @@
 Usage: readme_commands.py MIXTOOL SOURCE_DIR [MARKDOWN ...]
 
 Commands: in a fenced block, a line `$ mixtool ...` (continued by a trailing backslash) is
-run with bash from a scratch directory holding a link to SOURCE_DIR/datasets, with
+run with bash from a scratch directory holding a link to SOURCE_DIR/datasets and a copy of
+SOURCE_DIR/examples, with
 MIXTOOL's directory first on PATH, stdout and stderr together. It must exit 0 (an example
 of a failing command shows the status itself: `...; echo "exit status $?"`). The lines
 shown under it, up to the next command or the end of the block, must appear in its output
@@ -17,6 +18,7 @@ commands are run; further MARKDOWN files (docs/) get the option check only.
 """
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -126,6 +128,8 @@ def run_commands(path, commands, mixtool, source_dir):
     env["PATH"] = os.path.dirname(os.path.abspath(mixtool)) + os.pathsep + env.get("PATH", "")
     with tempfile.TemporaryDirectory(prefix="readme_commands.") as scratch:
         os.symlink(os.path.join(source_dir, "datasets"), os.path.join(scratch, "datasets"))
+        # A copy, not a link: the README's `mixtool init ... --force` rewrites a project file.
+        shutil.copytree(os.path.join(source_dir, "examples"), os.path.join(scratch, "examples"))
         for lineno, cmd, expected in commands:
             if not cmd.startswith("mixtool "):
                 failures.append(f"{path}:{lineno}: not a mixtool command: {cmd}")

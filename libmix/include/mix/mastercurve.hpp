@@ -172,7 +172,7 @@ struct TableData {
 TableData points_from_table(const io::Table& table, bool drop_missing = false);
 
 // ---- saved fits ----------------------------------------------------------------------
-// The file `mixtool mastercurve --save` writes and `--predict` reads (docs/json.md:
+// The file `mixtool mastercurve --save` writes and `--predict` reads (docs/json/README.md:
 // format "mixtool-mastercurve-fit", version 1): the curves of one fit, one per mix,
 // sharing the model, shift model, Tref and unit. Text in, text out (no file I/O).
 struct NamedCurve {
