@@ -687,13 +687,31 @@ double fisher_f_upper(double f, double df1, double df2) {
     return boost::math::cdf(boost::math::complement(boost::math::chi_squared(df1), f * df1));
   return boost::math::cdf(boost::math::complement(boost::math::fisher_f(df1, df2), f));
 }
+namespace {
+// Boost's quantiles find roots; where its iteration gives up (extreme df or alpha) the
+// caller gets a NumericalError naming the function and its arguments, not a Boost
+// exception that nothing in libmix's error policy expects (found by fuzz_summary_stats).
+template <class F>
+double quantile_or_error(const char* function, double a, double b, double c, F&& f) {
+  try {
+    return f();
+  } catch (const boost::math::evaluation_error& e) {
+    throw NumericalError(fmt::format("{}({}, {}, {}): the quantile did not converge ({})", function, a, b, c, e.what()));
+  } catch (const std::overflow_error&) {
+    throw NumericalError(fmt::format("{}({}, {}, {}): the quantile overflows", function, a, b, c));
+  }
+}
+}  // namespace
+
 double fisher_f_critical(double alpha, double df1, double df2) {
   check_probability(alpha, "fisher_f_critical", "alpha");
   check_df(df1, "fisher_f_critical", "df1");
   check_df(df2, "fisher_f_critical", "df2");
-  if (std::isinf(df2))
-    return boost::math::quantile(boost::math::complement(boost::math::chi_squared(df1), alpha)) / df1;
-  return boost::math::quantile(boost::math::complement(boost::math::fisher_f(df1, df2), alpha));
+  return quantile_or_error("fisher_f_critical", alpha, df1, df2, [&] {
+    if (std::isinf(df2))
+      return boost::math::quantile(boost::math::complement(boost::math::chi_squared(df1), alpha)) / df1;
+    return boost::math::quantile(boost::math::complement(boost::math::fisher_f(df1, df2), alpha));
+  });
 }
 double student_t_upper(double t, double df) {
   check_df(df, "student_t_upper", "df");
@@ -713,14 +731,18 @@ double student_t_two_sided_p(double t, double df) {
 double student_t_quantile(double p, double df) {
   check_probability(p, "student_t_quantile", "p");
   check_df(df, "student_t_quantile", "df");
-  if (std::isinf(df)) return boost::math::quantile(boost::math::normal(), p);
-  return boost::math::quantile(boost::math::students_t(df), p);
+  return quantile_or_error("student_t_quantile", p, df, NAN, [&] {
+    if (std::isinf(df)) return boost::math::quantile(boost::math::normal(), p);
+    return boost::math::quantile(boost::math::students_t(df), p);
+  });
 }
 double student_t_upper_quantile(double alpha, double df) {
   check_probability(alpha, "student_t_upper_quantile", "alpha");
   check_df(df, "student_t_upper_quantile", "df");
-  if (std::isinf(df)) return boost::math::quantile(boost::math::complement(boost::math::normal(), alpha));
-  return boost::math::quantile(boost::math::complement(boost::math::students_t(df), alpha));
+  return quantile_or_error("student_t_upper_quantile", alpha, df, NAN, [&] {
+    if (std::isinf(df)) return boost::math::quantile(boost::math::complement(boost::math::normal(), alpha));
+    return boost::math::quantile(boost::math::complement(boost::math::students_t(df), alpha));
+  });
 }
 
 }  // namespace mix::stats
