@@ -11,11 +11,11 @@ if (ext eq "png") {
 } }
 set output outfile
 set encoding utf8
-set title 'BBR m-value at 60 s at -12 C'
+set title 'BBR m-value at 60 s at -12 °C'
 set xlabel 'Mixture'
-set ylabel 'BBR m-value at 60 s at -12 C'
+set ylabel 'BBR m-value at 60 s at -12 °C'
 set grid lc rgb "#dddddd"
-set key top right box opaque
+set key top right box opaque width 2
 set xrange [0.3:8.7]
 set yrange [0:0.3153769044694045]
 set xtics ('B34' 1, 'A44' 2, 'B44' 3, 'C44' 4, 'D44' 5, 'D43' 6, 'RG3' 7, 'MnSP5' 8)

@@ -11,13 +11,13 @@ if (ext eq "png") {
 } }
 set output outfile
 set encoding utf8
-set title 'Tukey 95% simultaneous intervals: BBR failure strength at -24 C'
+set title 'Tukey 95% simultaneous intervals: BBR failure strength at -24 °C'
 set xlabel 'Difference of means, MPa'
 set ylabel ''
 set grid lc rgb "#dddddd"
-set key outside bottom center horizontal box opaque
+set key outside top center horizontal box opaque width 2
 set yrange [0.3:28.7]
-set ytics ('B34-A44' 28, 'B34-B44' 27, 'B34-C44' 26, 'B34-D44' 25, 'B34-D43' 24, 'B34-RG3' 23, 'B34-MnSP5' 22, 'A44-B44' 21, 'A44-C44' 20, 'A44-D44' 19, 'A44-D43' 18, 'A44-RG3' 17, 'A44-MnSP5' 16, 'B44-C44' 15, 'B44-D44' 14, 'B44-D43' 13, 'B44-RG3' 12, 'B44-MnSP5' 11, 'C44-D44' 10, 'C44-D43' 9, 'C44-RG3' 8, 'C44-MnSP5' 7, 'D44-D43' 6, 'D44-RG3' 5, 'D44-MnSP5' 4, 'D43-RG3' 3, 'D43-MnSP5' 2, 'RG3-MnSP5' 1)
+set ytics ('A44-B34' 28, 'B44-B34' 27, 'C44-B34' 26, 'D44-B34' 25, 'D43-B34' 24, 'RG3-B34' 23, 'MnSP5-B34' 22, 'B44-A44' 21, 'C44-A44' 20, 'D44-A44' 19, 'D43-A44' 18, 'RG3-A44' 17, 'MnSP5-A44' 16, 'C44-B44' 15, 'D44-B44' 14, 'D43-B44' 13, 'RG3-B44' 12, 'MnSP5-B44' 11, 'D44-C44' 10, 'D43-C44' 9, 'RG3-C44' 8, 'MnSP5-C44' 7, 'D43-D44' 6, 'RG3-D44' 5, 'MnSP5-D44' 4, 'RG3-D43' 3, 'MnSP5-D43' 2, 'MnSP5-RG3' 1)
 set arrow from 0, graph 0 to 0, graph 1 nohead dt 2 lc rgb '#333333'
 set ytics font ',8'
 plot 'anova_bbr_strength_failure_strength__24_tukey.dat' index 0 using 1:2:3:4 with xerrorbars pt 7 lc rgb '#c0392b' title 'significant', \

@@ -11,13 +11,13 @@ if (ext eq "png") {
 } }
 set output outfile
 set encoding utf8
-set title 'Tukey 95% simultaneous intervals: IDT creep stiffness S(60 s) at -12 C'
+set title 'Tukey 95% simultaneous intervals: IDT creep stiffness S(60 s) at -12 °C'
 set xlabel 'Difference of means, GPa'
 set ylabel ''
 set grid lc rgb "#dddddd"
-set key outside bottom center horizontal box opaque
+set key outside top center horizontal box opaque width 2
 set yrange [0.3:36.7]
-set ytics ('B34-A44' 36, 'B34-B44' 35, 'B34-C44' 34, 'B34-D44' 33, 'B34-D43' 32, 'B34-RG3' 31, 'B34-MnSP5' 30, 'B34-UMDSP5' 29, 'A44-B44' 28, 'A44-C44' 27, 'A44-D44' 26, 'A44-D43' 25, 'A44-RG3' 24, 'A44-MnSP5' 23, 'A44-UMDSP5' 22, 'B44-C44' 21, 'B44-D44' 20, 'B44-D43' 19, 'B44-RG3' 18, 'B44-MnSP5' 17, 'B44-UMDSP5' 16, 'C44-D44' 15, 'C44-D43' 14, 'C44-RG3' 13, 'C44-MnSP5' 12, 'C44-UMDSP5' 11, 'D44-D43' 10, 'D44-RG3' 9, 'D44-MnSP5' 8, 'D44-UMDSP5' 7, 'D43-RG3' 6, 'D43-MnSP5' 5, 'D43-UMDSP5' 4, 'RG3-MnSP5' 3, 'RG3-UMDSP5' 2, 'MnSP5-UMDSP5' 1)
+set ytics ('A44-B34' 36, 'B44-B34' 35, 'C44-B34' 34, 'D44-B34' 33, 'D43-B34' 32, 'RG3-B34' 31, 'MnSP5-B34' 30, 'UMDSP5-B34' 29, 'B44-A44' 28, 'C44-A44' 27, 'D44-A44' 26, 'D43-A44' 25, 'RG3-A44' 24, 'MnSP5-A44' 23, 'UMDSP5-A44' 22, 'C44-B44' 21, 'D44-B44' 20, 'D43-B44' 19, 'RG3-B44' 18, 'MnSP5-B44' 17, 'UMDSP5-B44' 16, 'D44-C44' 15, 'D43-C44' 14, 'RG3-C44' 13, 'MnSP5-C44' 12, 'UMDSP5-C44' 11, 'D43-D44' 10, 'RG3-D44' 9, 'MnSP5-D44' 8, 'UMDSP5-D44' 7, 'RG3-D43' 6, 'MnSP5-D43' 5, 'UMDSP5-D43' 4, 'MnSP5-RG3' 3, 'UMDSP5-RG3' 2, 'UMDSP5-MnSP5' 1)
 set arrow from 0, graph 0 to 0, graph 1 nohead dt 2 lc rgb '#333333'
 set ytics font ',8'
 plot 'anova_idt_creep_stiffness_60s__12_tukey.dat' index 0 using 1:2:3:4 with xerrorbars pt 7 lc rgb '#c0392b' title 'significant', \

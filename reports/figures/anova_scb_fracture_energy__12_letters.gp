@@ -11,11 +11,11 @@ if (ext eq "png") {
 } }
 set output outfile
 set encoding utf8
-set title 'SCB fracture energy Gf at -12 C'
+set title 'SCB fracture energy Gf at -12 °C'
 set xlabel 'Mixture'
-set ylabel 'SCB fracture energy Gf at -12 C, kJ/m2'
+set ylabel 'SCB fracture energy Gf at -12 °C, kJ/m2'
 set grid lc rgb "#dddddd"
-set key top right box opaque
+set key top right box opaque width 2
 set xrange [0.3:3.7]
 set yrange [0:1.0251551772882137]
 set xtics ('RG3' 1, 'MnSP5' 2, 'UMDSP5' 3)

@@ -11,13 +11,13 @@ if (ext eq "png") {
 } }
 set output outfile
 set encoding utf8
-set title 'Tukey 95% simultaneous intervals: SCB fracture energy Gf at -12 C'
+set title 'Tukey 95% simultaneous intervals: SCB fracture energy Gf at -12 °C'
 set xlabel 'Difference of means, kJ/m2'
 set ylabel ''
 set grid lc rgb "#dddddd"
-set key outside bottom center horizontal box opaque
+set key outside top center horizontal box opaque width 2
 set yrange [0.3:3.7]
-set ytics ('RG3-MnSP5' 3, 'RG3-UMDSP5' 2, 'MnSP5-UMDSP5' 1)
+set ytics ('MnSP5-RG3' 3, 'UMDSP5-RG3' 2, 'UMDSP5-MnSP5' 1)
 set arrow from 0, graph 0 to 0, graph 1 nohead dt 2 lc rgb '#333333'
 set ytics font ',8'
 plot 'anova_scb_fracture_energy__12_tukey.dat' index 0 using 1:2:3:4 with xerrorbars pt 7 lc rgb '#c0392b' title 'significant', \

@@ -11,11 +11,11 @@ if (ext eq "png") {
 } }
 set output outfile
 set encoding utf8
-set title 'SCB fracture energy Gf at -21 C'
+set title 'SCB fracture energy Gf at -21 °C'
 set xlabel 'Mixture'
-set ylabel 'SCB fracture energy Gf at -21 C, kJ/m2'
+set ylabel 'SCB fracture energy Gf at -21 °C, kJ/m2'
 set grid lc rgb "#dddddd"
-set key top right box opaque
+set key top right box opaque width 2
 set xrange [0.3:9.7]
 set yrange [0:0.7078596149638254]
 set xtics ('B34' 1, 'A44' 2, 'B44' 3, 'C44' 4, 'D44' 5, 'D43' 6, 'RG3' 7, 'MnSP5' 8, 'UMDSP5' 9)

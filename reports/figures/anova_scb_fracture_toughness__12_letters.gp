@@ -11,11 +11,11 @@ if (ext eq "png") {
 } }
 set output outfile
 set encoding utf8
-set title 'SCB fracture toughness KIc at -12 C'
+set title 'SCB fracture toughness KIc at -12 °C'
 set xlabel 'Mixture'
-set ylabel 'SCB fracture toughness KIc at -12 C, MPa m\^0.5'
+set ylabel 'SCB fracture toughness KIc at -12 °C, MPa m\^0.5'
 set grid lc rgb "#dddddd"
-set key top right box opaque
+set key top right box opaque width 2
 set xrange [0.3:3.7]
 set yrange [0:0.7915918783971981]
 set xtics ('RG3' 1, 'MnSP5' 2, 'UMDSP5' 3)

@@ -15,11 +15,11 @@ set title 'RG3: gyratory compaction curves'
 set xlabel 'Gyrations, N'
 set ylabel '%Gmm'
 set grid lc rgb "#dddddd"
-set key bottom right box opaque
+set key bottom right box opaque width 2
 set logscale x
-set format x "10^{%L}"
+set format x "%g"
 set arrow from 50, graph 0 to 50, graph 1 nohead dt 3 lc rgb '#555555'
-set label 'Ndes = 50' at 52, graph 0.05
+set label 'Ndesign = 50' at 50, graph 0.96 right offset -0.6,0 front
 plot 'compaction_RG3.dat' index 0 using 1:2 with points pt 6 ps 1.1 lc rgb '#1f77b4' title 'RG3-1 (from heights)', \
      'compaction_RG3.dat' index 1 using 1:2 with lines lw 1.5 lc rgb '#1f77b4' title 'RG3-1 kww fit', \
      'compaction_RG3.dat' index 2 using 1:2 with points pt 7 ps 1.1 lc rgb '#2ca02c' title 'RG3-2 (from heights)', \

@@ -15,9 +15,9 @@ set title 'Equation 4.4 with Table 4.2'."'".'s parameters (Indiana Superpave 5, 
 set xlabel 'Gyrations, N'
 set ylabel '%Gmm'
 set grid lc rgb "#dddddd"
-set key bottom right box opaque
+set key bottom right box opaque width 2
 set logscale x
-set format x "10^{%L}"
+set format x "%g"
 set arrow from graph 0, first 95 to graph 1, first 95 nohead dt 3 lc rgb '#555555'
 plot 'compaction_eq44_table42.dat' index 0 using 1:2 with lines lw 1.5 lc rgb '#1f77b4' title 'Cat3:N30', \
      'compaction_eq44_table42.dat' index 1 using 1:2 with lines lw 1.5 lc rgb '#d62728' title 'Cat3:N50', \

@@ -15,6 +15,7 @@ set title 'Indiana SP5 Cat 3 N50: DEM-predicted and measured gyratory compaction
 set xlabel 'Gyrations, N'
 set ylabel '%Gmm'
 set grid lc rgb "#dddddd"
-set key bottom right box opaque
-plot 'dem_indiana_cat3_n50.dat' index 0 using 1:2 with linespoints lw 1.5 pt 7 lc rgb '#d62728' title 'DEM, mean of 3 specimens (300 particles, D = 35 mm)', \
-     'dem_indiana_cat3_n50.dat' index 1 using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' title 'Eq 4.4, Table 4.2 Cat3:N50'
+set key bottom right box opaque width 2
+plot 'dem_indiana_cat3_n50.dat' index 0 using 1:3:4 with filledcurves fs transparent solid 0.2 noborder lc rgb '#d62728' title 'DEM mean +/- 1 SD of the 3 specimens', \
+     'dem_indiana_cat3_n50.dat' index 1 using 1:2 with linespoints lw 1.5 pt 7 lc rgb '#d62728' title 'DEM, mean of 3 specimens (300 particles, D = 35 mm)', \
+     'dem_indiana_cat3_n50.dat' index 2 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'Eq 4.4, Table 4.2 Cat3:N50'

@@ -11,15 +11,15 @@ if (ext eq "png") {
 } }
 set output outfile
 set encoding utf8
-set title 'UMDSP5: |E*| master curve at Tref = 6 C (Se/Sy = 0.096)'
+set title 'UMDSP5: |E*| master curve at Tref = 6 °C (Se/Sy = 0.096)'
 set xlabel 'Reduced frequency, Hz'
 set ylabel '|E*|, GPa'
 set grid lc rgb "#dddddd"
-set key bottom right box opaque
+set key bottom right box opaque width 2
 set logscale x
 set format x "10^{%L}"
 set logscale y
-plot 'mastercurve_UMDSP5.dat' index 0 using 1:2 with points pt 5 ps 1.1 lc rgb '#1f77b4' title '-12 C (shifted)', \
-     'mastercurve_UMDSP5.dat' index 1 using 1:2 with points pt 7 ps 1.1 lc rgb '#ff7f0e' title '6 C (shifted)', \
-     'mastercurve_UMDSP5.dat' index 2 using 1:2 with points pt 9 ps 1.1 lc rgb '#2ca02c' title '24 C (shifted)', \
+plot 'mastercurve_UMDSP5.dat' index 0 using 1:2 with points pt 5 ps 1.1 lc rgb '#1f77b4' title '-12 °C (shifted)', \
+     'mastercurve_UMDSP5.dat' index 1 using 1:2 with points pt 7 ps 1.1 lc rgb '#ff7f0e' title '6 °C (shifted)', \
+     'mastercurve_UMDSP5.dat' index 2 using 1:2 with points pt 9 ps 1.1 lc rgb '#2ca02c' title '24 °C (shifted)', \
      'mastercurve_UMDSP5.dat' index 3 using 1:2 with lines lw 1.5 lc rgb '#222222' title 'sigmoid fit'

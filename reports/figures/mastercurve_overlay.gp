@@ -11,11 +11,11 @@ if (ext eq "png") {
 } }
 set output outfile
 set encoding utf8
-set title 'Diametral |E*| master curves at Tref = 6 C (cf. report Figure 5.11)'
+set title 'Diametral |E*| master curves at Tref = 6 °C (cf. report Figure 5.11)'
 set xlabel 'Reduced frequency, Hz'
 set ylabel '|E*|, GPa'
 set grid lc rgb "#dddddd"
-set key bottom right box opaque
+set key bottom right box opaque width 2
 set logscale x
 set format x "10^{%L}"
 set logscale y
