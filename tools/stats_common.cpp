@@ -72,7 +72,7 @@ Plan plan_analyses(const StatsOptions& o) {
 mix::io::Document plan_document(const std::string& command, const Plan& plan) {
   mix::io::Document doc;
   doc.preamble.push_back(fmt::format("mixtool {}: {}", command, plan.table.source));
-  for (const auto& d : plan.one_way.description) doc.preamble.push_back(d);
+  for (const auto& d : plan.one_way.description) doc.preamble.push_back(with_flags(d));
   doc.json["source"] = plan.table.source;
   if (plan.one_way.summary) {
     nlohmann::json s;
@@ -100,7 +100,7 @@ const mix::stats::AnovaTable& run_anova(const Analysis& a) {
 
 bool skip_failed(const Analysis& a, mix::io::Document& doc) {
   if (a.anova) return false;
-  const std::string message = where(a) + a.problem;
+  const std::string message = with_flags(where(a) + a.problem);
   std::cerr << "mixtool: error: " << mix::io::printable(message) << '\n';
   doc.notes.push_back("Not analysed: " + message);
   doc.json["analyses"].push_back({{"response", a.response}, {"strata", strata_json(a)}, {"error", a.problem}});

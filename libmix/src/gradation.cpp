@@ -499,7 +499,7 @@ GradationSet gradations_from_table(const io::Table& t, const std::string& group_
     // Grouping by the sieve or the % passing itself made one-sieve "gradations" named by
     // their values, printed with exit 0.
     if (group && (group == passing_col || group == mm_col || group == name_col))
-      throw InputError(fmt::format("{}: --group '{}' is the {} column; name the column that says which gradation "
+      throw InputError(fmt::format("{}: group_column '{}' is the {} column; name the column that says which gradation "
                                    "each row belongs to (e.g. blend or stockpile)",
                                    t.source, t.columns[*group].name, group == passing_col ? "% passing" : "sieve"));
     for (std::size_t r = 0; r < t.rows(); ++r) {

@@ -394,3 +394,20 @@ TEST_CASE("anova --format csv: one tidy table with the groups, the ANOVA, Brown-
   CHECK_THAT(s.out, Catch::Contains("\ngroups,stiffness_60s_GPa_mean,0,B34,6,1.53,"));
   CHECK_THAT(s.out, Catch::Contains("\nanova,stiffness_60s_GPa_mean,-12,,,,,Between Groups,"));
 }
+
+// The library names OneWayRequest/RoleRequest fields; the CLI says which flag sets them
+// (tools/cli_common.cpp, field_flags) — issue 24, item 3.
+TEST_CASE("anova: the errors name the command line's flags, not the library's fields", "[cli][anova]") {
+  auto path = cli_temp_file("mix,y\nA,1.0\nA,1.2\nB,1.5\nB,\n");
+  auto value = run_mixtool({"anova", path, "--value", "mix"});
+  CHECK(value.code == 2);
+  CHECK(value.err == "mixtool: error: --value column 'mix' is also the group\n");
+  auto by = run_mixtool({"anova", path, "--by", "mix"});
+  CHECK(by.err == "mixtool: error: --by column 'mix' is also the group\n");
+  auto missing = run_mixtool({"anova", path});
+  CHECK(missing.code == 2);
+  CHECK_THAT(missing.err, Catch::EndsWith("missing value (empty or NA); use --drop-missing to skip such rows\n"));
+  auto numbers = run_mixtool({"anova", cli_temp_file("g,y\n1,1.0\n2,2.0\n")});
+  CHECK_THAT(numbers.err, Catch::EndsWith("no text column to take as the group; name one with --group\n"));
+  for (const auto* e : {&value, &by, &missing, &numbers}) CHECK(e->err.find("RoleRequest") == std::string::npos);
+}

@@ -173,3 +173,39 @@ TEST_CASE("raw data stays raw; descriptors are ignored; by = {} means no strata"
   s.shape = InputShape::summary;
   CHECK_THROWS_WITH(plan_one_way(t, s), Catch::Contains("no column of group sizes (n)"));
 }
+
+// Library messages name the request's fields, not the CLI's flags (issue 24, item 3);
+// the CLI maps them to its flags in one table (tools/cli_common.cpp, field_flags).
+TEST_CASE("plan errors name OneWayRequest/RoleRequest fields, never a command-line flag", "[io][plan]") {
+  const auto t = read_csv("mix,y\nA,1.0\nA,1.2\nB,1.5\nB,\n", "f.csv");
+  auto message = [&](const OneWayRequest& req) {
+    try {
+      (void)plan_one_way(t, req);
+    } catch (const mix::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  OneWayRequest req;
+  req.responses = {"mix"};
+  CHECK(message(req) == "RoleRequest::responses column 'mix' is also the group");
+  req = {};
+  req.by = std::vector<std::string>{"mix"};
+  CHECK(message(req) == "RoleRequest::by column 'mix' is also the group");
+  // The empty y in B's second row, line 5 of the file.
+  CHECK(message({}) == "f.csv:5:2 (column 'y'): missing value (empty or NA); set drop_missing to skip such rows");
+  req = {};
+  req.drop_missing = true;
+  CHECK(message(req) == "no error");
+  const auto numbers = read_csv("g,y\n1,1.0\n2,2.0\n", "n.csv");
+  CHECK_THROWS_WITH(plan_one_way(numbers, {}), "n.csv: no text column to take as the group; name one in RoleRequest::group");
+  // The description of a summary file says which field to set.
+  const auto bbr = plan_one_way(read_csv_file(dataset("bbr_creep.csv")), {});
+  REQUIRE(bbr.summary);
+  bool names_field = false;
+  for (const auto& d : bbr.description) {
+    CHECK(d.find("--") == std::string::npos);
+    names_field = names_field || d.find("set OneWayRequest::sd_type to population if") != std::string::npos;
+  }
+  CHECK(names_field);
+}

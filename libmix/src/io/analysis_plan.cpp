@@ -239,7 +239,7 @@ OneWayPlan plan_one_way(const Table& t, const OneWayRequest& req) {
         "summary input{}: {}; SDs taken as {} (n - {}){}", plan.detected ? " (recognised by column names)" : "",
         fmt::join(p, "; "), req.sd_type == stats::SdType::sample ? "sample" : "population",
         req.sd_type == stats::SdType::sample ? 1 : 0,
-        req.sd_type == stats::SdType::sample ? "; --sd-type population if they were computed with n" : ""));
+        req.sd_type == stats::SdType::sample ? "; set OneWayRequest::sd_type to population if they were computed with n" : ""));
   }
   if (!roles.ignored.empty()) {
     std::vector<std::string> ig;

@@ -1215,7 +1215,7 @@ std::vector<std::size_t> complete_rows(const Table& t, const std::vector<std::si
     for (std::size_t ci : columns) {
       if (t.columns[ci].is_missing(r)) {
         if (!drop_missing)
-          throw InputError(fmt::format("{}: missing value (empty or NA); use --drop-missing to skip such rows",
+          throw InputError(fmt::format("{}: missing value (empty or NA); set drop_missing to skip such rows",
                                        t.where(r, ci)));
         ok = false;
         break;

@@ -233,7 +233,7 @@ std::string gnuplot_script(const Figure& fig, const std::string& data_name,
 namespace {
 void check_format(const std::string& f) {
   if (f != "svg" && f != "png" && f != "pdf")
-    throw InputError(fmt::format("--figure-format: '{}' is not svg, png or pdf", f));
+    throw InputError(fmt::format("figure format '{}' is not svg, png or pdf", f));
 }
 }  // namespace
 

@@ -67,7 +67,7 @@ ColumnRoles infer_roles(const Table& t, const RoleRequest& request) {
         found = true;
       }
     if (!found)
-      throw InputError(fmt::format("{}: no text column to take as the group; name one with --group", t.source));
+      throw InputError(fmt::format("{}: no text column to take as the group; name one in RoleRequest::group", t.source));
   }
   used.insert(roles.group);
 
@@ -95,7 +95,7 @@ ColumnRoles infer_roles(const Table& t, const RoleRequest& request) {
   if (request.by) {
     for (const auto& b : *request.by) {
       std::size_t c = t.column_index(b);
-      if (c == roles.group) throw InputError(fmt::format("--by column '{}' is also the group", b));
+      if (c == roles.group) throw InputError(fmt::format("RoleRequest::by column '{}' is also the group", b));
       if (t.columns[c].is_numeric() && t.columns[c].bad_row) numeric_column(t, b);  // names the bad cell
       roles.strata.push_back(c);
       used.insert(c);
@@ -103,7 +103,7 @@ ColumnRoles infer_roles(const Table& t, const RoleRequest& request) {
   }
   for (const auto& v : request.responses) {
     std::size_t c = t.column_index(v);
-    if (c == roles.group) throw InputError(fmt::format("--value column '{}' is also the group", v));
+    if (c == roles.group) throw InputError(fmt::format("RoleRequest::responses column '{}' is also the group", v));
     numeric_column(t, v);
     roles.responses.push_back(c);
     used.insert(c);
@@ -114,7 +114,7 @@ ColumnRoles infer_roles(const Table& t, const RoleRequest& request) {
     const Column& col = t.columns[c];
     if (!col.is_numeric()) {
       if (!request.by) roles.strata.push_back(c);
-      else roles.ignored.emplace_back(c, "text column not in --by");
+      else roles.ignored.emplace_back(c, "text column not in RoleRequest::by");
       continue;
     }
     if (identifier_name(col.name)) {
@@ -168,7 +168,7 @@ ColumnRoles infer_roles(const Table& t, const RoleRequest& request) {
       }
       if (seq) roles.ignored.emplace_back(c, "identifier (1..m in every group)");
       else if (!request.by) roles.strata.push_back(c);
-      else roles.ignored.emplace_back(c, "factor-like column not in --by");
+      else roles.ignored.emplace_back(c, "factor-like column not in RoleRequest::by");
       continue;
     }
     if (request.responses.empty()) roles.responses.push_back(c);

@@ -36,7 +36,7 @@ StateFile::StateFile(std::string path, std::uint64_t fp, const std::vector<std::
       throw InputError(fmt::format("state file: task key '{}' must be one word", k));
   const bool exists = std::filesystem::exists(path_);
   if (!resume && exists)
-    throw IoError(fmt::format("{}: the state file exists; continue it with --resume, or remove it to start afresh", path_));
+    throw IoError(fmt::format("{}: the state file exists; continue it by passing resume = true, or remove it to start afresh", path_));
   resume = resume && exists;  // resuming a run that never started: start it (one command for every job submission)
   if (resume) {
     std::ifstream in(path_, std::ios::binary);

@@ -57,7 +57,7 @@ struct FigureFiles {
 // "png", "pdf"), each file whole or not at all (mix/io/output.hpp). Throws IoError
 // when gnuplot is missing (before writing anything) or fails.
 // The image formats of a comma list ("svg,png"): each svg, png or pdf (gnuplot's svg,
-// pngcairo and pdfcairo terminals); throws InputError naming --figure-format otherwise.
+// pngcairo and pdfcairo terminals); throws InputError ("figure format 'x' is not ...") otherwise.
 std::vector<std::string> figure_formats(const std::string& list);
 FigureFiles write_figure(const Figure& fig, const std::filesystem::path& stem,
                          const std::vector<std::string>& formats = {"svg"});
