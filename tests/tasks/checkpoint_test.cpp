@@ -46,6 +46,8 @@ TEST_CASE("state file: append, resume, a line cut short, another run's file", "[
     f << "task 1 C1/pb6/s1 0x1.8p+0 5 0x1p+";
   }
   CHECK_THROWS_AS(tk::StateFile(path, 42, keys, false), mix::IoError);  // exists: not overwritten
+  // The library names its own parameter (the CLI says --resume: tools/cli_common.cpp).
+  CHECK_THROWS_WITH(tk::StateFile(path, 42, keys, false), Catch::Contains("continue it by passing resume = true"));
   CHECK_THROWS_WITH(tk::StateFile(path, 43, keys, true), Catch::Contains("another run"));
   {
     tk::StateFile s(path, 42, keys, true);
