@@ -336,3 +336,110 @@ TEST_CASE("dem predict --vtk writes a .pvd time series with the mould and the pa
   CHECK(listed == vtp);  // the .pvd files list every .vtp, and only those
   std::filesystem::remove_all(dir);
 }
+
+namespace {
+// The JSON of a run without its wall time (the only field a run's timing changes).
+nlohmann::json without_wall(nlohmann::json j) {
+  j["diagnostics"].erase("wall_seconds");
+  return j;
+}
+}  // namespace
+
+TEST_CASE("dem predict --replicates as tasks: serial, --jobs 2, mpirun -np 3 and --resume give identical JSON",
+          "[cli][dem]") {
+  const auto args = base({"--particles", "40", "--gyrations", "5", "--shape", "sphere", "--replicates", "3",
+                          "--format", "json"});
+  auto with = [&](std::initializer_list<const char*> extra) {
+    auto a = args;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  const auto serial = run_json(with({"--jobs", "1", "--threads", "1"}));
+  REQUIRE(serial["curve"].size() == 5);
+  // three seeds: the replicates differ (a spread), so the comparisons below see each one
+  CHECK(serial["curve"][4]["percent_gmm_sd"].get<double>() > 0);
+  CHECK(serial["curve"][4]["percent_gmm_min"].get<double>() < serial["curve"][4]["percent_gmm_max"].get<double>());
+  const auto concurrent = run_json(with({"--jobs", "2", "--threads", "2"}));
+  CHECK(without_wall(concurrent) == without_wall(serial));
+
+  // --state: every replicate appended; a state cut to one finished replicate resumes to
+  // the same JSON, running only the two others
+  const auto state = (std::filesystem::temp_directory_path() / fmt::format("dem_state_{}", ::getpid())).string();
+  std::filesystem::remove(state);
+  auto stated = with({"--threads", "1", "--state"});
+  stated.push_back(state);
+  CHECK(without_wall(run_json(stated)) == without_wall(serial));
+  std::vector<std::string> lines;
+  {
+    std::istringstream s(cli_slurp(state));
+    for (std::string l; std::getline(s, l);) lines.push_back(l);
+  }
+  REQUIRE(lines.size() == 4);  // header + 3 replicates
+  CHECK(lines[0].rfind("# mixtool state v1 fingerprint ", 0) == 0);
+  {
+    std::ofstream f(state, std::ios::trunc);
+    f << lines[0] << "\n" << lines[2] << "\n" << lines[3].substr(0, lines[3].size() / 2);  // the last cut by a kill
+  }
+  stated.push_back("--resume");
+  auto resumed = run_mixtool(stated);
+  INFO(resumed.err);
+  REQUIRE(resumed.code == 0);
+  CHECK(resumed.err.find("1 of 3 replicates from the state file") != std::string::npos);
+  // the JSON carries each replicate's own wall time, so even it is the serial run's for
+  // the replicate read back; the curves are the same bits
+  CHECK(without_wall(nlohmann::json::parse(resumed.out)) == without_wall(serial));
+  std::size_t tasks = 0;
+  {
+    std::istringstream s(cli_slurp(state));
+    for (std::string l; std::getline(s, l);) tasks += l.rfind("task ", 0) == 0;
+  }
+  CHECK(tasks == 3);
+  // without --resume an existing state is not overwritten; another run's state is refused
+  stated.pop_back();
+  auto refused = run_mixtool(stated);
+  CHECK(refused.code != 0);
+  CHECK(refused.err.find("the state file exists") != std::string::npos);
+  auto other = stated;
+  other.push_back("--resume");
+  other.push_back("--seed");
+  other.push_back("7");
+  refused = run_mixtool(other);
+  CHECK(refused.code != 0);
+  CHECK(refused.err.find("belongs to another run") != std::string::npos);
+  CHECK(run_mixtool(with({"--resume"})).err == "mixtool: error: --resume needs --state FILE\n");
+  std::filesystem::remove(state);
+
+  // mpirun: rank 0 hands the replicates to two workers
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) {
+    WARN("mpirun not found: the MPI run is not tested");
+    return;
+  }
+  const auto out = state + ".out", err = state + ".err";
+  std::string cmd = fmt::format("cd '{}' && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 3 '{}'",
+                                MIX_SOURCE_DIR, MIXTOOL_PATH);
+  for (const auto& a : args) cmd += " '" + a + "'";
+  const int code = std::system((cmd + " >'" + out + "' 2>'" + err + "'").c_str());
+  const std::string mpi_err = cli_slurp(err);
+  INFO(mpi_err);
+  if (mpi_err.find("built without MPI") != std::string::npos) {
+    WARN("this mixtool was built without MPI: the MPI run is not tested");
+  } else {
+    REQUIRE(code == 0);
+    CHECK(mpi_err.find("replicate 3/3") != std::string::npos);
+    CHECK(without_wall(nlohmann::json::parse(cli_slurp(out))) == without_wall(serial));
+  }
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+}
+
+TEST_CASE("dem predict --extrapolate-from: replicates as tasks give the serial run's JSON", "[cli][dem]") {
+  const auto args = base({"--gyrations", "2", "--extrapolate-from", "60,30", "--diameter-mm", "150", "--replicates", "2",
+                          "--shape", "sphere", "--format", "json"});
+  auto serial_args = args, concurrent_args = args;
+  for (const char* a : {"--jobs", "1", "--threads", "1"}) serial_args.push_back(a);
+  for (const char* a : {"--jobs", "2", "--threads", "2"}) concurrent_args.push_back(a);
+  const auto serial = run_json(serial_args);
+  REQUIRE(serial["curve"].size() == 2);
+  REQUIRE(serial["curve"][0]["moulds"].size() == 2);
+  CHECK(without_wall(run_json(concurrent_args)) == without_wall(serial));
+}
