@@ -108,8 +108,9 @@ PY
 # The PDF's text, when poppler-utils is installed.
 if command -v pdftotext >/dev/null; then
   pdftotext "$work/a4/report.pdf" "$work/a4.txt"
-  # The SHA-256 digests of Appendix A (wrapped into hex runs of 8+ characters) are not numbers.
-  if sed -E 's/\b[0-9a-f]{8,}\b//g' "$work/a4.txt" | grep -nEi '\b(nan|inf|infinity)\b|[0-9][eE][+-]?[0-9]' | head; then
+  # The SHA-256 digests of Appendix A (wrapped into hex runs of 8+ characters) and the
+  # commit hash of the footer (6e0bb3e) are not numbers.
+  if sed -E -e 's/\b[0-9a-f]{8,}\b//g' -e 's/commit [0-9a-f]{7,40}//g' "$work/a4.txt" | grep -nEi '\b(nan|inf|infinity)\b|[0-9][eE][+-]?[0-9]' | head; then
     fail "NaN/inf/e-notation in the PDF text"
   fi
   grep -q "Appendix A" "$work/a4.txt" || fail "the PDF text has no Appendix A"
