@@ -37,11 +37,19 @@ const std::vector<std::pair<std::string, std::vector<KeyDef>>>& schemas() {
       {"volumetrics",
        {{"data", T::path, true}, {"nmas_mm", T::number}, {"traffic_million_esals", T::number},
         {"specimen_column", T::text}}},
+      {"gradation",
+       {{"data", T::path, true}, {"group", T::text}, {"nmas_mm", T::number}, {"nmps_mm", T::number},
+        {"pbe_pct", T::number}, {"pb_pct", T::number}, {"gb", T::number}, {"proportions", T::numbers},
+        {"optimise", T::boolean}, {"bounds", T::texts}}},
       {"compaction",
        {{"data", T::path, true}, {"ndesign", T::integer}, {"ninitial", T::integer}, {"nmax", T::integer},
         {"criteria", T::text}, {"traffic_million_esals", T::number}, {"models", T::texts},
         {"locking_rule", T::text}, {"use_percent_gmm", T::boolean}}},
       {"mastercurve", {{"data", T::path, true}, {"model", T::text}, {"shift", T::text}, {"tref_C", T::number}}},
+      {"dem",
+       {{"data", T::path, true}, {"blends", T::texts}, {"pb_pct", T::number, true}, {"gsb", T::number, true},
+        {"gb", T::number, true}, {"gmm", T::number, true}, {"coarse_cut_mm", T::number}, {"gyrations", T::integer},
+        {"particles", T::integer}, {"replicates", T::integer}, {"seed", T::integer}, {"measured", T::path}}},
       {"umn-statistics", {{"datasets", T::path}}},
       {"umn-mix-design", {{"datasets", T::path}}},
       {"umn-compaction", {{"datasets", T::path}}},
@@ -69,6 +77,7 @@ const char* type_name(SettingType t) {
     case T::boolean: return "true or false";
     case T::texts: return "a list of texts";
     case T::path: return "a file path (text)";
+    case T::numbers: return "a list of numbers";
   }
   return "?";
 }
@@ -170,6 +179,26 @@ class Parser {
           wrong();
         }
         break;
+      case T::numbers: {
+        auto num = [&](const toml::value& e) {
+          double x = 0;
+          if (e.is_integer()) x = static_cast<double>(e.as_integer());
+          else if (e.is_floating()) x = e.as_floating();
+          else
+            fail(e.location().line(),
+                 fmt::format("key '{}'{}: expected a list of numbers, found {} in it", key, where, value_kind(e)));
+          if (!std::isfinite(x)) fail(e.location().line(), fmt::format("key '{}'{}: not a finite number", key, where));
+          s.numbers.push_back(x);
+        };
+        if (v.is_array()) {
+          for (const auto& e : v.as_array()) num(e);
+        } else if (v.is_integer() || v.is_floating()) {
+          num(v);
+        } else {
+          wrong();
+        }
+        break;
+      }
     }
     return s;
   }
@@ -311,6 +340,11 @@ std::optional<bool> Project::boolean(const Study& s, const std::string& key) con
 std::vector<std::string> Project::texts(const Study& s, const std::string& key) const {
   const auto* v = s.find(key);
   return v ? v->texts : std::vector<std::string>{};
+}
+
+std::vector<double> Project::numbers(const Study& s, const std::string& key) const {
+  const auto* v = s.find(key);
+  return v ? v->numbers : std::vector<double>{};
 }
 
 fs::path Project::existing_path(const Study& s, const std::string& key) const {

@@ -143,6 +143,8 @@ Def definition(const Study& s) {
   else if (s.kind == "volumetrics") build = detail::volumetrics_study;
   else if (s.kind == "compaction") build = detail::compaction_study;
   else if (s.kind == "mastercurve") build = detail::mastercurve_study;
+  else if (s.kind == "gradation") build = detail::gradation_study;
+  else if (s.kind == "dem") build = detail::dem_study;
   else throw std::logic_error("report: no runner for study kind " + s.kind);
   return {s.kind, s.id, s.title, build, {s.id + "_"}};
 }

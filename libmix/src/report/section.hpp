@@ -80,7 +80,9 @@ io::Figure intervals_figure(const stats::PairwiseResult& r, const std::string& l
 void anova_study(SectionWriter& w);
 void pearson_study(SectionWriter& w);
 void volumetrics_study(SectionWriter& w);
+void gradation_study(SectionWriter& w);
 void compaction_study(SectionWriter& w);
 void mastercurve_study(SectionWriter& w);
+void dem_study(SectionWriter& w);
 
 }  // namespace mix::report::detail

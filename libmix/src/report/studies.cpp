@@ -1,14 +1,17 @@
 // The studies of a project file (docs/project-file.md): each reads its CSV, calls
 // the library functions the subcommands call (one_way_anova, tukey_hsd,
-// correlation_matrix, volumetrics::analyse, compaction::compute_curve,
-// mastercurve::fit_master_curve) and writes its tables and figures as id_*.
+// correlation_matrix, volumetrics::analyse, gradation::summarize, blend::optimise,
+// compaction::compute_curve, mastercurve::fit_master_curve, dem::simulate_replicates) and writes its tables and figures as id_*.
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <set>
 
+#include "mix/blend.hpp"
 #include "mix/compaction.hpp"
+#include "mix/dem/gyratory.hpp"
+#include "mix/gradation.hpp"
 #include "mix/error.hpp"
 #include "mix/io/roles.hpp"
 #include "mix/mastercurve.hpp"
@@ -624,6 +627,376 @@ void mastercurve_study(SectionWriter& w) {
   w.table(fitq, s.id + "_fit");
   w.table(shifts, s.id + "_shift_factors");
   w.figure(fig, s.id + "_curves", "Measured modulus at reduced frequency or time (points) and the fitted master curves");
+}
+
+// ------------------------------------------------------------------ gradation / blend
+
+namespace {
+
+namespace gr = gradation;
+
+// "NAME:LOW:HIGH" per stockpile (LOW or HIGH may be empty), as `mixtool blend --bounds`.
+std::vector<blend::Bounds> study_bounds(const StudyInput& in, const std::vector<gr::Gradation>& piles) {
+  std::vector<blend::Bounds> bounds;
+  const auto items = in.p.texts(in.s, "bounds");
+  if (items.empty()) return bounds;
+  bounds.assign(piles.size(), blend::Bounds{});
+  const std::string at = in.p.where(in.s, "bounds");
+  for (const auto& item : items) {
+    const auto c2 = item.rfind(':');
+    const auto c1 = c2 == std::string::npos || c2 == 0 ? std::string::npos : item.rfind(':', c2 - 1);
+    if (c1 == std::string::npos)
+      throw InputError(fmt::format("{}: '{}' is not \"STOCKPILE:LOW:HIGH\" (e.g. \"rock_fines:20:50\")", at, item));
+    const std::string name = item.substr(0, c1), lo = item.substr(c1 + 1, c2 - c1 - 1), hi = item.substr(c2 + 1);
+    auto it = std::find_if(piles.begin(), piles.end(), [&](const gr::Gradation& g) { return g.name == name; });
+    if (it == piles.end()) {
+      std::vector<std::string> names;
+      for (const auto& g : piles) names.push_back(g.name);
+      throw InputError(fmt::format("{}: no stockpile '{}' (stockpiles: {})", at, name, fmt::join(names, ", ")));
+    }
+    auto num = [&](const std::string& v, double fallback) {
+      if (v.empty()) return fallback;
+      std::size_t used = 0;
+      double x = NAN;
+      try {
+        x = std::stod(v, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != v.size() || !std::isfinite(x)) throw InputError(fmt::format("{}: '{}' is not a number", at, v));
+      return x;
+    };
+    auto& b = bounds[static_cast<std::size_t>(it - piles.begin())];
+    b.lower_pct = num(lo, 0.0);
+    b.upper_pct = num(hi, 100.0);
+    if (b.lower_pct < 0 || b.upper_pct > 100 || b.lower_pct > b.upper_pct)
+      throw InputError(fmt::format("{}: {:g}-{:g} % for '{}' is not a range within 0-100 %", at, b.lower_pct,
+                                   b.upper_pct, name));
+  }
+  return bounds;
+}
+
+Cell size_cell(double d) {
+  Cell c = Cell::sig(d, 4);
+  c.text = fmt::format("{:g}", d);
+  return c;
+}
+
+Cell opt_cell(const std::optional<double>& v, int d) { return v ? opt_fixed(*v, d) : Cell::missing(); }
+
+std::string control_text(const std::vector<gr::ControlCheck>& control, double nmas) {
+  if (control.empty()) return "-";
+  std::vector<std::string> failed;
+  for (const auto& c : control)
+    if (c.passing && !c.pass) failed.push_back(fmt::format("{:g}", c.point.size_mm));
+  return failed.empty() ? fmt::format("pass ({:g} mm NMAS)", nmas)
+                        : fmt::format("fail at {} mm ({:g} mm NMAS)", fmt::join(failed, ", "), nmas);
+}
+
+// % passing per sieve, one column per gradation (the union of their sieves, largest first).
+io::TextTable passing_table(const std::vector<gr::Gradation>& gs, const std::string& title) {
+  std::vector<double> sieves;
+  for (const auto& g : gs)
+    for (double d : g.size_mm)
+      if (std::none_of(sieves.begin(), sieves.end(), [&](double x) { return gr::same_sieve(x, d); })) sieves.push_back(d);
+  std::sort(sieves.begin(), sieves.end(), std::greater<>());
+  io::TextTable t;
+  t.title = title;
+  t.header = {"Sieve", "Size, mm"};
+  for (const auto& g : gs) t.header.push_back(g.name + ", %");
+  for (double d : sieves) {
+    std::vector<Cell> row{Cell(gr::sieve_label(d)), size_cell(d)};
+    for (const auto& g : gs) row.push_back(opt_cell(gr::passing_at(g, d), 1));
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+io::Figure chart_045(const std::vector<gr::Gradation>& gs, const std::string& title) {
+  io::Figure fig;
+  fig.title = title;
+  fig.xlabel = "Sieve size^0.45, mm^0.45";
+  fig.ylabel = "Passing, %";
+  fig.key = "bottom right";
+  std::size_t i = 0;
+  for (const auto& g : gs) {
+    io::Series s;
+    s.title = g.name;
+    s.style = "linespoints";
+    s.color = kColors[i++ % 8];
+    for (std::size_t k = 0; k < g.size_mm.size(); ++k) {
+      s.x.push_back(std::pow(g.size_mm[k], 0.45));  // 0.45-power chart (FHWA)
+      s.y.push_back(g.percent_passing[k]);
+    }
+    fig.series.push_back(std::move(s));
+  }
+  return fig;
+}
+
+}  // namespace
+
+void gradation_study(SectionWriter& w) {
+  const auto in = load(w);
+  const auto& p = in.p;
+  const auto& s = in.s;
+  if (s.has("group")) require_column(in, "group", p.text(s, "group"));
+  const auto set = with_context(in, "data", [&] { return gr::gradations_from_table(in.table, p.text(s, "group")); });
+  gr::SummaryOptions so;
+  so.nmas_mm = p.number(s, "nmas_mm");
+  so.nmps_mm = p.number(s, "nmps_mm");
+  so.pbe_pct = p.number(s, "pbe_pct");
+  so.pb_pct = p.number(s, "pb_pct");
+  so.gb = p.number(s, "gb");
+  const auto all = with_context(in, "nmas_mm, nmps_mm, pbe_pct, pb_pct, gb", [&] { return gr::summarize(set.gradations, so); });
+  const bool optimise = p.boolean(s, "optimise").value_or(false);
+  const auto proportions = p.numbers(s, "proportions");
+  const bool blending = optimise || !proportions.empty();
+  if (s.has("bounds") && !optimise)
+    throw InputError(fmt::format("{}: only with optimise = true", p.where(s, "bounds")));
+  if (optimise && !so.nmas_mm)
+    throw InputError(fmt::format("{}: optimise = true needs nmas_mm (the M 323 control points are the target)",
+                                 p.where(s, "optimise")));
+  w.paragraph(fmt::format("Gradation analysis of the {} gradation(s) of {}: NMAS (Superpave), AASHTO M 323 control "
+                          "points, Bailey ratios, fineness modulus and surface area{}.",
+                          all.size(), in.file,
+                          blending ? fmt::format("; the combined gradation of the stockpiles{}",
+                                                 optimise ? ", optimised to the control points" : "")
+                                   : ""));
+  std::vector<std::string> names;
+  for (const auto& g : set.gradations) names.push_back(g.name);
+  w.table(passing_table(set.gradations, fmt::format("Gradation, % passing ({})", in.file)), s.id + "_passing");
+  io::TextTable prop;
+  prop.title = "Gradation properties";
+  prop.header = {"Gradation", "NMAS, mm", "Maximum size, mm", "NMPS, mm", "Control points (M 323)", "CA ratio",
+                 "FAc ratio", "FAf ratio", "Fineness modulus", "Surface area, m2/kg", "P0.075, %"};
+  if (so.pbe_pct) prop.header.push_back("Film thickness, um");
+  for (const auto& a : all) {
+    auto sz = [](const std::optional<double>& v) { return v ? size_cell(*v) : Cell::missing(); };
+    std::vector<Cell> row{a.gradation.name, sz(a.nmas_mm), sz(a.maximum_size_mm), sz(a.nmps_mm),
+                          control_text(a.control, a.control_nmas_mm),
+                          a.bailey ? Cell::fixed(a.bailey->ca_ratio, 2) : Cell::missing(),
+                          a.bailey ? Cell::fixed(a.bailey->fac_ratio, 2) : Cell::missing(),
+                          a.bailey ? Cell::fixed(a.bailey->faf_ratio, 2) : Cell::missing(),
+                          opt_cell(a.fineness_modulus, 2), opt_cell(a.surface_area_m2_per_kg, 2),
+                          opt_cell(gr::passing_at(a.gradation, 0.075), 1)};
+    if (so.pbe_pct) row.push_back(opt_cell(a.film_thickness_um, 1));
+    prop.rows.push_back(std::move(row));
+    for (const auto& n : a.notes) prop.notes.push_back(n);
+    if (!blending)
+      w.finding(fmt::format("{}: NMAS {}; control points {}", a.gradation.name,
+                            a.nmas_mm ? fmt::format("{:g} mm", *a.nmas_mm) : "not found",
+                            control_text(a.control, a.control_nmas_mm)));
+  }
+  w.table(prop, s.id + "_properties");
+  std::vector<gr::Gradation> charted = set.gradations;
+  if (blending) {
+    const auto& piles = set.gradations;
+    std::vector<blend::Target> targets;
+    if (so.nmas_mm) targets = with_context(in, "nmas_mm", [&] { return blend::band_targets(*so.nmas_mm); });
+    struct Blend {
+      std::string name;
+      blend::Result r;
+    };
+    std::vector<Blend> blends;
+    if (optimise) {
+      const auto bounds = study_bounds(in, piles);
+      blends.push_back({"optimised", with_context(in, "optimise", [&] { return blend::optimise(piles, targets, bounds); })});
+    }
+    if (!proportions.empty()) {
+      if (proportions.size() != piles.size())
+        throw InputError(fmt::format("{}: {} values for {} stockpiles ({})", p.where(s, "proportions"),
+                                     proportions.size(), piles.size(), fmt::join(names, ", ")));
+      try {
+        blends.push_back({"given", blend::evaluate(piles, targets, proportions)});
+      } catch (const InputError& e) {
+        throw InputError(fmt::format("{}: {}", p.where(s, "proportions"), e.what()));
+      }
+    }
+    io::TextTable bt;
+    bt.title = "Blend proportions, % of aggregate";
+    bt.header = {"Stockpile"};
+    for (const auto& b : blends) bt.header.push_back(b.name + ", %");
+    for (std::size_t k = 0; k < piles.size(); ++k) {
+      std::vector<Cell> row{piles[k].name};
+      for (const auto& b : blends) row.push_back(Cell::fixed(b.r.proportions_pct[k], 1));
+      bt.rows.push_back(std::move(row));
+    }
+    std::vector<gr::Gradation> combined;
+    io::TextTable ct;
+    ct.title = "Combined gradation against the control points";
+    ct.header = {"Blend", "NMAS, mm", "Control points (M 323)", "Band deviation, sum of squares %2"};
+    for (auto& b : blends) {
+      b.r.combined.name = b.name + " blend";
+      combined.push_back(b.r.combined);
+      const double nmas = so.nmas_mm ? *so.nmas_mm : gr::nominal_maximum_size(b.r.combined);
+      const auto control = gr::check_control_points(b.r.combined, nmas);
+      ct.rows.push_back({b.r.combined.name, size_cell(nmas), control_text(control, nmas),
+                         targets.empty() ? Cell::missing() : Cell::sig(b.r.weighted_sse, 4)});
+      std::vector<std::string> parts;
+      for (std::size_t k = 0; k < piles.size(); ++k)
+        parts.push_back(fmt::format("{} {:.1f} %", piles[k].name, b.r.proportions_pct[k]));
+      w.finding(fmt::format("{} blend ({}): control points {}", b.name, fmt::join(parts, ", "),
+                            control_text(control, nmas)));
+    }
+    w.table(bt, s.id + "_proportions");
+    w.table(passing_table(combined, "Combined gradation, % passing"), s.id + "_combined");
+    w.table(ct, s.id + "_blend_check");
+    for (const auto& g : combined) charted.push_back(g);
+  }
+  w.figure(chart_045(charted, "Gradations (0.45-power chart)"), s.id + "_chart",
+           "Percent passing against sieve size to the 0.45 power");
+}
+
+// ------------------------------------------------------------------ dem
+
+void dem_study(SectionWriter& w) {
+  const auto in = load(w);
+  const auto& p = in.p;
+  const auto& s = in.s;
+  const bool has_blend = in.table.find("blend").has_value();
+  const auto set = with_context(in, "data", [&] { return gr::gradations_from_table(in.table, has_blend ? "blend" : ""); });
+  std::vector<std::string> names;
+  for (const auto& g : set.gradations) names.push_back(g.name);
+  std::vector<std::string> chosen = p.texts(s, "blends");
+  for (const auto& c : chosen)
+    if (std::find(names.begin(), names.end(), c) == names.end())
+      throw InputError(fmt::format("{}: no gradation '{}' in {} (have {})", p.where(s, "blends"), c, in.file,
+                                   fmt::join(names, ", ")));
+  if (chosen.empty()) chosen = names;
+  dem::GyratorySettings gs;
+  if (auto v = p.number(s, "gyrations")) gs.gyrations = static_cast<int>(*v);
+  if (auto v = p.number(s, "particles")) gs.particles = static_cast<std::size_t>(*v);
+  if (auto v = p.number(s, "seed")) gs.seed = static_cast<std::uint64_t>(*v);
+  const int replicates = static_cast<int>(p.number(s, "replicates").value_or(3));
+  if (replicates < 1 || replicates > 100)
+    throw InputError(fmt::format("{}: replicates must be 1 to 100", p.where(s, "replicates")));
+  if (gs.particles < 20) throw InputError(fmt::format("{}: particles must be at least 20", p.where(s, "particles")));
+  // A measured curve: gyration, percent_gmm (specimens averaged per gyration).
+  std::map<int, std::pair<double, int>> measured;
+  std::string measured_file;
+  if (s.has("measured")) {
+    measured_file = p.text(s, "measured");
+    const auto mt = io::read_csv_file(p.existing_path(s, "measured").string());
+    const auto& g = with_context(in, "measured", [&]() -> const io::Column& { return io::numeric_column(mt, "gyration"); });
+    const auto& pc = with_context(in, "measured", [&]() -> const io::Column& { return io::numeric_column(mt, "percent_gmm"); });
+    for (std::size_t r = 0; r < mt.rows(); ++r) {
+      if (g.is_missing(r) || pc.is_missing(r)) throw InputError(fmt::format("{}: missing value", mt.where(r, pc.index)));
+      const double n = g.value(r), v = pc.value(r);
+      if (!(n >= 1 && n <= 100000 && n == std::floor(n)))
+        throw InputError(fmt::format("{}: gyration {:g} is not a whole number >= 1", mt.where(r, g.index), n));
+      if (!(v > 0 && v <= 100)) throw InputError(fmt::format("{}: {:g} %Gmm is outside (0, 100]", mt.where(r, pc.index), v));
+      auto& a = measured[static_cast<int>(n)];
+      a.first += v;
+      a.second += 1;
+    }
+  }
+  w.paragraph(fmt::format("DEM prediction (Chapters 3-4) of the gyratory compaction curve of {} candidate gradation(s) "
+                          "of {}: {} replicate(s) of {} particles each, {} gyrations, seeds {}..{}{}.",
+                          chosen.size(), in.file, replicates, gs.particles, gs.gyrations, gs.seed,
+                          gs.seed + static_cast<std::uint64_t>(replicates) - 1,
+                          measured_file.empty() ? "" : fmt::format("; measured curve {}", measured_file)));
+  io::TextTable sum;
+  sum.title = "Predicted %Gmm";
+  sum.header = {"Gradation", "Initial %Gmm (N = 0)", "%Gmm at N = 1", fmt::format("%Gmm at N = {}", gs.gyrations), "SD at N = " + std::to_string(gs.gyrations)};
+  if (!measured.empty()) sum.header.push_back("RMSE against measured, %Gmm");
+  io::TextTable curves;
+  curves.title = "Predicted compaction curves, %Gmm (mean and SD of the replicates)";
+  curves.header = {"N"};
+  io::Figure fig;
+  fig.title = "Predicted gyratory compaction curves";
+  fig.xlabel = "Gyrations, N";
+  fig.ylabel = "%Gmm";
+  fig.logx = true;
+  fig.key = "bottom right";
+  std::vector<dem::ReplicateSummary> results;
+  std::size_t i = 0;
+  for (const auto& name : chosen) {
+    const auto& g = set.gradations[static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin())];
+    dem::MixDesign mix;
+    mix.gradation.sieve_mm = g.size_mm;
+    mix.gradation.percent_passing = g.percent_passing;
+    mix.pb_pct = *p.number(s, "pb_pct");
+    mix.gsb = *p.number(s, "gsb");
+    mix.gb = *p.number(s, "gb");
+    mix.gmm = *p.number(s, "gmm");
+    if (auto v = p.number(s, "coarse_cut_mm")) mix.coarse_cut_mm = *v;
+    w.progress(fmt::format("{}: {}", s.id, name));
+    const auto rs = with_context(in, "gradation " + name, [&] {
+      dem::mix_volumes(mix);
+      dem::validate_settings(mix, gs);
+      return dem::simulate_replicates(mix, gs, replicates);
+    });
+    double init = 0;
+    for (const auto& run : rs.runs) init += run.initial_percent_gmm / static_cast<double>(rs.runs.size());
+    std::vector<Cell> row{name, Cell::fixed(init, 2), Cell::fixed(rs.mean.front(), 2), Cell::fixed(rs.mean.back(), 2),
+                          replicates > 1 ? Cell::fixed(rs.stdev.back(), 2) : Cell::missing()};
+    double rmse = NAN;
+    if (!measured.empty()) {
+      double ss = 0;
+      int k = 0;
+      for (std::size_t j = 0; j < rs.gyration.size(); ++j)
+        if (auto it = measured.find(rs.gyration[j]); it != measured.end()) {
+          const double d = rs.mean[j] - it->second.first / it->second.second;
+          ss += d * d;
+          ++k;
+        }
+      if (k) rmse = std::sqrt(ss / k);
+      row.push_back(opt_fixed(rmse, 2));
+    }
+    sum.rows.push_back(std::move(row));
+    curves.header.push_back(name + " mean");
+    curves.header.push_back(name + " SD");
+    io::Series line, lo, hi;
+    line.title = name;
+    line.style = "lines";
+    lo.style = hi.style = "lines";
+    line.color = lo.color = hi.color = kColors[i++ % 8];
+    for (std::size_t j = 0; j < rs.gyration.size(); ++j) {
+      line.x.push_back(rs.gyration[j]);
+      line.y.push_back(rs.mean[j]);
+      lo.x.push_back(rs.gyration[j]);
+      lo.y.push_back(rs.mean[j] - rs.stdev[j]);
+      hi.x.push_back(rs.gyration[j]);
+      hi.y.push_back(rs.mean[j] + rs.stdev[j]);
+    }
+    fig.series.push_back(line);
+    if (replicates > 1) {
+      fig.series.push_back(lo);
+      fig.series.push_back(hi);
+    }
+    w.finding(fmt::format("{}: predicted {:.2f} %Gmm at N = {}{}", name, rs.mean.back(), gs.gyrations,
+                          std::isfinite(rmse) ? fmt::format(" (RMSE {:.2f} %Gmm against {})", rmse, measured_file) : ""));
+    results.push_back(rs);
+  }
+  if (!measured.empty()) {
+    curves.header.push_back("Measured");
+    io::Series m;
+    m.title = "measured";
+    m.style = "points";
+    m.color = "#000000";
+    for (const auto& [n, a] : measured) {
+      m.x.push_back(n);
+      m.y.push_back(a.first / a.second);
+    }
+    fig.series.push_back(m);
+  }
+  for (std::size_t j = 0; j < results.front().gyration.size(); ++j) {
+    const int n = results.front().gyration[j];
+    std::vector<Cell> row{Cell::integer(n)};
+    for (const auto& rs : results) {
+      row.push_back(Cell::fixed(rs.mean[j], 2));
+      row.push_back(replicates > 1 ? Cell::fixed(rs.stdev[j], 2) : Cell::missing());
+    }
+    if (!measured.empty()) {
+      auto it = measured.find(n);
+      row.push_back(it == measured.end() ? Cell::missing() : Cell::fixed(it->second.first / it->second.second, 2));
+    }
+    curves.rows.push_back(std::move(row));
+  }
+  w.table(sum, s.id + "_summary");
+  w.table(curves, s.id + "_curves");
+  w.figure(fig, s.id + "_curves", replicates > 1 ? "Predicted mean %Gmm (line) with mean +/- SD (thin lines)"
+                                                  : "Predicted %Gmm");
 }
 
 }  // namespace mix::report::detail

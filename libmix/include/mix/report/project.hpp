@@ -1,6 +1,6 @@
 #pragma once
 // The project file of `mixtool report` (TOML): the report's title page and its
-// studies, each a kind (anova, tukey, pearson, volumetrics, compaction, mastercurve,
+// studies, each a kind (anova, tukey, pearson, volumetrics, gradation, compaction, mastercurve, dem,
 // or one of the UMN reproduction's sections) with its inputs. Every key is checked
 // against the kind's list (docs/project-file.md): an unknown key, a wrong type or a
 // missing required key is an InputError "FILE:LINE: ..." naming the key, with the
@@ -16,7 +16,7 @@
 
 namespace mix::report {
 
-enum class SettingType { text, number, integer, boolean, texts, path };
+enum class SettingType { text, number, integer, boolean, texts, path, numbers };
 
 struct Setting {
   SettingType type = SettingType::text;
@@ -25,6 +25,7 @@ struct Setting {
   double number = 0;               // number, integer
   bool boolean = false;
   std::vector<std::string> texts;  // a list of text (a single text is a list of one)
+  std::vector<double> numbers;     // a list of numbers (a single number is a list of one)
 };
 
 struct Study {
@@ -52,6 +53,7 @@ struct Project {
   std::optional<double> number(const Study& s, const std::string& key) const;
   std::optional<bool> boolean(const Study& s, const std::string& key) const;
   std::vector<std::string> texts(const Study& s, const std::string& key) const;
+  std::vector<double> numbers(const Study& s, const std::string& key) const;
   // A path key resolved against `dir`; InputError "FILE:LINE: key 'data': PATH: file not found".
   std::filesystem::path existing_path(const Study& s, const std::string& key) const;
 };
