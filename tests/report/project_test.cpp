@@ -286,3 +286,111 @@ TEST_CASE("mixtool init proposes the studies the example project declares", "[re
   CHECK_THROWS_WITH(mix::report::propose_project(fs::path(MIX_SOURCE_DIR) / "docs"),
                     Catch::Contains("no CSV files to propose studies for"));
 }
+
+// A lab's own gradation and DEM studies on a small hand-made data set.
+namespace {
+const std::string lab_piles =
+    "stockpile,sieve_mm,percent_passing\n"
+    "coarse,19,100\ncoarse,12.5,90\ncoarse,9.5,60\ncoarse,4.75,10\ncoarse,2.36,4\n"
+    "coarse,1.18,3\ncoarse,0.6,2\ncoarse,0.3,2\ncoarse,0.15,1.5\ncoarse,0.075,1\n"
+    "fine,19,100\nfine,12.5,100\nfine,9.5,100\nfine,4.75,95\nfine,2.36,70\n"
+    "fine,1.18,48\nfine,0.6,32\nfine,0.3,20\nfine,0.15,11\nfine,0.075,6\n";
+const std::string gradation_study =
+    "[[study]]\nid = \"agg\"\nkind = \"gradation\"\ndata = \"piles.csv\"\n";  // lines 4-7
+const std::string dem_study =
+    "[[study]]\nid = \"sim\"\nkind = \"dem\"\ndata = \"piles.csv\"\n"
+    "pb_pct = 5.5\ngsb = 2.65\ngb = 1.03\ngmm = 2.45\n";  // lines 4-11
+}  // namespace
+
+TEST_CASE("gradation and dem studies: keys are checked with file:line", "[report][project]") {
+  CHECK(error_of(header + gradation_study + "proportion = [60, 40]\n") ==
+        "lab/mixtool.toml:8: unknown key 'proportion' in study 'agg' (kind gradation); did you mean 'proportions'?");
+  CHECK(error_of(header + gradation_study + "proportions = [60, \"40\"]\n") ==
+        "lab/mixtool.toml:8: key 'proportions' of study 'agg': expected a list of numbers, found a text in it");
+  CHECK(error_of(header + gradation_study + "optimise = \"yes\"\n") ==
+        "lab/mixtool.toml:8: key 'optimise' of study 'agg': expected true or false, not a text");
+  CHECK(error_of(header + dem_study + "particle = 30\n") ==
+        "lab/mixtool.toml:12: unknown key 'particle' in study 'sim' (kind dem); did you mean 'particles'?");
+  CHECK(error_of(header + "[[study]]\nid = \"sim\"\nkind = \"dem\"\ndata = \"piles.csv\"\n") ==
+        "lab/mixtool.toml:4: study 'sim' (kind dem) needs the key 'pb_pct'");
+  const auto p = parse_project(header + gradation_study + "proportions = [60, 40.5]\n", "lab/mixtool.toml");
+  CHECK(p.numbers(p.studies[0], "proportions") == std::vector<double>{60, 40.5});
+}
+
+TEST_CASE("a lab's gradation, blend and DEM studies", "[report][project]") {
+  const fs::path dir = temp_dir("mixtool_lab_gradation");
+  spit(dir / "piles.csv", lab_piles);
+  spit(dir / "measured.csv", "gyration,percent_gmm,specimen\n1,84.0,A\n2,85.5,A\n3,86.3,A\n1,85.0,B\n2,86.5,B\n3,87.3,B\n");
+  const std::string blend = "nmas_mm = 12.5\nproportions = [60, 40]\noptimise = true\nbounds = [\"coarse:55:70\"]\n";
+  const std::string dem = "blends = [\"fine\"]\nparticles = 30\ngyrations = 3\nreplicates = 2\nmeasured = \"measured.csv\"\n";
+  spit(dir / "mixtool.toml", header + gradation_study + blend + "\n" + dem_study + dem);
+  mix::report::ReportOptions o;
+  o.project = dir / "mixtool.toml";
+  o.out = dir / "report";
+  o.png = false;
+  const auto r = mix::report::build_report(o);
+  for (const auto& s : r.sections) INFO(s.id << ": " << s.error);
+  REQUIRE(r.ok());
+  auto table = [&](const std::string& id) { return mix::io::read_csv_file((o.out / "tables" / (id + ".csv")).string()); };
+
+  // 60/40 by hand: 0.6 coarse + 0.4 fine on each sieve.
+  const auto c = table("agg_combined");
+  REQUIRE(c.rows() == 10);
+  const std::vector<double> given = {100, 94, 76, 44, 30.4, 21, 14, 9.2, 5.3, 3};
+  for (std::size_t i = 0; i < given.size(); ++i) CHECK(c.column("given blend, %").value(i) == Approx(given[i]).margin(1e-9));
+  // NMAS of the blend: 9.5 mm is the first sieve retaining more than 10 % (24 %), so 12.5 mm;
+  // M 323 12.5 mm: 90-100 on 12.5 (94), <= 90 on 9.5 (76), 28-58 on 2.36 (30.4), 2-10 on 0.075 (3).
+  const auto chk = table("agg_blend_check");
+  REQUIRE(chk.rows() == 2);
+  CHECK(chk.column("Control points (M 323)").text(1) == "pass (12.5 mm NMAS)");
+  CHECK(chk.column("Band deviation, sum of squares %2").value(1) == Approx(0).margin(1e-12));
+  // The coarse stockpile alone: 4 % on 2.36 (< 28) and 1 % on 0.075 (< 2) fail.
+  const auto props = table("agg_properties");
+  CHECK(props.column("Control points (M 323)").text(0) == "fail at 2.36, 0.075 mm (12.5 mm NMAS)");
+  CHECK(props.column("NMAS, mm").value(1) == Approx(4.75));  // fine: 9.5 retains 0 %, 4.75 retains 5 %, 2.36 30 %
+  // The optimised blend keeps the bound and meets every band; proportions sum to 100.
+  const auto pr = table("agg_proportions");
+  REQUIRE(pr.rows() == 2);
+  const double oc = pr.column("optimised, %").value(0), of = pr.column("optimised, %").value(1);
+  CHECK(oc + of == Approx(100).margin(1e-6));
+  CHECK(oc >= 55 - 1e-6);
+  CHECK(oc <= 70 + 1e-6);
+  CHECK(chk.column("Control points (M 323)").text(0) == "pass (12.5 mm NMAS)");
+  CHECK(pr.column("given, %").value(0) == 60);
+
+  // DEM: 2 replicates of 30 particles, 3 gyrations; the RMSE is the one of the table's
+  // mean against the measured mean of A and B (84.5, 86, 86.8).
+  const auto curves = table("sim_curves");
+  REQUIRE(curves.rows() == 3);
+  const std::vector<double> meas = {84.5, 86.0, 86.8};
+  double ss = 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double m = curves.column("fine mean").value(i);
+    CHECK(m > 50);
+    CHECK(m < 100);
+    if (i > 0) CHECK(m >= curves.column("fine mean").value(i - 1));  // compaction only densifies
+    CHECK(curves.column("fine SD").value(i) >= 0);
+    CHECK(curves.column("Measured").value(i) == Approx(meas[i]).margin(1e-9));
+    ss += (m - meas[i]) * (m - meas[i]);
+  }
+  const auto sum = table("sim_summary");
+  REQUIRE(sum.rows() == 1);
+  CHECK(sum.column("RMSE against measured, %Gmm").value(0) == Approx(std::sqrt(ss / 3)).epsilon(1e-9));
+  CHECK(sum.column("%Gmm at N = 3").value(0) == Approx(curves.column("fine mean").value(2)));
+
+  // Errors of the data: wrong number of proportions, an unknown blend, bounds without optimise.
+  auto error_for = [&](const std::string& text) {
+    spit(dir / "mixtool.toml", header + text);
+    const auto rr = mix::report::build_report(o);
+    return rr.sections.at(0).error;
+  };
+  const std::string f = (dir / "mixtool.toml").string();
+  CHECK(error_for(gradation_study + "proportions = [60, 30, 10]\n") ==
+        f + ":8: key 'proportions': 3 values for 2 stockpiles (coarse, fine)");
+  CHECK(error_for(gradation_study + "bounds = [\"coarse:55:70\"]\n") == f + ":8: key 'bounds': only with optimise = true");
+  CHECK(error_for(gradation_study + "nmas_mm = 12.5\noptimise = true\nbounds = [\"gravel:55:70\"]\n") ==
+        f + ":10: key 'bounds': no stockpile 'gravel' (stockpiles: coarse, fine)");
+  CHECK(error_for(dem_study + "blends = [\"fines\"]\n") ==
+        f + ":12: key 'blends': no gradation 'fines' in piles.csv (have coarse, fine)");
+  fs::remove_all(dir);
+}
