@@ -47,6 +47,11 @@ endforeach()
 add_test(NAME report_html_chromium
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/html_check.sh $<TARGET_FILE:mixtool> ${PROJECT_SOURCE_DIR})
 set_tests_properties(report_html_chromium PROPERTIES TIMEOUT 600)
+# The example lab project's report, built whole into a temporary folder, in headless Chromium.
+add_test(NAME report_lab_html_chromium
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/html_check.sh $<TARGET_FILE:mixtool> ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_SOURCE_DIR}/examples/lab-project)
+set_tests_properties(report_lab_html_chromium PROPERTIES TIMEOUT 600)
 # The printed report: PDF page sizes, nothing wider than the page, no NaN/inf/e-notation,
 # the workbook's sheets (tests/report/print_check.sh).
 add_test(NAME report_print_chromium

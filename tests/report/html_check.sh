@@ -2,10 +2,13 @@
 # End-to-end check of `mixtool report`'s HTML: builds the report into a temporary
 # directory, opens index.html in headless Chromium, requires no console errors,
 # takes a screenshot and requires it to be non-blank.
-# Usage: html_check.sh MIXTOOL SOURCE_DIR
+# Usage: html_check.sh MIXTOOL SOURCE_DIR [PROJECT]
+# With PROJECT (a project file or folder, e.g. SOURCE_DIR/examples/lab-project), that
+# project's whole report is built instead of the UMN report's fast sections.
 set -euo pipefail
 mixtool=$1
 src=$2
+project=${3:-}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 browser=$(command -v chromium || command -v chromium-browser || true)
@@ -13,8 +16,12 @@ if [ -z "$browser" ]; then
   echo "html_check: chromium is not installed (./build.sh test installs it)" >&2
   exit 1
 fi
-# The fast sections are enough to exercise tables, inline figures and heatmaps.
-"$mixtool" report "$src/datasets" -o "$work/report" --only statistics,mastercurves >/dev/null
+if [ -n "$project" ]; then
+  "$mixtool" report "$project" -o "$work/report" >/dev/null
+else
+  # The fast sections are enough to exercise tables, inline figures and heatmaps.
+  "$mixtool" report "$src/datasets" -o "$work/report" --only statistics,mastercurves >/dev/null
+fi
 test -s "$work/report/index.html"
 flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
        --disable-component-update --disable-sync --user-data-dir="$work/profile" --window-size=1280,2000)
