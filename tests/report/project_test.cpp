@@ -377,6 +377,14 @@ TEST_CASE("a lab's gradation, blend and DEM studies", "[report][project]") {
   REQUIRE(sum.rows() == 1);
   CHECK(sum.column("RMSE against measured, %Gmm").value(0) == Approx(std::sqrt(ss / 3)).epsilon(1e-9));
   CHECK(sum.column("%Gmm at N = 3").value(0) == Approx(curves.column("fine mean").value(2)));
+  // Every file read is hashed in Appendix A (sha256sum of a file holding lab_piles).
+  std::set<std::string> hashed;
+  for (const auto& in : r.provenance.inputs) {
+    hashed.insert(in.path.filename().string());
+    if (in.path.filename() == "piles.csv")
+      CHECK(in.sha256 == "8379963606ed8c1269e205022043b905ba38d761b2b1d098f630e70015843b67");
+  }
+  CHECK(hashed == std::set<std::string>{"piles.csv", "measured.csv", "mixtool.toml"});
 
   // Errors of the data: wrong number of proportions, an unknown blend, bounds without optimise.
   auto error_for = [&](const std::string& text) {

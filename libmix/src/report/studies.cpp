@@ -39,11 +39,19 @@ struct StudyInput {
   std::string file;  // as named in the project file
 };
 
+// A file a study reads, for the provenance's SHA-256 (Appendix A).
+fs::path read_input(const SectionWriter& w, const std::string& key) {
+  const fs::path path = w.context().project->existing_path(*w.context().study, key);
+  auto* inputs = w.context().inputs;
+  if (inputs && std::find(inputs->begin(), inputs->end(), path) == inputs->end()) inputs->push_back(path);
+  return path;
+}
+
 // The study's `data` CSV (paths relative to the project file).
 StudyInput load(const SectionWriter& w) {
   const auto& p = *w.context().project;
   const auto& s = *w.context().study;
-  const fs::path path = p.existing_path(s, "data");
+  const fs::path path = read_input(w, "data");
   return {p, s, io::read_csv_file(path.string()), p.text(s, "data")};
 }
 
@@ -876,7 +884,7 @@ void dem_study(SectionWriter& w) {
   std::string measured_file;
   if (s.has("measured")) {
     measured_file = p.text(s, "measured");
-    const auto mt = io::read_csv_file(p.existing_path(s, "measured").string());
+    const auto mt = io::read_csv_file(read_input(w, "measured").string());
     const auto& g = with_context(in, "measured", [&]() -> const io::Column& { return io::numeric_column(mt, "gyration"); });
     const auto& pc = with_context(in, "measured", [&]() -> const io::Column& { return io::numeric_column(mt, "percent_gmm"); });
     for (std::size_t r = 0; r < mt.rows(); ++r) {
