@@ -343,7 +343,7 @@ TEST_CASE("a lab's gradation, blend and DEM studies", "[report][project]") {
   const auto chk = table("agg_blend_check");
   REQUIRE(chk.rows() == 2);
   CHECK(chk.column("Control points (M 323)").text(1) == "pass (12.5 mm NMAS)");
-  CHECK(chk.column("Band deviation, sum of squares %2").value(1) == Approx(0).margin(1e-12));
+  CHECK(chk.column("Band deviation, sum of squares, %²").value(1) == Approx(0).margin(1e-12));
   // The coarse stockpile alone: 4 % on 2.36 (< 28) and 1 % on 0.075 (< 2) fail.
   const auto props = table("agg_properties");
   CHECK(props.column("Control points (M 323)").text(0) == "fail at 2.36, 0.075 mm (12.5 mm NMAS)");

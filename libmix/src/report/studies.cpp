@@ -832,7 +832,7 @@ void gradation_study(SectionWriter& w) {
     std::vector<gr::Gradation> combined;
     io::TextTable ct;
     ct.title = "Combined gradation against the control points";
-    ct.header = {"Blend", "NMAS, mm", "Control points (M 323)", "Band deviation, sum of squares %2"};
+    ct.header = {"Blend", "NMAS, mm", "Control points (M 323)", "Band deviation, sum of squares, %²"};
     for (auto& b : blends) {
       b.r.combined.name = b.name + " blend";
       combined.push_back(b.r.combined);
