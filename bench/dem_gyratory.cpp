@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   const double air = argc > 9 ? std::atof(argv[9]) : 1.0;
 
   MixDesign mix;
-  mix.gradation.sieve_mm = {12.5, 9.5, 6.3, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075};
+  mix.gradation.size_mm = {12.5, 9.5, 6.3, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075};
   mix.gradation.percent_passing = {100.0, 95.6, 71.7, 60.1, 38.1, 24.6, 16.1, 9.5, 5.3, 4.0};
   mix.pb_pct = 6.0;
   mix.gsb = 2.692;

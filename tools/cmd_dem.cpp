@@ -133,7 +133,7 @@ struct DemOptions {
 // The gradation reader of `mixtool gradation` (mix::gradation::gradations_from_table),
 // grouped by the 'blend' column when there is one (else as `gradation` groups, by
 // stockpile, mix, name, ...); the DEM takes one gradation, chosen by --blend.
-dem::Gradation load_gradation(const DemOptions& o) {
+mix::gradation::Gradation load_gradation(const DemOptions& o) {
   const auto t = load_table(o.gradation, o.in);
   const bool has_blend = t.find("blend").has_value();
   const auto set = mix::gradation::gradations_from_table(t, has_blend ? "blend" : "");
@@ -151,11 +151,7 @@ dem::Gradation load_gradation(const DemOptions& o) {
   const auto it = std::find(names.begin(), names.end(), pick);
   if (it == names.end())
     throw mix::InputError(fmt::format("{}: no blend '{}' (have {})", t.source, pick, fmt::join(names, ", ")));
-  const auto& chosen = set.gradations[static_cast<std::size_t>(it - names.begin())];
-  dem::Gradation g;
-  g.sieve_mm = chosen.size_mm;
-  g.percent_passing = chosen.percent_passing;
-  return g;
+  return set.gradations[static_cast<std::size_t>(it - names.begin())];
 }
 
 struct Measured {

@@ -285,8 +285,7 @@ std::vector<Candidate> generate_candidates(const Request& r, const Plan& p) {
 
 dem::MixDesign dem_mix(const Request& r, const Plan& p, const Candidate& c, double pb_pct) {
   dem::MixDesign m;
-  m.gradation.sieve_mm = c.combined.size_mm;
-  m.gradation.percent_passing = c.combined.percent_passing;
+  m.gradation = c.combined;
   m.pb_pct = pb_pct;
   m.gsb = c.gsb;
   m.gb = r.gb;

@@ -54,7 +54,7 @@ void bind_dem(py::module_& m) {
          Opt friction, Opt wall_friction, Opt restitution, Opt time_compression, Opt stiffness_reduction,
          Opt dt_fraction, std::uint64_t seed, int replicates, int threads, py::object progress) {
         dem::MixDesign mix;
-        mix.gradation = {sieve_mm, percent_passing};
+        mix.gradation = {{}, sieve_mm, percent_passing};
         mix.pb_pct = pb_pct, mix.gsb = gsb, mix.gb = gb, mix.gmm = gmm, mix.coarse_cut_mm = cut_mm;
         dem::GyratorySettings s = full_size ? dem::full_size_settings() : dem::GyratorySettings{};
         if (gyrations) s.gyrations = *gyrations;

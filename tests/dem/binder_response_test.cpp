@@ -12,7 +12,7 @@ using namespace mix::dem;
 namespace {
 MixDesign cat3(double pb, double gmm) {
   MixDesign mix;
-  mix.gradation.sieve_mm = {12.5, 9.5, 6.3, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075};
+  mix.gradation.size_mm = {12.5, 9.5, 6.3, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075};
   mix.gradation.percent_passing = {100.0, 95.6, 71.7, 60.1, 38.1, 24.6, 16.1, 9.5, 5.3, 4.0};
   mix.pb_pct = pb;
   mix.gsb = 2.692;

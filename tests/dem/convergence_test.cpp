@@ -16,7 +16,7 @@ using namespace mix::dem;
 namespace {
 MixDesign rep_sp5() {  // Table 5.9 Rep. SP5 gradation, Table 5.11 volumetrics
   MixDesign mix;
-  mix.gradation.sieve_mm = {12.5, 9.5, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075};
+  mix.gradation.size_mm = {12.5, 9.5, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075};
   mix.gradation.percent_passing = {98.9, 90.7, 55.7, 42.2, 30.5, 18.6, 8.6, 4.3, 2.5};
   mix.pb_pct = 5.7;
   mix.gsb = 2.72;

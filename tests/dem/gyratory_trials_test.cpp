@@ -18,7 +18,7 @@ namespace {
 // mix (Gmm from Gse = Gsb = 2.65), V_ca/V_FAM = 7.4
 MixDesign chapter3_mix() {
   MixDesign mix;
-  mix.gradation.sieve_mm = {2.4, 1.6};
+  mix.gradation.size_mm = {2.4, 1.6};
   mix.gradation.percent_passing = {100.0, 0.0};
   mix.coarse_cut_mm = 1.6;
   mix.pb_pct = 5.0;

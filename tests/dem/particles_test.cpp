@@ -53,9 +53,9 @@ TEST_CASE("composite scaled to a sieve size keeps the sphere-equivalent volume",
 }
 
 namespace {
-Gradation indiana() {  // Table 5.3 (datasets/indiana_sp5_mix_design.csv)
-  Gradation g;
-  g.sieve_mm = {12.5, 9.5, 6.3, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075};
+mix::gradation::Gradation indiana() {  // Table 5.3 (datasets/indiana_sp5_mix_design.csv)
+  mix::gradation::Gradation g;
+  g.size_mm = {12.5, 9.5, 6.3, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075};
   g.percent_passing = {100.0, 95.6, 71.7, 60.1, 38.1, 24.6, 16.1, 9.5, 5.3, 4.0};
   return g;
 }
@@ -122,23 +122,23 @@ TEST_CASE("a small specimen's mass per class stays at the gradation (stratified 
 }
 
 TEST_CASE("gradation errors name the sieve", "[dem][particles]") {
-  Gradation g = indiana();
+  mix::gradation::Gradation g = indiana();
   g.percent_passing[3] = 80;  // 4.75 mm above 6.3 mm
   CHECK_THROWS_WITH(coarse_size_classes(g, 2.36), Catch::Contains("decreases"));
-  Gradation fine;
-  fine.sieve_mm = {2.36, 1.18};
+  mix::gradation::Gradation fine;
+  fine.size_mm = {2.36, 1.18};
   fine.percent_passing = {100, 60};
   CHECK_THROWS_WITH(coarse_size_classes(fine, 2.36), Catch::Contains("no aggregate is retained"));
   // A sieve listed twice made a zero-width size class whose sampling never ended.
-  Gradation twice = indiana();
-  twice.sieve_mm[1] = twice.sieve_mm[0];
+  mix::gradation::Gradation twice = indiana();
+  twice.size_mm[1] = twice.size_mm[0];
   twice.percent_passing[1] = 99;
   CHECK_THROWS_WITH(coarse_size_classes(twice, 2.36), "gradation: the 12.5 mm sieve is listed twice");
-  Gradation nan_passing = indiana();
+  mix::gradation::Gradation nan_passing = indiana();
   nan_passing.percent_passing[2] = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_WITH(coarse_size_classes(nan_passing, 2.36), Catch::Contains("outside 0..100"));
-  Gradation inf_sieve = indiana();
-  inf_sieve.sieve_mm[0] = std::numeric_limits<double>::infinity();
+  mix::gradation::Gradation inf_sieve = indiana();
+  inf_sieve.size_mm[0] = std::numeric_limits<double>::infinity();
   CHECK_THROWS_WITH(coarse_size_classes(inf_sieve, 2.36), Catch::Contains("not a positive size"));
 }
 

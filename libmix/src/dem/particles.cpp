@@ -96,9 +96,9 @@ MonteCarloMass monte_carlo_composite(double r1, double r2, std::size_t samples, 
   return m;
 }
 
-double percent_passing_at(const Gradation& g, double size_mm) {
+double percent_passing_at(const gradation::Gradation& g, double size_mm) {
   std::vector<std::pair<double, double>> pts;
-  for (std::size_t i = 0; i < g.sieve_mm.size(); ++i) pts.emplace_back(g.sieve_mm[i], g.percent_passing[i]);
+  for (std::size_t i = 0; i < g.size_mm.size(); ++i) pts.emplace_back(g.size_mm[i], g.percent_passing[i]);
   std::sort(pts.begin(), pts.end());
   if (pts.empty()) throw InputError("gradation: no sieves");
   if (size_mm <= pts.front().first) return pts.front().second * size_mm / pts.front().first;
@@ -111,17 +111,17 @@ double percent_passing_at(const Gradation& g, double size_mm) {
   return pts.back().second;
 }
 
-std::vector<SizeClass> coarse_size_classes(const Gradation& g, double cut_mm) {
-  if (g.sieve_mm.size() != g.percent_passing.size() || g.sieve_mm.size() < 2)
+std::vector<SizeClass> coarse_size_classes(const gradation::Gradation& g, double cut_mm) {
+  if (g.size_mm.size() != g.percent_passing.size() || g.size_mm.size() < 2)
     throw InputError("gradation: need at least two sieves with percent passing");
   std::vector<std::pair<double, double>> pts;
-  for (std::size_t i = 0; i < g.sieve_mm.size(); ++i) {
-    if (!(g.sieve_mm[i] > 0 && g.sieve_mm[i] < 1000))
-      throw InputError(fmt::format("gradation: sieve opening {} mm is not a positive size below 1000 mm", g.sieve_mm[i]));
+  for (std::size_t i = 0; i < g.size_mm.size(); ++i) {
+    if (!(g.size_mm[i] > 0 && g.size_mm[i] < 1000))
+      throw InputError(fmt::format("gradation: sieve opening {} mm is not a positive size below 1000 mm", g.size_mm[i]));
     if (!(g.percent_passing[i] >= 0 && g.percent_passing[i] <= 100))
       throw InputError(fmt::format("gradation: percent passing {} on the {} mm sieve is outside 0..100",
-                                   g.percent_passing[i], g.sieve_mm[i]));
-    pts.emplace_back(g.sieve_mm[i], g.percent_passing[i]);
+                                   g.percent_passing[i], g.size_mm[i]));
+    pts.emplace_back(g.size_mm[i], g.percent_passing[i]);
   }
   std::sort(pts.begin(), pts.end());
   for (std::size_t i = 1; i < pts.size(); ++i)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mix/dem/types.hpp"
+#include "mix/gradation.hpp"
 
 namespace mix::dem {
 
@@ -46,9 +47,9 @@ struct SizeClass {
   double lower_mm, upper_mm;
   double mass_fraction;  // of the coarse aggregate
 };
-std::vector<SizeClass> coarse_size_classes(const Gradation& g, double cut_mm);
+std::vector<SizeClass> coarse_size_classes(const gradation::Gradation& g, double cut_mm);
 // Mass percentage of aggregate passing `cut_mm` (interpolated in log size).
-double percent_passing_at(const Gradation& g, double size_mm);
+double percent_passing_at(const gradation::Gradation& g, double size_mm);
 
 // Diameters (m) of `count` coarse particles: class counts so that the expected mass
 // per class follows the gradation (mass uniform in size within a class, hence number

@@ -25,13 +25,6 @@ constexpr std::size_t kParticles = 300;
 constexpr int kGyrations = 50;
 constexpr int kReplicates = 3;  // seeds 1-3, as `mixtool dem predict` by default
 
-dem::Gradation dem_gradation(const gradation::Gradation& g) {
-  dem::Gradation d;
-  d.sieve_mm = g.size_mm;
-  d.percent_passing = g.percent_passing;
-  return d;
-}
-
 struct Case {
   std::string name, source;
   dem::MixDesign mix;
@@ -54,8 +47,8 @@ void dem_section(SectionWriter& w) {
     c.source = "gradation Table 5.9 (rep_sp5), volumetrics Table 5.11 (Pb 5.7 %, Gsb 2.72, Gb 1.03, Gmm 2.504)";
     const auto set = gradation::gradations_from_table(w.dataset("sp5_gradations.csv"), "blend");
     for (const auto& g : set.gradations)
-      if (g.name == "rep_sp5") c.mix.gradation = dem_gradation(g);
-    if (c.mix.gradation.sieve_mm.empty()) throw InputError("sp5_gradations.csv: no rep_sp5 blend");
+      if (g.name == "rep_sp5") c.mix.gradation = g;
+    if (c.mix.gradation.size_mm.empty()) throw InputError("sp5_gradations.csv: no rep_sp5 blend");
     c.mix.pb_pct = 5.7;
     c.mix.gsb = 2.72;
     c.mix.gb = 1.03;
@@ -114,7 +107,7 @@ void dem_section(SectionWriter& w) {
     c.name = "Indiana SP5 Cat 3 N50";
     c.source = "gradation Table 5.3, volumetrics Table 4.1 (Cat3 9.5 mm N50), measured curve Eq 4.4 with Table 4.2";
     const auto set = gradation::gradations_from_table(w.dataset("indiana_sp5_mix_design.csv"));
-    c.mix.gradation = dem_gradation(set.gradations.at(0));
+    c.mix.gradation = set.gradations.at(0);
     const auto d = w.dataset("indiana_sp5_designs.csv");
     bool found = false;
     for (std::size_t r = 0; r < d.rows(); ++r)

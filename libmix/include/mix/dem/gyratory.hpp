@@ -11,11 +11,14 @@
 #include <vector>
 
 #include "mix/dem/types.hpp"
+#include "mix/gradation.hpp"
 
 namespace mix::dem {
 
 struct MixDesign {
-  Gradation gradation;
+  // Sieve openings (mm) and cumulative % passing, any order (the DEM sorts and checks
+  // them); the name is not used.
+  mix::gradation::Gradation gradation;
   double pb_pct = 0;   // binder content, % of total mix
   double gsb = 0;      // aggregate bulk specific gravity
   double gb = 0;       // binder specific gravity

@@ -1,8 +1,8 @@
 #pragma once
 // Plain types of the DEM's public API (mix/dem/gyratory.hpp): the aggregate's material,
-// the particle shape, the non-contact law and the gradation. The engine, the contact and
-// FAM laws and the particle generator that use them are private (libmix/src/dem).
-#include <vector>
+// the particle shape and the non-contact law (the gradation is mix::gradation's). The
+// engine, the contact and FAM laws and the particle generator that use them are private
+// (libmix/src/dem).
 
 namespace mix::dem {
 
@@ -22,11 +22,5 @@ enum class Shape { sphere, composite };
 // Non-contact forces between coarse aggregates: none, the FAM law (Section 3.3, Eqs
 // 3.7–3.18) or Newtonian lubrication (Eqs 3.3–3.4).
 enum class LubricationModel { none, fam, newtonian };
-
-// Cumulative gradation: sieve openings (mm) and percent passing, any order.
-struct Gradation {
-  std::vector<double> sieve_mm;
-  std::vector<double> percent_passing;
-};
 
 }  // namespace mix::dem
