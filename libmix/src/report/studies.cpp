@@ -921,8 +921,7 @@ void dem_study(SectionWriter& w) {
   for (const auto& name : chosen) {
     const auto& g = set.gradations[static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin())];
     dem::MixDesign mix;
-    mix.gradation.sieve_mm = g.size_mm;
-    mix.gradation.percent_passing = g.percent_passing;
+    mix.gradation = g;
     mix.pb_pct = *p.number(s, "pb_pct");
     mix.gsb = *p.number(s, "gsb");
     mix.gb = *p.number(s, "gb");
