@@ -480,8 +480,8 @@ dem::GyratoryResult unpack(const std::vector<double>& v, std::size_t& at) {
 // fingerprint of a --state file.
 std::string canonical_text(const DemOptions& o, const dem::MixDesign& mix) {
   std::string s = "dem predict v1\n";
-  for (std::size_t i = 0; i < mix.gradation.sieve_mm.size(); ++i)
-    s += fmt::format("{:a}:{:a} ", mix.gradation.sieve_mm[i], mix.gradation.percent_passing[i]);
+  for (std::size_t i = 0; i < mix.gradation.size_mm.size(); ++i)
+    s += fmt::format("{:a}:{:a} ", mix.gradation.size_mm[i], mix.gradation.percent_passing[i]);
   s += fmt::format(
       "\n{:a} {:a} {:a} {:a} {:a} {} {} {:a} {} {:a} {:a} {} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {} {} {} {}\n",
       mix.pb_pct, mix.gsb, mix.gb, mix.gmm, mix.coarse_cut_mm, o.gyrations, o.particles, o.diameter_mm, o.shape,
