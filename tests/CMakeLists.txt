@@ -95,3 +95,10 @@ add_test(NAME readme_commands
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/readme_commands.py $<TARGET_FILE:mixtool>
                  ${PROJECT_SOURCE_DIR} ${MIX_DOC_PAGES})
 set_tests_properties(readme_commands PROPERTIES TIMEOUT 1200 ENVIRONMENT OMP_WAIT_POLICY=passive)
+
+# Under the sanitizers, LeakSanitizer reports OpenMPI's own allocations (libmpi and the
+# plugins it dlopens and unloads, which no suppression can name) when the CLI tests run
+# mpirun: leak checking is off for those two tests only; ASan and UBSan still run.
+if(MIX_SANITIZE)
+  set_property(TEST test_cli_dem test_cli_design APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
