@@ -29,7 +29,7 @@ TEST_CASE("report: an unknown --only creates nothing; a failed study exits 1", "
   auto r = run_mixtool({"report", "examples/lab-project", "-o", out, "--only", "ruting"});
   CHECK(r.code == 2);
   CHECK(r.err == "mixtool: error: unknown report section 'ruting' (studies: rutting, its, cracking-means, cracking, "
-                 "volumetrics, compaction, stiffness); did you mean 'rutting'?\n");
+                 "volumetrics, aggregate, compaction, stiffness); did you mean 'rutting'?\n");
   CHECK(::access(out.c_str(), F_OK) != 0);
   // A project whose one study fails: marked, the report still written, exit 1.
   const std::string dir = out + "_project";

@@ -145,7 +145,7 @@ TEST_CASE("the example lab project's report, against R", "[report][project]") {
   o.out = dir / "report";
   o.png = false;
   const auto report = mix::report::build_report(o);
-  REQUIRE(report.sections.size() == 7);
+  REQUIRE(report.sections.size() == 8);
   CHECK(report.ok());
   CHECK(report.laboratory == "Example Materials Laboratory");
   std::size_t tables = 0, figures = 0;
@@ -175,9 +175,27 @@ TEST_CASE("the example lab project's report, against R", "[report][project]") {
   }
   // rutting: 2 strata x (groups, ANOVA, letters, pairs) + summary; its: groups, ANOVA; cracking-means:
   // 2 responses x 4 + summary; cracking: matrix, pairs; volumetrics 1; compaction: criteria, indices;
-  // stiffness: parameters, fit, shifts.
-  CHECK(tables == 9 + 2 + 9 + 2 + 1 + 2 + 3);
-  CHECK(figures == 4 + 4 + 1 + 1);  // letters and intervals per analysis; compaction; stiffness
+  // aggregate: passing, properties, proportions, combined, blend check; stiffness: parameters, fit, shifts.
+  CHECK(tables == 9 + 2 + 9 + 2 + 1 + 5 + 2 + 3);
+  CHECK(figures == 4 + 4 + 1 + 1 + 1);  // letters and intervals per analysis; 0.45-power chart; compaction; stiffness
+
+  // The job-mix blend 25/15/35/25 of stockpiles.csv, by hand: at 2.36 mm
+  // 0.25*2.15 + 0.15*1.31 + 0.35*37.56 + 0.25*71.52 = 31.76 % passing; at 0.075 mm
+  // 0.25*1.14 + 0.15*0.96 + 0.35*4.15 + 0.25*1.71 = 2.309 (M 323, 12.5 mm: 28-58 and 2-10, so it passes).
+  const auto comb = mix::io::read_csv_file((o.out / "tables" / "aggregate_combined.csv").string());
+  REQUIRE(comb.rows() == 10);
+  CHECK(comb.column("Size, mm").value(4) == 2.36);
+  CHECK(comb.column("given blend, %").value(4) == Approx(31.76).margin(1e-9));
+  CHECK(comb.column("given blend, %").value(9) == Approx(2.309).margin(1e-9));
+  const auto props = mix::io::read_csv_file((o.out / "tables" / "aggregate_proportions.csv").string());
+  // The optimised blend keeps the bounds (half_inch_ca 20-40 %, half_inch_taconite 10-25 %) and sums to 100.
+  CHECK(props.column("optimised, %").value(0) >= 20.0 - 1e-9);
+  CHECK(props.column("optimised, %").value(1) >= 10.0 - 1e-9);
+  double sum = 0.0;
+  for (std::size_t r = 0; r < props.rows(); ++r) sum += props.column("optimised, %").value(r);
+  CHECK(sum == Approx(100.0).margin(1e-9));
+  const auto check = mix::io::read_csv_file((o.out / "tables" / "aggregate_blend_check.csv").string());
+  CHECK(check.column("Control points (M 323)").text(1) == "pass (12.5 mm NMAS)");
 
   // R 4.2: d45 <- subset(read.csv("rut_depth.csv"), temperature_C == 45)
   //        anova(lm(rut_depth_mm ~ mix, d45)); TukeyHSD(aov(rut_depth_mm ~ mix, d45))

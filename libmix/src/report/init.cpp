@@ -83,6 +83,13 @@ std::vector<Proposal> propose(const io::Table& t) {
                     line("shift", "\"polynomial\""), line("tref_C", creep ? "-12.0" : "21.1", "guessed")}});
     return out;
   }
+  // Sieve analyses (long or wide, as `mixtool gradation` reads them).
+  if (has_any(t, {"sieve_mm", "sieve", "size_mm", "sieve_size_mm"})) {
+    out.push_back({"gradation",
+                   {"# nmas_mm = 12.5                        # set: the NMAS the M 323 control points are judged at",
+                    "# proportions = [...]                   # set: % per stockpile, in the file's order, for a blend"}});
+    return out;
+  }
   if (has_any(t, {"gmm"}) && has_any(t, {"gmb"})) {
     out.push_back({"volumetrics",
                    {"# nmas_mm = 12.5                        # set: the M 323 criteria need the NMAS",

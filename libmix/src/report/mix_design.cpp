@@ -3,6 +3,7 @@
 // SP5 gradation on a 0.45-power chart, beside the optimiser's blend.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -115,6 +116,23 @@ io::Series gradation_series(const gr::Gradation& g, const std::string& title, co
 
 }  // namespace
 
+Cell sieve_size_cell(double size_mm) {
+  Cell c = Cell::sig(size_mm, 4);
+  c.text = fmt::format("{:g}", size_mm);
+  return c;
+}
+
+// Tick marks at the sieves, labelled with their sizes in mm, on the size^0.45 axis.
+void sieve_xtics_045(io::Figure& fig, const std::vector<double>& sizes_mm) {
+  double top = 0.0;
+  for (double d : sizes_mm) {
+    fig.xtics.emplace_back(x045(d), fmt::format("{:g}", d));
+    top = std::max(top, d);
+  }
+  if (top > 0.0 && !fig.xrange) fig.xrange = std::pair{0.0, x045(top) * 1.03};
+  fig.extra.push_back("set xtics rotate by -60");  // the fine sieves lie close together
+}
+
 void mix_design_section(SectionWriter& w) {
   w.paragraph(
       "Volumetric relations of AASHTO R 35 / Asphalt Institute MS-2 recomputed for every laboratory specimen from "
@@ -165,11 +183,11 @@ void mix_design_section(SectionWriter& w) {
     // upper limit shows that side as missing (an em dash), never as a number.
     Cell cp_min, cp_max;
     for (const auto& c : cps)
-      if (std::fabs(c.size_mm - d) < 1e-9) {
+      if (gr::same_sieve(c.size_mm, d)) {
         cp_min = c.min_pct ? Cell::fixed(*c.min_pct, 0) : Cell::missing();
         cp_max = c.max_pct ? Cell::fixed(*c.max_pct, 0) : Cell::missing();
       }
-    t.rows.push_back({gr::sieve_label(d), Cell::sig(d, 4), Cell::fixed(combined.percent_passing[i], 1),
+    t.rows.push_back({gr::sieve_label(d), sieve_size_cell(d), Cell::fixed(combined.percent_passing[i], 1),
                       printed ? Cell::fixed(*printed, 1) : Cell("-"),
                       printed ? Cell::fixed(combined.percent_passing[i] - *printed, 2) : Cell(""),
                       target ? Cell::fixed(*target, 1) : Cell("-"), o ? Cell::fixed(*o, 1) : Cell("-"), cp_min, cp_max});
@@ -194,8 +212,7 @@ void mix_design_section(SectionWriter& w) {
   f.xlabel = "Sieve size, mm (scaled to the 0.45 power)";
   f.ylabel = "Passing, %";
   f.yrange = std::make_pair(0.0, 100.0);
-  for (double d : {0.075, 0.3, 0.6, 1.18, 2.36, 4.75, 9.5, 12.5})
-    f.xtics.emplace_back(x045(d), fmt::format("{:g}", d));
+  sieve_xtics_045(f, {0.075, 0.3, 0.6, 1.18, 2.36, 4.75, 9.5, 12.5});
   const double dmax = gr::maximum_size(*indiana);
   io::Series mdl;
   mdl.title = fmt::format("maximum density line ({:g} mm)", dmax);

@@ -62,6 +62,11 @@ std::string field_label(const std::string& name);
 // The figure with its texts as the tables show them (degrees as °C), html.cpp.
 io::Figure display_figure(io::Figure fig);
 
+// A sieve size in mm as written on a sieve (9.5, 0.075: no trailing zeros), sorting as a
+// number; and the 0.45-power chart's sieve tick marks (mix_design.cpp).
+io::Cell sieve_size_cell(double size_mm);
+void sieve_xtics_045(io::Figure& fig, const std::vector<double>& sizes_mm);
+
 // The sections, one source file each.
 void statistics_section(SectionWriter& w);
 void mix_design_section(SectionWriter& w);

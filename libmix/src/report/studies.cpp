@@ -684,11 +684,7 @@ std::vector<blend::Bounds> study_bounds(const StudyInput& in, const std::vector<
   return bounds;
 }
 
-Cell size_cell(double d) {
-  Cell c = Cell::sig(d, 4);
-  c.text = fmt::format("{:g}", d);
-  return c;
-}
+Cell size_cell(double d) { return sieve_size_cell(d); }
 
 Cell opt_cell(const std::optional<double>& v, int d) { return v ? opt_fixed(*v, d) : Cell::missing(); }
 
@@ -723,7 +719,7 @@ io::TextTable passing_table(const std::vector<gr::Gradation>& gs, const std::str
 io::Figure chart_045(const std::vector<gr::Gradation>& gs, const std::string& title) {
   io::Figure fig;
   fig.title = title;
-  fig.xlabel = "Sieve size^0.45, mm^0.45";
+  fig.xlabel = "Sieve size, mm (scaled to the 0.45 power)";
   fig.ylabel = "Passing, %";
   fig.key = "bottom right";
   std::size_t i = 0;
@@ -738,6 +734,11 @@ io::Figure chart_045(const std::vector<gr::Gradation>& gs, const std::string& ti
     }
     fig.series.push_back(std::move(s));
   }
+  std::vector<double> sizes;
+  for (const auto& g : gs)
+    for (double d : g.size_mm)
+      if (std::none_of(sizes.begin(), sizes.end(), [&](double e) { return gr::same_sieve(d, e); })) sizes.push_back(d);
+  sieve_xtics_045(fig, sizes);
   return fig;
 }
 
