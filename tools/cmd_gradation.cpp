@@ -225,7 +225,7 @@ nlohmann::json gradations_json(const std::vector<Analysis>& all, const Layout& l
                      {"min_pct", opt_json(c.point.min_pct)},
                      {"max_pct", opt_json(c.point.max_pct)},
                      {"passing_pct", opt_json(c.passing)},
-                     {"pass", c.pass}});
+                     {"pass", c.passing ? nlohmann::json(c.pass) : nlohmann::json()}});
     nlohmann::json mdl = nlohmann::json::array();
     for (double d : a.gradation.size_mm) mdl.push_back(l.mdl_size ? mix::io::json_number(gr::max_density_passing(d, *l.mdl_size))
                                                         : nlohmann::json());
@@ -243,7 +243,7 @@ nlohmann::json gradations_json(const std::vector<Analysis>& all, const Layout& l
                   {"nmps_mm", opt_json(a.nmps_mm)},
                   {"control_nmas_mm", a.control_nmas_mm > 0 ? nlohmann::json(a.control_nmas_mm) : nlohmann::json()},
                   {"control_points", cps},
-                  {"control_points_pass", a.control.empty() ? nlohmann::json() : nlohmann::json(gr::all_pass(a.control))},
+                  {"control_points_pass", gr::control_points_pass(a.control) ? nlohmann::json(*gr::control_points_pass(a.control)) : nlohmann::json()},
                   {"max_density_line_pct", mdl},
                   {"bailey", bailey},
                   {"fineness_modulus", opt_json(a.fineness_modulus)},

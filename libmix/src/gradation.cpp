@@ -309,6 +309,12 @@ bool all_pass(const std::vector<ControlCheck>& checks) {
   return std::all_of(checks.begin(), checks.end(), [](const ControlCheck& c) { return c.pass; });
 }
 
+std::optional<bool> control_points_pass(const std::vector<ControlCheck>& checks) {
+  if (std::any_of(checks.begin(), checks.end(), [](const ControlCheck& c) { return c.passing && !c.pass; })) return false;
+  if (std::any_of(checks.begin(), checks.end(), [](const ControlCheck& c) { return !c.passing; })) return std::nullopt;
+  return true;
+}
+
 double closest_standard_sieve(double size_mm) {
   double best = kBaileySeries[0];
   for (double s : kBaileySeries)

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
 
 #include "cli/cli_run.hpp"
 #include "mix/io/csv.hpp"
@@ -160,4 +161,31 @@ TEST_CASE("blend: bad inputs give exit code 2 and say what is wrong", "[cli][ble
   CHECK(err({bad, "--proportions", "100"}) ==
         "mixtool: error: " + bad +
             ":3:3 (column 'percent_passing'): gradation 'A': 101 % passing the 4.75 mm (#4) sieve is outside 0-100 %\n");
+}
+
+TEST_CASE("blend: a control sieve missing from the data is undetermined, not a failure", "[cli][blend]") {
+  // Two stockpiles without the 19 mm sieve, 50/50: 12.5 mm 98 %, 9.5 mm 80 %, 2.36 mm 35 %,
+  // 0.075 mm 5 % all inside the 12.5 mm NMAS control points; 19 mm (100-100) is not listed.
+  std::string csv = "stockpile,sieve_mm,percent_passing\n";
+  for (const auto& [name, p] : std::vector<std::pair<std::string, std::vector<double>>>{
+           {"coarse", {96, 60, 10, 2}}, {"fine", {100, 100, 60, 8}}}) {
+    const double sieves[] = {12.5, 9.5, 2.36, 0.075};
+    for (int k = 0; k < 4; ++k) csv += name + "," + std::to_string(sieves[k]) + "," + std::to_string(p[k]) + "\n";
+  }
+  const std::string f = cli_temp_file(csv);
+  auto r = run_mixtool({"blend", f, "--proportions", "50,50", "--nmas", "12.5", "--format", "json"});
+  REQUIRE(r.code == 0);
+  const auto b = json::parse(r.out)["blends"][0];
+  REQUIRE(b["control_points"].size() == 5);
+  CHECK(b["control_points"][0]["size_mm"] == 19);
+  CHECK(b["control_points"][0]["pass"].is_null());
+  CHECK(b["control_points"][1]["pass"] == true);
+  CHECK(b["control_points_pass"].is_null());
+  r = run_mixtool({"blend", f, "--proportions", "50,50", "--nmas", "12.5"});
+  CHECK_THAT(r.out, Catch::Contains("pass; not listed: 19 mm"));
+  // 90/10 puts 2.36 mm at 15 %, below 28: a listed sieve fails, so the verdict is false.
+  r = run_mixtool({"blend", f, "--proportions", "90,10", "--nmas", "12.5", "--format", "json"});
+  REQUIRE(r.code == 0);
+  CHECK(json::parse(r.out)["blends"][0]["control_points_pass"] == false);
+  std::filesystem::remove(f);
 }

@@ -97,6 +97,9 @@ struct ControlCheck {
 // % passing is compared with the limits after rounding to 0.1 % (reporting precision).
 std::vector<ControlCheck> check_control_points(const Gradation& g, double nmas_mm);
 bool all_pass(const std::vector<ControlCheck>& checks);
+// The verdict over the listed sieves: false when one fails, nothing (undetermined) when
+// none fails but a control sieve is not in the gradation, true when every one passes.
+std::optional<bool> control_points_pass(const std::vector<ControlCheck>& checks);
 
 // Bailey method: half sieve HS = 0.5 NMPS, primary control sieve PCS = 0.22 NMPS,
 // secondary SCS = 0.22 PCS, tertiary TCS = 0.22 SCS, each the closest standard
