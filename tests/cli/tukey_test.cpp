@@ -92,6 +92,27 @@ TEST_CASE("tukey bad input", "[cli][tukey][errors]") {
   auto fmt = run_mixtool({"tukey", path, "--format", "xml"});
   CHECK(fmt.code == 2);
   CHECK_THAT(fmt.err, Catch::Contains("unknown format 'xml'"));
+  // Found by the long fuzz run of fuzz_summary_stats (fuzz/corpus/summary_stats/
+  // found_range_quantile_tiny_alpha): at alpha = 1e-315 with 1 df the critical value
+  // q(1 - alpha; 2, 1) is beyond double precision; it printed null intervals with exit 0.
+  // (Games-Howell: the second SD far below the first makes the pair's Welch df about 1.)
+  const auto tiny = cli_temp_file("mix,x_mean,x_sd,n\nc,7,1,2\nb,6,0,1\n");
+  const auto tiny_gh = cli_temp_file("mix,x_mean,x_sd,n\nc,7,1,2\nb,6,0.001,2\n");
+  for (const char* method : {"tukey", "games-howell"}) {
+    auto t = run_mixtool({"tukey", std::string(method) == "tukey" ? tiny : tiny_gh, "--alpha", "1e-315", "--method",
+                          method, "--format", "json"});
+    INFO(method);
+    CHECK(t.code != 0);
+    CHECK(t.out.find("null") == std::string::npos);
+    CHECK_THAT(t.err, Catch::Contains("beyond double precision; use a larger alpha"));
+  }
+  // A small but representable alpha still gives a finite interval: q(1 - 1e-12; 2, 1) is
+  // about 9e11 (the df = 1 upper tail falls as 1/q).
+  auto ok = run_mixtool({"tukey", tiny, "--alpha", "1e-12", "--format", "json"});
+  REQUIRE(ok.code == 0);
+  const auto pair = nlohmann::json::parse(ok.out)["analyses"][0]["pairs"][0];
+  CHECK(pair["upr"].get<double>() > 1e11);
+  CHECK(pair["lwr"].get<double>() < -1e11);
 }
 
 TEST_CASE("tukey --method games-howell --summary converts population SDs as the ANOVA does", "[cli][tukey]") {

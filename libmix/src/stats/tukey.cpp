@@ -16,9 +16,17 @@ double range_upper_tail(double q, double k, double df) {
   return cdf(boost::math::complement(dist, q));
 }
 
+// The critical value q(1 - alpha; k, df). For a tiny alpha with few degrees of freedom it
+// lies beyond double precision (the upper tail falls as 1/q at df = 1): an error, never a
+// NaN interval.
 double range_quantile_upper(double alpha, double k, double df) {
   studentized_range_distribution dist(k, df);
-  return quantile(boost::math::complement(dist, alpha));
+  const double q = quantile(boost::math::complement(dist, alpha));
+  if (!std::isfinite(q) || !(q > 0))
+    throw NumericalError(fmt::format("the critical value of the studentized range for alpha = {} with {} groups and "
+                                     "{} degrees of freedom is beyond double precision; use a larger alpha",
+                                     alpha, k, df));
+  return q;
 }
 
 void check(const std::vector<GroupSummary>& groups, double alpha) {
