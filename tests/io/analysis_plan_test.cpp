@@ -50,6 +50,21 @@ TEST_CASE("summary columns are paired by name: the stem, or the stem less its un
   // No n column, or n without means (estar_diametral.csv): not a summary.
   CHECK(mix::io::summary_columns_by_name(read_csv("mix,y_mean,y_sd\nA,1,0.1\nB,2,0.1\n", "x.csv")).empty());
   CHECK(mix::io::summary_columns_by_name(read_csv_file(dataset("estar_diametral.csv"))).empty());
+  // The bare names of a single response: mean with sd (or cv_pct) and n; with both sd and cv
+  // the pairing is ambiguous and the mean is left unpaired.
+  const auto bare = mix::io::summary_columns_by_name(read_csv("mix,mean,sd,n\nA,10.2,1.1,5\nB,12.5,0.9,5\n", "x.csv"));
+  REQUIRE(bare.size() == 1);
+  CHECK(bare[0].mean == "mean");
+  CHECK(bare[0].spread == "sd");
+  CHECK_FALSE(bare[0].spread_is_cv);
+  const auto bare_cv = mix::io::summary_columns_by_name(read_csv("mix,Mean,CV_pct,n\nA,10.2,11,5\nB,12.5,7,5\n", "x.csv"));
+  REQUIRE(bare_cv.size() == 1);
+  CHECK(bare_cv[0].spread == "CV_pct");
+  CHECK(bare_cv[0].spread_is_cv);
+  CHECK(mix::io::summary_columns_by_name(read_csv("mix,mean,sd,cv,n\nA,1,0.1,10,5\nB,2,0.1,5,5\n", "x.csv")).empty());
+  // A prefixed SD does not pair with the bare mean, nor a bare SD with a prefixed mean.
+  CHECK(mix::io::summary_columns_by_name(read_csv("mix,mean,rut_sd,n\nA,1,0.1,5\nB,2,0.1,5\n", "x.csv")).empty());
+  CHECK(mix::io::summary_columns_by_name(read_csv("mix,rut_mean,sd,n\nA,1,0.1,5\nB,2,0.1,5\n", "x.csv")).empty());
 }
 
 TEST_CASE("a summary-shaped file is analysed as summary input; R's ANOVA and Tukey on the same data",

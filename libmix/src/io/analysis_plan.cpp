@@ -34,6 +34,8 @@ struct Spread {
 };
 std::optional<Spread> spread_name(const std::string& name) {
   const std::string l = lower(name);
+  if (l == "sd") return Spread{"", false};  // the bare names of a single response: mean, sd, n
+  if (l == "cv" || l == "cv_pct" || l == "cv_percent") return Spread{"", true};
   for (const char* s : {"_cv_pct", "_cv_percent", "_cv"})
     if (ends_with(l, s)) return Spread{l.substr(0, l.size() - std::string(s).size()), true};
   if (ends_with(l, "_sd")) return Spread{l.substr(0, l.size() - 3), false};
@@ -129,8 +131,9 @@ std::vector<SummaryColumns> summary_columns_by_name(const Table& t) {
   std::set<std::size_t> used;
   for (std::size_t m = 0; m < t.columns.size(); ++m) {
     const std::string mean = lower(t.columns[m].name);
-    if (!t.columns[m].is_numeric() || !ends_with(mean, "_mean")) continue;
-    const std::string stem = mean.substr(0, mean.size() - 5);
+    const bool bare = mean == "mean";  // with `sd` or `cv(_pct)`
+    if (!t.columns[m].is_numeric() || !(bare || ends_with(mean, "_mean"))) continue;
+    const std::string stem = bare ? std::string() : mean.substr(0, mean.size() - 5);
     // The spread column whose prefix is the stem, or the longest prefix of the stem
     // ending at a word boundary (the stem less its unit words).
     std::optional<std::size_t> best;
@@ -139,9 +142,9 @@ std::vector<SummaryColumns> summary_columns_by_name(const Table& t) {
     for (std::size_t s = 0; s < t.columns.size(); ++s) {
       if (s == m || used.count(s) || !t.columns[s].is_numeric()) continue;
       const auto sp = spread_name(t.columns[s].name);
-      if (!sp || sp->prefix.empty()) continue;
+      if (!sp || sp->prefix.empty() != bare) continue;
       if (sp->prefix != stem && stem.rfind(sp->prefix + "_", 0) != 0) continue;
-      if (sp->prefix.size() > best_len) {
+      if (!best || sp->prefix.size() > best_len) {
         best = s;
         best_len = sp->prefix.size();
         tie = false;
