@@ -82,6 +82,14 @@ TEST_CASE("project file: keys, types and kinds are checked with file:line", "[re
     CHECK(*p.number(s, "alpha") == 0.01);
     CHECK(p.where(s, "alpha") == "lab/mixtool.toml:10: key 'alpha'");
   }
+  SECTION("bytes that are not UTF-8 are refused with their line (found by fuzz_project)") {
+    // toml11 3.7 read past the end of a literal string holding a malformed sequence.
+    CHECK(error_of("'\xb3'") == "lab/mixtool.toml:1: not UTF-8 (byte 0xB3); save the project file as UTF-8 text");
+    CHECK(error_of(header + study + "title = \"R\xe9" "sum\xe9\"\n") ==
+          "lab/mixtool.toml:8: not UTF-8 (byte 0xE9); save the project file as UTF-8 text");
+    CHECK_NOTHROW(parse_project(header + study + "title = \"R\xc3\xa9sum\xc3\xa9 \xe2\x80\x94 10 \xc2\xb0" "C\"\n",
+                                "lab/mixtool.toml"));
+  }
   SECTION("an unknown key names the line and the nearest key") {
     CHECK(error_of(header + study + "grup = \"mix\"\n") ==
           "lab/mixtool.toml:8: unknown key 'grup' in study 'rut' (kind anova); did you mean 'group'?");

@@ -1,4 +1,5 @@
 #include "mix/io/csv.hpp"
+#include "mix/io/output.hpp"
 
 #include <fmt/format.h>
 
@@ -990,37 +991,6 @@ void reparse_uncentred(const Scanner& data_start, Chunk& main, const std::vector
   main = std::move(again);
 }
 
-// The offset of the first byte that is not part of well-formed UTF-8, if any.
-std::optional<std::size_t> invalid_utf8(std::string_view s) {
-  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
-  const std::size_t n = s.size();
-  std::size_t i = 0;
-  while (i < n) {
-    if (n - i >= 8) {  // eight ASCII bytes at a time
-      std::uint64_t v;
-      std::memcpy(&v, p + i, 8);
-      if ((v & 0x8080808080808080ull) == 0) {
-        i += 8;
-        continue;
-      }
-    }
-    const unsigned char c = p[i];
-    if (c < 0x80) {
-      ++i;
-      continue;
-    }
-    std::size_t len = c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
-    if (len == 0 || i + len > n) return i;
-    for (std::size_t k = 1; k < len; ++k)
-      if ((p[i + k] & 0xC0) != 0x80) return i;
-    if ((c == 0xE0 && p[i + 1] < 0xA0) || (c == 0xED && p[i + 1] > 0x9F) || (c == 0xF0 && p[i + 1] < 0x90) ||
-        (c == 0xF4 && p[i + 1] > 0x8F))
-      return i;  // overlong, surrogate or beyond U+10FFFF
-    i += len;
-  }
-  return std::nullopt;
-}
-
 std::uint32_t line_of(std::string_view text, std::size_t offset) {
   return static_cast<std::uint32_t>(1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
 }
@@ -1082,7 +1052,7 @@ Table read_csv(std::string_view text, const std::string& source, const CsvOption
                            (static_cast<unsigned char>(text[0]) == 0xFE && static_cast<unsigned char>(text[1]) == 0xFF)))
     throw InputError(fmt::format("{}: the file is UTF-16 (Excel's \"Unicode Text\"), not CSV text; save it as CSV UTF-8",
                                  source));
-  if (const auto bad = invalid_utf8(given.encoding_checked ? std::string_view() : text)) {
+  if (const auto bad = first_invalid_utf8(given.encoding_checked ? std::string_view() : text)) {
     const std::string converted = cp1252_to_utf8(text, source, *bad);
     CsvOptions again = given;
     again.encoding_checked = true;

@@ -406,6 +406,13 @@ Project parse_project(std::string_view text, const fs::path& file) {
   p.file = file;
   p.dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
   if (text.size() > (std::size_t(1) << 20)) throw InputError(fmt::format("{}: larger than 1 MiB", file.string()));
+  // TOML is UTF-8 (and toml11 3.7 reads past the end of a literal string holding a
+  // malformed sequence: found by fuzz_project).
+  if (const auto bad = io::first_invalid_utf8(text)) {
+    const auto line = static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(*bad), '\n')) + 1;
+    throw InputError(fmt::format("{}: not UTF-8 (byte 0x{:02X}); save the project file as UTF-8 text", p.where(line),
+                                 static_cast<unsigned char>(text[*bad])));
+  }
   check_nesting(text, p);
   toml::value root;
   try {

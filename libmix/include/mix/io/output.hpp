@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -28,5 +29,9 @@ void replace_with(const std::filesystem::path& temporary, const std::filesystem:
 // `s` on one line, for messages: control characters (a line break inside a quoted
 // label) are written as \n, \r, \t or \xHH. Every error the CLI prints goes through it.
 std::string printable(std::string_view s);
+
+// The offset of the first byte of `s` that is not part of well-formed UTF-8 (overlong
+// forms, surrogates and code points beyond U+10FFFF included), if any.
+std::optional<std::size_t> first_invalid_utf8(std::string_view s);
 
 }  // namespace mix::io
