@@ -73,7 +73,8 @@ std::vector<NamedCurve> load(std::string_view text, const std::string& source) {
   try {
     if (need(j, "format", "the fit file").get<std::string>() != fit_format_name)
       throw InputError(fmt::format("{}: \"format\" must be \"{}\"", path, fit_format_name));
-    if (need(j, "version", "the fit file").get<int>() != 1)
+    // Compared as a JSON value: a version beyond int (2e19, read as a double) is no UB.
+    if (need(j, "version", "the fit file") != nlohmann::json(1))
       throw InputError(fmt::format("{}: unsupported fit file version (this mixtool reads version 1)", path));
     const auto model = parse_model(need(j, "model", "the fit file").get<std::string>());
     const auto shift = parse_shift(need(j, "shift", "the fit file").get<std::string>());

@@ -84,6 +84,11 @@ TEST_CASE("a bad saved fit is refused naming the JSON field", "[mastercurve][sav
         "fit.json: the fit file has no \"format\" (write the file with mix::mastercurve::save)");
   CHECK(load_error(replaced(good, R"("version": 1)", R"("version": 2)")).find("unsupported fit file version") !=
         std::string::npos);
+  // Found by the long fuzz run (fuzz/corpus/mastercurve_json/found_version_beyond_int): a
+  // version beyond int (read by nlohmann as the double 2e19) was converted to int, UB.
+  for (const char* v : {"19999999999999999999", "-1", "1e300", "\"1\"", "null"})
+    CHECK(load_error(replaced(good, R"("version": 1)", std::string(R"("version": )") + v)) ==
+          "fit.json: unsupported fit file version (this mixtool reads version 1)");
   CHECK(load_error(replaced(good, "[0, 0.01, 0, 0, 0, 0]", R"([0, 0.01, "x", 0, 0, 0])")) ==
         "fit.json: curves[0].covariance[1][2] must be a finite number, not \"x\"");
   CHECK(load_error(replaced(good, "[0, 0.01, 0, 0, 0, 0]", "[0, -0.01, 0, 0, 0, 0]")) ==
