@@ -126,7 +126,10 @@ TEST_CASE("tukey --format csv holds the pairs and the letters, strata as columns
   auto r = run_mixtool({"tukey", path, "--format", "csv"});
   REQUIRE(r.code == 0);
   CHECK_THAT(r.out, Catch::StartsWith("table,response,method,a,b,diff,lwr,upr,p_adj,significant,group,n,mean,letters\n"));
-  CHECK_THAT(r.out, Catch::Contains("\npairs,S_GPa,tukey,B,A,0.04999999999999"));
+  // B-A of exact decimals is the decimal 0.05, printed so (not 0.049999999999999996).
+  CHECK_THAT(r.out, Catch::Contains("\npairs,S_GPa,tukey,B,A,0.05,"));
+  CHECK_THAT(r.out, Catch::Contains("\npairs,S_GPa,tukey,C,A,2,"));
+  CHECK_THAT(r.out, Catch::Contains("\npairs,S_GPa,tukey,C,B,1.95,"));
   CHECK_THAT(r.out, Catch::Contains("\nletters,S_GPa,tukey,,,,,,,,C,4,3.0125,a\n"));
   CHECK_THAT(r.out, Catch::Contains("\nletters,S_GPa,tukey,,,,,,,,B,4,1.0625,b\n"));
   CHECK_THAT(r.out, Catch::Contains("\nletters,S_GPa,tukey,,,,,,,,A,4,1.0125,b\n"));
@@ -135,4 +138,66 @@ TEST_CASE("tukey --format csv holds the pairs and the letters, strata as columns
   REQUIRE(s.code == 0);
   CHECK_THAT(s.out, Catch::StartsWith("table,response,temperature_C,method,"));
   CHECK_THAT(s.out, Catch::Contains("\npairs,m_value_60s_mean,-24,tukey,"));
+}
+
+TEST_CASE("tukey and anova print exact-decimal means and differences in their shortest form (issue 21)",
+          "[cli][tukey][anova]") {
+  // R 4.2: d <- data.frame(g = factor(rep(c("A", "B", "C"), each = 5), levels = c("A", "B", "C")),
+  //   y = c(4.1, 4.2, 4.0, 4.3, 4.2, 5.4, 5.5, 5.3, 5.6, 5.4, 4.2, 4.1, 4.3, 4.15, 4.15))
+  //   sprintf("%.17g", tapply(d$y, d$g, mean))  # "4.1600000000000001" "5.4400000000000004" "4.1799999999999997"
+  //   TukeyHSD(aov(y ~ g, d))$g[, "diff"]       # B-A 1.28, C-A 0.02, C-B -1.26
+  // (the doubles nearest 4.16, 5.44 and 4.18; R's diffs are 1.2800000000000011 and
+  // 0.02000000000000135 from lm's coefficients, mixtool's the decimals themselves).
+  auto path = cli_temp_file(
+      "g,y\nA,4.1\nA,4.2\nA,4.0\nA,4.3\nA,4.2\nB,5.4\nB,5.5\nB,5.3\nB,5.6\nB,5.4\n"
+      "C,4.2\nC,4.1\nC,4.3\nC,4.15\nC,4.15\n");
+  auto j = run_mixtool({"tukey", path, "--format", "json"});
+  REQUIRE(j.code == 0);
+  const auto doc = nlohmann::json::parse(j.out);
+  const auto& pairs = doc["analyses"][0]["pairs"];
+  REQUIRE(pairs.size() == 3);
+  CHECK(pairs[0]["diff"].get<double>() == 1.28);
+  CHECK(pairs[1]["diff"].get<double>() == 0.02);
+  CHECK(pairs[2]["diff"].get<double>() == -1.26);
+  CHECK_THAT(j.out, Catch::Contains("\"diff\": 1.28,"));
+  CHECK_THAT(j.out, Catch::Contains("\"diff\": 0.02,"));
+  CHECK_THAT(j.out, Catch::Contains("\"diff\": -1.26,"));
+  auto c = run_mixtool({"tukey", path, "--format", "csv"});
+  REQUIRE(c.code == 0);
+  CHECK_THAT(c.out, Catch::Contains("\npairs,y,tukey,B,A,1.28,"));
+  CHECK_THAT(c.out, Catch::Contains("\npairs,y,tukey,C,A,0.02,"));
+  CHECK_THAT(c.out, Catch::Contains("\nletters,y,tukey,,,,,,,,B,5,5.44,a\n"));
+  CHECK_THAT(c.out, Catch::Contains("\nletters,y,tukey,,,,,,,,A,5,4.16,b\n"));
+  auto a = run_mixtool({"anova", path, "--format", "csv"});
+  REQUIRE(a.code == 0);
+  CHECK_THAT(a.out, Catch::Contains("\ngroups,y,A,5,4.16,"));
+  CHECK_THAT(a.out, Catch::Contains("\ngroups,y,B,5,5.44,"));
+  CHECK_THAT(a.out, Catch::Contains("\ngroups,y,C,5,4.18,"));
+  auto aj = run_mixtool({"anova", path, "--format", "json"});
+  REQUIRE(aj.code == 0);
+  CHECK_THAT(aj.out, Catch::Contains("\"mean\": 5.44,"));
+  // Other methods take the same differences.
+  for (const char* m : {"games-howell", "lsd", "scheffe"}) {
+    auto o = run_mixtool({"tukey", path, "--method", m, "--format", "csv"});
+    REQUIRE(o.code == 0);
+    CHECK_THAT(o.out, Catch::Contains(std::string("\npairs,y,") + m + ",C,A,0.02,"));
+  }
+}
+
+TEST_CASE("summary input: differences of exact-decimal means and SDs from CVs are the decimals (issue 21)",
+          "[cli][tukey][anova]") {
+  // datasets/scb.csv at -21 C: fracture toughness means A44 0.71 (CV 2 %), D44 0.76 (CV 2 %),
+  // B34 0.67 (CV 6 %): D44 - A44 = 0.05 (0.049999999999999996 before), and the SDs are
+  // 2 % of 0.71 = 0.0142, 6 % of 0.67 = 0.0402.
+  const std::string scb = std::string(MIX_SOURCE_DIR) + "/datasets/scb.csv";
+  auto t = run_mixtool({"tukey", scb, "--by", "temperature_C", "--value", "fracture_toughness_MPa_m05_mean",
+                        "--format", "csv"});
+  REQUIRE(t.code == 0);
+  CHECK_THAT(t.out, Catch::Contains("\npairs,fracture_toughness_MPa_m05_mean,-21,tukey,D44,A44,0.05,"));
+  CHECK_THAT(t.out, Catch::Contains("\npairs,fracture_toughness_MPa_m05_mean,-21,tukey,A44,B34,0.04,"));
+  auto a = run_mixtool({"anova", scb, "--by", "temperature_C", "--value", "fracture_toughness_MPa_m05_mean",
+                        "--format", "csv"});
+  REQUIRE(a.code == 0);
+  CHECK_THAT(a.out, Catch::Contains("\ngroups,fracture_toughness_MPa_m05_mean,-21,A44,3,0.71,0.0142,"));
+  CHECK_THAT(a.out, Catch::Contains("\ngroups,fracture_toughness_MPa_m05_mean,-21,B34,3,0.67,0.0402,"));
 }

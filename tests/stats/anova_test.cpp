@@ -141,3 +141,36 @@ TEST_CASE("group means of exact decimals are the decimal means, as R's (issue 21
   const auto s = mix::stats::summarize_groups(y.deviation, t.columns[0].code, t.columns[0].levels, y.offset);
   CHECK(s[0].mean == 4.16);
 }
+
+TEST_CASE("exact decimals: means and differences of means from the exact fractions (issue 21)", "[anova]") {
+  // R 4.2: sprintf("%.17g", tapply(y, g, mean)) gives "5.4400000000000004" for B (the double
+  // nearest 5.44); the offset 4.1 plus the mean centred value gives 5.4399999999999995.
+  const auto t = mix::io::read_csv(
+      "g,y\nA,4.1\nA,4.2\nA,4.0\nA,4.3\nA,4.2\nB,5.4\nB,5.5\nB,5.3\nB,5.6\nB,5.4\n"
+      "C,4.2\nC,4.1\nC,4.3\nC,4.15\nC,4.15\n",
+      "x.csv");
+  const auto& y = t.columns[1];
+  REQUIRE(y.decimals == 2);
+  const auto a = one_way_anova(y.deviation, t.columns[0].code, t.columns[0].levels, 0.05, y.offset, y.decimals);
+  CHECK(a.groups[0].mean == 4.16);
+  CHECK(a.groups[1].mean == 5.44);
+  CHECK(a.groups[2].mean == 4.18);
+  CHECK(a.groups[1].exact_count == 5);
+  const auto m = common_origin_means(a.groups);
+  CHECK(difference_of_means(a.groups, m, 1, 0) == 1.28);
+  CHECK(difference_of_means(a.groups, m, 2, 0) == 0.02);
+  CHECK(difference_of_means(a.groups, m, 2, 1) == -1.26);
+  // Without decimals the means are what they were (the centred path), and so are the
+  // sums of squares either way: R's summary(aov(y ~ g)) SS 5.377333333 and 0.127.
+  CHECK(a.ss_between == Approx(5.377333333).epsilon(1e-9));
+  CHECK(a.ss_within == Approx(0.127).epsilon(1e-12));
+  const auto b = one_way_anova(y.deviation, t.columns[0].code, t.columns[0].levels, 0.05, y.offset);
+  CHECK(b.groups[0].exact_count == 0);
+  CHECK(a.ss_between == b.ss_between);
+  CHECK(a.ss_within == b.ss_within);
+  // A value that is not its decimal (a computed deviation) turns exactness off.
+  const std::vector<double> v = {0.1, 0.2, 1.0 / 3.0, 0.4};
+  const std::vector<std::uint32_t> g = {0, 0, 1, 1};
+  const auto c = summarize_groups(v, g, {"A", "B"}, 0.0, 1);
+  CHECK(c[0].exact_count == 0);
+}

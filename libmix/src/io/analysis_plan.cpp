@@ -4,6 +4,8 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <iostream>
 #include <set>
 
@@ -77,6 +79,34 @@ void compute(OneWayAnalysis& a, F&& anova) {
   }
 }
 
+// A numeric cell (its deviation from the column's offset, or its value) as whole units
+// of 10^-decimals when it is exactly that decimal: the reader's values are the
+// correctly rounded decimals of the cells, so the units come back exactly.
+std::optional<std::int64_t> whole_units(double v, int decimals) {
+  if (decimals < 0 || decimals > 18 || !std::isfinite(v)) return std::nullopt;
+  double p = 1;
+  for (int i = 0; i < decimals; ++i) p *= 10;
+  const double u = std::nearbyint(v * p);
+  if (!(std::fabs(u) < 9007199254740992.0) || u / p != v) return std::nullopt;
+  return static_cast<std::int64_t>(u);
+}
+
+// CV% x |mean| / 100 with one rounding when both are exact decimals (14 % of 1.55 is
+// 0.217, not 0.21700000000000003); else in doubles.
+double sd_from_cv(const Column& cv, const Column& mean, std::size_t r) {
+  const double c = cv.value(r), m = std::fabs(mean.value(r));
+  const auto cu = whole_units(c, cv.decimals), mu = whole_units(m, mean.decimals);
+  if (cu && mu && cv.decimals + mean.decimals + 2 <= 22) {
+    __extension__ const __int128 num = static_cast<__int128>(*cu) * *mu;
+    if (num < (__int128(1) << 53)) {
+      double den = 1;
+      for (int i = 0; i < cv.decimals + mean.decimals + 2; ++i) den *= 10;
+      return static_cast<double>(num) / den;
+    }
+  }
+  return c / 100.0 * m;
+}
+
 // One response of summary input in one stratum.
 void plan_summary(const Table& t, const OneWayRequest& req, const ColumnRoles& roles, const SummaryColumns& cols,
                   const std::vector<std::size_t>& candidates, bool stratified, OneWayAnalysis& a) {
@@ -103,13 +133,18 @@ void plan_summary(const Table& t, const OneWayRequest& req, const ColumnRoles& r
     g.mean = t.columns[mc].value(r);
     g.offset = t.columns[mc].offset;  // the reader's exact centring, for differences of means
     g.centred = t.columns[mc].deviation[r];
+    if (const auto u = whole_units(g.centred, t.columns[mc].decimals)) {
+      g.exact_units = *u;  // the centred mean exactly: differences of means are then exact
+      g.exact_count = 1;
+      g.exact_decimals = t.columns[mc].decimals;
+    }
     if (!std::isfinite(g.mean))
       throw InputError(fmt::format("{}: group mean must be a finite number, not {}", t.where(r, mc), t.columns[mc].text(r)));
     const double spread = t.columns[sc].value(r);
     if (!(spread >= 0) || !std::isfinite(spread))
       throw InputError(fmt::format("{}: {} must be a finite number >= 0, not {}", t.where(r, sc),
                                    cols.spread_is_cv ? "CV" : "SD", t.columns[sc].text(r)));
-    g.sd = cols.spread_is_cv ? spread / 100.0 * std::fabs(g.mean) : spread;
+    g.sd = cols.spread_is_cv ? sd_from_cv(t.columns[sc], t.columns[mc], r) : spread;
     // Sample SDs from here on (the ANOVA, Games-Howell and the output all take them).
     if (req.sd_type == stats::SdType::population) g.sd = stats::sample_sd_from_population(g.sd, g.n);
     a.groups.push_back(g);
@@ -310,8 +345,8 @@ OneWayPlan plan_one_way(const Table& t, const OneWayRequest& req) {
         levels = std::move(g.levels);
         check_finite(t, resp, a.values, &used);
       }
-      compute(a, [&] { return stats::one_way_anova(a.values, a.codes, levels, req.alpha, a.offset); });
-      if (!a.anova) a.groups = stats::summarize_groups(a.values, a.codes, levels, a.offset);
+      compute(a, [&] { return stats::one_way_anova(a.values, a.codes, levels, req.alpha, a.offset, col.decimals); });
+      if (!a.anova) a.groups = stats::summarize_groups(a.values, a.codes, levels, a.offset, col.decimals);
       plan.analyses.push_back(std::move(a));
     }
   }

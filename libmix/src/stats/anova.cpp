@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 
 #include "mix/error.hpp"
@@ -14,6 +15,34 @@
 
 namespace mix::stats {
 namespace {
+
+__extension__ typedef __int128 int128;
+
+int128 gcd128(int128 a, int128 b) {
+  if (a < 0) a = -a;
+  if (b < 0) b = -b;
+  while (b != 0) {
+    const int128 t = a % b;
+    a = b;
+    b = t;
+  }
+  return a;
+}
+
+// num / den with one rounding, when the reduced fraction's terms are exact doubles.
+std::optional<double> exact_ratio(int128 num, int128 den) {
+  if (den <= 0) return std::nullopt;
+  const int128 limit = int128(1) << 53;
+  if ((num < 0 ? -num : num) >= limit || den >= limit) {
+    const int128 g = gcd128(num, den);
+    if (g > 1) {
+      num /= g;
+      den /= g;
+    }
+    if ((num < 0 ? -num : num) >= limit || den >= limit) return std::nullopt;
+  }
+  return static_cast<double>(num) / static_cast<double>(den);
+}
 
 // Neumaier's compensated sum: the sums of squares of ill-conditioned data (NIST
 // SmLs07–09) need more than a plain double accumulation gives.
@@ -92,22 +121,45 @@ struct GroupMoments {
   std::vector<double> mean, ss;
   std::vector<double> sum;  // n * mean: the group's sum of (centred) values, refined
   bool spread = false;  // some observation differs from its group mean
+  // Exact decimals: every value is units / 10^decimals with whole units (|units| < 2^53);
+  // units[g] is the group's exact sum of them.
+  bool exact = false;
+  int decimals = 0;
+  std::vector<int128> units;
 };
 
+constexpr double kExactLimit = 9007199254740992.0;  // 2^53: integers a double holds exactly
+
+double pow10(int d) {
+  double p = 1;
+  for (int i = 0; i < d; ++i) p *= 10;  // exact up to 10^22
+  return p;
+}
+
 GroupMoments group_moments(std::span<const double> values, std::span<const std::uint32_t> group,
-                           std::size_t k) {
+                           std::size_t k, int decimals = -1) {
   if (values.size() != group.size()) throw InputError("values and group labels differ in length");
   GroupMoments m;
   m.n.assign(k, 0);
   m.mean.assign(k, 0.0);
   m.ss.assign(k, 0.0);
   std::vector<Sum> sum(k);
+  m.exact = decimals >= 0 && decimals <= 22;
+  m.decimals = m.exact ? decimals : 0;
+  m.units.assign(k, 0);
+  const double p = pow10(m.decimals);
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (group[i] >= k) throw InputError("group label out of range");
     if (!std::isfinite(values[i]))
       throw InputError(fmt::format("observation {} is not a finite number", i + 1));
     sum[group[i]].add(values[i]);
     ++m.n[group[i]];
+    if (m.exact) {
+      // The value is the rounded units / 10^d exactly when that one rounding gives it back.
+      const double u = std::nearbyint(values[i] * p);
+      if (std::fabs(u) < kExactLimit && u / p == values[i]) m.units[group[i]] += static_cast<std::int64_t>(u);
+      else m.exact = false;
+    }
   }
   for (std::size_t g = 0; g < k; ++g) m.mean[g] = m.n[g] ? sum[g].value() / double(m.n[g]) : 0.0;
   std::vector<Sum> dev(k), sq(k);
@@ -131,22 +183,56 @@ GroupMoments group_moments(std::span<const double> values, std::span<const std::
 std::vector<GroupSummary> summaries(const GroupMoments& m, const std::vector<std::string>& names,
                                     double offset) {
   std::vector<GroupSummary> out(names.size());
+  // Exact decimals: the offset is whole units too (the reader's first cell).
+  const double p = pow10(m.decimals);
+  const double offset_units = std::nearbyint(offset * p);
+  const bool exact = m.exact && std::fabs(offset_units) < kExactLimit && offset_units / p == offset;
   for (std::size_t g = 0; g < names.size(); ++g) {
     out[g].name = names[g];
     out[g].n = m.n[g];
     // (offset n + sum) / n, one rounding: exact decimals give the decimal mean (20.8 / 5 is
     // 4.16, where 4.1 + 0.3 / 5 is 4.159999999999999).
     const double n = double(m.n[g]);
-    const double exact = (offset * n + m.sum[g]) / n;
-    out[g].mean = offset == 0 || !std::isfinite(exact) || m.n[g] == 0 ? offset + m.mean[g] : exact;
+    const double approx = (offset * n + m.sum[g]) / n;
+    out[g].mean = offset == 0 || !std::isfinite(approx) || m.n[g] == 0 ? offset + m.mean[g] : approx;
     out[g].offset = offset;
     out[g].centred = m.mean[g];
     out[g].sd = m.n[g] > 1 ? std::sqrt(m.ss[g] / double(m.n[g] - 1)) : 0.0;
+    if (exact && m.n[g] > 0) {
+      // The exact sum as a fraction: (offset_units n + units) / (n 10^d), rounded once.
+      const int128 den = int128(m.n[g]) * static_cast<int128>(p);
+      if (const auto mean = exact_ratio(static_cast<int128>(offset_units) * int128(m.n[g]) + m.units[g], den))
+        out[g].mean = *mean;
+      const int128 lim = int128(std::numeric_limits<std::int64_t>::max());
+      if (m.units[g] <= lim && m.units[g] >= -lim) {
+        out[g].exact_units = static_cast<std::int64_t>(m.units[g]);
+        out[g].exact_count = m.n[g];
+        out[g].exact_decimals = m.decimals;
+      }
+    }
   }
   return out;
 }
 
 }  // namespace
+
+double difference_of_means(const std::vector<GroupSummary>& groups, const std::vector<double>& origin_means,
+                           std::size_t b, std::size_t a) {
+  const GroupSummary& gb = groups[b];
+  const GroupSummary& ga = groups[a];
+  if (gb.exact_count && ga.exact_count && gb.exact_decimals == ga.exact_decimals && gb.offset == ga.offset &&
+      gb.exact_decimals >= 0 && gb.exact_decimals <= 18) {
+    // u_b / c_b - u_a / c_a = (u_b c_a - u_a c_b) / (c_a c_b 10^d), rounded once.
+    int128 x, y, num, den;
+    if (!__builtin_mul_overflow(int128(gb.exact_units), int128(ga.exact_count), &x) &&
+        !__builtin_mul_overflow(int128(ga.exact_units), int128(gb.exact_count), &y) &&
+        !__builtin_sub_overflow(x, y, &num) &&
+        !__builtin_mul_overflow(int128(ga.exact_count) * int128(gb.exact_count),
+                                static_cast<int128>(pow10(gb.exact_decimals)), &den))
+      if (const auto d = exact_ratio(num, den)) return *d;
+  }
+  return origin_means[b] - origin_means[a];
+}
 
 std::vector<double> common_origin_means(const std::vector<GroupSummary>& groups) {
   bool centred = !groups.empty();
@@ -160,15 +246,15 @@ std::vector<double> common_origin_means(const std::vector<GroupSummary>& groups)
 
 std::vector<GroupSummary> summarize_groups(std::span<const double> values,
                                            std::span<const std::uint32_t> group,
-                                           const std::vector<std::string>& names, double offset) {
-  return summaries(group_moments(values, group, names.size()), names, offset);
+                                           const std::vector<std::string>& names, double offset, int decimals) {
+  return summaries(group_moments(values, group, names.size(), decimals), names, offset);
 }
 
 AnovaTable one_way_anova(std::span<const double> values, std::span<const std::uint32_t> group,
-                         const std::vector<std::string>& names, double alpha, double offset) {
+                         const std::vector<std::string>& names, double alpha, double offset, int decimals) {
   check_alpha(alpha);
   const std::size_t k = names.size();
-  const GroupMoments m = group_moments(values, group, k);
+  const GroupMoments m = group_moments(values, group, k, decimals);
   AnovaTable t;
   t.alpha = alpha;
   t.groups = summaries(m, names, offset);

@@ -136,7 +136,7 @@ ComparisonResult multiple_comparisons(const std::vector<GroupSummary>& groups, d
     Comparison c;
     c.a = a;
     c.b = b;
-    c.diff = mean[a] - mean[b];
+    c.diff = difference_of_means(groups, mean, a, b);
     c.se = std::sqrt(ms_within * (1.0 / double(groups[a].n) + 1.0 / double(groups[b].n)));
     c.t = c.diff / c.se;
     c.p = student_t_two_sided_p(c.t, df_within);

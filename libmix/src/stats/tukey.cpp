@@ -63,7 +63,7 @@ PairwiseResult tukey_hsd(const std::vector<GroupSummary>& groups, double ms_with
       PairComparison c;
       c.a = b;  // R's TukeyHSD: "B-A" = mean(B) - mean(A), B the later level
       c.b = a;
-      c.diff = mean[b] - mean[a];
+      c.diff = difference_of_means(groups, mean, b, a);
       // Tukey–Kramer: se = sqrt(MSE/2 (1/n_a + 1/n_b)).
       c.se = std::sqrt(0.5 * ms_within * (1.0 / double(groups[a].n) + 1.0 / double(groups[b].n)));
       c.q = std::fabs(c.diff) / c.se;
@@ -105,7 +105,7 @@ PairwiseResult games_howell(const std::vector<GroupSummary>& groups, double alph
       PairComparison c;
       c.a = b;  // R's TukeyHSD: "B-A" = mean(B) - mean(A), B the later level
       c.b = a;
-      c.diff = mean[b] - mean[a];
+      c.diff = difference_of_means(groups, mean, b, a);
       c.se = std::sqrt(0.5) * std::hypot(ea, eb);
       // Welch–Satterthwaite df of the pair (scale-free: va, vb relative).
       c.df = (va + vb) * (va + vb) / (va * va / double(groups[a].n - 1) + vb * vb / double(groups[b].n - 1));

@@ -24,7 +24,21 @@ struct GroupSummary {
   // centred; `mean` is used.
   double offset = 0.0;
   double centred = std::numeric_limits<double>::quiet_NaN();
+  // The centred mean as an exact fraction when the values are exact decimals (what
+  // the CSV reader's centring gives): centred = units / (count * 10^decimals).
+  // count 0: not known. Means and differences of means are then computed from the
+  // fraction with one rounding, so that decimal data give decimal results (a mean of
+  // 20.8 / 5 is 4.16, a difference 5.44 - 4.16 is 1.28).
+  std::int64_t exact_units = 0;
+  std::uint64_t exact_count = 0;
+  int exact_decimals = 0;
 };
+
+// mean(b) - mean(a): from the exact fractions when both groups have them on the same
+// offset and decimals (one rounding of the exact difference), else from the centred
+// means (common_origin_means).
+double difference_of_means(const std::vector<GroupSummary>& groups, const std::vector<double>& origin_means,
+                           std::size_t b, std::size_t a);
 
 // The group means on one origin, for differences between them: the centred means
 // when every group has one on the same offset, else the means themselves.
@@ -45,10 +59,13 @@ struct AnovaTable {
 // be deviations from `offset` (as the CSV reader centres them): sums of squares are
 // shift invariant and the group means are reported as offset + mean deviation.
 // Needs at least 2 groups, every group with at least 1 observation, N > k, and a
-// within-group variance that is not zero (InputError otherwise).
+// within-group variance that is not zero (InputError otherwise). `decimals` >= 0 says
+// that offset and values are decimals with at most that many digits after the point
+// (mix::io::Column::decimals): the group means are then exact (GroupSummary::exact_*)
+// where the values allow it; -1: unknown.
 AnovaTable one_way_anova(std::span<const double> values, std::span<const std::uint32_t> group,
                          const std::vector<std::string>& names, double alpha = 0.05,
-                         double offset = 0.0);
+                         double offset = 0.0, int decimals = -1);
 inline AnovaTable one_way_anova(const std::vector<double>& values, const std::vector<std::uint32_t>& group,
                                 const std::vector<std::string>& names, double alpha = 0.05,
                                 double offset = 0.0) {
@@ -84,7 +101,8 @@ inline VarianceTest brown_forsythe(const std::vector<double>& values, const std:
 // Per-group n, mean and sample SD from raw data (two-pass, compensated sums).
 std::vector<GroupSummary> summarize_groups(std::span<const double> values,
                                            std::span<const std::uint32_t> group,
-                                           const std::vector<std::string>& names, double offset = 0.0);
+                                           const std::vector<std::string>& names, double offset = 0.0,
+                                           int decimals = -1);
 inline std::vector<GroupSummary> summarize_groups(const std::vector<double>& values,
                                                   const std::vector<std::uint32_t>& group,
                                                   const std::vector<std::string>& names, double offset = 0.0) {
