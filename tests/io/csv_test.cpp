@@ -185,6 +185,8 @@ void require_same(const mix::io::Table& a, const mix::io::Table& b) {
     REQUIRE(x.kind == y.kind);
     CHECK(std::memcmp(&x.offset, &y.offset, sizeof(double)) == 0);
     CHECK(x.decimals == y.decimals);
+    CHECK(x.text_decimals == y.text_decimals);
+    CHECK(x.spelled == y.spelled);
     CHECK(x.missing == y.missing);
     CHECK(x.bad_row == y.bad_row);
     CHECK(x.bad_text == y.bad_text);
@@ -484,4 +486,51 @@ TEST_CASE("with ';' between fields the decimal separator is detected and stated"
   // Commas: no detection, no note.
   t = mix::io::read_csv("mix,rut_mm\nA,12.5\n", "t.csv", o);
   CHECK(t.notes.empty());
+}
+
+namespace {
+// Every record of `text` made to take the reader's general path: a blank before each
+// line break (which the general path trims and the fast path of plain records refuses).
+std::string general_path_only(const std::string& text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n') out += i > 0 && text[i - 1] == '\r' ? "" : " ";
+    if (text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n') out += ' ';
+    out += text[i];
+  }
+  return out;
+}
+
+// Records the fast path takes and nearly takes: signs, leading zeros, "5.", "-.5",
+// 18 and 19 digits, CRLF after a number, text last, levels appearing late.
+std::string plain_csv(std::size_t rows, std::uint32_t seed) {
+  std::string s = "mix,stiffness_GPa,code,big,label\n";
+  std::uint32_t x = seed;
+  auto next = [&] { return x = x * 1664525u + 1013904223u; };
+  const char* odd[] = {"5.", "-.5", "-0.0", "007", "123456789012345678", "1234567890123456789", "1e3", " 4.5",
+                       "4.5 ", "+2", "-", ".", "NA", ""};
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::uint32_t u = next();
+    s += fmt::format("M{}", next() % (r < rows / 2 ? 20 : 30));
+    s += ',';
+    s += u % 17 == 0 ? std::string(odd[next() % 14]) : fmt::format("{}{}.{:06}", u % 3 ? "" : "-", next() % 100, next() % 1000000);
+    s += fmt::format(",{},{}", next() % 1000, u % 11 == 0 ? "0.000001" : "1000000000000.5");
+    s += u % 19 == 0 ? ",\n" : u % 23 == 0 ? ", x\n" : fmt::format(",L{}\n", next() % 7);
+    if (u % 29 == 0) s += fmt::format("M1,2.5,3,4,L1\r\n");
+  }
+  return s;
+}
+}  // namespace
+
+TEST_CASE("the fast path for plain records reads what the general path reads, cell for cell", "[csv]") {
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    INFO("seed " << seed);
+    for (const std::string& text : {plain_csv(5000, seed), generated_csv(5000, seed)}) {
+      const auto general = read_csv(general_path_only(text), "x.csv", with_threads(1));
+      require_same(general, read_csv(text, "x.csv", with_threads(1)));
+      require_same(general, read_csv(text, "x.csv", with_threads(3, 1024)));
+    }
+  }
+  // And the errors are the general path's, with the same line.
+  CHECK(error_of("g,y\nA,1\nA,2\nB,x\n", with_threads(1)) == error_of("g,y\nA,1 \nA,2 \nB,x \n", with_threads(1)));
 }

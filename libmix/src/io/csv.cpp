@@ -205,7 +205,15 @@ class Scanner {
 
   // The text holds no quote character: records are split on a faster path.
   void set_plain(bool plain) { plain_ = plain; }
+  bool plain() const { return plain_; }
+  std::string_view text() const { return text_; }
+  // A record that ended at `next` (the start of the next line) was read by the caller.
+  void skip_record(std::size_t next) {
+    pos_ = next;
+    ++line_;
+  }
   std::size_t pos() const { return pos_; }
+  char delimiter() const { return delim_; }
   std::uint32_t line() const { return line_; }  // line number of the next unread line
 
   // Next non-blank, non-comment record; false at end of input.
@@ -422,7 +430,7 @@ std::size_t count_newlines(const char* b, const char* e) {
     std::memcpy(&v, b, 8);
     v ^= nl;
     const std::uint64_t t = ~(((v & low7) + low7) | v | low7);  // 0x80 where a byte of v is 0
-    n += static_cast<std::size_t>(__builtin_popcountll(t));
+    n += static_cast<std::size_t>(((t >> 7) * 0x0101010101010101ull) >> 56);  // bytes set (at most 8): no popcnt call
   }
   for (; b < e; ++b) n += *b == '\n';
   return n;
@@ -479,7 +487,125 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
     cached = code;
     return code;
   };
-  while (scan.next(fields, line_no)) {
+  // A number parse_decimal (or the fast path) accepted: the column's facts and the
+  // cell's exact deviation from the reference.
+  auto store_number = [&](Column& c, std::size_t ci, const Decimal& d, bool overflow, std::string_view s) {
+    if ((overflow || near_double_limits(d)) && std::isnan(to_double(s, decimal)))
+      throw InputError(fmt::format("{}:{}:{} (column '{}'): '{}' is outside the range of a double "
+                                   "(magnitudes 4.9e-324 to 1.8e308)",
+                                   source, line_no, c.index + 1, c.name, s));
+    if (overflow) c.decimals = -1;
+    else if (c.decimals >= 0 && -d.exponent > c.decimals) c.decimals = -d.exponent;
+    if (d.written != c.text_decimals) c.text_decimals = c.text_decimals == Column::no_text_decimals ? d.written : -1;
+    auto& ref = out.reference[ci];
+    if (!ref) {
+      ref = d;
+      c.offset = to_double(s, decimal);
+      put_deviation(c, ci, 0.0);
+      return;
+    }
+    std::optional<double> dev;
+    if (!overflow) dev = exact_difference(d, *ref);
+    const double v = dev ? *dev : to_double(s, decimal) - c.offset;
+    // A value far smaller than the reference cancels in offset + deviation: check
+    // it against its own correctly rounded parse and, if it is lost, flag the column.
+    const double x = c.offset + v;
+    if (!out.lossy[ci] && (!dev || std::fabs(x) < 0x1p-20 * std::fabs(c.offset))) {
+      const double exact = to_double(s, decimal);
+      if (!(std::fabs(x - exact) <= 0x1p-44 * std::fabs(exact))) out.lossy[ci] = 1;
+    }
+    put_deviation(c, ci, v);
+  };
+  // The fast path for the common record of a quote-free file: every field present,
+  // numbers as [-]digits[.digits] (at most 18 digits), text without surrounding blanks
+  // and not a missing token, '\n' (or "\r\n" after a number) at the end. It reads
+  // the record once, byte by byte, and stores what the general path would; any other
+  // record (a comment, a blank, a missing cell, an exponent, quotes, extra fields...)
+  // is left to the general path, which also reports errors.
+  struct FastCell {
+    const char* b;
+    const char* e;
+    Decimal d;
+  };
+  std::vector<FastCell> fast(ncol);
+  const bool fast_ok = scan.plain() && ncol > 0;
+  const std::string_view all = scan.text();
+  const char* const text_end = all.data() + all.size();
+  auto fast_record = [&](char dl) -> bool {
+    const char* q = all.data() + scan.pos();
+    if (q >= text_end || *q == '#') return false;
+    for (std::size_t ci = 0; ci < ncol; ++ci) {
+      const bool last = ci + 1 == ncol;
+      const char* b = q;
+      FastCell& fc = fast[ci];
+      if (out.columns[ci].is_numeric()) {
+        bool negative = false;
+        if (q < text_end && *q == '-') {
+          negative = true;
+          ++q;
+        }
+        std::uint64_t mant = 0;
+        int digits = 0, frac = 0;
+        while (q < text_end && static_cast<unsigned>(*q - '0') < 10u) {
+          mant = mant * 10 + static_cast<unsigned>(*q - '0');
+          ++digits;
+          ++q;
+        }
+        if (q < text_end && *q == decimal) {
+          ++q;
+          const char* f = q;
+          while (q < text_end && static_cast<unsigned>(*q - '0') < 10u) {
+            mant = mant * 10 + static_cast<unsigned>(*q - '0');
+            ++q;
+          }
+          frac = static_cast<int>(q - f);
+          digits += frac;
+        }
+        if (digits == 0 || digits > 18) return false;
+        fc.e = q;
+        if (!last) {
+          if (q >= text_end || *q != dl) return false;
+        } else if (q < text_end && *q == '\r') {
+          if (q + 1 >= text_end || q[1] != '\n') return false;
+          ++q;
+        } else if (q < text_end && *q != '\n') {
+          return false;
+        }
+        const std::int64_t m = static_cast<std::int64_t>(mant);
+        fc.d.mantissa = negative ? -m : m;
+        fc.d.exponent = mant == 0 ? 0 : -frac;
+        fc.d.written = frac;
+      } else {
+        while (q < text_end && *q != dl && *q != '\n') ++q;
+        fc.e = q;
+        if (q == b || *b == ' ' || *b == '\t' || q[-1] == ' ' || q[-1] == '\t' || q[-1] == '\r') return false;
+        if (last ? (q < text_end && *q != '\n') : (q >= text_end || *q != dl)) return false;
+        if (is_missing_token(std::string_view(b, static_cast<std::size_t>(q - b)))) return false;
+      }
+      fc.b = b;
+      ++q;  // past the delimiter or the line break
+    }
+    line_no = scan.line();
+    if (slots) {
+      if (row >= slots->capacity) throw std::logic_error("csv: more records than lines in a stretch");
+      slots->line[slots->base + row] = line_no;
+    } else {
+      out.line.push_back(line_no);
+    }
+    for (std::size_t ci = 0; ci < ncol; ++ci) {
+      Column& c = out.columns[ci];
+      const std::string_view cell(fast[ci].b, static_cast<std::size_t>(fast[ci].e - fast[ci].b));
+      if (c.has_codes()) put_code(c, ci, intern(c, ci, cell));
+      if (c.is_numeric()) store_number(c, ci, fast[ci].d, false, cell);
+    }
+    scan.skip_record(std::min(static_cast<std::size_t>(q - all.data()), all.size()));
+    ++row;
+    return true;
+  };
+  const char dl = scan.delimiter();
+  for (;;) {
+    if (fast_ok && fast_record(dl)) continue;
+    if (!scan.next(fields, line_no)) break;
     if (fields.size() != ncol) {
       // Fields past the named columns (a lone trailing delimiter, or the columns of
       // empty trailing header fields) are tolerated when they are empty.
@@ -521,31 +647,7 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
           put_deviation(c, ci, kNaN);
           continue;
         }
-        if ((overflow || near_double_limits(d)) && std::isnan(to_double(s, decimal)))
-          throw InputError(fmt::format("{}:{}:{} (column '{}'): '{}' is outside the range of a double "
-                                       "(magnitudes 4.9e-324 to 1.8e308)",
-                                       source, line_no, c.index + 1, c.name, s));
-        if (overflow) c.decimals = -1;
-        else if (c.decimals >= 0 && -d.exponent > c.decimals) c.decimals = -d.exponent;
-        if (d.written != c.text_decimals) c.text_decimals = c.text_decimals == Column::no_text_decimals ? d.written : -1;
-        auto& ref = out.reference[ci];
-        if (!ref) {
-          ref = d;
-          c.offset = to_double(s, decimal);
-          put_deviation(c, ci, 0.0);
-          continue;
-        }
-        std::optional<double> dev;
-        if (!overflow) dev = exact_difference(d, *ref);
-        const double v = dev ? *dev : to_double(s, decimal) - c.offset;
-        // A value far smaller than the reference cancels in offset + deviation: check
-        // it against its own correctly rounded parse and, if it is lost, flag the column.
-        const double x = c.offset + v;
-        if (!out.lossy[ci] && (!dev || std::fabs(x) < 0x1p-20 * std::fabs(c.offset))) {
-          const double exact = to_double(s, decimal);
-          if (!(std::fabs(x - exact) <= 0x1p-44 * std::fabs(exact))) out.lossy[ci] = 1;
-        }
-        put_deviation(c, ci, v);
+        store_number(c, ci, d, overflow, s);
       } else {
         put_code(c, ci, intern(c, ci, s));
       }
