@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "mix/error.hpp"
 #include "mix/stats/cld.hpp"
@@ -75,7 +76,7 @@ std::string method_title(const std::string& m) {
   return "Scheffe (F on k-1 df";
 }
 
-void run(const StatsOptions& o, const std::string& method, const CompareOptions& copt) {
+void run(const StatsOptions& o, const std::string& method, const CompareOptions& copt, bool with_anova) {
   const bool classic = method == "tukey" || method == "games-howell";
   if (!classic && method != "dunnett" && method != "lsd" && method != "bonferroni" && method != "holm" &&
       method != "scheffe")
@@ -89,6 +90,10 @@ void run(const StatsOptions& o, const std::string& method, const CompareOptions&
   if (method != "dunnett" && !copt.control.empty()) throw mix::InputError("--control is used with --method dunnett only");
   if (method != "dunnett" && copt.alternative != "two-sided")
     throw mix::InputError("--alternative is used with --method dunnett only");
+  const auto format = mix::io::parse_format(o.out.format);
+  if (with_anova && format == mix::io::Format::csv)
+    throw mix::InputError("--anova is not available with --format csv (its columns are mixtool anova's: run "
+                          "'mixtool anova --format csv' for that table)");
   Plan plan = plan_analyses(o);
   mix::io::Document doc = plan_document("tukey", plan);
   // CSV: one tidy table; `table` says whether a row is a pair or a group's letters, and
@@ -110,10 +115,18 @@ void run(const StatsOptions& o, const std::string& method, const CompareOptions&
     return csv.rows.back();
   };
   auto exact = [](double v) { return std::isfinite(v) ? Cell::sig(v, 17) : Cell::missing(); };
-  const auto format = mix::io::parse_format(o.out.format);
   const bool want_json = format == mix::io::Format::json, want_csv = format == mix::io::Format::csv;
   for (const auto& a : plan.one_way.analyses) {
     if (skip_failed(a, doc)) continue;
+    // --anova: mixtool anova's tables first, from the same read of the file.
+    std::optional<AnovaOutput> anova;
+    if (with_anova) {
+      anova = anova_output(a, false);
+      doc.tables.push_back(std::move(anova->groups));
+      doc.tables.push_back(std::move(anova->table));
+      anova->json.erase("response");
+      anova->json.erase("strata");
+    }
     mix::stats::PairwiseResult r;
     double critical = 0;
     if (method == "tukey") {
@@ -192,6 +205,7 @@ void run(const StatsOptions& o, const std::string& method, const CompareOptions&
     for (std::size_t g = 0; g < k; ++g) jletters[r.groups[g].name] = cld.letters[g];
     doc.json["analyses"].push_back({{"response", a.response}, {"strata", strata_json(a)}, {"method", method},
                                     {"alpha", o.alpha}, {"pairs", jpairs}, {"letters", jletters}});
+    if (anova) doc.json["analyses"].back()["anova"] = std::move(anova->json);
     if (!classic) {
       auto& ja = doc.json["analyses"].back();
       ja["critical"] = mix::io::json_number(critical);
@@ -215,15 +229,18 @@ void register_tukey(CLI::App& app) {
   auto o = std::make_shared<StatsOptions>();
   auto method = std::make_shared<std::string>("tukey");
   auto copt = std::make_shared<CompareOptions>();
+  auto with_anova = std::make_shared<bool>(false);
   auto* cmd = add_table_command(app, "tukey",
                                 "Multiple comparisons (Tukey HSD, Games-Howell, Dunnett, LSD, Bonferroni, Holm, "
                                 "Scheffe) with compact letter display",
-                                o->in, o->out, [o, method, copt] { run(*o, *method, *copt); });
+                                o->in, o->out, [o, method, copt, with_anova] { run(*o, *method, *copt, *with_anova); });
   add_stats_options(cmd, *o);
   cmd->add_option("--method", *method,
                   "tukey (Tukey-Kramer), games-howell, dunnett (vs --control), lsd, bonferroni, holm or scheffe")
       ->capture_default_str();
   cmd->add_option("--control", copt->control, "--method dunnett: the control group");
+  cmd->add_flag("--anova", *with_anova,
+                "Also print the one-way ANOVA (as mixtool anova) before the comparisons, from the same read of the file");
   cmd->add_option("--alternative", copt->alternative, "--method dunnett: two-sided, greater or less (group - control)")
       ->capture_default_str();
 }

@@ -48,6 +48,14 @@ const mix::stats::AnovaTable& run_anova(const Analysis& a);
 // output is written. True when `a` was skipped.
 bool skip_failed(const Analysis& a, mix::io::Document& doc);
 std::string strata_label(const Analysis& a);
+// `mixtool anova`'s output for one analysis (which must have an ANOVA): the group
+// summary and the ANOVA table (its notes: the conclusion, Brown–Forsythe for raw
+// input, Welch's ANOVA when `welch`), and its "analyses" entry in JSON.
+struct AnovaOutput {
+  mix::io::TextTable groups, table;
+  nlohmann::json json;
+};
+AnovaOutput anova_output(const Analysis& a, bool welch);
 nlohmann::json strata_json(const Analysis& a);
 
 }  // namespace mixtool

@@ -146,6 +146,7 @@ TEST_CASE("anova and tukey output validate against their schemas", "[json][schem
                           "stiffness_60s_cv_pct", "--n", "n", "--sd-type", "population"});
   check_command("anova", {"anova", "tests/data/bbr_m_value_raw.csv", "--factors", "mix,temperature_C", "--simple-effects"});
   check_command("tukey", {"tukey", "tests/data/bbr_m_value_raw.csv"});
+  check_command("tukey", {"tukey", "tests/data/bbr_m_value_raw.csv", "--anova"});
   check_command("tukey", {"tukey", "datasets/bbr_creep.csv", "--summary", "--mean", "m_value_60s_mean", "--cv",
                           "m_value_60s_cv_pct", "--n", "n", "--sd-type", "population"});
   check_command("pearson", {"pearson", "datasets/mixtures.csv", "--columns",

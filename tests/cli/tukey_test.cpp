@@ -201,3 +201,39 @@ TEST_CASE("summary input: differences of exact-decimal means and SDs from CVs ar
   CHECK_THAT(a.out, Catch::Contains("\ngroups,fracture_toughness_MPa_m05_mean,-21,A44,3,0.71,0.0142,"));
   CHECK_THAT(a.out, Catch::Contains("\ngroups,fracture_toughness_MPa_m05_mean,-21,B34,3,0.67,0.0402,"));
 }
+
+TEST_CASE("tukey --anova prints mixtool anova's tables first, from the same read", "[cli][tukey][anova]") {
+  const std::string data = std::string(MIX_SOURCE_DIR) + "/tests/data/bbr_m_value_raw.csv";
+  auto anova = run_mixtool({"anova", data});
+  auto tukey = run_mixtool({"tukey", data});
+  auto both = run_mixtool({"tukey", data, "--anova"});
+  REQUIRE(anova.code == 0);
+  REQUIRE(both.code == 0);
+  // Every ANOVA table and every comparison table, as the two commands print them.
+  auto body = [](const std::string& out) { return out.substr(out.find("\n\n")); };  // after the plan lines
+  auto a = body(anova.out), t = body(tukey.out);
+  for (std::size_t at = 0; at < a.size();) {
+    const std::size_t end = std::min(a.find("\n\n", at + 2), a.size());
+    const std::string block = a.substr(at, end - at);
+    CHECK_THAT(both.out, Catch::Contains(block));
+    at = end;
+  }
+  for (std::size_t at = 0; at < t.size();) {
+    const std::size_t end = std::min(t.find("\n\n", at + 2), t.size());
+    CHECK_THAT(both.out, Catch::Contains(t.substr(at, end - at)));
+    at = end;
+  }
+  CHECK(both.out.find("ANOVA: ") < both.out.find("Tukey HSD"));
+  // JSON: each analysis carries its ANOVA.
+  auto aj = nlohmann::json::parse(run_mixtool({"anova", data, "--format", "json"}).out);
+  auto bj = nlohmann::json::parse(run_mixtool({"tukey", data, "--anova", "--format", "json"}).out);
+  REQUIRE(aj["analyses"].size() == bj["analyses"].size());
+  for (std::size_t i = 0; i < aj["analyses"].size(); ++i) {
+    CHECK(bj["analyses"][i]["anova"]["between"] == aj["analyses"][i]["between"]);
+    CHECK(bj["analyses"][i]["anova"]["groups"] == aj["analyses"][i]["groups"]);
+    CHECK(bj["analyses"][i]["anova"]["brown_forsythe"] == aj["analyses"][i]["brown_forsythe"]);
+  }
+  auto csv = run_mixtool({"tukey", data, "--anova", "--format", "csv"});
+  CHECK(csv.code == 2);
+  CHECK_THAT(csv.err, Catch::Contains("--anova is not available with --format csv"));
+}
