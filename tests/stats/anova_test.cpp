@@ -3,6 +3,7 @@
 #include <boost/math/distributions/fisher_f.hpp>
 #include <boost/math/distributions/students_t.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -173,4 +174,36 @@ TEST_CASE("exact decimals: means and differences of means from the exact fractio
   const std::vector<std::uint32_t> g = {0, 0, 1, 1};
   const auto c = summarize_groups(v, g, {"A", "B"}, 0.0, 1);
   CHECK(c[0].exact_count == 0);
+}
+
+TEST_CASE("Brown-Forsythe on a million observations (two threads) is the ANOVA of |x - group median|", "[anova]") {
+  // Brown & Forsythe (1974): the one-way ANOVA of the absolute deviations from each
+  // group's median, computed here serially with std::nth_element.
+  const std::size_t n = (std::size_t(1) << 20) + 7, k = 5;
+  std::vector<double> v(n);
+  std::vector<std::uint32_t> g(n);
+  std::uint32_t x = 12345;
+  for (std::size_t i = 0; i < n; ++i) {
+    x = x * 1664525u + 1013904223u;
+    g[i] = static_cast<std::uint32_t>(i % k);
+    v[i] = double(x >> 8) / double(1u << 24) * (1.0 + 0.1 * double(g[i]));
+  }
+  std::vector<std::vector<double>> by(k);
+  for (std::size_t i = 0; i < n; ++i) by[g[i]].push_back(v[i]);
+  std::vector<double> med(k);
+  for (std::size_t j = 0; j < k; ++j) {
+    auto w = by[j];
+    const std::size_t m = w.size() / 2;
+    std::nth_element(w.begin(), w.begin() + std::ptrdiff_t(m), w.end());
+    med[j] = w[m];
+    if (w.size() % 2 == 0) med[j] = 0.5 * (med[j] + *std::max_element(w.begin(), w.begin() + std::ptrdiff_t(m)));
+  }
+  std::vector<double> dev(n);
+  for (std::size_t i = 0; i < n; ++i) dev[i] = std::fabs(v[i] - med[g[i]]);
+  const auto ref = one_way_anova(dev, g, {"A", "B", "C", "D", "E"});
+  const auto bf = brown_forsythe(v, g, k);
+  CHECK(bf.df1 == 4);
+  CHECK(bf.df2 == double(n - k));
+  CHECK(bf.f == Approx(ref.f).epsilon(1e-10));
+  CHECK(bf.f > 100);  // the spreads differ by construction
 }

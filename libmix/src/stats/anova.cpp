@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <thread>
 
 #include "mix/error.hpp"
 #include "mix/stats/distributions.hpp"
@@ -156,8 +157,11 @@ GroupMoments group_moments(std::span<const double> values, std::span<const std::
     ++m.n[group[i]];
     if (m.exact) {
       // The value is the rounded units / 10^d exactly when that one rounding gives it back.
-      const double u = std::nearbyint(values[i] * p);
-      if (std::fabs(u) < kExactLimit && u / p == values[i]) m.units[group[i]] += static_cast<std::int64_t>(u);
+      // Round to the nearest whole number by adding and removing 1.5 * 2^52 (exact for
+      // |x| < 2^51, where nearbyint is a library call without SSE4.1).
+      const double x = values[i] * p;
+      const double u = (x + 0x1.8p52) - 0x1.8p52;
+      if (std::fabs(x) < 0x1p51 && u / p == values[i]) m.units[group[i]] += static_cast<std::int64_t>(u);
       else m.exact = false;
     }
   }
@@ -393,10 +397,13 @@ VarianceTest brown_forsythe(std::span<const double> values, std::span<const std:
   double n_total = 0;
   std::vector<double> mean(k, 0.0);
   Sum within;
-  for (std::size_t g = 0; g < k; ++g) {
+  std::vector<double> ss_of(k, 0.0);
+  // Each group on its own (its median, mean and SS of |x - median|): with many
+  // observations the groups are shared between two threads; the sums below run in
+  // group order, so the result does not depend on that.
+  auto one_group = [&](std::size_t g) {
     auto& v = by[g];
-    t.groups[g].n = v.size();
-    if (v.empty()) continue;
+    if (v.empty()) return;
     const std::size_t m = v.size() / 2;
     std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), v.end());
     double med = v[m];
@@ -409,9 +416,33 @@ VarianceTest brown_forsythe(std::span<const double> values, std::span<const std:
     mean[g] = s.value() / double(v.size());
     Sum ss;
     for (double x : v) ss.add((x - mean[g]) * (x - mean[g]));
-    within.add(ss.value());
-    weighted.add(double(v.size()) * mean[g]);
-    n_total += double(v.size());
+    ss_of[g] = ss.value();
+  };
+  // The second thread takes the groups from the end until it holds about half the
+  // observations.
+  std::size_t split = k;
+  if (values.size() >= (std::size_t(1) << 20) && k > 1 && std::thread::hardware_concurrency() > 1) {
+    std::size_t tail = 0;
+    while (split > 1 && 2 * (tail + by[split - 1].size()) <= values.size()) tail += by[--split].size();
+  }
+  std::thread helper;
+  if (split < k) {
+    try {
+      helper = std::thread([&] {
+        for (std::size_t g = split; g < k; ++g) one_group(g);
+      });
+    } catch (...) {
+      split = k;  // no thread: all groups here
+    }
+  }
+  for (std::size_t g = 0; g < split; ++g) one_group(g);
+  if (helper.joinable()) helper.join();
+  for (std::size_t g = 0; g < k; ++g) {
+    t.groups[g].n = by[g].size();
+    if (by[g].empty()) continue;
+    within.add(ss_of[g]);
+    weighted.add(double(by[g].size()) * mean[g]);
+    n_total += double(by[g].size());
   }
   VarianceTest r;
   const double grand = weighted.value() / n_total;
