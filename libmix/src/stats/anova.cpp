@@ -368,6 +368,55 @@ WelchAnova welch_anova(const std::vector<GroupSummary>& groups) {
   return r;
 }
 
+namespace {
+
+// The median of v (the mean of the two middle values for an even count); v is reordered.
+// A large group is first narrowed to the values between two order statistics of a
+// fixed sample of it (every s-th value) that bracket the median: one pass that counts
+// the values below, then nth_element on the few in between. The result is the same
+// order statistic as nth_element on all of v; when the bracket misses, that is done.
+double median_of(std::span<double> v) {
+  const std::size_t n = v.size(), m = n / 2;
+  if (n >= 16384) {
+    constexpr std::size_t S = 1024, margin = 96;  // the sample median's rank spread is about sqrt(S)/2 = 16
+    std::vector<double> sample(S);
+    const std::size_t stride = n / S;
+    for (std::size_t i = 0; i < S; ++i) sample[i] = v[i * stride];
+    std::sort(sample.begin(), sample.end());
+    const double lo = sample[S / 2 - margin], hi = sample[S / 2 + margin];
+    std::size_t below = 0, kept = 0;
+    double max_below = -std::numeric_limits<double>::infinity();
+    std::unique_ptr<double[]> buf(new double[n]);  // not zero-filled: only [0, kept) is read
+    for (double x : v) {  // branch-free: every value is stored, the count moves on when kept
+      const bool under = x < lo;
+      below += under;
+      max_below = under ? std::max(max_below, x) : max_below;
+      buf[kept] = x;
+      kept += !under && x <= hi;
+    }
+    const std::span<double> mid(buf.get(), kept);
+    // The wanted order statistics m (and m - 1) lie in mid when below <= m - 1 (or m) < below + |mid|.
+    const bool even = n % 2 == 0;
+    if (below <= m && m < below + mid.size() && !(even && m == below && !(below > 0))) {
+      const std::size_t k = m - below;
+      std::nth_element(mid.begin(), mid.begin() + static_cast<std::ptrdiff_t>(k), mid.end());
+      double med = mid[k];
+      if (even) {
+        const double prev = k > 0 ? *std::max_element(mid.begin(), mid.begin() + static_cast<std::ptrdiff_t>(k))
+                                  : max_below;
+        med = 0.5 * (med + prev);
+      }
+      return med;
+    }
+  }
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), v.end());
+  double med = v[m];
+  if (n % 2 == 0) med = 0.5 * (med + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m)));
+  return med;
+}
+
+}  // namespace
+
 VarianceTest brown_forsythe(std::span<const double> values, std::span<const std::uint32_t> group,
                             std::size_t k) {
   if (values.size() != group.size()) throw InputError("values and group labels differ in length");
@@ -404,10 +453,33 @@ VarianceTest brown_forsythe(std::span<const double> values, std::span<const std:
   auto one_group = [&](std::size_t g) {
     auto& v = by[g];
     if (v.empty()) return;
-    const std::size_t m = v.size() / 2;
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), v.end());
-    double med = v[m];
-    if (v.size() % 2 == 0) med = 0.5 * (med + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m)));
+    const double med = median_of(v);
+    if (v.size() >= 16384) {
+      // Four compensated sums side by side (every fourth value each), so that their
+      // dependency chains overlap; a large group only, so that small data keep their bits.
+      Sum s4[4], q4[4];
+      const std::size_t n4 = v.size() / 4 * 4;
+      for (std::size_t i = 0; i < n4; i += 4)
+        for (std::size_t l = 0; l < 4; ++l) s4[l].add(v[i + l] = std::fabs(v[i + l] - med));
+      for (std::size_t i = n4; i < v.size(); ++i) s4[i - n4].add(v[i] = std::fabs(v[i] - med));
+      Sum s;
+      for (const auto& x : s4) {
+        s.add(x.s);
+        s.add(x.c);
+      }
+      mean[g] = s.value() / double(v.size());
+      const double mu = mean[g];
+      for (std::size_t i = 0; i < n4; i += 4)
+        for (std::size_t l = 0; l < 4; ++l) q4[l].add((v[i + l] - mu) * (v[i + l] - mu));
+      for (std::size_t i = n4; i < v.size(); ++i) q4[i - n4].add((v[i] - mu) * (v[i] - mu));
+      Sum ss;
+      for (const auto& x : q4) {
+        ss.add(x.s);
+        ss.add(x.c);
+      }
+      ss_of[g] = ss.value();
+      return;
+    }
     Sum s;
     for (double& x : v) {
       x = std::fabs(x - med);
