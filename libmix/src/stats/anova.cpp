@@ -6,7 +6,9 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
+#include <thread>
 
 #include "mix/error.hpp"
 #include "mix/stats/distributions.hpp"
@@ -14,6 +16,34 @@
 
 namespace mix::stats {
 namespace {
+
+__extension__ typedef __int128 int128;
+
+int128 gcd128(int128 a, int128 b) {
+  if (a < 0) a = -a;
+  if (b < 0) b = -b;
+  while (b != 0) {
+    const int128 t = a % b;
+    a = b;
+    b = t;
+  }
+  return a;
+}
+
+// num / den with one rounding, when the reduced fraction's terms are exact doubles.
+std::optional<double> exact_ratio(int128 num, int128 den) {
+  if (den <= 0) return std::nullopt;
+  const int128 limit = int128(1) << 53;
+  if ((num < 0 ? -num : num) >= limit || den >= limit) {
+    const int128 g = gcd128(num, den);
+    if (g > 1) {
+      num /= g;
+      den /= g;
+    }
+    if ((num < 0 ? -num : num) >= limit || den >= limit) return std::nullopt;
+  }
+  return static_cast<double>(num) / static_cast<double>(den);
+}
 
 // Neumaier's compensated sum: the sums of squares of ill-conditioned data (NIST
 // SmLs07–09) need more than a plain double accumulation gives.
@@ -92,22 +122,48 @@ struct GroupMoments {
   std::vector<double> mean, ss;
   std::vector<double> sum;  // n * mean: the group's sum of (centred) values, refined
   bool spread = false;  // some observation differs from its group mean
+  // Exact decimals: every value is units / 10^decimals with whole units (|units| < 2^53);
+  // units[g] is the group's exact sum of them.
+  bool exact = false;
+  int decimals = 0;
+  std::vector<int128> units;
 };
 
+constexpr double kExactLimit = 9007199254740992.0;  // 2^53: integers a double holds exactly
+
+double pow10(int d) {
+  double p = 1;
+  for (int i = 0; i < d; ++i) p *= 10;  // exact up to 10^22
+  return p;
+}
+
 GroupMoments group_moments(std::span<const double> values, std::span<const std::uint32_t> group,
-                           std::size_t k) {
+                           std::size_t k, int decimals = -1) {
   if (values.size() != group.size()) throw InputError("values and group labels differ in length");
   GroupMoments m;
   m.n.assign(k, 0);
   m.mean.assign(k, 0.0);
   m.ss.assign(k, 0.0);
   std::vector<Sum> sum(k);
+  m.exact = decimals >= 0 && decimals <= 22;
+  m.decimals = m.exact ? decimals : 0;
+  m.units.assign(k, 0);
+  const double p = pow10(m.decimals);
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (group[i] >= k) throw InputError("group label out of range");
     if (!std::isfinite(values[i]))
       throw InputError(fmt::format("observation {} is not a finite number", i + 1));
     sum[group[i]].add(values[i]);
     ++m.n[group[i]];
+    if (m.exact) {
+      // The value is the rounded units / 10^d exactly when that one rounding gives it back.
+      // Round to the nearest whole number by adding and removing 1.5 * 2^52 (exact for
+      // |x| < 2^51, where nearbyint is a library call without SSE4.1).
+      const double x = values[i] * p;
+      const double u = (x + 0x1.8p52) - 0x1.8p52;
+      if (std::fabs(x) < 0x1p51 && u / p == values[i]) m.units[group[i]] += static_cast<std::int64_t>(u);
+      else m.exact = false;
+    }
   }
   for (std::size_t g = 0; g < k; ++g) m.mean[g] = m.n[g] ? sum[g].value() / double(m.n[g]) : 0.0;
   std::vector<Sum> dev(k), sq(k);
@@ -131,22 +187,56 @@ GroupMoments group_moments(std::span<const double> values, std::span<const std::
 std::vector<GroupSummary> summaries(const GroupMoments& m, const std::vector<std::string>& names,
                                     double offset) {
   std::vector<GroupSummary> out(names.size());
+  // Exact decimals: the offset is whole units too (the reader's first cell).
+  const double p = pow10(m.decimals);
+  const double offset_units = std::nearbyint(offset * p);
+  const bool exact = m.exact && std::fabs(offset_units) < kExactLimit && offset_units / p == offset;
   for (std::size_t g = 0; g < names.size(); ++g) {
     out[g].name = names[g];
     out[g].n = m.n[g];
     // (offset n + sum) / n, one rounding: exact decimals give the decimal mean (20.8 / 5 is
     // 4.16, where 4.1 + 0.3 / 5 is 4.159999999999999).
     const double n = double(m.n[g]);
-    const double exact = (offset * n + m.sum[g]) / n;
-    out[g].mean = offset == 0 || !std::isfinite(exact) || m.n[g] == 0 ? offset + m.mean[g] : exact;
+    const double approx = (offset * n + m.sum[g]) / n;
+    out[g].mean = offset == 0 || !std::isfinite(approx) || m.n[g] == 0 ? offset + m.mean[g] : approx;
     out[g].offset = offset;
     out[g].centred = m.mean[g];
     out[g].sd = m.n[g] > 1 ? std::sqrt(m.ss[g] / double(m.n[g] - 1)) : 0.0;
+    if (exact && m.n[g] > 0) {
+      // The exact sum as a fraction: (offset_units n + units) / (n 10^d), rounded once.
+      const int128 den = int128(m.n[g]) * static_cast<int128>(p);
+      if (const auto mean = exact_ratio(static_cast<int128>(offset_units) * int128(m.n[g]) + m.units[g], den))
+        out[g].mean = *mean;
+      const int128 lim = int128(std::numeric_limits<std::int64_t>::max());
+      if (m.units[g] <= lim && m.units[g] >= -lim) {
+        out[g].exact_units = static_cast<std::int64_t>(m.units[g]);
+        out[g].exact_count = m.n[g];
+        out[g].exact_decimals = m.decimals;
+      }
+    }
   }
   return out;
 }
 
 }  // namespace
+
+double difference_of_means(const std::vector<GroupSummary>& groups, const std::vector<double>& origin_means,
+                           std::size_t b, std::size_t a) {
+  const GroupSummary& gb = groups[b];
+  const GroupSummary& ga = groups[a];
+  if (gb.exact_count && ga.exact_count && gb.exact_decimals == ga.exact_decimals && gb.offset == ga.offset &&
+      gb.exact_decimals >= 0 && gb.exact_decimals <= 18) {
+    // u_b / c_b - u_a / c_a = (u_b c_a - u_a c_b) / (c_a c_b 10^d), rounded once.
+    int128 x, y, num, den;
+    if (!__builtin_mul_overflow(int128(gb.exact_units), int128(ga.exact_count), &x) &&
+        !__builtin_mul_overflow(int128(ga.exact_units), int128(gb.exact_count), &y) &&
+        !__builtin_sub_overflow(x, y, &num) &&
+        !__builtin_mul_overflow(int128(ga.exact_count) * int128(gb.exact_count),
+                                static_cast<int128>(pow10(gb.exact_decimals)), &den))
+      if (const auto d = exact_ratio(num, den)) return *d;
+  }
+  return origin_means[b] - origin_means[a];
+}
 
 std::vector<double> common_origin_means(const std::vector<GroupSummary>& groups) {
   bool centred = !groups.empty();
@@ -160,15 +250,15 @@ std::vector<double> common_origin_means(const std::vector<GroupSummary>& groups)
 
 std::vector<GroupSummary> summarize_groups(std::span<const double> values,
                                            std::span<const std::uint32_t> group,
-                                           const std::vector<std::string>& names, double offset) {
-  return summaries(group_moments(values, group, names.size()), names, offset);
+                                           const std::vector<std::string>& names, double offset, int decimals) {
+  return summaries(group_moments(values, group, names.size(), decimals), names, offset);
 }
 
 AnovaTable one_way_anova(std::span<const double> values, std::span<const std::uint32_t> group,
-                         const std::vector<std::string>& names, double alpha, double offset) {
+                         const std::vector<std::string>& names, double alpha, double offset, int decimals) {
   check_alpha(alpha);
   const std::size_t k = names.size();
-  const GroupMoments m = group_moments(values, group, k);
+  const GroupMoments m = group_moments(values, group, k, decimals);
   AnovaTable t;
   t.alpha = alpha;
   t.groups = summaries(m, names, offset);
@@ -278,6 +368,55 @@ WelchAnova welch_anova(const std::vector<GroupSummary>& groups) {
   return r;
 }
 
+namespace {
+
+// The median of v (the mean of the two middle values for an even count); v is reordered.
+// A large group is first narrowed to the values between two order statistics of a
+// fixed sample of it (every s-th value) that bracket the median: one pass that counts
+// the values below, then nth_element on the few in between. The result is the same
+// order statistic as nth_element on all of v; when the bracket misses, that is done.
+double median_of(std::span<double> v) {
+  const std::size_t n = v.size(), m = n / 2;
+  if (n >= 16384) {
+    constexpr std::size_t S = 1024, margin = 96;  // the sample median's rank spread is about sqrt(S)/2 = 16
+    std::vector<double> sample(S);
+    const std::size_t stride = n / S;
+    for (std::size_t i = 0; i < S; ++i) sample[i] = v[i * stride];
+    std::sort(sample.begin(), sample.end());
+    const double lo = sample[S / 2 - margin], hi = sample[S / 2 + margin];
+    std::size_t below = 0, kept = 0;
+    double max_below = -std::numeric_limits<double>::infinity();
+    std::unique_ptr<double[]> buf(new double[n]);  // not zero-filled: only [0, kept) is read
+    for (double x : v) {  // branch-free: every value is stored, the count moves on when kept
+      const bool under = x < lo;
+      below += under;
+      max_below = under ? std::max(max_below, x) : max_below;
+      buf[kept] = x;
+      kept += !under && x <= hi;
+    }
+    const std::span<double> mid(buf.get(), kept);
+    // The wanted order statistics m (and m - 1) lie in mid when below <= m - 1 (or m) < below + |mid|.
+    const bool even = n % 2 == 0;
+    if (below <= m && m < below + mid.size() && !(even && m == below && !(below > 0))) {
+      const std::size_t k = m - below;
+      std::nth_element(mid.begin(), mid.begin() + static_cast<std::ptrdiff_t>(k), mid.end());
+      double med = mid[k];
+      if (even) {
+        const double prev = k > 0 ? *std::max_element(mid.begin(), mid.begin() + static_cast<std::ptrdiff_t>(k))
+                                  : max_below;
+        med = 0.5 * (med + prev);
+      }
+      return med;
+    }
+  }
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), v.end());
+  double med = v[m];
+  if (n % 2 == 0) med = 0.5 * (med + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m)));
+  return med;
+}
+
+}  // namespace
+
 VarianceTest brown_forsythe(std::span<const double> values, std::span<const std::uint32_t> group,
                             std::size_t k) {
   if (values.size() != group.size()) throw InputError("values and group labels differ in length");
@@ -307,14 +446,40 @@ VarianceTest brown_forsythe(std::span<const double> values, std::span<const std:
   double n_total = 0;
   std::vector<double> mean(k, 0.0);
   Sum within;
-  for (std::size_t g = 0; g < k; ++g) {
+  std::vector<double> ss_of(k, 0.0);
+  // Each group on its own (its median, mean and SS of |x - median|): with many
+  // observations the groups are shared between two threads; the sums below run in
+  // group order, so the result does not depend on that.
+  auto one_group = [&](std::size_t g) {
     auto& v = by[g];
-    t.groups[g].n = v.size();
-    if (v.empty()) continue;
-    const std::size_t m = v.size() / 2;
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), v.end());
-    double med = v[m];
-    if (v.size() % 2 == 0) med = 0.5 * (med + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m)));
+    if (v.empty()) return;
+    const double med = median_of(v);
+    if (v.size() >= 16384) {
+      // Four compensated sums side by side (every fourth value each), so that their
+      // dependency chains overlap; a large group only, so that small data keep their bits.
+      Sum s4[4], q4[4];
+      const std::size_t n4 = v.size() / 4 * 4;
+      for (std::size_t i = 0; i < n4; i += 4)
+        for (std::size_t l = 0; l < 4; ++l) s4[l].add(v[i + l] = std::fabs(v[i + l] - med));
+      for (std::size_t i = n4; i < v.size(); ++i) s4[i - n4].add(v[i] = std::fabs(v[i] - med));
+      Sum s;
+      for (const auto& x : s4) {
+        s.add(x.s);
+        s.add(x.c);
+      }
+      mean[g] = s.value() / double(v.size());
+      const double mu = mean[g];
+      for (std::size_t i = 0; i < n4; i += 4)
+        for (std::size_t l = 0; l < 4; ++l) q4[l].add((v[i + l] - mu) * (v[i + l] - mu));
+      for (std::size_t i = n4; i < v.size(); ++i) q4[i - n4].add((v[i] - mu) * (v[i] - mu));
+      Sum ss;
+      for (const auto& x : q4) {
+        ss.add(x.s);
+        ss.add(x.c);
+      }
+      ss_of[g] = ss.value();
+      return;
+    }
     Sum s;
     for (double& x : v) {
       x = std::fabs(x - med);
@@ -323,9 +488,33 @@ VarianceTest brown_forsythe(std::span<const double> values, std::span<const std:
     mean[g] = s.value() / double(v.size());
     Sum ss;
     for (double x : v) ss.add((x - mean[g]) * (x - mean[g]));
-    within.add(ss.value());
-    weighted.add(double(v.size()) * mean[g]);
-    n_total += double(v.size());
+    ss_of[g] = ss.value();
+  };
+  // The second thread takes the groups from the end until it holds about half the
+  // observations.
+  std::size_t split = k;
+  if (values.size() >= (std::size_t(1) << 20) && k > 1 && std::thread::hardware_concurrency() > 1) {
+    std::size_t tail = 0;
+    while (split > 1 && 2 * (tail + by[split - 1].size()) <= values.size()) tail += by[--split].size();
+  }
+  std::thread helper;
+  if (split < k) {
+    try {
+      helper = std::thread([&] {
+        for (std::size_t g = split; g < k; ++g) one_group(g);
+      });
+    } catch (...) {
+      split = k;  // no thread: all groups here
+    }
+  }
+  for (std::size_t g = 0; g < split; ++g) one_group(g);
+  if (helper.joinable()) helper.join();
+  for (std::size_t g = 0; g < k; ++g) {
+    t.groups[g].n = by[g].size();
+    if (by[g].empty()) continue;
+    within.add(ss_of[g]);
+    weighted.add(double(by[g].size()) * mean[g]);
+    n_total += double(by[g].size());
   }
   VarianceTest r;
   const double grand = weighted.value() / n_total;
