@@ -20,10 +20,10 @@
 #include "cli_common.hpp"
 #include "mix/compaction.hpp"
 #include "mix/dem/gyratory.hpp"
+#include "mix/dem/tasks.hpp"
 #include "mix/gradation.hpp"
 #include "mix/error.hpp"
 #include "mix/io/output.hpp"
-#include "mix/tasks/checkpoint.hpp"
 #include "task_mpi.hpp"
 
 namespace mixtool {
@@ -421,173 +421,6 @@ void add_diagnostics(mix::io::Document& doc, const dem::GyratoryResult& r, const
       r.inertial_number, r.viscous_number, 100 * r.mean_overlap_ratio, 100 * r.max_overlap_ratio, r.lubrication_iterations));
 }
 
-// One replicate as a task's output (mix::tasks::Output, exact through a state file or an
-// MPI message): the specimen's result, then with an extrapolation each mould's, every
-// field of GyratoryResult as a number (counts are exact in a double).
-void pack(const dem::GyratoryResult& r, std::vector<double>& v) {
-  v.push_back(double(r.gyration.size()));
-  for (int g : r.gyration) v.push_back(g);
-  for (const auto* a : {&r.percent_gmm, &r.height_mm, &r.pressure_kPa, &r.pressure_rms_kPa}) {
-    if (a->size() != r.gyration.size()) throw mix::NumericalError("a specimen's curves differ in length");
-    v.insert(v.end(), a->begin(), a->end());
-  }
-  v.insert(v.end(), {r.loose_percent_gmm, r.initial_percent_gmm, double(r.particles), double(r.spheres), r.diameter_mm,
-                     r.d_max_mm, r.d_mean_mm, r.coating_mm, r.coarse_cut_mm, r.phi_vol, r.rayleigh_time_s, r.dt_s,
-                     r.inertial_number, r.viscous_number, r.mean_overlap_ratio, r.max_overlap_ratio, r.gyration_time_s,
-                     double(r.steps), double(r.settle_steps), r.lubrication_iterations, r.wall_seconds,
-                     r.settle_wall_seconds, double(r.rebuilds), r.contacts_per_particle, double(r.fam_solves),
-                     double(r.fam_iteration_limit), double(r.fam_breakdown), r.fam_solver_flagged ? 1.0 : 0.0});
-}
-constexpr std::size_t kPackedScalars = 28;
-
-dem::GyratoryResult unpack(const std::vector<double>& v, std::size_t& at) {
-  auto take = [&] {
-    if (at >= v.size()) throw mix::InputError("a replicate's record in the state file is cut short");
-    return v[at++];
-  };
-  dem::GyratoryResult r;
-  const std::size_t n = std::size_t(take());
-  if (n > v.size()) throw mix::InputError("a replicate's record in the state file is malformed");
-  for (std::size_t i = 0; i < n; ++i) r.gyration.push_back(int(take()));
-  for (auto* a : {&r.percent_gmm, &r.height_mm, &r.pressure_kPa, &r.pressure_rms_kPa})
-    for (std::size_t i = 0; i < n; ++i) a->push_back(take());
-  double x[kPackedScalars];
-  for (double& e : x) e = take();
-  std::size_t k = 0;
-  r.loose_percent_gmm = x[k++];
-  r.initial_percent_gmm = x[k++];
-  r.particles = std::size_t(x[k++]);
-  r.spheres = std::size_t(x[k++]);
-  for (double* d : {&r.diameter_mm, &r.d_max_mm, &r.d_mean_mm, &r.coating_mm, &r.coarse_cut_mm, &r.phi_vol,
-                    &r.rayleigh_time_s, &r.dt_s, &r.inertial_number, &r.viscous_number, &r.mean_overlap_ratio,
-                    &r.max_overlap_ratio, &r.gyration_time_s})
-    *d = x[k++];
-  r.steps = std::size_t(x[k++]);
-  r.settle_steps = std::size_t(x[k++]);
-  r.lubrication_iterations = x[k++];
-  r.wall_seconds = x[k++];
-  r.settle_wall_seconds = x[k++];
-  r.rebuilds = std::size_t(x[k++]);
-  r.contacts_per_particle = x[k++];
-  r.fam_solves = std::size_t(x[k++]);
-  r.fam_iteration_limit = std::size_t(x[k++]);
-  r.fam_breakdown = std::size_t(x[k++]);
-  r.fam_solver_flagged = x[k++] != 0;
-  return r;
-}
-
-// The inputs that decide the replicates' results (not threads, jobs, outputs): the
-// fingerprint of a --state file.
-std::string canonical_text(const DemOptions& o, const dem::MixDesign& mix) {
-  std::string s = "dem predict v1\n";
-  for (std::size_t i = 0; i < mix.gradation.size_mm.size(); ++i)
-    s += fmt::format("{:a}:{:a} ", mix.gradation.size_mm[i], mix.gradation.percent_passing[i]);
-  s += fmt::format(
-      "\n{:a} {:a} {:a} {:a} {:a} {} {} {:a} {} {:a} {:a} {} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {} {} {} {}\n",
-      mix.pb_pct, mix.gsb, mix.gb, mix.gmm, mix.coarse_cut_mm, o.gyrations, o.particles, o.diameter_mm, o.shape,
-      o.shape_ratio, o.viscosity_cp, o.lubrication, o.air_dilation, o.fines_jamming, o.fam_scale, o.friction,
-      o.wall_friction, o.restitution, o.time_compression, o.stiffness_reduction, o.dt_fraction, o.seed, o.replicates,
-      o.extrapolate_from, o.full_size);
-  return s;
-}
-
-// dem predict's replicates as tasks (mix::tasks; docs/design.md, Tasks): one replicate
-// (seed + r, every mould of an extrapolation) per task, serially, --jobs at once, or
-// distributed by rank 0 under mpirun/srun; --state/--resume keep finished replicates.
-// The same seeds give the same bits however they ran (results do not depend on threads).
-// Returns nothing on MPI worker ranks.
-std::optional<dem::ReplicateSummary> run_replicate_tasks(const DemOptions& o, const dem::MixDesign& mix,
-                                                          const dem::GyratorySettings& s) {
-  if (o.resume && o.state.empty()) throw mix::InputError("--resume needs --state FILE");
-  if (o.jobs < 0) throw mix::InputError(fmt::format("--jobs {}: must be at least 1", o.jobs));
-  if (o.replicates < 1) throw mix::InputError(fmt::format("replicates {}: must be at least 1", o.replicates));
-  mixtool::mpi::Session session;
-  if (session.active() && !o.vtk.empty())
-    throw mix::InputError("--vtk writes on one machine: run without mpirun/srun");
-  const std::size_t count = std::size_t(o.replicates);
-  std::vector<std::string> keys;
-  for (std::size_t i = 0; i < count; ++i) keys.push_back(fmt::format("seed{}", o.seed + i));
-  const bool coordinator = session.rank() == 0;
-  std::unique_ptr<mix::tasks::StateFile> state;
-  std::vector<std::optional<mix::tasks::Output>> done(count);
-  if (!o.state.empty() && coordinator) {
-    state = std::make_unique<mix::tasks::StateFile>(o.state, mix::tasks::fingerprint(canonical_text(o, mix)), keys, o.resume);
-    done = state->finished();
-  }
-  const std::size_t from_state = state ? state->finished_count() : 0;
-  // --threads is the machine's: split between the replicates at once (--jobs, default as
-  // many as threads); under MPI each rank's task uses them all
-  const std::size_t todo = std::max<std::size_t>(1, count - from_state);
-  const int threads = std::max(1, s.threads);
-  const int jobs = session.active() ? 1 : o.jobs > 0 ? o.jobs : int(std::min<std::size_t>(todo, std::size_t(threads)));
-  const int per_task = std::max(1, threads / jobs);
-  const std::size_t per = std::max<std::size_t>(1, s.extrapolation.particles.size());
-  std::mutex mu;  // serialises progress and snapshots of concurrent tasks
-  std::vector<double> frac(count, 0.0);
-  for (std::size_t i = 0; i < count; ++i)
-    if (done[i]) frac[i] = 1;
-  const mix::tasks::Work work = [&](std::size_t i) {
-    auto st = s;
-    st.seed = s.seed + i;
-    st.threads = per_task;
-    st.progress = {};
-    if (s.progress && !session.active())
-      st.progress = [&, i](double f, const std::string& phase) {
-        std::lock_guard<std::mutex> lock(mu);
-        frac[i] = std::min(f, 1.0);
-        double sum = 0;
-        for (double v : frac) sum += v;
-        s.progress(sum / double(count), fmt::format("{}, seed {}", phase, st.seed));
-      };
-    if (s.snapshot)  // numbered by specimen as in one run of every replicate
-      st.snapshot = [&, i](const dem::GyrationSnapshot& snap) {
-        std::lock_guard<std::mutex> lock(mu);
-        dem::GyrationSnapshot c = snap;
-        c.specimen = int(i * per) + snap.specimen;
-        s.snapshot(c);
-      };
-    const auto one = dem::simulate_replicates(mix, st, 1);
-    mix::tasks::Output out;
-    pack(one.runs.at(0), out.values);
-    for (const auto& m : one.mould_runs) pack(m, out.values);
-    for (const auto& m : one.mould_runs) out.seconds += m.wall_seconds;
-    if (one.mould_runs.empty()) out.seconds = one.runs[0].wall_seconds;
-    return out;
-  };
-  mix::tasks::Options to;
-  to.concurrent = jobs;
-  const auto t0 = std::chrono::steady_clock::now();
-  std::size_t ran = 0;
-  to.on_finished = [&](std::size_t i, const mix::tasks::Output& out) {
-    if (state) state->append(i, out);
-    ++ran;
-    if (session.active()) {
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::cerr << fmt::format("mixtool dem predict: replicate {}/{} ({}) done ({:.1f} s); {:.0f} s elapsed\n",
-                               from_state + ran, count, keys[i], out.seconds, el);
-    }
-  };
-  std::vector<mix::tasks::Output> outputs;
-  if (session.active()) {
-    outputs = session.run(count, work, done, to, keys, "mixtool dem predict");
-    if (!coordinator) return std::nullopt;
-  } else {
-    outputs = mix::tasks::run_local(count, work, done, to);
-  }
-  if (from_state > 0)
-    std::cerr << fmt::format("mixtool dem predict: {} of {} replicates from the state file {}\n", from_state, count, o.state);
-  dem::ReplicateSummary rs;
-  for (const auto& out : outputs) {
-    std::size_t at = 0;
-    rs.runs.push_back(unpack(out.values, at));
-    if (!s.extrapolation.particles.empty())
-      for (std::size_t k = 0; k < per; ++k) rs.mould_runs.push_back(unpack(out.values, at));
-    if (at != out.values.size()) throw mix::InputError("a replicate's record in the state file is malformed");
-  }
-  dem::summarise_replicates(rs);
-  return rs;
-}
-
 void run_predict(const DemOptions& o) {
   const auto mix = mix_from(o);
   auto s = settings_from(o);
@@ -605,9 +438,27 @@ void run_predict(const DemOptions& o) {
       series[e.specimen].push_back({e.gyration, files});
     };
   }
-  const auto replicates = run_replicate_tasks(o, mix, s);
-  if (!replicates) return;  // an MPI worker rank: rank 0 reports
-  const dem::ReplicateSummary& rs = *replicates;
+  // the replicates as tasks (mix::dem::predict_replicates): serially, --jobs at once, or
+  // handed out by rank 0 under mpirun/srun; --state/--resume keep finished replicates
+  if (o.resume && o.state.empty()) throw mix::InputError("--resume needs --state FILE");
+  if (o.jobs < 0) throw mix::InputError(fmt::format("--jobs {}: must be at least 1", o.jobs));
+  mpi::Session session;
+  if (session.active() && !o.vtk.empty()) throw mix::InputError("--vtk writes on one machine: run without mpirun/srun");
+  const auto runner = mpi::runner(session, "mixtool dem predict");
+  dem::ReplicateRequest request{mix, s, o.replicates, o.jobs, o.state, o.resume, {}};
+  if (session.active())
+    request.on_finished = [t0 = std::chrono::steady_clock::now()](std::size_t k, std::size_t n, const std::string& key,
+                                                                  double seconds) {
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::cerr << fmt::format("mixtool dem predict: replicate {}/{} ({}) done ({:.1f} s); {:.0f} s elapsed\n", k, n, key,
+                               seconds, el);
+    };
+  const auto run = dem::predict_replicates(request, *runner);
+  if (!run) return;  // an MPI worker rank: rank 0 reports
+  if (run->from_state > 0)
+    std::cerr << fmt::format("mixtool dem predict: {} of {} replicates from the state file {}\n", run->from_state,
+                             o.replicates, o.state);
+  const dem::ReplicateSummary& rs = run->summary;
   if (s.progress) std::cerr << "\n";
   for (const auto& [specimen, steps] : series)
     write_pvd(std::filesystem::path(o.vtk) / fmt::format("specimen{}.pvd", specimen), steps);
@@ -767,7 +618,14 @@ void run_calibrate(const DemOptions& o) {
     std::cerr << fmt::format("mixtool dem calibrate: evaluation {}: fam_scale {:.4g}, friction {:.4g}, shape ratio {:.3g} -> RMSE {:.3f} %Gmm\n",
                              k, row[0], row[1], row[2], rmse);
   };
-  const auto res = dem::calibrate(mix, s, meas.n, meas.percent_gmm, cs);
+  // one specimen of one evaluation per task: serially, --jobs at once, or under
+  // mpirun/srun rank 0 searches and hands each evaluation's specimens to the workers
+  if (o.jobs < 0) throw mix::InputError(fmt::format("--jobs {}: must be at least 1", o.jobs));
+  mpi::Session session;
+  const auto runner = mpi::runner(session, "mixtool dem calibrate");
+  const auto found = dem::calibrate(mix, s, meas.n, meas.percent_gmm, cs, *runner, o.jobs);
+  if (!found) return;  // an MPI worker rank: rank 0 reports
+  const auto& res = *found;
   mix::io::Document doc;
   doc.preamble.push_back(fmt::format("mixtool dem calibrate: {} against {}, {} evaluations × {} replicate(s), Nelder–Mead",
                                      o.gradation, meas.label, res.evaluations, o.replicates));
@@ -910,6 +768,10 @@ void register_dem(CLI::App& app) {
   cal->add_option("--fit", co->fit, "Parameters to fit: fam_scale, friction, shape_ratio (comma list)")->capture_default_str();
   cal->add_option("--max-evaluations", co->max_evaluations, "Budget of DEM evaluations (each = replicates specimens)")
       ->capture_default_str();
+  cal->add_option("--jobs", co->jobs,
+                  "Specimens of an evaluation at once on this machine, --threads split between them (default: "
+                  "min(replicates, threads)); under mpirun/srun rank 0 runs the search and hands the specimens to the "
+                  "other ranks");
   cal->add_option("--initial-step", co->initial_step,
                   "Starting simplex step in log(fam_scale), log(friction), logit(shape ratio); ~0.2 refines a known point")
       ->capture_default_str();

@@ -96,35 +96,48 @@ Session::~Session() {
   int init = 0, fin = 0;
   MPI_Initialized(&init);
   MPI_Finalized(&fin);
-  if (init && !fin) MPI_Finalize();
+  if (init && !fin) {
+    // rank 0 leaving early (an error before or between batches) still ends its workers
+    if (rank_ == 0 && size_ > 1) stop_workers();
+    MPI_Finalize();
+  }
 }
 
-std::vector<mix::tasks::Output> Session::run(std::size_t count, const mix::tasks::Work& work,
-                                             std::vector<std::optional<mix::tasks::Output>> done,
-                                             const mix::tasks::Options& options, const std::vector<std::string>& keys,
-                                             const std::string& program) {
-  done.resize(count);
-  if (rank_ != 0) {
-    // worker: ready, then task → result until stop
-    send_text("", 0, kReady);
-    for (;;) {
-      const MPI_Status st = wait_message(0);
-      const std::string msg = receive_text(st);
-      if (st.MPI_TAG == kStop) return {};
-      const std::size_t task = std::stoul(msg);
-      try {
-        const auto out = work(task);
-        send_text(fmt::format("{} {}", task, mix::tasks::encode(out)), 0, kResult);
-      } catch (const std::exception& e) {
-        send_text(fmt::format("{} {}", task, e.what()), 0, kFailed);
-      }
+void Session::serve(const mix::tasks::PayloadWork& work) {
+  // worker: ready, then task → result until stop
+  send_text("", 0, kReady);
+  for (;;) {
+    const MPI_Status st = wait_message(0);
+    const std::string msg = receive_text(st);
+    if (st.MPI_TAG == kStop) return;
+    const auto sp = msg.find(' ');
+    const std::size_t task = std::stoul(msg.substr(0, sp));
+    const std::string payload = sp == std::string::npos ? std::string() : msg.substr(sp + 1);
+    try {
+      const auto out = work(task, payload);
+      send_text(fmt::format("{} {}", task, mix::tasks::encode(out)), 0, kResult);
+    } catch (const std::exception& e) {
+      send_text(fmt::format("{} {}", task, e.what()), 0, kFailed);
     }
   }
-  std::signal(SIGTERM, on_terminate);
+}
+
+std::vector<mix::tasks::Output> Session::distribute(const std::vector<std::string>& keys,
+                                                    const std::vector<std::string>& payloads,
+                                                    const mix::tasks::PayloadWork&,
+                                                    std::vector<std::optional<mix::tasks::Output>> done,
+                                                    const mix::tasks::Options& options, const std::string& program) {
+  const std::size_t count = keys.size();
+  if (payloads.size() != count) throw mix::InputError(fmt::format("distribute: {} payloads for {} tasks", payloads.size(), count));
+  if (unready_ < 0) {
+    unready_ = size_ - 1;
+    std::signal(SIGTERM, on_terminate);
+  }
+  done.resize(count);
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < count; ++i)
     if (!done[i]) todo.push_back(i);
-  std::size_t next = 0, finished = count - todo.size();
+  std::size_t next = 0, finished = count - todo.size(), in_flight = 0;
   std::vector<long> running(std::size_t(size_), -1);  // task per rank
   std::string failure;
   auto describe = [&] {
@@ -135,16 +148,28 @@ std::vector<mix::tasks::Output> Session::run(std::size_t count, const mix::tasks
     m += fmt::format(" {} of {} tasks finished are kept in the state file; rerun with --resume\n", finished, count);
     set_message(m);
   };
-  describe();
-  int active = size_ - 1;
-  while (active > 0) {
+  for (;;) {
+    while (failure.empty() && next < todo.size() && !idle_.empty()) {
+      const int r = idle_.back();
+      idle_.pop_back();
+      const std::size_t task = todo[next++];
+      running[std::size_t(r)] = long(task);
+      ++in_flight;
+      send_text(fmt::format("{} {}", task, payloads[task]), r, kTask);
+    }
+    describe();
+    const bool more = failure.empty() && next < todo.size();
+    if (in_flight == 0 && !(more && unready_ > 0)) break;
     const MPI_Status st = wait_message(MPI_ANY_SOURCE);
     const std::string msg = receive_text(st);
     const int src = st.MPI_SOURCE;
-    if (st.MPI_TAG == kResult || st.MPI_TAG == kFailed) {
+    if (st.MPI_TAG == kReady) {
+      --unready_;
+    } else if (st.MPI_TAG == kResult || st.MPI_TAG == kFailed) {
       const auto sp = msg.find(' ');
       const std::size_t task = std::stoul(msg.substr(0, sp));
       running[std::size_t(src)] = -1;
+      --in_flight;
       if (st.MPI_TAG == kFailed) {
         if (failure.empty()) failure = fmt::format("task {} ({}) on rank {}: {}", task, keys[task], src, msg.substr(sp + 1));
       } else {
@@ -160,19 +185,39 @@ std::vector<mix::tasks::Output> Session::run(std::size_t count, const mix::tasks
         ++finished;
       }
     }
-    if (failure.empty() && next < todo.size()) {
-      running[std::size_t(src)] = long(todo[next]);
-      send_text(std::to_string(todo[next++]), src, kTask);
-    } else {
-      send_text("", src, kStop);
-      --active;
-    }
-    describe();
+    idle_.push_back(src);
   }
-  std::signal(SIGTERM, SIG_DFL);
   if (!failure.empty()) throw mix::NumericalError(failure);
+  if (next < todo.size()) throw mix::NumericalError(fmt::format("{}: no MPI worker ranks to run the tasks", program));
   std::vector<mix::tasks::Output> out;
   for (auto& d : done) out.push_back(std::move(*d));
+  return out;
+}
+
+void Session::stop_workers() {
+  if (rank_ != 0 || size_ < 2 || stopped_) return;
+  stopped_ = true;
+  // a worker not heard from yet sends its ready first
+  for (; unready_ != 0; unready_ = unready_ < 0 ? size_ - 2 : unready_ - 1) {
+    const MPI_Status st = wait_message(MPI_ANY_SOURCE);
+    (void)receive_text(st);
+  }
+  for (int r = 1; r < size_; ++r) send_text("", r, kStop);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+std::vector<mix::tasks::Output> Session::run(std::size_t count, const mix::tasks::Work& work,
+                                             std::vector<std::optional<mix::tasks::Output>> done,
+                                             const mix::tasks::Options& options, const std::vector<std::string>& keys,
+                                             const std::string& program) {
+  const mix::tasks::PayloadWork by_index = [&](std::size_t task, const std::string&) { return work(task); };
+  if (rank_ != 0) {
+    serve(by_index);
+    return {};
+  }
+  done.resize(count);
+  auto out = distribute(keys, std::vector<std::string>(count), by_index, std::move(done), options, program);
+  stop_workers();
   return out;
 }
 
@@ -193,6 +238,41 @@ std::vector<mix::tasks::Output> Session::run(std::size_t count, const mix::tasks
   return mix::tasks::run_local(count, work, std::move(done), options);
 }
 
+void Session::serve(const mix::tasks::PayloadWork&) {}
+std::vector<mix::tasks::Output> Session::distribute(const std::vector<std::string>& keys,
+                                                    const std::vector<std::string>& payloads,
+                                                    const mix::tasks::PayloadWork& work,
+                                                    std::vector<std::optional<mix::tasks::Output>> done,
+                                                    const mix::tasks::Options& options, const std::string&) {
+  return mix::tasks::LocalRunner().run(keys, payloads, work, std::move(done), options);
+}
+void Session::stop_workers() {}
+
 #endif
+
+namespace {
+class MpiRunner final : public mix::tasks::Runner {
+ public:
+  MpiRunner(Session& s, std::string program) : s_(s), program_(std::move(program)) {}
+  bool worker() const override { return s_.rank() != 0; }
+  int processes() const override { return s_.size(); }
+  std::vector<mix::tasks::Output> run(const std::vector<std::string>& keys, const std::vector<std::string>& payloads,
+                                      const mix::tasks::PayloadWork& work,
+                                      std::vector<std::optional<mix::tasks::Output>> done,
+                                      const mix::tasks::Options& options) override {
+    return s_.distribute(keys, payloads, work, std::move(done), options, program_);
+  }
+  void serve(const mix::tasks::PayloadWork& work) override { s_.serve(work); }
+
+ private:
+  Session& s_;
+  std::string program_;
+};
+}  // namespace
+
+std::unique_ptr<mix::tasks::Runner> runner(Session& session, std::string program) {
+  if (!session.active()) return std::make_unique<mix::tasks::LocalRunner>();
+  return std::make_unique<MpiRunner>(session, std::move(program));
+}
 
 }  // namespace mixtool::mpi

@@ -5,6 +5,7 @@
 // other ranks compute and return nothing. Outputs travel exactly (mix::tasks::encode),
 // so a run is bit-identical to a serial one with the same seeds and per-task threads.
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,8 +37,28 @@ class Session {
                                       const mix::tasks::Options& options, const std::vector<std::string>& keys,
                                       const std::string& program);
 
+  // The same in steps, for a coordinator that hands out several batches (a calibration's
+  // evaluations). Workers: serve() computes the tasks handed to it (index and payload)
+  // until rank 0 ends them. Rank 0: distribute() runs one batch on the workers and
+  // returns its outputs in task order (a failed task: NumericalError naming it, after the
+  // running ones are back); stop_workers() ends them (the destructor does, too).
+  void serve(const mix::tasks::PayloadWork& work);
+  std::vector<mix::tasks::Output> distribute(const std::vector<std::string>& keys, const std::vector<std::string>& payloads,
+                                             const mix::tasks::PayloadWork& work,
+                                             std::vector<std::optional<mix::tasks::Output>> done,
+                                             const mix::tasks::Options& options, const std::string& program);
+  void stop_workers();
+
  private:
   int rank_ = 0, size_ = 1;
+  int unready_ = -1;        // rank 0: workers not yet heard from (-1: before the first batch)
+  std::vector<int> idle_;   // rank 0: workers waiting for a task
+  bool stopped_ = false;
 };
+
+// The runner of the library's task functions (mix::tasks::Runner): the session's ranks
+// when it is active, else this machine (mix::tasks::LocalRunner). `program` names the
+// run in messages ("mixtool dem calibrate").
+std::unique_ptr<mix::tasks::Runner> runner(Session& session, std::string program);
 
 }  // namespace mixtool::mpi

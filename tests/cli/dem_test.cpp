@@ -443,3 +443,56 @@ TEST_CASE("dem predict --extrapolate-from: replicates as tasks give the serial r
   REQUIRE(serial["curve"][0]["moulds"].size() == 2);
   CHECK(without_wall(run_json(concurrent_args)) == without_wall(serial));
 }
+
+TEST_CASE("dem calibrate: each evaluation's specimens as tasks, serially, --jobs 2 and mpirun -np 3 give identical JSON",
+          "[cli][dem]") {
+  // Cat 3 N50 (Table 5.3 gradation, Table 4.1 volumetrics) against Eq 4.4 (Table 4.2): tiny
+  // sphere specimens, two replicates, a simplex of two parameters and one more point
+  const std::vector<std::string> args{
+      "dem", "calibrate", "--gradation", "datasets/indiana_sp5_mix_design.csv", "--pb", "6.0", "--gsb", "2.692", "--gb",
+      "1.03", "--gmm", "2.537", "--measured-model", "datasets/compaction_model_params.csv", "--curve", "Cat3:N50",
+      "--gyrations", "3", "--particles", "40", "--shape", "sphere", "--replicates", "2", "--fit", "fam_scale,friction",
+      "--initial-step", "0.3", "--max-evaluations", "4", "--format", "json"};
+  auto with = [&](std::initializer_list<const char*> extra) {
+    auto a = args;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  const auto serial_run = run_mixtool(with({"--jobs", "1", "--threads", "1"}));
+  INFO(serial_run.err);
+  REQUIRE(serial_run.code == 0);
+  const auto serial = nlohmann::json::parse(serial_run.out);
+  REQUIRE(serial["history"].size() == 4);
+  // the search moved (different parameters, different RMSE), so each evaluation is compared
+  CHECK(serial["history"][0]["rmse_percent_gmm"] != serial["history"][1]["rmse_percent_gmm"]);
+  CHECK(serial["history"][3]["rmse_percent_gmm"].get<double>() < 1000);  // no diverged point
+  const auto concurrent = run_mixtool(with({"--jobs", "2", "--threads", "2"}));
+  REQUIRE(concurrent.code == 0);
+  CHECK(concurrent.out == serial_run.out);  // byte for byte (calibrate's JSON has no wall time)
+  CHECK(run_mixtool(with({"--jobs", "-1"})).err.find("--jobs -1: must be at least 1") != std::string::npos);
+
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) {
+    WARN("mpirun not found: the MPI run is not tested");
+    return;
+  }
+  const auto base = (std::filesystem::temp_directory_path() / fmt::format("dem_calibrate_mpi_{}", ::getpid())).string();
+  const auto out = base + ".out", err = base + ".err";
+  std::string cmd = fmt::format("cd '{}' && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 3 '{}'",
+                                MIX_SOURCE_DIR, MIXTOOL_PATH);
+  for (const auto& a : with({"--threads", "1"})) cmd += " '" + a + "'";
+  const int code = std::system((cmd + " >'" + out + "' 2>'" + err + "'").c_str());
+  const std::string mpi_err = cli_slurp(err);
+  INFO(mpi_err);
+  if (mpi_err.find("built without MPI") != std::string::npos) {
+    WARN("this mixtool was built without MPI: the MPI run is not tested");
+  } else {
+    REQUIRE(code == 0);
+    CHECK(cli_slurp(out) == serial_run.out);
+    // rank 0 alone ran the search: one progress line per evaluation
+    std::size_t lines = 0;
+    for (auto at = mpi_err.find("evaluation "); at != std::string::npos; at = mpi_err.find("evaluation ", at + 1)) ++lines;
+    CHECK(lines == 4);
+  }
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+}

@@ -862,7 +862,7 @@ CalibrationResult calibrate(const MixDesign& mix, const GyratorySettings& start,
     double rmse = 1e3;
     ReplicateSummary rs;
     try {
-      rs = simulate_replicates(mix, s, cs.replicates);
+      rs = cs.simulate ? cs.simulate(s) : simulate_replicates(mix, s, cs.replicates);
       rmse = curve_rmse(rs.gyration, rs.mean, n_meas, meas);
     } catch (const NumericalError&) {
       rmse = 1e3;  // a diverged specimen is a bad point, not a crash

@@ -92,6 +92,14 @@ std::vector<Output> run_local(std::size_t count, const Work& work, std::vector<s
   return out;
 }
 
+std::vector<Output> LocalRunner::run(const std::vector<std::string>& keys, const std::vector<std::string>& payloads,
+                                     const PayloadWork& work, std::vector<std::optional<Output>> done,
+                                     const Options& options) {
+  if (payloads.size() != keys.size())
+    throw InputError(fmt::format("LocalRunner: {} payloads for {} tasks", payloads.size(), keys.size()));
+  return run_local(keys.size(), [&](std::size_t i) { return work(i, payloads[i]); }, std::move(done), options);
+}
+
 int concurrent_tasks(std::size_t count, int threads_per_task, int cores) {
   const int per = std::max(1, threads_per_task);
   const int fit = std::max(1, std::max(1, cores) / per);

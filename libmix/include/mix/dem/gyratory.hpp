@@ -192,6 +192,10 @@ struct CalibrationSettings {
   // 1.65 (a search from a guess), ~0.2 refines around a known point.
   double initial_step = 0.5;
   std::function<void(int, double, const std::vector<double>&)> on_evaluation;
+  // How an evaluation's specimens are simulated, from its settings (seed = the first
+  // replicate's); empty = simulate_replicates(mix, settings, replicates). dem/tasks.hpp
+  // runs them as tasks.
+  std::function<ReplicateSummary(const GyratorySettings&)> simulate;
 };
 struct CalibrationResult {
   double fam_scale = 1, friction = 0.1, shape_ratio = 0.5;

@@ -40,6 +40,40 @@ struct Options {
 std::vector<Output> run_local(std::size_t count, const Work& work, std::vector<std::optional<Output>> done,
                               const Options& options);
 
+// Where tasks run, for library functions that plan their own tasks (mix::dem's
+// replicate and calibration tasks): on this machine (LocalRunner) or handed out by a
+// coordinator to workers elsewhere (the CLI's MPI runner). A task is its index and a
+// payload text: what a worker needs beyond the run's inputs, which every process holds
+// (e.g. the parameters of a calibration evaluation). A coordinator may call run() many
+// times (one batch per evaluation); workers serve() until it ends them.
+using PayloadWork = std::function<Output(std::size_t task, const std::string& payload)>;
+
+class Runner {
+ public:
+  virtual ~Runner() = default;
+  // True on a process that only computes the tasks it is handed (an MPI worker rank).
+  virtual bool worker() const { return false; }
+  // Processes the tasks are spread over (1: this machine; each task then runs with the
+  // caller's share of the threads, see `concurrent`).
+  virtual int processes() const { return 1; }
+  // Coordinator: runs every task i with !done[i] (done may be empty) with payloads[i]
+  // and returns the outputs of all in task order, as run_local; keys name the tasks in
+  // messages. options.concurrent applies on this machine only.
+  virtual std::vector<Output> run(const std::vector<std::string>& keys, const std::vector<std::string>& payloads,
+                                  const PayloadWork& work, std::vector<std::optional<Output>> done,
+                                  const Options& options) = 0;
+  // Worker: computes the tasks handed to it until the coordinator ends the run.
+  virtual void serve(const PayloadWork& work) { (void)work; }
+};
+
+// run_local over the payloads.
+class LocalRunner final : public Runner {
+ public:
+  std::vector<Output> run(const std::vector<std::string>& keys, const std::vector<std::string>& payloads,
+                          const PayloadWork& work, std::vector<std::optional<Output>> done,
+                          const Options& options) override;
+};
+
 // Tasks a machine runs at once for `count` tasks of `threads_per_task` threads on
 // `cores` cores: as many as fit (at least 1, at most count). bench/design_scale.sh
 // measured 2 tasks x 1 thread faster than 1 task x 2 threads on 2 cores (docs/design.md).
