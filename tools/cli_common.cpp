@@ -119,9 +119,17 @@ int g_exit_code = 0;
 namespace {
 
 // Request-struct field (as a library message names it) -> what sets it on the command
-// line. A fragment is replaced wherever it occurs, so each is specific to one message
-// form (the field name with its struct, and the words around it where the CLI says more).
-constexpr std::pair<std::string_view, std::string_view> field_flags[] = {
+// line. A phrase is replaced wherever it occurs, so each is specific to one message form
+// (the field name with its struct, and the words around it where the CLI says more). A
+// setting (FlagTerms::settings, the DEM commands) is a bare field name of MixDesign,
+// GyratorySettings or CalibrationSettings, replaced only as a whole word followed by its
+// value, "(now ...)", "=", ">" or "<" (so prose such as "different gyrations" stays).
+struct FieldFlag {
+  std::string_view field, flag;
+  FlagTerms terms = FlagTerms::phrases;
+};
+constexpr auto kSetting = FlagTerms::settings;
+constexpr FieldFlag field_flags[] = {
     // mix::compaction::Specimen
     {"(Specimen::gmm)", "(use --gmm or a 'gmm' column)"},
     {"(Specimen::mass_g)", "(--mass-g or a 'mass_g' column)"},
@@ -149,14 +157,70 @@ constexpr std::pair<std::string_view, std::string_view> field_flags[] = {
     {"figure format '", "--figure-format: '"},
     // mix::tasks::StateFile
     {"continue it by passing resume = true,", "continue it with --resume,"},
+    // mix::dem::MixDesign, GyratorySettings, CalibrationSettings, ReplicateRequest (dem predict/calibrate)
+    {"pb_pct", "--pb", kSetting},
+    {"gsb", "--gsb", kSetting},
+    {"gb", "--gb", kSetting},
+    {"gmm", "--gmm", kSetting},
+    {"coarse_cut_mm", "--cut-mm", kSetting},
+    {"gyrations", "--gyrations", kSetting},
+    {"particles", "--particles", kSetting},
+    {"diameter_mm", "--diameter-mm", kSetting},
+    {"extrapolation.target_diameter_mm", "--diameter-mm", kSetting},
+    {"shape_ratio", "--shape-ratio", kSetting},
+    {"viscosity_cP", "--viscosity-cP", kSetting},
+    {"lubrication", "--lubrication", kSetting},
+    {"fam_scale", "--fam-scale", kSetting},
+    {"air_dilation", "--air-dilation", kSetting},
+    {"fines_jamming_fraction", "--fines-jamming", kSetting},
+    {"material.friction", "--friction", kSetting},
+    {"material.wall_friction", "--wall-friction", kSetting},
+    {"time_compression", "--time-compression", kSetting},
+    {"stiffness_reduction", "--stiffness-reduction", kSetting},
+    {"dt_fraction", "--dt-fraction", kSetting},
+    {"replicates", "--replicates", kSetting},
+    {"threads", "--threads", kSetting},
+    {"jobs", "--jobs", kSetting},
+    {"initial_step", "--initial-step", kSetting},
+    {"max_evaluations", "--max-evaluations", kSetting},
 };
+
+// A setting's field name as a whole word followed by a value becomes its flag.
+std::string with_setting_flags(const std::string& msg) {
+  auto ident = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.'; };
+  std::string out;
+  std::size_t i = 0;
+  while (i < msg.size()) {
+    if (!ident(msg[i]) || (i > 0 && ident(msg[i - 1]))) {
+      out += msg[i++];
+      continue;
+    }
+    std::size_t j = i;
+    while (j < msg.size() && ident(msg[j])) ++j;
+    std::string_view word(msg.data() + i, j - i);
+    while (!word.empty() && word.back() == '.') word.remove_suffix(1);  // a full stop is not part of it
+    const std::size_t end = i + word.size();
+    std::string_view flag;
+    for (const auto& e : field_flags)
+      if (e.terms == FlagTerms::settings && e.field == word) flag = e.flag;
+    const bool valued = end + 1 < msg.size() && msg[end] == ' ' &&
+                        (std::isdigit(static_cast<unsigned char>(msg[end + 1])) ||
+                         std::string_view("-+(=<>").find(msg[end + 1]) != std::string_view::npos ||
+                         msg.compare(end + 1, 3, "nan") == 0 || msg.compare(end + 1, 3, "inf") == 0);
+    out += (!flag.empty() && valued) ? std::string(flag) : std::string(word);
+    i = end;
+  }
+  return out;
+}
 
 }  // namespace
 
-std::string with_flags(std::string message) {
-  for (const auto& [field, flag] : field_flags)
-    for (auto at = message.find(field); at != std::string::npos; at = message.find(field, at + flag.size()))
-      message.replace(at, field.size(), flag);
+std::string with_flags(std::string message, FlagTerms terms) {
+  if (terms == FlagTerms::settings) return with_setting_flags(message);
+  for (const auto& [field, flag, kind] : field_flags)
+    if (kind == FlagTerms::phrases)
+      for (auto at = message.find(field); at != std::string::npos; at = message.find(field, at + flag.size()))
+        message.replace(at, field.size(), flag);
   return message;
 }
 

@@ -82,8 +82,11 @@ std::optional<std::string> unknown_subcommand(const CLI::App& app, int argc, con
 std::optional<std::string> unknown_option(const CLI::App& cmd, int argc, const char* const* argv);
 // Library errors name the field of the request struct ("Options::tref_C"), not a flag:
 // `with_flags` rewrites them into the command line's terms through one table
-// (cli_common.cpp), which run_guarded applies to every error it prints.
-std::string with_flags(std::string message);
+// (cli_common.cpp), which run_guarded applies to every error it prints. The DEM
+// commands also rewrite their settings' bare field names (FlagTerms::settings:
+// "fam_scale -1: ..." -> "--fam-scale -1: ...") before that.
+enum class FlagTerms { phrases, settings };
+std::string with_flags(std::string message, FlagTerms terms = FlagTerms::phrases);
 
 // Wraps a subcommand body: sets the process exit code from mix::Error codes.
 void run_guarded(const std::function<void()>& body);

@@ -23,6 +23,7 @@
 #include "mix/dem/tasks.hpp"
 #include "mix/gradation.hpp"
 #include "mix/error.hpp"
+#include "mix/io/compaction_table.hpp"
 #include "mix/io/output.hpp"
 #include "task_mpi.hpp"
 
@@ -34,73 +35,15 @@ namespace dem = mix::dem;
 
 const dem::GyratorySettings kDefaults{};  // the library's calibrated defaults, shown by --help
 
-// The library's messages name the fields of its request structs (MixDesign,
-// GyratorySettings, CalibrationSettings); the CLI speaks in flags. The one table:
-constexpr std::array<std::pair<std::string_view, std::string_view>, 24> kFieldFlags{{
-    {"pb_pct", "--pb"},
-    {"gsb", "--gsb"},
-    {"gb", "--gb"},
-    {"gmm", "--gmm"},
-    {"coarse_cut_mm", "--cut-mm"},
-    {"gyrations", "--gyrations"},
-    {"particles", "--particles"},
-    {"diameter_mm", "--diameter-mm"},
-    {"extrapolation.target_diameter_mm", "--diameter-mm"},
-    {"shape_ratio", "--shape-ratio"},
-    {"viscosity_cP", "--viscosity-cP"},
-    {"lubrication", "--lubrication"},
-    {"fam_scale", "--fam-scale"},
-    {"air_dilation", "--air-dilation"},
-    {"fines_jamming_fraction", "--fines-jamming"},
-    {"material.friction", "--friction"},
-    {"material.wall_friction", "--wall-friction"},
-    {"time_compression", "--time-compression"},
-    {"stiffness_reduction", "--stiffness-reduction"},
-    {"dt_fraction", "--dt-fraction"},
-    {"replicates", "--replicates"},
-    {"threads", "--threads"},
-    {"initial_step", "--initial-step"},
-    {"max_evaluations", "--max-evaluations"},
-}};
-
-// A field name becomes its flag where it names a setting: as a whole word followed by
-// its value, "(now …)", "=", ">" or "<" (so prose such as "different gyrations" stays).
-std::string flags_for_fields(const std::string& msg) {
-  auto ident = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.'; };
-  std::string out;
-  std::size_t i = 0;
-  while (i < msg.size()) {
-    if (!ident(msg[i]) || (i > 0 && ident(msg[i - 1]))) {
-      out += msg[i++];
-      continue;
-    }
-    std::size_t j = i;
-    while (j < msg.size() && ident(msg[j])) ++j;
-    std::string_view word(msg.data() + i, j - i);
-    while (!word.empty() && word.back() == '.') word.remove_suffix(1);  // a full stop is not part of it
-    const std::size_t end = i + word.size();
-    std::string_view flag;
-    for (const auto& [field, f] : kFieldFlags)
-      if (field == word) flag = f;
-    const bool valued = end + 1 < msg.size() && msg[end] == ' ' &&
-                        (std::isdigit(static_cast<unsigned char>(msg[end + 1])) ||
-                         std::string_view("-+(=<>").find(msg[end + 1]) != std::string_view::npos ||
-                         msg.compare(end + 1, 3, "nan") == 0 || msg.compare(end + 1, 3, "inf") == 0);
-    out += (!flag.empty() && valued) ? std::string(flag) : std::string(word);
-    i = end;
-  }
-  return out;
-}
-
 // Runs a library call with its errors restated in flags (same type, same exit code).
 template <class F>
 void in_cli_terms(F&& body) {
   try {
     body();
   } catch (const mix::InputError& e) {
-    throw mix::InputError(flags_for_fields(e.what()));
+    throw mix::InputError(with_flags(e.what(), FlagTerms::settings));
   } catch (const mix::NumericalError& e) {
-    throw mix::NumericalError(flags_for_fields(e.what()));
+    throw mix::NumericalError(with_flags(e.what(), FlagTerms::settings));
   }
 }
 
@@ -175,24 +118,9 @@ Measured load_measured(const DemOptions& o, int gyrations) {
   Measured m;
   if (!o.measured.empty()) {
     const auto t = load_table(o.measured, o.in);
-    const auto& g = mix::io::numeric_column(t, "gyration");
-    const auto& p = mix::io::numeric_column(t, "percent_gmm");
-    std::map<int, std::pair<double, int>> acc;
-    for (std::size_t r = 0; r < t.rows(); ++r) {
-      if (g.is_missing(r) || p.is_missing(r)) throw mix::InputError(fmt::format("{}: missing value", t.where(r, p.index)));
-      const double n = g.value(r), pct = p.value(r);
-      if (!(n >= 1 && n <= 100000 && n == std::floor(n)))
-        throw mix::InputError(fmt::format("{}: gyration {} is not a whole number >= 1", t.where(r, g.index), n));
-      if (!(pct > 0 && pct <= 100))
-        throw mix::InputError(fmt::format("{}: {} %Gmm is outside (0, 100]", t.where(r, p.index), pct));
-      auto& a = acc[int(std::lround(g.value(r)))];
-      a.first += p.value(r);
-      a.second += 1;
-    }
-    for (const auto& [n, a] : acc) {
-      m.n.push_back(n);
-      m.percent_gmm.push_back(a.first / a.second);
-    }
+    const auto curve = mix::io::measured_curve(t);
+    m.n = curve.gyration;
+    m.percent_gmm = curve.percent_gmm;
     m.label = t.source;
   } else if (!o.measured_model.empty()) {
     const auto t = load_table(o.measured_model, o.in);

@@ -52,3 +52,27 @@ TEST_CASE("one height column per specimen becomes one row per specimen and gyrat
   CHECK_THROWS_WITH(compaction_long_form(read_csv("A_height_mm\n130\n", "x.csv"), notes),
                     Catch::Contains("but no gyration column"));
 }
+
+TEST_CASE("a measured curve: specimens averaged per gyration, in ascending N; bad cells named", "[compaction_table]") {
+  // rows out of order, two specimens at N = 1 and 2, one at N = 5
+  const auto t = read_csv("gyration,percent_gmm,specimen\n2,86.5,B\n1,84.0,A\n5,90.1,A\n1,85.0,B\n2,85.5,A\n", "m.csv");
+  const auto c = mix::io::measured_curve(t);
+  CHECK(c.gyration == std::vector<int>{1, 2, 5});
+  REQUIRE(c.percent_gmm.size() == 3);
+  CHECK(c.percent_gmm[0] == 84.5);  // (84.0 + 85.0) / 2, exact in binary
+  CHECK(c.percent_gmm[1] == 86.0);
+  CHECK(c.percent_gmm[2] == 90.1);
+  auto err = [](const std::string& csv) {
+    try {
+      (void)mix::io::measured_curve(read_csv(csv, "m.csv"));
+    } catch (const mix::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CHECK(err("gyration,percent_gmm\n1,180\n") == "m.csv:2:2 (column 'percent_gmm'): 180 %Gmm is outside (0, 100]");
+  CHECK(err("gyration,percent_gmm\n1,80\n2.5,81\n") == "m.csv:3:1 (column 'gyration'): gyration 2.5 is not a whole number >= 1");
+  CHECK(err("gyration,percent_gmm\n0,80\n") == "m.csv:2:1 (column 'gyration'): gyration 0 is not a whole number >= 1");
+  CHECK(err("gyration,percent_gmm\n1,NA\n").find("m.csv:2:2 (column 'percent_gmm'): missing value") == 0);
+  CHECK_THROWS_AS(mix::io::measured_curve(read_csv("n,percent_gmm\n1,80\n", "m.csv")), mix::InputError);
+}

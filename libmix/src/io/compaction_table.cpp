@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <map>
 #include <optional>
 #include <string_view>
 
@@ -93,6 +95,29 @@ Table compaction_long_form(const Table& t, std::vector<std::string>& notes) {
                               "gyration{}",
                               t.source, height_cols.size(), any_inches ? "; heights in inches converted to mm (x 25.4)" : ""));
   return out;
+}
+
+MeasuredCurve measured_curve(const Table& t) {
+  const auto& g = numeric_column(t, "gyration");
+  const auto& p = numeric_column(t, "percent_gmm");
+  std::map<int, std::pair<double, int>> acc;  // N -> (sum, count)
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    if (g.is_missing(r) || p.is_missing(r))
+      throw InputError(fmt::format("{}: missing value", t.where(r, g.is_missing(r) ? g.index : p.index)));
+    const double n = g.value(r), pct = p.value(r);
+    if (!(n >= 1 && n <= 100000 && n == std::floor(n)))
+      throw InputError(fmt::format("{}: gyration {:g} is not a whole number >= 1", t.where(r, g.index), n));
+    if (!(pct > 0 && pct <= 100)) throw InputError(fmt::format("{}: {:g} %Gmm is outside (0, 100]", t.where(r, p.index), pct));
+    auto& a = acc[static_cast<int>(n)];
+    a.first += pct;
+    a.second += 1;
+  }
+  MeasuredCurve c;
+  for (const auto& [n, a] : acc) {
+    c.gyration.push_back(n);
+    c.percent_gmm.push_back(a.first / a.second);
+  }
+  return c;
 }
 
 }  // namespace mix::io

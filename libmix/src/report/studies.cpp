@@ -13,6 +13,7 @@
 #include "mix/dem/gyratory.hpp"
 #include "mix/gradation.hpp"
 #include "mix/error.hpp"
+#include "mix/io/compaction_table.hpp"
 #include "mix/io/roles.hpp"
 #include "mix/mastercurve.hpp"
 #include "mix/stats/anova.hpp"
@@ -880,23 +881,13 @@ void dem_study(SectionWriter& w) {
     throw InputError(fmt::format("{}: replicates must be 1 to 100", p.where(s, "replicates")));
   if (gs.particles < 20) throw InputError(fmt::format("{}: particles must be at least 20", p.where(s, "particles")));
   // A measured curve: gyration, percent_gmm (specimens averaged per gyration).
-  std::map<int, std::pair<double, int>> measured;
+  std::map<int, double> measured;  // N -> mean %Gmm
   std::string measured_file;
   if (s.has("measured")) {
     measured_file = p.text(s, "measured");
     const auto mt = io::read_csv_file(read_input(w, "measured").string());
-    const auto& g = with_context(in, "measured", [&]() -> const io::Column& { return io::numeric_column(mt, "gyration"); });
-    const auto& pc = with_context(in, "measured", [&]() -> const io::Column& { return io::numeric_column(mt, "percent_gmm"); });
-    for (std::size_t r = 0; r < mt.rows(); ++r) {
-      if (g.is_missing(r) || pc.is_missing(r)) throw InputError(fmt::format("{}: missing value", mt.where(r, pc.index)));
-      const double n = g.value(r), v = pc.value(r);
-      if (!(n >= 1 && n <= 100000 && n == std::floor(n)))
-        throw InputError(fmt::format("{}: gyration {:g} is not a whole number >= 1", mt.where(r, g.index), n));
-      if (!(v > 0 && v <= 100)) throw InputError(fmt::format("{}: {:g} %Gmm is outside (0, 100]", mt.where(r, pc.index), v));
-      auto& a = measured[static_cast<int>(n)];
-      a.first += v;
-      a.second += 1;
-    }
+    const auto curve = with_context(in, "measured", [&] { return io::measured_curve(mt); });
+    for (std::size_t k = 0; k < curve.gyration.size(); ++k) measured[curve.gyration[k]] = curve.percent_gmm[k];
   }
   w.paragraph(fmt::format("DEM prediction (Chapters 3-4) of the gyratory compaction curve of {} candidate gradation(s) "
                           "of {}: {} replicate(s) of {} particles each, {} gyrations, seeds {}..{}{}.",
@@ -943,7 +934,7 @@ void dem_study(SectionWriter& w) {
       int k = 0;
       for (std::size_t j = 0; j < rs.gyration.size(); ++j)
         if (auto it = measured.find(rs.gyration[j]); it != measured.end()) {
-          const double d = rs.mean[j] - it->second.first / it->second.second;
+          const double d = rs.mean[j] - it->second;
           ss += d * d;
           ++k;
         }
@@ -981,9 +972,9 @@ void dem_study(SectionWriter& w) {
     m.title = "measured";
     m.style = "points";
     m.color = "#000000";
-    for (const auto& [n, a] : measured) {
+    for (const auto& [n, pct] : measured) {
       m.x.push_back(n);
-      m.y.push_back(a.first / a.second);
+      m.y.push_back(pct);
     }
     fig.series.push_back(m);
   }
@@ -996,7 +987,7 @@ void dem_study(SectionWriter& w) {
     }
     if (!measured.empty()) {
       auto it = measured.find(n);
-      row.push_back(it == measured.end() ? Cell::missing() : Cell::fixed(it->second.first / it->second.second, 2));
+      row.push_back(it == measured.end() ? Cell::missing() : Cell::fixed(it->second, 2));
     }
     curves.rows.push_back(std::move(row));
   }

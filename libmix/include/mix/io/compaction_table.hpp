@@ -18,4 +18,14 @@ inline constexpr double mm_per_inch = 25.4;  // exact, by definition of the inch
 
 Table compaction_long_form(const Table& t, std::vector<std::string>& notes);
 
+// A measured compaction curve, `gyration, percent_gmm [, specimen ...]`: the rows of a
+// gyration averaged (the mean over specimens), in ascending N. InputError naming the
+// cell for a missing value, a gyration that is not a whole number >= 1, or a %Gmm
+// outside (0, 100]; a missing column as numeric_column.
+struct MeasuredCurve {
+  std::vector<int> gyration;
+  std::vector<double> percent_gmm;
+};
+MeasuredCurve measured_curve(const Table& t);
+
 }  // namespace mix::io
