@@ -149,6 +149,9 @@ constexpr std::pair<std::string_view, std::string_view> field_flags[] = {
     {"figure format '", "--figure-format: '"},
     // mix::tasks::StateFile
     {"continue it by passing resume = true,", "continue it with --resume,"},
+    // mix::dem::GyratorySettings moulds in d_max (dem predict / calibrate)
+    {"extrapolation.diameters_dmax", "--extrapolate-dmax"},
+    {"mould_diameter_dmax", "--mould-dmax"},
 };
 
 }  // namespace

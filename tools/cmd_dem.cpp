@@ -112,6 +112,8 @@ struct DemOptions {
   int gyrations = 100;
   std::size_t particles = kDefaults.particles;  // the size the defaults were calibrated at
   double diameter_mm = 0;
+  double mould_dmax = kDefaults.mould_diameter_dmax;  // mould diameter in multiples of d_max; 0 = not used
+  std::string extrapolate_dmax;                       // the moulds of a 1/D extrapolation in multiples of d_max
   std::string shape = "composite";
   double shape_ratio = kDefaults.shape_ratio;
   double viscosity_cp = kDefaults.viscosity_cP;
@@ -228,6 +230,7 @@ dem::GyratorySettings settings_from(const DemOptions& o) {
   s.gyrations = o.gyrations;
   s.particles = o.particles;
   s.diameter_mm = o.diameter_mm;
+  s.mould_diameter_dmax = o.mould_dmax;
   if (o.shape == "sphere") s.shape = dem::Shape::sphere;
   else if (o.shape == "composite") s.shape = dem::Shape::composite;
   else throw mix::InputError(fmt::format("--shape '{}': use sphere or composite", o.shape));
@@ -269,6 +272,22 @@ dem::GyratorySettings settings_from(const DemOptions& o) {
     if (ps.size() < 2 || std::adjacent_find(ps.begin(), ps.end()) != ps.end())
       throw mix::InputError("--extrapolate-from: give two or more different particle counts, e.g. 300,1000");
     s.extrapolation.target_diameter_mm = o.diameter_mm != 0 ? o.diameter_mm : 150.0;  // NaN and negatives are validated
+    s.diameter_mm = 0;
+  }
+  if (!o.extrapolate_dmax.empty() && o.extrapolate_dmax != "none") {  // ranges: validate_settings
+    for (const auto& item : split_list(o.extrapolate_dmax)) {
+      std::size_t used = 0;
+      double v = 0;
+      try {
+        v = std::stod(item, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != item.size()) throw mix::InputError(fmt::format("--extrapolate-dmax '{}': give mould diameters in d_max, e.g. 3.4,5", item));
+      s.extrapolation.diameters_dmax.push_back(v);
+    }
+    std::sort(s.extrapolation.diameters_dmax.begin(), s.extrapolation.diameters_dmax.end());
+    s.extrapolation.target_diameter_mm = o.diameter_mm != 0 ? o.diameter_mm : 150.0;
     s.diameter_mm = 0;
   }
   return s;
@@ -395,12 +414,14 @@ void write_pvd(const std::filesystem::path& path, const std::vector<std::pair<in
   mix::io::write_file(path, f);
 }
 
-std::string specimen_line(const dem::GyratoryResult& r, const dem::GyratorySettings& s) {
+// d_max: the gradation's maximum size (mix::dem::maximum_size_mm), the unit of --mould-dmax
+std::string specimen_line(const dem::GyratoryResult& r, const dem::GyratorySettings& s, double d_max) {
   return fmt::format(
-      "{} {} particles ({} spheres) retained on {} mm, mould D = {:.1f} mm ({:.1f} d_max, d_max = {:.2f} mm), "
-      "mean d = {:.2f} mm, FAM coating t_c = {:.3f} mm (Eq 4.5, V_ca/V_FAM = {:.3f})",
+      "{} {} particles ({} spheres) retained on {} mm, mould D = {:.1f} mm ({:.2f} d_max, d_max = {:g} mm the "
+      "gradation's maximum size; largest particle {:.2f} mm), mean d = {:.2f} mm, FAM coating t_c = {:.3f} mm (Eq 4.5, "
+      "V_ca/V_FAM = {:.3f})",
       r.particles, s.shape == dem::Shape::composite ? "composite" : "spherical", r.spheres, r.coarse_cut_mm, r.diameter_mm,
-      r.diameter_mm / r.d_max_mm, r.d_max_mm, r.d_mean_mm, r.coating_mm, r.phi_vol);
+      r.diameter_mm / d_max, d_max, r.d_max_mm, r.d_mean_mm, r.coating_mm, r.phi_vol);
 }
 
 // r: a simulated specimen (with extrapolation, the largest mould of the first replicate)
@@ -488,6 +509,8 @@ std::string canonical_text(const DemOptions& o, const dem::MixDesign& mix) {
       o.shape_ratio, o.viscosity_cp, o.lubrication, o.air_dilation, o.fines_jamming, o.fam_scale, o.friction,
       o.wall_friction, o.restitution, o.time_compression, o.stiffness_reduction, o.dt_fraction, o.seed, o.replicates,
       o.extrapolate_from, o.full_size);
+  if (o.mould_dmax != 0 || !o.extrapolate_dmax.empty())  // only when used: earlier state files keep their fingerprint
+    s += fmt::format("mould_dmax {:a} extrapolate_dmax {}\n", o.mould_dmax, o.extrapolate_dmax);
   return s;
 }
 
@@ -521,7 +544,7 @@ std::optional<dem::ReplicateSummary> run_replicate_tasks(const DemOptions& o, co
   const int threads = std::max(1, s.threads);
   const int jobs = session.active() ? 1 : o.jobs > 0 ? o.jobs : int(std::min<std::size_t>(todo, std::size_t(threads)));
   const int per_task = std::max(1, threads / jobs);
-  const std::size_t per = std::max<std::size_t>(1, s.extrapolation.particles.size());
+  const std::size_t per = std::max<std::size_t>(1, s.extrapolation.mould_count());
   std::mutex mu;  // serialises progress and snapshots of concurrent tasks
   std::vector<double> frac(count, 0.0);
   for (std::size_t i = 0; i < count; ++i)
@@ -580,7 +603,7 @@ std::optional<dem::ReplicateSummary> run_replicate_tasks(const DemOptions& o, co
   for (const auto& out : outputs) {
     std::size_t at = 0;
     rs.runs.push_back(unpack(out.values, at));
-    if (!s.extrapolation.particles.empty())
+    if (s.extrapolation.mould_count() > 0)
       for (std::size_t k = 0; k < per; ++k) rs.mould_runs.push_back(unpack(out.values, at));
     if (at != out.values.size()) throw mix::InputError("a replicate's record in the state file is malformed");
   }
@@ -621,14 +644,15 @@ void run_predict(const DemOptions& o) {
   mix::io::Document doc;
   doc.preamble.push_back(fmt::format("mixtool dem predict: {} (Pb {} %, Gsb {}, Gb {}, Gmm {}), {} replicate(s), seeds {}..{}",
                                      o.gradation, o.pb, o.gsb, o.gb, o.gmm, o.replicates, o.seed, o.seed + o.replicates - 1));
-  const std::size_t nmould = s.extrapolation.particles.size();
+  const std::size_t nmould = s.extrapolation.mould_count();
+  const double d_max = dem::maximum_size_mm(mix);
   if (nmould == 0) {
-    doc.preamble.push_back("specimen: " + specimen_line(rs.runs.front(), s));
+    doc.preamble.push_back("specimen: " + specimen_line(rs.runs.front(), s, d_max));
     add_diagnostics(doc, rs.runs.front(), s);
   } else {
     std::vector<std::string> ds;
     for (std::size_t k = 0; k < nmould; ++k) {
-      doc.preamble.push_back(fmt::format("mould {}: {}", k + 1, specimen_line(rs.mould_runs[k], s)));
+      doc.preamble.push_back(fmt::format("mould {}: {}", k + 1, specimen_line(rs.mould_runs[k], s, d_max)));
       ds.push_back(fmt::format("{:.1f}", rs.mould_runs[k].diameter_mm));
     }
     const auto largest = std::max_element(rs.mould_runs.begin(), rs.mould_runs.begin() + long(nmould),
@@ -736,6 +760,7 @@ void run_predict(const DemOptions& o) {
                              {"steps", f.steps}, {"wall_seconds", wall}, {"replicates", o.replicates}, {"seed", o.seed},
                              {"fam_scale", s.fam_scale}, {"friction", s.material.friction},
                              {"stiffness_reduction", s.stiffness_reduction}};
+  doc.json["diagnostics"]["max_size_mm"] = d_max;  // the gradation's d_max (--mould-dmax's unit)
   if (!meas.n.empty()) {
     const double rmse = dem::curve_rmse(rs.gyration, rs.mean, meas.n, meas.percent_gmm);
     doc.json["measured"] = meas.label;
@@ -774,6 +799,9 @@ void run_calibrate(const DemOptions& o) {
   if (!s.extrapolation.particles.empty())
     doc.preamble.push_back(fmt::format("each specimen: the 1/D law (Fig 3.4) from moulds of {} particles, evaluated at D = {:g} mm",
                                        fmt::join(s.extrapolation.particles, " / "), s.extrapolation.target_diameter_mm));
+  if (!s.extrapolation.diameters_dmax.empty())
+    doc.preamble.push_back(fmt::format("each specimen: the 1/D law (Fig 3.4) from moulds of {} d_max, evaluated at D = {:g} mm",
+                                       fmt::join(s.extrapolation.diameters_dmax, " / "), s.extrapolation.target_diameter_mm));
   mix::io::TextTable best;
   best.title = "Calibrated parameters";
   best.header = {"Parameter", "Value"};
@@ -841,13 +869,26 @@ void add_common(CLI::App* cmd, DemOptions& o) {
                   "are extrapolated in 1/D to --diameter-mm (default 150); none = simulate that mould itself")
       ->capture_default_str()
       ->excludes(np);
+  auto* ef = cmd->get_option("--extrapolate-from");
+  auto* md = cmd->add_option("--mould-dmax", o.mould_dmax,
+                             fmt::format("Mould diameter in multiples of the gradation's maximum size d_max (at least 2; "
+                                         "sets the particle count; the report's chamber study converges from 7.07; "
+                                         "default {:g} = from --particles)",
+                                         kDefaults.mould_diameter_dmax));
+  md->excludes(np)->excludes(nd)->excludes(ef);
+  auto* ed = cmd->add_option("--extrapolate-dmax", o.extrapolate_dmax,
+                             "Mould-size extrapolation from two or more moulds sized in d_max (e.g. 3.4,5), in 1/D to "
+                             "--diameter-mm (default 150)");
+  ed->excludes(np)->excludes(ef)->excludes(md);
   const auto fs = dem::full_size_settings();
   cmd->add_flag("--full-size", o.full_size,
                 fmt::format("Predict the 150 mm specimen: --extrapolate-from 300,2000 --diameter-mm 150 with the "
                             "full-size calibration (--fam-scale {:g} --friction {:g}, made at --stiffness-reduction "
                             "{:g}); options given explicitly win",
                             fs.fam_scale, fs.material.friction, fs.stiffness_reduction))
-      ->excludes(np);
+      ->excludes(np)
+      ->excludes(md)
+      ->excludes(ed);
   cmd->add_option("--shape", o.shape, "Particle shape: composite (Section 4.3.1) or sphere")->capture_default_str();
   cmd->add_option("--shape-ratio", o.shape_ratio, "Composite R2/R1 (0.5 gives S = 0.117, Eq 4.1)")->capture_default_str();
   cmd->add_option("--viscosity-cP", o.viscosity_cp, "Binder viscosity at compaction temperature, cP")->capture_default_str();

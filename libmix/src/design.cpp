@@ -324,7 +324,7 @@ tasks::Output run_task(const Request& r, const Plan& p, const std::vector<Candid
   const auto mix = dem_mix(r, p, c.at(t.candidate), p.pb_levels_pct.at(t.level));
   const auto s = task_settings(r, p, t.specimen);
   dem::GyratoryResult g;
-  if (s.extrapolation.particles.empty()) {
+  if (s.extrapolation.mould_count() == 0) {
     g = dem::simulate_gyratory(mix, s);
   } else {
     g = dem::simulate_replicates(mix, s, 1).runs.at(0);
@@ -357,6 +357,9 @@ std::string canonical_text(const Request& r, const Plan& p, const std::vector<Ca
                    m.wall_friction);
   s += fmt::format(" extrapolation {:a}", d.extrapolation.target_diameter_mm);
   for (auto q : d.extrapolation.particles) s += fmt::format(" {}", q);
+  // moulds in d_max (written only when used, so earlier state files keep their fingerprint)
+  if (d.mould_diameter_dmax > 0) s += fmt::format(" mould_dmax {:a}", d.mould_diameter_dmax);
+  for (double k : d.extrapolation.diameters_dmax) s += fmt::format(" dmax {:a}", k);
   return s + "\n";
 }
 

@@ -129,6 +129,45 @@ TEST_CASE("dem predict --extrapolate-from: the 1/D law from two moulds to --diam
   CHECK(run_mixtool(base({"--extrapolate-from", "40,80", "--particles", "100"})).code != 0);
 }
 
+TEST_CASE("dem predict --mould-dmax / --extrapolate-dmax: moulds in multiples of the gradation's d_max", "[cli][dem]") {
+  // Rep. SP5 passes 98.9 % on 12.5 mm and lists no larger sieve: d_max = 1.5 × 12.5 mm
+  const auto j = run_json(base({"--gyrations", "1", "--mould-dmax", "2", "--cut-mm", "4.75", "--replicates", "1",
+                                "--threads", "1", "--shape", "sphere", "--format", "json"}));
+  CHECK(j["diagnostics"]["max_size_mm"].get<double>() == 18.75);
+  CHECK(j["diagnostics"]["diameter_mm"].get<double>() == Approx(37.5).epsilon(1e-14));
+  const auto t = run_mixtool(base({"--gyrations", "1", "--mould-dmax", "2", "--cut-mm", "4.75", "--replicates", "1",
+                                   "--threads", "1", "--shape", "sphere"}));
+  CHECK(t.out.find("mould D = 37.5 mm (2.00 d_max, d_max = 18.75 mm the gradation's maximum size") != std::string::npos);
+
+  const auto e = run_json(base({"--gyrations", "1", "--extrapolate-dmax", "2.4,2", "--cut-mm", "4.75", "--replicates", "1",
+                                "--threads", "1", "--shape", "sphere", "--format", "json"}));
+  CHECK(e["diagnostics"]["diameter_mm"].get<double>() == 150.0);
+  const auto& m = e["curve"][0]["moulds"];
+  REQUIRE(m.size() == 2);
+  CHECK(m[0]["diameter_mm"].get<double>() == Approx(2.0 * 18.75).epsilon(1e-14));  // sorted
+  CHECK(m[1]["diameter_mm"].get<double>() == Approx(2.4 * 18.75).epsilon(1e-14));
+
+  // the library's field names come back as the flags
+  for (auto [args, flag] : {std::pair{std::vector<std::string>{"--mould-dmax", "1.5"}, "--mould-dmax 1.5"},
+                            {{"--mould-dmax", "nan"}, "--mould-dmax nan"},
+                            {{"--mould-dmax", "1e6"}, "--mould-dmax 1000000: a 1.875e+07 mm mould"},
+                            {{"--extrapolate-dmax", "3,1.5"}, "--extrapolate-dmax 1.5"},
+                            {{"--extrapolate-dmax", "3,100"}, "--extrapolate-dmax 100"},
+                            {{"--extrapolate-dmax", "3"}, "--extrapolate-dmax 3: give two or more"},
+                            {{"--extrapolate-dmax", "3,x"}, "--extrapolate-dmax 'x'"}}) {
+    auto a = base({"--gyrations", "1", "--replicates", "1"});
+    a.insert(a.end(), args.begin(), args.end());
+    const auto r = run_mixtool(a);
+    INFO(r.err);
+    CHECK(r.code == 2);
+    CHECK(r.err.rfind(std::string("mixtool: error: ") + flag, 0) == 0);
+    CHECK(r.out.empty());
+  }
+  CHECK(run_mixtool(base({"--mould-dmax", "3", "--particles", "100"})).code == 2);
+  CHECK(run_mixtool(base({"--mould-dmax", "3", "--diameter-mm", "60"})).code == 2);
+  CHECK(run_mixtool(base({"--extrapolate-dmax", "3,4", "--extrapolate-from", "300,1000"})).code == 2);
+}
+
 TEST_CASE("dem predict --full-size: 150 mm by extrapolation with the full-size calibration", "[cli][dem]") {
   // tiny moulds instead of the 300/2000 particles of the real route, to keep this fast
   auto j = run_json(base({"--gyrations", "1", "--full-size", "--extrapolate-from", "40,80", "--replicates", "1",

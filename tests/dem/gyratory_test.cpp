@@ -461,3 +461,110 @@ TEST_CASE("mould-size extrapolation recovers an exact 1/D law (Fig 3.4)", "[dem]
   shorter[2].gyration.pop_back();
   CHECK_THROWS_WITH(extrapolate_in_diameter(shorter, 150), Catch::Contains("different gyrations"));
 }
+
+namespace {
+// Expected coarse particles in a Cat 3 N50 mould of d_mm, written out from the sizing rule
+// (voidless volume π/4 · 0.71 D³, V_ca/V_FAM = φ_vol; number density ∝ d⁻³ by mass within
+// each sieve interval of Table 5.3 above 2.36 mm).
+double cat3_expected_particles(double d_mm) {
+  const auto v = mix_volumes(indiana_n50());
+  const std::vector<std::array<double, 3>> classes{// lower, upper (mm), % passing difference
+                                                   {2.36, 4.75, 60.1 - 38.1},
+                                                   {4.75, 6.3, 71.7 - 60.1},
+                                                   {6.3, 9.5, 95.6 - 71.7},
+                                                   {9.5, 12.5, 100.0 - 95.6}};
+  double per_mm3 = 0;  // particles per mm³ of coarse aggregate
+  for (const auto& [a, b, p] : classes) {
+    const double mean_volume = pi / 6.0 * (b - a) / (0.5 * (1 / (a * a) - 1 / (b * b)));
+    per_mm3 += p / (100.0 - 38.1) / mean_volume;
+  }
+  return pi / 4.0 * 0.71 * d_mm * d_mm * d_mm * v.phi_vol / (1.0 + v.phi_vol) * per_mm3;
+}
+}  // namespace
+
+TEST_CASE("moulds sized in multiples of d_max: D = k d_max, the count rounded from it", "[dem][gyratory]") {
+  const auto mix = indiana_n50();
+  CHECK(maximum_size_mm(mix) == 12.5);  // the smallest sieve passing 100 % (ASTM C125)
+  auto open_top = mix;  // no sieve passes 100 %: the top class closes at 1.5 × 12.5 mm
+  open_top.gradation.percent_passing[0] = 97.0;
+  CHECK(maximum_size_mm(open_top) == Approx(18.75).epsilon(1e-15));
+
+  for (double k : {2.0, 3.4, 5.0, 7.0, 10.0}) {
+    GyratorySettings s;
+    s.mould_diameter_dmax = k;
+    validate_settings(mix, s);
+    const auto m = mould_size(mix, s);
+    INFO("k = " << k << ", " << m.particles << " particles");
+    CHECK(m.d_max_mm == 12.5);
+    CHECK(m.diameter_mm == Approx(k * 12.5).epsilon(1e-14));
+    // the count is the nearest integer to the mould's expected particles ...
+    const double expected = cat3_expected_particles(k * 12.5);
+    CHECK(std::fabs(double(m.particles) - expected) <= 0.5 + 1e-9);
+    // ... so the mould that count itself sets (the particle-count route) is D = k d_max
+    // within the rounding: |ΔD/D| ≤ (0.5/n)/3
+    GyratorySettings by_count;
+    by_count.particles = m.particles;
+    const auto c = mould_size(mix, by_count);
+    CHECK(std::fabs(c.diameter_mm / (k * 12.5) - 1) <= 0.5 / double(m.particles) / 3.0 + 1e-12);
+    // and the diameter route with the same D is the same specimen
+    GyratorySettings by_diameter;
+    by_diameter.diameter_mm = k * 12.5;
+    CHECK(mould_size(mix, by_diameter).particles == m.particles);
+  }
+  // the largest mould: 400 000 particles (about 2 GB), for Cat 3 N50 at k³ ∝ the count
+  const double limit = std::cbrt(400000.0 / cat3_expected_particles(12.5));
+  CHECK(limit == Approx(30.7).margin(0.05));
+  GyratorySettings near;
+  near.mould_diameter_dmax = 0.999 * limit;
+  CHECK_NOTHROW(validate_settings(mix, near));
+  near.mould_diameter_dmax = 1.001 * limit;
+  CHECK_THROWS_WITH(validate_settings(mix, near), Catch::StartsWith("mould_diameter_dmax ") && Catch::Contains("at most 30.7 d_max"));
+  for (double bad : {1.99, 1.0, -3.0, std::nan(""), std::numeric_limits<double>::infinity(), 1e9}) {
+    GyratorySettings s;
+    s.mould_diameter_dmax = bad;
+    INFO(bad);
+    CHECK_THROWS_WITH(validate_settings(mix, s), Catch::StartsWith("mould_diameter_dmax "));
+  }
+  GyratorySettings both;
+  both.mould_diameter_dmax = 5;
+  both.diameter_mm = 60;
+  CHECK_THROWS_WITH(validate_settings(mix, both), Catch::Contains("one way"));
+
+  // extrapolation moulds in d_max
+  GyratorySettings e;
+  e.extrapolation.diameters_dmax = {3.4, 5};
+  CHECK_NOTHROW(validate_settings(mix, e));
+  for (std::vector<double> bad : {std::vector<double>{5}, {5, 5}, {1.5, 5}, {3.4, 40}, {3.4, std::nan("")}}) {
+    e.extrapolation.diameters_dmax = bad;
+    CHECK_THROWS_WITH(validate_settings(mix, e), Catch::StartsWith("extrapolation.diameters_dmax "));
+  }
+  e.extrapolation.diameters_dmax = {3.4, 5};
+  e.extrapolation.particles = {300, 1000};
+  CHECK_THROWS_WITH(validate_settings(mix, e), Catch::Contains("one way"));
+}
+
+TEST_CASE("a simulated mould in d_max: the specimen and the 1/D extrapolation use D = k d_max", "[dem][gyratory]") {
+  const auto mix = indiana_n50();
+  auto s = small(1);
+  s.extrapolation.diameters_dmax = {2.5, 2.0};
+  s.extrapolation.target_diameter_mm = 150;
+  const auto r = simulate_replicates(mix, s, 1);
+  REQUIRE(r.mould_runs.size() == 2);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double k = s.extrapolation.diameters_dmax[i];
+    CHECK(r.mould_runs[i].diameter_mm == Approx(k * 12.5).epsilon(1e-14));
+    CHECK(std::fabs(double(r.mould_runs[i].particles) - cat3_expected_particles(k * 12.5)) <= 0.5 + 1e-9);
+    CHECK(r.mould_runs[i].d_max_mm <= 12.5);  // no generated particle beyond the gradation's d_max
+  }
+  const auto e = extrapolate_in_diameter(r.mould_runs, 150);
+  CHECK(r.runs.at(0).percent_gmm.at(0) == e.percent_gmm.at(0));
+  CHECK(r.runs.at(0).diameter_mm == 150.0);
+  // one mould in d_max is the diameter route's specimen, bit for bit
+  auto one = small(1);
+  one.mould_diameter_dmax = 2.0;
+  auto same = small(1);
+  same.diameter_mm = 25.0;
+  const auto a = simulate_gyratory(mix, one), b = simulate_gyratory(mix, same);
+  CHECK(a.percent_gmm == b.percent_gmm);
+  CHECK(a.particles == r.mould_runs[1].particles);
+}

@@ -227,6 +227,28 @@ double curve_rmse(const std::vector<int>& n_pred, const std::vector<double>& pre
   return std::sqrt(s / double(k));
 }
 
+double maximum_size_mm(const MixDesign& mix) {
+  return coarse_size_classes(mix.gradation, mix.coarse_cut_mm).back().upper_mm;  // classes ascend
+}
+
+namespace {
+constexpr double kMaxParticles = 400000;  // the engine's intended size (about 5 kB each: 80 MB at 16 000)
+
+// Voidless specimen volume k D³ (fill height = height_ratio × D) holding the coarse
+// aggregate V_ca = φ_vol/(1 + φ_vol) of it: expected particles in a mould of D metres.
+double expected_particles(const MixVolumes& vol, const GyratorySettings& st, const std::vector<SizeClass>& classes,
+                          double d_m) {
+  const double k_vol = pi / 4.0 * st.height_ratio;
+  return k_vol * d_m * d_m * d_m * vol.phi_vol / (1.0 + vol.phi_vol) * particles_per_volume(classes);
+}
+
+// The largest mould, in multiples of d_max, within kMaxParticles for this mix.
+double largest_mould_dmax(const MixVolumes& vol, const GyratorySettings& st, const std::vector<SizeClass>& classes) {
+  const double d_max = classes.back().upper_mm * 1e-3;
+  return std::cbrt(kMaxParticles / expected_particles(vol, st, classes, d_max));
+}
+}  // namespace
+
 void validate_settings(const MixDesign& mix, const GyratorySettings& st) {
   // Every bound is also a finiteness check (NaN fails each comparison).
   auto in = [](double v, double lo, double hi) { return v >= lo && v <= hi; };
@@ -262,7 +284,43 @@ void validate_settings(const MixDesign& mix, const GyratorySettings& st) {
   if (!in(st.diameter_mm, 0, 500))
     throw InputError(fmt::format("diameter_mm {}: a mould diameter must be in (0, 500] mm (0 = from the particle count)",
                                  st.diameter_mm));
-  if (!st.extrapolation.particles.empty() && !(st.extrapolation.target_diameter_mm > 0 && st.extrapolation.target_diameter_mm <= 500))
+  // Moulds in multiples of d_max: at least 2 d_max (narrower, the largest particles
+  // bridge the mould), at most what kMaxParticles allows for this gradation.
+  const auto& ex = st.extrapolation;
+  if (!(st.mould_diameter_dmax == 0 || st.mould_diameter_dmax >= 2))
+    throw InputError(fmt::format("mould_diameter_dmax {}: a mould must be at least 2 d_max wide (0 = from diameter_mm "
+                                 "or particles; the report's chamber study converges from 7.07 d_max)",
+                                 st.mould_diameter_dmax));
+  if (st.mould_diameter_dmax > 0 && st.diameter_mm > 0)
+    throw InputError(fmt::format("mould_diameter_dmax {} and diameter_mm {}: give the mould size one way",
+                                 st.mould_diameter_dmax, st.diameter_mm));
+  if (!ex.particles.empty() && !ex.diameters_dmax.empty())
+    throw InputError("extrapolation.diameters_dmax and extrapolation.particles: give the moulds one way");
+  for (double k : ex.diameters_dmax)
+    if (!(k >= 2))
+      throw InputError(fmt::format("extrapolation.diameters_dmax {}: each mould must be at least 2 d_max wide", k));
+  if (!ex.diameters_dmax.empty()) {
+    auto ks = ex.diameters_dmax;
+    std::sort(ks.begin(), ks.end());
+    if (ks.size() < 2 || std::adjacent_find(ks.begin(), ks.end()) != ks.end())
+      throw InputError(fmt::format("extrapolation.diameters_dmax {}: give two or more different mould sizes, e.g. 3.4,5",
+                                   fmt::join(ex.diameters_dmax, ",")));
+  }
+  if (st.mould_diameter_dmax > 0 || !ex.diameters_dmax.empty()) {
+    const auto classes = coarse_size_classes(mix.gradation, mix.coarse_cut_mm);
+    const double limit = largest_mould_dmax(mix_volumes(mix), st, classes);
+    const double d_max = classes.back().upper_mm;
+    auto check = [&](const char* field, double k) {
+      if (!(k <= limit) || !(k * d_max <= 500))
+        throw InputError(fmt::format("{} {}: a {:.4g} mm mould (d_max {:g} mm) is beyond the engine's size limit "
+                                     "({:g} particles, about 2 GB of memory, or a 500 mm mould); at most {:.3g} d_max "
+                                     "for this mix",
+                                     field, k, k * d_max, d_max, kMaxParticles, std::min(limit, 500 / d_max)));
+    };
+    if (st.mould_diameter_dmax > 0) check("mould_diameter_dmax", st.mould_diameter_dmax);
+    for (double k : ex.diameters_dmax) check("extrapolation.diameters_dmax", k);
+  }
+  if (ex.mould_count() > 0 && !(st.extrapolation.target_diameter_mm > 0 && st.extrapolation.target_diameter_mm <= 500))
     throw InputError(fmt::format("extrapolation.target_diameter_mm {}: the extrapolation's target diameter must be in (0, 500] mm",
                                  st.extrapolation.target_diameter_mm));
   // Finer explicit particles are the mineral filler of the FAM, and the time step
@@ -292,13 +350,13 @@ std::pair<double, std::size_t> mould_and_count(const MixVolumes& vol, const Gyra
   double dmould = 0;
   std::size_t n = 0;
   const double k_vol = pi / 4.0 * st.height_ratio;  // voidless volume = k D³
-  if (st.diameter_mm > 0) {
-    dmould = st.diameter_mm * 1e-3;
-    const double v_ca = k_vol * dmould * dmould * dmould * vol.phi_vol / (1.0 + vol.phi_vol);
-    const double count = std::round(v_ca * npv);
-    if (!(count <= 400000))
-      throw InputError(fmt::format("DEM: a {} mm mould holds about {:.3g} particles, beyond this engine's intended size "
-                                   "(400 000)", st.diameter_mm, count));
+  if (st.diameter_mm > 0 || st.mould_diameter_dmax > 0) {
+    // D × d_max is the mould itself; the count rounds the particles it holds
+    dmould = st.diameter_mm > 0 ? st.diameter_mm * 1e-3 : st.mould_diameter_dmax * classes.back().upper_mm * 1e-3;
+    const double count = std::round(expected_particles(vol, st, classes, dmould));
+    if (!(count <= kMaxParticles))
+      throw InputError(fmt::format("DEM: a {:.4g} mm mould holds about {:.3g} particles, beyond this engine's intended size "
+                                   "(400 000)", dmould * 1e3, count));
     n = std::size_t(count);
   } else {
     n = st.particles;
@@ -306,10 +364,19 @@ std::pair<double, std::size_t> mould_and_count(const MixVolumes& vol, const Gyra
     dmould = std::cbrt(v_ca * (1.0 + vol.phi_vol) / vol.phi_vol / k_vol);
   }
   if (n < 20) throw InputError(fmt::format("DEM: only {} particles; use at least 20 (or a larger mould)", n));
-  if (n > 400000) throw InputError(fmt::format("DEM: {} particles is beyond this engine's intended size", n));
+  if (double(n) > kMaxParticles) throw InputError(fmt::format("DEM: {} particles is beyond this engine's intended size", n));
   return {dmould, n};
 }
 
+}  // namespace
+
+MouldSize mould_size(const MixDesign& mix, const GyratorySettings& settings) {
+  const auto classes = coarse_size_classes(mix.gradation, mix.coarse_cut_mm);
+  const auto [dmould, n] = mould_and_count(mix_volumes(mix), settings, classes);
+  return {dmould * 1e3, n, classes.back().upper_mm};
+}
+
+namespace {
 Specimen size_specimen(const MixDesign& mix, const GyratorySettings& st, std::mt19937_64& rng, GyratoryResult& res) {
   Specimen sp;
   sp.vol = mix_volumes(mix);
@@ -636,8 +703,10 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
 
 GyratorySettings full_size_settings(GyratorySettings base) {
   base.extrapolation.particles = {300, 2000};
+  base.extrapolation.diameters_dmax.clear();
   base.extrapolation.target_diameter_mm = 150;
   base.diameter_mm = 0;
+  base.mould_diameter_dmax = 0;
   // `mixtool dem calibrate … --full-size --replicates 2 --initial-step 0.3
   // --max-evaluations 10` on Cat 3 N50 (from the first calibration, 3.758e6 and 0.3111):
   // RMSE 0.35 %Gmm, 0.71 on a repeat — two seeds of an extrapolated curve (README)
@@ -733,20 +802,22 @@ void summarise_replicates(ReplicateSummary& s) {
 
 ReplicateSummary simulate_replicates(const MixDesign& mix, const GyratorySettings& settings, int replicates) {
   if (replicates < 1) throw InputError(fmt::format("replicates {}: must be at least 1", replicates));
-  const auto& ex = settings.extrapolation.particles;
-  if (ex.size() == 1) throw InputError("mould extrapolation needs at least two mould sizes");
+  const auto& exs = settings.extrapolation;
+  const std::size_t nmould = exs.mould_count();
+  if (nmould == 1) throw InputError("mould extrapolation needs at least two mould sizes");
   // The specimens: replicate-major, each mould of an extrapolation one specimen.
-  const std::size_t per = std::max<std::size_t>(1, ex.size());
+  const std::size_t per = std::max<std::size_t>(1, nmould);
   const std::size_t n = std::size_t(replicates) * per;
   std::vector<GyratorySettings> spec(n, settings);
   std::vector<double> weight(n, 1.0);  // progress weight ~ particle count
   for (std::size_t i = 0; i < n; ++i) {
     GyratorySettings& st = spec[i];
     st.seed = settings.seed + std::uint64_t(i / per);
-    if (!ex.empty()) {
-      st.particles = ex[i % per];
+    if (nmould > 0) {
       st.diameter_mm = 0;
-      weight[i] = double(st.particles);
+      st.mould_diameter_dmax = 0;
+      if (!exs.particles.empty()) st.particles = exs.particles[i % per];
+      else st.mould_diameter_dmax = exs.diameters_dmax[i % per];
     }
   }
   // Threads (docs/dem/model.md, Threads): specimens in parallel, one thread each, one
@@ -765,6 +836,8 @@ ReplicateSummary simulate_replicates(const MixDesign& mix, const GyratorySetting
     if (workers >= threads) return 1;
     return mould_and_count(volumes, st, classes).second >= kThreadedParticles ? threads / workers : 1;
   };
+  if (nmould > 0)
+    for (std::size_t i = 0; i < n; ++i) weight[i] = double(mould_and_count(volumes, spec[i], classes).second);
   std::mutex mu;  // serialises the callbacks
   std::vector<double> frac(n, 0.0);
   double wsum = 0;
@@ -773,7 +846,9 @@ ReplicateSummary simulate_replicates(const MixDesign& mix, const GyratorySetting
     GyratorySettings& st = spec[i];
     st.threads = inner_threads(st);
     if (settings.progress) {
-      const std::string suffix = ex.empty() ? std::string() : fmt::format(" ({} particles)", st.particles);
+      const std::string suffix = nmould == 0                ? std::string()
+                                 : exs.particles.empty() ? fmt::format(" ({:g} d_max)", st.mould_diameter_dmax)
+                                                         : fmt::format(" ({} particles)", st.particles);
       st.progress = [&, i, suffix](double f, const std::string& phase) {
         std::lock_guard<std::mutex> lock(mu);
         frac[i] = std::min(f, 1.0) * weight[i];
@@ -815,7 +890,7 @@ ReplicateSummary simulate_replicates(const MixDesign& mix, const GyratorySetting
     if (e) std::rethrow_exception(e);
   ReplicateSummary s;
   for (int r = 0; r < replicates; ++r) {
-    if (ex.empty()) {
+    if (nmould == 0) {
       s.runs.push_back(std::move(out[std::size_t(r)]));
       continue;
     }

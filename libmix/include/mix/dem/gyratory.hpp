@@ -39,12 +39,21 @@ struct MixVolumes {
 };
 MixVolumes mix_volumes(const MixDesign& mix);  // throws InputError on impossible inputs
 
+// The gradation's maximum aggregate size d_max (mm) above the cut sieve: the smallest
+// sieve passing 100 % (ASTM C125's maximum size), or 1.5 × the largest sieve when none
+// does (the closure of the top size class); the largest particle the DEM can generate.
+// Mould sizes in multiples of it are those of the report's chamber study (Fig 3.4).
+double maximum_size_mm(const MixDesign& mix);
+
 // Mould-size extrapolation (report Fig 3.4; README): a wall layer of fixed thickness makes
-// φ(D) = φ∞ − c/D, so the same seed's specimens in two or more small moulds (particle
-// counts) are fitted per gyration by least squares in 1/D and evaluated at the target D.
+// φ(D) = φ∞ − c/D, so the same seed's specimens in two or more small moulds are fitted per
+// gyration by least squares in 1/D and evaluated at the target D. The moulds are given
+// either as particle counts or as diameters in multiples of d_max (not both).
 struct MouldExtrapolation {
   std::vector<std::size_t> particles;  // mould sizes as particle counts; empty = one mould, no extrapolation
+  std::vector<double> diameters_dmax;  // or mould diameters / d_max (each ≥ 2; see GyratorySettings::mould_diameter_dmax)
   double target_diameter_mm = 150;
+  std::size_t mould_count() const { return particles.empty() ? diameters_dmax.size() : particles.size(); }
 };
 
 // A specimen at the end of a gyration (ParaView snapshots). SI units; per-sphere arrays.
@@ -81,6 +90,12 @@ struct GyratorySettings {
   int gyrations = 50;
   std::size_t particles = 300;    // used when diameter_mm == 0; the calibration's size (README)
   double diameter_mm = 0;         // mould diameter; 0 = from the particle count
+  // Mould diameter as a multiple of the gradation's maximum size (maximum_size_mm), the
+  // unit of the report's chamber study (converged from 7.07 d_max, Fig 3.4): D = this ×
+  // d_max, the particle count from D, the gradation and the fill height (height_ratio).
+  // 0 = not used (diameter_mm or particles); else at least 2, at most the 400 000
+  // particles (about 2 GB) the engine holds. Not with diameter_mm.
+  double mould_diameter_dmax = 0;
   Shape shape = Shape::composite;
   double shape_ratio = 0.5;       // R2/R1, S = 0.117 (Eq 4.1)
   double viscosity_cP = 250;      // binder at compaction temperature (Section 4.6.1)
@@ -125,6 +140,17 @@ struct GyratorySettings {
 // a calibration holds only for the mould it was made in; the mean-overlap limit is raised to
 // the 2.5 % of d that E/100 needs (RunChecks). Other settings as `base`.
 GyratorySettings full_size_settings(GyratorySettings base = {});
+
+// The mould `settings` asks for (mould_diameter_dmax, diameter_mm or particles) and the
+// particle count it holds, as simulate_gyratory sizes it: the voidless specimen π/4
+// height_ratio D³ holds the coarse aggregate φ_vol/(1 + φ_vol) of it; a given diameter
+// is kept and the count rounded, a given count sets the diameter. Throws InputError.
+struct MouldSize {
+  double diameter_mm = 0;
+  std::size_t particles = 0;
+  double d_max_mm = 0;  // maximum_size_mm(mix)
+};
+MouldSize mould_size(const MixDesign& mix, const GyratorySettings& settings);
 
 struct GyratoryResult {
   std::vector<int> gyration;            // 1..N
