@@ -130,27 +130,28 @@ TEST_CASE("dem predict --extrapolate-from: the 1/D law from two moulds to --diam
 }
 
 TEST_CASE("dem predict --mould-dmax / --extrapolate-dmax: moulds in multiples of the gradation's d_max", "[cli][dem]") {
-  // Rep. SP5 passes 98.9 % on 12.5 mm and lists no larger sieve: d_max = 1.5 × 12.5 mm
-  const auto j = run_json(base({"--gyrations", "1", "--mould-dmax", "2", "--cut-mm", "4.75", "--replicates", "1",
-                                "--threads", "1", "--shape", "sphere", "--format", "json"}));
-  CHECK(j["diagnostics"]["max_size_mm"].get<double>() == 18.75);
-  CHECK(j["diagnostics"]["diameter_mm"].get<double>() == Approx(37.5).epsilon(1e-14));
-  const auto t = run_mixtool(base({"--gyrations", "1", "--mould-dmax", "2", "--cut-mm", "4.75", "--replicates", "1",
-                                   "--threads", "1", "--shape", "sphere"}));
-  CHECK(t.out.find("mould D = 37.5 mm (2.00 d_max, d_max = 18.75 mm the gradation's maximum size") != std::string::npos);
+  // Rep. SP5: NMAS 9.5 mm (44.3 % retained on 4.75 mm), so d_max = 12.5 mm (M 323), though
+  // 1.1 % is retained on 12.5 mm
+  const auto j = run_json(base({"--gyrations", "1", "--mould-dmax", "2.5", "--replicates", "1", "--threads", "1",
+                                "--shape", "sphere", "--format", "json"}));
+  CHECK(j["diagnostics"]["max_size_mm"].get<double>() == 12.5);
+  CHECK(j["diagnostics"]["diameter_mm"].get<double>() == Approx(31.25).epsilon(1e-14));
+  const auto t = run_mixtool(base({"--gyrations", "1", "--mould-dmax", "2.5", "--replicates", "1", "--threads", "1",
+                                   "--shape", "sphere"}));
+  CHECK(t.out.find("mould D = 31.2 mm (2.50 d_max, d_max = 12.5 mm the gradation's maximum size") != std::string::npos);
 
-  const auto e = run_json(base({"--gyrations", "1", "--extrapolate-dmax", "2.4,2", "--cut-mm", "4.75", "--replicates", "1",
-                                "--threads", "1", "--shape", "sphere", "--format", "json"}));
+  const auto e = run_json(base({"--gyrations", "1", "--extrapolate-dmax", "3,2.5", "--replicates", "1", "--threads", "1",
+                                "--shape", "sphere", "--format", "json"}));
   CHECK(e["diagnostics"]["diameter_mm"].get<double>() == 150.0);
   const auto& m = e["curve"][0]["moulds"];
   REQUIRE(m.size() == 2);
-  CHECK(m[0]["diameter_mm"].get<double>() == Approx(2.0 * 18.75).epsilon(1e-14));  // sorted
-  CHECK(m[1]["diameter_mm"].get<double>() == Approx(2.4 * 18.75).epsilon(1e-14));
+  CHECK(m[0]["diameter_mm"].get<double>() == Approx(2.5 * 12.5).epsilon(1e-14));  // sorted
+  CHECK(m[1]["diameter_mm"].get<double>() == Approx(3.0 * 12.5).epsilon(1e-14));
 
   // the library's field names come back as the flags
   for (auto [args, flag] : {std::pair{std::vector<std::string>{"--mould-dmax", "1.5"}, "--mould-dmax 1.5"},
                             {{"--mould-dmax", "nan"}, "--mould-dmax nan"},
-                            {{"--mould-dmax", "1e6"}, "--mould-dmax 1000000: a 1.875e+07 mm mould"},
+                            {{"--mould-dmax", "1e6"}, "--mould-dmax 1000000: a 1.25e+07 mm mould"},
                             {{"--extrapolate-dmax", "3,1.5"}, "--extrapolate-dmax 1.5"},
                             {{"--extrapolate-dmax", "3,100"}, "--extrapolate-dmax 100"},
                             {{"--extrapolate-dmax", "3"}, "--extrapolate-dmax 3: give two or more"},

@@ -484,10 +484,19 @@ double cat3_expected_particles(double d_mm) {
 
 TEST_CASE("moulds sized in multiples of d_max: D = k d_max, the count rounded from it", "[dem][gyratory]") {
   const auto mix = indiana_n50();
-  CHECK(maximum_size_mm(mix) == 12.5);  // the smallest sieve passing 100 % (ASTM C125)
-  auto open_top = mix;  // no sieve passes 100 %: the top class closes at 1.5 × 12.5 mm
+  // M 323: 28.3 % retained on 6.3 mm, so NMAS 9.5 mm and maximum size 12.5 mm
+  CHECK(maximum_size_mm(mix) == 12.5);
+  auto open_top = mix;  // 3 % retained on 12.5 mm (particles up to 18.75 mm): still 12.5 mm
   open_top.gradation.percent_passing[0] = 97.0;
-  CHECK(maximum_size_mm(open_top) == Approx(18.75).epsilon(1e-15));
+  CHECK(maximum_size_mm(open_top) == 12.5);
+  auto coarse = mix;  // 15 % retained on 9.5 mm: NMAS 12.5, M 323 maximum 19 mm, but no particle beyond 12.5 mm
+  coarse.gradation.percent_passing[1] = 85.0;
+  CHECK(maximum_size_mm(coarse) == 12.5);
+  MixDesign uniform = mix;  // the report's Chapter 3 spheres, d = 1.6-2.4 mm: d_max = 2.4 mm (Fig 3.4)
+  uniform.gradation.size_mm = {2.4, 1.6};
+  uniform.gradation.percent_passing = {100, 0};
+  uniform.coarse_cut_mm = 1.6;
+  CHECK(maximum_size_mm(uniform) == 2.4);
 
   for (double k : {2.0, 3.4, 5.0, 7.0, 10.0}) {
     GyratorySettings s;

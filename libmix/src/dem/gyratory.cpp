@@ -228,7 +228,22 @@ double curve_rmse(const std::vector<int>& n_pred, const std::vector<double>& pre
 }
 
 double maximum_size_mm(const MixDesign& mix) {
-  return coarse_size_classes(mix.gradation, mix.coarse_cut_mm).back().upper_mm;  // classes ascend
+  const double top = coarse_size_classes(mix.gradation, mix.coarse_cut_mm).back().upper_mm;  // classes ascend (checked)
+  std::vector<std::pair<double, double>> pts;
+  for (std::size_t i = 0; i < mix.gradation.size_mm.size(); ++i)
+    pts.emplace_back(mix.gradation.size_mm[i], mix.gradation.percent_passing[i]);
+  std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  gradation::Gradation g;  // largest sieve first, as the M 323 sizes read it
+  g.name = mix.gradation.name;
+  for (const auto& [size, pass] : pts) {
+    g.size_mm.push_back(size);
+    g.percent_passing.push_back(pass);
+  }
+  try {
+    return std::min(top, gradation::maximum_size(g));
+  } catch (const InputError&) {  // no sieve retains 10 %: a single-sized material
+    return top;
+  }
 }
 
 namespace {
@@ -243,9 +258,9 @@ double expected_particles(const MixVolumes& vol, const GyratorySettings& st, con
 }
 
 // The largest mould, in multiples of d_max, within kMaxParticles for this mix.
-double largest_mould_dmax(const MixVolumes& vol, const GyratorySettings& st, const std::vector<SizeClass>& classes) {
-  const double d_max = classes.back().upper_mm * 1e-3;
-  return std::cbrt(kMaxParticles / expected_particles(vol, st, classes, d_max));
+double largest_mould_dmax(const MixVolumes& vol, const GyratorySettings& st, const std::vector<SizeClass>& classes,
+                          double d_max_mm) {
+  return std::cbrt(kMaxParticles / expected_particles(vol, st, classes, d_max_mm * 1e-3));
 }
 }  // namespace
 
@@ -308,8 +323,8 @@ void validate_settings(const MixDesign& mix, const GyratorySettings& st) {
   }
   if (st.mould_diameter_dmax > 0 || !ex.diameters_dmax.empty()) {
     const auto classes = coarse_size_classes(mix.gradation, mix.coarse_cut_mm);
-    const double limit = largest_mould_dmax(mix_volumes(mix), st, classes);
-    const double d_max = classes.back().upper_mm;
+    const double d_max = maximum_size_mm(mix);
+    const double limit = largest_mould_dmax(mix_volumes(mix), st, classes, d_max);
     auto check = [&](const char* field, double k) {
       if (!(k <= limit) || !(k * d_max <= 500))
         throw InputError(fmt::format("{} {}: a {:.4g} mm mould (d_max {:g} mm) is beyond the engine's size limit "
@@ -344,7 +359,7 @@ struct Specimen {
 
 // The mould diameter (m) and particle count: the count from the diameter, or the
 // diameter from the count (voidless volume k D³ holding V_ca = φ_vol/(1 + φ_vol) of it).
-std::pair<double, std::size_t> mould_and_count(const MixVolumes& vol, const GyratorySettings& st,
+std::pair<double, std::size_t> mould_and_count(const MixVolumes& vol, const GyratorySettings& st, double d_max_mm,
                                                const std::vector<SizeClass>& classes) {
   const double npv = particles_per_volume(classes);
   double dmould = 0;
@@ -352,7 +367,7 @@ std::pair<double, std::size_t> mould_and_count(const MixVolumes& vol, const Gyra
   const double k_vol = pi / 4.0 * st.height_ratio;  // voidless volume = k D³
   if (st.diameter_mm > 0 || st.mould_diameter_dmax > 0) {
     // D × d_max is the mould itself; the count rounds the particles it holds
-    dmould = st.diameter_mm > 0 ? st.diameter_mm * 1e-3 : st.mould_diameter_dmax * classes.back().upper_mm * 1e-3;
+    dmould = st.diameter_mm > 0 ? st.diameter_mm * 1e-3 : st.mould_diameter_dmax * d_max_mm * 1e-3;
     const double count = std::round(expected_particles(vol, st, classes, dmould));
     if (!(count <= kMaxParticles))
       throw InputError(fmt::format("DEM: a {:.4g} mm mould holds about {:.3g} particles, beyond this engine's intended size "
@@ -372,8 +387,9 @@ std::pair<double, std::size_t> mould_and_count(const MixVolumes& vol, const Gyra
 
 MouldSize mould_size(const MixDesign& mix, const GyratorySettings& settings) {
   const auto classes = coarse_size_classes(mix.gradation, mix.coarse_cut_mm);
-  const auto [dmould, n] = mould_and_count(mix_volumes(mix), settings, classes);
-  return {dmould * 1e3, n, classes.back().upper_mm};
+  const double d_max = maximum_size_mm(mix);
+  const auto [dmould, n] = mould_and_count(mix_volumes(mix), settings, d_max, classes);
+  return {dmould * 1e3, n, d_max};
 }
 
 namespace {
@@ -383,7 +399,7 @@ Specimen size_specimen(const MixDesign& mix, const GyratorySettings& st, std::mt
   const MixVolumes& vol = sp.vol;
   const auto classes = coarse_size_classes(mix.gradation, mix.coarse_cut_mm);
   res.phi_vol = vol.phi_vol;
-  const auto [dmould, n] = mould_and_count(vol, st, classes);
+  const auto [dmould, n] = mould_and_count(vol, st, maximum_size_mm(mix), classes);
 
   sp.diam = sample_diameters(classes, n, rng);
   double v_ca = 0, dsum = 0, dmin = 1e9, dmax = 0;
@@ -832,12 +848,13 @@ ReplicateSummary simulate_replicates(const MixDesign& mix, const GyratorySetting
   validate_settings(mix, settings);
   const MixVolumes volumes = mix_volumes(mix);
   const auto classes = coarse_size_classes(mix.gradation, mix.coarse_cut_mm);
+  const double d_max = maximum_size_mm(mix);
   auto inner_threads = [&](const GyratorySettings& st) {
     if (workers >= threads) return 1;
-    return mould_and_count(volumes, st, classes).second >= kThreadedParticles ? threads / workers : 1;
+    return mould_and_count(volumes, st, d_max, classes).second >= kThreadedParticles ? threads / workers : 1;
   };
   if (nmould > 0)
-    for (std::size_t i = 0; i < n; ++i) weight[i] = double(mould_and_count(volumes, spec[i], classes).second);
+    for (std::size_t i = 0; i < n; ++i) weight[i] = double(mould_and_count(volumes, spec[i], d_max, classes).second);
   std::mutex mu;  // serialises the callbacks
   std::vector<double> frac(n, 0.0);
   double wsum = 0;

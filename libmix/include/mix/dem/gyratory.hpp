@@ -39,10 +39,12 @@ struct MixVolumes {
 };
 MixVolumes mix_volumes(const MixDesign& mix);  // throws InputError on impossible inputs
 
-// The gradation's maximum aggregate size d_max (mm) above the cut sieve: the smallest
-// sieve passing 100 % (ASTM C125's maximum size), or 1.5 × the largest sieve when none
-// does (the closure of the top size class); the largest particle the DEM can generate.
-// Mould sizes in multiples of it are those of the report's chamber study (Fig 3.4).
+// The gradation's maximum aggregate size d_max (mm): Superpave's maximum size (M 323, one
+// sieve larger than the NMAS; mix::gradation::maximum_size), or the largest particle the
+// DEM generates when that is smaller (a single-sized material such as the report's
+// Chapter 3 spheres, d_max = 2.4 mm; the top of the largest size class: the smallest
+// sieve passing 100 %, or 1.5 × the largest sieve). A few oversize particles above it do
+// not change it. Mould sizes in multiples of it are those of the chamber study (Fig 3.4).
 double maximum_size_mm(const MixDesign& mix);
 
 // Mould-size extrapolation (report Fig 3.4; README): a wall layer of fixed thickness makes
