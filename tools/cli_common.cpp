@@ -183,6 +183,9 @@ constexpr FieldFlag field_flags[] = {
     {"jobs", "--jobs", kSetting},
     {"initial_step", "--initial-step", kSetting},
     {"max_evaluations", "--max-evaluations", kSetting},
+    // mix::dem::GyratorySettings moulds in d_max (dem predict / calibrate)
+    {"extrapolation.diameters_dmax", "--extrapolate-dmax"},
+    {"mould_diameter_dmax", "--mould-dmax"},
 };
 
 // A setting's field name as a whole word followed by a value becomes its flag.

@@ -122,6 +122,11 @@ std::string replicates_canonical_text(const MixDesign& mix, const GyratorySettin
                    s.fam_max_iterations);
   for (std::size_t p : s.extrapolation.particles) t += fmt::format("{} ", p);
   t += fmt::format("-> {:a}\nseed {} replicates {}\n", s.extrapolation.target_diameter_mm, s.seed, replicates);
+  if (s.mould_diameter_dmax != 0 || !s.extrapolation.diameters_dmax.empty()) {  // only when used: older state files keep theirs
+    t += fmt::format("mould_dmax {:a} extrapolate_dmax", s.mould_diameter_dmax);
+    for (double d : s.extrapolation.diameters_dmax) t += fmt::format(" {:a}", d);
+    t += "\n";
+  }
   return t;
 }
 
@@ -142,7 +147,7 @@ std::optional<ReplicateRun> predict_replicates(const ReplicateRequest& r, tasks:
   }
   const auto [jobs, per_task] = split_threads(runner, r.jobs, count - run.from_state, s.threads);
   run.jobs = jobs;
-  const std::size_t per = std::max<std::size_t>(1, s.extrapolation.particles.size());
+  const std::size_t per = std::max<std::size_t>(1, s.extrapolation.mould_count());
   std::mutex mu;  // serialises progress and snapshots of concurrent tasks
   std::vector<double> frac(count, 0.0);
   for (std::size_t i = 0; i < count; ++i)
@@ -182,7 +187,7 @@ std::optional<ReplicateRun> predict_replicates(const ReplicateRequest& r, tasks:
     if (r.on_finished) r.on_finished(run.from_state + run.ran, count, keys[i], out.seconds);
   };
   const auto outputs = runner.run(keys, payloads, work, done, to);
-  const std::size_t moulds = s.extrapolation.particles.size();
+  const std::size_t moulds = s.extrapolation.mould_count();
   for (const auto& out : outputs) add_replicate(out, moulds, run.summary);
   summarise_replicates(run.summary);
   return run;
@@ -228,7 +233,7 @@ std::optional<CalibrationResult> calibrate(const MixDesign& mix, const GyratoryS
     to.concurrent = at_once;
     ReplicateSummary rs;
     for (const auto& out : runner.run(keys, payloads, work, {}, to))
-      add_replicate(out, s.extrapolation.particles.size(), rs);
+      add_replicate(out, s.extrapolation.mould_count(), rs);
     summarise_replicates(rs);
     return rs;
   };
