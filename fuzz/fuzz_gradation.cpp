@@ -1,4 +1,4 @@
-// Fuzz target: gradations from a table (mix::gradation::gradations_from_table) and
+// Fuzz target: gradations from a table (mix::io::gradations_from_table) and
 // what the gradation command computes from them. The first byte chooses the CSV
 // options (fuzz_input.hpp) and, in its free bits, the group column ("" = inferred,
 // or "stockpile") and whether the gradations are combined into a blend. Errors must
@@ -13,6 +13,7 @@
 #include "mix/error.hpp"
 #include "mix/gradation.hpp"
 #include "mix/io/csv.hpp"
+#include "mix/io/gradation_table.hpp"
 
 namespace mg = mix::gradation;
 
@@ -66,7 +67,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   in.options.threads = 0;
   try {
     const auto t = mix::io::read_csv(in.text, "fuzz.csv", in.options);
-    const auto set = mg::gradations_from_table(t, (in.extra & 1) ? "stockpile" : "");
+    const auto set = mix::io::gradations_from_table(t, (in.extra & 1) ? "stockpile" : "");
     const std::size_t n = set.gradations.size();
     if (set.first_line.size() != n || set.gsb.size() != n || set.gsa.size() != n) broken("set vectors differ in size");
     if (!set.weights.empty() && set.weights.size() != n) broken("weights count");

@@ -38,13 +38,16 @@ function(mix_module name)
 endfunction()
 
 find_package(Threads REQUIRED)  # the CSV reader and Brown-Forsythe use std::thread on large inputs
-mix_module(io          SOURCES src/io/*.cpp          DEPS fmt::fmt nlohmann_json::nlohmann_json Threads::Threads mix_stats)
+# The numerical modules take plain data; their table adapters (io/gradation_table,
+# io/mastercurve_table, io/volumetrics_table, io/compaction_table) live in mix_io.
+mix_module(io          SOURCES src/io/*.cpp          DEPS fmt::fmt nlohmann_json::nlohmann_json Threads::Threads mix_stats
+                                                          mix_gradation mix_mastercurve mix_volumetrics)
 mix_module(stats       SOURCES src/stats/*.cpp       DEPS Boost::boost Eigen3::Eigen fmt::fmt Threads::Threads)
 mix_module(fit         SOURCES src/fit.cpp           DEPS GSL::gsl Eigen3::Eigen Boost::boost fmt::fmt mix_stats)
-mix_module(volumetrics SOURCES src/volumetrics.cpp   DEPS mix_io)
-mix_module(gradation   SOURCES src/gradation.cpp src/blend.cpp DEPS Eigen3::Eigen mix_io)
+mix_module(volumetrics SOURCES src/volumetrics.cpp   DEPS fmt::fmt)
+mix_module(gradation   SOURCES src/gradation.cpp src/blend.cpp DEPS Eigen3::Eigen fmt::fmt)
 mix_module(compaction  SOURCES src/compaction.cpp    DEPS mix_fit mix_volumetrics)
-mix_module(mastercurve SOURCES src/mastercurve.cpp src/mastercurve_file.cpp DEPS mix_fit mix_io)
+mix_module(mastercurve SOURCES src/mastercurve.cpp src/mastercurve_file.cpp DEPS mix_fit fmt::fmt nlohmann_json::nlohmann_json)
 mix_module(dem         SOURCES src/dem/*.cpp         DEPS Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt mix_fit mix_gradation)
 mix_module(tasks       SOURCES src/tasks/*.cpp       DEPS fmt::fmt)
 mix_module(design      SOURCES src/design.cpp        DEPS mix_dem mix_compaction mix_volumetrics mix_gradation mix_tasks fmt::fmt)

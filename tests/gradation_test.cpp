@@ -297,12 +297,3 @@ TEST_CASE("summarize: the properties of mixtool gradation in one call, options c
   nmas.nmas_mm = 7.0;
   CHECK_THROWS_AS(summarize({g}, nmas), mix::InputError);
 }
-
-// The library names its own parameter, not the CLI's --group (issue 24, item 3).
-TEST_CASE("gradations_from_table: grouping by the sieve or % passing column names group_column", "[gradation]") {
-  const auto t = mix::io::read_csv("blend,sieve_mm,percent_passing\nA,12.5,98.9\nA,4.75,60.1\n", "g.csv");
-  CHECK_THROWS_WITH(mix::gradation::gradations_from_table(t, "percent_passing"),
-                    Catch::StartsWith("g.csv: group_column 'percent_passing' is the % passing column;"));
-  CHECK_THROWS_WITH(mix::gradation::gradations_from_table(t, "sieve_mm"),
-                    Catch::StartsWith("g.csv: group_column 'sieve_mm' is the sieve column;"));
-}

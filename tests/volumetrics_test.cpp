@@ -7,6 +7,7 @@
 
 #include "mix/error.hpp"
 #include "mix/io/csv.hpp"
+#include "mix/io/volumetrics_table.hpp"
 #include "mix/volumetrics.hpp"
 
 namespace v = mix::volumetrics;
@@ -25,10 +26,10 @@ void check_rounds_to(double exact, double printed, int decimals) {
   CHECK(std::abs(exact - printed) <= 0.5 * std::pow(10.0, -decimals) + 1e-9);
 }
 
-// Everything a row gives through the library's column mapping: the measured Gmm,
+// Everything a row gives through mix::io's column mapping: the measured Gmm,
 // Gmb, Gb, Pb, Gsb and the printed Gse, Ps, Pba, Pbe, VTM, VMA, VFA.
 v::SpecimenInput file_inputs(const mix::io::Table& t, std::size_t row) {
-  v::SpecimenInput in = v::specimen_input(t, v::map_columns(t), row);
+  v::SpecimenInput in = mix::io::specimen_input(t, mix::io::specimen_columns(t), row);
   in.name = t.column("specimen").text(row);
   return in;
 }
@@ -65,55 +66,6 @@ TEST_CASE("Tables 5.5 and 5.6: Gse, Pba, Pbe, VTM, VMA, VFA from Gmm, Gmb, Gb, P
       CHECK(stated.vfa_pct.origin == v::Origin::computed);
     }
   }
-}
-
-TEST_CASE("column mapping: the datasets' names and the aliases, whatever the case", "[volumetrics][columns]") {
-  // A dataset row: every canonical column lands in its field.
-  const auto t = dataset("volumetrics_sp5.csv");
-  const auto cols = v::map_columns(t);
-  CHECK(cols.at("gmm") == t.column_index("gmm"));
-  CHECK(cols.at("vtm_pct") == t.column_index("vtm_pct"));
-  CHECK(cols.count("p0075_pct") == 0);
-  const auto in = v::specimen_input(t, cols, 0);
-  CHECK(*in.gmm == 2.431);
-  CHECK(*in.gmb == 2.358);
-  CHECK(*in.gb == 1.03);
-  CHECK(*in.pb_pct == 6.9);
-  CHECK(*in.gsb == 2.65);
-  CHECK(*in.gse == 2.704);
-  CHECK(*in.ps_pct == 93.1);
-  CHECK(*in.pba_pct == 0.77);
-  CHECK(*in.pbe_pct == 6.18);
-  CHECK(*in.va_pct == 3.00);
-  CHECK(*in.vma_pct == 17.16);
-  CHECK(*in.vfa_pct == 82.50);
-  CHECK_FALSE(in.p0075_pct);
-  CHECK(in.name.empty());
-  // Aliases in other cases; the first alias that is a column wins (VTM_pct before va),
-  // text columns and empty cells read as absent, nmas and traffic are mapped too.
-  const auto a = mix::io::read_csv(
-      "Specimen,GMM,Gmb,PB,Gsb,va,VTM_pct,P200,Ps,note,NMAS,esals_million\n"
-      "A,2.5,2.4,5.0,2.65,9,4.0,4.5,95,x,12.5,10\n"
-      "B,2.5,,5.0,2.65,9,4.0,4.5,95,y,12.5,10\n",
-      "alias.csv");
-  const auto ac = v::map_columns(a);
-  CHECK(ac.at("gmm") == 1);
-  CHECK(ac.at("pb_pct") == 3);
-  CHECK(ac.at("vtm_pct") == 6);
-  CHECK(ac.at("p0075_pct") == 7);
-  CHECK(ac.at("nmas_mm") == 10);
-  CHECK(ac.at("traffic_million_esals") == 11);
-  CHECK(ac.count("gb") == 0);
-  const auto ai = v::specimen_input(a, ac, 0);
-  CHECK(*ai.gmm == 2.5);
-  CHECK(*ai.pb_pct == 5.0);
-  CHECK(*ai.va_pct == 4.0);
-  CHECK(*ai.p0075_pct == 4.5);
-  CHECK(*ai.ps_pct == 95.0);
-  CHECK_FALSE(ai.gb);
-  CHECK(v::cell_value(a, ac, "nmas_mm", 0) == 12.5);
-  CHECK_FALSE(v::specimen_input(a, ac, 1).gmb);
-  CHECK_FALSE(v::cell_value(a, v::ColumnMap{{"gmm", 9}}, "gmm", 0));  // the text column 'note'
 }
 
 TEST_CASE("Tables 5.5 and 5.6 reference columns: VTM from the contractor's and MnDOT's Gmm, Gmb", "[volumetrics]") {

@@ -134,7 +134,7 @@ constexpr std::pair<std::string_view, std::string_view> field_flags[] = {
     {"a reference temperature (Options::tref_C)", "--tref"},
     {"another reference temperature (Options::tref_C)", "another --tref"},
     {"(write the file with mix::mastercurve::save)", "(write the file with mixtool mastercurve --save)"},
-    // mix::io::complete_rows (drop_missing of CsvOptions users, OneWayRequest, points_from_table)
+    // mix::io::complete_rows (drop_missing of CsvOptions users, OneWayRequest, mastercurve_points_from_table)
     {"; set drop_missing to skip such rows", "; use --drop-missing to skip such rows"},
     // mix::io::RoleRequest (infer_roles; OneWayRequest has the same fields)
     {"name one in RoleRequest::group", "name one with --group"},
@@ -143,7 +143,7 @@ constexpr std::pair<std::string_view, std::string_view> field_flags[] = {
     {"not in RoleRequest::by", "not in --by"},
     // mix::io::OneWayRequest
     {"; set OneWayRequest::sd_type to population if", "; --sd-type population if"},
-    // mix::gradation::gradations_from_table
+    // mix::io::gradations_from_table
     {": group_column '", ": --group '"},
     // mix::io::figure_formats / write_figure
     {"figure format '", "--figure-format: '"},

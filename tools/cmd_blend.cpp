@@ -12,6 +12,7 @@
 #include "mix/blend.hpp"
 #include "mix/error.hpp"
 #include "mix/gradation.hpp"
+#include "mix/io/gradation_table.hpp"
 #include "mix/volumetrics.hpp"
 
 namespace mixtool {
@@ -40,10 +41,10 @@ double parse_number(const std::string& s, const std::string& what) {
   }
 }
 
-gr::GradationSet load_gradations(const std::string& path, const InputOptions& in, const std::string& group) {
+mix::io::GradationSet load_gradations(const std::string& path, const InputOptions& in, const std::string& group) {
   const std::string text = mix::io::read_file(path);
   const std::string source = path == "-" ? std::string("<stdin>") : path;
-  return gr::gradations_from_table(mix::io::read_csv(text, source, csv_options(in)), group);
+  return mix::io::gradations_from_table(mix::io::read_csv(text, source, csv_options(in)), group);
 }
 
 struct Evaluated {
@@ -155,7 +156,7 @@ struct Blends {
   std::optional<double> nmas;
 };
 
-Blends evaluate_blends(const gr::GradationSet& set, const std::vector<bl::Target>& targets,
+Blends evaluate_blends(const mix::io::GradationSet& set, const std::vector<bl::Target>& targets,
                        const std::vector<bl::Bounds>& bounds, const Options& o) {
   const auto& piles = set.gradations;
   Blends out;

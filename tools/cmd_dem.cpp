@@ -22,6 +22,7 @@
 #include "mix/dem/gyratory.hpp"
 #include "mix/gradation.hpp"
 #include "mix/error.hpp"
+#include "mix/io/gradation_table.hpp"
 #include "mix/io/output.hpp"
 #include "mix/tasks/checkpoint.hpp"
 #include "task_mpi.hpp"
@@ -139,13 +140,13 @@ struct DemOptions {
   double initial_step = 0.5;
 };
 
-// The gradation reader of `mixtool gradation` (mix::gradation::gradations_from_table),
+// The gradation reader of `mixtool gradation` (mix::io::gradations_from_table),
 // grouped by the 'blend' column when there is one (else as `gradation` groups, by
 // stockpile, mix, name, ...); the DEM takes one gradation, chosen by --blend.
 mix::gradation::Gradation load_gradation(const DemOptions& o) {
   const auto t = load_table(o.gradation, o.in);
   const bool has_blend = t.find("blend").has_value();
-  const auto set = mix::gradation::gradations_from_table(t, has_blend ? "blend" : "");
+  const auto set = mix::io::gradations_from_table(t, has_blend ? "blend" : "");
   if (!has_blend && !o.blend.empty() && set.gradations.size() == 1)
     throw mix::InputError(fmt::format("{}: --blend given but the file has no 'blend' column", t.source));
   std::vector<std::string> names;

@@ -17,6 +17,7 @@
 #include "mix/design.hpp"
 #include "mix/error.hpp"
 #include "mix/io/figure.hpp"
+#include "mix/io/gradation_table.hpp"
 #include "mix/io/output.hpp"
 #include "mix/tasks/checkpoint.hpp"
 #include "task_mpi.hpp"
@@ -89,7 +90,7 @@ std::vector<double> pb_levels(const std::string& s) {
 ds::Request request_from(const Options& o) {
   ds::Request r;
   const std::string text = mix::io::read_file(o.in.file);
-  const auto set = gr::gradations_from_table(mix::io::read_csv(text, o.in.file == "-" ? "<stdin>" : o.in.file, csv_options(o.in)), o.group);
+  const auto set = mix::io::gradations_from_table(mix::io::read_csv(text, o.in.file == "-" ? "<stdin>" : o.in.file, csv_options(o.in)), o.group);
   r.stockpiles = set.gradations;
   r.gsb = set.gsb;
   if (!o.bounds.empty()) {

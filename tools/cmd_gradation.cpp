@@ -13,6 +13,7 @@
 #include "mix/error.hpp"
 #include "mix/gradation.hpp"
 #include "mix/io/figure.hpp"
+#include "mix/io/gradation_table.hpp"
 
 namespace mixtool {
 namespace {
@@ -261,7 +262,7 @@ void run(const Options& o) {
   const std::string text = mix::io::read_file(o.in.file);
   const std::string source = o.in.file == "-" ? std::string("<stdin>") : o.in.file;
   const auto t = mix::io::read_csv(text, source, csv_options(o.in));
-  const auto set = gr::gradations_from_table(t, o.group);
+  const auto set = mix::io::gradations_from_table(t, o.group);
   gr::SummaryOptions so;
   so.nmas_mm = o.nmas;
   so.nmps_mm = o.nmps;

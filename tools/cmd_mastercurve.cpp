@@ -15,6 +15,7 @@
 #include "cli_common.hpp"
 #include "mix/error.hpp"
 #include "mix/io/figure.hpp"
+#include "mix/io/mastercurve_table.hpp"
 #include "mix/io/output.hpp"
 #include "mix/mastercurve.hpp"
 
@@ -287,12 +288,12 @@ void run_predict_saved(const MasterOptions& o) {
 }
 
 // The curves asked for (--mix), in the order given; every curve of the file without it.
-std::vector<mc::Dataset> selected_sets(const mc::TableData& data, const MasterOptions& o, const std::string& source) {
-  std::vector<mc::Dataset> sets = data.sets;
+std::vector<mix::io::MastercurveSet> selected_sets(const mix::io::MastercurveTable& data, const MasterOptions& o, const std::string& source) {
+  std::vector<mix::io::MastercurveSet> sets = data.sets;
   if (!o.mixes.empty()) {
-    std::vector<mc::Dataset> keep;
+    std::vector<mix::io::MastercurveSet> keep;
     for (const auto& m : split_list(o.mixes)) {
-      auto it = std::find_if(sets.begin(), sets.end(), [&](const mc::Dataset& d) { return d.mix == m; });
+      auto it = std::find_if(sets.begin(), sets.end(), [&](const mix::io::MastercurveSet& d) { return d.mix == m; });
       if (it == sets.end()) throw mix::InputError(fmt::format("{}: no rows for mix '{}'", source, m));
       keep.push_back(*it);
     }
@@ -303,7 +304,7 @@ std::vector<mc::Dataset> selected_sets(const mc::TableData& data, const MasterOp
 
 // The fitting options from the command line and the data: the model by data kind, the
 // shift model and Tref defaulting for a single temperature.
-mc::Options fitting_options(const MasterOptions& o, const mc::TableData& data, const std::vector<mc::Dataset>& sets,
+mc::Options fitting_options(const MasterOptions& o, const mix::io::MastercurveTable& data, const std::vector<mix::io::MastercurveSet>& sets,
                             const std::string& source) {
   const bool creep = data.creep;
   mc::Options fo;
@@ -331,7 +332,7 @@ struct Fitted {
   std::vector<std::string> failed;
 };
 
-Fitted fit_all(const std::vector<mc::Dataset>& sets, const mc::Options& fo) {
+Fitted fit_all(const std::vector<mix::io::MastercurveSet>& sets, const mc::Options& fo) {
   // A curve the data cannot support (NumericalError) does not stop the others: the
   // rest are printed and the command then fails with exit code 3 naming it.
   Fitted out;
@@ -350,7 +351,7 @@ Fitted fit_all(const std::vector<mc::Dataset>& sets, const mc::Options& fo) {
 
 // The parameter, statistics and shift-factor tables (and the points with --residuals)
 // into `doc`; returns the curves' JSON.
-nlohmann::json add_fit_tables(mix::io::Document& doc, const Fitted& fitted, const mc::TableData& data,
+nlohmann::json add_fit_tables(mix::io::Document& doc, const Fitted& fitted, const mix::io::MastercurveTable& data,
                               const MasterOptions& o) {
   const bool creep = data.creep;
   const auto& fits = fitted.fits;
@@ -453,7 +454,7 @@ void run(const MasterOptions& o) {
     return;
   }
   const auto table = load_table(o.in);
-  const auto data = mc::points_from_table(table, o.in.drop_missing);
+  const auto data = mix::io::mastercurve_points_from_table(table, o.in.drop_missing);
   if (data.dropped) std::cerr << fmt::format("mixtool: {}: dropped {} row(s) with missing values\n", table.source, data.dropped);
   const bool creep = data.creep;
   const auto sets = selected_sets(data, o, table.source);

@@ -11,6 +11,7 @@
 #include "cli_common.hpp"
 #include "mix/error.hpp"
 #include "mix/io/output.hpp"
+#include "mix/io/volumetrics_table.hpp"
 #include "mix/volumetrics.hpp"
 
 namespace mixtool {
@@ -29,15 +30,15 @@ struct Options {
 };
 
 struct Columns {
-  vol::ColumnMap index;                // canonical field -> column (vol::column_aliases)
+  mix::io::SpecimenColumns index;     // canonical field -> column (io::specimen_column_aliases)
   std::vector<std::size_t> name_cols;  // specimen name, in order of preference
 };
 
 Columns map_columns(const mix::io::Table& t) {
   Columns c;
-  c.index = vol::map_columns(t);
+  c.index = mix::io::specimen_columns(t);
   // A non-numeric cell in a volumetric column is an error here (fields in alias order).
-  for (const auto& [field, names] : vol::column_aliases())
+  for (const auto& [field, names] : mix::io::specimen_column_aliases())
     if (auto it = c.index.find(field); it != c.index.end()) mix::io::numeric_column(t, t.columns[it->second].name);
   for (const char* n : {"specimen", "sample", "id", "name", "design", "mix", "source"})
     for (std::size_t i = 0; i < t.columns.size(); ++i)
@@ -151,7 +152,7 @@ Analysed analyse_rows(const mix::io::Table& t, const Columns& cols, const Option
   auto& skipped_notes = out.skipped_notes;
 
   for (std::size_t r = 0; r < t.rows(); ++r) {
-    vol::SpecimenInput in = vol::specimen_input(t, cols.index, r);
+    vol::SpecimenInput in = mix::io::specimen_input(t, cols.index, r);
     in.name = specimen_name(t, cols, r);
     in.gse_from_gmm_first = o.gse_source == "gmm";
     // Defaults from the command line fill only the rows without a value.
@@ -185,7 +186,7 @@ Analysed analyse_rows(const mix::io::Table& t, const Columns& cols, const Option
                                         t.source, t.line[r], in.name));
     // The row's value, else the command line's.
     auto row_or = [&](const char* field, const std::optional<double>& fallback) {
-      const auto v = vol::cell_value(t, cols.index, field, r);
+      const auto v = mix::io::specimen_cell(t, cols.index, field, r);
       return v ? v : fallback;
     };
     const auto nmas = row_or("nmas_mm", o.nmas);

@@ -6,7 +6,6 @@
 #include <numeric>
 
 #include "mix/error.hpp"
-#include "mix/io/csv.hpp"
 
 namespace mix::volumetrics {
 
@@ -325,73 +324,6 @@ std::vector<Criterion> check_criteria(const Volumetrics& v, std::optional<double
     out.push_back(c);
   }
   return out;
-}
-
-// ---- Specimens from a table ----------------------------------------------------------
-
-const std::vector<std::pair<std::string, std::vector<std::string>>>& column_aliases() {
-  static const std::vector<std::pair<std::string, std::vector<std::string>>> a = {
-      {"gmm", {"gmm"}},
-      {"gmb", {"gmb"}},
-      {"gb", {"gb"}},
-      {"pb_pct", {"pb_pct", "pb", "binder_content_pct", "ac_pct"}},
-      {"gsb", {"gsb"}},
-      {"gse", {"gse"}},
-      {"p0075_pct", {"p0075_pct", "p200_pct", "p200", "passing_0075_pct", "dust_pct"}},
-      {"ps_pct", {"ps_pct", "ps"}},
-      {"pba_pct", {"pba_pct", "pba"}},
-      {"pbe_pct", {"pbe_pct", "pbe"}},
-      {"vtm_pct", {"vtm_pct", "va_pct", "air_voids_pct", "vtm", "va"}},
-      {"vma_pct", {"vma_pct", "vma"}},
-      {"vfa_pct", {"vfa_pct", "vfa"}},
-      {"nmas_mm", {"nmas_mm", "nmas"}},
-      {"traffic_million_esals", {"traffic_million_esals", "esals_million"}},
-  };
-  return a;
-}
-
-ColumnMap map_columns(const io::Table& t) {
-  ColumnMap index;
-  for (const auto& [field, names] : column_aliases()) {
-    bool found = false;
-    for (const auto& n : names) {
-      for (std::size_t i = 0; i < t.columns.size() && !found; ++i)
-        if (io::iequals(t.columns[i].name, n)) {
-          index[field] = i;
-          found = true;
-        }
-      if (found) break;
-    }
-  }
-  return index;
-}
-
-std::optional<double> cell_value(const io::Table& t, const ColumnMap& columns, const std::string& field,
-                                 std::size_t row) {
-  auto it = columns.find(field);
-  if (it == columns.end()) return std::nullopt;
-  const auto& col = t.columns[it->second];
-  if (!col.is_numeric() || col.is_missing(row)) return std::nullopt;
-  return col.value(row);
-}
-
-SpecimenInput specimen_input(const io::Table& t, const ColumnMap& columns, std::size_t row) {
-  auto value = [&](const char* field) { return cell_value(t, columns, field, row); };
-  SpecimenInput in;
-  in.gmm = value("gmm");
-  in.gmb = value("gmb");
-  in.gb = value("gb");
-  in.pb_pct = value("pb_pct");
-  in.gsb = value("gsb");
-  in.gse = value("gse");
-  in.p0075_pct = value("p0075_pct");
-  in.ps_pct = value("ps_pct");
-  in.pba_pct = value("pba_pct");
-  in.pbe_pct = value("pbe_pct");
-  in.va_pct = value("vtm_pct");
-  in.vma_pct = value("vma_pct");
-  in.vfa_pct = value("vfa_pct");
-  return in;
 }
 
 }  // namespace mix::volumetrics

@@ -1,7 +1,7 @@
 #pragma once
 // What the gradation tests share: the shipped datasets and the gradations of a long
 // table (sieve_mm, percent_passing), read directly rather than through the library's
-// gradations_from_table.
+// mix::io::gradations_from_table.
 #include <map>
 #include <string>
 #include <utility>

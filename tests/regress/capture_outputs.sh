@@ -95,7 +95,47 @@ run dem_small dem predict --gradation $d/sp5_gradations.csv --blend rep_sp5 --pb
 run dem_noblend dem predict --gradation $d/sp5_gradations.csv --pb 5.7 --gsb 2.72 --gb 1.03 --gmm 2.504 --gyrations 3 --particles 40 --replicates 1
 run dem_badblend dem predict --gradation $d/sp5_gradations.csv --blend nope --pb 5.7 --gsb 2.72 --gb 1.03 --gmm 2.504 --gyrations 3 --particles 40 --replicates 1
 run dem_indiana dem predict --gradation $d/indiana_sp5_mix_design.csv --pb 6 --gsb 2.692 --gb 1.03 --gmm 2.537 --gyrations 3 --particles 40 --replicates 1
-for f in fig/* figs/*; do [ -f "$f" ] && cp "$f" "$out/file_$(echo "$f" | tr / _)"; done
+# every subcommand with its defaults on every shipped CSV file (most of these are errors:
+# a file the command cannot read says why), then the commands that read no single table
+cp -r "$src/examples" "$work/examples"
+for csv in datasets/*.csv examples/*/*.csv; do
+  b=$(echo "${csv%.csv}" | tr / _)
+  for c in gradation blend volumetrics anova tukey pearson mastercurve; do run all_${c}_$b $c "$csv"; done
+  run all_compaction_$b compaction "$csv" --no-figure
+done
+for c in gradation blend volumetrics anova tukey pearson mastercurve compaction design; do
+  run missing_$c $c nope.csv --nmas 12.5 --gb 1.03 --pb 5 --gse 2.8
+done
+run badcol_anova anova $d/anova_published.csv --group nope
+run badcol_anova_value anova $d/anova_published.csv --value nope
+run badcol_tukey tukey $d/anova_published.csv --value nope
+run badcol_pearson pearson $d/correlation_published.csv --columns nope
+run badcol_gradation gradation $d/sp5_gradations.csv --group nope
+run badcol_blend blend $d/stockpile_gradations.csv --group nope --proportions 11,12,39,38
+run badcol_compaction compaction $d/compaction_loose_mixes.csv --specimen nope --gmm 2.431 --no-figure
+run badcol_mastercurve mastercurve $d/estar_diametral.csv --tref 6 --mix nope
+run design_small design examples/design/stockpiles.csv --nmas 12.5 --gb 1.03 --pb 5,5.5 --gse 2.85 --candidates 2 \
+  --particles 40 --ninitial 2 --ndesign 5 --nmax 8 --target-va 20
+run design_nova design examples/design/stockpiles.csv --nmas 12.5 --gb 1.03 --pb 5,5.5 --gse 2.85 --candidates 2 \
+  --particles 40 --ninitial 2 --ndesign 5 --nmax 8
+run design_badgse design examples/design/stockpiles.csv --nmas 12.5 --gb 1.03 --pb 5,5.5 --gse 2.75 --candidates 2 \
+  --particles 40 --ninitial 2 --ndesign 5 --nmax 8
+sed -i -E '/ done \([0-9.]+ s\); /d' "$out"/design_*.err
+# report (the dem study takes minutes: left out) and init
+"$mixtool" report datasets -o rep_umn --only statistics,mix-design,compaction,mastercurves --no-png \
+  >"$out/report_umn.out" 2>"$out/report_umn.err"; echo "exit $?" >>"$out/report_umn.err"
+"$mixtool" report examples/lab-project -o rep_lab --no-png >"$out/report_lab.out" 2>"$out/report_lab.err"
+echo "exit $?" >>"$out/report_lab.err"
+"$mixtool" report nope.toml >"$out/report_missing.out" 2>"$out/report_missing.err"; echo "exit $?" >>"$out/report_missing.err"
+rm -f examples/lab-project/mixtool.toml
+"$mixtool" init examples/lab-project >"$out/init_lab.out" 2>"$out/init_lab.err"; echo "exit $?" >>"$out/init_lab.err"
+cp examples/lab-project/mixtool.toml "$out/init_lab.toml"
+n=$((n + 6))
+for f in fig/* figs/* rep_umn/*/* rep_umn/*.* rep_lab/*/* rep_lab/*.*; do
+  [ -f "$f" ] && cp "$f" "$out/file_$(echo "$f" | tr / _)"
+done
 # wall times are not outputs
 sed -i -E 's/wall time [0-9.]+ s/wall time X s/; s/"wall_seconds": [0-9.e+-]+/"wall_seconds": X/' "$out"/dem_* 2>/dev/null
+# nor are the report's build commit and date
+sed -i -E 's#\(commit [0-9a-f]+\)(</strong>)? on [0-9-]+ [0-9:]+ UTC#(commit X)\1 on DATE UTC#' "$out"/file_rep_* 2>/dev/null
 echo "$n runs into $out"

@@ -11,10 +11,6 @@
 #include <string_view>
 #include <vector>
 
-namespace mix::io {
-struct Table;
-}
-
 namespace mix::gradation {
 
 struct StandardSieve {
@@ -131,21 +127,6 @@ double film_thickness_um(double pbe_pct, double gb, double surface_area_m2_per_k
 // lists (at most 100). Proportions are % and must be >= 0 and sum to 100 (within 0.05).
 Gradation combine(const std::vector<Gradation>& stockpiles, const std::vector<double>& proportions_pct,
                   std::string name = "blend");
-
-// ---- Gradations from a table read by mix::io (CLI-facing) --------------------------
-// Long format: a sieve column (`sieve_mm` in mm, or `sieve` with names such as #4 or
-// 1/2in), `percent_passing`, and a group column (`stockpile`, `blend`, `gradation`,
-// `mix`, `name`; or `group_column`) when the file holds several gradations; optional
-// `weight` (per sieve) and `gsb`, `gsa` (per stockpile) columns. Wide format (no
-// `percent_passing` column): a sieve column and one numeric column per gradation.
-// Errors name file:line:field.
-struct GradationSet {
-  std::vector<Gradation> gradations;
-  std::vector<std::vector<double>> weights;   // per gradation, sieve order; empty without `weight`
-  std::vector<std::optional<double>> gsb, gsa;
-  std::vector<std::uint32_t> first_line;      // file line of each gradation's first row
-};
-GradationSet gradations_from_table(const io::Table& t, const std::string& group_column = {});
 
 // ---- summary ---------------------------------------------------------------------------
 // Everything `mixtool gradation` reports for a gradation, in one call.

@@ -26,11 +26,9 @@
 #include <string_view>
 #include <vector>
 
-namespace mix::io {
-struct Table;
-}
-
 namespace mix::mastercurve {
+
+inline constexpr double absolute_zero_C = -273.15;  // temperatures must be above it
 
 enum class Model { sigmoid, richards, power, polynomial, cam };
 enum class Shift { free, polynomial, wlf, arrhenius, kaelble };
@@ -148,28 +146,6 @@ std::size_t parameter_count(Model model, Shift shift, std::size_t free_temperatu
 // curve whose parameter count does not match its model; NumericalError when a_T, the
 // reduced frequency/time, the modulus or its interval fall outside double range.
 Prediction predict(const Curve& curve, double temperature_C, double x);
-
-// ---- tidy tables ------------------------------------------------------------------
-// Columns: temperature_C; frequency_Hz (|E*|) or time_s (creep); the modulus as
-// estar_GPa | estar_MPa | stiffness_GPa | stiffness_MPa; optional mix (one curve per
-// mix, in order of first appearance); other columns (replicate, n, ...) are ignored.
-struct Dataset {
-  std::string mix;                     // "all" without a mix column
-  std::vector<Point> points;
-  std::vector<std::uint32_t> lines;    // file line of each point
-};
-
-struct TableData {
-  bool creep = false;
-  std::string unit;                    // "GPa", "MPa", "ksi" or "psi" (the modulus column's suffix)
-  std::string modulus_column, x_column;
-  std::vector<Dataset> sets;
-  std::size_t dropped = 0;             // incomplete rows skipped (drop_missing)
-};
-
-// InputError naming file:line:field for missing columns, empty cells (unless
-// drop_missing) and non-positive frequency/time/modulus.
-TableData points_from_table(const io::Table& table, bool drop_missing = false);
 
 // ---- saved fits ----------------------------------------------------------------------
 // The file `mixtool mastercurve --save` writes and `--predict` reads (docs/json/README.md:

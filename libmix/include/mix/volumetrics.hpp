@@ -6,15 +6,10 @@
 // (water = 1); every percentage is by mass of total mix unless the name says
 // otherwise (Pba is by mass of aggregate).
 #include <cstddef>
-#include <map>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
-
-namespace mix::io {
-struct Table;
-}
 
 namespace mix::volumetrics {
 
@@ -112,26 +107,6 @@ std::optional<std::string> gravity_problem(double g, const std::string& field, c
 // Computes everything the inputs determine (stated values fill the gaps). Throws
 // InputError naming the specimen and field when check_inputs finds a problem.
 Volumetrics analyse(const SpecimenInput& in, const Tolerances& tol = {});
-
-// ---- Specimens from a table read by mix::io (the CLI and the report) -------------
-// Column names accepted for each field, compared without regard to case, the
-// datasets' names first: the SpecimenInput values (vtm_pct is va_pct) and, for the
-// criteria, nmas_mm and traffic_million_esals.
-const std::vector<std::pair<std::string, std::vector<std::string>>>& column_aliases();
-
-// Field -> column index, for every field that has a column: the first of its names
-// that is a column, the leftmost such column. The cells are not looked at.
-using ColumnMap = std::map<std::string, std::size_t>;
-ColumnMap map_columns(const io::Table& t);
-
-// The number in `row` for `field`; nullopt when the field has no column, its column
-// is not numeric or the cell is empty.
-std::optional<double> cell_value(const io::Table& t, const ColumnMap& columns, const std::string& field,
-                                 std::size_t row);
-
-// The measured inputs and stated values of one row; the name and gse_from_gmm_first
-// are left to the caller.
-SpecimenInput specimen_input(const io::Table& t, const ColumnMap& columns, std::size_t row);
 
 // ---- The designer's inverse questions -------------------------------------------
 // Estimated properties at a target air-void content from one trial blend at one

@@ -12,6 +12,7 @@
 #include "mix/dem/gyratory.hpp"
 #include "mix/error.hpp"
 #include "mix/gradation.hpp"
+#include "mix/io/gradation_table.hpp"
 #include "section.hpp"
 
 namespace mix::report::detail {
@@ -45,7 +46,7 @@ void dem_section(SectionWriter& w) {
     Case c;
     c.name = "Rep. SP5 (UMDSP5)";
     c.source = "gradation Table 5.9 (rep_sp5), volumetrics Table 5.11 (Pb 5.7 %, Gsb 2.72, Gb 1.03, Gmm 2.504)";
-    const auto set = gradation::gradations_from_table(w.dataset("sp5_gradations.csv"), "blend");
+    const auto set = io::gradations_from_table(w.dataset("sp5_gradations.csv"), "blend");
     for (const auto& g : set.gradations)
       if (g.name == "rep_sp5") c.mix.gradation = g;
     if (c.mix.gradation.size_mm.empty()) throw InputError("sp5_gradations.csv: no rep_sp5 blend");
@@ -106,7 +107,7 @@ void dem_section(SectionWriter& w) {
     Case c;
     c.name = "Indiana SP5 Cat 3 N50";
     c.source = "gradation Table 5.3, volumetrics Table 4.1 (Cat3 9.5 mm N50), measured curve Eq 4.4 with Table 4.2";
-    const auto set = gradation::gradations_from_table(w.dataset("indiana_sp5_mix_design.csv"));
+    const auto set = io::gradations_from_table(w.dataset("indiana_sp5_mix_design.csv"));
     c.mix.gradation = set.gradations.at(0);
     const auto d = w.dataset("indiana_sp5_designs.csv");
     bool found = false;

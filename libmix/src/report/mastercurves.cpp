@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "mix/error.hpp"
+#include "mix/io/mastercurve_table.hpp"
 #include "mix/mastercurve.hpp"
 #include "section.hpp"
 
@@ -30,7 +31,7 @@ double mean_log_modulus(const mc::Curve& c, double lo, double hi) {
 
 void mastercurves_section(SectionWriter& w) {
   const io::Table t = w.dataset("estar_diametral.csv");
-  const auto data = mc::points_from_table(t);
+  const auto data = io::mastercurve_points_from_table(t);
   const double tref = 6.0;
   w.paragraph(fmt::format(
       "Sigmoidal master curves log|E*| = delta + alpha / (1 + exp(beta + gamma log fr)) (NCHRP 1-37A, AASHTO R 84) "

@@ -9,6 +9,8 @@
 #include "mix/blend.hpp"
 #include "mix/error.hpp"
 #include "mix/gradation.hpp"
+#include "mix/io/gradation_table.hpp"
+#include "mix/io/volumetrics_table.hpp"
 #include "mix/volumetrics.hpp"
 #include "section.hpp"
 
@@ -29,13 +31,13 @@ struct VolumetricsFile {
 
 void volumetrics_block(SectionWriter& w, const VolumetricsFile& vf, std::optional<double> p0075) {
   const auto t = w.dataset(vf.file);
-  const auto columns = vol::map_columns(t);
+  const auto columns = io::specimen_columns(t);
   std::vector<vol::Volumetrics> results;
   for (std::size_t r = 0; r < t.rows(); ++r) {
     if (t.column("source").text(r) != vf.source) continue;
     // Gmm, Gmb, Gb, Pb, Gsb, and the printed derived values, which are checked against
     // what their inputs give.
-    vol::SpecimenInput in = vol::specimen_input(t, columns, r);
+    vol::SpecimenInput in = io::specimen_input(t, columns, r);
     in.name = t.column("specimen").text(r);
     in.p0075_pct = p0075;
     results.push_back(vol::analyse(in));
@@ -122,7 +124,7 @@ void mix_design_section(SectionWriter& w) {
       "shown in brackets and explained (ERRATA 4 and 5). Criteria: VMA minimum by NMAS, VFA range for 3-10 "
       "million ESALs, dust proportion 0.6-1.2 (AASHTO M 323).");
   // Rep. SP5's P0.075 from its gradation (Table 5.9).
-  const auto sp5 = gr::gradations_from_table(w.dataset("sp5_gradations.csv"), "blend");
+  const auto sp5 = io::gradations_from_table(w.dataset("sp5_gradations.csv"), "blend");
   const gr::Gradation* rep = nullptr;
   const gr::Gradation* indiana = nullptr;
   for (const auto& g : sp5.gradations) {
@@ -136,7 +138,7 @@ void mix_design_section(SectionWriter& w) {
 
   // The blend.
   w.heading("Rep. SP5 blend (Tables 5.7-5.9)");
-  const auto stock = gr::gradations_from_table(w.dataset("stockpile_gradations.csv"), "stockpile");
+  const auto stock = io::gradations_from_table(w.dataset("stockpile_gradations.csv"), "stockpile");
   const auto prop_t = w.dataset("rep_sp5_proportions.csv");
   std::map<std::string, double> published;
   for (std::size_t r = 0; r < prop_t.rows(); ++r)

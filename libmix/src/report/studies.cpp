@@ -13,7 +13,10 @@
 #include "mix/dem/gyratory.hpp"
 #include "mix/gradation.hpp"
 #include "mix/error.hpp"
+#include "mix/io/gradation_table.hpp"
+#include "mix/io/mastercurve_table.hpp"
 #include "mix/io/roles.hpp"
+#include "mix/io/volumetrics_table.hpp"
 #include "mix/mastercurve.hpp"
 #include "mix/stats/anova.hpp"
 #include "mix/stats/cld.hpp"
@@ -373,7 +376,7 @@ void volumetrics_study(SectionWriter& w) {
     for (const char* c : {"specimen", "specimen_id", "sample", "mix", "id"})
       if ((name_col = t.find(c))) break;
   }
-  const auto columns = volumetrics::map_columns(t);
+  const auto columns = io::specimen_columns(t);
   for (const char* f : {"gmm", "gmb"})
     if (!columns.count(f))
       throw InputError(fmt::format("{}: {} has no '{}' column (columns: {})", p.where(s, "data"), in.file, f,
@@ -388,7 +391,7 @@ void volumetrics_study(SectionWriter& w) {
   std::size_t passing = 0, checked = 0;
   std::vector<std::string> failing;
   for (std::size_t r = 0; r < t.rows(); ++r) {
-    auto sin = volumetrics::specimen_input(t, columns, r);
+    auto sin = io::specimen_input(t, columns, r);
     sin.name = name_col ? t.columns[*name_col].text(r) : fmt::format("row {}", r + 1);
     const auto v = with_context(in, fmt::format("line {} of {}", t.line[r], in.file), [&] { return volumetrics::analyse(sin); });
     auto q = [](const volumetrics::Quantity& x, int d) { return x.known() ? Cell::fixed(x.value, d) : Cell::missing(); };
@@ -572,7 +575,7 @@ void mastercurve_study(SectionWriter& w) {
   const auto in = load(w);
   const auto& p = in.p;
   const auto& s = in.s;
-  const auto data = with_context(in, "data", [&] { return mastercurve::points_from_table(in.table); });
+  const auto data = with_context(in, "data", [&] { return io::mastercurve_points_from_table(in.table); });
   mastercurve::Options o;
   o.unit = data.unit;
   o.model = with_context(in, "model", [&] {
@@ -748,7 +751,7 @@ void gradation_study(SectionWriter& w) {
   const auto& p = in.p;
   const auto& s = in.s;
   if (s.has("group")) require_column(in, "group", p.text(s, "group"));
-  const auto set = with_context(in, "data", [&] { return gr::gradations_from_table(in.table, p.text(s, "group")); });
+  const auto set = with_context(in, "data", [&] { return io::gradations_from_table(in.table, p.text(s, "group")); });
   gr::SummaryOptions so;
   so.nmas_mm = p.number(s, "nmas_mm");
   so.nmps_mm = p.number(s, "nmps_mm");
@@ -862,7 +865,7 @@ void dem_study(SectionWriter& w) {
   const auto& p = in.p;
   const auto& s = in.s;
   const bool has_blend = in.table.find("blend").has_value();
-  const auto set = with_context(in, "data", [&] { return gr::gradations_from_table(in.table, has_blend ? "blend" : ""); });
+  const auto set = with_context(in, "data", [&] { return io::gradations_from_table(in.table, has_blend ? "blend" : ""); });
   std::vector<std::string> names;
   for (const auto& g : set.gradations) names.push_back(g.name);
   std::vector<std::string> chosen = p.texts(s, "blends");
