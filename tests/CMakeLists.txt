@@ -96,6 +96,9 @@ add_test(NAME readme_commands
                  ${PROJECT_SOURCE_DIR} ${MIX_DOC_PAGES})
 set_tests_properties(readme_commands PROPERTIES TIMEOUT 1200 ENVIRONMENT OMP_WAIT_POLICY=passive)
 
+# No string literal in libmix names a command-line flag (library messages name fields).
+add_test(NAME library_flags COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regress/library_flags.sh ${PROJECT_SOURCE_DIR})
+
 # Under the sanitizers, LeakSanitizer reports OpenMPI's own allocations (libmpi and the
 # plugins it dlopens and unloads, which no suppression can name) when the CLI tests run
 # mpirun: leak checking is off for those two tests only; ASan and UBSan still run.

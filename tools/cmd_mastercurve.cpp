@@ -49,17 +49,6 @@ std::string temp_text(double t) { return fmt::format("{:g}", t); }
 
 std::vector<Named> load_saved(const std::string& path) { return mc::load(mix::io::read_file(path), path); }
 
-// The covariance in the --format json output.
-nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
-  nlohmann::json a = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(json_number(m(i, j)));
-    a.push_back(row);
-  }
-  return a;
-}
-
 // A saved fit is recognised by its extension (FILE.json); anything else is a CSV.
 bool looks_like_json(const std::string& path) { return path.size() >= 5 && path.substr(path.size() - 5) == ".json"; }
 
@@ -434,7 +423,7 @@ nlohmann::json add_fit_tables(mix::io::Document& doc, const Fitted& fitted, cons
                               {"fitted", json_number(p.fitted)},
                               {"residual_log10", json_number(p.residual_log10)}});
     }
-    jc["covariance"] = matrix_json(f.curve.covariance);
+    jc["covariance"] = mc::matrix_json(f.curve.covariance);
     for (const auto& n : f.notes) doc.notes.push_back(fmt::format("{}: {}.", mix, n));
     jcurves.push_back(jc);
   }

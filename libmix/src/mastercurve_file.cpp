@@ -17,6 +17,8 @@ nlohmann::json number_json(double v) {
   return v;
 }
 
+}  // namespace
+
 nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
   nlohmann::json a = nlohmann::json::array();
   for (Eigen::Index i = 0; i < m.rows(); ++i) {
@@ -26,8 +28,6 @@ nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
   }
   return a;
 }
-
-}  // namespace
 
 std::string save(const std::vector<NamedCurve>& curves) {
   if (curves.empty()) throw InputError("a saved master curve fit needs at least one curve");

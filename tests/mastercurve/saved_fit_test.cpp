@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "mix/error.hpp"
@@ -100,4 +102,11 @@ TEST_CASE("a bad saved fit is refused naming the JSON field", "[mastercurve][sav
         "fit.json: curves[0].values[0] ('delta') must be a finite number, not null");
   const auto curves_at = good.find(R"("curves": [)");
   CHECK(load_error(good.substr(0, curves_at) + R"("curves": []})") == "fit.json: the fit file holds no curves");
+}
+
+TEST_CASE("matrix_json: rows of numbers, non-finite entries as null", "[mastercurve][save]") {
+  Eigen::MatrixXd m(2, 3);
+  m << 1.5, -2.0, 0.0, std::numeric_limits<double>::quiet_NaN(), 1e-300, std::numeric_limits<double>::infinity();
+  CHECK(mc::matrix_json(m).dump() == "[[1.5,-2.0,0.0],[null,1e-300,null]]");
+  CHECK(mc::matrix_json(Eigen::MatrixXd(0, 0)).dump() == "[]");
 }

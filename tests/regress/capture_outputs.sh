@@ -114,7 +114,7 @@ run badcol_gradation gradation $d/sp5_gradations.csv --group nope
 run badcol_blend blend $d/stockpile_gradations.csv --group nope --proportions 11,12,39,38
 run badcol_compaction compaction $d/compaction_loose_mixes.csv --specimen nope --gmm 2.431 --no-figure
 run badcol_mastercurve mastercurve $d/estar_diametral.csv --tref 6 --mix nope
-run design_small design examples/design/stockpiles.csv --nmas 12.5 --gb 1.03 --pb 5,5.5 --gse 2.85 --candidates 2 \
+run design_small design examples/design/stockpiles.csv --nmas 12.5 --gb 1.03 --pb 3,8 --gse 2.85 --candidates 2 \
   --particles 40 --ninitial 2 --ndesign 5 --nmax 8 --target-va 20
 run design_nova design examples/design/stockpiles.csv --nmas 12.5 --gb 1.03 --pb 5,5.5 --gse 2.85 --candidates 2 \
   --particles 40 --ninitial 2 --ndesign 5 --nmax 8
@@ -137,5 +137,5 @@ done
 # wall times are not outputs
 sed -i -E 's/wall time [0-9.]+ s/wall time X s/; s/"wall_seconds": [0-9.e+-]+/"wall_seconds": X/' "$out"/dem_* 2>/dev/null
 # nor are the report's build commit and date
-sed -i -E 's#\(commit [0-9a-f]+\)(</strong>)? on [0-9-]+ [0-9:]+ UTC#(commit X)\1 on DATE UTC#' "$out"/file_rep_* 2>/dev/null
+sed -i -E 's#\(commit [^)]*\)(</strong>)? on [0-9-]+ [0-9:]+ UTC#(commit X)\1 on DATE UTC#' "$out"/file_rep_* 2>/dev/null
 echo "$n runs into $out"

@@ -19,6 +19,7 @@
 // All logarithms are base 10. Every parameter (curve and shift) is fitted at once on
 // the log10 modulus with mix::fit::least_squares; residuals are in log10 units.
 #include <Eigen/Dense>
+#include <nlohmann/json_fwd.hpp>
 
 #include <cstddef>
 #include <cstdint>
@@ -160,6 +161,10 @@ struct NamedCurve {
 // empty; the model, shift, Tref and unit are those of the first curve. Non-finite
 // numbers are written as null (and refused by load).
 std::string save(const std::vector<NamedCurve>& curves);
+
+// A matrix (a Curve's covariance) as save writes it and `mixtool mastercurve --format
+// json` prints it: an array of rows, non-finite entries as null.
+nlohmann::json matrix_json(const Eigen::MatrixXd& m);
 
 // Parses a saved fit. `source` names it in errors (a path, "-"). Every field is checked
 // where it is read: InputError naming the JSON path (e.g. "curves[1].covariance[0][2]")
