@@ -98,6 +98,8 @@ set_tests_properties(readme_commands PROPERTIES TIMEOUT 1200 ENVIRONMENT OMP_WAI
 
 # No string literal in libmix names a command-line flag (library messages name fields).
 add_test(NAME library_flags COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regress/library_flags.sh ${PROJECT_SOURCE_DIR})
+# The numerical modules neither include nor link mix/io and mix/report (their table adapters are in io/).
+add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regress/layers.sh ${PROJECT_SOURCE_DIR})
 
 # Under the sanitizers, LeakSanitizer reports OpenMPI's own allocations (libmpi and the
 # plugins it dlopens and unloads, which no suppression can name) when the CLI tests run
