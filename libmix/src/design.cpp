@@ -53,6 +53,18 @@ std::string limit_text(const gr::ControlPoint& l) {
   return "any";
 }
 
+// gr::combine, with the rounding noise of a proportion sum of 100 + 1 ulp clamped (a
+// 100 %-passing sieve must not come out as 100.00000000000001 and be rejected).
+gr::Gradation combine_clamped(const std::vector<gr::Gradation>& piles, const std::vector<double>& prop) {
+  std::vector<double> scaled = prop;
+  double total = 0;
+  for (double v : prop) total += v;
+  for (double& v : scaled) v *= 100.0 / total * (1 - 1e-15);
+  auto g = gr::combine(piles, scaled, "blend");
+  for (double& v : g.percent_passing) v = std::min(100.0, std::max(0.0, v));
+  return g;
+}
+
 double combined_gsb(const Request& r, const std::vector<double>& p) {
   std::vector<double> g;
   for (const auto& x : r.gsb) g.push_back(*x);
@@ -183,7 +195,7 @@ std::vector<Candidate> generate_candidates(const Request& r, const Plan& p) {
     Candidate c;
     c.origin = origin;
     c.proportions_pct = prop;
-    c.combined = gr::combine(r.stockpiles, prop, "blend");  // over the proportions' own total, at most 100
+    c.combined = combine_clamped(r.stockpiles, prop);
     c.gsb = combined_gsb(r, prop);
     c.mdl_deviation_pct = mdl_deviation(c.combined);
     try {
