@@ -19,6 +19,7 @@
 // All logarithms are base 10. Every parameter (curve and shift) is fitted at once on
 // the log10 modulus with mix::fit::least_squares; residuals are in log10 units.
 #include <Eigen/Dense>
+#include <nlohmann/json_fwd.hpp>
 
 #include <cstddef>
 #include <cstdint>
@@ -26,11 +27,9 @@
 #include <string_view>
 #include <vector>
 
-namespace mix::io {
-struct Table;
-}
-
 namespace mix::mastercurve {
+
+inline constexpr double absolute_zero_C = -273.15;  // temperatures must be above it
 
 enum class Model { sigmoid, richards, power, polynomial, cam };
 enum class Shift { free, polynomial, wlf, arrhenius, kaelble };
@@ -149,28 +148,6 @@ std::size_t parameter_count(Model model, Shift shift, std::size_t free_temperatu
 // reduced frequency/time, the modulus or its interval fall outside double range.
 Prediction predict(const Curve& curve, double temperature_C, double x);
 
-// ---- tidy tables ------------------------------------------------------------------
-// Columns: temperature_C; frequency_Hz (|E*|) or time_s (creep); the modulus as
-// estar_GPa | estar_MPa | stiffness_GPa | stiffness_MPa; optional mix (one curve per
-// mix, in order of first appearance); other columns (replicate, n, ...) are ignored.
-struct Dataset {
-  std::string mix;                     // "all" without a mix column
-  std::vector<Point> points;
-  std::vector<std::uint32_t> lines;    // file line of each point
-};
-
-struct TableData {
-  bool creep = false;
-  std::string unit;                    // "GPa", "MPa", "ksi" or "psi" (the modulus column's suffix)
-  std::string modulus_column, x_column;
-  std::vector<Dataset> sets;
-  std::size_t dropped = 0;             // incomplete rows skipped (drop_missing)
-};
-
-// InputError naming file:line:field for missing columns, empty cells (unless
-// drop_missing) and non-positive frequency/time/modulus.
-TableData points_from_table(const io::Table& table, bool drop_missing = false);
-
 // ---- saved fits ----------------------------------------------------------------------
 // The file `mixtool mastercurve --save` writes and `--predict` reads (docs/json/README.md:
 // format "mixtool-mastercurve-fit", version 1): the curves of one fit, one per mix,
@@ -184,6 +161,10 @@ struct NamedCurve {
 // empty; the model, shift, Tref and unit are those of the first curve. Non-finite
 // numbers are written as null (and refused by load).
 std::string save(const std::vector<NamedCurve>& curves);
+
+// A matrix (a Curve's covariance) as save writes it and `mixtool mastercurve --format
+// json` prints it: an array of rows, non-finite entries as null.
+nlohmann::json matrix_json(const Eigen::MatrixXd& m);
 
 // Parses a saved fit. `source` names it in errors (a path, "-"). Every field is checked
 // where it is read: InputError naming the JSON path (e.g. "curves[1].covariance[0][2]")
