@@ -95,7 +95,7 @@ std::optional<std::int64_t> whole_units(double v, int decimals) {
 
 // CV% x |mean| / 100 with one rounding when both are exact decimals (14 % of 1.55 is
 // 0.217, not 0.21700000000000003); else in doubles.
-double sd_from_cv(const Column& cv, const Column& mean, std::size_t r) {
+double cv_times_mean(const Column& cv, const Column& mean, std::size_t r) {
   const double c = cv.value(r), m = std::fabs(mean.value(r));
   const auto cu = whole_units(c, cv.decimals), mu = whole_units(m, mean.decimals);
   if (cu && mu && cv.decimals + mean.decimals + 2 <= 22) {
@@ -132,21 +132,14 @@ void plan_summary(const Table& t, const OneWayRequest& req, const ColumnRoles& r
       throw InputError(fmt::format("{}: group size must be a whole number from 1 to {:g}, not {}", t.where(r, nc),
                                    max_group_size, t.columns[nc].text(r)));
     g.n = static_cast<std::size_t>(nv);
-    g.mean = t.columns[mc].value(r);
-    g.offset = t.columns[mc].offset;  // the reader's exact centring, for differences of means
-    g.centred = t.columns[mc].deviation[r];
-    if (const auto u = whole_units(g.centred, t.columns[mc].decimals)) {
-      g.exact_units = *u;  // the centred mean exactly: differences of means are then exact
-      g.exact_count = 1;
-      g.exact_decimals = t.columns[mc].decimals;
-    }
+    set_summary_mean(g, t.columns[mc], r);
     if (!std::isfinite(g.mean))
       throw InputError(fmt::format("{}: group mean must be a finite number, not {}", t.where(r, mc), t.columns[mc].text(r)));
     const double spread = t.columns[sc].value(r);
     if (!(spread >= 0) || !std::isfinite(spread))
       throw InputError(fmt::format("{}: {} must be a finite number >= 0, not {}", t.where(r, sc),
                                    cols.spread_is_cv ? "CV" : "SD", t.columns[sc].text(r)));
-    g.sd = cols.spread_is_cv ? sd_from_cv(t.columns[sc], t.columns[mc], r) : spread;
+    g.sd = cols.spread_is_cv ? cv_times_mean(t.columns[sc], t.columns[mc], r) : spread;
     // Sample SDs from here on (the ANOVA, Games-Howell and the output all take them).
     if (req.sd_type == stats::SdType::population) g.sd = stats::sample_sd_from_population(g.sd, g.n);
     a.groups.push_back(g);
@@ -156,6 +149,19 @@ void plan_summary(const Table& t, const OneWayRequest& req, const ColumnRoles& r
 }
 
 }  // namespace
+
+void set_summary_mean(stats::GroupSummary& g, const Column& mean, std::size_t r) {
+  g.mean = mean.value(r);
+  g.offset = mean.offset;  // the reader's exact centring, for differences of means
+  g.centred = mean.deviation[r];
+  if (const auto u = whole_units(g.centred, mean.decimals)) {
+    g.exact_units = *u;  // the centred mean exactly: differences of means are then exact
+    g.exact_count = 1;
+    g.exact_decimals = mean.decimals;
+  }
+}
+
+double sd_from_cv(const Column& cv, const Column& mean, std::size_t r) { return cv_times_mean(cv, mean, r); }
 
 std::vector<SummaryColumns> summary_columns_by_name(const Table& t) {
   std::optional<std::size_t> n;

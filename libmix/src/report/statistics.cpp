@@ -14,6 +14,7 @@
 #include "mix/stats/cld.hpp"
 #include "mix/stats/correlation.hpp"
 #include "mix/stats/tukey.hpp"
+#include "mix/io/analysis_plan.hpp"
 #include "section.hpp"
 
 namespace mix::report::detail {
@@ -184,10 +185,8 @@ void anova_section(SectionWriter& w) {
         stats::GroupSummary g;
         g.name = mix.text(r);
         g.n = static_cast<std::size_t>(n.value(r));
-        g.mean = mean.value(r);
-        g.offset = mean.offset;  // the reader's exact centring, for differences of means
-        g.centred = mean.deviation[r];
-        g.sd = cv.value(r) / 100.0 * std::fabs(g.mean);  // CV % of the mean (population SD, ERRATA 11)
+        io::set_summary_mean(g, mean, r);
+        g.sd = io::sd_from_cv(cv, mean, r);  // CV % of the mean (population SD, ERRATA 11)
         groups.push_back(g);
       }
       const std::string tlabel = fmt::format("{:g}", T);

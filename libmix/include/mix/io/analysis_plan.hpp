@@ -90,4 +90,12 @@ OneWayPlan plan_one_way(const Table& t, const OneWayRequest& request);
 // or no pair.
 std::vector<SummaryColumns> summary_columns_by_name(const Table& t);
 
+// One summary row's mean and spread as the plan reads them, for callers that build their
+// own GroupSummary (the report's chapter tables): the mean of row `r` with the reader's
+// exact centring (mean, offset, centred and, for an exact decimal, exact_units/count/
+// decimals, so differences of means print as decimals); and the SD as CV % x |mean| / 100
+// with one rounding when both are exact decimals (14 % of 1.55 is 0.217).
+void set_summary_mean(stats::GroupSummary& g, const Column& mean, std::size_t r);
+double sd_from_cv(const Column& cv, const Column& mean, std::size_t r);
+
 }  // namespace mix::io
