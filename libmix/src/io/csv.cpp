@@ -532,6 +532,15 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
   const bool fast_ok = scan.plain() && ncol > 0;
   const std::string_view all = scan.text();
   const char* const text_end = all.data() + all.size();
+  // The record's line number: in a parallel stretch's slots, or appended.
+  auto record_line = [&](std::uint32_t line) {
+    if (slots) {
+      if (row >= slots->capacity) throw std::logic_error("csv: more records than lines in a stretch");
+      slots->line[slots->base + row] = line;
+    } else {
+      out.line.push_back(line);
+    }
+  };
   auto fast_record = [&](char dl) -> bool {
     const char* q = all.data() + scan.pos();
     if (q >= text_end || *q == '#') return false;
@@ -587,12 +596,7 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
       ++q;  // past the delimiter or the line break
     }
     line_no = scan.line();
-    if (slots) {
-      if (row >= slots->capacity) throw std::logic_error("csv: more records than lines in a stretch");
-      slots->line[slots->base + row] = line_no;
-    } else {
-      out.line.push_back(line_no);
-    }
+    record_line(line_no);
     for (std::size_t ci = 0; ci < ncol; ++ci) {
       Column& c = out.columns[ci];
       const std::string_view cell(fast[ci].b, static_cast<std::size_t>(fast[ci].e - fast[ci].b));
@@ -622,12 +626,7 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
                                        source, line_no, k + 1, trim(fields[k])));
         }
     }
-    if (slots) {
-      if (row >= slots->capacity) throw std::logic_error("csv: more records than lines in a stretch");
-      slots->line[slots->base + row] = line_no;
-    } else {
-      out.line.push_back(line_no);
-    }
+    record_line(line_no);
     for (std::size_t ci = 0; ci < ncol; ++ci) {
       Column& c = out.columns[ci];
       std::string_view s = trim(fields[ci]);
