@@ -167,6 +167,9 @@ io::Figure display_figure(io::Figure fig) {
 namespace {
 using detail::field_label;
 
+// Sieve sizes read as written on the sieve (9.5, 0.075), not padded to one precision.
+bool is_sieve_size_column(const std::string& header) { return header == "Size, mm" || header == "Sieve, mm"; }
+
 bool is_p_column(const std::string& header) {
   std::string h;
   for (char c : header) h += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -254,6 +257,8 @@ DisplayTable display(const io::TextTable& t) {
         dc.numeric = true;
         if (is_p_column(h)) {
           dc.text = v < 0.00005 ? "< 0.0001" : fmt::format("{:.4f}", v);
+        } else if (is_sieve_size_column(h)) {
+          dc.text = fmt::format("{:g}", v);
         } else if (c < ncol && powers[c]) {
           const auto e = cell.text.find_first_of("eE"), dot = cell.text.find('.');
           const int md = e != std::string::npos && dot != std::string::npos && dot < e ? int(e - dot - 1) : 1;
