@@ -26,6 +26,6 @@ set label 'b' at 4,0.0986039087133 center offset 0,0.8 front
 set label 'b' at 5,0.10597137834668269 center offset 0,0.8 front
 set label 'b' at 6,0.0928464262537306 center offset 0,0.8 front
 set label 'b' at 7,0.09572907223642006 center offset 0,0.8 front
-set label 'ab' at 8,0.11061009288889723 center offset 0,0.8 front
+set label 'ab' at 8,0.11061009288889724 center offset 0,0.8 front
 plot 'anova_bbr_creep_m_value_60s__24_letters.dat' index 0 using 1:2:3:4 with yerrorbars pt 7 lc rgb '#1f4e79' title 'mean +/- SD', \
      'anova_bbr_creep_m_value_60s__24_letters.dat' index 1 using 1:2 with points ps 0 notitle

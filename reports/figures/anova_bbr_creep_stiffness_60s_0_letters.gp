@@ -20,7 +20,7 @@ set xrange [0.3:8.7]
 set yrange [0:2.5497486287428783]
 set xtics ('B34' 1, 'A44' 2, 'B44' 3, 'C44' 4, 'D44' 5, 'D43' 6, 'RG3' 7, 'MnSP5' 8)
 set label 'a' at 1,2.2171727206459813 center offset 0,0.8 front
-set label 'a' at 2,1.7877115899572422 center offset 0,0.8 front
+set label 'a' at 2,1.787711589957242 center offset 0,0.8 front
 set label 'ab' at 3,1.1877928564678564 center offset 0,0.8 front
 set label 'ab' at 4,1.2091519219088784 center offset 0,0.8 front
 set label 'b' at 5,1.1215619011619011 center offset 0,0.8 front

@@ -23,8 +23,8 @@ set label 'ab' at 1,6.257863947509599 center offset 0,0.8 front
 set label 'ab' at 2,6.014746884130362 center offset 0,0.8 front
 set label 'a' at 3,5.479239927364057 center offset 0,0.8 front
 set label 'ab' at 4,4.544577612164568 center offset 0,0.8 front
-set label 'b' at 5,3.8112184675156406 center offset 0,0.8 front
-set label 'ab' at 6,4.276893904168686 center offset 0,0.8 front
+set label 'b' at 5,3.811218467515641 center offset 0,0.8 front
+set label 'ab' at 6,4.276893904168687 center offset 0,0.8 front
 set label 'ab' at 7,4.645058868323216 center offset 0,0.8 front
 set label 'ab' at 8,4.124092392474349 center offset 0,0.8 front
 plot 'anova_bbr_creep_stiffness_60s__12_letters.dat' index 0 using 1:2:3:4 with yerrorbars pt 7 lc rgb '#1f4e79' title 'mean +/- SD', \

@@ -17,11 +17,11 @@ set ylabel 'BBR creep stiffness S(60 s) at -24 °C, GPa'
 set grid lc rgb "#dddddd"
 set key top right box opaque width 2
 set xrange [0.3:8.7]
-set yrange [0:17.3196048061938]
+set yrange [0:17.319604806193805]
 set xtics ('B34' 1, 'A44' 2, 'B44' 3, 'C44' 4, 'D44' 5, 'D43' 6, 'RG3' 7, 'MnSP5' 8)
 set label 'bc' at 1,9.307484439767048 center offset 0,0.8 front
 set label 'ab' at 2,11.411883530680052 center offset 0,0.8 front
-set label 'a' at 3,15.060525918429395 center offset 0,0.8 front
+set label 'a' at 3,15.060525918429397 center offset 0,0.8 front
 set label 'bc' at 4,9.964295624234754 center offset 0,0.8 front
 set label 'c' at 5,9.437785587379716 center offset 0,0.8 front
 set label 'bc' at 6,9.245434543501934 center offset 0,0.8 front

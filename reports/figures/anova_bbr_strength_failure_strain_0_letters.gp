@@ -17,11 +17,11 @@ set ylabel 'BBR failure strain at 0 °C, %'
 set grid lc rgb "#dddddd"
 set key top right box opaque width 2
 set xrange [0.3:8.7]
-set yrange [0:1.8423675619380613]
+set yrange [0:1.8423675619380617]
 set xtics ('B34' 1, 'A44' 2, 'B44' 3, 'C44' 4, 'D44' 5, 'D43' 6, 'RG3' 7, 'MnSP5' 8)
 set label 'b' at 1,0.983720284787676 center offset 0,0.8 front
 set label 'b' at 2,0.8303579686862295 center offset 0,0.8 front
-set label 'ab' at 3,1.6020587495113578 center offset 0,0.8 front
+set label 'ab' at 3,1.602058749511358 center offset 0,0.8 front
 set label 'ab' at 4,1.0939393738106782 center offset 0,0.8 front
 set label 'a' at 5,1.5323905544983805 center offset 0,0.8 front
 set label 'b' at 6,0.8266030629926282 center offset 0,0.8 front

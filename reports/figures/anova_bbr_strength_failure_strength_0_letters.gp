@@ -26,6 +26,6 @@ set label 'b' at 4,8.0890349773415 center offset 0,0.8 front
 set label 'a' at 5,10.472850667640232 center offset 0,0.8 front
 set label 'a' at 6,9.86757839208774 center offset 0,0.8 front
 set label 'ab' at 7,8.909629345503692 center offset 0,0.8 front
-set label 'b' at 8,7.870412410386324 center offset 0,0.8 front
+set label 'b' at 8,7.870412410386323 center offset 0,0.8 front
 plot 'anova_bbr_strength_failure_strength_0_letters.dat' index 0 using 1:2:3:4 with yerrorbars pt 7 lc rgb '#1f4e79' title 'mean +/- SD', \
      'anova_bbr_strength_failure_strength_0_letters.dat' index 1 using 1:2 with points ps 0 notitle

@@ -25,7 +25,7 @@ set label 'b' at 3,4.521749094475276 center offset 0,0.8 front
 set label 'b' at 4,4.720477404487988 center offset 0,0.8 front
 set label 'bc' at 5,3.751565246712168 center offset 0,0.8 front
 set label 'b' at 6,5.401405031411564 center offset 0,0.8 front
-set label 'b' at 7,5.056192888503421 center offset 0,0.8 front
+set label 'b' at 7,5.05619288850342 center offset 0,0.8 front
 set label 'c' at 8,3.4876724666114964 center offset 0,0.8 front
 set label 'b' at 9,5.160857875250056 center offset 0,0.8 front
 plot 'anova_idt_creep_stiffness_500s__12_letters.dat' index 0 using 1:2:3:4 with yerrorbars pt 7 lc rgb '#1f4e79' title 'mean +/- SD', \

@@ -26,7 +26,7 @@ set label 'b' at 4,8.75923550888597 center offset 0,0.8 front
 set label 'b' at 5,7.076375226152507 center offset 0,0.8 front
 set label 'b' at 6,8.505448172085927 center offset 0,0.8 front
 set label 'b' at 7,9.903925494994882 center offset 0,0.8 front
-set label 'b' at 8,6.757229816493593 center offset 0,0.8 front
+set label 'b' at 8,6.7572298164935924 center offset 0,0.8 front
 set label 'b' at 9,8.948402511531516 center offset 0,0.8 front
 plot 'anova_idt_creep_stiffness_60s__12_letters.dat' index 0 using 1:2:3:4 with yerrorbars pt 7 lc rgb '#1f4e79' title 'mean +/- SD', \
      'anova_idt_creep_stiffness_60s__12_letters.dat' index 1 using 1:2 with points ps 0 notitle

@@ -16,8 +16,10 @@ set xlabel 'Sieve size, mm (scaled to the 0.45 power)'
 set ylabel 'Passing, %'
 set grid lc rgb "#dddddd"
 set key top left box opaque width 2
+set xrange [0:3.209569102596605]
 set yrange [0:100]
 set xtics ('0.075' 0.3117292599534999, '0.3' 0.5817073679279383, '0.6' 0.7946356822402044, '1.18' 1.0773254099250416, '2.36' 1.4716698795820382, '4.75' 2.016100253962929, '9.5' 2.754074108566122, '12.5' 3.1160865073753445)
+set xtics rotate by -60
 plot 'gradation_045_rep_sp5.dat' index 0 using 1:2 with linespoints lw 1.5 pt 7 lc rgb '#1f77b4' title 'Indiana SP5 (Table 5.3/5.9)', \
      'gradation_045_rep_sp5.dat' index 1 using 1:2 with linespoints lw 1.5 pt 5 lc rgb '#d62728' title 'Rep. SP5 (Table 5.9)', \
      'gradation_045_rep_sp5.dat' index 2 using 1:2 with linespoints lw 1.5 pt 9 lc rgb '#2ca02c' title 'optimised blend', \
