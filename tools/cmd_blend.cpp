@@ -335,6 +335,7 @@ nlohmann::json blend_json(const std::vector<gr::Gradation>& piles, const TargetS
                      {"max_pct", opt(c.point.max_pct)},
                      {"passing_pct", opt(c.passing)},
                      {"pass", c.passing ? nlohmann::json(c.pass) : nlohmann::json()}});
+    const auto verdict = gr::control_points_pass(e.control);
     jb.push_back({{"name", e.name},
                   {"proportions_pct", e.result.proportions_pct},
                   {"sieves_mm", e.result.combined.size_mm},
@@ -342,7 +343,7 @@ nlohmann::json blend_json(const std::vector<gr::Gradation>& piles, const TargetS
                   {"deviation_pct", dev},
                   {"weighted_sse", targets.empty() ? nlohmann::json() : nlohmann::json(e.result.weighted_sse)},
                   {"control_points", cps},
-                  {"control_points_pass", gr::control_points_pass(e.control) ? nlohmann::json(*gr::control_points_pass(e.control)) : nlohmann::json()},
+                  {"control_points_pass", verdict ? nlohmann::json(*verdict) : nlohmann::json()},
                   {"combined_gsb", opt(e.gsb)},
                   {"combined_gsa", opt(e.gsa)},
                   {"iterations", e.name == "optimised" ? nlohmann::json(e.result.iterations) : nlohmann::json()}});

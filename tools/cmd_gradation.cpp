@@ -236,6 +236,7 @@ nlohmann::json gradations_json(const std::vector<Analysis>& all, const Layout& l
                 {"pcs_mm", a.bailey->pcs_mm},       {"scs_mm", a.bailey->scs_mm},
                 {"tcs_mm", a.bailey->tcs_mm},       {"ca_ratio", a.bailey->ca_ratio},
                 {"fac_ratio", a.bailey->fac_ratio}, {"faf_ratio", a.bailey->faf_ratio}};
+    const auto verdict = gr::control_points_pass(a.control);
     js.push_back({{"name", a.gradation.name},
                   {"sieves_mm", a.gradation.size_mm},
                   {"percent_passing", a.gradation.percent_passing},
@@ -244,7 +245,7 @@ nlohmann::json gradations_json(const std::vector<Analysis>& all, const Layout& l
                   {"nmps_mm", opt_json(a.nmps_mm)},
                   {"control_nmas_mm", a.control_nmas_mm > 0 ? nlohmann::json(a.control_nmas_mm) : nlohmann::json()},
                   {"control_points", cps},
-                  {"control_points_pass", gr::control_points_pass(a.control) ? nlohmann::json(*gr::control_points_pass(a.control)) : nlohmann::json()},
+                  {"control_points_pass", verdict ? nlohmann::json(*verdict) : nlohmann::json()},
                   {"max_density_line_pct", mdl},
                   {"bailey", bailey},
                   {"fineness_modulus", opt_json(a.fineness_modulus)},

@@ -93,22 +93,6 @@ std::optional<std::int64_t> whole_units(double v, int decimals) {
   return static_cast<std::int64_t>(u);
 }
 
-// CV% x |mean| / 100 with one rounding when both are exact decimals (14 % of 1.55 is
-// 0.217, not 0.21700000000000003); else in doubles.
-double cv_times_mean(const Column& cv, const Column& mean, std::size_t r) {
-  const double c = cv.value(r), m = std::fabs(mean.value(r));
-  const auto cu = whole_units(c, cv.decimals), mu = whole_units(m, mean.decimals);
-  if (cu && mu && cv.decimals + mean.decimals + 2 <= 22) {
-    __extension__ const __int128 num = static_cast<__int128>(*cu) * *mu;
-    if (num < (__int128(1) << 53)) {
-      double den = 1;
-      for (int i = 0; i < cv.decimals + mean.decimals + 2; ++i) den *= 10;
-      return static_cast<double>(num) / den;
-    }
-  }
-  return c / 100.0 * m;
-}
-
 // One response of summary input in one stratum.
 void plan_summary(const Table& t, const OneWayRequest& req, const ColumnRoles& roles, const SummaryColumns& cols,
                   const std::vector<std::size_t>& candidates, bool stratified, OneWayAnalysis& a) {
@@ -139,7 +123,7 @@ void plan_summary(const Table& t, const OneWayRequest& req, const ColumnRoles& r
     if (!(spread >= 0) || !std::isfinite(spread))
       throw InputError(fmt::format("{}: {} must be a finite number >= 0, not {}", t.where(r, sc),
                                    cols.spread_is_cv ? "CV" : "SD", t.columns[sc].text(r)));
-    g.sd = cols.spread_is_cv ? cv_times_mean(t.columns[sc], t.columns[mc], r) : spread;
+    g.sd = cols.spread_is_cv ? sd_from_cv(t.columns[sc], t.columns[mc], r) : spread;
     // Sample SDs from here on (the ANOVA, Games-Howell and the output all take them).
     if (req.sd_type == stats::SdType::population) g.sd = stats::sample_sd_from_population(g.sd, g.n);
     a.groups.push_back(g);
@@ -161,7 +145,21 @@ void set_summary_mean(stats::GroupSummary& g, const Column& mean, std::size_t r)
   }
 }
 
-double sd_from_cv(const Column& cv, const Column& mean, std::size_t r) { return cv_times_mean(cv, mean, r); }
+// CV% x |mean| / 100 with one rounding when both are exact decimals (14 % of 1.55 is
+// 0.217, not 0.21700000000000003); else in doubles.
+double sd_from_cv(const Column& cv, const Column& mean, std::size_t r) {
+  const double c = cv.value(r), m = std::fabs(mean.value(r));
+  const auto cu = whole_units(c, cv.decimals), mu = whole_units(m, mean.decimals);
+  if (cu && mu && cv.decimals + mean.decimals + 2 <= 22) {
+    __extension__ const __int128 num = static_cast<__int128>(*cu) * *mu;
+    if (num < (__int128(1) << 53)) {
+      double den = 1;
+      for (int i = 0; i < cv.decimals + mean.decimals + 2; ++i) den *= 10;
+      return static_cast<double>(num) / den;
+    }
+  }
+  return c / 100.0 * m;
+}
 
 std::vector<SummaryColumns> summary_columns_by_name(const Table& t) {
   std::optional<std::size_t> n;

@@ -688,8 +688,6 @@ std::vector<blend::Bounds> study_bounds(const StudyInput& in, const std::vector<
   return bounds;
 }
 
-Cell size_cell(double d) { return sieve_size_cell(d); }
-
 Cell opt_cell(const std::optional<double>& v, int d) { return v ? opt_fixed(*v, d) : Cell::missing(); }
 
 std::string control_text(const std::vector<gr::ControlCheck>& control, double nmas) {
@@ -713,7 +711,7 @@ io::TextTable passing_table(const std::vector<gr::Gradation>& gs, const std::str
   t.header = {"Sieve", "Size, mm"};
   for (const auto& g : gs) t.header.push_back(g.name + ", %");
   for (double d : sieves) {
-    std::vector<Cell> row{Cell(gr::sieve_label(d)), size_cell(d)};
+    std::vector<Cell> row{Cell(gr::sieve_label(d)), sieve_size_cell(d)};
     for (const auto& g : gs) row.push_back(opt_cell(gr::passing_at(g, d), 1));
     t.rows.push_back(std::move(row));
   }
@@ -784,7 +782,7 @@ void gradation_study(SectionWriter& w) {
                  "FAc ratio", "FAf ratio", "Fineness modulus", "Surface area, m2/kg", "P0.075, %"};
   if (so.pbe_pct) prop.header.push_back("Film thickness, um");
   for (const auto& a : all) {
-    auto sz = [](const std::optional<double>& v) { return v ? size_cell(*v) : Cell::missing(); };
+    auto sz = [](const std::optional<double>& v) { return v ? sieve_size_cell(*v) : Cell::missing(); };
     std::vector<Cell> row{a.gradation.name, sz(a.nmas_mm), sz(a.maximum_size_mm), sz(a.nmps_mm),
                           control_text(a.control, a.control_nmas_mm),
                           a.bailey ? Cell::fixed(a.bailey->ca_ratio, 2) : Cell::missing(),
@@ -843,7 +841,7 @@ void gradation_study(SectionWriter& w) {
       combined.push_back(b.r.combined);
       const double nmas = so.nmas_mm ? *so.nmas_mm : gr::nominal_maximum_size(b.r.combined);
       const auto control = gr::check_control_points(b.r.combined, nmas);
-      ct.rows.push_back({b.r.combined.name, size_cell(nmas), control_text(control, nmas),
+      ct.rows.push_back({b.r.combined.name, sieve_size_cell(nmas), control_text(control, nmas),
                          targets.empty() ? Cell::missing() : Cell::sig(b.r.weighted_sse, 4)});
       std::vector<std::string> parts;
       for (std::size_t k = 0; k < piles.size(); ++k)
