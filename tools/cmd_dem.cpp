@@ -54,9 +54,9 @@ struct DemOptions {
   std::string gradation, blend;
   double pb = 0, gsb = 0, gb = 0, gmm = 0, cut_mm = 2.36;
   int gyrations = 100;
-  std::size_t particles = kDefaults.particles;  // the size the defaults were calibrated at
+  std::size_t particles = kDefaults.particles;  // 0 = the mould of mould_dmax
   double diameter_mm = 0;
-  double mould_dmax = kDefaults.mould_diameter_dmax;  // mould diameter in multiples of d_max; 0 = not used
+  double mould_dmax = kDefaults.mould_diameter_dmax;  // mould diameter in multiples of d_max (the calibration's)
   std::string extrapolate_dmax;                       // the moulds of a 1/D extrapolation in multiples of d_max
   std::string shape = "composite";
   double shape_ratio = kDefaults.shape_ratio;
@@ -182,7 +182,6 @@ dem::GyratorySettings settings_from(const DemOptions& o) {
   if (o.full_size) s.checks = dem::full_size_settings().checks;  // the E/100 route's overlap limit
   if (o.threads < 1 || o.threads > 64) throw mix::InputError("--threads must be 1..64");
   s.threads = o.threads;
-  if (o.particles < 20 && o.diameter_mm <= 0) throw mix::InputError("--particles must be at least 20");
   if (!o.extrapolate_from.empty() && o.extrapolate_from != "none") {
     for (const auto& item : split_list(o.extrapolate_from)) {
       std::size_t used = 0;
@@ -646,7 +645,10 @@ void add_common(CLI::App* cmd, DemOptions& o) {
   cmd->add_option("--gmm", o.gmm, "Maximum specific gravity")->required();
   cmd->add_option("--cut-mm", o.cut_mm, "Sieve separating explicit coarse particles from the FAM, mm")->capture_default_str();
   cmd->add_option("--gyrations", o.gyrations, "Number of gyrations")->capture_default_str();
-  auto* np = cmd->add_option("--particles", o.particles, "Number of coarse particles (sets the mould diameter)")->capture_default_str();
+  auto* np = cmd->add_option("--particles", o.particles,
+                             "Number of coarse particles, at least 20 (sets the mould diameter; default: the mould of "
+                             "--mould-dmax)")
+                 ->check(CLI::Range(std::size_t(20), std::size_t(400000)));
   auto* nd = cmd->add_option("--diameter-mm", o.diameter_mm, "Mould diameter, mm (sets the particle count; 150 = full size)");
   np->excludes(nd);
   cmd->add_option("--extrapolate-from", o.extrapolate_from,
@@ -657,8 +659,9 @@ void add_common(CLI::App* cmd, DemOptions& o) {
   auto* ef = cmd->get_option("--extrapolate-from");
   auto* md = cmd->add_option("--mould-dmax", o.mould_dmax,
                              fmt::format("Mould diameter in multiples of the gradation's maximum size d_max (at least 2; "
-                                         "sets the particle count; the report's chamber study converges from 7.07; "
-                                         "default {:g} = from --particles)",
+                                         "sets the particle count; the report's chamber study converges from 7.07); "
+                                         "default {:g}, the mould the defaults were calibrated in (Cat 3 N50's 300 "
+                                         "particles)",
                                          kDefaults.mould_diameter_dmax));
   md->excludes(np)->excludes(nd)->excludes(ef);
   auto* ed = cmd->add_option("--extrapolate-dmax", o.extrapolate_dmax,
@@ -729,7 +732,6 @@ void register_dem(CLI::App& app) {
 
   auto co = std::make_shared<DemOptions>();
   co->gyrations = 50;
-  co->particles = 300;
   co->replicates = 2;
   auto* cal = dem_cmd->add_subcommand("calibrate", "Fit up to three DEM parameters to one measured compaction curve");
   add_common(cal, *co);

@@ -527,10 +527,22 @@ TEST_CASE("moulds sized in multiples of d_max: D = k d_max, the count rounded fr
     INFO(bad);
     CHECK_THROWS_WITH(validate_settings(mix, s), Catch::StartsWith("mould_diameter_dmax "));
   }
-  GyratorySettings both;
+  // the mould is the first of diameter_mm, particles, mould_diameter_dmax that is set
+  GyratorySettings by_default;
+  CHECK(by_default.particles == 0);
+  CHECK(by_default.diameter_mm == 0);
+  CHECK(by_default.mould_diameter_dmax == kCalibrationMouldDmax);
+  CHECK(mould_size(mix, by_default).diameter_mm == Approx(2.79 * 12.5).epsilon(1e-14));
+  CHECK(mould_size(mix, by_default).particles == 300);  // the calibration's Cat 3 N50 mould
+  GyratorySettings both = by_default;
   both.mould_diameter_dmax = 5;
   both.diameter_mm = 60;
-  CHECK_THROWS_WITH(validate_settings(mix, both), Catch::Contains("one way"));
+  CHECK(mould_size(mix, both).diameter_mm == 60);
+  both.diameter_mm = 0;
+  both.particles = 100;
+  CHECK(mould_size(mix, both).particles == 100);
+  both.mould_diameter_dmax = 0;  // not used, so not checked
+  CHECK_NOTHROW(validate_settings(mix, both));
 
   // extrapolation moulds in d_max
   GyratorySettings e;
@@ -563,6 +575,7 @@ TEST_CASE("a simulated mould in d_max: the specimen and the 1/D extrapolation us
   CHECK(r.runs.at(0).diameter_mm == 150.0);
   // one mould in d_max is the diameter route's specimen, bit for bit
   auto one = small(1);
+  one.particles = 0;  // else the particle count sets the mould
   one.mould_diameter_dmax = 2.0;
   auto same = small(1);
   same.diameter_mm = 25.0;

@@ -297,18 +297,20 @@ void validate_settings(const MixDesign& mix, const GyratorySettings& st) {
   if (!in(st.material.wall_friction, 0, 2))
     throw InputError(fmt::format("material.wall_friction {}: must be in [0, 2]", st.material.wall_friction));
   if (!in(st.diameter_mm, 0, 500))
-    throw InputError(fmt::format("diameter_mm {}: a mould diameter must be in (0, 500] mm (0 = from the particle count)",
+    throw InputError(fmt::format("diameter_mm {}: a mould diameter must be in (0, 500] mm (0 = from particles or mould_diameter_dmax)",
                                  st.diameter_mm));
+  // Finer explicit particles are the mineral filler of the FAM, and the time step
+  // shrinks with the smallest radius (t_R ∝ R).
+  if (!in(mix.coarse_cut_mm, 0.075, 100))
+    throw InputError(fmt::format("coarse_cut_mm {}: the cut sieve must be in [0.075, 100] mm", mix.coarse_cut_mm));
   // Moulds in multiples of d_max: at least 2 d_max (narrower, the largest particles
   // bridge the mould), at most what kMaxParticles allows for this gradation.
   const auto& ex = st.extrapolation;
-  if (!(st.mould_diameter_dmax == 0 || st.mould_diameter_dmax >= 2))
-    throw InputError(fmt::format("mould_diameter_dmax {}: a mould must be at least 2 d_max wide (0 = from diameter_mm "
-                                 "or particles; the report's chamber study converges from 7.07 d_max)",
+  const bool dmax_mould = ex.mould_count() == 0 && uses_mould_dmax(st);
+  if (dmax_mould && !(st.mould_diameter_dmax >= 2))
+    throw InputError(fmt::format("mould_diameter_dmax {}: a mould must be at least 2 d_max wide (or give diameter_mm or "
+                                 "particles; the report's chamber study converges from 7.07 d_max)",
                                  st.mould_diameter_dmax));
-  if (st.mould_diameter_dmax > 0 && st.diameter_mm > 0)
-    throw InputError(fmt::format("mould_diameter_dmax {} and diameter_mm {}: give the mould size one way",
-                                 st.mould_diameter_dmax, st.diameter_mm));
   if (!ex.particles.empty() && !ex.diameters_dmax.empty())
     throw InputError("extrapolation.diameters_dmax and extrapolation.particles: give the moulds one way");
   for (double k : ex.diameters_dmax)
@@ -321,7 +323,7 @@ void validate_settings(const MixDesign& mix, const GyratorySettings& st) {
       throw InputError(fmt::format("extrapolation.diameters_dmax {}: give two or more different mould sizes, e.g. 3.4,5",
                                    fmt::join(ex.diameters_dmax, ",")));
   }
-  if (st.mould_diameter_dmax > 0 || !ex.diameters_dmax.empty()) {
+  if (dmax_mould || !ex.diameters_dmax.empty()) {
     const auto classes = coarse_size_classes(mix.gradation, mix.coarse_cut_mm);
     const double d_max = maximum_size_mm(mix);
     const double limit = largest_mould_dmax(mix_volumes(mix), st, classes, d_max);
@@ -332,16 +334,12 @@ void validate_settings(const MixDesign& mix, const GyratorySettings& st) {
                                      "for this mix",
                                      field, k, k * d_max, d_max, kMaxParticles, std::min(limit, 500 / d_max)));
     };
-    if (st.mould_diameter_dmax > 0) check("mould_diameter_dmax", st.mould_diameter_dmax);
+    if (dmax_mould) check("mould_diameter_dmax", st.mould_diameter_dmax);
     for (double k : ex.diameters_dmax) check("extrapolation.diameters_dmax", k);
   }
   if (ex.mould_count() > 0 && !(st.extrapolation.target_diameter_mm > 0 && st.extrapolation.target_diameter_mm <= 500))
     throw InputError(fmt::format("extrapolation.target_diameter_mm {}: the extrapolation's target diameter must be in (0, 500] mm",
                                  st.extrapolation.target_diameter_mm));
-  // Finer explicit particles are the mineral filler of the FAM, and the time step
-  // shrinks with the smallest radius (t_R ∝ R).
-  if (!in(mix.coarse_cut_mm, 0.075, 100))
-    throw InputError(fmt::format("coarse_cut_mm {}: the cut sieve must be in [0.075, 100] mm", mix.coarse_cut_mm));
   if (!in(st.pressure_kPa, 1, 10000) || !in(st.tilt_deg, 0.1, 10) || !in(st.rpm, 1, 1000) || !in(st.height_ratio, 0.1, 10))
     throw InputError("DEM: the compactor's pressure, tilt, speed or specimen height ratio is out of range");
 }
@@ -365,7 +363,7 @@ std::pair<double, std::size_t> mould_and_count(const MixVolumes& vol, const Gyra
   double dmould = 0;
   std::size_t n = 0;
   const double k_vol = pi / 4.0 * st.height_ratio;  // voidless volume = k D³
-  if (st.diameter_mm > 0 || st.mould_diameter_dmax > 0) {
+  if (st.diameter_mm > 0 || uses_mould_dmax(st)) {
     // D × d_max is the mould itself; the count rounds the particles it holds
     dmould = st.diameter_mm > 0 ? st.diameter_mm * 1e-3 : st.mould_diameter_dmax * d_max_mm * 1e-3;
     const double count = std::round(expected_particles(vol, st, classes, dmould));
@@ -832,8 +830,8 @@ ReplicateSummary simulate_replicates(const MixDesign& mix, const GyratorySetting
     if (nmould > 0) {
       st.diameter_mm = 0;
       st.mould_diameter_dmax = 0;
-      if (!exs.particles.empty()) st.particles = exs.particles[i % per];
-      else st.mould_diameter_dmax = exs.diameters_dmax[i % per];
+      st.particles = exs.particles.empty() ? 0 : exs.particles[i % per];
+      if (exs.particles.empty()) st.mould_diameter_dmax = exs.diameters_dmax[i % per];
     }
   }
   // Threads (docs/dem/model.md, Threads): specimens in parallel, one thread each, one

@@ -20,9 +20,8 @@ namespace {
 
 using io::Cell;
 
-// A small specimen keeps the whole report to minutes on two cores; `mixtool dem
-// predict` runs larger ones (up to the full 150 mm mould).
-constexpr std::size_t kParticles = 300;
+// The default mould (the calibration's, 2.79 d_max) keeps the whole report to minutes on
+// two cores; `mixtool dem predict` runs larger ones (up to the full 150 mm mould).
 constexpr int kGyrations = 50;
 constexpr int kReplicates = 3;  // seeds 1-3, as `mixtool dem predict` by default
 
@@ -143,12 +142,14 @@ void dem_section(SectionWriter& w) {
       "calibration on Indiana Cat 3 N50 only (FAM scale {:.3g}, mu = {:.3g}, R2/R1 = {:.3g}; e = 0.2, 250 cP; "
       "Young's modulus divided by {:g} during compaction, within about 0.3 %Gmm of the full modulus), as the report "
       "calibrates on its Indiana mixes; Rep. SP5 is then a prediction, not a fit. Each curve is the mean of {} "
-      "specimens of {} coarse particles over {} gyrations. The measured Table 5.10 %Gmm are the printed, "
+      "specimens over {} gyrations, each in a mould {:g} times the gradation's maximum size d_max, the mould the "
+      "calibration was made in (300 coarse particles of Cat 3 N50), so that every mix is predicted in the same "
+      "mould relative to its particles. The measured Table 5.10 %Gmm are the printed, "
       "uncorrected values (see the compaction section), which lie 1-2.5 %Gmm below the corrected densities. The "
       "calibration target is on the corrected basis: Eq 4.4 for Cat 3 N50 gives 94.7 %Gmm at N = 50, where Table 4.1 "
       "designs Va = 4.9 % (95.1 %Gmm), so the like-for-like comparison for Rep. SP5 is the corrected curve.",
       defaults.fam_scale, defaults.material.friction, defaults.shape_ratio, defaults.stiffness_reduction, kReplicates,
-      kParticles, kGyrations));
+      kGyrations, defaults.mould_diameter_dmax));
   io::TextTable summary;
   summary.title = "DEM predictions against the measured curves";
   summary.header = {"Mixture", "Inputs", "Particles", "Mould D, mm", "Initial %Gmm (N = 0)", "Predicted %Gmm at the last gyration",
@@ -156,10 +157,9 @@ void dem_section(SectionWriter& w) {
                     "RMSE against the T 312-corrected measurement, %Gmm", "Inertial number I", "Viscous number Iv",
                     "Mean overlap, % of d", "Wall time (all specimens), s"};
   for (const auto& c : cases) {
-    w.progress(fmt::format("DEM: {} ({} particles, {} gyrations)", c.name, kParticles, kGyrations));
+    w.progress(fmt::format("DEM: {} ({} gyrations)", c.name, kGyrations));
     dem::GyratorySettings s;
     s.gyrations = kGyrations;
-    s.particles = kParticles;
     s.threads = 2;
     s.seed = 1;
     const std::string name = c.name;

@@ -876,12 +876,15 @@ void dem_study(SectionWriter& w) {
   if (chosen.empty()) chosen = names;
   dem::GyratorySettings gs;
   if (auto v = p.number(s, "gyrations")) gs.gyrations = static_cast<int>(*v);
-  if (auto v = p.number(s, "particles")) gs.particles = static_cast<std::size_t>(*v);
+  if (auto v = p.number(s, "particles")) {
+    if (!(*v >= 20 && *v <= 400000))
+      throw InputError(fmt::format("{}: particles must be 20 to 400000", p.where(s, "particles")));
+    gs.particles = static_cast<std::size_t>(*v);
+  }
   if (auto v = p.number(s, "seed")) gs.seed = static_cast<std::uint64_t>(*v);
   const int replicates = static_cast<int>(p.number(s, "replicates").value_or(3));
   if (replicates < 1 || replicates > 100)
     throw InputError(fmt::format("{}: replicates must be 1 to 100", p.where(s, "replicates")));
-  if (gs.particles < 20) throw InputError(fmt::format("{}: particles must be at least 20", p.where(s, "particles")));
   // A measured curve: gyration, percent_gmm (specimens averaged per gyration).
   std::map<int, double> measured;  // N -> mean %Gmm
   std::string measured_file;
@@ -892,8 +895,12 @@ void dem_study(SectionWriter& w) {
     for (std::size_t k = 0; k < curve.gyration.size(); ++k) measured[curve.gyration[k]] = curve.percent_gmm[k];
   }
   w.paragraph(fmt::format("DEM prediction (Chapters 3-4) of the gyratory compaction curve of {} candidate gradation(s) "
-                          "of {}: {} replicate(s) of {} particles each, {} gyrations, seeds {}..{}{}.",
-                          chosen.size(), in.file, replicates, gs.particles, gs.gyrations, gs.seed,
+                          "of {}: {} replicate(s) {}, {} gyrations, seeds {}..{}{}.",
+                          chosen.size(), in.file, replicates,
+                          s.has("particles") ? fmt::format("of {} particles each", gs.particles)
+                                             : fmt::format("each in a {:g} d_max mould (the calibration's)",
+                                                           gs.mould_diameter_dmax),
+                          gs.gyrations, gs.seed,
                           gs.seed + static_cast<std::uint64_t>(replicates) - 1,
                           measured_file.empty() ? "" : fmt::format("; measured curve {}", measured_file)));
   io::TextTable sum;

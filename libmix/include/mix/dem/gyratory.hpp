@@ -88,16 +88,23 @@ struct RunChecks {
   double max_solver_limit_fraction = 0.01;
 };
 
+// The mould the defaults (fam_scale, material.friction) were calibrated in, in d_max.
+inline constexpr double kCalibrationMouldDmax = 2.79;
+
 struct GyratorySettings {
   int gyrations = 50;
-  std::size_t particles = 300;    // used when diameter_mm == 0; the calibration's size (README)
-  double diameter_mm = 0;         // mould diameter; 0 = from the particle count
+  // The mould, the first of these that is set: diameter_mm (> 0), particles (> 0), else
+  // mould_diameter_dmax. The default is the calibration's mould: 2.79 d_max, the one 300
+  // particles of Cat 3 N50 make (D = 34.9 mm, d_max 12.5 mm), so that every mix is
+  // predicted in the mould the calibration absorbed its mould effect in, relative to its
+  // own maximum size (docs/dem/validation.md, Mould size in d_max).
+  std::size_t particles = 0;      // coarse particles (the diameter follows); at least 20
+  double diameter_mm = 0;         // mould diameter, mm (the particle count follows)
   // Mould diameter as a multiple of the gradation's maximum size (maximum_size_mm), the
   // unit of the report's chamber study (converged from 7.07 d_max, Fig 3.4): D = this ×
   // d_max, the particle count from D, the gradation and the fill height (height_ratio).
-  // 0 = not used (diameter_mm or particles); else at least 2, at most the 400 000
-  // particles (about 2 GB) the engine holds. Not with diameter_mm.
-  double mould_diameter_dmax = 0;
+  // At least 2, at most the 400 000 particles (about 2 GB) the engine holds.
+  double mould_diameter_dmax = kCalibrationMouldDmax;
   Shape shape = Shape::composite;
   double shape_ratio = 0.5;       // R2/R1, S = 0.117 (Eq 4.1)
   double viscosity_cP = 250;      // binder at compaction temperature (Section 4.6.1)
@@ -136,6 +143,10 @@ struct GyratorySettings {
   std::function<void(double, const std::string&)> progress;
   std::function<void(const GyrationSnapshot&)> snapshot;
 };
+
+// Whether the one mould of `s` is sized in d_max (mould_diameter_dmax): neither diameter_mm
+// nor particles is set. (An extrapolation's moulds are its own, MouldExtrapolation.)
+inline bool uses_mould_dmax(const GyratorySettings& s) { return s.diameter_mm == 0 && s.particles == 0; }
 
 // The full-size (150 mm) route: the 1/D extrapolation from 300- and 2000-particle moulds
 // with its own Cat 3 N50 calibration (FAM scale 3.422e6, μ = 0.4569, made at E/100), since
