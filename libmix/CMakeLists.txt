@@ -51,7 +51,7 @@ mix_module(mastercurve SOURCES src/mastercurve.cpp src/mastercurve_file.cpp DEPS
 mix_module(dem         SOURCES src/dem/*.cpp         DEPS Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt mix_fit mix_gradation mix_tasks)
 mix_module(tasks       SOURCES src/tasks/*.cpp       DEPS fmt::fmt)
 mix_module(design      SOURCES src/design.cpp        DEPS mix_dem mix_compaction mix_volumetrics mix_gradation mix_tasks fmt::fmt)
-mix_module(report      SOURCES src/report/*.cpp      DEPS toml11::toml11 mix_io mix_stats mix_fit mix_volumetrics mix_gradation mix_compaction mix_mastercurve mix_dem)
+mix_module(report      SOURCES src/report/*.cpp      DEPS toml11::toml11 mix_io mix_stats mix_fit mix_volumetrics mix_gradation mix_compaction mix_mastercurve mix_dem mix_design)
 # mixtool report --xlsx (src/report/xlsx.cpp) needs libxlsxwriter (Debian libxlsxwriter-dev);
 # without it the report is built as usual and --xlsx says that it is not available.
 find_library(XLSXWRITER_LIBRARY xlsxwriter)

@@ -156,4 +156,23 @@ GradationSet gradations_from_table(const Table& t, const std::string& group_colu
   return out;
 }
 
+std::vector<gradation::ControlPoint> gradation_limits(const Table& t) {
+  const auto& size = numeric_column(t, "sieve_mm");
+  const auto& lo = numeric_column(t, "min_pct");
+  const auto& hi = numeric_column(t, "max_pct");
+  std::vector<gradation::ControlPoint> out;
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    if (size.is_missing(i) || !(size.value(i) > 0))
+      throw InputError(fmt::format("{}: sieve_mm must be a size > 0", t.where(i, size.index)));
+    gradation::ControlPoint p{size.value(i), std::nullopt, std::nullopt};
+    if (!lo.is_missing(i)) p.min_pct = lo.value(i);
+    if (!hi.is_missing(i)) p.max_pct = hi.value(i);
+    if (!p.min_pct && !p.max_pct) throw InputError(fmt::format("{}: neither min_pct nor max_pct given", t.where(i, lo.index)));
+    if (p.min_pct && p.max_pct && *p.min_pct > *p.max_pct)
+      throw InputError(fmt::format("{}: min_pct {} above max_pct {}", t.where(i, lo.index), *p.min_pct, *p.max_pct));
+    out.push_back(p);
+  }
+  return out;
+}
+
 }  // namespace mix::io

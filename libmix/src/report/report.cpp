@@ -145,6 +145,7 @@ Def definition(const Study& s) {
   else if (s.kind == "mastercurve") build = detail::mastercurve_study;
   else if (s.kind == "gradation") build = detail::gradation_study;
   else if (s.kind == "dem") build = detail::dem_study;
+  else if (s.kind == "design") build = detail::design_study;
   else throw std::logic_error("report: no runner for study kind " + s.kind);
   return {s.kind, s.id, s.title, build, {s.id + "_"}};
 }

@@ -89,5 +89,6 @@ void gradation_study(SectionWriter& w);
 void compaction_study(SectionWriter& w);
 void mastercurve_study(SectionWriter& w);
 void dem_study(SectionWriter& w);
+void design_study(SectionWriter& w);
 
 }  // namespace mix::report::detail

@@ -1,16 +1,19 @@
 // The studies of a project file (docs/project-file.md): each reads its CSV, calls
 // the library functions the subcommands call (one_way_anova, tukey_hsd,
 // correlation_matrix, volumetrics::analyse, gradation::summarize, blend::optimise,
-// compaction::compute_curve, mastercurve::fit_master_curve, dem::simulate_replicates) and writes its tables and figures as id_*.
+// compaction::compute_curve, mastercurve::fit_master_curve, dem::simulate_replicates, the mix::design
+// loop) and writes its tables and figures as id_*.
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <thread>
 
 #include "mix/blend.hpp"
 #include "mix/compaction.hpp"
 #include "mix/dem/gyratory.hpp"
+#include "mix/design.hpp"
 #include "mix/gradation.hpp"
 #include "mix/error.hpp"
 #include "mix/io/compaction_table.hpp"
@@ -19,6 +22,7 @@
 #include "mix/io/roles.hpp"
 #include "mix/io/volumetrics_table.hpp"
 #include "mix/mastercurve.hpp"
+#include "mix/report/design.hpp"
 #include "mix/stats/anova.hpp"
 #include "mix/stats/cld.hpp"
 #include "mix/stats/correlation.hpp"
@@ -997,6 +1001,110 @@ void dem_study(SectionWriter& w) {
   w.table(curves, s.id + "_curves");
   w.figure(fig, s.id + "_curves", replicates > 1 ? "Predicted mean %Gmm (line) with mean +/- SD (thin lines)"
                                                   : "Predicted %Gmm");
+}
+
+// ------------------------------------------------------------------ design
+
+void design_study(SectionWriter& w) {
+  const auto in = load(w);
+  const auto& p = in.p;
+  const auto& s = in.s;
+  if (s.has("group")) require_column(in, "group", p.text(s, "group"));
+  design::Request r;
+  const auto set = with_context(in, "data", [&] { return io::gradations_from_table(in.table, p.text(s, "group")); });
+  r.stockpiles = set.gradations;
+  r.gsb = set.gsb;
+  r.bounds = study_bounds(in, r.stockpiles);
+  if (s.has("limits")) {
+    const auto t = io::read_csv_file(read_input(w, "limits").string());
+    r.limits = with_context(in, "limits", [&] { return io::gradation_limits(t); });
+  }
+  r.nmas_mm = p.number(s, "nmas_mm");
+  r.gb = *p.number(s, "gb");
+  r.pb_levels_pct = p.numbers(s, "pb_pct");
+  r.gse = p.number(s, "gse");
+  r.measured_gmm = p.number(s, "gmm");
+  r.measured_pb_pct = p.number(s, "gmm_pb_pct");
+  if (r.gse && r.measured_gmm)
+    throw InputError(fmt::format("{}: give gse or a measured gmm (with gmm_pb_pct), not both", p.where(s, "gmm")));
+  if (r.measured_gmm && !r.measured_pb_pct)
+    throw InputError(fmt::format("{}: gmm needs gmm_pb_pct, the binder content it was measured at", p.where(s, "gmm")));
+  if (r.measured_pb_pct && !r.measured_gmm)
+    throw InputError(fmt::format("{}: gmm_pb_pct is the binder content of a measured gmm: give gmm", p.where(s, "gmm_pb_pct")));
+  r.levels.traffic_esals_million = p.number(s, "traffic_million_esals");
+  auto integer = [&](const char* key) {
+    const auto v = p.number(s, key);
+    return v ? std::optional<int>(static_cast<int>(*v)) : std::nullopt;
+  };
+  r.levels.ninitial = integer("ninitial");
+  r.levels.ndesign = integer("ndesign");
+  r.levels.nmax = integer("nmax");
+  if (auto v = p.number(s, "target_va_pct")) r.target_va_pct = *v;
+  if (auto v = integer("candidates")) r.candidates = *v;
+  if (auto v = integer("specimens")) r.specimens = *v;
+  if (auto v = p.number(s, "seed")) r.seed = static_cast<std::uint64_t>(*v);
+  if (auto v = p.number(s, "sample_seed")) r.sample_seed = static_cast<std::uint64_t>(*v);
+  if (auto v = p.number(s, "coarse_cut_mm")) r.coarse_cut_mm = *v;
+  if (auto v = p.number(s, "particles")) r.dem.particles = static_cast<std::size_t>(*v);
+  if (r.dem.particles < 20) throw InputError(fmt::format("{}: particles must be at least 20", p.where(s, "particles")));
+  const std::string shape = choice(in, "shape", {"composite", "sphere"});
+  r.dem.shape = shape == "sphere" ? dem::Shape::sphere : dem::Shape::composite;
+
+  // The library names the request's fields: point at the project file's key instead.
+  static const std::vector<std::pair<std::string, std::string>> fields = {
+      {"pb_levels_pct", "pb_pct"},   {"measured_gmm", "gmm"},    {"measured_pb_pct", "gmm_pb_pct"},
+      {"gse", "gse"},                {"gb", "gb"},               {"nmas_mm", "nmas_mm"},
+      {"bounds", "bounds"},          {"target_va_pct", "target_va_pct"}, {"candidates", "candidates"},
+      {"specimens", "specimens"},    {"limits", "limits"}};
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::size_t finished = 0;
+  const auto res = [&] {
+    try {
+      const auto plan = design::make_plan(r);  // the task count, for the progress and the concurrency
+      const std::size_t total = static_cast<std::size_t>(r.candidates) * plan.pb_levels_pct.size() *
+                                static_cast<std::size_t>(std::max(1, r.specimens));
+      tasks::Options to;
+      to.concurrent = tasks::concurrent_tasks(total, r.dem.threads, cores);
+      to.on_finished = [&](std::size_t, const tasks::Output&) {
+        w.progress(fmt::format("{}: DEM task {}/{}", s.id, ++finished, total));
+      };
+      return design::run(r, to);
+    } catch (const Error& e) {
+      const std::string m = e.what();
+      for (const auto& [field, key] : fields)
+        if (m.rfind(field + ":", 0) == 0 && s.has(key)) throw Error(fmt::format("{}: {}", p.where(s, key), m), e.code());
+      throw Error(fmt::format("{} (design): {}", p.where(s.line), m), e.code());
+    }
+  }();
+  report::DesignRunInfo info;
+  info.input = in.file;
+  info.tasks_run = res.tasks;
+  info.jobs = tasks::concurrent_tasks(res.tasks, r.dem.threads, cores);
+  auto doc = report::design_document(r, res, info);
+  for (auto& line : doc.preamble) {
+    if (line.rfind("mixtool ", 0) == 0) line.erase(0, 8);  // "design: FILE ..." as the section's first line
+    w.paragraph(line);
+  }
+  for (auto& t : doc.tables) {
+    const std::string id = s.id + "_" + t.id.substr(t.id.find('_') + 1);  // design_ranking -> ID_ranking
+    t.id = id;
+    w.table(std::move(t), id);
+  }
+  for (auto& f : report::design_figures(r, res)) {
+    const std::string name = f.name.substr(f.name.find('_') + 1);
+    const std::string caption = name == "gradations" ? "The candidate blends on the 0.45-power chart, with the limits"
+                                : name == "pb_va"    ? fmt::format("Predicted air voids at Ndesign against Pb; target {:g} %", r.target_va_pct)
+                                                     : "Predicted %Gmm(N) of every candidate and Pb (mean of the specimens)";
+    w.figure(f.figure, s.id + "_" + name, caption);
+  }
+  std::size_t passing = 0;
+  for (const auto& c : res.candidates) passing += c.optimum && c.optimum->passes;
+  const auto& best = res.candidates.front();
+  if (best.optimum)
+    w.finding(fmt::format("{}: {} of {} candidates meet every criterion; best {} ({}) at Pb {:.2f} % for {:g} % air voids{}{}",
+                          s.id, passing, res.candidates.size(), best.candidate.name, best.candidate.origin,
+                          best.optimum->pb_pct, r.target_va_pct, best.optimum->passes ? "" : " (fails criteria)",
+                          best.tied_with.empty() ? "" : fmt::format(", tied with {}", fmt::join(best.tied_with, ", "))));
 }
 
 }  // namespace mix::report::detail

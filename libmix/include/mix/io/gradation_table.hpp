@@ -25,4 +25,9 @@ struct GradationSet {
 };
 GradationSet gradations_from_table(const Table& t, const std::string& group_column = {});
 
+// Explicit gradation limits (`mixtool design --limits`, the report's design study):
+// columns `sieve_mm` (> 0), `min_pct`, `max_pct` (either may be empty, not both; min <=
+// max). Errors name file:line:field.
+std::vector<gradation::ControlPoint> gradation_limits(const Table& t);
+
 }  // namespace mix::io
