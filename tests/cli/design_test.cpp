@@ -260,3 +260,88 @@ TEST_CASE("design rejects bad inputs with one line naming the problem", "[cli][d
   CHECK(r.err.find("no stockpile 'gravel'") != std::string::npos);
   CHECK(r.err.find('\n') == r.err.size() - 1);  // one line
 }
+
+// The report's design study (docs/project-file.md) on the tiny design's inputs prints
+// what `mixtool design` prints: each of its tables, in full precision, is one of the
+// tables of `mixtool design --format csv`, and the optimum Pb are the JSON's bits.
+TEST_CASE("report: a design study shows mixtool design's tables and figures", "[cli][design][report]") {
+  const std::filesystem::path dir = temp_path("mixtool_design_project");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string stockpiles = std::string(MIX_SOURCE_DIR) + "/examples/design/stockpiles.csv";
+  {
+    std::ofstream f(dir / "mixtool.toml");
+    f << "[report]\ntitle = \"Screening\"\n\n[[study]]\nid = \"screen\"\nkind = \"design\"\n"
+      << "data = \"" << stockpiles << "\"\n"
+      << "nmas_mm = 12.5\ngb = 1.03\npb_pct = [4, 8]\ngse = 2.85\ncandidates = 3\nspecimens = 2\nparticles = 30\n"
+         "shape = \"sphere\"\nninitial = 1\nndesign = 2\nnmax = 3\ntarget_va_pct = 22\n";
+  }
+  const auto rep = run_mixtool({"report", dir.string(), "-o", (dir / "out").string()});
+  INFO(rep.err);
+  REQUIRE(rep.code == 0);
+  auto design = tiny_with("--target-va", "22");
+  design.insert(design.end(), {"--specimens", "2"});
+  auto csv_args = design;
+  csv_args.insert(csv_args.end(), {"--format", "csv"});
+  const auto cli_csv = run_mixtool(csv_args);
+  REQUIRE(cli_csv.code == 0);
+  auto json_args = design;
+  json_args.insert(json_args.end(), {"--format", "json"});
+  const auto cli_json = run_mixtool(json_args);
+  REQUIRE(cli_json.code == 0);
+  const auto j = nlohmann::json::parse(cli_json.out);
+  for (const char* t : {"ranking", "candidates", "levels", "criteria"}) {
+    const std::string table = cli_slurp((dir / "out" / "tables" / (std::string("screen_") + t + ".csv")).string());
+    INFO(t << ":\n" << table);
+    CHECK(table.size() > 100);
+    CHECK(cli_csv.out.find(table) != std::string::npos);
+  }
+  // Ranked rows: C3 and C1 reach 22 % air voids (tied: their Pb differ by less than the
+  // noise), C2 does not; the Pb in the report's CSV are the bits of the JSON's.
+  std::istringstream ranking(cli_slurp((dir / "out" / "tables" / "screen_ranking.csv").string()));
+  std::string line;
+  std::getline(ranking, line);
+  CHECK(line.rfind("Rank,Candidate,Origin,Side of MDL,Pb %,Pb SE %", 0) == 0);
+  std::size_t row = 0;
+  while (std::getline(ranking, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    const auto& jc = j["candidates"][row];
+    CHECK(cells[0] == std::to_string(row + 1));
+    CHECK(cells[1] == jc["candidate"].get<std::string>());
+    if (jc["optimum"].is_null()) {
+      CHECK(cells[4].empty());
+      CHECK(cells[13] == "target Va not reached");
+    } else {
+      CHECK(std::stod(cells[4]) == jc["optimum"]["pb_pct"].get<double>());
+      CHECK(std::stod(cells[8]) == jc["optimum"]["vfa_pct"].get<double>());
+    }
+    ++row;
+  }
+  CHECK(row == 3);
+  CHECK(j["candidates"][0]["tied_with"] == nlohmann::json::array({"C1"}));
+  for (const char* f : {"gradations", "pb_va", "curves"})
+    CHECK(std::filesystem::exists(dir / "out" / "figures" / (std::string("screen_") + f + ".gp")));
+  const std::string md = cli_slurp((dir / "out" / "report.md").string());
+  CHECK(md.find("3 candidates x 2 Pb levels x 2 specimen(s) = 12 DEM tasks") != std::string::npos);
+  CHECK(md.find("tied with C1") != std::string::npos);  // the finding
+
+  // Errors of the data fail the study with the key's line.
+  auto study_error = [&](const std::string& extra, int code = 1) {
+    std::ofstream(dir / "mixtool.toml") << "[[study]]\nid = \"screen\"\nkind = \"design\"\ndata = \"" << stockpiles
+                                        << "\"\nnmas_mm = 12.5\ngb = 1.03\npb_pct = [4, 8]\nparticles = 30\n" << extra;
+    const auto r = run_mixtool({"report", dir.string(), "-o", (dir / "out").string()});
+    CHECK(r.code == code);
+    return r.out + r.err;
+  };
+  const std::string file = (dir / "mixtool.toml").string();
+  CHECK(study_error("gse = 2.85\nspecimen = 1\n", 2).find(file + ":10: unknown key 'specimen' in study 'screen' (kind design); did you mean 'specimens'?") != std::string::npos);
+  CHECK(study_error("gse = 2.85\nbounds = [\"gravel:0:10\"]\n").find(file + ":10: key 'bounds': no stockpile 'gravel'") !=
+        std::string::npos);
+  CHECK(study_error("gmm = 2.6\n").find(file + ":9: key 'gmm': gmm needs gmm_pb_pct") != std::string::npos);
+  CHECK(study_error("gse = 0.5\n").find(file + ":9: key 'gse': gse: 0.5 is not a specific gravity") != std::string::npos);
+  CHECK(study_error("gse = 2.85\nshape = \"cube\"\n").find(file + ":10: key 'shape': 'cube' is not one of composite, sphere") !=
+        std::string::npos);
+  std::filesystem::remove_all(dir);
+}

@@ -343,6 +343,26 @@ TEST_CASE("gradation and dem studies: keys are checked with file:line", "[report
   CHECK(p.numbers(p.studies[0], "proportions") == std::vector<double>{60, 40.5});
 }
 
+TEST_CASE("design studies: keys are checked with file:line", "[report][project]") {
+  const std::string design =
+      "[[study]]\nid = \"screen\"\nkind = \"design\"\ndata = \"piles.csv\"\nnmas_mm = 12.5\ngb = 1.03\n";  // lines 4-9
+  CHECK(error_of(header + design) == "lab/mixtool.toml:4: study 'screen' (kind design) needs the key 'pb_pct'");
+  CHECK(error_of(header + design + "pb_pct = \"4:6:0.5\"\n") ==
+        "lab/mixtool.toml:10: key 'pb_pct' of study 'screen': expected a list of numbers, not a text");
+  CHECK(error_of(header + design + "pb_pct = [4, 5]\nsample-seed = 4\n") ==
+        "lab/mixtool.toml:11: unknown key 'sample-seed' in study 'screen' (kind design); did you mean 'sample_seed'?");
+  CHECK(error_of(header + design + "pb_pct = [4, 5]\ncandidates = 2.5\n") ==
+        "lab/mixtool.toml:11: key 'candidates' of study 'screen': expected an integer, not a number");
+  CHECK(error_of(header + design + "pb_pct = [4, 5]\nbounds = [\"rock:0:10\", 3]\n") ==
+        "lab/mixtool.toml:11: key 'bounds' of study 'screen': expected a list of texts, found an integer in it");
+  CHECK(error_of(header + "[[study]]\nid = \"screen\"\nkind = \"desing\"\n") ==
+        "lab/mixtool.toml:6: key 'kind': unknown study kind 'desing'; did you mean 'design'?");
+  const auto p = parse_project(header + design + "pb_pct = [4, 5.5]\ngmm = 2.45\ngmm_pb_pct = 5\nspecimens = 3\n",
+                               "lab/mixtool.toml");
+  CHECK(p.numbers(p.studies[0], "pb_pct") == std::vector<double>{4, 5.5});
+  CHECK(p.number(p.studies[0], "specimens") == 3);
+}
+
 TEST_CASE("a lab's gradation, blend and DEM studies", "[report][project]") {
   const fs::path dir = temp_dir("mixtool_lab_gradation");
   spit(dir / "piles.csv", lab_piles);

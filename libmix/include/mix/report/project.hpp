@@ -1,7 +1,7 @@
 #pragma once
 // The project file of `mixtool report` (TOML): the report's title page and its
 // studies, each a kind (anova, tukey, pearson, volumetrics, gradation, compaction, mastercurve, dem,
-// or one of the UMN reproduction's sections) with its inputs. Every key is checked
+// design, or one of the UMN reproduction's sections) with its inputs. Every key is checked
 // against the kind's list (docs/project-file.md): an unknown key, a wrong type or a
 // missing required key is an InputError "FILE:LINE: ..." naming the key, with the
 // nearest valid key suggested for a misspelling. Paths resolve against the folder of
