@@ -575,9 +575,13 @@ void run_calibrate(const DemOptions& o) {
   if (o.jobs < 0) throw mix::InputError(fmt::format("--jobs {}: must be at least 1", o.jobs));
   mpi::Session session;
   const auto runner = mpi::runner(session, "mixtool dem calibrate");
-  const auto found = dem::calibrate(mix, s, meas.n, meas.percent_gmm, cs, *runner, o.jobs);
+  if (o.resume && o.state.empty()) throw mix::InputError("--resume needs --state FILE");
+  const auto found = dem::calibrate(mix, s, meas.n, meas.percent_gmm, cs, *runner, {o.jobs, o.state, o.resume});
   if (!found) return;  // an MPI worker rank: rank 0 reports
-  const auto& res = *found;
+  const auto& res = found->result;
+  if (found->from_state > 0)
+    std::cerr << fmt::format("mixtool dem calibrate: {} of {} specimens from the state file {} ({} run now)\n",
+                             found->from_state, found->from_state + found->ran, o.state, found->ran);
   mix::io::Document doc;
   doc.preamble.push_back(fmt::format("mixtool dem calibrate: {} against {}, {} evaluations × {} replicate(s), Nelder–Mead",
                                      o.gradation, meas.label, res.evaluations, o.replicates));
@@ -740,6 +744,10 @@ void register_dem(CLI::App& app) {
                   "Specimens of an evaluation at once on this machine, --threads split between them (default: "
                   "min(replicates, threads)); under mpirun/srun rank 0 runs the search and hands the specimens to the "
                   "other ranks");
+  cal->add_option("--state", co->state, "State file: each finished specimen of each evaluation is appended as it completes");
+  cal->add_flag("--resume", co->resume,
+                "Continue the calibration of --state FILE (the search replays the finished specimens, runs the rest); "
+                "starts it when the file does not exist");
   cal->add_option("--initial-step", co->initial_step,
                   "Starting simplex step in log(fam_scale), log(friction), logit(shape ratio); ~0.2 refines a known point")
       ->capture_default_str();

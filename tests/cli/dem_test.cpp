@@ -1,14 +1,20 @@
 // mixtool dem end to end: a tiny prediction on the shipped datasets, and bad inputs.
 #include <catch2/catch.hpp>
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <thread>
 #include <utility>
 #include <nlohmann/json.hpp>
 
@@ -535,4 +541,148 @@ TEST_CASE("dem calibrate: each evaluation's specimens as tasks, serially, --jobs
   }
   std::filesystem::remove(out);
   std::filesystem::remove(err);
+}
+
+namespace {
+// A mixtool run in the source directory with stdout/stderr to files (to be killed).
+pid_t start_mixtool(const std::vector<std::string>& args, const std::string& out, const std::string& err) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (chdir(MIX_SOURCE_DIR) != 0) _exit(126);
+    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(o, 1);
+    dup2(e, 2);
+    std::vector<char*> v{const_cast<char*>(MIXTOOL_PATH)};
+    for (const auto& s : args) v.push_back(const_cast<char*>(s.c_str()));
+    v.push_back(nullptr);
+    execv(v[0], v.data());
+    _exit(127);
+  }
+  return pid;
+}
+// The "task INDEX KEY ..." lines of a state file.
+std::vector<std::string> state_tasks(const std::string& path) {
+  std::vector<std::string> lines;
+  std::istringstream s(cli_slurp(path));
+  for (std::string line; std::getline(s, line);)
+    if (line.rfind("task ", 0) == 0) lines.push_back(line);
+  return lines;
+}
+}  // namespace
+
+TEST_CASE("dem calibrate --state / --resume: a killed calibration resumes to the same JSON without re-running specimens",
+          "[cli][dem]") {
+  // the calibration of the test above: 4 evaluations x 2 specimens = 8 tasks
+  const std::vector<std::string> args{
+      "dem", "calibrate", "--gradation", "datasets/indiana_sp5_mix_design.csv", "--pb", "6.0", "--gsb", "2.692", "--gb",
+      "1.03", "--gmm", "2.537", "--measured-model", "datasets/compaction_model_params.csv", "--curve", "Cat3:N50",
+      "--gyrations", "3", "--particles", "40", "--shape", "sphere", "--replicates", "2", "--fit", "fam_scale,friction",
+      "--initial-step", "0.3", "--max-evaluations", "4", "--format", "json", "--threads", "1"};
+  const auto plain = run_mixtool(args);
+  INFO(plain.err);
+  REQUIRE(plain.code == 0);
+  const auto base = (std::filesystem::temp_directory_path() / fmt::format("dem_calibrate_state_{}", ::getpid())).string();
+  const auto state = base + ".state", out = base + ".out", err = base + ".err";
+  std::filesystem::remove(state);
+  auto stated = args;
+  stated.insert(stated.end(), {"--jobs", "1", "--state", state});
+
+  // killed after three specimens (the second evaluation's first one)
+  const pid_t pid = start_mixtool(stated, out, err);
+  for (int i = 0; i < 3000 && state_tasks(state).size() < 3; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const auto before = state_tasks(state);
+  INFO(cli_slurp(err));
+  REQUIRE(WIFSIGNALED(status));
+  REQUIRE(before.size() >= 3);
+  REQUIRE(before.size() < 8);
+  CHECK(cli_slurp(state).rfind("# mixtool state v1 fingerprint ", 0) == 0);
+
+  stated.push_back("--resume");
+  const auto resumed = run_mixtool(stated);
+  INFO(resumed.err);
+  REQUIRE(resumed.code == 0);
+  CHECK(resumed.out == plain.out);  // byte for byte: the search replayed its path
+  CHECK(resumed.err.find(fmt::format("{} of 8 specimens from the state file", before.size())) != std::string::npos);
+  // no finished specimen was run again: each of the 8 once, the earlier lines kept as written
+  const auto after = state_tasks(state);
+  REQUIRE(after.size() == 8);
+  std::set<std::string> keys;
+  for (std::size_t i = 0; i < after.size(); ++i) {
+    keys.insert(after[i].substr(0, after[i].find(' ', 5)));
+    if (i < before.size()) CHECK(after[i] == before[i]);
+  }
+  CHECK(keys.size() == 8);
+  // a finished calibration resumes without running anything
+  const auto again = run_mixtool(stated);
+  REQUIRE(again.code == 0);
+  CHECK(again.out == plain.out);
+  CHECK(again.err.find("8 of 8 specimens from the state file") != std::string::npos);
+  CHECK(state_tasks(state).size() == 8);
+
+  // another calibration's state file is refused; so is an existing one without --resume
+  auto other = stated;
+  *(std::find(other.begin(), other.end(), "0.3")) = "0.4";
+  const auto wrong = run_mixtool(other);
+  CHECK(wrong.code == 2);
+  CHECK(wrong.err.find("belongs to another run") != std::string::npos);
+  stated.pop_back();
+  const auto refused = run_mixtool(stated);
+  CHECK(refused.code == 4);
+  CHECK(refused.err.find("the state file exists") != std::string::npos);
+  // a recorded specimen whose parameters are not the search's evaluation (an edited file)
+  {
+    auto lines = state_tasks(state);
+    std::istringstream s(cli_slurp(state));
+    std::string header;
+    std::getline(s, header);
+    auto& l = lines[2];  // task 2 eval2/seed1 SECONDS COUNT FAM_SCALE ...
+    std::size_t at = 0;
+    for (int k = 0; k < 5; ++k) at = l.find(' ', at) + 1;
+    l.replace(at, l.find(' ', at) - at, "0x1p+0");
+    std::ofstream f(state, std::ios::trunc);
+    f << header << '\n';
+    for (const auto& x : lines) f << x << '\n';
+  }
+  stated.push_back("--resume");
+  const auto edited = run_mixtool(stated);
+  CHECK(edited.code == 2);
+  CHECK(edited.err.find("eval2/seed1 was recorded with other parameters than the search's evaluation 2") != std::string::npos);
+  auto no_state = args;
+  no_state.push_back("--resume");
+  CHECK(run_mixtool(no_state).err == "mixtool: error: --resume needs --state FILE\n");
+
+  // under MPI: resumed from the first three specimens (and half a line, as a kill leaves it)
+  if (std::system("command -v mpirun >/dev/null 2>&1") == 0) {
+    std::filesystem::remove(state);
+    const auto fresh = run_mixtool(stated);  // --resume on a missing file starts it
+    REQUIRE(fresh.code == 0);
+    CHECK(fresh.out == plain.out);
+    auto lines = state_tasks(state);
+    REQUIRE(lines.size() == 8);
+    const std::string header = cli_slurp(state).substr(0, cli_slurp(state).find('\n'));
+    {
+      std::ofstream f(state, std::ios::trunc);
+      f << header << '\n' << lines[0] << '\n' << lines[1] << '\n' << lines[2] << '\n' << lines[3].substr(0, 40);
+    }
+    std::string cmd = fmt::format("cd '{}' && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 3 '{}'",
+                                  MIX_SOURCE_DIR, MIXTOOL_PATH);
+    for (const auto& a : stated) cmd += " '" + a + "'";
+    const int code = std::system((cmd + " >'" + out + "' 2>'" + err + "'").c_str());
+    const std::string mpi_err = cli_slurp(err);
+    INFO(mpi_err);
+    if (mpi_err.find("built without MPI") != std::string::npos) {
+      WARN("this mixtool was built without MPI: the MPI resume is not tested");
+    } else {
+      REQUIRE(code == 0);
+      CHECK(cli_slurp(out) == plain.out);
+      CHECK(mpi_err.find("3 of 8 specimens from the state file") != std::string::npos);
+      CHECK(state_tasks(state).size() == 8);
+    }
+  } else {
+    WARN("mpirun not found: the MPI resume is not tested");
+  }
+  for (const auto& f : {state, out, err}) std::filesystem::remove(f);
 }

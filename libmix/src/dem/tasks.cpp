@@ -196,9 +196,19 @@ std::optional<ReplicateRun> predict_replicates(const ReplicateRequest& r, tasks:
 std::optional<CalibrationResult> calibrate(const MixDesign& mix, const GyratorySettings& start,
                                            const std::vector<int>& n_meas, const std::vector<double>& meas,
                                            const CalibrationSettings& cs, tasks::Runner& runner, int jobs) {
+  CalibrationTasks t;
+  t.jobs = jobs;
+  auto run = calibrate(mix, start, n_meas, meas, cs, runner, t);
+  if (!run) return std::nullopt;
+  return std::move(run->result);
+}
+
+std::optional<CalibrationRun> calibrate(const MixDesign& mix, const GyratorySettings& start, const std::vector<int>& n_meas,
+                                        const std::vector<double>& meas, const CalibrationSettings& cs,
+                                        tasks::Runner& runner, const CalibrationTasks& t) {
   if (!(cs.replicates >= 1)) throw InputError(fmt::format("replicates {}: must be at least 1", cs.replicates));
   const std::size_t count = std::size_t(cs.replicates);
-  const auto [at_once, per_task] = split_threads(runner, jobs, count, start.threads);
+  const auto [at_once, per_task] = split_threads(runner, t.jobs, count, start.threads);
   // A task's payload: the evaluation's parameters, exact (%a); the rest is `start`.
   const tasks::PayloadWork work = [&](std::size_t i, const std::string& payload) {
     auto st = start;
@@ -219,25 +229,64 @@ std::optional<CalibrationResult> calibrate(const MixDesign& mix, const GyratoryS
     runner.serve(work);
     return std::nullopt;
   }
-  int evaluation = 0;
+  CalibrationRun run;
+  // The state file: one task per specimen of every evaluation the budget allows; opened
+  // at the first evaluation, once calibrate has checked the settings.
+  std::unique_ptr<tasks::StateFile> state;
+  const std::size_t budget = std::size_t(std::clamp(cs.max_evaluations, 1, 10000));
+  auto open_state = [&] {
+    std::vector<std::string> keys;
+    for (std::size_t e = 1; e <= budget; ++e)
+      for (std::size_t i = 0; i < count; ++i) keys.push_back(fmt::format("eval{}/seed{}", e, start.seed + i));
+    std::string text = "dem calibrate v1\n" + replicates_canonical_text(mix, start, cs.replicates);
+    text += fmt::format("fit {} {} {} evaluations {} step {:a}\nmeasured", int(cs.fit_fam_scale), int(cs.fit_friction),
+                        int(cs.fit_shape_ratio), cs.max_evaluations, cs.initial_step);
+    for (std::size_t k = 0; k < n_meas.size() && k < meas.size(); ++k) text += fmt::format(" {}:{:a}", n_meas[k], meas[k]);
+    text += fmt::format(" ({} {})\n", n_meas.size(), meas.size());
+    state = std::make_unique<tasks::StateFile>(t.state_path, tasks::fingerprint(text), keys, t.resume);
+  };
+  std::size_t evaluation = 0;
   auto with_tasks = cs;
   with_tasks.simulate = [&](const GyratorySettings& s) {
-    ++evaluation;
+    if (++evaluation == 1 && !t.state_path.empty()) open_state();
+    const std::vector<double> params{s.fam_scale, s.material.friction, s.shape_ratio};
     std::vector<std::string> keys, payloads;
-    const std::string params = fmt::format("{:a} {:a} {:a}", s.fam_scale, s.material.friction, s.shape_ratio);
+    const std::string text = fmt::format("{:a} {:a} {:a}", params[0], params[1], params[2]);
     for (std::size_t i = 0; i < count; ++i) {
       keys.push_back(fmt::format("eval{}/seed{}", evaluation, start.seed + i));
-      payloads.push_back(params);
+      payloads.push_back(text);
     }
+    const bool stated = state && evaluation <= budget;
+    const std::size_t first = (evaluation - 1) * count;  // of this evaluation's specimens in the state file
+    std::vector<std::optional<tasks::Output>> done(count);
+    if (stated)
+      for (std::size_t i = 0; i < count; ++i) {
+        const auto& rec = state->finished()[first + i];
+        if (!rec) continue;
+        if (rec->values.size() < 3 || !std::equal(params.begin(), params.end(), rec->values.begin()))
+          throw InputError(fmt::format("{}: specimen {} was recorded with other parameters than the search's evaluation {} "
+                                       "({}): the state file belongs to another search",
+                                       state->path(), keys[i], evaluation, text));
+        done[i] = tasks::Output{std::vector<double>(rec->values.begin() + 3, rec->values.end()), rec->seconds};
+        ++run.from_state;
+      }
     tasks::Options to;
     to.concurrent = at_once;
+    to.on_finished = [&](std::size_t i, const tasks::Output& out) {
+      ++run.ran;
+      if (!stated) return;
+      tasks::Output rec = out;  // the parameters first: a resumed search checks its path
+      rec.values.insert(rec.values.begin(), params.begin(), params.end());
+      state->append(first + i, rec);
+    };
     ReplicateSummary rs;
-    for (const auto& out : runner.run(keys, payloads, work, {}, to))
+    for (const auto& out : runner.run(keys, payloads, work, done, to))
       add_replicate(out, s.extrapolation.mould_count(), rs);
     summarise_replicates(rs);
     return rs;
   };
-  return calibrate(mix, start, n_meas, meas, with_tasks);
+  run.result = calibrate(mix, start, n_meas, meas, with_tasks);
+  return run;
 }
 
 }  // namespace mix::dem

@@ -1,7 +1,7 @@
 #pragma once
 // The DEM's specimens as tasks (mix/tasks/runner.hpp; docs/design.md, Tasks): one
 // replicate of a prediction (seed + r, every mould of an extrapolation) or one specimen
-// of a calibration evaluation per task, run on this machine or handed out by a
+// of a calibration evaluation per task (both resumable from a state file), run on this machine or handed out by a
 // coordinator (MPI) through a tasks::Runner. A replicate travels as a tasks::Output that
 // holds every field of its GyratoryResult exactly, so where it ran changes no bit: the
 // same seeds give the same results as one simulate_replicates call.
@@ -61,5 +61,27 @@ std::optional<ReplicateRun> predict_replicates(const ReplicateRequest& request, 
 std::optional<CalibrationResult> calibrate(const MixDesign& mix, const GyratorySettings& start,
                                            const std::vector<int>& n_meas, const std::vector<double>& meas_percent_gmm,
                                            const CalibrationSettings& cs, tasks::Runner& runner, int jobs = 0);
+
+// The same with a state file (docs/design.md, Tasks): every finished specimen of every
+// evaluation is appended (tasks::StateFile, task eval<E>/seed<S>, index (E - 1) R + r,
+// with the evaluation's parameters ahead of the specimen's numbers), and a resumed run
+// takes the finished specimens from it. Nelder–Mead is deterministic, so the resumed
+// search asks for the same evaluations in the same order and its result is the one of
+// an uninterrupted run; a recorded specimen whose parameters are not the evaluation's
+// is an InputError (the file belongs to another search). The fingerprint covers the mix,
+// every DEM setting but threads, the measured curve and the calibration settings.
+struct CalibrationTasks {
+  int jobs = 0;             // as ReplicateRequest::jobs
+  std::string state_path;   // empty = none
+  bool resume = false;      // continue state_path (see tasks::StateFile)
+};
+struct CalibrationRun {
+  CalibrationResult result;
+  std::size_t from_state = 0;  // specimens read back from the state file
+  std::size_t ran = 0;         // specimens run now
+};
+std::optional<CalibrationRun> calibrate(const MixDesign& mix, const GyratorySettings& start, const std::vector<int>& n_meas,
+                                        const std::vector<double>& meas_percent_gmm, const CalibrationSettings& cs,
+                                        tasks::Runner& runner, const CalibrationTasks& tasks);
 
 }  // namespace mix::dem
