@@ -343,5 +343,15 @@ TEST_CASE("report: a design study shows mixtool design's tables and figures", "[
   CHECK(study_error("gse = 0.5\n").find(file + ":9: key 'gse': gse: 0.5 is not a specific gravity") != std::string::npos);
   CHECK(study_error("gse = 2.85\nshape = \"cube\"\n").find(file + ":10: key 'shape': 'cube' is not one of composite, sphere") !=
         std::string::npos);
+  // one specimen: the hint under the ranking is in the project file's words
+  std::ofstream(dir / "mixtool.toml") << "[[study]]\nid = \"screen\"\nkind = \"design\"\ndata = \"" << stockpiles
+                                      << "\"\nnmas_mm = 12.5\ngb = 1.03\npb_pct = [4, 8]\ngse = 2.85\ncandidates = 2\n"
+                                         "particles = 30\nshape = \"sphere\"\nninitial = 1\nndesign = 2\nnmax = 3\n"
+                                         "target_va_pct = 22\n";
+  const auto one = run_mixtool({"report", dir.string(), "-o", (dir / "out").string()});
+  INFO(one.err);
+  REQUIRE(one.code == 0);
+  CHECK(cli_slurp((dir / "out" / "report.md").string()).find("ties cannot be judged (use specimens = 3)") !=
+        std::string::npos);
   std::filesystem::remove_all(dir);
 }
