@@ -159,6 +159,9 @@ void write_figures(const Options& o, const ds::Request& r, const ds::Result& res
 
 void report(const Options& o, const ds::Request& r, const ds::Result& res, const mix::report::DesignRunInfo& info) {
   auto doc = mix::report::design_document(r, res, info);
+  for (auto& t : doc.tables)  // the library's hint names the request's field
+    for (auto& n : t.notes)
+      if (const auto at = n.find("(use specimens = 3)"); at != std::string::npos) n.replace(at, 19, "(use --specimens 3)");
   if (!o.figures.empty()) write_figures(o, r, res, doc);
   emit(doc, o.out);
 }

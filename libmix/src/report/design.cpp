@@ -88,7 +88,7 @@ io::Document design_document(const ds::Request& r, const ds::Result& res, const 
     jc.push_back(j);
   }
   if (r.specimens < 2)
-    rt.notes.push_back("One specimen per Pb: no spread, so ties cannot be judged (use --specimens 3)");
+    rt.notes.push_back("One specimen per Pb: no spread, so ties cannot be judged (use specimens = 3)");
   else
     rt.notes.push_back("Pb SE: SD of the mean Va over |dVa/dPb|; tied when the Pb differ by less than 2 sqrt(SE_a^2 + SE_b^2)");
   rt.notes.push_back("Ranked: all criteria met first, then fewer failures, then the lower Pb");

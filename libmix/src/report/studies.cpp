@@ -1088,8 +1088,6 @@ void design_study(SectionWriter& w) {
   for (auto& t : doc.tables) {
     const std::string id = s.id + "_" + t.id.substr(t.id.find('_') + 1);  // design_ranking -> ID_ranking
     t.id = id;
-    for (auto& n : t.notes)  // the hint in the project file's words
-      if (const auto at = n.find("--specimens "); at != std::string::npos) n.replace(at, 12, "specimens = ");
     w.table(std::move(t), id);
   }
   for (auto& f : report::design_figures(r, res)) {
