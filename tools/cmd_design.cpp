@@ -42,7 +42,7 @@ struct Options {
   int candidates = 5, specimens = 1;
   std::uint64_t seed = 1, sample_seed = 1;
   // DEM
-  std::size_t particles = 300;
+  std::size_t particles = 0;  // 0 = the DEM's default mould (the calibration's, in d_max)
   std::string shape = "composite";
   double shape_ratio = kDem.shape_ratio, fam_scale = kDem.fam_scale, friction = kDem.material.friction;
   double time_compression = kDem.time_compression, stiffness_reduction = kDem.stiffness_reduction;
@@ -129,7 +129,6 @@ ds::Request request_from(const Options& o) {
   r.sample_seed = o.sample_seed;
   r.coarse_cut_mm = o.cut_mm;
   auto& d = r.dem;
-  if (o.particles < 20) throw mix::InputError("--particles must be at least 20");
   d.particles = o.particles;
   if (o.shape == "sphere") d.shape = mix::dem::Shape::sphere;
   else if (o.shape == "composite") d.shape = mix::dem::Shape::composite;
@@ -239,7 +238,11 @@ void register_design(CLI::App& app) {
   cmd->add_option("--specimens", o->specimens, "DEM specimens R per candidate and Pb (seeds seed, seed+1, ...)")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of the first specimen (the same seeds for every candidate)")->capture_default_str();
   cmd->add_option("--sample-seed", o->sample_seed, "Seed of the candidate sampler")->capture_default_str();
-  cmd->add_option("--particles", o->particles, "DEM coarse particles per specimen")->capture_default_str();
+  cmd->add_option("--particles", o->particles,
+                  fmt::format("DEM coarse particles per specimen, at least 20 (default: the DEM's mould, {:g} times "
+                              "each candidate's maximum size d_max, the calibration's)",
+                              mix::dem::kCalibrationMouldDmax))
+      ->check(CLI::Range(std::size_t(20), std::size_t(400000)));
   cmd->add_option("--shape", o->shape, "Particle shape: composite or sphere")->capture_default_str();
   cmd->add_option("--shape-ratio", o->shape_ratio, "Composite R2/R1")->capture_default_str();
   cmd->add_option("--fam-scale", o->fam_scale, "Multiplier on the FAM stresses (calibration)")->capture_default_str();

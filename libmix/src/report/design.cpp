@@ -25,10 +25,14 @@ io::Document design_document(const ds::Request& r, const ds::Result& res, const 
                      : fmt::format("{} concurrent x {} thread(s)", info.jobs, r.dem.threads)));
   doc.preamble.push_back(fmt::format(
       "Gse {:.3f}{}, Gb {:g}; Ninitial {}, Ndesign {}, Nmax {} ({}); target {:g} % air voids at Ndesign; "
-      "NMAS {:g} mm; DEM {} particles, seeds {}..{}",
+      "NMAS {:g} mm; DEM {}, seeds {}..{}",
       p.gse, r.gse ? "" : fmt::format(" (from Gmm {:g} at Pb {:g} %, AASHTO R 35)", *r.measured_gmm, *r.measured_pb_pct), r.gb,
       p.levels.ninitial, p.levels.ndesign, p.levels.nmax, p.levels.note.empty() ? p.levels.table : p.levels.note, r.target_va_pct,
-      p.nmas_mm, r.dem.particles, r.seed, r.seed + std::uint64_t(r.specimens) - 1));
+      p.nmas_mm,
+      r.dem.particles > 0 ? fmt::format("{} particles", r.dem.particles)
+      : r.dem.diameter_mm > 0 ? fmt::format("mould D = {:g} mm", r.dem.diameter_mm)
+                              : fmt::format("mould {:g} d_max", r.dem.mould_diameter_dmax),
+      r.seed, r.seed + std::uint64_t(r.specimens) - 1));
 
   mix::io::TextTable rt;
   rt.title = "Ranked candidate designs at the binder content of the target air voids";

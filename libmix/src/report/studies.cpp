@@ -1052,8 +1052,10 @@ void design_study(SectionWriter& w) {
   if (auto v = p.number(s, "seed")) r.seed = static_cast<std::uint64_t>(*v);
   if (auto v = p.number(s, "sample_seed")) r.sample_seed = static_cast<std::uint64_t>(*v);
   if (auto v = p.number(s, "coarse_cut_mm")) r.coarse_cut_mm = *v;
-  if (auto v = p.number(s, "particles")) r.dem.particles = static_cast<std::size_t>(*v);
-  if (r.dem.particles < 20) throw InputError(fmt::format("{}: particles must be at least 20", p.where(s, "particles")));
+  if (auto v = integer("particles")) {  // else the default mould (the calibration's, in d_max)
+    if (*v < 20) throw InputError(fmt::format("{}: particles must be at least 20", p.where(s, "particles")));
+    r.dem.particles = static_cast<std::size_t>(*v);
+  }
   const std::string shape = choice(in, "shape", {"composite", "sphere"});
   r.dem.shape = shape == "sphere" ? dem::Shape::sphere : dem::Shape::composite;
 
