@@ -2,11 +2,16 @@
 // gradation (Table 5.3) and prints particle-steps per second and wall time.
 //   dem-gyratory [particles=1000] [gyrations=100] [shape=composite|sphere] [threads=2]
 //                [lubrication=fam|newtonian|none] [diameter_mm=0] [fam_scale=2e6]
-//                [roughness_fraction=0.05] [air_dilation=1]
+//                [roughness_fraction=0.05] [air_dilation=1] [tilt_deg=1.25] [bed_file]
+// tilt_deg 0.1 (the smallest the settings accept) makes the timed phase a nearly static
+// pressed bed; bed_file receives the last gyration's spheres and mould (bench/dem_lammps.sh).
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cstdio>
+#include <ctime>
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
 
 #include "mix/dem/gyratory.hpp"
@@ -22,6 +27,8 @@ int main(int argc, char** argv) {
   const double fam_scale = argc > 7 ? std::atof(argv[7]) : 2e6;
   const double roughness = argc > 8 ? std::atof(argv[8]) : 0.05;
   const double air = argc > 9 ? std::atof(argv[9]) : 1.0;
+  const double tilt = argc > 10 ? std::atof(argv[10]) : 1.25;
+  const std::string bed_file = argc > 11 ? argv[11] : "";
 
   MixDesign mix;
   mix.gradation.size_mm = {12.5, 9.5, 6.3, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075};
@@ -44,13 +51,35 @@ int main(int argc, char** argv) {
   st.checks.max_percent_gmm = 1e9;
   st.roughness_fraction = roughness;
   st.air_dilation = air;
+  st.tilt_deg = tilt;
+  GyrationSnapshot last;
+  if (!bed_file.empty()) st.snapshot = [&](const GyrationSnapshot& s) { last = s; };
+  // process CPU time at the start of compaction (its first progress call), for a rate that
+  // a shared machine's load does not inflate as much as the wall time's
+  std::clock_t cpu_compaction = -1;
+  st.progress = [&](double, const std::string& phase) {
+    if (cpu_compaction == std::clock_t(-1) && phase == "compaction") cpu_compaction = std::clock();
+  };
   st.lubrication = lub == "none" ? LubricationModel::none
                    : lub == "newtonian" ? LubricationModel::newtonian : LubricationModel::fam;
   try {
     const auto r = simulate_gyratory(mix, st);
+    const double cpu_c = double(std::clock() - cpu_compaction) / CLOCKS_PER_SEC;
     const double ps = double(r.particles) * double(r.steps) / r.wall_seconds;
-    fmt::print("dem-gyratory: {} {} particles ({} spheres), D = {:.1f} mm, {} gyrations, {} thread(s), lubrication {}\n",
-               r.particles, shape, r.spheres, r.diameter_mm, gyrations, threads, lub);
+    fmt::print("dem-gyratory: {} {} particles ({} spheres), D = {:.1f} mm, {} gyrations, {} thread(s), lubrication {}, "
+               "tilt {:g}°\n", r.particles, shape, r.spheres, r.diameter_mm, gyrations, threads, lub, tilt);
+    if (!bed_file.empty()) {
+      // mould line (radius, plates, axis, pivot in m), then one sphere per line: x y z r (m)
+      std::FILE* f = std::fopen(bed_file.c_str(), "w");
+      if (!f) throw std::runtime_error("cannot write " + bed_file);
+      fmt::print(f, "mould {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} dt {:.17g}\n",
+                 last.mould_radius_m, last.z_bottom_m, last.z_top_m, last.axis[0], last.axis[1], last.axis[2],
+                 last.pivot[0], last.pivot[1], last.pivot[2], r.dt_s);
+      for (std::size_t k = 0; k < last.position.size(); ++k)
+        fmt::print(f, "{:.17g} {:.17g} {:.17g} {:.17g}\n", last.position[k][0], last.position[k][1],
+                   last.position[k][2], last.radius[k]);
+      if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + bed_file);
+    }
     fmt::print("  dt = {:.3g} s ({:.2g} t_R, t_R = {:.3g} s), {} steps ({} settling), one gyration = {:.3g} s simulated\n",
                r.dt_s, r.dt_s / r.rayleigh_time_s, r.rayleigh_time_s, r.steps, r.settle_steps, r.gyration_time_s);
     fmt::print("  I = {:.2e}, Iv = {:.2e}, mean overlap/d = {:.3f} %, max {:.2f} %\n", r.inertial_number,
@@ -68,6 +97,8 @@ int main(int argc, char** argv) {
                r.contacts_per_particle);
     fmt::print("  wall time {:.2f} s ({:.2f} s preparation, {:.2f} s compaction), {:.3g} particle-steps/s overall, "
                "{:.3g} during compaction\n", r.wall_seconds, r.settle_wall_seconds, tc, ps, psc);
+    fmt::print("  compaction CPU time {:.2f} s, {:.3g} particle-steps per CPU second\n", cpu_c,
+               double(r.particles) * double(r.steps - r.settle_steps) / cpu_c);
   } catch (const std::exception& e) {
     fmt::print(stderr, "dem-gyratory: {}\n", e.what());
     return 1;
