@@ -472,7 +472,7 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
     else c.code.push_back(k);
   };
   // The code of a cell's text among the column's levels (a new level when unseen).
-  auto intern = [&](Column& c, std::size_t ci, std::string_view s) {
+  auto intern = [&](Column& c, std::size_t ci, std::string_view s) __attribute__((always_inline)) {
     std::uint32_t& cached = cache[ci].code[LevelCache::slot(s)];
     if (cached != missing_code && same_text(c.levels[cached], s)) return cached;
     auto& m = out.dict[ci];
@@ -599,9 +599,25 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
     record_line(line_no);
     for (std::size_t ci = 0; ci < ncol; ++ci) {
       Column& c = out.columns[ci];
-      const std::string_view cell(fast[ci].b, static_cast<std::size_t>(fast[ci].e - fast[ci].b));
+      const FastCell& fc = fast[ci];
+      const std::string_view cell(fc.b, static_cast<std::size_t>(fc.e - fc.b));
       if (c.has_codes()) put_code(c, ci, intern(c, ci, cell));
-      if (c.is_numeric()) store_number(c, ci, fast[ci].d, false, cell);
+      if (!c.is_numeric()) continue;
+      // The common cell, inline: written with the reference's decimals, which the column
+      // already has, and not close to cancelling against the offset. It stores what
+      // store_number would (the same exact_difference), with nothing else to update.
+      const auto& ref = out.reference[ci];
+      const int w = fc.d.written;
+      if (ref && fc.d.exponent == ref->exponent && fc.d.mantissa != 0 && w == c.text_decimals &&
+          (c.decimals < 0 || w <= c.decimals) && !out.lossy[ci]) {
+        const double diff = static_cast<double>(fc.d.mantissa - ref->mantissa);
+        const double v = fc.d.exponent == 0 ? diff : diff / kPow10[-fc.d.exponent];
+        if (!(std::fabs(c.offset + v) < 0x1p-20 * std::fabs(c.offset))) {
+          put_deviation(c, ci, v);
+          continue;
+        }
+      }
+      store_number(c, ci, fc.d, false, cell);
     }
     scan.skip_record(std::min(static_cast<std::size_t>(q - all.data()), all.size()));
     ++row;
@@ -789,9 +805,11 @@ std::string read_file(const std::string& path) {
 
 Table read_csv_file(const std::string& path, const CsvOptions& options) {
   if (path != "-") {
-    // Regular files are read whole into a buffer on huge pages: on the machines this
-    // was timed on, that (about 7 ms for 26 MB) beats a MAP_POPULATE mapping, whose
-    // pages still cost about 17 ms at first touch.
+    // A regular file of 4 MiB or more is mapped (its page-cache pages, read ahead and
+    // mapped at once): fresh anonymous memory is the expensive part of a large read on
+    // the virtual machines this was timed on (each new page is zeroed, and one the host
+    // has reclaimed costs about 1 ms per MiB), where the mapping of 26 MB costs 3 ms.
+    // Smaller files, and files that cannot be mapped, are read into a buffer.
     int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) throw IoError(fmt::format("{}: cannot open file ({})", path, std::strerror(errno)));
     struct Close {
@@ -803,6 +821,21 @@ Table read_csv_file(const std::string& path, const CsvOptions& options) {
     if (stated && S_ISDIR(st.st_mode)) throw IoError(fmt::format("{}: is a directory, not a file", path));
     if (stated && S_ISREG(st.st_mode) && st.st_size > 0) {
       const std::size_t size = static_cast<std::size_t>(st.st_size);
+      if (size >= (std::size_t(4) << 20)) {
+        int flags = MAP_PRIVATE;
+#ifdef MAP_POPULATE
+        flags |= MAP_POPULATE;
+#endif
+        void* map = ::mmap(nullptr, size, PROT_READ, flags, fd, 0);
+        if (map != MAP_FAILED) {
+          struct Unmap {
+            void* p;
+            std::size_t n;
+            ~Unmap() { ::munmap(p, n); }
+          } unmap{map, size};
+          return read_csv(std::string_view(static_cast<const char*>(map), size), path, options);
+        }
+      }
       constexpr std::size_t huge = std::size_t(1) << 21;
       const std::size_t capacity = (size + huge - 1) / huge * huge;
       struct Free {

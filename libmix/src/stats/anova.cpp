@@ -378,12 +378,17 @@ namespace {
 double median_of(std::span<double> v) {
   const std::size_t n = v.size(), m = n / 2;
   if (n >= 16384) {
-    constexpr std::size_t S = 1024, margin = 96;  // the sample median's rank spread is about sqrt(S)/2 = 16
+    // The sample median's rank spread is about sqrt(S)/2 = 32: the bracket is 5 of those
+    // each side (it misses about once in 10^6 groups) and holds about 8 % of the values.
+    constexpr std::size_t S = 4096, margin = 160;
     std::vector<double> sample(S);
     const std::size_t stride = n / S;
     for (std::size_t i = 0; i < S; ++i) sample[i] = v[i * stride];
-    std::sort(sample.begin(), sample.end());
-    const double lo = sample[S / 2 - margin], hi = sample[S / 2 + margin];
+    const auto lo_at = sample.begin() + static_cast<std::ptrdiff_t>(S / 2 - margin);
+    const auto hi_at = sample.begin() + static_cast<std::ptrdiff_t>(S / 2 + margin);
+    std::nth_element(sample.begin(), lo_at, sample.end());
+    std::nth_element(lo_at + 1, hi_at, sample.end());
+    const double lo = *lo_at, hi = *hi_at;
     std::size_t below = 0, kept = 0;
     double max_below = -std::numeric_limits<double>::infinity();
     std::unique_ptr<double[]> buf(new double[n]);  // not zero-filled: only [0, kept) is read
