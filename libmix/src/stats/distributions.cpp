@@ -45,6 +45,7 @@
 #include <map>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -215,8 +216,10 @@ struct range_table {
     c0.assign(pieces * n, 0.0);
     c1.assign(pieces * n, 0.0);
     c2.assign(pieces * n, 0.0);
-    std::vector<double> g(n);
-    for (int p = 0; p < pieces; ++p) {
+    // Each piece on its own (about 5 ms for all at k = 40): the odd pieces on a second
+    // thread when there are two cores; the coefficients do not depend on that.
+    auto piece = [&](int p) {
+      std::vector<double> g(n);
       const double a = p * width;
       for (int j = 0; j < n; ++j) {
         const double t = std::cos(M_PI * (j + 0.5) / n);
@@ -239,7 +242,18 @@ struct range_table {
       derivative(c, &c1[p * n], n);
       derivative(&c1[p * n], &c2[p * n], n);
       c[0] *= 0.5;  // store c0 halved so that evaluation is a plain sum
+    };
+    std::thread helper;
+    if (std::thread::hardware_concurrency() > 1) {
+      try {
+        helper = std::thread([&] {
+          for (int p = 1; p < pieces; p += 2) piece(p);
+        });
+      } catch (...) {
+      }
     }
+    for (int p = 0; p < pieces; p += helper.joinable() ? 2 : 1) piece(p);
+    if (helper.joinable()) helper.join();
     // Median of the range (L = 0), by bisection: a starting point for the mode search.
     double lo = 0, hi = x_max;
     for (int it = 0; it < 60; ++it) {

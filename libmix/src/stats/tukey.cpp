@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include "mix/error.hpp"
 #include "mix/stats/distributions.hpp"
@@ -64,7 +65,6 @@ PairwiseResult tukey_hsd(const std::vector<GroupSummary>& groups, double ms_with
   r.mse = ms_within;
   r.df_error = df_within;
   const double k = double(groups.size());
-  r.q_crit = range_quantile_upper(alpha, k, df_within);
   const std::vector<double> mean = common_origin_means(groups);  // centred: differences keep their digits
   for (std::size_t a = 0; a < groups.size(); ++a)
     for (std::size_t b = a + 1; b < groups.size(); ++b) {
@@ -76,12 +76,32 @@ PairwiseResult tukey_hsd(const std::vector<GroupSummary>& groups, double ms_with
       c.se = std::sqrt(0.5 * ms_within * (1.0 / double(groups[a].n) + 1.0 / double(groups[b].n)));
       c.q = std::fabs(c.diff) / c.se;
       c.df = df_within;
-      c.p_adj = range_upper_tail(c.q, k, df_within);
-      c.lwr = c.diff - r.q_crit * c.se;
-      c.upr = c.diff + r.q_crit * c.se;
-      c.significant = c.p_adj < alpha;
       r.pairs.push_back(c);
     }
+  // The p-values (about 5 us each) and the critical value: with many pairs, the second
+  // half of the p-values on a second thread; each is computed alone, so the results do
+  // not depend on that.
+  const studentized_range_distribution dist(k, df_within);  // its table built once, then shared read-only
+  auto p_values = [&](std::size_t from, std::size_t to) {
+    for (std::size_t i = from; i < to; ++i) r.pairs[i].p_adj = cdf(boost::math::complement(dist, r.pairs[i].q));
+  };
+  const std::size_t half = r.pairs.size() >= 64 && std::thread::hardware_concurrency() > 1 ? r.pairs.size() / 2
+                                                                                           : r.pairs.size();
+  std::thread helper;
+  if (half < r.pairs.size()) {
+    try {
+      helper = std::thread(p_values, half, r.pairs.size());
+    } catch (...) {
+    }
+  }
+  r.q_crit = range_quantile_upper(alpha, k, df_within);
+  p_values(0, helper.joinable() ? half : r.pairs.size());
+  if (helper.joinable()) helper.join();
+  for (auto& c : r.pairs) {
+    c.lwr = c.diff - r.q_crit * c.se;
+    c.upr = c.diff + r.q_crit * c.se;
+    c.significant = c.p_adj < alpha;
+  }
   return r;
 }
 
