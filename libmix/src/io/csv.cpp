@@ -372,7 +372,7 @@ using Dict = std::unordered_map<std::string, std::uint32_t, Hash, std::equal_to<
 // dictionary: a group column cycles through a few levels, and a slot hit costs a
 // short hash and one compare.
 struct LevelCache {
-  static constexpr std::size_t slots = 256;
+  static constexpr std::size_t slots = 4096;  // 40 labels collide in 256 slots, and a collision is a map lookup
   std::array<std::uint32_t, slots> code;
   LevelCache() { code.fill(missing_code); }
   static std::size_t slot(std::string_view s) {
@@ -1313,6 +1313,14 @@ std::vector<std::size_t> complete_rows(const Table& t, const std::vector<std::si
     const Column& c = t.columns[ci];
     if (c.is_numeric() && c.bad_row)
       throw InputError(fmt::format("{}: '{}' is not a number", t.where(*c.bad_row, ci), c.bad_text));
+  }
+  const bool none_missing =
+      std::all_of(columns.begin(), columns.end(), [&](std::size_t ci) { return t.columns[ci].missing == 0; });
+  if (none_missing) {  // every row (the column counts of missing cells are exact)
+    rows.resize(t.rows());
+    for (std::size_t r = 0; r < rows.size(); ++r) rows[r] = r;
+    if (dropped) *dropped = 0;
+    return rows;
   }
   for (std::size_t r = 0; r < t.rows(); ++r) {
     bool ok = true;

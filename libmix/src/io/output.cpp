@@ -63,6 +63,13 @@ std::optional<std::size_t> first_invalid_utf8(std::string_view s) {
   const std::size_t n = s.size();
   std::size_t i = 0;
   while (i < n) {
+    // ASCII 32 bytes at a time (four words or-ed: one test), then eight.
+    while (n - i >= 32) {
+      std::uint64_t v[4];
+      std::memcpy(v, p + i, 32);
+      if (((v[0] | v[1] | v[2] | v[3]) & 0x8080808080808080ull) != 0) break;
+      i += 32;
+    }
     if (n - i >= 8) {  // eight ASCII bytes at a time
       std::uint64_t v;
       std::memcpy(&v, p + i, 8);
