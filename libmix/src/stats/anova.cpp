@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -375,12 +376,14 @@ namespace {
 // fixed sample of it (every s-th value) that bracket the median: one pass that counts
 // the values below, then nth_element on the few in between. The result is the same
 // order statistic as nth_element on all of v; when the bracket misses, that is done.
+constexpr std::size_t kMedianSample = 4096;  // values sampled from a group of 16384 or more
+
 double median_of(std::span<double> v) {
   const std::size_t n = v.size(), m = n / 2;
   if (n >= 16384) {
     // The sample median's rank spread is about sqrt(S)/2 = 32: the bracket is 5 of those
     // each side (it misses about once in 10^6 groups) and holds about 8 % of the values.
-    constexpr std::size_t S = 4096, margin = 160;
+    constexpr std::size_t S = kMedianSample, margin = 160;
     std::vector<double> sample(S);
     const std::size_t stride = n / S;
     for (std::size_t i = 0; i < S; ++i) sample[i] = v[i * stride];
@@ -437,8 +440,26 @@ VarianceTest brown_forsythe(std::span<const double> values, std::span<const std:
   std::unique_ptr<double[]> sorted(new double[values.size()]);  // not zero-filled: every slot is written
   mix::detail::advise_huge_pages(sorted.get(), values.size() * sizeof(double));
   {
-    std::vector<std::size_t> next(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < values.size(); ++i) sorted[next[group[i]]++] = values[i];
+    // Large inputs: the second half of the rows on a second thread, from where the first
+    // half's values of each group end (the same array either way).
+    const bool two = values.size() >= (std::size_t(1) << 20) && std::thread::hardware_concurrency() > 1;
+    const std::size_t half = two ? values.size() / 2 : values.size();
+    std::vector<std::size_t> next(start.begin(), start.end() - 1), next2(next);
+    if (two)
+      for (std::size_t i = 0; i < half; ++i) ++next2[group[i]];
+    auto scatter = [&](std::vector<std::size_t>& at, std::size_t from, std::size_t to) {
+      for (std::size_t i = from; i < to; ++i) sorted[at[group[i]]++] = values[i];
+    };
+    std::thread second;
+    if (two) {
+      try {
+        second = std::thread(scatter, std::ref(next2), half, values.size());
+      } catch (...) {
+      }
+    }
+    scatter(next, 0, half);
+    if (second.joinable()) second.join();
+    else if (half < values.size()) scatter(next2, half, values.size());
   }
   std::vector<std::span<double>> by(k);
   for (std::size_t g = 0; g < k; ++g) by[g] = std::span<double>(sorted.get() + start[g], start[g + 1] - start[g]);
@@ -460,29 +481,39 @@ VarianceTest brown_forsythe(std::span<const double> values, std::span<const std:
     if (v.empty()) return;
     const double med = median_of(v);
     if (v.size() >= 16384) {
-      // Four compensated sums side by side (every fourth value each), so that their
-      // dependency chains overlap; a large group only, so that small data keep their bits.
+      // One pass: a = |x - median| summed as a - c and (a - c)^2, with c the mean a of
+      // the values median_of sampled (v is still in input order): c is near the mean of a,
+      // so the shifted sum of squares does not cancel; mean = c + S1/n, SS = S2 - S1^2/n.
+      // Four compensated sums of each side by side (every fourth value each), so that
+      // their dependency chains overlap; a large group only, so that small data keep
+      // their bits.
+      const std::size_t stride = v.size() / kMedianSample;
+      double c = 0;
+      for (std::size_t i = 0; i < kMedianSample; ++i) c += std::fabs(v[i * stride] - med);
+      c /= double(kMedianSample);
       Sum s4[4], q4[4];
       const std::size_t n4 = v.size() / 4 * 4;
       for (std::size_t i = 0; i < n4; i += 4)
-        for (std::size_t l = 0; l < 4; ++l) s4[l].add(v[i + l] = std::fabs(v[i + l] - med));
-      for (std::size_t i = n4; i < v.size(); ++i) s4[i - n4].add(v[i] = std::fabs(v[i] - med));
-      Sum s;
-      for (const auto& x : s4) {
-        s.add(x.s);
-        s.add(x.c);
+        for (std::size_t l = 0; l < 4; ++l) {
+          const double d = std::fabs(v[i + l] - med) - c;
+          s4[l].add(d);
+          q4[l].add(d * d);
+        }
+      for (std::size_t i = n4; i < v.size(); ++i) {
+        const double d = std::fabs(v[i] - med) - c;
+        s4[i - n4].add(d);
+        q4[i - n4].add(d * d);
       }
-      mean[g] = s.value() / double(v.size());
-      const double mu = mean[g];
-      for (std::size_t i = 0; i < n4; i += 4)
-        for (std::size_t l = 0; l < 4; ++l) q4[l].add((v[i + l] - mu) * (v[i + l] - mu));
-      for (std::size_t i = n4; i < v.size(); ++i) q4[i - n4].add((v[i] - mu) * (v[i] - mu));
-      Sum ss;
-      for (const auto& x : q4) {
-        ss.add(x.s);
-        ss.add(x.c);
+      Sum s, ss;
+      for (std::size_t l = 0; l < 4; ++l) {
+        s.add(s4[l].s);
+        s.add(s4[l].c);
+        ss.add(q4[l].s);
+        ss.add(q4[l].c);
       }
-      ss_of[g] = ss.value();
+      const double nn = double(v.size()), s1 = s.value();
+      mean[g] = c + s1 / nn;
+      ss_of[g] = std::max(0.0, ss.value() - s1 * (s1 / nn));
       return;
     }
     Sum s;
