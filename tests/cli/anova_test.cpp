@@ -411,3 +411,45 @@ TEST_CASE("anova: the errors name the command line's flags, not the library's fi
   CHECK_THAT(numbers.err, Catch::EndsWith("no text column to take as the group; name one with --group\n"));
   for (const auto* e : {&value, &by, &missing, &numbers}) CHECK(e->err.find("RoleRequest") == std::string::npos);
 }
+
+TEST_CASE("anova of summary input: sums of squares, mean squares and F from the exact decimals (issue 21)",
+          "[cli][anova][summary][exact]") {
+  // datasets/bbr_creep.csv, m-value at 0 C and stiffness at -24 C: n, means and CV % are
+  // decimals, so SD = CV x mean / 100 and SS_between = sum n (mean - grand)^2, SS_within =
+  // sum (n - 1) SD^2 (sample) or sum n SD^2 (population) are exact fractions. Computed in
+  // rational arithmetic (Python 3, fractions.Fraction, over the file's cells):
+  //   m-value 0 C:      SS_b 0.111777, SS_w 0.038633336, total 0.150410336, MS_w 0.0009658334,
+  //                     F 16.533019936091314; population: SS_w 0.0463600032, F 13.777516613409428
+  //   stiffness -24 C:  SS_b 167.5932, SS_w 148.5485359, total 316.1417359, MS_w 3.7137133975
+  // (in doubles: 0.11177700000000002, 167.59320000000002, 148.54853590000002, 316.14173590000007).
+  const std::string file = std::string(MIX_SOURCE_DIR) + "/datasets/bbr_creep.csv";
+  auto r = run_mixtool({"anova", file, "--format", "json"});
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("\"ss\": 0.111777\n"));  // as printed
+  auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["analyses"].size() == 6);
+  const auto& m0 = j["analyses"][1];
+  REQUIRE(m0["response"] == "m_value_60s_mean");
+  CHECK(m0["between"]["ss"].dump() == "0.111777");
+  CHECK(m0["within"]["ss"].dump() == "0.038633336");
+  CHECK(m0["total"]["ss"].dump() == "0.150410336");
+  CHECK(m0["within"]["ms"].dump() == "0.0009658334");
+  CHECK(m0["between"]["f"].dump() == "16.533019936091314");
+  const auto& s24 = j["analyses"][4];
+  REQUIRE(s24["strata"]["temperature_C"] == "-24");
+  CHECK(s24["between"]["ss"].dump() == "167.5932");
+  CHECK(s24["within"]["ss"].dump() == "148.5485359");
+  CHECK(s24["total"]["ss"].dump() == "316.1417359");
+  CHECK(s24["within"]["ms"].dump() == "3.7137133975");
+  auto pop = run_mixtool({"anova", file, "--sd-type", "population", "--value", "m_value_60s_mean", "--format", "json"});
+  REQUIRE(pop.code == 0);
+  const auto jp = nlohmann::json::parse(pop.out)["analyses"][0];
+  CHECK(jp["within"]["ss"].dump() == "0.0463600032");
+  CHECK(jp["between"]["f"].dump() == "13.777516613409428");
+  // CSV: the same cells as written.
+  auto csv = run_mixtool({"anova", file, "--format", "csv"});
+  REQUIRE(csv.code == 0);
+  CHECK_THAT(csv.out, Catch::Contains("\nanova,m_value_60s_mean,0,,,,,Between Groups,0.111777,7,"));
+  CHECK_THAT(csv.out, Catch::Contains("\nanova,m_value_60s_mean,0,,,,,Within Groups,0.038633336,40,"));
+  CHECK_THAT(csv.out, Catch::Contains("\nanova,stiffness_60s_GPa_mean,-24,,,,,Total,316.1417359,47,"));
+}

@@ -123,9 +123,13 @@ void plan_summary(const Table& t, const OneWayRequest& req, const ColumnRoles& r
     if (!(spread >= 0) || !std::isfinite(spread))
       throw InputError(fmt::format("{}: {} must be a finite number >= 0, not {}", t.where(r, sc),
                                    cols.spread_is_cv ? "CV" : "SD", t.columns[sc].text(r)));
-    g.sd = cols.spread_is_cv ? sd_from_cv(t.columns[sc], t.columns[mc], r) : spread;
-    // Sample SDs from here on (the ANOVA, Games-Howell and the output all take them).
-    if (req.sd_type == stats::SdType::population) g.sd = stats::sample_sd_from_population(g.sd, g.n);
+    set_summary_sd(g, t.columns[sc], cols.spread_is_cv, t.columns[mc], r);
+    // Sample SDs from here on (the ANOVA, Games-Howell and the output all take them);
+    // the exact SD stays as given, marked population.
+    if (req.sd_type == stats::SdType::population) {
+      g.sd = stats::sample_sd_from_population(g.sd, g.n);
+      g.sd_population = true;
+    }
     a.groups.push_back(g);
   }
   a.raw = false;
@@ -145,20 +149,45 @@ void set_summary_mean(stats::GroupSummary& g, const Column& mean, std::size_t r)
   }
 }
 
+namespace {
+
+// CV% x |mean| / 100 as units of 10^-decimals when both are exact decimals and the
+// product fits a double's 53 bits.
+std::optional<std::pair<std::int64_t, int>> cv_sd_units(const Column& cv, const Column& mean, std::size_t r) {
+  const auto cu = whole_units(cv.value(r), cv.decimals), mu = whole_units(std::fabs(mean.value(r)), mean.decimals);
+  if (!cu || !mu || cv.decimals + mean.decimals + 2 > 22) return std::nullopt;
+  __extension__ const __int128 num = static_cast<__int128>(*cu) * *mu;
+  if (num >= (__int128(1) << 53)) return std::nullopt;
+  return std::pair{static_cast<std::int64_t>(num), cv.decimals + mean.decimals + 2};
+}
+
+double pow10_of(int d) {
+  double den = 1;
+  for (int i = 0; i < d; ++i) den *= 10;  // exact up to 10^22
+  return den;
+}
+
+}  // namespace
+
 // CV% x |mean| / 100 with one rounding when both are exact decimals (14 % of 1.55 is
 // 0.217, not 0.21700000000000003); else in doubles.
 double sd_from_cv(const Column& cv, const Column& mean, std::size_t r) {
-  const double c = cv.value(r), m = std::fabs(mean.value(r));
-  const auto cu = whole_units(c, cv.decimals), mu = whole_units(m, mean.decimals);
-  if (cu && mu && cv.decimals + mean.decimals + 2 <= 22) {
-    __extension__ const __int128 num = static_cast<__int128>(*cu) * *mu;
-    if (num < (__int128(1) << 53)) {
-      double den = 1;
-      for (int i = 0; i < cv.decimals + mean.decimals + 2; ++i) den *= 10;
-      return static_cast<double>(num) / den;
+  if (const auto u = cv_sd_units(cv, mean, r)) return static_cast<double>(u->first) / pow10_of(u->second);
+  return cv.value(r) / 100.0 * std::fabs(mean.value(r));
+}
+
+void set_summary_sd(stats::GroupSummary& g, const Column& spread, bool is_cv, const Column& mean, std::size_t r) {
+  g.sd = is_cv ? sd_from_cv(spread, mean, r) : spread.value(r);
+  g.sd_decimals = -1;
+  if (is_cv) {
+    if (const auto u = cv_sd_units(spread, mean, r)) {
+      g.sd_units = u->first;
+      g.sd_decimals = u->second;
     }
+  } else if (const auto u = whole_units(g.sd, spread.decimals)) {
+    g.sd_units = *u;
+    g.sd_decimals = spread.decimals;
   }
-  return c / 100.0 * m;
 }
 
 std::vector<SummaryColumns> summary_columns_by_name(const Table& t) {

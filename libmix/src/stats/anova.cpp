@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <span>
 #include <thread>
 
@@ -289,6 +290,83 @@ AnovaTable one_way_anova(std::span<const double> values, std::span<const std::ui
   return t;
 }
 
+namespace {
+
+// A fraction of 128-bit integers (den > 0).
+struct Fraction128 {
+  int128 num = 0, den = 1;
+};
+
+bool mul128(int128 a, int128 b, int128& out) { return !__builtin_mul_overflow(a, b, &out); }
+bool add128(int128 a, int128 b, int128& out) { return !__builtin_add_overflow(a, b, &out); }
+
+int128 pow10_128(int d) {
+  int128 p = 1;
+  for (int i = 0; i < d; ++i) p *= 10;
+  return p;
+}
+
+// The between- and within-groups sums of squares of summary groups as exact fractions,
+// when every mean is an exact decimal on one offset (exact_count 1) and every SD an exact
+// decimal (sd_decimals >= 0); nullopt otherwise, or when a term passes 128 bits.
+// With means M_g / 10^d (centred units) and SDs S_g / 10^e_g:
+//   SS_between = (N sum n M^2 - (sum n M)^2) / (N 10^2d),
+//   SS_within  = sum w S^2 / 10^(2 e_g), w = n - 1 (sample SD) or n (population SD).
+std::optional<std::pair<Fraction128, Fraction128>> exact_summary_sums(const std::vector<GroupSummary>& groups) {
+  if (groups.empty()) return std::nullopt;
+  const int d = groups.front().exact_decimals;
+  int e = 0;
+  for (const auto& g : groups) {
+    if (g.exact_count != 1 || g.exact_decimals != d || g.offset != groups.front().offset || g.sd_decimals < 0 ||
+        g.sd_decimals > 18 || g.sd_units < 0)
+      return std::nullopt;
+    e = std::max(e, g.sd_decimals);
+  }
+  if (d < 0 || d > 18) return std::nullopt;
+  int128 n_total = 0, s1 = 0, s2 = 0, within = 0;
+  for (const auto& g : groups) {
+    const int128 n = static_cast<int128>(g.n), m = g.exact_units;
+    int128 nm, nmm, s, ws;
+    if (!mul128(n, m, nm) || !mul128(nm, m, nmm) || !add128(s1, nm, s1) || !add128(s2, nmm, s2) ||
+        !add128(n_total, n, n_total))
+      return std::nullopt;
+    const int128 w = g.sd_population ? n : n - 1;
+    if (!mul128(static_cast<int128>(g.sd_units), pow10_128(e - g.sd_decimals), s) || !mul128(s, s, ws) ||
+        !mul128(ws, w, ws) || !add128(within, ws, within))
+      return std::nullopt;
+  }
+  int128 a, b, num, den;
+  if (!mul128(n_total, s2, a) || !mul128(s1, s1, b) || __builtin_sub_overflow(a, b, &num) ||
+      !mul128(n_total, pow10_128(2 * d), den) || num < 0)
+    return std::nullopt;
+  if (2 * e > 36) return std::nullopt;
+  return std::pair{Fraction128{num, den}, Fraction128{within, pow10_128(2 * e)}};
+}
+
+// The table's sums of squares, mean squares and F from the exact fractions, each
+// rounded once where its reduced terms fit (else the value computed in doubles stays).
+void exact_summary_table(AnovaTable& t, const Fraction128& between, const Fraction128& within) {
+  const int128 k1 = static_cast<int128>(t.df_between), nk = static_cast<int128>(t.df_within);
+  int128 n1, d1, n2, d2;
+  if (mul128(between.den, k1, d1))
+    if (const auto v = exact_ratio(between.num, d1)) t.ms_between = *v;
+  if (mul128(within.den, nk, d2))
+    if (const auto v = exact_ratio(within.num, d2)) t.ms_within = *v;
+  // SS total = b/B + w/W = (b W + w B) / (B W).
+  if (mul128(between.num, within.den, n1) && mul128(within.num, between.den, n2) && add128(n1, n2, n1) &&
+      mul128(between.den, within.den, d1))
+    if (const auto v = exact_ratio(n1, d1)) t.ss_total = *v;
+  // F = (b / (B (k - 1))) / (w / (W (N - k))) = b W (N - k) / (B (k - 1) w).
+  if (within.num > 0 && mul128(between.num, within.den, n1) && mul128(n1, nk, n1) &&
+      mul128(between.den, k1, d1) && mul128(d1, within.num, d1))
+    if (const auto v = exact_ratio(n1, d1)) {
+      t.f = *v;
+      t.p = fisher_f_upper(t.f, t.df_between, t.df_within);
+    }
+}
+
+}  // namespace
+
 double sample_sd_from_population(double sd_population, std::size_t n) {
   if (n < 2) return 0.0;
   return sd_population * std::sqrt(double(n) / double(n - 1));
@@ -301,7 +379,10 @@ AnovaTable one_way_anova_summary(std::vector<GroupSummary> groups, SdType sd_typ
     if (!std::isfinite(g.mean)) throw InputError(fmt::format("group '{}': mean is not a finite number", g.name));
     if (!std::isfinite(g.sd) || g.sd < 0)
       throw InputError(fmt::format("group '{}': standard deviation must be finite and >= 0, not {}", g.name, g.sd));
-    if (sd_type == SdType::population) g.sd = sample_sd_from_population(g.sd, g.n);
+    if (sd_type == SdType::population) {
+      g.sd = sample_sd_from_population(g.sd, g.n);
+      g.sd_population = true;
+    }
     if (g.n == 1 && g.sd != 0)
       throw InputError(fmt::format("group '{}': a single observation cannot have a standard deviation", g.name));
   }
@@ -330,7 +411,13 @@ AnovaTable one_way_anova_summary(std::vector<GroupSummary> groups, SdType sd_typ
   }
   t.ss_between = between.value();
   t.ss_within = within.value();
+  const auto exact = exact_summary_sums(t.groups);
+  if (exact) {
+    if (const auto v = exact_ratio(exact->first.num, exact->first.den)) t.ss_between = *v;
+    if (const auto v = exact_ratio(exact->second.num, exact->second.den)) t.ss_within = *v;
+  }
   finish(t, spread, means_differ);
+  if (exact) exact_summary_table(t, exact->first, exact->second);
   return t;
 }
 

@@ -97,5 +97,9 @@ std::vector<SummaryColumns> summary_columns_by_name(const Table& t);
 // with one rounding when both are exact decimals (14 % of 1.55 is 0.217).
 void set_summary_mean(stats::GroupSummary& g, const Column& mean, std::size_t r);
 double sd_from_cv(const Column& cv, const Column& mean, std::size_t r);
+// g.sd from an SD column, or from a CV column (% of |mean|) as sd_from_cv, with
+// g.sd_units / g.sd_decimals when that SD is an exact decimal (the exact sums of squares
+// of one_way_anova_summary); g.sd_population is left to the caller.
+void set_summary_sd(stats::GroupSummary& g, const Column& spread, bool is_cv, const Column& mean, std::size_t r);
 
 }  // namespace mix::io

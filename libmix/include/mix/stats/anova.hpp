@@ -32,6 +32,14 @@ struct GroupSummary {
   std::int64_t exact_units = 0;
   std::uint64_t exact_count = 0;
   int exact_decimals = 0;
+  // Summary input: the SD as given, when it is an exact decimal sd_units / 10^sd_decimals
+  // (sd_decimals -1: not known), computed with n (sd_population) or n - 1 in the
+  // denominator. With those and exact means (exact_count 1), one_way_anova_summary's
+  // sums of squares, mean squares and F are exact fractions rounded once (an SS of
+  // 0.111777, not 0.11177700000000002).
+  std::int64_t sd_units = 0;
+  int sd_decimals = -1;
+  bool sd_population = false;
 };
 
 // mean(b) - mean(a): from the exact fractions when both groups have them on the same
