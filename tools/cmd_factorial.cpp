@@ -140,6 +140,12 @@ void run_factorial(const StatsOptions& o, const FactorialCliOptions& f) {
   doc.json["analyses"] = nlohmann::json::array();
   mix::io::TextTable csv;
   csv.header = {"response", "term", "df", "ss", "ms", "f", "p_value"};
+  // --simple-effects: a second CSV table, one row per pair, the level compared at in its
+  // factor's own column (the other factor's cell empty).
+  mix::io::TextTable csv_effects;
+  csv_effects.header = {"response", "of"};
+  for (const auto& n : names) csv_effects.header.push_back(n);
+  for (const char* h : {"a", "b", "diff", "lwr", "upr", "p_adj", "significant"}) csv_effects.header.push_back(h);
   for (auto resp : roles.responses) {
     const auto& col = t.columns[resp];
     std::vector<std::size_t> cols = fcols;
@@ -200,7 +206,7 @@ void run_factorial(const StatsOptions& o, const FactorialCliOptions& f) {
       if (factors.size() != 2) throw mix::InputError("--simple-effects needs exactly two --factors");
       nlohmann::json js = nlohmann::json::array();
       for (std::size_t of = 0; of < 2; ++of) {
-        for (const auto& e : mix::stats::simple_effects_tukey(y, factors, of, 1 - of, a, col.offset)) {
+        for (const auto& e : mix::stats::simple_effects_tukey(y, factors, of, 1 - of, a, col.offset, col.decimals)) {
           const auto& r = e.tukey;
           const std::size_t k = r.groups.size();
           const auto cld = mix::stats::compact_letter_display(r);
@@ -212,6 +218,13 @@ void run_factorial(const StatsOptions& o, const FactorialCliOptions& f) {
           for (const auto& p : r.pairs) {
             st.rows.push_back({r.groups[p.a].name + "-" + r.groups[p.b].name, Cell::sig(p.diff, 5), Cell::sig(p.lwr, 5),
                                Cell::sig(p.upr, 5), Cell::fixed(p.p_adj, 4), p.significant ? "yes" : "no"});
+            std::vector<Cell> row = {col.name, e.of_factor};
+            for (const auto& n : names) row.push_back(n == e.at_factor ? Cell(e.at_level) : Cell::missing());
+            for (Cell c : {Cell(r.groups[p.a].name), Cell(r.groups[p.b].name), Cell::sig(p.diff, 17),
+                           Cell::sig(p.lwr, 17), Cell::sig(p.upr, 17), Cell::sig(p.p_adj, 17),
+                           Cell(p.significant ? "true" : "false")})
+              row.push_back(c);
+            csv_effects.rows.push_back(std::move(row));
             jp.push_back({{"a", r.groups[p.a].name}, {"b", r.groups[p.b].name}, {"diff", json_number(p.diff)},
                           {"lwr", json_number(p.lwr)}, {"upr", json_number(p.upr)}, {"p_adj", json_number(p.p_adj)},
                           {"significant", p.significant}});
@@ -233,7 +246,10 @@ void run_factorial(const StatsOptions& o, const FactorialCliOptions& f) {
     if (!f.residual_figures.empty()) write_residual_figures(f.residual_figures, col.name, a, formats, doc, j);
     doc.json["analyses"].push_back(j);
   }
-  if (mix::io::parse_format(o.out.format) == mix::io::Format::csv) doc.tables = {csv};
+  if (mix::io::parse_format(o.out.format) == mix::io::Format::csv) {
+    doc.tables = {csv};
+    if (f.simple_effects) doc.tables.push_back(std::move(csv_effects));
+  }
   emit(doc, o.out);
 }
 

@@ -189,3 +189,35 @@ TEST_CASE("a singleton group beside replicated groups, as R's aov and TukeyHSD",
   const auto jt = nlohmann::json::parse(t.out)["analyses"][0];
   CHECK(jt["pairs"][0]["p_adj"].get<double>() == Approx(0.922690905005068).margin(1e-5));
 }
+
+TEST_CASE("factorial --simple-effects: differences of cell means are the decimal differences, JSON and CSV (issue 21)",
+          "[cli][anova][factorial][exact]") {
+  // Cell means 4.16 (A, T1), 5.44 (B, T1), 4.18 (A, T2), 4.18 (B, T2): T2 - T1 within A is
+  // 0.02 exactly (in doubles 0.019999999999999997; R's difference of the means,
+  // 0.019999999999999574). R 4.2, for the p-value and the residual MS:
+  //   d <- read.csv("se.csv"); fit <- aov(y ~ mix * temp, d)
+  //   deviance(fit) / df.residual(fit)                       # 0.01 on 16 df
+  //   m <- tapply(d$y, list(d$mix, d$temp), mean); se <- sqrt(0.01 * (1/5 + 1/5))
+  //   2 * pt(-abs(m["A","T2"] - m["A","T1"]) / se, 16)     # 0.755917661471896 (Tukey, 2 means)
+  const auto path = cli_temp_file(
+      "mix,temp,y\nA,T1,4.1\nA,T1,4.2\nA,T1,4.0\nA,T1,4.3\nA,T1,4.2\nB,T1,5.4\nB,T1,5.5\nB,T1,5.3\nB,T1,5.6\n"
+      "B,T1,5.4\nA,T2,4.2\nA,T2,4.1\nA,T2,4.3\nA,T2,4.1\nA,T2,4.2\nB,T2,4.2\nB,T2,4.1\nB,T2,4.2\nB,T2,4.3\nB,T2,4.1\n");
+  auto r = run_mixtool({"anova", path, "--factors", "mix,temp", "--simple-effects", "--format", "json"});
+  REQUIRE(r.code == 0);
+  const auto se = nlohmann::json::parse(r.out)["analyses"][0]["simple_effects"];
+  REQUIRE(se.size() == 4);
+  CHECK(se[0]["of"] == "mix");
+  CHECK(se[0]["pairs"][0]["diff"].dump() == "1.28");  // B - A at T1
+  CHECK(se[2]["at"]["mix"] == "A");
+  CHECK(se[2]["pairs"][0]["diff"].dump() == "0.02");  // T2 - T1 within A
+  CHECK(se[2]["pairs"][0]["p_adj"].get<double>() == Approx(0.755917661471896).epsilon(1e-12));
+  CHECK(se[3]["pairs"][0]["diff"].dump() == "-1.26");
+  CHECK_THAT(r.out, Catch::Contains("\"diff\": 0.02,"));
+  // CSV: the pairs as a second table, the level compared at in its factor's column.
+  auto c = run_mixtool({"anova", path, "--factors", "mix,temp", "--simple-effects", "--format", "csv"});
+  REQUIRE(c.code == 0);
+  CHECK_THAT(c.out, Catch::Contains("\n\nresponse,of,mix,temp,a,b,diff,lwr,upr,p_adj,significant\n"));
+  CHECK_THAT(c.out, Catch::Contains("\ny,mix,,T1,B,A,1.28,"));
+  CHECK_THAT(c.out, Catch::Contains("\ny,temp,A,,T2,T1,0.02,"));
+  CHECK_THAT(c.out, Catch::Contains("\ny,temp,B,,T2,T1,-1.26,"));
+}

@@ -250,7 +250,7 @@ FactorialAnova factorial_anova(std::span<const double> values, const std::vector
 
 std::vector<SimpleEffect> simple_effects_tukey(std::span<const double> values, const std::vector<Factor>& factors,
                                                std::size_t of, std::size_t at, const FactorialAnova& model,
-                                               double offset) {
+                                               double offset, int decimals) {
   if (of >= factors.size() || at >= factors.size() || of == at)
     throw InputError("simple effects: 'of' and 'at' must name two different factors");
   std::vector<SimpleEffect> out;
@@ -290,7 +290,7 @@ std::vector<SimpleEffect> simple_effects_tukey(std::span<const double> values, c
     e.at_level = fa.levels[lev];
     e.of_factor = fo.name;
     if (sorted.size() < 2) continue;
-    const auto groups = summarize_groups(v, g, sorted, offset);
+    const auto groups = summarize_groups(v, g, sorted, offset, decimals);
     e.tukey = tukey_hsd(groups, model.ms_residual, model.df_residual, model.alpha);
     out.push_back(std::move(e));
   }

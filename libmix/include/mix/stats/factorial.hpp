@@ -61,13 +61,16 @@ FactorialAnova factorial_anova(std::span<const double> values, const std::vector
 // Simple effects for two factors: for each level of factor `at`, Tukey–Kramer
 // comparisons of the levels of factor `of` (their cell means) using the full model's
 // residual MS and df (as emmeans' pairs(emmeans(fit, ~ of | at)), adjust = "tukey").
+// `offset` and `decimals` as for one_way_anova: values that are exact decimals (the CSV
+// reader's centred cells, at most `decimals` digits after the point) give exact-decimal
+// cell means and differences (0.02, not 0.019999999999999997); -1: unknown.
 struct SimpleEffect {
   std::string at_factor, at_level, of_factor;
   PairwiseResult tukey;
 };
 std::vector<SimpleEffect> simple_effects_tukey(std::span<const double> values, const std::vector<Factor>& factors,
                                                std::size_t of, std::size_t at, const FactorialAnova& model,
-                                               double offset = 0.0);
+                                               double offset = 0.0, int decimals = -1);
 
 std::string ss_type_name(SsType t);  // "I", "II", "III"
 
