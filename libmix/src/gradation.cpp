@@ -9,6 +9,8 @@
 #include <cstring>
 #include <cmath>
 #include <numeric>
+#include <optional>
+#include <utility>
 
 #include "mix/error.hpp"
 
@@ -400,6 +402,72 @@ double film_thickness_um(double pbe_pct, double gb, double sa, double ps_pct) {
   return 1000.0 * (pbe_pct / gb) / (sa * ps_pct);
 }
 
+namespace {
+
+__extension__ typedef __int128 int128;
+
+// v as units / 10^decimals with the fewest decimals (at most 15) that give v back, when
+// |units| < 2^53: the decimal a cell or an option was written as (96.54 is 9654 / 10^2).
+std::optional<std::pair<std::int64_t, int>> written_decimal(double v) {
+  if (!std::isfinite(v)) return std::nullopt;
+  double p = 1;
+  for (int d = 0; d <= 15; ++d, p *= 10) {
+    const double u = std::nearbyint(v * p);
+    if (!(std::fabs(u) < 9007199254740992.0)) return std::nullopt;
+    if (u / p == v) return std::pair{static_cast<std::int64_t>(u), d};
+  }
+  return std::nullopt;
+}
+
+int128 pow10_128(int d) {
+  int128 r = 1;
+  for (int i = 0; i < d; ++i) r *= 10;
+  return r;
+}
+
+// sum_j p_j P_j / sum_j p_j with one rounding, the p_j and P_j taken as the decimals they
+// were written as: sum (A_j B_j) / (10^beta sum A_j), A_j = p_j 10^alpha, B_j = P_j 10^beta
+// whole numbers. nullopt when a value is not such a decimal, a term passes 128 bits, or
+// the reduced fraction's terms pass 2^53 (the caller then divides in doubles).
+std::optional<double> exact_weighted_mean(const std::vector<double>& p, const std::vector<double>& P) {
+  std::vector<std::pair<std::int64_t, int>> a, b;
+  int alpha = 0, beta = 0;
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    const auto x = written_decimal(p[j]), y = written_decimal(P[j]);
+    if (!x || !y) return std::nullopt;
+    a.push_back(*x);
+    b.push_back(*y);
+    alpha = std::max(alpha, x->second);
+    beta = std::max(beta, y->second);
+  }
+  int128 num = 0, total = 0;
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    int128 aj, bj, ab;
+    if (__builtin_mul_overflow(int128(a[j].first), pow10_128(alpha - a[j].second), &aj) ||
+        __builtin_mul_overflow(int128(b[j].first), pow10_128(beta - b[j].second), &bj) ||
+        __builtin_mul_overflow(aj, bj, &ab) || __builtin_add_overflow(num, ab, &num) ||
+        __builtin_add_overflow(total, aj, &total))
+      return std::nullopt;
+  }
+  int128 den;
+  if (total <= 0 || __builtin_mul_overflow(total, pow10_128(beta), &den)) return std::nullopt;
+  int128 x = num < 0 ? -num : num, y = den;
+  while (y != 0) {
+    const int128 t = x % y;
+    x = y;
+    y = t;
+  }
+  if (x > 1) {
+    num /= x;
+    den /= x;
+  }
+  const int128 limit = int128(1) << 53;
+  if ((num < 0 ? -num : num) >= limit || den >= limit) return std::nullopt;
+  return static_cast<double>(num) / static_cast<double>(den);
+}
+
+}  // namespace
+
 Gradation combine(const std::vector<Gradation>& stockpiles, const std::vector<double>& proportions,
                   std::string name) {
   if (stockpiles.empty()) throw InputError("a blend needs at least one stockpile");
@@ -420,17 +488,25 @@ Gradation combine(const std::vector<Gradation>& stockpiles, const std::vector<do
     const double d = stockpiles.front().size_mm[i];
     double sum = 0.0;
     bool everywhere = true;
+    std::vector<double> passing;
     for (std::size_t j = 0; j < stockpiles.size() && everywhere; ++j) {
       const auto& s = stockpiles[j];
       auto it = std::find_if(s.size_mm.begin(), s.size_mm.end(), [&](double x) { return same_sieve(x, d); });
-      if (it == s.size_mm.end()) everywhere = false;
-      else sum += proportions[j] * s.percent_passing[static_cast<std::size_t>(it - s.size_mm.begin())];
+      if (it == s.size_mm.end()) {
+        everywhere = false;
+      } else {
+        passing.push_back(s.percent_passing[static_cast<std::size_t>(it - s.size_mm.begin())]);
+        sum += proportions[j] * passing.back();
+      }
     }
     if (!everywhere) continue;
     out.size_mm.push_back(d);
     // Over the proportions' own total (within 0.05 of 100), so a 100 %-passing sieve
-    // stays 100 and not 100 + rounding, which the gradation checks would refuse.
-    out.percent_passing.push_back(std::min(100.0, sum / total));
+    // stays 100 and not 100 + rounding, which the gradation checks would refuse; from
+    // the decimals as written when they are (25 % x 96.54 + ... is 86.328, not
+    // 86.32799999999999).
+    const auto exact = exact_weighted_mean(proportions, passing);
+    out.percent_passing.push_back(std::min(100.0, exact ? *exact : sum / total));
   }
   if (out.size_mm.empty()) throw InputError("the stockpiles have no sieve in common");
   return out;

@@ -189,3 +189,25 @@ TEST_CASE("blend: a control sieve missing from the data is undetermined, not a f
   CHECK(json::parse(r.out)["blends"][0]["control_points_pass"] == false);
   std::filesystem::remove(f);
 }
+
+TEST_CASE("blend: combined % passing from the exact decimals, rounded once, JSON and CSV (issue 21)",
+          "[cli][blend][exact]") {
+  // 25/15/35/25 of datasets/stockpile_gradations.csv, by hand in decimals (Python 3,
+  // fractions.Fraction over the file's cells): 3/8 in (9.5 mm)
+  // (25 x 68.08 + 15 x 80.52 + 35 x 94.60 + 25 x 96.48) / 100 = 86.328, #200 2.309
+  // (in doubles 86.32799999999999 and 2.3089999999999997).
+  auto r = run_mixtool({"blend", "datasets/stockpile_gradations.csv", "--proportions", "25,15,35,25", "--format",
+                        "json"});
+  REQUIRE(r.code == 0);
+  const auto pct = json::parse(r.out)["blends"][0]["combined_pct"];
+  REQUIRE(pct.size() == 9);
+  CHECK(pct[1].dump() == "86.328");
+  CHECK(pct[8].dump() == "2.309");
+  CHECK(pct[7].dump() == "3.8685");
+  CHECK_THAT(r.out, Catch::Contains("\"passing_pct\": 86.328,"));
+  auto c = run_mixtool({"blend", "datasets/stockpile_gradations.csv", "--proportions", "25,15,35,25", "--format",
+                        "csv"});
+  REQUIRE(c.code == 0);
+  CHECK_THAT(c.out, Catch::Contains("\n\"3/8\"\"\",9.5,86.328\n"));
+  CHECK_THAT(c.out, Catch::Contains("\n#200,0.075,2.309\n"));
+}
