@@ -186,7 +186,7 @@ void anova_section(SectionWriter& w) {
         g.name = mix.text(r);
         g.n = static_cast<std::size_t>(n.value(r));
         io::set_summary_mean(g, mean, r);
-        g.sd = io::sd_from_cv(cv, mean, r);  // CV % of the mean (population SD, ERRATA 11)
+        io::set_summary_sd(g, cv, true, mean, r);  // CV % of the mean (population SD, ERRATA 11)
         groups.push_back(g);
       }
       const std::string tlabel = fmt::format("{:g}", T);
