@@ -107,7 +107,7 @@ void run_factorial(const StatsOptions& o, const FactorialCliOptions& f) {
   if (!o.by.empty()) throw mix::InputError("--by is not used with --factors (list every factor in --factors)");
   if (!o.group.empty()) throw mix::InputError("--group is not used with --factors (list every factor in --factors)");
   const auto formats = mix::io::figure_formats(f.figure_formats);
-  const auto names = split_list(f.factors);
+  auto names = split_list(f.factors);
   if (names.size() < 2) throw mix::InputError("--factors needs at least 2 columns (use --group for one factor)");
   if (names.size() > 8) throw mix::InputError(fmt::format("--factors: at most 8 factors, got {}", names.size()));
   const auto t = load_table(o.in);
@@ -118,6 +118,7 @@ void run_factorial(const StatsOptions& o, const FactorialCliOptions& f) {
       throw mix::InputError(fmt::format("--factors: column '{}' is listed twice", n));
     fcols.push_back(c);
   }
+  for (std::size_t i = 0; i < names.size(); ++i) names[i] = t.columns[fcols[i]].name;  // as the file spells them
   mix::io::RoleRequest req;
   req.group = names[0];
   req.by = std::vector<std::string>(names.begin() + 1, names.end());

@@ -293,3 +293,21 @@ TEST_CASE("compaction reads heights in inches and one height column per specimen
     CHECK(err.find("converted to mm (x 25.4)") != std::string::npos);
   }
 }
+
+TEST_CASE("column names in any case: tukey, blend, gradation and the factorial anova", "[cli][excel]") {
+  auto r = run_mixtool({"tukey", "-", "--group", "MIX", "--value", "Rut_MM", "--format", "csv"},
+                       "mix,rut_mm\nA,1.5\nA,2.5\nB,3.5\nB,4.0\nC,6.0\nC,6.5\n");
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("\npairs,rut_mm,tukey,B,A,1.75,"));  // the file's spelling
+  r = run_mixtool({"blend", "datasets/stockpile_gradations.csv", "--group", "STOCKPILE", "--proportions",
+                   "25,15,35,25", "--format", "csv"});
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("\nhalf_inch_ca,25\n"));
+  r = run_mixtool({"gradation", "datasets/stockpile_gradations.csv", "--group", "Stockpile", "--format", "csv"});
+  CHECK(r.code == 0);
+  // Factor names as the file spells them, whatever the case given.
+  r = run_mixtool({"anova", "tests/data/bbr_m_value_raw.csv", "--factors", "MIX,Temperature_C", "--format", "csv"});
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("\nm_value_60s,mix,3,"));
+  CHECK_THAT(r.out, Catch::Contains("\nm_value_60s,mix:temperature_C,"));
+}
