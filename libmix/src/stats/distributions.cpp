@@ -101,9 +101,10 @@ double log_D(double z, double x) {
 }
 
 // log of the integral over z of exp(psi(z)) for a unimodal, bell-shaped psi whose
-// mode lies in [lo, hi]. Trapezoidal rule with step sigma/6 around the mode:
-// for these entire integrands the error is below exp(-pi^2 * 0.78 * 6) ~ 1e-20
-// even for the Gumbel-like shape of the maximum of 200 normals.
+// mode lies in [lo, hi]. Trapezoidal rule with step sigma/5 around the mode, out to
+// where psi has fallen by 40 (e^-40 = 4e-18 of the peak): for these entire integrands
+// the error is below exp(-pi^2 * 0.78 * 5) ~ 2e-17 even for the Gumbel-like shape of
+// the maximum of 200 normals.
 template <class Psi>
 double log_trapezoid(const Psi& psi, double lo, double hi) {
   const auto found = boost::math::tools::brent_find_minima(
@@ -115,12 +116,12 @@ double log_trapezoid(const Psi& psi, double lo, double hi) {
   const double curv = (psi(zm + d) - 2 * pm + psi(zm - d)) / (d * d);
   double sigma = curv < 0 ? 1 / std::sqrt(-curv) : 1.0;
   sigma = std::min(sigma, 1.5);
-  const double h = sigma / 6;
+  const double h = sigma / 5;
   double sum = 1.0;  // the node at the mode
   for (int dir = -1; dir <= 1; dir += 2) {
     for (int i = 1; i < 100000; ++i) {
       const double e = psi(zm + dir * i * h) - pm;
-      if (e < -50) break;
+      if (e < -40) break;
       sum += std::exp(e);
     }
   }
