@@ -375,20 +375,12 @@ struct LevelCache {
   static constexpr std::size_t slots = 4096;  // 40 labels collide in 256 slots, and a collision is a map lookup
   std::array<std::uint32_t, slots> code;
   LevelCache() { code.fill(missing_code); }
-  static std::size_t slot(std::string_view s) {
+  static std::size_t slot(const char* b, std::size_t n) {
     std::uint32_t h = 2166136261u;  // FNV-1a (Fowler, Noll, Vo)
-    for (unsigned char ch : s) h = (h ^ ch) * 16777619u;
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(b[i])) * 16777619u;
     return (h ^ (h >> 16)) & (slots - 1);
   }
 };
-
-bool same_text(const std::string& a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  if (b.size() > 16) return std::memcmp(a.data(), b.data(), b.size()) == 0;
-  for (std::size_t i = 0; i < b.size(); ++i)
-    if (a[i] != b[i]) return false;
-  return true;
-}
 
 // The records of one stretch of the data: column arrays (row numbers in bad_row
 // and line numbers relative to the stretch when it is not the first), the text
@@ -471,10 +463,10 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
     if (slots) slots->code[ci][slots->base + row] = k;
     else c.code.push_back(k);
   };
-  // The code of a cell's text among the column's levels (a new level when unseen).
-  auto intern = [&](Column& c, std::size_t ci, std::string_view s) __attribute__((always_inline)) {
-    std::uint32_t& cached = cache[ci].code[LevelCache::slot(s)];
-    if (cached != missing_code && same_text(c.levels[cached], s)) return cached;
+  // The code of a cell's text among the column's levels (a new level when unseen): a
+  // cache hit inline, on the text's bytes (not a string_view object, whose two halves
+  // stored and reloaded as one stall the store-to-load forwarding), else the dictionary.
+  auto intern_slow = [&](Column& c, std::size_t ci, std::string_view s) -> std::uint32_t {
     auto& m = out.dict[ci];
     auto it = m.find(s);
     std::uint32_t code;
@@ -485,8 +477,16 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
     } else {
       code = it->second;
     }
-    cached = code;
+    cache[ci].code[LevelCache::slot(s.data(), s.size())] = code;
     return code;
+  };
+  auto intern = [&](Column& c, std::size_t ci, const char* b, std::size_t n) __attribute__((always_inline)) {
+    const std::uint32_t cached = cache[ci].code[LevelCache::slot(b, n)];
+    if (cached != missing_code) {
+      const std::string& level = c.levels[cached];
+      if (level.size() == n && std::memcmp(level.data(), b, n) == 0) return cached;
+    }
+    return intern_slow(c, ci, std::string_view(b, n));
   };
   // A number parse_decimal (or the fast path) accepted: the column's facts and the
   // cell's exact deviation from the reference.
@@ -600,8 +600,7 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
     for (std::size_t ci = 0; ci < ncol; ++ci) {
       Column& c = out.columns[ci];
       const FastCell& fc = fast[ci];
-      const std::string_view cell(fc.b, static_cast<std::size_t>(fc.e - fc.b));
-      if (c.has_codes()) put_code(c, ci, intern(c, ci, cell));
+      if (c.has_codes()) put_code(c, ci, intern(c, ci, fc.b, static_cast<std::size_t>(fc.e - fc.b)));
       if (!c.is_numeric()) continue;
       // The common cell, inline: written with the reference's decimals, which the column
       // already has, and not close to cancelling against the offset. It stores what
@@ -617,7 +616,7 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
           continue;
         }
       }
-      store_number(c, ci, fc.d, false, cell);
+      store_number(c, ci, fc.d, false, std::string_view(fc.b, static_cast<std::size_t>(fc.e - fc.b)));
     }
     scan.skip_record(std::min(static_cast<std::size_t>(q - all.data()), all.size()));
     ++row;
@@ -652,7 +651,7 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
         if (c.has_codes()) put_code(c, ci, missing_code);
         continue;
       }
-      if (c.spelled) put_code(c, ci, intern(c, ci, s));
+      if (c.spelled) put_code(c, ci, intern(c, ci, s.data(), s.size()));
       if (c.is_numeric()) {
         if (!parse_decimal(s, decimal, d, overflow)) {
           if (!c.bad_row) {
@@ -665,7 +664,7 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
         }
         store_number(c, ci, d, overflow, s);
       } else {
-        put_code(c, ci, intern(c, ci, s));
+        put_code(c, ci, intern(c, ci, s.data(), s.size()));
       }
     }
     ++row;
