@@ -484,7 +484,16 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
     const std::uint32_t cached = cache[ci].code[LevelCache::slot(b, n)];
     if (cached != missing_code) {
       const std::string& level = c.levels[cached];
-      if (level.size() == n && std::memcmp(level.data(), b, n) == 0) return cached;
+      if (level.size() == n) {
+        const char* l = level.data();
+        bool same = true;
+        if (n > 16) {
+          same = std::memcmp(l, b, n) == 0;
+        } else {
+          for (std::size_t i = 0; i < n; ++i) same &= l[i] == b[i];  // short labels: no call
+        }
+        if (same) return cached;
+      }
     }
     return intern_slow(c, ci, std::string_view(b, n));
   };
