@@ -4,17 +4,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <utility>
 #include <span>
-#include <thread>
 
 #include "mix/error.hpp"
 #include "mix/stats/distributions.hpp"
-#include "detail/memory.hpp"  // libmix/src: implementation header, not installed
+#include "detail/memory.hpp"  // libmix/src: implementation headers, not installed
+#include "detail/parallel.hpp"
 
 namespace mix::stats {
 namespace {
@@ -518,35 +517,42 @@ VarianceTest brown_forsythe(std::span<const double> values, std::span<const std:
   // The values sorted by group into one array (a counting sort that keeps the input
   // order within each group), so that each group's median is an nth_element of its
   // slice; one allocation instead of one vector per group.
-  std::vector<std::size_t> start(k + 1, 0);
-  for (auto g : group) {
-    if (g >= k) throw InputError("group label out of range");
-    ++start[g + 1];
+  // Large inputs: the rows in 16 stretches, counted per group, each then written from
+  // where the earlier stretches' values of each group end, on two threads (the same
+  // array either way).
+  const std::size_t parts = values.size() >= (std::size_t(1) << 20) ? 16 : 1;
+  const std::size_t part_rows = (values.size() + parts - 1) / parts;
+  std::vector<std::size_t> at(parts * k, 0);  // at[p * k + g]: the count, then where stretch p writes group g
+  for (std::size_t p = 0; p < parts; ++p) {
+    std::size_t* c = &at[p * k];
+    for (std::size_t i = p * part_rows; i < std::min(values.size(), (p + 1) * part_rows); ++i) {
+      if (group[i] >= k) throw InputError("group label out of range");
+      ++c[group[i]];
+    }
   }
-  for (std::size_t g = 0; g < k; ++g) start[g + 1] += start[g];
+  std::vector<std::size_t> start(k + 1, 0);
+  for (std::size_t g = 0; g < k; ++g) {
+    start[g + 1] = start[g];
+    for (std::size_t p = 0; p < parts; ++p) start[g + 1] += at[p * k + g];
+  }
   std::unique_ptr<double[]> sorted(new double[values.size()]);  // not zero-filled: every slot is written
   mix::detail::advise_huge_pages(sorted.get(), values.size() * sizeof(double));
   {
-    // Large inputs: the second half of the rows on a second thread, from where the first
-    // half's values of each group end (the same array either way).
-    const bool two = values.size() >= (std::size_t(1) << 20) && std::thread::hardware_concurrency() > 1;
-    const std::size_t half = two ? values.size() / 2 : values.size();
-    std::vector<std::size_t> next(start.begin(), start.end() - 1), next2(next);
-    if (two)
-      for (std::size_t i = 0; i < half; ++i) ++next2[group[i]];
-    auto scatter = [&](std::vector<std::size_t>& at, std::size_t from, std::size_t to) {
-      for (std::size_t i = from; i < to; ++i) sorted[at[group[i]]++] = values[i];
-    };
-    std::thread second;
-    if (two) {
-      try {
-        second = std::thread(scatter, std::ref(next2), half, values.size());
-      } catch (...) {
+    for (std::size_t g = 0; g < k; ++g) {
+      std::size_t pos = start[g];
+      for (std::size_t p = 0; p < parts; ++p) {
+        const std::size_t n = at[p * k + g];
+        at[p * k + g] = pos;
+        pos += n;
       }
     }
-    scatter(next, 0, half);
-    if (second.joinable()) second.join();
-    else if (half < values.size()) scatter(next2, half, values.size());
+    auto scatter = [&](std::size_t p) {
+      std::size_t* c = &at[p * k];
+      for (std::size_t i = p * part_rows; i < std::min(values.size(), (p + 1) * part_rows); ++i)
+        sorted[c[group[i]]++] = values[i];
+    };
+    if (parts > 1) mix::detail::parallel_tasks(parts, scatter);
+    else scatter(0);
   }
   std::vector<std::span<double>> by(k);
   for (std::size_t g = 0; g < k; ++g) by[g] = std::span<double>(sorted.get() + start[g], start[g + 1] - start[g]);
@@ -613,25 +619,10 @@ VarianceTest brown_forsythe(std::span<const double> values, std::span<const std:
     for (double x : v) ss.add((x - mean[g]) * (x - mean[g]));
     ss_of[g] = ss.value();
   };
-  // The second thread takes the groups from the end until it holds about half the
-  // observations.
-  std::size_t split = k;
-  if (values.size() >= (std::size_t(1) << 20) && k > 1 && std::thread::hardware_concurrency() > 1) {
-    std::size_t tail = 0;
-    while (split > 1 && 2 * (tail + by[split - 1].size()) <= values.size()) tail += by[--split].size();
-  }
-  std::thread helper;
-  if (split < k) {
-    try {
-      helper = std::thread([&] {
-        for (std::size_t g = split; g < k; ++g) one_group(g);
-      });
-    } catch (...) {
-      split = k;  // no thread: all groups here
-    }
-  }
-  for (std::size_t g = 0; g < split; ++g) one_group(g);
-  if (helper.joinable()) helper.join();
+  // Large inputs: the groups on two threads, each taking the next group.
+  if (values.size() >= (std::size_t(1) << 20)) mix::detail::parallel_tasks(k, one_group);
+  else
+    for (std::size_t g = 0; g < k; ++g) one_group(g);
   for (std::size_t g = 0; g < k; ++g) {
     t.groups[g].n = by[g].size();
     if (by[g].empty()) continue;

@@ -45,7 +45,6 @@
 #include <map>
 #include <mutex>
 #include <string>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -62,6 +61,7 @@
 
 #include "mix/error.hpp"
 #include "stats/studentized_range.hpp"
+#include "detail/parallel.hpp"
 
 namespace mix::stats {
 
@@ -217,8 +217,8 @@ struct range_table {
     c0.assign(pieces * n, 0.0);
     c1.assign(pieces * n, 0.0);
     c2.assign(pieces * n, 0.0);
-    // Each piece on its own (about 5 ms for all at k = 40): the odd pieces on a second
-    // thread when there are two cores; the coefficients do not depend on that.
+    // Each piece on its own (about 6 ms of CPU for all at k = 40), on two threads; the
+    // coefficients do not depend on that.
     auto piece = [&](int p) {
       std::vector<double> g(n);
       const double a = p * width;
@@ -244,17 +244,7 @@ struct range_table {
       derivative(&c1[p * n], &c2[p * n], n);
       c[0] *= 0.5;  // store c0 halved so that evaluation is a plain sum
     };
-    std::thread helper;
-    if (std::thread::hardware_concurrency() > 1) {
-      try {
-        helper = std::thread([&] {
-          for (int p = 1; p < pieces; p += 2) piece(p);
-        });
-      } catch (...) {
-      }
-    }
-    for (int p = 0; p < pieces; p += helper.joinable() ? 2 : 1) piece(p);
-    if (helper.joinable()) helper.join();
+    mix::detail::parallel_tasks(pieces, [&](std::size_t p) { piece(static_cast<int>(p)); });
     // Median of the range (L = 0), by bisection: a starting point for the mode search.
     double lo = 0, hi = x_max;
     for (int it = 0; it < 60; ++it) {

@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 #include "mix/error.hpp"
 #include "mix/stats/distributions.hpp"
+#include "detail/parallel.hpp"  // libmix/src: implementation header, not installed
 
 namespace mix::stats {
 namespace {
@@ -78,25 +78,18 @@ PairwiseResult tukey_hsd(const std::vector<GroupSummary>& groups, double ms_with
       c.df = df_within;
       r.pairs.push_back(c);
     }
-  // The p-values (about 5 us each) and the critical value: with many pairs, the second
-  // half of the p-values on a second thread; each is computed alone, so the results do
-  // not depend on that.
+  // The p-values (about 3.5 us each): with many pairs, in tasks of 32 on two threads;
+  // each is computed alone, so the results do not depend on that.
   const studentized_range_distribution dist(k, df_within);  // its table built once, then shared read-only
-  auto p_values = [&](std::size_t from, std::size_t to) {
-    for (std::size_t i = from; i < to; ++i) r.pairs[i].p_adj = cdf(boost::math::complement(dist, r.pairs[i].q));
+  constexpr std::size_t per_task = 32;
+  auto p_values = [&](std::size_t task) {
+    for (std::size_t i = task * per_task; i < std::min(r.pairs.size(), (task + 1) * per_task); ++i)
+      r.pairs[i].p_adj = cdf(boost::math::complement(dist, r.pairs[i].q));
   };
-  const std::size_t half = r.pairs.size() >= 64 && std::thread::hardware_concurrency() > 1 ? r.pairs.size() / 2
-                                                                                           : r.pairs.size();
-  std::thread helper;
-  if (half < r.pairs.size()) {
-    try {
-      helper = std::thread(p_values, half, r.pairs.size());
-    } catch (...) {
-    }
-  }
+  const std::size_t tasks = (r.pairs.size() + per_task - 1) / per_task;
+  if (tasks > 1) mix::detail::parallel_tasks(tasks, p_values);
+  else if (tasks == 1) p_values(0);
   r.q_crit = range_quantile_upper(alpha, k, df_within);
-  p_values(0, helper.joinable() ? half : r.pairs.size());
-  if (helper.joinable()) helper.join();
   for (auto& c : r.pairs) {
     c.lwr = c.diff - r.q_crit * c.se;
     c.upr = c.diff + r.q_crit * c.se;
