@@ -368,17 +368,56 @@ struct Hash {
 
 using Dict = std::unordered_map<std::string, std::uint32_t, Hash, std::equal_to<>>;
 
-// Codes of a text column's levels by a hash of their text, in front of the
-// dictionary: a group column cycles through a few levels, and a slot hit costs a
-// short hash and one compare.
+// Codes of a text column's levels in front of its dictionary: labels of at most 8
+// bytes (the usual mix names) in an open-addressing table keyed by those bytes, so that
+// a lookup is one multiply and one or two compares, with no pointer to follow; longer
+// labels by a hash of their text into a direct-mapped cache of codes.
 struct LevelCache {
-  static constexpr std::size_t slots = 4096;  // 40 labels collide in 256 slots, and a collision is a map lookup
+  static constexpr std::size_t slots = 4096;  // longer labels: 40 collide in 256 slots, a collision is a map lookup
   std::array<std::uint32_t, slots> code;
-  LevelCache() { code.fill(missing_code); }
+  static constexpr std::size_t short_slots = 256, short_max = 128;  // at most half full
+  std::array<std::uint64_t, short_slots> short_key{};
+  std::array<std::uint32_t, short_slots> short_code;
+  std::array<std::uint8_t, short_slots> short_len{};
+  std::size_t short_used = 0;
+  LevelCache() {
+    code.fill(missing_code);
+    short_code.fill(missing_code);
+  }
   static std::size_t slot(const char* b, std::size_t n) {
     std::uint32_t h = 2166136261u;  // FNV-1a (Fowler, Noll, Vo)
     for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(b[i])) * 16777619u;
     return (h ^ (h >> 16)) & (slots - 1);
+  }
+  // The first n <= 8 bytes at b as a number (zero above them); `readable` bytes may be read.
+  static std::uint64_t short_key_of(const char* b, std::size_t n, std::size_t readable) {
+    std::uint64_t k = 0;
+    if (readable >= 8) {
+      std::memcpy(&k, b, 8);
+      if (n < 8) k &= (std::uint64_t(1) << (8 * n)) - 1;
+    } else {
+      std::memcpy(&k, b, n);
+    }
+    return k;
+  }
+  static std::size_t short_slot(std::uint64_t k, std::size_t n) {
+    return static_cast<std::size_t>(((k + n) * 0x9E3779B97F4A7C15ull) >> 56) & (short_slots - 1);
+  }
+  // The code of a short label, or missing_code when it is not in the table.
+  std::uint32_t find_short(std::uint64_t k, std::size_t n) const {
+    for (std::size_t i = short_slot(k, n);; i = (i + 1) & (short_slots - 1)) {
+      if (short_code[i] == missing_code) return missing_code;
+      if (short_key[i] == k && short_len[i] == n) return short_code[i];
+    }
+  }
+  void add_short(std::uint64_t k, std::size_t n, std::uint32_t c) {
+    if (short_used >= short_max) return;  // full: the dictionary answers
+    std::size_t i = short_slot(k, n);
+    while (short_code[i] != missing_code) i = (i + 1) & (short_slots - 1);
+    short_key[i] = k;
+    short_len[i] = static_cast<std::uint8_t>(n);
+    short_code[i] = c;
+    ++short_used;
   }
 };
 
@@ -477,23 +516,22 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
     } else {
       code = it->second;
     }
-    cache[ci].code[LevelCache::slot(s.data(), s.size())] = code;
+    if (s.size() <= 8) cache[ci].add_short(LevelCache::short_key_of(s.data(), s.size(), s.size()), s.size(), code);
+    else cache[ci].code[LevelCache::slot(s.data(), s.size())] = code;
     return code;
   };
-  auto intern = [&](Column& c, std::size_t ci, const char* b, std::size_t n) __attribute__((always_inline)) {
+  // `readable`: bytes that may be read from b (>= n; the fast path passes the rest of the text).
+  auto intern = [&](Column& c, std::size_t ci, const char* b, std::size_t n, std::size_t readable)
+                    __attribute__((always_inline)) {
+    if (n <= 8) {
+      const std::uint32_t k = cache[ci].find_short(LevelCache::short_key_of(b, n, readable), n);
+      if (k != missing_code) return k;
+      return intern_slow(c, ci, std::string_view(b, n));
+    }
     const std::uint32_t cached = cache[ci].code[LevelCache::slot(b, n)];
     if (cached != missing_code) {
       const std::string& level = c.levels[cached];
-      if (level.size() == n) {
-        const char* l = level.data();
-        bool same = true;
-        if (n > 16) {
-          same = std::memcmp(l, b, n) == 0;
-        } else {
-          for (std::size_t i = 0; i < n; ++i) same &= l[i] == b[i];  // short labels: no call
-        }
-        if (same) return cached;
-      }
+      if (level.size() == n && std::memcmp(level.data(), b, n) == 0) return cached;
     }
     return intern_slow(c, ci, std::string_view(b, n));
   };
@@ -609,7 +647,8 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
     for (std::size_t ci = 0; ci < ncol; ++ci) {
       Column& c = out.columns[ci];
       const FastCell& fc = fast[ci];
-      if (c.has_codes()) put_code(c, ci, intern(c, ci, fc.b, static_cast<std::size_t>(fc.e - fc.b)));
+      if (c.has_codes())
+        put_code(c, ci, intern(c, ci, fc.b, static_cast<std::size_t>(fc.e - fc.b), static_cast<std::size_t>(text_end - fc.b)));
       if (!c.is_numeric()) continue;
       // The common cell, inline: written with the reference's decimals, which the column
       // already has, and not close to cancelling against the offset. It stores what
@@ -660,7 +699,7 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
         if (c.has_codes()) put_code(c, ci, missing_code);
         continue;
       }
-      if (c.spelled) put_code(c, ci, intern(c, ci, s.data(), s.size()));
+      if (c.spelled) put_code(c, ci, intern(c, ci, s.data(), s.size(), s.size()));
       if (c.is_numeric()) {
         if (!parse_decimal(s, decimal, d, overflow)) {
           if (!c.bad_row) {
@@ -673,7 +712,7 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
         }
         store_number(c, ci, d, overflow, s);
       } else {
-        put_code(c, ci, intern(c, ci, s.data(), s.size()));
+        put_code(c, ci, intern(c, ci, s.data(), s.size(), s.size()));
       }
     }
     ++row;
