@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <map>
 #include <set>
 #include <unordered_map>
@@ -126,14 +127,16 @@ ColumnRoles infer_roles(const Table& t, const RoleRequest& request) {
     if (col.bad_row) numeric_column(t, col.name);
     // Distinct values (at most 13 are tracked: more means "not a factor") and
     // the (group, value) cells they fall in.
+    // The cells present are the rows less the missing ones (a numeric column's NaN cells
+    // are its missing cells: a bad cell was an error above), so the scan stops at the
+    // 13th distinct value.
     std::vector<double> distinct_values;
-    std::size_t present = 0;
+    const std::size_t present = t.rows() - col.missing;
     bool many = false;
-    for (std::size_t r = 0; r < t.rows(); ++r) {
-      if (col.is_missing(r)) continue;
-      ++present;
+    for (std::size_t r = 0; r < t.rows() && !many; ++r) {
       const double v = col.deviation[r];
-      if (!many && std::find(distinct_values.begin(), distinct_values.end(), v) == distinct_values.end()) {
+      if (std::isnan(v)) continue;
+      if (std::find(distinct_values.begin(), distinct_values.end(), v) == distinct_values.end()) {
         distinct_values.push_back(v);
         many = distinct_values.size() > 12;
       }

@@ -138,6 +138,8 @@ double pow10(int d) {
   return p;
 }
 
+// Two passes over the rows; a large input (2^20 rows or more) in two fixed halves on two
+// threads, each with its own sums, added in order (the same on one thread).
 GroupMoments group_moments(std::span<const double> values, std::span<const std::uint32_t> group,
                            std::size_t k, int decimals = -1) {
   if (values.size() != group.size()) throw InputError("values and group labels differ in length");
@@ -145,35 +147,90 @@ GroupMoments group_moments(std::span<const double> values, std::span<const std::
   m.n.assign(k, 0);
   m.mean.assign(k, 0.0);
   m.ss.assign(k, 0.0);
-  std::vector<Sum> sum(k);
   m.exact = decimals >= 0 && decimals <= 22;
   m.decimals = m.exact ? decimals : 0;
   m.units.assign(k, 0);
   const double p = pow10(m.decimals);
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    if (group[i] >= k) throw InputError("group label out of range");
-    if (!std::isfinite(values[i]))
-      throw InputError(fmt::format("observation {} is not a finite number", i + 1));
-    sum[group[i]].add(values[i]);
-    ++m.n[group[i]];
-    if (m.exact) {
-      // The value is the rounded units / 10^d exactly when that one rounding gives it back.
-      // Round to the nearest whole number by adding and removing 1.5 * 2^52 (exact for
-      // |x| < 2^51, where nearbyint is a library call without SSE4.1).
-      const double x = values[i] * p;
-      const double u = (x + 0x1.8p52) - 0x1.8p52;
-      if (std::fabs(x) < 0x1p51 && u / p == values[i]) m.units[group[i]] += static_cast<std::int64_t>(u);
-      else m.exact = false;
+  const std::size_t parts = values.size() >= (std::size_t(1) << 20) ? 2 : 1;
+  const std::size_t part_rows = (values.size() + parts - 1) / std::max<std::size_t>(parts, 1);
+  struct Part {
+    std::vector<Sum> sum, dev, sq;
+    std::vector<std::size_t> n;
+    std::vector<int128> units;
+    bool exact = true, spread = false;
+    std::size_t bad = SIZE_MAX;  // the first row out of range or not finite
+  };
+  std::vector<Part> part(parts);
+  auto pass1 = [&](std::size_t h) {
+    Part& q = part[h];
+    q.sum.assign(k, {});
+    q.n.assign(k, 0);
+    q.units.assign(k, 0);
+    q.exact = m.exact;
+    for (std::size_t i = h * part_rows; i < std::min(values.size(), (h + 1) * part_rows); ++i) {
+      if (group[i] >= k || !std::isfinite(values[i])) {
+        q.bad = i;
+        return;
+      }
+      q.sum[group[i]].add(values[i]);
+      ++q.n[group[i]];
+      if (q.exact) {
+        // The value is the rounded units / 10^d exactly when that one rounding gives it back.
+        // Round to the nearest whole number by adding and removing 1.5 * 2^52 (exact for
+        // |x| < 2^51, where nearbyint is a library call without SSE4.1).
+        const double x = values[i] * p;
+        const double u = (x + 0x1.8p52) - 0x1.8p52;
+        if (std::fabs(x) < 0x1p51 && u / p == values[i]) q.units[group[i]] += static_cast<std::int64_t>(u);
+        else q.exact = false;
+      }
+    }
+  };
+  if (parts > 1) mix::detail::parallel_tasks(parts, pass1);
+  else if (parts == 1) pass1(0);
+  for (const auto& q : part)
+    if (q.bad != SIZE_MAX) {
+      if (group[q.bad] >= k) throw InputError("group label out of range");
+      throw InputError(fmt::format("observation {} is not a finite number", q.bad + 1));
+    }
+  std::vector<Sum> sum = parts == 1 ? std::move(part[0].sum) : std::vector<Sum>(k);
+  if (parts > 1)
+    for (std::size_t g = 0; g < k; ++g)
+      for (const auto& q : part) {
+        sum[g].add(q.sum[g].s);
+        sum[g].add(q.sum[g].c);
+      }
+  for (const auto& q : part) {
+    m.exact = m.exact && q.exact;
+    for (std::size_t g = 0; g < k; ++g) {
+      m.n[g] += q.n[g];
+      m.units[g] += q.units[g];
     }
   }
   for (std::size_t g = 0; g < k; ++g) m.mean[g] = m.n[g] ? sum[g].value() / double(m.n[g]) : 0.0;
-  std::vector<Sum> dev(k), sq(k);
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    const double d = values[i] - m.mean[group[i]];
-    if (d != 0) m.spread = true;
-    dev[group[i]].add(d);
-    sq[group[i]].add(d * d);
-  }
+  auto pass2 = [&](std::size_t h) {
+    Part& q = part[h];
+    q.dev.assign(k, {});
+    q.sq.assign(k, {});
+    for (std::size_t i = h * part_rows; i < std::min(values.size(), (h + 1) * part_rows); ++i) {
+      const double d = values[i] - m.mean[group[i]];
+      if (d != 0) q.spread = true;
+      q.dev[group[i]].add(d);
+      q.sq[group[i]].add(d * d);
+    }
+  };
+  if (parts > 1) mix::detail::parallel_tasks(parts, pass2);
+  else if (parts == 1) pass2(0);
+  std::vector<Sum> dev = parts == 1 ? std::move(part[0].dev) : std::vector<Sum>(k);
+  std::vector<Sum> sq = parts == 1 ? std::move(part[0].sq) : std::vector<Sum>(k);
+  if (parts > 1)
+    for (std::size_t g = 0; g < k; ++g)
+      for (const auto& q : part) {
+        dev[g].add(q.dev[g].s);
+        dev[g].add(q.dev[g].c);
+        sq[g].add(q.sq[g].s);
+        sq[g].add(q.sq[g].c);
+      }
+  for (const auto& q : part) m.spread = m.spread || q.spread;
   m.sum.assign(k, 0.0);
   for (std::size_t g = 0; g < k; ++g) {
     if (!m.n[g]) continue;
