@@ -1050,15 +1050,18 @@ bool parse_parallel(std::string_view text, const Table& t, const Scanner& scan, 
       slice(i, main.line.data(), sizeof(std::uint32_t));
     }
     sync.arrive_and_wait();  // pages faulted in, each slice by its thread
-    if (i == 0 && !failed) {
+    if (!failed) {
+      // The arrays sized (and so zero-filled) by the threads in turn: array j by thread
+      // j % nchunk, the line numbers by the last.
       try {
+        std::size_t j = 0;
         for (auto& c : main.columns) {
-          if (c.is_numeric()) c.deviation.resize(base[nchunk]);
-          if (c.has_codes()) c.code.resize(base[nchunk]);
+          if (c.is_numeric() && j++ % nchunk == i) c.deviation.resize(base[nchunk]);
+          if (c.has_codes() && j++ % nchunk == i) c.code.resize(base[nchunk]);
         }
-        main.line.resize(base[nchunk]);
+        if (i == nchunk - 1) main.line.resize(base[nchunk]);
       } catch (...) {
-        error[0] = std::current_exception();
+        error[i] = std::current_exception();
         failed = true;
       }
     }
