@@ -368,27 +368,58 @@ struct Hash {
 
 using Dict = std::unordered_map<std::string, std::uint32_t, Hash, std::equal_to<>>;
 
-// Codes of a text column's levels by a hash of their text, in front of the
-// dictionary: a group column cycles through a few levels, and a slot hit costs a
-// short hash and one compare.
+// Codes of a text column's levels in front of its dictionary: labels of at most 8
+// bytes (the usual mix names) in an open-addressing table keyed by those bytes, so that
+// a lookup is one multiply and one or two compares, with no pointer to follow; longer
+// labels by a hash of their text into a direct-mapped cache of codes.
 struct LevelCache {
-  static constexpr std::size_t slots = 256;
+  static constexpr std::size_t slots = 4096;  // longer labels: 40 collide in 256 slots, a collision is a map lookup
   std::array<std::uint32_t, slots> code;
-  LevelCache() { code.fill(missing_code); }
-  static std::size_t slot(std::string_view s) {
+  static constexpr std::size_t short_slots = 256, short_max = 128;  // at most half full
+  std::array<std::uint64_t, short_slots> short_key{};
+  std::array<std::uint32_t, short_slots> short_code;
+  std::array<std::uint8_t, short_slots> short_len{};
+  std::size_t short_used = 0;
+  LevelCache() {
+    code.fill(missing_code);
+    short_code.fill(missing_code);
+  }
+  static std::size_t slot(const char* b, std::size_t n) {
     std::uint32_t h = 2166136261u;  // FNV-1a (Fowler, Noll, Vo)
-    for (unsigned char ch : s) h = (h ^ ch) * 16777619u;
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(b[i])) * 16777619u;
     return (h ^ (h >> 16)) & (slots - 1);
   }
+  // The first n <= 8 bytes at b as a number (zero above them); `readable` bytes may be read.
+  static std::uint64_t short_key_of(const char* b, std::size_t n, std::size_t readable) {
+    std::uint64_t k = 0;
+    if (readable >= 8) {
+      std::memcpy(&k, b, 8);
+      if (n < 8) k &= (std::uint64_t(1) << (8 * n)) - 1;
+    } else {
+      std::memcpy(&k, b, n);
+    }
+    return k;
+  }
+  static std::size_t short_slot(std::uint64_t k, std::size_t n) {
+    return static_cast<std::size_t>(((k + n) * 0x9E3779B97F4A7C15ull) >> 56) & (short_slots - 1);
+  }
+  // The code of a short label, or missing_code when it is not in the table.
+  std::uint32_t find_short(std::uint64_t k, std::size_t n) const {
+    for (std::size_t i = short_slot(k, n);; i = (i + 1) & (short_slots - 1)) {
+      if (short_code[i] == missing_code) return missing_code;
+      if (short_key[i] == k && short_len[i] == n) return short_code[i];
+    }
+  }
+  void add_short(std::uint64_t k, std::size_t n, std::uint32_t c) {
+    if (short_used >= short_max) return;  // full: the dictionary answers
+    std::size_t i = short_slot(k, n);
+    while (short_code[i] != missing_code) i = (i + 1) & (short_slots - 1);
+    short_key[i] = k;
+    short_len[i] = static_cast<std::uint8_t>(n);
+    short_code[i] = c;
+    ++short_used;
+  }
 };
-
-bool same_text(const std::string& a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  if (b.size() > 16) return std::memcmp(a.data(), b.data(), b.size()) == 0;
-  for (std::size_t i = 0; i < b.size(); ++i)
-    if (a[i] != b[i]) return false;
-  return true;
-}
 
 // The records of one stretch of the data: column arrays (row numbers in bad_row
 // and line numbers relative to the stretch when it is not the first), the text
@@ -471,10 +502,10 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
     if (slots) slots->code[ci][slots->base + row] = k;
     else c.code.push_back(k);
   };
-  // The code of a cell's text among the column's levels (a new level when unseen).
-  auto intern = [&](Column& c, std::size_t ci, std::string_view s) {
-    std::uint32_t& cached = cache[ci].code[LevelCache::slot(s)];
-    if (cached != missing_code && same_text(c.levels[cached], s)) return cached;
+  // The code of a cell's text among the column's levels (a new level when unseen): a
+  // cache hit inline, on the text's bytes (not a string_view object, whose two halves
+  // stored and reloaded as one stall the store-to-load forwarding), else the dictionary.
+  auto intern_slow = [&](Column& c, std::size_t ci, std::string_view s) -> std::uint32_t {
     auto& m = out.dict[ci];
     auto it = m.find(s);
     std::uint32_t code;
@@ -485,8 +516,24 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
     } else {
       code = it->second;
     }
-    cached = code;
+    if (s.size() <= 8) cache[ci].add_short(LevelCache::short_key_of(s.data(), s.size(), s.size()), s.size(), code);
+    else cache[ci].code[LevelCache::slot(s.data(), s.size())] = code;
     return code;
+  };
+  // `readable`: bytes that may be read from b (>= n; the fast path passes the rest of the text).
+  auto intern = [&](Column& c, std::size_t ci, const char* b, std::size_t n, std::size_t readable)
+                    __attribute__((always_inline)) {
+    if (n <= 8) {
+      const std::uint32_t k = cache[ci].find_short(LevelCache::short_key_of(b, n, readable), n);
+      if (k != missing_code) return k;
+      return intern_slow(c, ci, std::string_view(b, n));
+    }
+    const std::uint32_t cached = cache[ci].code[LevelCache::slot(b, n)];
+    if (cached != missing_code) {
+      const std::string& level = c.levels[cached];
+      if (level.size() == n && std::memcmp(level.data(), b, n) == 0) return cached;
+    }
+    return intern_slow(c, ci, std::string_view(b, n));
   };
   // A number parse_decimal (or the fast path) accepted: the column's facts and the
   // cell's exact deviation from the reference.
@@ -599,9 +646,25 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
     record_line(line_no);
     for (std::size_t ci = 0; ci < ncol; ++ci) {
       Column& c = out.columns[ci];
-      const std::string_view cell(fast[ci].b, static_cast<std::size_t>(fast[ci].e - fast[ci].b));
-      if (c.has_codes()) put_code(c, ci, intern(c, ci, cell));
-      if (c.is_numeric()) store_number(c, ci, fast[ci].d, false, cell);
+      const FastCell& fc = fast[ci];
+      if (c.has_codes())
+        put_code(c, ci, intern(c, ci, fc.b, static_cast<std::size_t>(fc.e - fc.b), static_cast<std::size_t>(text_end - fc.b)));
+      if (!c.is_numeric()) continue;
+      // The common cell, inline: written with the reference's decimals, which the column
+      // already has, and not close to cancelling against the offset. It stores what
+      // store_number would (the same exact_difference), with nothing else to update.
+      const auto& ref = out.reference[ci];
+      const int w = fc.d.written;
+      if (ref && fc.d.exponent == ref->exponent && fc.d.mantissa != 0 && w == c.text_decimals &&
+          (c.decimals < 0 || w <= c.decimals) && !out.lossy[ci]) {
+        const double diff = static_cast<double>(fc.d.mantissa - ref->mantissa);
+        const double v = fc.d.exponent == 0 ? diff : diff / kPow10[-fc.d.exponent];
+        if (!(std::fabs(c.offset + v) < 0x1p-20 * std::fabs(c.offset))) {
+          put_deviation(c, ci, v);
+          continue;
+        }
+      }
+      store_number(c, ci, fc.d, false, std::string_view(fc.b, static_cast<std::size_t>(fc.e - fc.b)));
     }
     scan.skip_record(std::min(static_cast<std::size_t>(q - all.data()), all.size()));
     ++row;
@@ -636,7 +699,7 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
         if (c.has_codes()) put_code(c, ci, missing_code);
         continue;
       }
-      if (c.spelled) put_code(c, ci, intern(c, ci, s));
+      if (c.spelled) put_code(c, ci, intern(c, ci, s.data(), s.size(), s.size()));
       if (c.is_numeric()) {
         if (!parse_decimal(s, decimal, d, overflow)) {
           if (!c.bad_row) {
@@ -649,7 +712,7 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
         }
         store_number(c, ci, d, overflow, s);
       } else {
-        put_code(c, ci, intern(c, ci, s));
+        put_code(c, ci, intern(c, ci, s.data(), s.size(), s.size()));
       }
     }
     ++row;
@@ -789,9 +852,11 @@ std::string read_file(const std::string& path) {
 
 Table read_csv_file(const std::string& path, const CsvOptions& options) {
   if (path != "-") {
-    // Regular files are read whole into a buffer on huge pages: on the machines this
-    // was timed on, that (about 7 ms for 26 MB) beats a MAP_POPULATE mapping, whose
-    // pages still cost about 17 ms at first touch.
+    // A regular file of 4 MiB or more is mapped (its page-cache pages, read ahead and
+    // mapped at once): fresh anonymous memory is the expensive part of a large read on
+    // the virtual machines this was timed on (each new page is zeroed, and one the host
+    // has reclaimed costs about 1 ms per MiB), where the mapping of 26 MB costs 3 ms.
+    // Smaller files, and files that cannot be mapped, are read into a buffer.
     int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) throw IoError(fmt::format("{}: cannot open file ({})", path, std::strerror(errno)));
     struct Close {
@@ -803,6 +868,21 @@ Table read_csv_file(const std::string& path, const CsvOptions& options) {
     if (stated && S_ISDIR(st.st_mode)) throw IoError(fmt::format("{}: is a directory, not a file", path));
     if (stated && S_ISREG(st.st_mode) && st.st_size > 0) {
       const std::size_t size = static_cast<std::size_t>(st.st_size);
+      if (size >= (std::size_t(4) << 20)) {
+        int flags = MAP_PRIVATE;
+#ifdef MAP_POPULATE
+        flags |= MAP_POPULATE;
+#endif
+        void* map = ::mmap(nullptr, size, PROT_READ, flags, fd, 0);
+        if (map != MAP_FAILED) {
+          struct Unmap {
+            void* p;
+            std::size_t n;
+            ~Unmap() { ::munmap(p, n); }
+          } unmap{map, size};
+          return read_csv(std::string_view(static_cast<const char*>(map), size), path, options);
+        }
+      }
       constexpr std::size_t huge = std::size_t(1) << 21;
       const std::size_t capacity = (size + huge - 1) / huge * huge;
       struct Free {
@@ -970,15 +1050,18 @@ bool parse_parallel(std::string_view text, const Table& t, const Scanner& scan, 
       slice(i, main.line.data(), sizeof(std::uint32_t));
     }
     sync.arrive_and_wait();  // pages faulted in, each slice by its thread
-    if (i == 0 && !failed) {
+    if (!failed) {
+      // The arrays sized (and so zero-filled) by the threads in turn: array j by thread
+      // j % nchunk, the line numbers by the last.
       try {
+        std::size_t j = 0;
         for (auto& c : main.columns) {
-          if (c.is_numeric()) c.deviation.resize(base[nchunk]);
-          if (c.has_codes()) c.code.resize(base[nchunk]);
+          if (c.is_numeric() && j++ % nchunk == i) c.deviation.resize(base[nchunk]);
+          if (c.has_codes() && j++ % nchunk == i) c.code.resize(base[nchunk]);
         }
-        main.line.resize(base[nchunk]);
+        if (i == nchunk - 1) main.line.resize(base[nchunk]);
       } catch (...) {
-        error[0] = std::current_exception();
+        error[i] = std::current_exception();
         failed = true;
       }
     }
@@ -1280,6 +1363,14 @@ std::vector<std::size_t> complete_rows(const Table& t, const std::vector<std::si
     const Column& c = t.columns[ci];
     if (c.is_numeric() && c.bad_row)
       throw InputError(fmt::format("{}: '{}' is not a number", t.where(*c.bad_row, ci), c.bad_text));
+  }
+  const bool none_missing =
+      std::all_of(columns.begin(), columns.end(), [&](std::size_t ci) { return t.columns[ci].missing == 0; });
+  if (none_missing) {  // every row (the column counts of missing cells are exact)
+    rows.resize(t.rows());
+    for (std::size_t r = 0; r < rows.size(); ++r) rows[r] = r;
+    if (dropped) *dropped = 0;
+    return rows;
   }
   for (std::size_t r = 0; r < t.rows(); ++r) {
     bool ok = true;

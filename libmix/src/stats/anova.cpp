@@ -7,12 +7,13 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <span>
-#include <thread>
 
 #include "mix/error.hpp"
 #include "mix/stats/distributions.hpp"
-#include "detail/memory.hpp"  // libmix/src: implementation header, not installed
+#include "detail/memory.hpp"  // libmix/src: implementation headers, not installed
+#include "detail/parallel.hpp"
 
 namespace mix::stats {
 namespace {
@@ -137,6 +138,8 @@ double pow10(int d) {
   return p;
 }
 
+// Two passes over the rows; a large input (2^20 rows or more) in two fixed halves on two
+// threads, each with its own sums, added in order (the same on one thread).
 GroupMoments group_moments(std::span<const double> values, std::span<const std::uint32_t> group,
                            std::size_t k, int decimals = -1) {
   if (values.size() != group.size()) throw InputError("values and group labels differ in length");
@@ -144,35 +147,90 @@ GroupMoments group_moments(std::span<const double> values, std::span<const std::
   m.n.assign(k, 0);
   m.mean.assign(k, 0.0);
   m.ss.assign(k, 0.0);
-  std::vector<Sum> sum(k);
   m.exact = decimals >= 0 && decimals <= 22;
   m.decimals = m.exact ? decimals : 0;
   m.units.assign(k, 0);
   const double p = pow10(m.decimals);
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    if (group[i] >= k) throw InputError("group label out of range");
-    if (!std::isfinite(values[i]))
-      throw InputError(fmt::format("observation {} is not a finite number", i + 1));
-    sum[group[i]].add(values[i]);
-    ++m.n[group[i]];
-    if (m.exact) {
-      // The value is the rounded units / 10^d exactly when that one rounding gives it back.
-      // Round to the nearest whole number by adding and removing 1.5 * 2^52 (exact for
-      // |x| < 2^51, where nearbyint is a library call without SSE4.1).
-      const double x = values[i] * p;
-      const double u = (x + 0x1.8p52) - 0x1.8p52;
-      if (std::fabs(x) < 0x1p51 && u / p == values[i]) m.units[group[i]] += static_cast<std::int64_t>(u);
-      else m.exact = false;
+  const std::size_t parts = values.size() >= (std::size_t(1) << 20) ? 2 : 1;
+  const std::size_t part_rows = (values.size() + parts - 1) / std::max<std::size_t>(parts, 1);
+  struct Part {
+    std::vector<Sum> sum, dev, sq;
+    std::vector<std::size_t> n;
+    std::vector<int128> units;
+    bool exact = true, spread = false;
+    std::size_t bad = SIZE_MAX;  // the first row out of range or not finite
+  };
+  std::vector<Part> part(parts);
+  auto pass1 = [&](std::size_t h) {
+    Part& q = part[h];
+    q.sum.assign(k, {});
+    q.n.assign(k, 0);
+    q.units.assign(k, 0);
+    q.exact = m.exact;
+    for (std::size_t i = h * part_rows; i < std::min(values.size(), (h + 1) * part_rows); ++i) {
+      if (group[i] >= k || !std::isfinite(values[i])) {
+        q.bad = i;
+        return;
+      }
+      q.sum[group[i]].add(values[i]);
+      ++q.n[group[i]];
+      if (q.exact) {
+        // The value is the rounded units / 10^d exactly when that one rounding gives it back.
+        // Round to the nearest whole number by adding and removing 1.5 * 2^52 (exact for
+        // |x| < 2^51, where nearbyint is a library call without SSE4.1).
+        const double x = values[i] * p;
+        const double u = (x + 0x1.8p52) - 0x1.8p52;
+        if (std::fabs(x) < 0x1p51 && u / p == values[i]) q.units[group[i]] += static_cast<std::int64_t>(u);
+        else q.exact = false;
+      }
+    }
+  };
+  if (parts > 1) mix::detail::parallel_tasks(parts, pass1);
+  else if (parts == 1) pass1(0);
+  for (const auto& q : part)
+    if (q.bad != SIZE_MAX) {
+      if (group[q.bad] >= k) throw InputError("group label out of range");
+      throw InputError(fmt::format("observation {} is not a finite number", q.bad + 1));
+    }
+  std::vector<Sum> sum = parts == 1 ? std::move(part[0].sum) : std::vector<Sum>(k);
+  if (parts > 1)
+    for (std::size_t g = 0; g < k; ++g)
+      for (const auto& q : part) {
+        sum[g].add(q.sum[g].s);
+        sum[g].add(q.sum[g].c);
+      }
+  for (const auto& q : part) {
+    m.exact = m.exact && q.exact;
+    for (std::size_t g = 0; g < k; ++g) {
+      m.n[g] += q.n[g];
+      m.units[g] += q.units[g];
     }
   }
   for (std::size_t g = 0; g < k; ++g) m.mean[g] = m.n[g] ? sum[g].value() / double(m.n[g]) : 0.0;
-  std::vector<Sum> dev(k), sq(k);
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    const double d = values[i] - m.mean[group[i]];
-    if (d != 0) m.spread = true;
-    dev[group[i]].add(d);
-    sq[group[i]].add(d * d);
-  }
+  auto pass2 = [&](std::size_t h) {
+    Part& q = part[h];
+    q.dev.assign(k, {});
+    q.sq.assign(k, {});
+    for (std::size_t i = h * part_rows; i < std::min(values.size(), (h + 1) * part_rows); ++i) {
+      const double d = values[i] - m.mean[group[i]];
+      if (d != 0) q.spread = true;
+      q.dev[group[i]].add(d);
+      q.sq[group[i]].add(d * d);
+    }
+  };
+  if (parts > 1) mix::detail::parallel_tasks(parts, pass2);
+  else if (parts == 1) pass2(0);
+  std::vector<Sum> dev = parts == 1 ? std::move(part[0].dev) : std::vector<Sum>(k);
+  std::vector<Sum> sq = parts == 1 ? std::move(part[0].sq) : std::vector<Sum>(k);
+  if (parts > 1)
+    for (std::size_t g = 0; g < k; ++g)
+      for (const auto& q : part) {
+        dev[g].add(q.dev[g].s);
+        dev[g].add(q.dev[g].c);
+        sq[g].add(q.sq[g].s);
+        sq[g].add(q.sq[g].c);
+      }
+  for (const auto& q : part) m.spread = m.spread || q.spread;
   m.sum.assign(k, 0.0);
   for (std::size_t g = 0; g < k; ++g) {
     if (!m.n[g]) continue;
@@ -288,6 +346,83 @@ AnovaTable one_way_anova(std::span<const double> values, std::span<const std::ui
   return t;
 }
 
+namespace {
+
+// A fraction of 128-bit integers (den > 0).
+struct Fraction128 {
+  int128 num = 0, den = 1;
+};
+
+bool mul128(int128 a, int128 b, int128& out) { return !__builtin_mul_overflow(a, b, &out); }
+bool add128(int128 a, int128 b, int128& out) { return !__builtin_add_overflow(a, b, &out); }
+
+int128 pow10_128(int d) {
+  int128 p = 1;
+  for (int i = 0; i < d; ++i) p *= 10;
+  return p;
+}
+
+// The between- and within-groups sums of squares of summary groups as exact fractions,
+// when every mean is an exact decimal on one offset (exact_count 1) and every SD an exact
+// decimal (sd_decimals >= 0); nullopt otherwise, or when a term passes 128 bits.
+// With means M_g / 10^d (centred units) and SDs S_g / 10^e_g:
+//   SS_between = (N sum n M^2 - (sum n M)^2) / (N 10^2d),
+//   SS_within  = sum w S^2 / 10^(2 e_g), w = n - 1 (sample SD) or n (population SD).
+std::optional<std::pair<Fraction128, Fraction128>> exact_summary_sums(const std::vector<GroupSummary>& groups) {
+  if (groups.empty()) return std::nullopt;
+  const int d = groups.front().exact_decimals;
+  int e = 0;
+  for (const auto& g : groups) {
+    if (g.exact_count != 1 || g.exact_decimals != d || g.offset != groups.front().offset || g.sd_decimals < 0 ||
+        g.sd_decimals > 18 || g.sd_units < 0)
+      return std::nullopt;
+    e = std::max(e, g.sd_decimals);
+  }
+  if (d < 0 || d > 18) return std::nullopt;
+  int128 n_total = 0, s1 = 0, s2 = 0, within = 0;
+  for (const auto& g : groups) {
+    const int128 n = static_cast<int128>(g.n), m = g.exact_units;
+    int128 nm, nmm, s, ws;
+    if (!mul128(n, m, nm) || !mul128(nm, m, nmm) || !add128(s1, nm, s1) || !add128(s2, nmm, s2) ||
+        !add128(n_total, n, n_total))
+      return std::nullopt;
+    const int128 w = g.sd_population ? n : n - 1;
+    if (!mul128(static_cast<int128>(g.sd_units), pow10_128(e - g.sd_decimals), s) || !mul128(s, s, ws) ||
+        !mul128(ws, w, ws) || !add128(within, ws, within))
+      return std::nullopt;
+  }
+  int128 a, b, num, den;
+  if (!mul128(n_total, s2, a) || !mul128(s1, s1, b) || __builtin_sub_overflow(a, b, &num) ||
+      !mul128(n_total, pow10_128(2 * d), den) || num < 0)
+    return std::nullopt;
+  if (2 * e > 36) return std::nullopt;
+  return std::pair{Fraction128{num, den}, Fraction128{within, pow10_128(2 * e)}};
+}
+
+// The table's sums of squares, mean squares and F from the exact fractions, each
+// rounded once where its reduced terms fit (else the value computed in doubles stays).
+void exact_summary_table(AnovaTable& t, const Fraction128& between, const Fraction128& within) {
+  const int128 k1 = static_cast<int128>(t.df_between), nk = static_cast<int128>(t.df_within);
+  int128 n1, d1, n2, d2;
+  if (mul128(between.den, k1, d1))
+    if (const auto v = exact_ratio(between.num, d1)) t.ms_between = *v;
+  if (mul128(within.den, nk, d2))
+    if (const auto v = exact_ratio(within.num, d2)) t.ms_within = *v;
+  // SS total = b/B + w/W = (b W + w B) / (B W).
+  if (mul128(between.num, within.den, n1) && mul128(within.num, between.den, n2) && add128(n1, n2, n1) &&
+      mul128(between.den, within.den, d1))
+    if (const auto v = exact_ratio(n1, d1)) t.ss_total = *v;
+  // F = (b / (B (k - 1))) / (w / (W (N - k))) = b W (N - k) / (B (k - 1) w).
+  if (within.num > 0 && mul128(between.num, within.den, n1) && mul128(n1, nk, n1) &&
+      mul128(between.den, k1, d1) && mul128(d1, within.num, d1))
+    if (const auto v = exact_ratio(n1, d1)) {
+      t.f = *v;
+      t.p = fisher_f_upper(t.f, t.df_between, t.df_within);
+    }
+}
+
+}  // namespace
+
 double sample_sd_from_population(double sd_population, std::size_t n) {
   if (n < 2) return 0.0;
   return sd_population * std::sqrt(double(n) / double(n - 1));
@@ -300,7 +435,10 @@ AnovaTable one_way_anova_summary(std::vector<GroupSummary> groups, SdType sd_typ
     if (!std::isfinite(g.mean)) throw InputError(fmt::format("group '{}': mean is not a finite number", g.name));
     if (!std::isfinite(g.sd) || g.sd < 0)
       throw InputError(fmt::format("group '{}': standard deviation must be finite and >= 0, not {}", g.name, g.sd));
-    if (sd_type == SdType::population) g.sd = sample_sd_from_population(g.sd, g.n);
+    if (sd_type == SdType::population) {
+      g.sd = sample_sd_from_population(g.sd, g.n);
+      g.sd_population = true;
+    }
     if (g.n == 1 && g.sd != 0)
       throw InputError(fmt::format("group '{}': a single observation cannot have a standard deviation", g.name));
   }
@@ -329,7 +467,13 @@ AnovaTable one_way_anova_summary(std::vector<GroupSummary> groups, SdType sd_typ
   }
   t.ss_between = between.value();
   t.ss_within = within.value();
+  const auto exact = exact_summary_sums(t.groups);
+  if (exact) {
+    if (const auto v = exact_ratio(exact->first.num, exact->first.den)) t.ss_between = *v;
+    if (const auto v = exact_ratio(exact->second.num, exact->second.den)) t.ss_within = *v;
+  }
   finish(t, spread, means_differ);
+  if (exact) exact_summary_table(t, exact->first, exact->second);
   return t;
 }
 
@@ -375,15 +519,22 @@ namespace {
 // fixed sample of it (every s-th value) that bracket the median: one pass that counts
 // the values below, then nth_element on the few in between. The result is the same
 // order statistic as nth_element on all of v; when the bracket misses, that is done.
+constexpr std::size_t kMedianSample = 4096;  // values sampled from a group of 16384 or more
+
 double median_of(std::span<double> v) {
   const std::size_t n = v.size(), m = n / 2;
   if (n >= 16384) {
-    constexpr std::size_t S = 1024, margin = 96;  // the sample median's rank spread is about sqrt(S)/2 = 16
+    // The sample median's rank spread is about sqrt(S)/2 = 32: the bracket is 5 of those
+    // each side (it misses about once in 10^6 groups) and holds about 8 % of the values.
+    constexpr std::size_t S = kMedianSample, margin = 160;
     std::vector<double> sample(S);
     const std::size_t stride = n / S;
     for (std::size_t i = 0; i < S; ++i) sample[i] = v[i * stride];
-    std::sort(sample.begin(), sample.end());
-    const double lo = sample[S / 2 - margin], hi = sample[S / 2 + margin];
+    const auto lo_at = sample.begin() + static_cast<std::ptrdiff_t>(S / 2 - margin);
+    const auto hi_at = sample.begin() + static_cast<std::ptrdiff_t>(S / 2 + margin);
+    std::nth_element(sample.begin(), lo_at, sample.end());
+    std::nth_element(lo_at + 1, hi_at, sample.end());
+    const double lo = *lo_at, hi = *hi_at;
     std::size_t below = 0, kept = 0;
     double max_below = -std::numeric_limits<double>::infinity();
     std::unique_ptr<double[]> buf(new double[n]);  // not zero-filled: only [0, kept) is read
@@ -423,17 +574,42 @@ VarianceTest brown_forsythe(std::span<const double> values, std::span<const std:
   // The values sorted by group into one array (a counting sort that keeps the input
   // order within each group), so that each group's median is an nth_element of its
   // slice; one allocation instead of one vector per group.
-  std::vector<std::size_t> start(k + 1, 0);
-  for (auto g : group) {
-    if (g >= k) throw InputError("group label out of range");
-    ++start[g + 1];
+  // Large inputs: the rows in 16 stretches, counted per group, each then written from
+  // where the earlier stretches' values of each group end, on two threads (the same
+  // array either way).
+  const std::size_t parts = values.size() >= (std::size_t(1) << 20) ? 16 : 1;
+  const std::size_t part_rows = (values.size() + parts - 1) / parts;
+  std::vector<std::size_t> at(parts * k, 0);  // at[p * k + g]: the count, then where stretch p writes group g
+  for (std::size_t p = 0; p < parts; ++p) {
+    std::size_t* c = &at[p * k];
+    for (std::size_t i = p * part_rows; i < std::min(values.size(), (p + 1) * part_rows); ++i) {
+      if (group[i] >= k) throw InputError("group label out of range");
+      ++c[group[i]];
+    }
   }
-  for (std::size_t g = 0; g < k; ++g) start[g + 1] += start[g];
+  std::vector<std::size_t> start(k + 1, 0);
+  for (std::size_t g = 0; g < k; ++g) {
+    start[g + 1] = start[g];
+    for (std::size_t p = 0; p < parts; ++p) start[g + 1] += at[p * k + g];
+  }
   std::unique_ptr<double[]> sorted(new double[values.size()]);  // not zero-filled: every slot is written
   mix::detail::advise_huge_pages(sorted.get(), values.size() * sizeof(double));
   {
-    std::vector<std::size_t> next(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < values.size(); ++i) sorted[next[group[i]]++] = values[i];
+    for (std::size_t g = 0; g < k; ++g) {
+      std::size_t pos = start[g];
+      for (std::size_t p = 0; p < parts; ++p) {
+        const std::size_t n = at[p * k + g];
+        at[p * k + g] = pos;
+        pos += n;
+      }
+    }
+    auto scatter = [&](std::size_t p) {
+      std::size_t* c = &at[p * k];
+      for (std::size_t i = p * part_rows; i < std::min(values.size(), (p + 1) * part_rows); ++i)
+        sorted[c[group[i]]++] = values[i];
+    };
+    if (parts > 1) mix::detail::parallel_tasks(parts, scatter);
+    else scatter(0);
   }
   std::vector<std::span<double>> by(k);
   for (std::size_t g = 0; g < k; ++g) by[g] = std::span<double>(sorted.get() + start[g], start[g + 1] - start[g]);
@@ -455,29 +631,39 @@ VarianceTest brown_forsythe(std::span<const double> values, std::span<const std:
     if (v.empty()) return;
     const double med = median_of(v);
     if (v.size() >= 16384) {
-      // Four compensated sums side by side (every fourth value each), so that their
-      // dependency chains overlap; a large group only, so that small data keep their bits.
+      // One pass: a = |x - median| summed as a - c and (a - c)^2, with c the mean a of
+      // the values median_of sampled (v is still in input order): c is near the mean of a,
+      // so the shifted sum of squares does not cancel; mean = c + S1/n, SS = S2 - S1^2/n.
+      // Four compensated sums of each side by side (every fourth value each), so that
+      // their dependency chains overlap; a large group only, so that small data keep
+      // their bits.
+      const std::size_t stride = v.size() / kMedianSample;
+      double c = 0;
+      for (std::size_t i = 0; i < kMedianSample; ++i) c += std::fabs(v[i * stride] - med);
+      c /= double(kMedianSample);
       Sum s4[4], q4[4];
       const std::size_t n4 = v.size() / 4 * 4;
       for (std::size_t i = 0; i < n4; i += 4)
-        for (std::size_t l = 0; l < 4; ++l) s4[l].add(v[i + l] = std::fabs(v[i + l] - med));
-      for (std::size_t i = n4; i < v.size(); ++i) s4[i - n4].add(v[i] = std::fabs(v[i] - med));
-      Sum s;
-      for (const auto& x : s4) {
-        s.add(x.s);
-        s.add(x.c);
+        for (std::size_t l = 0; l < 4; ++l) {
+          const double d = std::fabs(v[i + l] - med) - c;
+          s4[l].add(d);
+          q4[l].add(d * d);
+        }
+      for (std::size_t i = n4; i < v.size(); ++i) {
+        const double d = std::fabs(v[i] - med) - c;
+        s4[i - n4].add(d);
+        q4[i - n4].add(d * d);
       }
-      mean[g] = s.value() / double(v.size());
-      const double mu = mean[g];
-      for (std::size_t i = 0; i < n4; i += 4)
-        for (std::size_t l = 0; l < 4; ++l) q4[l].add((v[i + l] - mu) * (v[i + l] - mu));
-      for (std::size_t i = n4; i < v.size(); ++i) q4[i - n4].add((v[i] - mu) * (v[i] - mu));
-      Sum ss;
-      for (const auto& x : q4) {
-        ss.add(x.s);
-        ss.add(x.c);
+      Sum s, ss;
+      for (std::size_t l = 0; l < 4; ++l) {
+        s.add(s4[l].s);
+        s.add(s4[l].c);
+        ss.add(q4[l].s);
+        ss.add(q4[l].c);
       }
-      ss_of[g] = ss.value();
+      const double nn = double(v.size()), s1 = s.value();
+      mean[g] = c + s1 / nn;
+      ss_of[g] = std::max(0.0, ss.value() - s1 * (s1 / nn));
       return;
     }
     Sum s;
@@ -490,25 +676,10 @@ VarianceTest brown_forsythe(std::span<const double> values, std::span<const std:
     for (double x : v) ss.add((x - mean[g]) * (x - mean[g]));
     ss_of[g] = ss.value();
   };
-  // The second thread takes the groups from the end until it holds about half the
-  // observations.
-  std::size_t split = k;
-  if (values.size() >= (std::size_t(1) << 20) && k > 1 && std::thread::hardware_concurrency() > 1) {
-    std::size_t tail = 0;
-    while (split > 1 && 2 * (tail + by[split - 1].size()) <= values.size()) tail += by[--split].size();
-  }
-  std::thread helper;
-  if (split < k) {
-    try {
-      helper = std::thread([&] {
-        for (std::size_t g = split; g < k; ++g) one_group(g);
-      });
-    } catch (...) {
-      split = k;  // no thread: all groups here
-    }
-  }
-  for (std::size_t g = 0; g < split; ++g) one_group(g);
-  if (helper.joinable()) helper.join();
+  // Large inputs: the groups on two threads, each taking the next group.
+  if (values.size() >= (std::size_t(1) << 20)) mix::detail::parallel_tasks(k, one_group);
+  else
+    for (std::size_t g = 0; g < k; ++g) one_group(g);
   for (std::size_t g = 0; g < k; ++g) {
     t.groups[g].n = by[g].size();
     if (by[g].empty()) continue;

@@ -61,6 +61,7 @@
 
 #include "mix/error.hpp"
 #include "stats/studentized_range.hpp"
+#include "detail/parallel.hpp"
 
 namespace mix::stats {
 
@@ -100,9 +101,10 @@ double log_D(double z, double x) {
 }
 
 // log of the integral over z of exp(psi(z)) for a unimodal, bell-shaped psi whose
-// mode lies in [lo, hi]. Trapezoidal rule with step sigma/6 around the mode:
-// for these entire integrands the error is below exp(-pi^2 * 0.78 * 6) ~ 1e-20
-// even for the Gumbel-like shape of the maximum of 200 normals.
+// mode lies in [lo, hi]. Trapezoidal rule with step sigma/5 around the mode, out to
+// where psi has fallen by 40 (e^-40 = 4e-18 of the peak): for these entire integrands
+// the error is below exp(-pi^2 * 0.78 * 5) ~ 2e-17 even for the Gumbel-like shape of
+// the maximum of 200 normals.
 template <class Psi>
 double log_trapezoid(const Psi& psi, double lo, double hi) {
   const auto found = boost::math::tools::brent_find_minima(
@@ -114,12 +116,12 @@ double log_trapezoid(const Psi& psi, double lo, double hi) {
   const double curv = (psi(zm + d) - 2 * pm + psi(zm - d)) / (d * d);
   double sigma = curv < 0 ? 1 / std::sqrt(-curv) : 1.0;
   sigma = std::min(sigma, 1.5);
-  const double h = sigma / 6;
+  const double h = sigma / 5;
   double sum = 1.0;  // the node at the mode
   for (int dir = -1; dir <= 1; dir += 2) {
     for (int i = 1; i < 100000; ++i) {
       const double e = psi(zm + dir * i * h) - pm;
-      if (e < -50) break;
+      if (e < -40) break;
       sum += std::exp(e);
     }
   }
@@ -215,8 +217,10 @@ struct range_table {
     c0.assign(pieces * n, 0.0);
     c1.assign(pieces * n, 0.0);
     c2.assign(pieces * n, 0.0);
-    std::vector<double> g(n);
-    for (int p = 0; p < pieces; ++p) {
+    // Each piece on its own (about 6 ms of CPU for all at k = 40), on two threads; the
+    // coefficients do not depend on that.
+    auto piece = [&](int p) {
+      std::vector<double> g(n);
       const double a = p * width;
       for (int j = 0; j < n; ++j) {
         const double t = std::cos(M_PI * (j + 0.5) / n);
@@ -239,7 +243,8 @@ struct range_table {
       derivative(c, &c1[p * n], n);
       derivative(&c1[p * n], &c2[p * n], n);
       c[0] *= 0.5;  // store c0 halved so that evaluation is a plain sum
-    }
+    };
+    mix::detail::parallel_tasks(pieces, [&](std::size_t p) { piece(static_cast<int>(p)); });
     // Median of the range (L = 0), by bisection: a starting point for the mode search.
     double lo = 0, hi = x_max;
     for (int it = 0; it < 60; ++it) {

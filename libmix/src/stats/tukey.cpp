@@ -7,6 +7,7 @@
 
 #include "mix/error.hpp"
 #include "mix/stats/distributions.hpp"
+#include "detail/parallel.hpp"  // libmix/src: implementation header, not installed
 
 namespace mix::stats {
 namespace {
@@ -64,7 +65,6 @@ PairwiseResult tukey_hsd(const std::vector<GroupSummary>& groups, double ms_with
   r.mse = ms_within;
   r.df_error = df_within;
   const double k = double(groups.size());
-  r.q_crit = range_quantile_upper(alpha, k, df_within);
   const std::vector<double> mean = common_origin_means(groups);  // centred: differences keep their digits
   for (std::size_t a = 0; a < groups.size(); ++a)
     for (std::size_t b = a + 1; b < groups.size(); ++b) {
@@ -76,12 +76,25 @@ PairwiseResult tukey_hsd(const std::vector<GroupSummary>& groups, double ms_with
       c.se = std::sqrt(0.5 * ms_within * (1.0 / double(groups[a].n) + 1.0 / double(groups[b].n)));
       c.q = std::fabs(c.diff) / c.se;
       c.df = df_within;
-      c.p_adj = range_upper_tail(c.q, k, df_within);
-      c.lwr = c.diff - r.q_crit * c.se;
-      c.upr = c.diff + r.q_crit * c.se;
-      c.significant = c.p_adj < alpha;
       r.pairs.push_back(c);
     }
+  // The p-values (about 3.5 us each): with many pairs, in tasks of 32 on two threads;
+  // each is computed alone, so the results do not depend on that.
+  const studentized_range_distribution dist(k, df_within);  // its table built once, then shared read-only
+  constexpr std::size_t per_task = 32;
+  auto p_values = [&](std::size_t task) {
+    for (std::size_t i = task * per_task; i < std::min(r.pairs.size(), (task + 1) * per_task); ++i)
+      r.pairs[i].p_adj = cdf(boost::math::complement(dist, r.pairs[i].q));
+  };
+  const std::size_t tasks = (r.pairs.size() + per_task - 1) / per_task;
+  if (tasks > 1) mix::detail::parallel_tasks(tasks, p_values);
+  else if (tasks == 1) p_values(0);
+  r.q_crit = range_quantile_upper(alpha, k, df_within);
+  for (auto& c : r.pairs) {
+    c.lwr = c.diff - r.q_crit * c.se;
+    c.upr = c.diff + r.q_crit * c.se;
+    c.significant = c.p_adj < alpha;
+  }
   return r;
 }
 
