@@ -59,6 +59,8 @@ void bind_dem(py::module_& m) {
         dem::GyratorySettings s = full_size ? dem::full_size_settings() : dem::GyratorySettings{};
         if (gyrations) s.gyrations = *gyrations;
         if (particles) {
+          // 0 would mean "the default mould" to the library: not what an explicit count asks
+          if (*particles < 20) throw mix::InputError(fmt::format("particles {}: use at least 20", *particles));
           s.particles = *particles;
           s.extrapolation = {};
         }

@@ -53,6 +53,8 @@ def test_dem_bad_inputs_raise_with_the_library_message():
     # the library names the field (gmm), the CLI its flag (--gmm): otherwise the same message
     assert str(e.value).startswith("gmm 9")
     assert "--" + str(e.value) in stderr and code == 2
+    with pytest.raises(mixtool.InputError, match="particles 0: use at least 20"):
+        mixtool.dem.predict(rep_sp5(), **MIX, **{**TINY, "particles": 0})
     with pytest.raises(mixtool.InputError, match="shape"):
         mixtool.dem.predict(rep_sp5(), **MIX, **{**TINY, "shape": "cube"})
 
