@@ -136,7 +136,7 @@ TEST_CASE("every schema in docs/json is valid JSON with a title", "[json][schema
     CHECK(s["$schema"] == "https://json-schema.org/draft/2020-12/schema");
     ++n;
   }
-  CHECK(n == 10);
+  CHECK(n == 11);
 }
 
 TEST_CASE("anova and tukey output validate against their schemas", "[json][schema]") {
@@ -180,4 +180,17 @@ TEST_CASE("mastercurve (fit and prediction) and dem predict output validate agai
   check_command("dem-predict", {"dem", "predict", "--gradation", "datasets/sp5_gradations.csv", "--blend", "rep_sp5",
                                 "--pb", "5.7", "--gsb", "2.72", "--gb", "1.03", "--gmm", "2.504", "--particles", "60",
                                 "--replicates", "1", "--gyrations", "5", "--threads", "1"});
+}
+
+TEST_CASE("design and dem calibrate output validate against their schemas", "[json][schema]") {
+  // design_test.cpp's tiny design: 3 candidates x 2 Pb x 1 specimen of 30 spheres, Nmax 3 (about 2 s)
+  check_command("design", {"design", "examples/design/stockpiles.csv", "--nmas", "12.5", "--gb", "1.03", "--pb", "4,8",
+                           "--gse", "2.85", "--candidates", "3", "--particles", "30", "--shape", "sphere",
+                           "--ninitial", "1", "--ndesign", "2", "--nmax", "3", "--target-va", "20", "--jobs", "1"});
+  // Cat 3 N50 against Eq 4.4 (Table 4.2): 60 spheres, 2 gyrations, 3 evaluations (about a second)
+  check_command("dem-calibrate",
+                {"dem", "calibrate", "--gradation", "datasets/indiana_sp5_mix_design.csv", "--pb", "6.0", "--gsb",
+                 "2.692", "--gb", "1.03", "--gmm", "2.537", "--measured-model", "datasets/compaction_model_params.csv",
+                 "--curve", "Cat3:N50", "--gyrations", "2", "--particles", "60", "--shape", "sphere", "--replicates",
+                 "1", "--threads", "1", "--fit", "fam_scale", "--initial-step", "0.3", "--max-evaluations", "3"});
 }
