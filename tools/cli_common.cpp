@@ -40,6 +40,11 @@ void add_output_options(CLI::App* cmd, OutputOptions& out) {
       ->capture_default_str();
   cmd->add_flag("--csv-comments", out.csv_comments,
                 "CSV: a '# title' line above each table (off: spreadsheets import it as data)");
+  cmd->add_option("--csv-layout", out.csv_layout,
+                  "CSV with several tables: 'tables' (separated by a blank line; -o DIR/ writes one file per "
+                  "table) or 'long' (one table, a leading 'table' column; tables must share a header)")
+      ->check(CLI::IsMember({"tables", "long"}))
+      ->capture_default_str();
 }
 
 CLI::App* add_table_command(CLI::App& app, const std::string& name, const std::string& description,
@@ -84,10 +89,46 @@ std::vector<std::size_t> usable_rows(const mix::io::Table& t, const std::vector<
   return rows;
 }
 
+namespace {
+// -o DIR/: a path ending in '/' or naming an existing directory.
+bool names_directory(const std::string& output) {
+  std::error_code ec;
+  return !output.empty() && output != "-" && (output.back() == '/' || std::filesystem::is_directory(output, ec));
+}
+}  // namespace
+
 void emit(const mix::io::Document& doc, const OutputOptions& out) {
   const auto format = mix::io::parse_format(out.format);
   mix::io::RenderOptions options;
   options.csv_comments = out.csv_comments;
+  const bool long_layout = out.csv_layout == "long";
+  if (long_layout && format != mix::io::Format::csv)
+    throw mix::InputError(fmt::format("--csv-layout long is for --format csv, not --format {}", out.format));
+  if (long_layout) {
+    try {
+      (void)mix::io::long_table(doc);
+    } catch (const mix::InputError& e) {
+      throw mix::InputError(fmt::format("--csv-layout long: {}; write one file per table with -o DIR/ instead",
+                                        e.what()));
+    }
+    options.csv_long = true;
+  }
+  if (names_directory(out.output)) {
+    if (format != mix::io::Format::csv)
+      throw mix::InputError(fmt::format("-o {}: a directory takes one CSV file per table (--format csv); "
+                                        "--format {} writes one file, so give a file name",
+                                        mix::io::printable(out.output), out.format));
+    if (long_layout)
+      throw mix::InputError(fmt::format("-o {}: --csv-layout long writes one table, so give a file name, not a "
+                                        "directory", mix::io::printable(out.output)));
+    const auto files = mix::io::write_csv_tables(out.output, doc, options);
+    std::vector<std::string> names;
+    for (const auto& f : files) names.push_back(f.filename().string());
+    std::cerr << mix::io::printable(fmt::format("mixtool: wrote {} table(s) to {}: {}", files.size(), out.output,
+                                                fmt::join(names, ", ")))
+              << '\n';
+    return;
+  }
   if (out.output.empty() || out.output == "-") {
     mix::io::render(doc, format, std::cout, options);
     std::cout.flush();

@@ -23,8 +23,9 @@ struct InputOptions {
 
 struct OutputOptions {
   std::string format = "text";
-  std::string output = "-";     // file or "-" for stdout
+  std::string output = "-";     // file, "-" for stdout, or DIR/ (CSV: one file per table)
   bool csv_comments = false;    // --csv-comments: "# title" above each CSV table
+  std::string csv_layout = "tables";  // --csv-layout: tables (blank-line separated) | long
 };
 
 // Adds the positional FILE (required unless `optional_file`) and the CSV options.
@@ -47,7 +48,9 @@ mix::io::Table load_table(const std::string& path, const InputOptions& in);
 std::vector<std::size_t> usable_rows(const mix::io::Table& t, const std::vector<std::size_t>& columns,
                                      const InputOptions& in);
 
-// Renders the document to -o (or stdout) in the chosen format.
+// Renders the document to -o (or stdout) in the chosen format. With -o DIR/ (a path
+// ending in '/', or an existing directory) and --format csv, each table is its own file
+// DIR/<table name>.csv (mix::io::write_csv_tables), listed in a note on stderr.
 void emit(const mix::io::Document& doc, const OutputOptions& out);
 
 // Splits "a,b,c" (used by list options).

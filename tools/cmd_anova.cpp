@@ -19,6 +19,7 @@ struct CsvRows {
   std::vector<std::string> strata;  // column names
   CsvRows(const Plan& plan) {
     for (auto c : plan.one_way.roles.strata) strata.push_back(plan.table.columns[c].name);
+    t.id = "anova";  // the file name with -o DIR/
     t.header = {"table", "response"};
     for (const auto& s : strata) t.header.push_back(s);
     for (const char* h : {"group", "n", "mean", "sd", "source", "ss", "df", "df2", "ms", "f", "p_value", "f_crit"})

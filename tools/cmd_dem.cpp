@@ -592,6 +592,7 @@ void run_calibrate(const DemOptions& o) {
                                        fmt::join(s.extrapolation.diameters_dmax, " / "), s.extrapolation.target_diameter_mm));
   mix::io::TextTable best;
   best.title = "Calibrated parameters";
+  best.id = "dem_calibration";
   best.header = {"Parameter", "Value"};
   best.rows.push_back({"fam_scale", Cell::sig(res.fam_scale, 4)});
   best.rows.push_back({"friction", Cell::sig(res.friction, 4)});
@@ -599,6 +600,7 @@ void run_calibrate(const DemOptions& o) {
   best.rows.push_back({"RMSE %Gmm", Cell::fixed(res.rmse, 3)});
   mix::io::TextTable hist;
   hist.title = "Evaluations";
+  hist.id = "dem_evaluations";
   hist.header = {"Evaluation", "fam_scale", "friction", "shape_ratio", "RMSE %Gmm"};
   nlohmann::json jh = nlohmann::json::array();
   for (std::size_t i = 0; i < res.history.size(); ++i) {
@@ -608,6 +610,7 @@ void run_calibrate(const DemOptions& o) {
   }
   mix::io::TextTable curve;
   curve.title = "Best curve";
+  curve.id = "dem_best_curve";
   curve.header = {"Gyration N", "%Gmm mean", "Measured %Gmm"};
   std::map<int, double> mmap;
   for (std::size_t i = 0; i < meas.n.size(); ++i) mmap[meas.n[i]] = meas.percent_gmm[i];

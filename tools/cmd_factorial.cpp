@@ -140,10 +140,12 @@ void run_factorial(const StatsOptions& o, const FactorialCliOptions& f) {
   doc.json["ss_type"] = f.ss_type;
   doc.json["analyses"] = nlohmann::json::array();
   mix::io::TextTable csv;
+  csv.id = "anova_terms";  // the file name with -o DIR/
   csv.header = {"response", "term", "df", "ss", "ms", "f", "p_value"};
   // --simple-effects: a second CSV table, one row per pair, the level compared at in its
   // factor's own column (the other factor's cell empty).
   mix::io::TextTable csv_effects;
+  csv_effects.id = "simple_effects";
   csv_effects.header = {"response", "of"};
   for (const auto& n : names) csv_effects.header.push_back(n);
   for (const char* h : {"a", "b", "diff", "lwr", "upr", "p_adj", "significant"}) csv_effects.header.push_back(h);

@@ -149,6 +149,7 @@ void run(const PearsonOptions& o) {
   }
   nlohmann::json jr = nlohmann::json::array(), jp = nlohmann::json::array(), jn = nlohmann::json::array();
   mix::io::TextTable csv;
+  csv.id = "correlations";  // the file name with -o DIR/
   nlohmann::json jlo = nlohmann::json::array(), jhi = nlohmann::json::array(), jadj = nlohmann::json::array(),
                  jex = nlohmann::json::array();
   csv.header = {"row", "column", "r", "n", "p"};

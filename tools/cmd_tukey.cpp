@@ -101,6 +101,7 @@ void run(const StatsOptions& o, const std::string& method, const CompareOptions&
   mix::io::TextTable csv;
   std::vector<std::string> strata_cols;
   for (auto c : plan.one_way.roles.strata) strata_cols.push_back(plan.table.columns[c].name);
+  csv.id = "tukey";  // the file name with -o DIR/
   csv.header = {"table", "response"};
   for (const auto& s : strata_cols) csv.header.push_back(s);
   const std::size_t first = csv.header.size();

@@ -4,11 +4,16 @@
 // LaTeX in TeX output.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <sstream>
 #include <string>
 
+#include "mix/error.hpp"
 #include "mix/io/table.hpp"
 
 using mix::io::Cell;
@@ -108,4 +113,64 @@ TEST_CASE("tex_escape: units and symbols as LaTeX", "[table][tex]") {
   CHECK(mix::io::tex_escape("±0.5 mm²") == "$\\pm$0.5 mm$^{2}$");
   CHECK(mix::io::tex_escape("R² ≥ 0.9; σ × 2 — 5%") == "R$^{2}$ $\\ge$ 0.9; $\\sigma$ $\\times$ 2 --- 5\\%");
   CHECK(mix::io::tex_escape("a_b & c") == "a\\_b \\& c");
+}
+
+TEST_CASE("table_names: the id, else the title, lowercased to [a-z0-9_], unique", "[table][csv]") {
+  Document d;
+  auto table = [](std::string id, std::string title) {
+    TextTable t;
+    t.id = std::move(id);
+    t.title = std::move(title);
+    return t;
+  };
+  d.tables = {table("compaction_points", "ignored"), table("", "Tukey HSD (α = 0.05), °C"), table("", ""),
+              table("Points", ""), table("points", ""), table("", "--")};
+  CHECK(mix::io::table_names(d) ==
+        std::vector<std::string>{"compaction_points", "tukey_hsd_0_05_c", "table", "points", "points_2", "table_2"});
+}
+
+TEST_CASE("long_table: a leading table column over tables that share a header, refused otherwise", "[table][csv]") {
+  Document d = two_tables();
+  d.tables[1].header = {"mix", "value"};
+  d.tables[1].rows[0][1] = Cell::fixed(2.25, 2);
+  mix::io::RenderOptions o;
+  o.csv_long = true;
+  CHECK(rendered(d, Format::csv, o) == "table,mix,value\nfirst,B34,1.5\nsecond,B44,2.25\n");
+  o.csv_comments = true;  // no title line: the table column says it
+  CHECK(rendered(d, Format::csv, o) == "table,mix,value\nfirst,B34,1.5\nsecond,B44,2.25\n");
+  d.tables[1].header = {"mix", "n"};
+  try {
+    (void)mix::io::long_table(d);
+    FAIL("headers differ");
+  } catch (const mix::InputError& e) {
+    CHECK(std::string(e.what()) ==
+          "the tables do not share one header: 'first' has columns 'mix', 'value'; 'second' has 'mix', 'n'");
+  }
+}
+
+TEST_CASE("write_csv_tables: one file per table, all or none", "[table][csv]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("mixtool_table_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const auto files = mix::io::write_csv_tables(dir / "sub", two_tables());
+  REQUIRE(files == std::vector<fs::path>{dir / "sub" / "first.csv", dir / "sub" / "second.csv"});
+  std::ifstream a(files[0]), b(files[1]);
+  std::stringstream sa, sb;
+  sa << a.rdbuf();
+  sb << b.rdbuf();
+  CHECK(sa.str() == "mix,value\nB34,1.5\n");
+  CHECK(sb.str() == "mix,n\nB44,3\n");
+  // second.csv blocked by a directory: first.csv keeps its old text
+  fs::remove(files[1]);
+  fs::create_directory(files[1]);
+  std::ofstream(files[0]) << "old\n";
+  CHECK_THROWS_AS(mix::io::write_csv_tables(dir / "sub", two_tables()), mix::IoError);
+  std::ifstream again(files[0]);
+  std::string line;
+  std::getline(again, line);
+  CHECK(line == "old");
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir / "sub")) ++n;
+  CHECK(n == 2);  // no temporary left
+  fs::remove_all(dir);
 }

@@ -113,7 +113,15 @@ void replace_with(const fs::path& temporary, const fs::path& path) {
   }
 }
 
-void write_file(const fs::path& path, std::string_view text) {
+namespace {
+// A written temporary and the file it is to replace.
+struct Staged {
+  fs::path temporary, target;
+};
+
+// write_file up to the rename: the text in a temporary beside the target (nullopt when
+// the target is not a regular file and was written in place).
+std::optional<Staged> stage(const fs::path& path, std::string_view text) {
   // Not a regular file (a device, a FIFO): written in place; a symbolic link is
   // followed so that the file it names is replaced, not the link.
   struct stat st {};
@@ -127,7 +135,7 @@ void write_file(const fs::path& path, std::string_view text) {
       const int err = errno;
       if (::close(fd) != 0 && ok) fail(path, "cannot write", errno);
       if (!ok) fail(path, "cannot write", err);
-      return;
+      return std::nullopt;
     }
     std::error_code ec;
     if (fs::is_symlink(path, ec)) target = fs::canonical(path, ec);
@@ -149,7 +157,33 @@ void write_file(const fs::path& path, std::string_view text) {
     abandon(err);
   }
   if (::close(fd) != 0) abandon(errno);
-  replace_with(tmp, target);
+  return Staged{tmp, target};
+}
+}  // namespace
+
+void write_file(const fs::path& path, std::string_view text) {
+  if (const auto s = stage(path, text)) replace_with(s->temporary, s->target);
+}
+
+void write_files(const std::vector<std::pair<fs::path, std::string>>& files) {
+  std::vector<Staged> staged;
+  try {
+    for (const auto& [path, text] : files)
+      if (auto s = stage(path, text)) staged.push_back(std::move(*s));
+  } catch (...) {
+    std::error_code ec;
+    for (const auto& s : staged) fs::remove(s.temporary, ec);
+    throw;
+  }
+  for (std::size_t i = 0; i < staged.size(); ++i) {
+    try {
+      replace_with(staged[i].temporary, staged[i].target);
+    } catch (...) {
+      std::error_code ec;
+      for (std::size_t k = i + 1; k < staged.size(); ++k) fs::remove(staged[k].temporary, ec);
+      throw;
+    }
+  }
 }
 
 void write_file(const fs::path& path, const std::function<void(std::ostream&)>& fill) {

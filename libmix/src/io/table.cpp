@@ -3,9 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <sstream>
 
 #include "mix/error.hpp"
+#include "mix/io/output.hpp"
 
 namespace mix::io {
 
@@ -328,6 +331,14 @@ void render_table(const TextTable& table, Format format, std::ostream& out) {
 }
 
 void render(const Document& doc, Format format, std::ostream& out, const RenderOptions& options) {
+  if (format == Format::csv && options.csv_long) {
+    Document one;
+    one.tables.push_back(long_table(doc));
+    RenderOptions plain = options;
+    plain.csv_long = false;
+    render(one, format, out, plain);
+    return;
+  }
   if (format == Format::json) {
     out << json_text(doc.json) << '\n';
     return;
@@ -346,6 +357,85 @@ void render(const Document& doc, Format format, std::ostream& out, const RenderO
     if (!doc.notes.empty()) out << '\n';
     for (const auto& n : doc.notes) out << (format == Format::md ? md_escape(n) + "  " : n) << '\n';
   }
+}
+
+std::vector<std::string> table_names(const Document& doc) {
+  std::vector<std::string> names;
+  for (const auto& t : doc.tables) {
+    std::string name;
+    for (char c : t.id.empty() ? t.title : t.id) {
+      const auto u = static_cast<unsigned char>(c);
+      if (std::isalnum(u) && u < 0x80) name += static_cast<char>(std::tolower(u));
+      else if (!name.empty() && name.back() != '_') name += '_';
+    }
+    while (!name.empty() && name.back() == '_') name.pop_back();
+    if (name.empty()) name = "table";
+    std::string unique = name;
+    for (int k = 2; std::find(names.begin(), names.end(), unique) != names.end(); ++k)
+      unique = fmt::format("{}_{}", name, k);
+    names.push_back(unique);
+  }
+  return names;
+}
+
+TextTable long_table(const Document& doc) {
+  if (doc.tables.size() == 1 && !doc.tables[0].header.empty() && doc.tables[0].header[0] == "table")
+    return doc.tables[0];
+  const auto names = table_names(doc);
+  TextTable out;
+  out.header = {"table"};
+  for (std::size_t i = 0; i < doc.tables.size(); ++i) {
+    const auto& t = doc.tables[i];
+    if (i == 0) {
+      out.header.insert(out.header.end(), t.header.begin(), t.header.end());
+    } else if (t.header != doc.tables[0].header) {
+      auto columns = [](const TextTable& x) {
+        std::string c;
+        for (const auto& h : x.header) c += (c.empty() ? "'" : ", '") + h + "'";
+        return c;
+      };
+      throw InputError(fmt::format("the tables do not share one header: '{}' has columns {}; '{}' has {}", names[0],
+                                   columns(doc.tables[0]), names[i], columns(t)));
+    }
+    for (const auto& row : t.rows) {
+      std::vector<Cell> r;
+      r.reserve(row.size() + 1);
+      r.emplace_back(names[i]);
+      r.insert(r.end(), row.begin(), row.end());
+      out.rows.push_back(std::move(r));
+    }
+  }
+  return out;
+}
+
+std::vector<std::filesystem::path> write_csv_tables(const std::filesystem::path& dir, const Document& doc,
+                                                    const RenderOptions& options) {
+  namespace fs = std::filesystem;
+  const auto names = table_names(doc);
+  std::vector<std::string> texts;
+  for (const auto& t : doc.tables) {
+    std::ostringstream s;
+    if (options.csv_comments && !t.title.empty()) s << "# " << t.title << '\n';
+    render_table(t, Format::csv, s);
+    texts.push_back(std::move(s).str());
+  }
+  std::error_code ec;
+  const fs::path named = dir.has_filename() ? dir : dir.parent_path();  // "out/" -> "out"
+  if (fs::exists(named, ec) && !fs::is_directory(named, ec))
+    throw IoError(fmt::format("{}: cannot write the CSV tables there (a file of that name exists, not a directory)",
+                              printable(dir.string())));
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw IoError(fmt::format("{}: cannot create the directory for the CSV tables ({})", printable(dir.string()),
+                              ec ? ec.message() : std::string("not a directory")));
+  std::vector<std::pair<fs::path, std::string>> files;
+  std::vector<fs::path> written;
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    written.push_back(dir / (names[i] + ".csv"));
+    files.emplace_back(written.back(), std::move(texts[i]));
+  }
+  write_files(files);
+  return written;
 }
 
 }  // namespace mix::io

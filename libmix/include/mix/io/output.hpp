@@ -10,12 +10,18 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace mix::io {
 
 // Writes `text` to `path` as above. A path that exists and is not a regular file
 // (/dev/stdout, a FIFO, a terminal) is written in place, each write checked.
 void write_file(const std::filesystem::path& path, std::string_view text);
+// Several files written together: every text goes to its temporary first, and only when
+// all are written are they renamed into place, so a failure (a full disk, a directory in
+// the way of one name) leaves every target as it was.
+void write_files(const std::vector<std::pair<std::filesystem::path, std::string>>& files);
 // The same with the text produced by `fill` (rendered in memory first).
 void write_file(const std::filesystem::path& path, const std::function<void(std::ostream&)>& fill);
 

@@ -4,6 +4,7 @@
 // Numbers keep full precision for CSV/JSON; the display form is for text/md/tex.
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -55,9 +56,31 @@ struct RenderOptions {
   // CSV: a "# title" line above each table (spreadsheets import it as data, so only
   // on request: --csv-comments). Without it, tables are separated by a blank line.
   bool csv_comments = false;
+  // CSV: all tables as one (long_table): a leading `table` column names each row's table.
+  bool csv_long = false;
 };
 void render(const Document& doc, Format format, std::ostream& out, const RenderOptions& options = {});
 void render_table(const TextTable& table, Format format, std::ostream& out);
+
+// The file-friendly name of each of the document's tables, in order: its `id`, else its
+// title, else "table", lowercased with every run of characters other than ASCII letters
+// and digits made one '_' (trimmed); a name already taken gets "_2", "_3", ... Names
+// depend only on the tables' ids/titles and order, so they are the same from run to run.
+std::vector<std::string> table_names(const Document& doc);
+
+// The document's tables as one, for CSV readers that want a single table: a leading
+// `table` column holding each row's table name (table_names), then the shared header.
+// InputError when the tables' headers differ (naming two that differ and their
+// columns). A document whose only table already begins with a `table` column (anova's
+// and tukey's tidy CSV) is returned as it is.
+TextTable long_table(const Document& doc);
+
+// One CSV file per table in `dir`: `dir/<name>.csv` for each name of table_names, all
+// written or none (write_files: temporaries first, then renamed into place). `dir` is
+// created when missing (IoError naming it when it cannot be).
+// Returns the paths written, in table order.
+std::vector<std::filesystem::path> write_csv_tables(const std::filesystem::path& dir, const Document& doc,
+                                                    const RenderOptions& options = {});
 
 std::string csv_escape(std::string_view s, char delimiter = ',');
 std::string tex_escape(std::string_view s);
