@@ -20,7 +20,7 @@ using namespace detail;
 struct Engine::FamOperator {
   Engine& e;
   FamWorkspace& w;
-  const std::vector<std::uint32_t>& act;  // this thread's lubricated pairs
+  std::size_t s0, s1;                     // this thread's lubricated pairs' slots
   double* red;                            // this thread's counts and flags
   int nt;
   std::size_t nb, nd;
@@ -48,7 +48,7 @@ struct Engine::FamOperator {
   }
   // Pair part of the operator on u for this thread's pairs, kept per pair.
   void apply_pairs(const std::vector<double>& u) {
-    for (const std::uint32_t k : act) {
+    for (std::size_t k = s0; k < s1; ++k) {
       const LubPair& q = w.pair[k];
       const double* ua = &u[6 * q.A];
       const double* ub = &u[6 * q.B];
@@ -74,10 +74,9 @@ struct Engine::FamOperator {
   // ascending pair order (A: −C v_rel, B: +C v_rel)
   void row(std::size_t i, const std::vector<double>& u, double* out) const {
     body_apply(i, &u[6 * i], out);
-    const auto& L = e.list_;
-    for (std::uint32_t x = L.body_start[i]; x < L.body_start[i + 1]; ++x) {
-      const std::uint32_t en = L.body_entry[x], k = en >> 1;
-      if (!w.on[k]) continue;
+    const std::uint32_t* inc = w.inc.data() + e.list_.body_start[i];
+    for (std::uint32_t x = 0, nx = w.inc_count[i]; x < nx; ++x) {
+      const std::uint32_t en = inc[x], k = en >> 1;
       const double* o = &w.out[9 * std::size_t(k)];
       if (en & 1u) {
         out[0] += o[0]; out[1] += o[1]; out[2] += o[2]; out[3] += o[6]; out[4] += o[7]; out[5] += o[8];
@@ -115,10 +114,9 @@ struct Engine::FamOperator {
   // J_i = [s·1, −s·[arm]×] (s = −1 for A, +1 for B; the sign cancels in JᵀCJ), plus the
   // rolling term
   void add_pair_block(std::size_t i, Eigen::Matrix<double, 6, 6>& b) const {
-    const auto& L = e.list_;
-    for (std::uint32_t x = L.body_start[i]; x < L.body_start[i + 1]; ++x) {
-      const std::uint32_t en = L.body_entry[x], k = en >> 1;
-      if (!w.on[k]) continue;
+    const std::uint32_t* inc = w.inc.data() + e.list_.body_start[i];
+    for (std::uint32_t x = 0, nx = w.inc_count[i]; x < nx; ++x) {
+      const std::uint32_t en = inc[x], k = en >> 1;
       const LubPair& q = w.pair[k];
       Eigen::Matrix3d c = q.ct * Eigen::Matrix3d::Identity();
       const Eigen::Vector3d n(q.n[0], q.n[1], q.n[2]);
@@ -163,12 +161,12 @@ bool Engine::solve_lubrication(int thread) {
   if (!mean_field) {
 #pragma omp barrier
   }
-  // 1. active pairs of this thread's chunk: the bridge part of the pair species
-  auto& act = fam_.active[std::size_t(thread)];
-  act.clear();
+  // 1. active pairs of this thread's chunk: the bridge part of the pair species, stored
+  // at the slots p0, p0 + 1, … in list order
+  std::uint32_t n_act = 0;
   const std::size_t p0 = list_.chunk[std::size_t(thread)], p1 = list_.chunk[std::size_t(thread) + 1];
   for (std::size_t k = p0; k < p1; ++k) {
-    fam_.on[k] = 0;
+    fam_.slot[k] = FamWorkspace::kOff;
     const Pair& p = list_.pairs[k];
     const std::size_t a = p.a, b = p.b;
     const V3 d{sx_[b] - sx_[a], sy_[b] - sy_[a], sz_[b] - sz_[a]};
@@ -195,12 +193,12 @@ bool Engine::solve_lubrication(int thread) {
     }
     const BridgeDrag drag = PairLaw::bridge::drag(law, mob, reff, gap);
     if (!drag.active()) continue;
-    fam_.pair[k] = {std::uint32_t(A), std::uint32_t(B), {n.x, n.y, n.z}, {ca.x, ca.y, ca.z}, {cb.x, cb.y, cb.z},
-                    drag.cn, drag.ct, drag.cr};
-    fam_.on[k] = 1;
-    act.push_back(std::uint32_t(k));
+    const std::size_t slot = p0 + n_act++;
+    fam_.pair[slot] = {std::uint32_t(A), std::uint32_t(B), {n.x, n.y, n.z}, {ca.x, ca.y, ca.z}, {cb.x, cb.y, cb.z},
+                       drag.cn, drag.ct, drag.cr};
+    fam_.slot[k] = std::uint32_t(slot);
   }
-  FamOperator op{*this, fam_, act, fam_.red.data() + std::size_t(thread) * kRed, nt, nb, nd, dt};
+  FamOperator op{*this, fam_, p0, p0 + n_act, fam_.red.data() + std::size_t(thread) * kRed, nt, nb, nd, dt};
   double* const red = op.red;
 
   // 2. block-Jacobi preconditioner: the 6×6 diagonal block of every body, J_Aᵀ C J_A
@@ -209,7 +207,7 @@ bool Engine::solve_lubrication(int thread) {
   // The preconditioner only has to be SPD and close: it is refactored every 32 steps
   // and after every list rebuild (the pairs and the body order change there).
   const bool refactor = !fam_.pinv_valid || rebuilds_ != fam_.pinv_rebuild || steps_ >= fam_.pinv_step + 32;
-  red[kRedActive] = double(act.size());
+  red[kRedActive] = double(n_act);
 #pragma omp barrier
   const std::size_t active_total = std::size_t(op.count(kRedActive));
   if (active_total == 0) {
@@ -222,6 +220,15 @@ bool Engine::solve_lubrication(int thread) {
   for (std::size_t blk = 0; blk < op.blocks(); ++blk) {
    double f2 = 0;
    for (std::size_t i = blk * kBlock, i1 = std::min(nb, (blk + 1) * kBlock); i < i1; ++i) {
+    {  // this body's lubricated pairs, in ascending pair order
+      std::uint32_t* inc = fam_.inc.data() + list_.body_start[i];
+      std::uint32_t c = 0;
+      for (std::uint32_t x = list_.body_start[i]; x < list_.body_start[i + 1]; ++x) {
+        const std::uint32_t en = list_.body_entry[x], sl = fam_.slot[en >> 1];
+        if (sl != FamWorkspace::kOff) inc[c++] = 2 * sl + (en & 1u);
+      }
+      fam_.inc_count[i] = c;
+    }
     const V3 a = rotate(q0_[i], q1_[i], q2_[i], q3_[i], {0, 0, 1});
     fam_.axis[3 * i] = a.x; fam_.axis[3 * i + 1] = a.y; fam_.axis[3 * i + 2] = a.z;
     // b = (M/dt) u*; warm start at the velocities before this step's two half kicks,

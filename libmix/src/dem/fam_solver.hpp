@@ -175,10 +175,17 @@ struct LubPair {  // one lubricated pair of the implicit solve
   double cn, ct, cr;
 };
 struct FamWorkspace {
-  std::vector<std::vector<std::uint32_t>> active;  // per thread: its chunk's lubricated pairs (list indices)
-  std::vector<LubPair> pair;                       // per list pair: its drag this step (where on)
-  std::vector<std::uint8_t> on;                    // per list pair: lubricated this step
-  std::vector<double> out;                         // per list pair: C v_rel and the torques on A, B (9)
+  // The lubricated pairs of a step are stored densely: a thread's chunk [p0, p1) of the
+  // list puts its n lubricated pairs, in list order, at slots p0 .. p0 + n − 1 (so no
+  // prefix over the threads is needed), and each body lists its lubricated pairs' slots
+  // in ascending pair order — the operator then never visits an unlubricated pair.
+  std::vector<LubPair> pair;         // per slot: the pair's drag this step
+  std::vector<std::uint32_t> slot;   // per list pair: its slot, or kOff when not lubricated
+  std::vector<double> out;           // per slot: C v_rel and the torques on A, B (9)
+  // per body: its lubricated pairs, entries 2·slot + side from inc[body_start[i]] on
+  // (side 1 = the pair's b), inc_count[i] of them, in ascending pair order
+  std::vector<std::uint32_t> inc, inc_count;
+  static constexpr std::uint32_t kOff = 0xffffffffu;
   CgVectors v;
   std::vector<double> axis;       // body axes (3 per body)
   std::vector<double> pinv;       // per body: inverse of its 6×6 block (block-Jacobi preconditioner)
@@ -190,10 +197,11 @@ struct FamWorkspace {
   CgSummary last;  // the last step's solve
 
   static std::size_t blocks(std::size_t bodies) { return (bodies + kBlock - 1) / kBlock; }
-  void resize_pairs(std::size_t n) {
+  void resize_pairs(std::size_t n) {  // every slot is set by the step's assembly
     pair.resize(n);
-    on.assign(n, 0);
+    slot.resize(n);
     out.resize(9 * n);
+    inc.resize(2 * n);
   }
 };
 
