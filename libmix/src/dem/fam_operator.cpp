@@ -165,14 +165,27 @@ bool Engine::solve_lubrication(int thread) {
   // at the slots p0, p0 + 1, … in list order
   std::uint32_t n_act = 0;
   const std::size_t p0 = list_.chunk[std::size_t(thread)], p1 = list_.chunk[std::size_t(thread) + 1];
+  // the pairs within range first (branch-free), then their drags
+  auto& cand = fam_.cand[std::size_t(thread)];
+  if (cand.size() < p1 - p0) cand.resize(p1 - p0);
+  std::size_t n_cand = 0;
   for (std::size_t k = p0; k < p1; ++k) {
     fam_.slot[k] = FamWorkspace::kOff;
     const Pair& p = list_.pairs[k];
     const std::size_t a = p.a, b = p.b;
     const V3 d{sx_[b] - sx_[a], sy_[b] - sy_[a], sz_[b] - sz_[a]};
     const double d2 = dot(d, d);
-    const double ra = rad_[a], rb = rad_[b], lim = ra + rb + range;
-    if (d2 >= lim * lim) continue;
+    const double lim = rad_[a] + rad_[b] + range;
+    cand[n_cand] = std::uint32_t(k);
+    n_cand += d2 < lim * lim;
+  }
+  for (std::size_t j = 0; j < n_cand; ++j) {
+    const std::size_t k = cand[j];
+    const Pair& p = list_.pairs[k];
+    const std::size_t a = p.a, b = p.b;
+    const V3 d{sx_[b] - sx_[a], sy_[b] - sy_[a], sz_[b] - sz_[a]};
+    const double d2 = dot(d, d);
+    const double ra = rad_[a], rb = rad_[b];
     const double dist = std::sqrt(d2);
     const V3 n = (1.0 / dist) * d;
     const double gap = dist - ra - rb;
@@ -225,7 +238,8 @@ bool Engine::solve_lubrication(int thread) {
       std::uint32_t c = 0;
       for (std::uint32_t x = list_.body_start[i]; x < list_.body_start[i + 1]; ++x) {
         const std::uint32_t en = list_.body_entry[x], sl = fam_.slot[en >> 1];
-        if (sl != FamWorkspace::kOff) inc[c++] = 2 * sl + (en & 1u);
+        inc[c] = 2 * sl + (en & 1u);  // branch-free: kept only where lubricated
+        c += sl != FamWorkspace::kOff;
       }
       fam_.inc_count[i] = c;
     }

@@ -186,6 +186,7 @@ struct FamWorkspace {
   // (side 1 = the pair's b), inc_count[i] of them, in ascending pair order
   std::vector<std::uint32_t> inc, inc_count;
   static constexpr std::uint32_t kOff = 0xffffffffu;
+  std::vector<std::vector<std::uint32_t>> cand;  // per thread: its chunk's pairs within range
   CgVectors v;
   std::vector<double> axis;       // body axes (3 per body)
   std::vector<double> pinv;       // per body: inverse of its 6×6 block (block-Jacobi preconditioner)

@@ -39,6 +39,7 @@ void Engine::run(std::size_t steps) {
   if (lub) {  // work arrays of the implicit lubrication solve, sized outside the parallel region
     const std::size_t nd = 6 * nb;
     fam_.inc_count.resize(nb);
+    fam_.cand.resize(std::size_t(nt));
     for (auto* v : {&fam_.v.x, &fam_.v.r, &fam_.v.z, &fam_.v.p, &fam_.v.b}) v->resize(nd);
     if (fam_.pinv.size() != nb * 36) fam_.pinv_valid = false;
     fam_.pinv.resize(nb * 36);

@@ -60,25 +60,6 @@ double coating_thickness(double phi_vol, double mean_radius) {
   return (std::cbrt(1.0 + 1.0 / phi_vol) - 1.0) * mean_radius;  // Eq 4.5
 }
 
-namespace {
-struct Geometry {
-  double h = 0;       // effective gap (roughness cut-off applied)
-  double g = 0;       // 1 − 1/√(1 + V/(π R h²)), Eqs 3.3/3.17
-  double ln_t = 0;    // 8/15 ln(R/h) + 0.9588, Eqs 3.4/3.18
-  bool active = false;
-};
-Geometry geometry(const LubricationLaw& law, double r_eff, double gap) {
-  Geometry o;
-  if (law.model == LubricationModel::none || gap > 2.0 * law.h_max) return o;  // Fig 3.2: zero beyond 2 H_max
-  o.h = std::max(gap, 2.0 * law.roughness);  // Fig 3.2: gap-independent below 2t
-  if (o.h <= 0) o.h = 1e-3 * r_eff;
-  o.g = 1.0 - 1.0 / std::sqrt(1.0 + law.fluid_volume / (pi * r_eff * o.h * o.h));
-  o.ln_t = std::max(8.0 / 15.0 * std::log(r_eff / o.h) + 0.9588, 0.0);
-  o.active = o.g > 0 || o.ln_t > 0;
-  return o;
-}
-}  // namespace
-
 FamState fam_state(const LubricationLaw& law, double shear_rate, double pressure) {
   FamState f;
   f.inertial = inertial_number(shear_rate, law.d_mean, pressure, law.rho_s);  // Eq 3.7
@@ -88,34 +69,11 @@ FamState fam_state(const LubricationLaw& law, double shear_rate, double pressure
   return f;
 }
 
-namespace {
-PairMobility fam_mobility(const LubricationLaw& law, double r_eff, const Geometry& geo, const FamState& fam) {
-  PairMobility m;
-  m.active = true;
-  m.inertial = fam.inertial;
-  m.viscous = fam.viscous;
-  const double s = law.scale * law.eta_f;
-  // Eq 3.15 σ_n = η_eff,n η_f v_n/h into Eq 3.17: F_n = 6π R² σ_n g  →  1/c_n
-  const double an = 6.0 * pi * r_eff * r_eff * geo.g * s / geo.h;
-  m.inv_cn = an > 0 ? fam.inv_eta_n / an : inf;
-  // Eq 3.16 τ = η_eff,t η_f v_t/h into Eq 3.18: F_t = 6π R h τ [..] →  1/c_t
-  const double at = 6.0 * pi * r_eff * geo.ln_t * s;
-  m.inv_ct = at > 0 ? fam.inv_eta_t / at : inf;
-  return m;
-}
-}  // namespace
-
-PairMobility lubrication_mobility(const LubricationLaw& law, double r_eff, double gap, const FamState& fam) {
-  const Geometry geo = geometry(law, r_eff, gap);
-  if (!geo.active || law.model != LubricationModel::fam) return lubrication_mobility(law, r_eff, gap, 0.0, 0.0, 1.0);
-  return fam_mobility(law, r_eff, geo, fam);
-}
-
 PairMobility lubrication_mobility(const LubricationLaw& law, double r_eff, double gap, double v_n,
                                   double v_t, double pressure) {
   PairMobility m;
   m.inv_cn = m.inv_ct = inf;
-  const Geometry geo = geometry(law, r_eff, gap);
+  const detail::LubGeometry geo = detail::lubrication_geometry(law, r_eff, gap);
   if (!geo.active) return m;
   m.active = true;
   if (law.model == LubricationModel::newtonian) {
@@ -130,7 +88,7 @@ PairMobility lubrication_mobility(const LubricationLaw& law, double r_eff, doubl
   // |v_rel|/h (the v_rel,n + v_rel,t of Eq 3.15 read as a magnitude); then I (Eq 3.7)
   // and Iv (Eq 3.9) give the effective viscosities of Eqs 3.13–3.14.
   const double shear_rate = law.shear_rate > 0 ? law.shear_rate : std::sqrt(v_n * v_n + v_t * v_t) / geo.h;
-  return fam_mobility(law, r_eff, geo, fam_state(law, shear_rate, pressure));
+  return detail::fam_mobility(law, r_eff, geo, fam_state(law, shear_rate, pressure));
 }
 
 PairForce lubrication_force(const LubricationLaw& law, double r_eff, double gap, double v_n, double v_t,

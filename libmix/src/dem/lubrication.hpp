@@ -5,7 +5,10 @@
 //  - Newtonian lubrication of Eqs 3.3–3.4 (Chapter 3 comparison).
 // Forces are written as drags F = −c v; the engine integrates them implicitly per pair,
 // so only the mobility 1/c (finite everywhere, zero where c is unbounded) is returned.
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
 
 #include "mix/dem/types.hpp"
 
@@ -85,8 +88,49 @@ struct PairMobility {
 };
 PairMobility lubrication_mobility(const LubricationLaw& law, double r_eff, double gap, double v_n,
                                   double v_t, double pressure);
+
+namespace detail {
+// Gap geometry of one bridge, Eqs 3.3–3.4 / 3.17–3.18 (inline: evaluated for every
+// lubricated pair at every step).
+struct LubGeometry {
+  double h = 0;       // effective gap (roughness cut-off applied)
+  double g = 0;       // 1 − 1/√(1 + V/(π R h²)), Eqs 3.3/3.17
+  double ln_t = 0;    // 8/15 ln(R/h) + 0.9588, Eqs 3.4/3.18
+  bool active = false;
+};
+inline LubGeometry lubrication_geometry(const LubricationLaw& law, double r_eff, double gap) {
+  LubGeometry o;
+  if (law.model == LubricationModel::none || gap > 2.0 * law.h_max) return o;  // Fig 3.2: zero beyond 2 H_max
+  o.h = std::max(gap, 2.0 * law.roughness);  // Fig 3.2: gap-independent below 2t
+  if (o.h <= 0) o.h = 1e-3 * r_eff;
+  o.g = 1.0 - 1.0 / std::sqrt(1.0 + law.fluid_volume / (std::numbers::pi * r_eff * o.h * o.h));
+  o.ln_t = std::max(8.0 / 15.0 * std::log(r_eff / o.h) + 0.9588, 0.0);
+  o.active = o.g > 0 || o.ln_t > 0;
+  return o;
+}
+inline PairMobility fam_mobility(const LubricationLaw& law, double r_eff, const LubGeometry& geo, const FamState& fam) {
+  constexpr double pi = std::numbers::pi, inf = std::numeric_limits<double>::infinity();
+  PairMobility m;
+  m.active = true;
+  m.inertial = fam.inertial;
+  m.viscous = fam.viscous;
+  const double s = law.scale * law.eta_f;
+  // Eq 3.15 σ_n = η_eff,n η_f v_n/h into Eq 3.17: F_n = 6π R² σ_n g  →  1/c_n
+  const double an = 6.0 * pi * r_eff * r_eff * geo.g * s / geo.h;
+  m.inv_cn = an > 0 ? fam.inv_eta_n / an : inf;
+  // Eq 3.16 τ = η_eff,t η_f v_t/h into Eq 3.18: F_t = 6π R h τ [..] →  1/c_t
+  const double at = 6.0 * pi * r_eff * geo.ln_t * s;
+  m.inv_ct = at > 0 ? fam.inv_eta_t / at : inf;
+  return m;
+}
+}  // namespace detail
+
 // The same with the FAM state precomputed (law.shear_rate > 0, one state per step).
-PairMobility lubrication_mobility(const LubricationLaw& law, double r_eff, double gap, const FamState& fam);
+inline PairMobility lubrication_mobility(const LubricationLaw& law, double r_eff, double gap, const FamState& fam) {
+  const detail::LubGeometry geo = detail::lubrication_geometry(law, r_eff, gap);
+  if (!geo.active || law.model != LubricationModel::fam) return lubrication_mobility(law, r_eff, gap, 0.0, 0.0, 1.0);
+  return detail::fam_mobility(law, r_eff, geo, fam);
+}
 
 // Force magnitudes of Eqs 3.17/3.18 (FAM) or 3.3/3.4 (Newtonian) for given velocities,
 // explicit evaluation (for tests and diagnostics): returns {F_n, F_t} opposing v.
