@@ -129,9 +129,11 @@ class Engine {
   void step(int thread, StepState& st);
   template <bool Single>
   void pair_forces(int thread);
-  // Called by every thread of the step's parallel region (barriers inside); returns
-  // false when the solve produced non-finite velocities.
-  bool solve_lubrication(int thread);
+  // Called by every thread of the step's parallel region (barriers inside; none after
+  // its last loop, whose non-finite velocities lubrication_failed reports after the
+  // step's next barrier).
+  void solve_lubrication(int thread);
+  bool lubrication_failed() const;
 
   EngineConfig cfg_;
   double damping_c_ = 0;

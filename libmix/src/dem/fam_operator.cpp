@@ -48,10 +48,23 @@ struct Engine::FamOperator {
   }
   // Pair part of the operator on u for this thread's pairs, kept per pair.
   void apply_pairs(const std::vector<double>& u) {
+    apply_pairs_with([&u](std::size_t b, double* o) {
+      for (std::size_t c = 0; c < 6; ++c) o[c] = u[6 * b + c];
+    });
+  }
+  // the same for u = z + β p, formed as the pairs read it (the CG's direction update)
+  void apply_pairs_update(const std::vector<double>& z, const std::vector<double>& p, double beta) {
+    apply_pairs_with([&z, &p, beta](std::size_t b, double* o) {
+      for (std::size_t c = 0; c < 6; ++c) o[c] = z[6 * b + c] + beta * p[6 * b + c];
+    });
+  }
+  template <class Get>
+  void apply_pairs_with(Get get) {
     for (std::size_t k = s0; k < s1; ++k) {
       const LubPair& q = w.pair[k];
-      const double* ua = &u[6 * q.A];
-      const double* ub = &u[6 * q.B];
+      double ua[6], ub[6];
+      get(q.A, ua);
+      get(q.B, ub);
       const V3 n{q.n[0], q.n[1], q.n[2]}, ca{q.ca[0], q.ca[1], q.ca[2]}, cb{q.cb[0], q.cb[1], q.cb[2]};
       const V3 wa{ua[3], ua[4], ua[5]}, wb{ub[3], ub[4], ub[5]};
       const V3 vr = (V3{ub[0], ub[1], ub[2]} + cross(wb, cb)) - (V3{ua[0], ua[1], ua[2]} + cross(wa, ca));
@@ -133,7 +146,7 @@ struct Engine::FamOperator {
   }
 };
 
-bool Engine::solve_lubrication(int thread) {
+void Engine::solve_lubrication(int thread) {
   // The FAM damping time m/c falls to ~1e-8 s ≪ dt, so the drag is integrated implicitly:
   //   (M/dt + Σ_p J_pᵀ C_p J_p) u = (M/dt) u*,
   // u = (v, ω) of every body, u* the velocities after the contact kick, J_p the relative
@@ -147,6 +160,7 @@ bool Engine::solve_lubrication(int thread) {
   // its own chunk and applies them per pair; every body sums its pairs in ascending pair
   // order and scalar sums go over fixed blocks of bodies, so the result does not depend
   // on the thread count.
+  fam_.red[std::size_t(thread) * kRed + kRedBad] = 0;  // this thread's non-finite flag, set by step 5
   const auto& law = cfg_.lubrication;
   const double dt = cfg_.dt;
   const double sigma = cfg_.lubrication_pressure;
@@ -226,7 +240,7 @@ bool Engine::solve_lubrication(int thread) {
   if (active_total == 0) {
 #pragma omp single
     lubricated_count_ = 0;
-    return true;
+    return;
   }
   // 3. x = u*, b = (M/dt) u*, diag; axis per body
 #pragma omp for schedule(static)
@@ -314,8 +328,10 @@ bool Engine::solve_lubrication(int thread) {
 
   // 5. velocities and angular momenta from the solution (each thread its own bodies: the
   // same static partition wrote their x)
-  red[kRedBad] = 0;
-#pragma omp for schedule(static)
+  // No barrier after it: the drift that follows moves the same static share of the
+  // bodies, and the non-finite flags are read after the step's next barrier
+  // (Engine::lubrication_failed).
+#pragma omp for schedule(static) nowait
   for (std::size_t i = 0; i < nb; ++i) {
     const double* xi = &fam_.v.x[6 * i];
     if (!std::isfinite(xi[0]) || !std::isfinite(xi[1]) || !std::isfinite(xi[2]) || !std::isfinite(xi[3]) ||
@@ -326,7 +342,6 @@ bool Engine::solve_lubrication(int thread) {
     lx_[i] = l.x; ly_[i] = l.y; lz_[i] = l.z;
     update_omega(i);
   }
-  const bool finite = op.count(kRedBad) == 0;
 #pragma omp single nowait
   {
     fam_stats_.solves += 1;
@@ -344,7 +359,12 @@ bool Engine::solve_lubrication(int thread) {
       fam_.pinv_step = steps_;
     }
   }
-  return finite;
+}
+
+bool Engine::lubrication_failed() const {
+  for (int u = 0; u < cfg_.threads; ++u)
+    if (fam_.red[std::size_t(u) * kRed + kRedBad] != 0) return true;
+  return false;
 }
 
 }  // namespace mix::dem

@@ -57,6 +57,7 @@ constexpr std::size_t kBlock = 32;
 //   block_red(k)                 the partial-sum slots of block k
 //   reduce(slot)                 the blocks' partials of a slot, summed in block order
 //   apply_pairs(u)               this thread's pairs' part of A u (kept per pair)
+//   apply_pairs_update(z, p, β)  the same for u = z + β p, formed per pair as it is read
 //   row(i, u, out)               (A u)_i after apply_pairs(u) and a barrier
 //   precondition(i)              z_i = B_i⁻¹ r_i (block-Jacobi)
 //   coarse_gather(i, z), coarse_solve(), coarse_add(i)
@@ -65,7 +66,7 @@ constexpr std::size_t kBlock = 32;
 // barrier and before the next write (barriers of the loops in between).
 template <class Op>
 CgSummary conjugate_gradients(Op& op, CgVectors& v, double force2, const CgOptions& opt) {
-  const std::size_t nb = op.size(), nd = 6 * nb, nblk = op.blocks();
+  const std::size_t nb = op.size(), nblk = op.blocks();
   auto first = [](std::size_t k) { return k * kBlock; };
   auto last = [nb](std::size_t k) { return std::min(nb, (k + 1) * kBlock); };
   // z = P⁻¹ r (block-Jacobi plus the coarse correction, after the loop that gathered
@@ -115,15 +116,24 @@ CgSummary conjugate_gradients(Op& op, CgVectors& v, double force2, const CgOptio
   CgSummary sum;
   int it = 0;
   bool broke = false;
+  // From the second iteration on, the update p = z + β p of the last iteration is not a
+  // loop (and a barrier) of its own: the pairs form z + β p of their bodies as they read
+  // them, and each body's p is updated in place before its row (the same operations, so
+  // the same numbers).
+  bool update = false;
+  double beta = 0;
   while (it < opt.max_iterations && rr > tol2 && rr > 0) {
-    // ap = A p, kept per pair; pAp (p is complete: the last loop's barrier)
-    op.apply_pairs(v.p);
+    // ap = A p, kept per pair; pAp (z and p are complete: the last loop's barrier)
+    if (update) op.apply_pairs_update(v.z, v.p, beta);
+    else op.apply_pairs(v.p);
 #pragma omp barrier
     // z temporarily holds A p
 #pragma omp for schedule(static)
     for (std::size_t k = 0; k < nblk; ++k) {
       double pap = 0;
       for (std::size_t i = first(k); i < last(k); ++i) {
+        if (update)
+          for (std::size_t j = 6 * i; j < 6 * i + 6; ++j) v.p[j] = v.z[j] + beta * v.p[j];
         op.row(i, v.p, &v.z[6 * i]);
         for (std::size_t c = 0; c < 6; ++c) pap += v.p[6 * i + c] * v.z[6 * i + c];
       }
@@ -153,10 +163,9 @@ CgSummary conjugate_gradients(Op& op, CgVectors& v, double force2, const CgOptio
     precondition_all(false);
     const double rz_new = op.reduce(kRedRZ);
     rr = op.reduce(kRedRR);
-    const double beta = rz_new / rz;
+    beta = rz_new / rz;
     rz = rz_new;
-#pragma omp for schedule(static)
-    for (std::size_t j = 0; j < nd; ++j) v.p[j] = v.z[j] + beta * v.p[j];
+    update = true;
     ++it;
   }
   sum.iterations = it;

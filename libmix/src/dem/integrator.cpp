@@ -100,17 +100,12 @@ void Engine::step(int t, StepState& st) {
     lx[b] += hdt * tx[b]; ly[b] += hdt * ty[b]; lz[b] += hdt * tz[b];
     omega(b);
   }
-  if (cfg_.lubrication.model != LubricationModel::none) {
+  const bool lub = cfg_.lubrication.model != LubricationModel::none;
+  if (lub) {
     // lubrication (Eqs 3.17–3.18 or 3.3–3.4), backward Euler on the kicked velocities,
     // before the drift: the positions then move only with velocities the stiff FAM
     // drag has acted on (see solve_lubrication)
-    if (!solve_lubrication(t)) {
-#pragma omp single
-      {
-        st.failed = true;
-        st.error = "DEM: the implicit lubrication solve diverged";
-      }
-    }
+    solve_lubrication(t);  // its non-finite check after the barrier below
   }
   // drift; single-sphere bodies also place their sphere. Displacements since the list build.
   double maxd2 = 0.0;
@@ -137,7 +132,23 @@ void Engine::step(int t, StepState& st) {
       }
     }
     bhot[b] = {{vx[b], vy[b], vz[b]}, {wx[b], wy[b], wz[b]}};
-    if (single) {
+    if (!single) {  // the body's spheres, by the thread that moved it (no barrier)
+      for (std::size_t s = first_sphere_[b], s1 = s + nsph_[b]; s < s1; ++s) {
+        SphAux& o = aux_[s];
+        if (oz_[s] == 0.0 && ox_[s] == 0.0 && oy_[s] == 0.0) {
+          o.ox = o.oy = o.oz = 0.0;
+        } else {
+          const V3 r = rotate(q0_[b], q1_[b], q2_[b], q3_[b], {ox_[s], oy_[s], oz_[s]});
+          o.ox = r.x; o.oy = r.y; o.oz = r.z;
+        }
+        sx[s] = px[b] + o.ox; sy[s] = py[b] + o.oy; sz[s] = pz[b] + o.oz;
+        sph[s] = {sx[s], sy[s], sz[s], rad_[s]};
+        const double dx = sx[s] - rx[s], dy = sy[s] - ry[s], dz = sz[s] - rz[s];
+        double d2 = dx * dx + dy * dy + dz * dz;
+        if (!(d2 == d2)) d2 = std::numeric_limits<double>::infinity();
+        maxd2 = maxd2 < d2 ? d2 : maxd2;
+      }
+    } else {
       sx[b] = px[b]; sy[b] = py[b]; sz[b] = pz[b];
       sph[b] = {px[b], py[b], pz[b], rad_[b]};
       const double dx = px[b] - rx[b], dy = py[b] - ry[b], dz = pz[b] - rz[b];
@@ -146,28 +157,15 @@ void Engine::step(int t, StepState& st) {
       maxd2 = maxd2 < d2 ? d2 : maxd2;
     }
   }
-  if (!single) {
-#pragma omp barrier
-#pragma omp for schedule(static) nowait
-    for (std::size_t s = 0; s < ns; ++s) {
-      const std::size_t b = sbody_[s];
-      SphAux& o = aux_[s];
-      if (oz_[s] == 0.0 && ox_[s] == 0.0 && oy_[s] == 0.0) {
-        o.ox = o.oy = o.oz = 0.0;
-      } else {
-        const V3 r = rotate(q0_[b], q1_[b], q2_[b], q3_[b], {ox_[s], oy_[s], oz_[s]});
-        o.ox = r.x; o.oy = r.y; o.oz = r.z;
-      }
-      sx[s] = px[b] + o.ox; sy[s] = py[b] + o.oy; sz[s] = pz[b] + o.oz;
-      sph[s] = {sx[s], sy[s], sz[s], rad_[s]};
-      const double dx = sx[s] - rx[s], dy = sy[s] - ry[s], dz = sz[s] - rz[s];
-      double d2 = dx * dx + dy * dy + dz * dz;
-      if (!(d2 == d2)) d2 = std::numeric_limits<double>::infinity();
-      maxd2 = maxd2 < d2 ? d2 : maxd2;
-    }
-  }
   tmax_[std::size_t(t) * kLoad] = maxd2;
 #pragma omp barrier
+  if (lub && lubrication_failed()) {  // every thread reads the same flags
+#pragma omp single
+    {
+      st.failed = true;
+      st.error = "DEM: the implicit lubrication solve diverged";
+    }
+  }
   {
     // every thread finds the same maximum, so all or none enter the single
     double m2 = 0.0;
