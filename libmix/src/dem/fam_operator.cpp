@@ -20,7 +20,7 @@ using namespace detail;
 struct Engine::FamOperator {
   Engine& e;
   FamWorkspace& w;
-  const std::vector<std::uint32_t>& act;  // this thread's lubricated pairs
+  std::size_t s0, s1;                     // this thread's lubricated pairs' slots
   double* red;                            // this thread's counts and flags
   int nt;
   std::size_t nb, nd;
@@ -48,10 +48,23 @@ struct Engine::FamOperator {
   }
   // Pair part of the operator on u for this thread's pairs, kept per pair.
   void apply_pairs(const std::vector<double>& u) {
-    for (const std::uint32_t k : act) {
+    apply_pairs_with([&u](std::size_t b, double* o) {
+      for (std::size_t c = 0; c < 6; ++c) o[c] = u[6 * b + c];
+    });
+  }
+  // the same for u = z + β p, formed as the pairs read it (the CG's direction update)
+  void apply_pairs_update(const std::vector<double>& z, const std::vector<double>& p, double beta) {
+    apply_pairs_with([&z, &p, beta](std::size_t b, double* o) {
+      for (std::size_t c = 0; c < 6; ++c) o[c] = z[6 * b + c] + beta * p[6 * b + c];
+    });
+  }
+  template <class Get>
+  void apply_pairs_with(Get get) {
+    for (std::size_t k = s0; k < s1; ++k) {
       const LubPair& q = w.pair[k];
-      const double* ua = &u[6 * q.A];
-      const double* ub = &u[6 * q.B];
+      double ua[6], ub[6];
+      get(q.A, ua);
+      get(q.B, ub);
       const V3 n{q.n[0], q.n[1], q.n[2]}, ca{q.ca[0], q.ca[1], q.ca[2]}, cb{q.cb[0], q.cb[1], q.cb[2]};
       const V3 wa{ua[3], ua[4], ua[5]}, wb{ub[3], ub[4], ub[5]};
       const V3 vr = (V3{ub[0], ub[1], ub[2]} + cross(wb, cb)) - (V3{ua[0], ua[1], ua[2]} + cross(wa, ca));
@@ -74,10 +87,9 @@ struct Engine::FamOperator {
   // ascending pair order (A: −C v_rel, B: +C v_rel)
   void row(std::size_t i, const std::vector<double>& u, double* out) const {
     body_apply(i, &u[6 * i], out);
-    const auto& L = e.list_;
-    for (std::uint32_t x = L.body_start[i]; x < L.body_start[i + 1]; ++x) {
-      const std::uint32_t en = L.body_entry[x], k = en >> 1;
-      if (!w.on[k]) continue;
+    const std::uint32_t* inc = w.inc.data() + e.list_.body_start[i];
+    for (std::uint32_t x = 0, nx = w.inc_count[i]; x < nx; ++x) {
+      const std::uint32_t en = inc[x], k = en >> 1;
       const double* o = &w.out[9 * std::size_t(k)];
       if (en & 1u) {
         out[0] += o[0]; out[1] += o[1]; out[2] += o[2]; out[3] += o[6]; out[4] += o[7]; out[5] += o[8];
@@ -115,10 +127,9 @@ struct Engine::FamOperator {
   // J_i = [s·1, −s·[arm]×] (s = −1 for A, +1 for B; the sign cancels in JᵀCJ), plus the
   // rolling term
   void add_pair_block(std::size_t i, Eigen::Matrix<double, 6, 6>& b) const {
-    const auto& L = e.list_;
-    for (std::uint32_t x = L.body_start[i]; x < L.body_start[i + 1]; ++x) {
-      const std::uint32_t en = L.body_entry[x], k = en >> 1;
-      if (!w.on[k]) continue;
+    const std::uint32_t* inc = w.inc.data() + e.list_.body_start[i];
+    for (std::uint32_t x = 0, nx = w.inc_count[i]; x < nx; ++x) {
+      const std::uint32_t en = inc[x], k = en >> 1;
       const LubPair& q = w.pair[k];
       Eigen::Matrix3d c = q.ct * Eigen::Matrix3d::Identity();
       const Eigen::Vector3d n(q.n[0], q.n[1], q.n[2]);
@@ -135,7 +146,7 @@ struct Engine::FamOperator {
   }
 };
 
-bool Engine::solve_lubrication(int thread) {
+void Engine::solve_lubrication(int thread) {
   // The FAM damping time m/c falls to ~1e-8 s ≪ dt, so the drag is integrated implicitly:
   //   (M/dt + Σ_p J_pᵀ C_p J_p) u = (M/dt) u*,
   // u = (v, ω) of every body, u* the velocities after the contact kick, J_p the relative
@@ -149,6 +160,7 @@ bool Engine::solve_lubrication(int thread) {
   // its own chunk and applies them per pair; every body sums its pairs in ascending pair
   // order and scalar sums go over fixed blocks of bodies, so the result does not depend
   // on the thread count.
+  fam_.red[std::size_t(thread) * kRed + kRedBad] = 0;  // this thread's non-finite flag, set by step 5
   const auto& law = cfg_.lubrication;
   const double dt = cfg_.dt;
   const double sigma = cfg_.lubrication_pressure;
@@ -163,18 +175,31 @@ bool Engine::solve_lubrication(int thread) {
   if (!mean_field) {
 #pragma omp barrier
   }
-  // 1. active pairs of this thread's chunk: the bridge part of the pair species
-  auto& act = fam_.active[std::size_t(thread)];
-  act.clear();
+  // 1. active pairs of this thread's chunk: the bridge part of the pair species, stored
+  // at the slots p0, p0 + 1, … in list order
+  std::uint32_t n_act = 0;
   const std::size_t p0 = list_.chunk[std::size_t(thread)], p1 = list_.chunk[std::size_t(thread) + 1];
+  // the pairs within range first (branch-free), then their drags
+  auto& cand = fam_.cand[std::size_t(thread)];
+  if (cand.size() < p1 - p0) cand.resize(p1 - p0);
+  std::size_t n_cand = 0;
   for (std::size_t k = p0; k < p1; ++k) {
-    fam_.on[k] = 0;
+    fam_.slot[k] = FamWorkspace::kOff;
     const Pair& p = list_.pairs[k];
     const std::size_t a = p.a, b = p.b;
     const V3 d{sx_[b] - sx_[a], sy_[b] - sy_[a], sz_[b] - sz_[a]};
     const double d2 = dot(d, d);
-    const double ra = rad_[a], rb = rad_[b], lim = ra + rb + range;
-    if (d2 >= lim * lim) continue;
+    const double lim = rad_[a] + rad_[b] + range;
+    cand[n_cand] = std::uint32_t(k);
+    n_cand += d2 < lim * lim;
+  }
+  for (std::size_t j = 0; j < n_cand; ++j) {
+    const std::size_t k = cand[j];
+    const Pair& p = list_.pairs[k];
+    const std::size_t a = p.a, b = p.b;
+    const V3 d{sx_[b] - sx_[a], sy_[b] - sy_[a], sz_[b] - sz_[a]};
+    const double d2 = dot(d, d);
+    const double ra = rad_[a], rb = rad_[b];
     const double dist = std::sqrt(d2);
     const V3 n = (1.0 / dist) * d;
     const double gap = dist - ra - rb;
@@ -195,12 +220,12 @@ bool Engine::solve_lubrication(int thread) {
     }
     const BridgeDrag drag = PairLaw::bridge::drag(law, mob, reff, gap);
     if (!drag.active()) continue;
-    fam_.pair[k] = {std::uint32_t(A), std::uint32_t(B), {n.x, n.y, n.z}, {ca.x, ca.y, ca.z}, {cb.x, cb.y, cb.z},
-                    drag.cn, drag.ct, drag.cr};
-    fam_.on[k] = 1;
-    act.push_back(std::uint32_t(k));
+    const std::size_t slot = p0 + n_act++;
+    fam_.pair[slot] = {std::uint32_t(A), std::uint32_t(B), {n.x, n.y, n.z}, {ca.x, ca.y, ca.z}, {cb.x, cb.y, cb.z},
+                       drag.cn, drag.ct, drag.cr};
+    fam_.slot[k] = std::uint32_t(slot);
   }
-  FamOperator op{*this, fam_, act, fam_.red.data() + std::size_t(thread) * kRed, nt, nb, nd, dt};
+  FamOperator op{*this, fam_, p0, p0 + n_act, fam_.red.data() + std::size_t(thread) * kRed, nt, nb, nd, dt};
   double* const red = op.red;
 
   // 2. block-Jacobi preconditioner: the 6×6 diagonal block of every body, J_Aᵀ C J_A
@@ -209,19 +234,29 @@ bool Engine::solve_lubrication(int thread) {
   // The preconditioner only has to be SPD and close: it is refactored every 32 steps
   // and after every list rebuild (the pairs and the body order change there).
   const bool refactor = !fam_.pinv_valid || rebuilds_ != fam_.pinv_rebuild || steps_ >= fam_.pinv_step + 32;
-  red[kRedActive] = double(act.size());
+  red[kRedActive] = double(n_act);
 #pragma omp barrier
   const std::size_t active_total = std::size_t(op.count(kRedActive));
   if (active_total == 0) {
 #pragma omp single
     lubricated_count_ = 0;
-    return true;
+    return;
   }
   // 3. x = u*, b = (M/dt) u*, diag; axis per body
 #pragma omp for schedule(static)
   for (std::size_t blk = 0; blk < op.blocks(); ++blk) {
    double f2 = 0;
    for (std::size_t i = blk * kBlock, i1 = std::min(nb, (blk + 1) * kBlock); i < i1; ++i) {
+    {  // this body's lubricated pairs, in ascending pair order
+      std::uint32_t* inc = fam_.inc.data() + list_.body_start[i];
+      std::uint32_t c = 0;
+      for (std::uint32_t x = list_.body_start[i]; x < list_.body_start[i + 1]; ++x) {
+        const std::uint32_t en = list_.body_entry[x], sl = fam_.slot[en >> 1];
+        inc[c] = 2 * sl + (en & 1u);  // branch-free: kept only where lubricated
+        c += sl != FamWorkspace::kOff;
+      }
+      fam_.inc_count[i] = c;
+    }
     const V3 a = rotate(q0_[i], q1_[i], q2_[i], q3_[i], {0, 0, 1});
     fam_.axis[3 * i] = a.x; fam_.axis[3 * i + 1] = a.y; fam_.axis[3 * i + 2] = a.z;
     // b = (M/dt) u*; warm start at the velocities before this step's two half kicks,
@@ -293,8 +328,10 @@ bool Engine::solve_lubrication(int thread) {
 
   // 5. velocities and angular momenta from the solution (each thread its own bodies: the
   // same static partition wrote their x)
-  red[kRedBad] = 0;
-#pragma omp for schedule(static)
+  // No barrier after it: the drift that follows moves the same static share of the
+  // bodies, and the non-finite flags are read after the step's next barrier
+  // (Engine::lubrication_failed).
+#pragma omp for schedule(static) nowait
   for (std::size_t i = 0; i < nb; ++i) {
     const double* xi = &fam_.v.x[6 * i];
     if (!std::isfinite(xi[0]) || !std::isfinite(xi[1]) || !std::isfinite(xi[2]) || !std::isfinite(xi[3]) ||
@@ -305,7 +342,6 @@ bool Engine::solve_lubrication(int thread) {
     lx_[i] = l.x; ly_[i] = l.y; lz_[i] = l.z;
     update_omega(i);
   }
-  const bool finite = op.count(kRedBad) == 0;
 #pragma omp single nowait
   {
     fam_stats_.solves += 1;
@@ -323,7 +359,12 @@ bool Engine::solve_lubrication(int thread) {
       fam_.pinv_step = steps_;
     }
   }
-  return finite;
+}
+
+bool Engine::lubrication_failed() const {
+  for (int u = 0; u < cfg_.threads; ++u)
+    if (fam_.red[std::size_t(u) * kRed + kRedBad] != 0) return true;
+  return false;
 }
 
 }  // namespace mix::dem
