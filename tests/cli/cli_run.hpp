@@ -2,6 +2,7 @@
 // Runs the built mixtool end to end for CLI tests: arguments, optional stdin,
 // captured stdout/stderr and the exit code. MIXTOOL_PATH comes from CMake.
 #include <catch2/catch.hpp>
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -86,4 +87,31 @@ inline std::string cli_input_error(const std::string& command, const std::string
   const std::string prefix = "mixtool: error: " + path;
   CHECK(r.err.rfind(prefix, 0) == 0);
   return r.err.substr(std::min(r.err.size(), prefix.size()));
+}
+
+// Starts argv[0] (looked up on the PATH) in the source directory with stdout and stderr to
+// the files `out` and `err`, and returns its pid, for a test that waits for it or kills it.
+// OpenMPI's mpirun refuses root without the two variables (the CI container runs as root).
+inline pid_t cli_spawn(const std::vector<std::string>& argv, const std::string& out, const std::string& err) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (chdir(MIX_SOURCE_DIR) != 0) _exit(126);
+    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(o, 1);
+    dup2(e, 2);
+    setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+    setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+    std::vector<char*> v;
+    for (const auto& s : argv) v.push_back(const_cast<char*>(s.c_str()));
+    v.push_back(nullptr);
+    execvp(v[0], v.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// `mixtool args...` as an argv for cli_spawn.
+inline std::vector<std::string> mixtool_argv(std::vector<std::string> args) {
+  args.insert(args.begin(), MIXTOOL_PATH);
+  return args;
 }

@@ -544,22 +544,6 @@ TEST_CASE("dem calibrate: each evaluation's specimens as tasks, serially, --jobs
 }
 
 namespace {
-// A mixtool run in the source directory with stdout/stderr to files (to be killed).
-pid_t start_mixtool(const std::vector<std::string>& args, const std::string& out, const std::string& err) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (chdir(MIX_SOURCE_DIR) != 0) _exit(126);
-    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(o, 1);
-    dup2(e, 2);
-    std::vector<char*> v{const_cast<char*>(MIXTOOL_PATH)};
-    for (const auto& s : args) v.push_back(const_cast<char*>(s.c_str()));
-    v.push_back(nullptr);
-    execv(v[0], v.data());
-    _exit(127);
-  }
-  return pid;
-}
 // The "task INDEX KEY ..." lines of a state file.
 std::vector<std::string> state_tasks(const std::string& path) {
   std::vector<std::string> lines;
@@ -588,7 +572,7 @@ TEST_CASE("dem calibrate --state / --resume: a killed calibration resumes to the
   stated.insert(stated.end(), {"--jobs", "1", "--state", state});
 
   // killed after three specimens (the second evaluation's first one)
-  const pid_t pid = start_mixtool(stated, out, err);
+  const pid_t pid = cli_spawn(mixtool_argv(stated), out, err);
   for (int i = 0; i < 3000 && state_tasks(state).size() < 3; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   kill(pid, SIGKILL);
   int status = 0;

@@ -41,34 +41,12 @@ std::string temp_path(const std::string& name) {
   return (std::filesystem::temp_directory_path() / (name + std::to_string(::getpid()))).string();
 }
 
-// Starts a program (PATH lookup) in the source directory with stdout/stderr to files.
-pid_t spawn(const std::vector<std::string>& argv, const std::string& out, const std::string& err) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (chdir(MIX_SOURCE_DIR) != 0) _exit(126);
-    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(o, 1);
-    dup2(e, 2);
-    setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);  // the CI container runs as root
-    setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-    std::vector<char*> v;
-    for (const auto& s : argv) v.push_back(const_cast<char*>(s.c_str()));
-    v.push_back(nullptr);
-    execvp(v[0], v.data());
-    _exit(127);
-  }
-  return pid;
-}
 int wait_code(pid_t pid) {
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-std::vector<std::string> mixtool_argv(std::vector<std::string> args) {
-  args.insert(args.begin(), MIXTOOL_PATH);
-  return args;
-}
 std::vector<std::string> mpirun_argv(std::vector<std::string> args, int np = 3) {
   std::vector<std::string> a{"mpirun", "--oversubscribe", "-np", std::to_string(np), MIXTOOL_PATH};
   a.insert(a.end(), args.begin(), args.end());
@@ -138,7 +116,7 @@ TEST_CASE("design: serial, concurrent and MPI runs give identical tables", "[cli
     return;
   }
   const auto out = temp_path("design_mpi_out_"), err = temp_path("design_mpi_err_");
-  const int code = wait_code(spawn(mpirun_argv(tiny({"--format", "json"})), out, err));
+  const int code = wait_code(cli_spawn(mpirun_argv(tiny({"--format", "json"})), out, err));
   INFO(cli_slurp(err));
   REQUIRE(code == 0);
   CHECK(nlohmann::json::parse(cli_slurp(out))["candidates"] == ref.candidates);
@@ -152,7 +130,7 @@ TEST_CASE("design --resume after a kill gives the same table and re-runs no fini
   std::filesystem::remove(state);
   auto args = tiny({"--jobs", "1", "--format", "json", "--state"});
   args.push_back(state);
-  const pid_t pid = spawn(mixtool_argv(args), out, err);
+  const pid_t pid = cli_spawn(mixtool_argv(args), out, err);
   wait_for_tasks(state, 2);
   kill(pid, SIGKILL);
   CHECK(wait_code(pid) == 128 + SIGKILL);
@@ -199,7 +177,7 @@ TEST_CASE("design under MPI: a worker killed with SIGKILL ends the run naming it
   std::filesystem::remove(state);
   auto args = tiny({"--format", "json", "--state"});
   args.push_back(state);
-  const pid_t pid = spawn(mpirun_argv(args), out, err);
+  const pid_t pid = cli_spawn(mpirun_argv(args), out, err);
   wait_for_tasks(state, 1);
   const pid_t worker = find_rank(2, state);
   REQUIRE(worker > 0);
