@@ -242,8 +242,13 @@ TEST_CASE("-o DIR/ errors: a file, an unwritable directory, a directory in the w
   r = run_mixtool(with_output(ro + "/"), "", [] {
     if (::geteuid() == 0 && ::setuid(65534) != 0) _exit(125);
   });
-  CHECK(r.code == 4);
-  CHECK(r.err == "mixtool: error: " + ro + "/blend_proportions.csv: cannot write (Permission denied)\n");
+  if (r.code == 127 && ::geteuid() == 0) {
+    // nobody cannot reach the build (a checkout under a 0700 directory, as mktemp -d makes)
+    WARN("unwritable-directory check skipped: user nobody cannot run " MIXTOOL_PATH);
+  } else {
+    CHECK(r.code == 4);
+    CHECK(r.err == "mixtool: error: " + ro + "/blend_proportions.csv: cannot write (Permission denied)\n");
+  }
   CHECK(files_in(ro).empty());
   // one name blocked by a directory: no file is written (all or none), no temporary left
   const std::string blocked = base + "/blocked";
