@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <cstring>
+#include <memory>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -109,4 +111,15 @@ TEST_CASE("printable: control characters of a message on one line", "[output]") 
   CHECK(mix::io::printable("x\r\ny\tz") == "x\\r\\ny\\tz");
   CHECK(mix::io::printable(std::string("a\0b\x1b\x7f", 5)) == "a\\x00b\\x1B\\x7F");
   CHECK(mix::io::printable("°C, µm and 'quotes' kept") == "°C, µm and 'quotes' kept");
+}
+
+TEST_CASE("first_invalid_utf8 reads no byte past the end when the 32-byte steps end exactly there", "[io][utf8]") {
+  // found by the ASan suite: 32 or 64 ASCII bytes ended the fast loop at n, then read p[n]
+  for (std::size_t n : {32u, 64u, 40u, 33u, 8u}) {
+    std::unique_ptr<char[]> buf(new char[n]);  // exactly n bytes on the heap: ASan sees p[n]
+    std::memset(buf.get(), 'a', n);
+    CHECK_FALSE(mix::io::first_invalid_utf8(std::string_view(buf.get(), n)).has_value());
+    buf[n - 1] = char(0xB3);  // a lone continuation byte at the end is found
+    CHECK(mix::io::first_invalid_utf8(std::string_view(buf.get(), n)) == n - 1);
+  }
 }

@@ -70,6 +70,7 @@ std::optional<std::size_t> first_invalid_utf8(std::string_view s) {
       if (((v[0] | v[1] | v[2] | v[3]) & 0x8080808080808080ull) != 0) break;
       i += 32;
     }
+    if (i == n) break;  // the 32-byte steps can end exactly at the end
     if (n - i >= 8) {  // eight ASCII bytes at a time
       std::uint64_t v;
       std::memcpy(&v, p + i, 8);
