@@ -13,6 +13,7 @@
 #include "dem/engine.hpp"  // private header (libmix/src)
 #include "mix/dem/gyratory.hpp"
 #include "mix/error.hpp"
+#include "mix/io/csv.hpp"
 
 #include "dem/mixes.hpp"
 
@@ -44,6 +45,31 @@ GyratorySettings small(int gyrations) {
 // wall layering reaches the axis and the core crystallises to 0.65. Measured 5 d from the
 // wall and 3 d from the floor and surface, this deposit gives 0.640–0.642 (seeds 11, 12);
 // the check is the range at its printed precision, [0.615, 0.645).
+TEST_CASE("calibration_mix is Indiana Cat 3 N50 as the datasets give it", "[dem][gyratory]") {
+  // One literal in the library; the shipped tables (Table 5.3, Table 4.1) are its source.
+  const auto mix = calibration_mix();
+  const auto g = mix::io::read_csv_file("datasets/indiana_sp5_mix_design.csv");
+  const auto& sieve = mix::io::numeric_column(g, "sieve_mm");
+  const auto& passing = mix::io::numeric_column(g, "percent_passing");
+  REQUIRE(g.rows() == mix.gradation.size_mm.size());
+  for (std::size_t r = 0; r < g.rows(); ++r) {
+    CHECK(mix.gradation.size_mm[r] == sieve.value(r));
+    CHECK(mix.gradation.percent_passing[r] == passing.value(r));
+  }
+  const auto d = mix::io::read_csv_file("datasets/indiana_sp5_designs.csv");
+  const auto& design = d.column("design");
+  bool found = false;
+  for (std::size_t r = 0; r < d.rows(); ++r) {
+    if (design.text(r) != "Cat3_9.5mm_N50") continue;
+    found = true;
+    CHECK(mix.pb_pct == mix::io::numeric_column(d, "binder_content_pct").value(r));
+    CHECK(mix.gsb == mix::io::numeric_column(d, "gsb").value(r));
+    CHECK(mix.gmm == mix::io::numeric_column(d, "gmm").value(r));
+  }
+  CHECK(found);
+  CHECK(mix.gb == 1.03);  // not printed for Indiana (Table 5.11): the Rep. SP5 binder's
+}
+
 TEST_CASE("gravity-settled monodisperse frictionless spheres pack near random close packing", "[dem][gyratory][slow]") {
   Material m;
   m.youngs = 29e9 / 100;

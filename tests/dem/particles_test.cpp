@@ -53,12 +53,7 @@ TEST_CASE("composite scaled to a sieve size keeps the sphere-equivalent volume",
 }
 
 namespace {
-mix::gradation::Gradation indiana() {  // Table 5.3 (datasets/indiana_sp5_mix_design.csv)
-  mix::gradation::Gradation g;
-  g.size_mm = {12.5, 9.5, 6.3, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075};
-  g.percent_passing = {100.0, 95.6, 71.7, 60.1, 38.1, 24.6, 16.1, 9.5, 5.3, 4.0};
-  return g;
-}
+mix::gradation::Gradation indiana() { return calibration_mix().gradation; }  // Table 5.3
 }  // namespace
 
 TEST_CASE("coarse size classes follow the gradation by mass", "[dem][particles]") {

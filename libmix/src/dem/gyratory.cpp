@@ -183,6 +183,17 @@ double top_of_bed(const Engine& e) {
 }
 }  // namespace
 
+MixDesign calibration_mix() {
+  MixDesign mix;
+  mix.gradation.size_mm = {12.5, 9.5, 6.3, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075};
+  mix.gradation.percent_passing = {100.0, 95.6, 71.7, 60.1, 38.1, 24.6, 16.1, 9.5, 5.3, 4.0};
+  mix.pb_pct = 6.0;
+  mix.gsb = 2.692;
+  mix.gb = 1.03;
+  mix.gmm = 2.537;
+  return mix;
+}
+
 MixVolumes mix_volumes(const MixDesign& mix) {
   if (!(mix.pb_pct > 0 && mix.pb_pct < 20)) throw InputError(fmt::format("pb_pct {} %: binder content must be in (0, 20) % of the mix", mix.pb_pct));
   if (!(mix.gsb > 1.5 && mix.gsb < 4)) throw InputError(fmt::format("gsb {}: aggregate bulk specific gravity must be in (1.5, 4)", mix.gsb));

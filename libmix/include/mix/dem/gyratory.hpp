@@ -39,6 +39,12 @@ struct MixVolumes {
 };
 MixVolumes mix_volumes(const MixDesign& mix);  // throws InputError on impossible inputs
 
+// The mix the defaults (fam_scale, material.friction, kCalibrationMouldDmax) were
+// calibrated on: Indiana Cat 3 N50, the Table 5.3 gradation
+// (datasets/indiana_sp5_mix_design.csv) with the Table 4.1 volumetrics (Gb 1.03, which
+// Table 5.11 gives for Rep. SP5 only).
+MixDesign calibration_mix();
+
 // The gradation's maximum aggregate size d_max (mm): Superpave's maximum size (M 323, one
 // sieve larger than the NMAS; mix::gradation::maximum_size), or the largest particle the
 // DEM generates when that is smaller (a single-sized material such as the report's
