@@ -288,4 +288,10 @@ TEST_CASE("a tiny design end to end: serial and concurrent give identical result
   auto r2 = r;
   r2.dem.fam_scale *= 2;
   CHECK(ds::canonical_text(r, p, c) != ds::canonical_text(r2, p, c));
+  // the mould in d_max enters only when it sizes the mould (here `particles` does)
+  r2 = r;
+  r2.dem.mould_diameter_dmax = 4;
+  CHECK(ds::canonical_text(r, p, c) == ds::canonical_text(r2, p, c));
+  r2.dem.particles = r.dem.particles = 0;
+  CHECK(ds::canonical_text(r, p, c) != ds::canonical_text(r2, p, c));
 }

@@ -358,7 +358,7 @@ std::string canonical_text(const Request& r, const Plan& p, const std::vector<Ca
   s += fmt::format(" extrapolation {:a}", d.extrapolation.target_diameter_mm);
   for (auto q : d.extrapolation.particles) s += fmt::format(" {}", q);
   // moulds in d_max (written only when used, so earlier state files keep their fingerprint)
-  if (d.mould_diameter_dmax > 0) s += fmt::format(" mould_dmax {:a}", d.mould_diameter_dmax);
+  if (mix::dem::uses_mould_dmax(d)) s += fmt::format(" mould_dmax {:a}", d.mould_diameter_dmax);
   for (double k : d.extrapolation.diameters_dmax) s += fmt::format(" dmax {:a}", k);
   return s + "\n";
 }

@@ -325,6 +325,11 @@ TEST_CASE("non-finite and out-of-range settings are rejected naming the field", 
       {"diameter_mm", [](MixDesign&, GyratorySettings& s, double v) { s.diameter_mm = v; }, {1e9, nan, -5, inf}},
       {"coarse_cut_mm", [](MixDesign& m, GyratorySettings&, double v) { m.coarse_cut_mm = v; }, {0, 0.01, nan, inf}},
       {"fines_jamming_fraction", [](MixDesign&, GyratorySettings& s, double v) { s.fines_jamming_fraction = v; }, {-0.1, 0.2, 0.99, nan, inf}},
+      // checked before the mould size in d_max, which uses height_ratio
+      {"height_ratio", [](MixDesign&, GyratorySettings& s, double v) { s.height_ratio = v; }, {-1, nan, inf, 0.05, 11}},
+      {"pressure_kPa", [](MixDesign&, GyratorySettings& s, double v) { s.pressure_kPa = v; }, {0, nan, inf, 2e4}},
+      {"tilt_deg", [](MixDesign&, GyratorySettings& s, double v) { s.tilt_deg = v; }, {0, nan, 11}},
+      {"rpm", [](MixDesign&, GyratorySettings& s, double v) { s.rpm = v; }, {0, nan, 1e4}},
   };
   for (const auto& c : cases)
     for (double v : c.bad) {

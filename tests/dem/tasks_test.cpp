@@ -147,6 +147,15 @@ TEST_CASE("dem tasks: a state file keeps finished replicates and a resume runs o
   r.settings.seed = 9;  // another run: its fingerprint differs
   CHECK_THROWS_AS(predict_replicates(r, local), mix::InputError);
   std::filesystem::remove(path);
+  // the mould in d_max is part of the fingerprint only when it sizes the mould
+  auto s = tiny();
+  REQUIRE(s.particles > 0);
+  auto other = s;
+  other.mould_diameter_dmax = 4;
+  CHECK(replicates_canonical_text(mix, s, 2) == replicates_canonical_text(mix, other, 2));
+  s.particles = other.particles = 0;
+  s.diameter_mm = other.diameter_mm = 0;
+  CHECK(replicates_canonical_text(mix, s, 2) != replicates_canonical_text(mix, other, 2));
 }
 
 TEST_CASE("dem tasks: calibrate with specimens as tasks is the serial search, parameters in the payloads",

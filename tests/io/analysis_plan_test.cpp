@@ -147,6 +147,15 @@ TEST_CASE("a summary-shaped file is analysed as summary input; R's ANOVA and Tuk
   CHECK_THAT(plan.analyses[0].problem, Catch::Contains("single observation"));
 }
 
+TEST_CASE("summary input: a group of one with an SD is an error at its cell, population SDs too", "[io][plan]") {
+  const auto t = read_csv("mix,n,y_mean,y_sd\nA,1,1.0,0.5\nB,3,2.0,0\nC,3,3.0,0\n", "one.csv");
+  for (const auto sd_type : {mix::stats::SdType::sample, mix::stats::SdType::population}) {
+    OneWayRequest req;
+    req.sd_type = sd_type;
+    CHECK_THROWS_WITH(plan_one_way(t, req), Catch::Contains("one.csv:2:4 (column 'y_sd'): a group of one observation"));
+  }
+}
+
 TEST_CASE("raw data stays raw; descriptors are ignored; by = {} means no strata", "[io][plan]") {
   // The n column of estar_diametral.csv is an identifier of a raw file.
   const auto e = read_csv_file(dataset("estar_diametral.csv"));

@@ -109,6 +109,11 @@ TEST_CASE("bad ANOVA input gives clear errors", "[anova][errors]") {
   CHECK_THROWS_WITH(one_way_anova({1, NAN, 2, 3}, {0, 0, 1, 1}, {"A", "B"}), Catch::Contains("not a finite number"));
   CHECK_THROWS_WITH(one_way_anova({1, 2, 2, 3}, {0, 0, 1, 1}, {"A", "B"}, 1.5), Catch::Contains("alpha"));
   CHECK_THROWS_AS(welch_anova({{"A", 3, 1.0, 0.0}, {"B", 3, 2.0, 1.0}}), mix::InputError);
+  // A group of one with an SD is refused whichever way the SD is given (a population SD
+  // of one observation would otherwise become 0 and pass).
+  const std::vector<GroupSummary> one = {{"A", 1, 1.0, 0.5}, {"B", 3, 2.0, 0.0}, {"C", 3, 3.0, 0.0}};
+  CHECK_THROWS_WITH(one_way_anova_summary(one, SdType::sample), Catch::Contains("group 'A': a single observation"));
+  CHECK_THROWS_WITH(one_way_anova_summary(one, SdType::population), Catch::Contains("group 'A': a single observation"));
 }
 
 TEST_CASE("sums of squares beyond double range are a NumericalError that says so", "[anova][errors]") {

@@ -334,6 +334,15 @@ void validate_settings(const MixDesign& mix, const GyratorySettings& st) {
       throw InputError(fmt::format("extrapolation.diameters_dmax {}: give two or more different mould sizes, e.g. 3.4,5",
                                    fmt::join(ex.diameters_dmax, ",")));
   }
+  // the compactor first: the mould-size limit below uses height_ratio
+  auto compactor = [&](const char* field, double v, double lo, double hi, const char* unit) {
+    if (!in(v, lo, hi))
+      throw InputError(fmt::format("{} {}: outside the compactor's range [{:g}, {:g}]{}", field, v, lo, hi, unit));
+  };
+  compactor("pressure_kPa", st.pressure_kPa, 1, 10000, " kPa");
+  compactor("tilt_deg", st.tilt_deg, 0.1, 10, " degrees");
+  compactor("rpm", st.rpm, 1, 1000, " gyrations per minute");
+  compactor("height_ratio", st.height_ratio, 0.1, 10, " (specimen height / mould diameter)");
   if (dmax_mould || !ex.diameters_dmax.empty()) {
     const auto classes = coarse_size_classes(mix.gradation, mix.coarse_cut_mm);
     const double d_max = maximum_size_mm(mix);
@@ -351,8 +360,6 @@ void validate_settings(const MixDesign& mix, const GyratorySettings& st) {
   if (ex.mould_count() > 0 && !(st.extrapolation.target_diameter_mm > 0 && st.extrapolation.target_diameter_mm <= 500))
     throw InputError(fmt::format("extrapolation.target_diameter_mm {}: the extrapolation's target diameter must be in (0, 500] mm",
                                  st.extrapolation.target_diameter_mm));
-  if (!in(st.pressure_kPa, 1, 10000) || !in(st.tilt_deg, 0.1, 10) || !in(st.rpm, 1, 1000) || !in(st.height_ratio, 0.1, 10))
-    throw InputError("DEM: the compactor's pressure, tilt, speed or specimen height ratio is out of range");
 }
 
 namespace {

@@ -122,7 +122,9 @@ std::string replicates_canonical_text(const MixDesign& mix, const GyratorySettin
                    s.fam_max_iterations);
   for (std::size_t p : s.extrapolation.particles) t += fmt::format("{} ", p);
   t += fmt::format("-> {:a}\nseed {} replicates {}\n", s.extrapolation.target_diameter_mm, s.seed, replicates);
-  if (s.mould_diameter_dmax != 0 || !s.extrapolation.diameters_dmax.empty()) {  // only when used: older state files keep theirs
+  // only when it sizes a mould, so that a run whose mould is set otherwise keeps the
+  // fingerprint it had before moulds in d_max existed
+  if (uses_mould_dmax(s) || !s.extrapolation.diameters_dmax.empty()) {
     t += fmt::format("mould_dmax {:a} extrapolate_dmax", s.mould_diameter_dmax);
     for (double d : s.extrapolation.diameters_dmax) t += fmt::format(" {:a}", d);
     t += "\n";

@@ -489,7 +489,13 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
   const std::size_t ncol = out.columns.size();
   std::vector<std::string_view> fields;
   std::uint32_t line_no = 0;
-  std::vector<LevelCache> cache(ncol);
+  // one cache (about 20 KB) per column that holds text, made at its first text cell:
+  // a wide file of numbers allocates none
+  std::vector<std::unique_ptr<LevelCache>> cache(ncol);
+  auto cache_of = [&](std::size_t ci) __attribute__((always_inline)) -> LevelCache& {
+    if (!cache[ci]) [[unlikely]] cache[ci] = std::make_unique<LevelCache>();
+    return *cache[ci];
+  };
   Decimal d;
   bool overflow;
   std::size_t row = 0;
@@ -516,19 +522,20 @@ void parse_records(Scanner& scan, Chunk& out, const std::string& source, char de
     } else {
       code = it->second;
     }
-    if (s.size() <= 8) cache[ci].add_short(LevelCache::short_key_of(s.data(), s.size(), s.size()), s.size(), code);
-    else cache[ci].code[LevelCache::slot(s.data(), s.size())] = code;
+    LevelCache& lc = cache_of(ci);
+    if (s.size() <= 8) lc.add_short(LevelCache::short_key_of(s.data(), s.size(), s.size()), s.size(), code);
+    else lc.code[LevelCache::slot(s.data(), s.size())] = code;
     return code;
   };
   // `readable`: bytes that may be read from b (>= n; the fast path passes the rest of the text).
   auto intern = [&](Column& c, std::size_t ci, const char* b, std::size_t n, std::size_t readable)
                     __attribute__((always_inline)) {
     if (n <= 8) {
-      const std::uint32_t k = cache[ci].find_short(LevelCache::short_key_of(b, n, readable), n);
+      const std::uint32_t k = cache_of(ci).find_short(LevelCache::short_key_of(b, n, readable), n);
       if (k != missing_code) return k;
       return intern_slow(c, ci, std::string_view(b, n));
     }
-    const std::uint32_t cached = cache[ci].code[LevelCache::slot(b, n)];
+    const std::uint32_t cached = cache_of(ci).code[LevelCache::slot(b, n)];
     if (cached != missing_code) {
       const std::string& level = c.levels[cached];
       if (level.size() == n && std::memcmp(level.data(), b, n) == 0) return cached;

@@ -435,12 +435,13 @@ AnovaTable one_way_anova_summary(std::vector<GroupSummary> groups, SdType sd_typ
     if (!std::isfinite(g.mean)) throw InputError(fmt::format("group '{}': mean is not a finite number", g.name));
     if (!std::isfinite(g.sd) || g.sd < 0)
       throw InputError(fmt::format("group '{}': standard deviation must be finite and >= 0, not {}", g.name, g.sd));
+    // checked before the population SD is converted, which maps n = 1 to 0
+    if (g.n == 1 && g.sd != 0)
+      throw InputError(fmt::format("group '{}': a single observation cannot have a standard deviation", g.name));
     if (sd_type == SdType::population) {
       g.sd = sample_sd_from_population(g.sd, g.n);
       g.sd_population = true;
     }
-    if (g.n == 1 && g.sd != 0)
-      throw InputError(fmt::format("group '{}': a single observation cannot have a standard deviation", g.name));
   }
   AnovaTable t;
   t.alpha = alpha;

@@ -19,8 +19,11 @@ namespace mix::io {
 // (/dev/stdout, a FIFO, a terminal) is written in place, each write checked.
 void write_file(const std::filesystem::path& path, std::string_view text);
 // Several files written together: every text goes to its temporary first, and only when
-// all are written are they renamed into place, so a failure (a full disk, a directory in
-// the way of one name) leaves every target as it was.
+// all are written are they renamed into place, so a failure while writing (a full disk, a
+// directory in the way of one name) leaves every regular target as it was. Not atomic as
+// a set: a rename refused after earlier ones succeeded (a target made unreplaceable in
+// the meantime) leaves those replaced, and the error names the target; a non-regular
+// target (a FIFO, a device) is written in place while staging.
 void write_files(const std::vector<std::pair<std::filesystem::path, std::string>>& files);
 // The same with the text produced by `fill` (rendered in memory first).
 void write_file(const std::filesystem::path& path, const std::function<void(std::ostream&)>& fill);
