@@ -339,6 +339,14 @@ TEST_CASE("non-finite and out-of-range settings are rejected naming the field", 
       INFO(c.option << " " << v);
       CHECK_THROWS_WITH(validate_settings(m, s), Catch::StartsWith(c.option));
     }
+  {  // a mould too small for 20 coarse particles names the field that sized it
+    GyratorySettings small;
+    small.mould_diameter_dmax = 2;
+    small.height_ratio = 0.1;
+    CHECK_THROWS_WITH(simulate_gyratory(mix, small), Catch::StartsWith("mould_diameter_dmax 2: the mould holds only"));
+    small.particles = 10;
+    CHECK_THROWS_WITH(simulate_gyratory(mix, small), Catch::StartsWith("particles 10: the mould holds only 10"));
+  }
   auto s = GyratorySettings{};
   s.extrapolation.particles = {300, 1000};
   s.extrapolation.target_diameter_mm = nan;

@@ -147,6 +147,9 @@ TEST_CASE("dem tasks: a state file keeps finished replicates and a resume runs o
   r.settings.seed = 9;  // another run: its fingerprint differs
   CHECK_THROWS_AS(predict_replicates(r, local), mix::InputError);
   std::filesystem::remove(path);
+  r.state_path.clear();  // resume without a file to continue is refused, naming the fields
+  r.resume = true;
+  CHECK_THROWS_WITH(predict_replicates(r, local), Catch::Contains("resume: needs state_path"));
   // the mould in d_max is part of the fingerprint only when it sizes the mould
   auto s = tiny();
   REQUIRE(s.particles > 0);

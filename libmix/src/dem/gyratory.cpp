@@ -394,7 +394,12 @@ std::pair<double, std::size_t> mould_and_count(const MixVolumes& vol, const Gyra
     const double v_ca = double(n) / npv;
     dmould = std::cbrt(v_ca * (1.0 + vol.phi_vol) / vol.phi_vol / k_vol);
   }
-  if (n < 20) throw InputError(fmt::format("DEM: only {} particles; use at least 20 (or a larger mould)", n));
+  if (n < 20) {
+    const char* field = st.diameter_mm > 0 ? "diameter_mm" : uses_mould_dmax(st) ? "mould_diameter_dmax" : "particles";
+    const double value = st.diameter_mm > 0 ? st.diameter_mm : uses_mould_dmax(st) ? st.mould_diameter_dmax : double(n);
+    throw InputError(fmt::format("{} {:g}: the mould holds only {} coarse particles of this mix; at least 20 are "
+                                 "needed (a larger mould)", field, value, n));
+  }
   if (double(n) > kMaxParticles) throw InputError(fmt::format("DEM: {} particles is beyond this engine's intended size", n));
   return {dmould, n};
 }

@@ -134,6 +134,7 @@ std::string replicates_canonical_text(const MixDesign& mix, const GyratorySettin
 
 std::optional<ReplicateRun> predict_replicates(const ReplicateRequest& r, tasks::Runner& runner) {
   if (r.replicates < 1) throw InputError(fmt::format("replicates {}: must be at least 1", r.replicates));
+  if (r.resume && r.state_path.empty()) throw InputError("resume: needs state_path (the file to continue)");
   const auto& s = r.settings;
   const std::size_t count = std::size_t(r.replicates);
   std::vector<std::string> keys, payloads(count);
@@ -209,6 +210,7 @@ std::optional<CalibrationRun> calibrate(const MixDesign& mix, const GyratorySett
                                         const std::vector<double>& meas, const CalibrationSettings& cs,
                                         tasks::Runner& runner, const CalibrationTasks& t) {
   if (!(cs.replicates >= 1)) throw InputError(fmt::format("replicates {}: must be at least 1", cs.replicates));
+  if (t.resume && t.state_path.empty()) throw InputError("resume: needs state_path (the file to continue)");
   const std::size_t count = std::size_t(cs.replicates);
   const auto [at_once, per_task] = split_threads(runner, t.jobs, count, start.threads);
   // A task's payload: the evaluation's parameters, exact (%a); the rest is `start`.
