@@ -125,8 +125,8 @@ void plan_summary(const Table& t, const OneWayRequest& req, const ColumnRoles& r
                                    cols.spread_is_cv ? "CV" : "SD", t.columns[sc].text(r)));
     set_summary_sd(g, t.columns[sc], cols.spread_is_cv, t.columns[mc], r);
     if (g.n == 1 && g.sd != 0)  // before the population conversion, which maps n = 1 to 0
-      throw InputError(fmt::format("{}: a group of one observation cannot have a {} of {}", t.where(r, sc),
-                                   cols.spread_is_cv ? "CV" : "SD", t.columns[sc].text(r)));
+      throw InputError(fmt::format("{}: a group of one observation cannot have {} of {}", t.where(r, sc),
+                                   cols.spread_is_cv ? "a CV" : "an SD", t.columns[sc].text(r)));
     // Sample SDs from here on (the ANOVA, Games-Howell and the output all take them);
     // the exact SD stays as given, marked population.
     if (req.sd_type == stats::SdType::population) {
