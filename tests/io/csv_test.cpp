@@ -5,7 +5,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include "mix/error.hpp"
@@ -262,6 +265,29 @@ TEST_CASE("a large file parsed on several threads equals the one-pass parse, cel
   }
   // The automatic choice gives the same table whatever it picks.
   require_same(serial, read_csv(text, "big.csv"));
+}
+
+TEST_CASE("a file of 4 MiB or more (read mapped) equals the parse of its text, ending exactly at a page", "[csv]") {
+  // The mapped read has no bytes after the file's end: a file whose size is a multiple of
+  // the page size ends the mapping exactly there, so any read past the end faults.
+  std::string text = generated_csv(150000, 7);
+  const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  const std::size_t target = ((std::max(text.size(), std::size_t(4) << 20) + 64) / page + 1) * page;
+  // pad with a last record of exactly the remaining length, ending without a newline
+  const std::size_t pad = target - text.size() - std::string("M1,0,1.5,1000000000000.1,").size();
+  text += "M1,0,1.5,1000000000000.1," + std::string(pad, 'x');
+  REQUIRE(text.size() == target);
+  const auto path =
+      (std::filesystem::temp_directory_path() / ("csv_mapped_" + std::to_string(::getpid()) + ".csv")).string();
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << text;
+    REQUIRE(f.good());
+  }
+  const auto mapped = mix::io::read_csv_file(path);
+  std::filesystem::remove(path);
+  require_same(mapped, read_csv(text, path));
+  CHECK(mapped.columns[4].text(mapped.rows() - 1) == std::string(pad, 'x'));
 }
 
 TEST_CASE("a parallel parse splits anywhere: small inputs cut into more stretches than lines", "[csv]") {
