@@ -294,4 +294,7 @@ TEST_CASE("a tiny design end to end: serial and concurrent give identical result
   CHECK(ds::canonical_text(r, p, c) == ds::canonical_text(r2, p, c));
   r2.dem.particles = r.dem.particles = 0;
   CHECK(ds::canonical_text(r, p, c) != ds::canonical_text(r2, p, c));
+  r2 = r;  // the FAM composition law changes the outputs
+  r2.dem.fines_jamming_fraction = 0.7473;
+  CHECK(ds::canonical_text(r, p, c) != ds::canonical_text(r2, p, c));
 }

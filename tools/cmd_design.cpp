@@ -47,6 +47,7 @@ struct Options {
   double shape_ratio = kDem.shape_ratio, fam_scale = kDem.fam_scale, friction = kDem.material.friction;
   double time_compression = kDem.time_compression, stiffness_reduction = kDem.stiffness_reduction;
   double dt_fraction = kDem.dt_fraction, viscosity_cp = kDem.viscosity_cP, cut_mm = 2.36;
+  double fines_jamming = kDem.fines_jamming_fraction;
   int threads = 1, jobs = 0;
   // tasks
   std::string state;
@@ -135,6 +136,7 @@ ds::Request request_from(const Options& o) {
   else throw mix::InputError(fmt::format("--shape '{}': use sphere or composite", o.shape));
   d.shape_ratio = o.shape_ratio;
   d.fam_scale = o.fam_scale;
+  d.fines_jamming_fraction = o.fines_jamming;
   d.material.friction = o.friction;
   d.time_compression = o.time_compression;
   d.stiffness_reduction = o.stiffness_reduction;
@@ -247,6 +249,10 @@ void register_design(CLI::App& app) {
   cmd->add_option("--shape-ratio", o->shape_ratio, "Composite R2/R1")->capture_default_str();
   cmd->add_option("--fam-scale", o->fam_scale, "Multiplier on the FAM stresses (calibration)")->capture_default_str();
   cmd->add_option("--friction", o->friction, "Particle-particle friction (calibration)")->capture_default_str();
+  cmd->add_option("--fines-jamming", o->fines_jamming,
+                  "FAM composition law: solid fraction phi* at which the FAM's fines jam (0 = x_air = V_air/V_FAM; "
+                  "0.7473 gives the steeper, volumetric binder response, docs/dem/validation.md)")
+      ->capture_default_str();
   cmd->add_option("--time-compression", o->time_compression, "Time compression factor k")->capture_default_str();
   cmd->add_option("--stiffness-reduction", o->stiffness_reduction, "Young's modulus divided by this")->capture_default_str();
   cmd->add_option("--dt-fraction", o->dt_fraction, "Time step as a fraction of the Rayleigh time")->capture_default_str();
