@@ -8,7 +8,6 @@
 #include <fmt/format.h>
 
 #include <chrono>
-#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -17,6 +16,7 @@
 #include <string>
 
 #include "mix/dem/gyratory.hpp"
+#include "mix/tasks/checkpoint.hpp"
 
 int main(int argc, char** argv) {
   using namespace mix::dem;
@@ -86,19 +86,20 @@ int main(int argc, char** argv) {
         fmt::print(", N={} {:.2f}", r.gyration[i], r.percent_gmm[i]);
     {
       // every gyration's %Gmm, height and plate pressure, bit for bit (FNV-1a over their
-      // bytes): a speed change that keeps the numerics keeps this line
-      std::uint64_t h = 1469598103934665603ull;
+      // bytes, mix::tasks::fingerprint): a speed change that keeps the numerics keeps this line
+      std::string bytes;
       auto mix_in = [&](double v) {
-        unsigned char b[sizeof v];
+        char b[sizeof v];
         std::memcpy(b, &v, sizeof v);
-        for (unsigned char c : b) h = (h ^ c) * 1099511628211ull;
+        bytes.append(b, sizeof v);
       };
       for (std::size_t i = 0; i < r.gyration.size(); ++i) {
         mix_in(r.percent_gmm[i]);
         mix_in(r.height_mm[i]);
         mix_in(r.pressure_kPa[i]);
       }
-      fmt::print("\n  curve bits: FNV-1a {:016x}, last %Gmm {:.17g}", h, r.percent_gmm.empty() ? 0.0 : r.percent_gmm.back());
+      fmt::print("\n  curve bits: FNV-1a {:016x}, last %Gmm {:.17g}", mix::tasks::fingerprint(bytes),
+                 r.percent_gmm.empty() ? 0.0 : r.percent_gmm.back());
     }
     fmt::print("\n  pressure over the last gyration: mean {:.1f} kPa, rms deviation {:.1f} kPa\n",
                r.pressure_kPa.back(), r.pressure_rms_kPa.back());
