@@ -9,6 +9,7 @@
 #                                     [law=default] [extra mixtool options...]
 #   e.g. ... 6 2 OUT composition --fines-jamming 0.747314
 #   replicates = plot: no runs, only the summary and the figure of the OUT/*.dat present.
+#   MIXES="rep_sp5" (environment) sweeps only the mixes named (default: cat3 rep_sp5).
 # Writes OUT/binder_response_LAW.dat (mix, Pb %, Gmm, %Gmm mean, SD, SE of the mean), then
 # prints each step and the least-squares slope per 0.5 % Pb with its standard error for
 # every law in OUT, and draws OUT/binder_response.svg (gnuplot script and data beside it).
@@ -52,8 +53,9 @@ print(sys.argv[1], sys.argv[2], sys.argv[3], "%.3f" % row["percent_gmm_mean"],
 if [ "$replicates" != plot ]; then
   dat="$out/binder_response_$law.dat"
   echo "# mix pb_pct gmm percent_gmm_N50_mean sd se ($replicates specimens per point, law $law: ${extra[*]:-defaults}; bench/dem_binder_response.sh)" > "$dat.tmp"
-  sweep "$dat.tmp" cat3 "--gradation datasets/indiana_sp5_mix_design.csv" 6.0 2.692 2.798
-  sweep "$dat.tmp" rep_sp5 "--gradation datasets/sp5_gradations.csv --blend rep_sp5" 5.7 2.72 2.741
+  mixes=" ${MIXES:-cat3 rep_sp5} "
+  [[ $mixes == *" cat3 "* ]] && sweep "$dat.tmp" cat3 "--gradation datasets/indiana_sp5_mix_design.csv" 6.0 2.692 2.798
+  [[ $mixes == *" rep_sp5 "* ]] && sweep "$dat.tmp" rep_sp5 "--gradation datasets/sp5_gradations.csv --blend rep_sp5" 5.7 2.72 2.741
   mv "$dat.tmp" "$dat"
 fi
 

@@ -45,7 +45,7 @@ mix_module(io          SOURCES src/io/*.cpp          DEPS fmt::fmt nlohmann_json
 mix_module(stats       SOURCES src/stats/*.cpp       DEPS Boost::boost Eigen3::Eigen fmt::fmt Threads::Threads)
 mix_module(fit         SOURCES src/fit.cpp           DEPS GSL::gsl Eigen3::Eigen Boost::boost fmt::fmt mix_stats)
 mix_module(volumetrics SOURCES src/volumetrics.cpp   DEPS fmt::fmt)
-mix_module(gradation   SOURCES src/gradation.cpp src/blend.cpp DEPS Eigen3::Eigen fmt::fmt)
+mix_module(gradation   SOURCES src/gradation.cpp src/blend.cpp src/packing.cpp DEPS Boost::boost Eigen3::Eigen fmt::fmt)
 mix_module(compaction  SOURCES src/compaction.cpp    DEPS mix_fit mix_volumetrics)
 mix_module(mastercurve SOURCES src/mastercurve.cpp src/mastercurve_file.cpp DEPS mix_fit fmt::fmt nlohmann_json::nlohmann_json)
 mix_module(dem         SOURCES src/dem/*.cpp         DEPS Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt mix_fit mix_gradation mix_tasks)

@@ -214,6 +214,7 @@ constexpr FieldFlag field_flags[] = {
     {"fam_scale", "--fam-scale", kSetting},
     {"air_dilation", "--air-dilation", kSetting},
     {"fines_jamming_fraction", "--fines-jamming", kSetting},
+    {"fines_packing_ratio", "--fines-packing-ratio", kSetting},
     {"material.friction", "--friction", kSetting},
     {"material.wall_friction", "--wall-friction", kSetting},
     {"time_compression", "--time-compression", kSetting},

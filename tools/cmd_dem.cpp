@@ -64,6 +64,7 @@ struct DemOptions {
   std::string lubrication = "fam";
   double air_dilation = kDefaults.air_dilation;
   double fines_jamming = kDefaults.fines_jamming_fraction;
+  double fines_packing_ratio = kDefaults.fines_packing_ratio;
   double fam_scale = kDefaults.fam_scale, friction = kDefaults.material.friction;
   double wall_friction = kDefaults.material.wall_friction, restitution = kDefaults.material.restitution;
   double time_compression = kDefaults.time_compression, stiffness_reduction = kDefaults.stiffness_reduction;
@@ -172,6 +173,7 @@ dem::GyratorySettings settings_from(const DemOptions& o) {
   s.fam_scale = o.fam_scale;
   s.air_dilation = o.air_dilation;
   s.fines_jamming_fraction = o.fines_jamming;
+  s.fines_packing_ratio = o.fines_packing_ratio;
   s.material.friction = o.friction;
   s.material.wall_friction = o.wall_friction;
   s.material.restitution = o.restitution;
@@ -421,6 +423,17 @@ void run_predict(const DemOptions& o) {
   mix::io::Document doc;
   doc.preamble.push_back(fmt::format("mixtool dem predict: {} (Pb {} %, Gsb {}, Gb {}, Gmm {}), {} replicate(s), seeds {}..{}",
                                      o.gradation, o.pb, o.gsb, o.gb, o.gmm, o.replicates, o.seed, o.seed + o.replicates - 1));
+  if (s.fines_jamming_fraction > 0 || s.fines_packing_ratio > 0) {
+    const auto v = dem::mix_volumes(mix);
+    const double jam = s.fines_jamming_fraction > 0 ? s.fines_jamming_fraction : s.fines_packing_ratio * v.fines_packing;
+    doc.preamble.push_back(
+        s.fines_jamming_fraction > 0
+            ? fmt::format("FAM composition law: fines jam at φ* = {:.6g} (V_fines/V_FAM of this mix {:.6g})", jam,
+                          v.fines_fraction_of_fam)
+            : fmt::format("FAM composition law: fines jam at φ* = {:.6g} = {:.6g} × their CPM packing {:.6g} (K = {:g}); "
+                          "V_fines/V_FAM of this mix {:.6g}",
+                          jam, s.fines_packing_ratio, v.fines_packing, dem::kFinesCompactionIndex, v.fines_fraction_of_fam));
+  }
   const std::size_t nmould = s.extrapolation.mould_count();
   const double d_max = dem::maximum_size_mm(mix);
   if (nmould == 0) {
@@ -696,6 +709,11 @@ void add_common(CLI::App* cmd, DemOptions& o) {
   cmd->add_option("--fines-jamming", o.fines_jamming,
                   "Solid fraction phi* at which the FAM's fines jam: x_air = beta [phi* (V_FAM + V_air)/V_fines - 1]; "
                   "0 = x_air = beta V_air/V_FAM")
+      ->capture_default_str();
+  cmd->add_option("--fines-packing-ratio", o.fines_packing_ratio,
+                  fmt::format("phi* from the fines' own packing: phi* = this x their CPM packing density (de Larrard, "
+                              "K = 9); {:.6g} gives Indiana Cat 3 N50 its calibrated phi*; 0 = off",
+                              mix::dem::kFinesPackingRatioCat3))
       ->capture_default_str();
   cmd->add_option("--friction", o.friction, "Particle-particle friction coefficient")->capture_default_str();
   cmd->add_option("--wall-friction", o.wall_friction, "Particle-wall friction coefficient")->capture_default_str();

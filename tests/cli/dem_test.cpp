@@ -85,7 +85,7 @@ TEST_CASE("dem predict rejects bad inputs with exit code 2", "[cli][dem]") {
                                {"--fam-scale", "1e308"}, {"--stiffness-reduction", "inf"},
                                // beyond the convergence study's ranges, and a step above 0.3 t_R (issue 22)
                                {"--time-compression", "1e5"}, {"--stiffness-reduction", "1000"},
-                               {"--dt-fraction", "0.9"}}) {
+                               {"--dt-fraction", "0.9"}, {"--fines-packing-ratio", "2"}}) {
     auto e = base({"--particles", "20", "--gyrations", "1", "--replicates", "1"});
     e.push_back(option);
     e.push_back(value);
@@ -103,6 +103,24 @@ TEST_CASE("dem predict rejects bad inputs with exit code 2", "[cli][dem]") {
   r = run_mixtool(f);
   CHECK(r.code == 2);
   CHECK(r.err.find("--diameter-mm nan") != std::string::npos);
+}
+
+TEST_CASE("dem predict --fines-packing-ratio: phi* from the fines' CPM packing reaches the DEM", "[cli][dem]") {
+  auto args = [](std::initializer_list<const char*> extra) {
+    auto a = base({"--gyrations", "2", "--particles", "40", "--replicates", "1", "--threads", "1", "--shape", "sphere"});
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  const auto plain = run_json(args({"--format", "json"}));
+  const auto cpm = run_json(args({"--format", "json", "--fines-packing-ratio", "1.031214"}));
+  CHECK(cpm["curve"][1]["percent_gmm_mean"].get<double>() != plain["curve"][1]["percent_gmm_mean"].get<double>());
+  const auto text = run_mixtool(args({"--fines-packing-ratio", "1.031214"}));
+  REQUIRE(text.code == 0);
+  CHECK(text.out.find("FAM composition law: fines jam at") != std::string::npos);
+  CHECK(text.out.find("× their CPM packing") != std::string::npos);
+  const auto both = run_mixtool(args({"--fines-packing-ratio", "1.031214", "--fines-jamming", "0.74"}));
+  CHECK(both.code == 2);
+  CHECK(both.err.find("set one of the two") != std::string::npos);
 }
 
 TEST_CASE("dem predict --extrapolate-from: the 1/D law from two moulds to --diameter-mm", "[cli][dem]") {

@@ -12,7 +12,9 @@
 
 #include "dem/engine.hpp"  // private header (libmix/src)
 #include "mix/dem/gyratory.hpp"
+#include "mix/packing.hpp"
 #include "mix/error.hpp"
+#include "mix/packing.hpp"
 #include "mix/io/csv.hpp"
 
 #include "dem/mixes.hpp"
@@ -300,6 +302,52 @@ TEST_CASE("the FAM air dilation: Eq 3.12's (phi* - phi)/phi for the fines, V_air
   richer.gmm = 2.517;
   s.air_dilation = 1;
   CHECK(fam_air_dilation(mix_volumes(richer), s, 0.1) > fam_air_dilation(v, s, 0.1));
+}
+
+TEST_CASE("phi* from the fines' packing: CPM of the fines below the cut, scaled to keep Cat 3 N50",
+          "[dem][gyratory]") {
+  const auto cat3 = indiana_n50();
+  const MixVolumes v = mix_volumes(cat3);
+  // the fines' packing is the CPM at K = 9 of the classes below 2.36 mm (mix/packing.hpp)
+  const auto classes = mix::packing::classes_passing(cat3.gradation, 2.36, kFinesResidualPacking, kFinesPanSizeRatio);
+  REQUIRE(classes.size() == 6);
+  CHECK(v.fines_packing == mix::packing::compressible_packing(classes, kFinesCompactionIndex).packing);
+  // the published ratio gives Cat 3 N50 its calibrated phi* = V_fines/V_FAM (0.747314, by hand above)
+  CHECK(kFinesPackingRatioCat3 * v.fines_packing == Approx(0.747314).epsilon(2e-6));
+  GyratorySettings s;
+  s.fines_packing_ratio = kFinesPackingRatioCat3;
+  CHECK(fam_air_dilation(v, s, 0.185) == Approx(0.185).epsilon(2e-5));
+  // the same as the explicit phi* it stands for
+  GyratorySettings e;
+  e.fines_jamming_fraction = kFinesPackingRatioCat3 * v.fines_packing;
+  for (double a : {0.05, 0.1, 0.2}) CHECK(fam_air_dilation(v, s, a) == fam_air_dilation(v, e, a));
+  // Rep. SP5's fines (less filler, fewer 1.18-2.36 mm) pack looser: a lower phi*, so at
+  // the same V_air/V_FAM its FAM is nearer jamming (a smaller dilation, a stiffer FAM)
+  // than with Cat 3's phi*
+  MixDesign sp5;
+  sp5.gradation = {"rep_sp5", {12.5, 9.5, 4.75, 2.36, 1.18, 0.6, 0.3, 0.15, 0.075},
+                   {98.9, 90.7, 55.7, 42.2, 30.5, 18.6, 8.6, 4.3, 2.5}};
+  sp5.pb_pct = 5.7;
+  sp5.gsb = 2.72;
+  sp5.gb = 1.03;
+  sp5.gmm = 2.504;
+  const MixVolumes w = mix_volumes(sp5);
+  CHECK(w.fines_packing < v.fines_packing);
+  GyratorySettings fixed;
+  fixed.fines_jamming_fraction = 0.747314;
+  CHECK(fam_air_dilation(w, s, 0.1) < fam_air_dilation(w, fixed, 0.1));
+  // refused: out of range, both set, no fines to pack
+  auto bad = s;
+  bad.fines_packing_ratio = 2;
+  CHECK_THROWS_WITH(validate_settings(cat3, bad), Catch::StartsWith("fines_packing_ratio 2:"));
+  bad = s;
+  bad.fines_jamming_fraction = 0.7;
+  CHECK_THROWS_WITH(validate_settings(cat3, bad), Catch::Contains("set one of the two"));
+  auto no_cut = cat3;
+  no_cut.coarse_cut_mm = 3.0;  // not a sieve of the gradation
+  CHECK(mix_volumes(no_cut).fines_packing == 0);
+  CHECK_THROWS_WITH(validate_settings(no_cut, s), Catch::Contains("no fines packing"));
+  REQUIRE_NOTHROW(validate_settings(cat3, s));
 }
 
 TEST_CASE("non-finite and out-of-range settings are rejected naming the field", "[dem][gyratory]") {

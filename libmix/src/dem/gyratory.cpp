@@ -17,6 +17,7 @@
 #include "engine.hpp"
 #include "mix/error.hpp"
 #include "mix/fit.hpp"
+#include "mix/packing.hpp"
 
 namespace mix::dem {
 
@@ -213,15 +214,29 @@ MixVolumes mix_volumes(const MixDesign& mix) {
   v.phi_vol = v.v_ca / v.v_fam;
   v.v_fines = ps * (1.0 - v.coarse_fraction_of_aggregate) / mix.gsb;
   v.fines_fraction_of_fam = v.v_fines / v.v_fam;
+  // only for a gradation the rest of the DEM accepts (validated elsewhere, named there)
+  bool has_cut = false, sound = mix.gradation.size_mm.size() == mix.gradation.percent_passing.size();
+  for (double d : mix.gradation.size_mm) {
+    has_cut = has_cut || gradation::same_sieve(d, mix.coarse_cut_mm);
+    sound = sound && d > 0 && std::isfinite(d);
+  }
+  for (double p : mix.gradation.percent_passing) sound = sound && p >= 0 && p <= 100;
+  if (has_cut && sound) {
+    const auto classes = packing::classes_passing(mix.gradation, mix.coarse_cut_mm, kFinesResidualPacking, kFinesPanSizeRatio);
+    if (!classes.empty()) v.fines_packing = packing::compressible_packing(classes, kFinesCompactionIndex).packing;
+  }
   return v;
 }
 
 double fam_air_dilation(const MixVolumes& v, const GyratorySettings& st, double air_per_fam) {
   const double a = std::max(air_per_fam, 0.0);
-  if (!(st.fines_jamming_fraction > 0)) return st.air_dilation * a;
+  const double jam = st.fines_jamming_fraction > 0 ? st.fines_jamming_fraction
+                     : st.fines_packing_ratio > 0  ? st.fines_packing_ratio * v.fines_packing
+                                                   : 0.0;
+  if (!(jam > 0)) return st.air_dilation * a;
   if (!(v.fines_fraction_of_fam > 0)) return 0.0;  // no fines: nothing to jam
   // Eq 3.12's x = (φc − φ)/φ with φ = V_fines/(V_FAM + V_air), φc = φ*
-  return st.air_dilation * std::max(0.0, st.fines_jamming_fraction * (1.0 + a) / v.fines_fraction_of_fam - 1.0);
+  return st.air_dilation * std::max(0.0, jam * (1.0 + a) / v.fines_fraction_of_fam - 1.0);
 }
 
 double curve_rmse(const std::vector<int>& n_pred, const std::vector<double>& pred, const std::vector<int>& n_meas,
@@ -298,6 +313,13 @@ void validate_settings(const MixDesign& mix, const GyratorySettings& st) {
     throw InputError(fmt::format("fines_jamming_fraction {}: the fines' jamming solid fraction must be in [0.3, 0.95] "
                                  "(0 = the FAM's own V_fines/V_FAM)",
                                  st.fines_jamming_fraction));
+  if (!(st.fines_packing_ratio == 0 || in(st.fines_packing_ratio, 0.5, 1.2)))
+    throw InputError(fmt::format("fines_packing_ratio {}: the fines' jamming fraction over their CPM packing must be "
+                                 "in [0.5, 1.2] (0 = off)",
+                                 st.fines_packing_ratio));
+  if (st.fines_packing_ratio != 0 && st.fines_jamming_fraction != 0)
+    throw InputError(fmt::format("fines_packing_ratio {} and fines_jamming_fraction {}: set one of the two",
+                                 st.fines_packing_ratio, st.fines_jamming_fraction));
   if (!(st.shape_ratio > 0 && st.shape_ratio <= 1))
     throw InputError(fmt::format("shape_ratio {}: the composite's R2/R1 must be in (0, 1]", st.shape_ratio));
   if (st.fam_max_iterations < 1 || st.fam_max_iterations > 1000)
@@ -360,6 +382,10 @@ void validate_settings(const MixDesign& mix, const GyratorySettings& st) {
   if (ex.mould_count() > 0 && !(st.extrapolation.target_diameter_mm > 0 && st.extrapolation.target_diameter_mm <= 500))
     throw InputError(fmt::format("extrapolation.target_diameter_mm {}: the extrapolation's target diameter must be in (0, 500] mm",
                                  st.extrapolation.target_diameter_mm));
+  if (st.fines_packing_ratio > 0 && !(mix_volumes(mix).fines_packing > 0))
+    throw InputError(fmt::format("fines_packing_ratio {}: the gradation gives no fines packing (it needs a sieve at "
+                                 "coarse_cut_mm {:g} mm with material passing it)",
+                                 st.fines_packing_ratio, mix.coarse_cut_mm));
 }
 
 namespace {
@@ -859,11 +885,12 @@ ReplicateSummary simulate_replicates(const MixDesign& mix, const GyratorySetting
   }
   // Threads (docs/dem/model.md, Threads): specimens in parallel, one thread each, one
   // worker per specimen at most. Spare threads (fewer specimens than threads) go within
-  // the specimens only from kThreadedParticles particles on: at 300 and 1000 particles a
-  // second thread inside one specimen cost more than it gained (1 thread 8.4 s against 16.1
-  // s with passive waits at 300 particles). Results do not depend on the thread count
-  // (engine.hpp), so the plan changes only the wall time.
-  constexpr std::size_t kThreadedParticles = 20000;
+  // the specimens only from kThreadedParticles particles on, where a second thread with
+  // passive waits pays: 2 threads against 1 on a quiet machine were 1.10x faster at 2000
+  // composites, 1.46x at 4000 and 1.89x at 12 000; beside one CPU-bound process 13 %, 3.5 %
+  // and 7 % slower. Results do not depend on the thread count (engine.hpp), so the plan
+  // changes only the wall time.
+  constexpr std::size_t kThreadedParticles = 4000;
   const int threads = std::max(1, settings.threads);
   const int workers = int(std::min<std::size_t>(std::size_t(threads), n));
   validate_settings(mix, settings);

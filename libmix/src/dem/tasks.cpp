@@ -122,6 +122,8 @@ std::string replicates_canonical_text(const MixDesign& mix, const GyratorySettin
                    s.fam_max_iterations);
   for (std::size_t p : s.extrapolation.particles) t += fmt::format("{} ", p);
   t += fmt::format("-> {:a}\nseed {} replicates {}\n", s.extrapolation.target_diameter_mm, s.seed, replicates);
+  // only when set, so that the state files of runs without it keep their fingerprints
+  if (s.fines_packing_ratio != 0) t += fmt::format("fines_packing_ratio {:a}\n", s.fines_packing_ratio);
   // only when it sizes a mould, so that a run whose mould is set otherwise keeps the
   // fingerprint it had before moulds in d_max existed
   if (uses_mould_dmax(s) || !s.extrapolation.diameters_dmax.empty()) {

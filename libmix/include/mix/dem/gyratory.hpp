@@ -30,12 +30,21 @@ struct MixDesign {
 // mix 100/Gmm, FAM V_FAM = 100/Gmm − V_ca (fines + binder, absorption included through Gmm).
 // The fines (aggregate passing the cut sieve) V_fines = Ps·P_cut/Gsb, so that
 // V_FAM − V_fines is the effective (unabsorbed) binder.
+// The CPM settings of MixVolumes::fines_packing (one source for the library and docs).
+inline constexpr double kFinesCompactionIndex = 9.0;    // de Larrard's vibration + compression
+inline constexpr double kFinesResidualPacking = 0.60;   // β of a crushed sand size class
+inline constexpr double kFinesPanSizeRatio = 0.4;       // the pan's class size / smallest sieve
 struct MixVolumes {
   double coarse_fraction_of_aggregate = 0;  // retained on the cut sieve
   double v_ca = 0, v_fam = 0, v_binder = 0;
   double v_fines = 0;
   double phi_vol = 0;  // V_ca / V_FAM (Eq 4.5)
   double fines_fraction_of_fam = 0;  // V_fines / V_FAM: the solid fraction of the voidless FAM
+  // The fines' packing density by de Larrard's CPM (mix/packing.hpp) at the compaction
+  // index of vibration + compression (K = 9), one class per sieve interval below the cut
+  // sieve (β = 0.60, the pan at 0.4 × the smallest sieve); 0 when the gradation has no
+  // sieve at the cut or nothing passes it.
+  double fines_packing = 0;
 };
 MixVolumes mix_volumes(const MixDesign& mix);  // throws InputError on impossible inputs
 
@@ -96,6 +105,11 @@ struct RunChecks {
 
 // The mould the defaults (fam_scale, material.friction) were calibrated in, in d_max.
 inline constexpr double kCalibrationMouldDmax = 2.79;
+// GyratorySettings::fines_packing_ratio for which Indiana Cat 3 N50 (calibration_mix())
+// keeps the φ* = V_fines/V_FAM = 0.747314 of its calibration: 0.747314 over its fines'
+// CPM packing (MixVolumes::fines_packing, 0.724694): the fines jam 3 % above their packing
+// at K = 9, the FAM under the gyratory being compacted harder than vibration under 10 kPa.
+inline constexpr double kFinesPackingRatioCat3 = 1.031214;
 
 struct GyratorySettings {
   int gyrations = 50;
@@ -124,6 +138,11 @@ struct GyratorySettings {
   // the binder and fines contents set how far the FAM is from jamming. 0 = x_air = β
   // V_air/V_FAM (the same law with φ* equal to each mix's own V_fines/V_FAM).
   double fines_jamming_fraction = 0;
+  // φ* from the fines' own packing: φ* = this × MixVolumes::fines_packing (de Larrard's
+  // CPM), so that a FAM whose fines pack looser jams at a lower solid fraction (nearer jamming at the same voids). 0 = off;
+  // exclusive with fines_jamming_fraction. kFinesPackingRatioCat3 gives the Cat 3 N50
+  // calibration its φ* = 0.747314 (docs/dem/model.md, FAM composition).
+  double fines_packing_ratio = 0;
   double roughness_fraction = 0.05;  // roughness t as a fraction of the coating thickness
   double time_compression = 400;  // k: a 2 s gyration lasts 2/k s; η_f ÷ k keeps Iv
   double stiffness_reduction = 5;    // E ÷ this (E/5: within ~0.3 %Gmm of the full modulus; README)
