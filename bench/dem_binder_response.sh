@@ -107,10 +107,14 @@ y_sp5=$(y0 rep_sp5 5.70)
   printf 'plot '
   k=0
   for l in "${laws[@]}"; do
-    dt=$([ "$l" = "$first" ] && echo 1 || echo 4)
-    printf '"binder_response_%s.dat" using ($2 - 6.0):(strcol(1) eq "cat3" ? $4 : 1/0):6 with yerrorlines lc 1 dt %s lw 2 title "Cat 3 N50, %s law", \\\n     ' "$l" "$dt" "$l"
-    printf '"binder_response_%s.dat" using ($2 - 5.7):(strcol(1) eq "rep_sp5" ? $4 : 1/0):6 with yerrorlines lc 2 dt %s lw 2 title "Rep. SP5, %s law", \\\n     ' "$l" "$dt" "$l"
-    k=$((k + 1))
+    # a dash style per law (the first law solid), and a line only for a mix the law ran
+    if [ "$l" = "$first" ]; then dt=1; else k=$((k + 1)); dt=$((k + 3)); fi  # 3 is the target band
+    for m in "cat3 6.0 1 Cat 3 N50" "rep_sp5 5.7 2 Rep. SP5"; do
+      read -r key design lc name <<< "$m"
+      grep -q "^$key " "$out/binder_response_$l.dat" || continue
+      printf '"binder_response_%s.dat" using ($2 - %s):(strcol(1) eq "%s" ? $4 : 1/0):6 with yerrorlines lc %s dt %s lw 2 title "%s, %s law", \\\n     ' \
+        "$l" "$design" "$key" "$lc" "$dt" "$name" "$l"
+    done
   done
   if [ -n "$y_cat3" ] && [ -n "$y_sp5" ]; then
     printf 'lo(x, %s) lc 1 dt 3 title "0.8–1.6 %%Gmm per 0.5 %% Pb", hi(x, %s) lc 1 dt 3 notitle, ' "$y_cat3" "$y_cat3"
