@@ -159,6 +159,13 @@ TEST_CASE("dem tasks: a state file keeps finished replicates and a resume runs o
   s.particles = other.particles = 0;
   s.diameter_mm = other.diameter_mm = 0;
   CHECK(replicates_canonical_text(mix, s, 2) != replicates_canonical_text(mix, other, 2));
+  // the fines-packing law: in the fingerprint when set, absent (the old text) when 0
+  auto cpm = s;
+  cpm.fines_packing_ratio = 1.031214;
+  const auto plain = replicates_canonical_text(mix, s, 2), with = replicates_canonical_text(mix, cpm, 2);
+  CHECK(plain != with);
+  CHECK(plain.find("fines_packing_ratio") == std::string::npos);
+  CHECK(with.find("fines_packing_ratio") != std::string::npos);
 }
 
 TEST_CASE("dem tasks: calibrate with specimens as tasks is the serial search, parameters in the payloads",
