@@ -297,4 +297,7 @@ TEST_CASE("a tiny design end to end: serial and concurrent give identical result
   r2 = r;  // the FAM composition law changes the outputs
   r2.dem.fines_jamming_fraction = 0.7473;
   CHECK(ds::canonical_text(r, p, c) != ds::canonical_text(r2, p, c));
+  r2 = r;  // and so does phi* from the fines' packing
+  r2.dem.fines_packing_ratio = mix::dem::kFinesPackingRatioCat3;
+  CHECK(ds::canonical_text(r, p, c) != ds::canonical_text(r2, p, c));
 }

@@ -48,6 +48,7 @@ struct Options {
   double time_compression = kDem.time_compression, stiffness_reduction = kDem.stiffness_reduction;
   double dt_fraction = kDem.dt_fraction, viscosity_cp = kDem.viscosity_cP, cut_mm = 2.36;
   double fines_jamming = kDem.fines_jamming_fraction;
+  double fines_packing_ratio = kDem.fines_packing_ratio;
   int threads = 1, jobs = 0;
   // tasks
   std::string state;
@@ -137,6 +138,7 @@ ds::Request request_from(const Options& o) {
   d.shape_ratio = o.shape_ratio;
   d.fam_scale = o.fam_scale;
   d.fines_jamming_fraction = o.fines_jamming;
+  d.fines_packing_ratio = o.fines_packing_ratio;
   d.material.friction = o.friction;
   d.time_compression = o.time_compression;
   d.stiffness_reduction = o.stiffness_reduction;
@@ -252,6 +254,11 @@ void register_design(CLI::App& app) {
   cmd->add_option("--fines-jamming", o->fines_jamming,
                   "FAM composition law: solid fraction phi* at which the FAM's fines jam (0 = x_air = V_air/V_FAM; "
                   "0.7473 gives the steeper, volumetric binder response, docs/dem/validation.md)")
+      ->capture_default_str();
+  cmd->add_option("--fines-packing-ratio", o->fines_packing_ratio,
+                  fmt::format("FAM composition law with phi* from each blend's own fines: phi* = this x their CPM "
+                              "packing (K = 9); {:.6g} keeps Indiana Cat 3 N50's phi*; 0 = off",
+                              mix::dem::kFinesPackingRatioCat3))
       ->capture_default_str();
   cmd->add_option("--time-compression", o->time_compression, "Time compression factor k")->capture_default_str();
   cmd->add_option("--stiffness-reduction", o->stiffness_reduction, "Young's modulus divided by this")->capture_default_str();

@@ -360,6 +360,7 @@ std::string canonical_text(const Request& r, const Plan& p, const std::vector<Ca
   // moulds in d_max (written only when used, so earlier state files keep their fingerprint)
   if (mix::dem::uses_mould_dmax(d)) s += fmt::format(" mould_dmax {:a}", d.mould_diameter_dmax);
   if (d.fines_jamming_fraction != 0) s += fmt::format(" fines_jamming {:a}", d.fines_jamming_fraction);
+  if (d.fines_packing_ratio != 0) s += fmt::format(" fines_packing_ratio {:a}", d.fines_packing_ratio);
   for (double k : d.extrapolation.diameters_dmax) s += fmt::format(" dmax {:a}", k);
   return s + "\n";
 }

@@ -134,6 +134,17 @@ TEST_CASE("design --fines-jamming reaches the DEM: the FAM composition law moves
   CHECK(c != ref.candidates);
 }
 
+TEST_CASE("design --fines-packing-ratio reaches the DEM: phi* from each blend's fines moves the predicted Va",
+          "[cli][design]") {
+  const auto& ref = reference();
+  const auto res = run_mixtool(tiny({"--jobs", "1", "--format", "json", "--fines-packing-ratio", "1.031214"}));
+  INFO(res.err);
+  REQUIRE(res.code == 0);
+  const auto c = nlohmann::json::parse(res.out)["candidates"];
+  REQUIRE(c.size() == ref.candidates.size());
+  CHECK(c != ref.candidates);
+}
+
 TEST_CASE("design --resume after a kill gives the same table and re-runs no finished task", "[cli][design]") {
   const auto& ref = reference();
   const auto state = temp_path("design_state_"), out = temp_path("design_out_"), err = temp_path("design_err_");
@@ -246,6 +257,9 @@ TEST_CASE("design rejects bad inputs with one line naming the problem", "[cli][d
   r = run_mixtool(tiny({"--fines-jamming", "0.99"}));
   CHECK(r.code == 2);
   CHECK(r.err.find("fines_jamming_fraction 0.99") != std::string::npos);  // as --fam-scale: the DEM field
+  r = run_mixtool(tiny({"--fines-packing-ratio", "2"}));
+  CHECK(r.code == 2);
+  CHECK(r.err.find("fines_packing_ratio 2") != std::string::npos);
   r = run_mixtool(tiny({"--bounds", "gravel:0:10"}));
   CHECK(r.code == 2);
   CHECK(r.err.find("no stockpile 'gravel'") != std::string::npos);
