@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <set>
+#include <utility>
 #include <thread>
 #include <nlohmann/json.hpp>
 
@@ -124,25 +125,19 @@ TEST_CASE("design: serial, concurrent and MPI runs give identical tables", "[cli
   std::filesystem::remove(err);
 }
 
-TEST_CASE("design --fines-jamming reaches the DEM: the FAM composition law moves the predicted Va", "[cli][design]") {
-  const auto& ref = reference();
-  const auto res = run_mixtool(tiny({"--jobs", "1", "--format", "json", "--fines-jamming", "0.7473"}));
-  INFO(res.err);
-  REQUIRE(res.code == 0);
-  const auto c = nlohmann::json::parse(res.out)["candidates"];
-  REQUIRE(c.size() == ref.candidates.size());
-  CHECK(c != ref.candidates);
-}
-
-TEST_CASE("design --fines-packing-ratio reaches the DEM: phi* from each blend's fines moves the predicted Va",
+TEST_CASE("design --fines-jamming and --fines-packing-ratio reach the DEM: the FAM composition laws move the "
+          "predicted Va",
           "[cli][design]") {
   const auto& ref = reference();
-  const auto res = run_mixtool(tiny({"--jobs", "1", "--format", "json", "--fines-packing-ratio", "1.031214"}));
-  INFO(res.err);
-  REQUIRE(res.code == 0);
-  const auto c = nlohmann::json::parse(res.out)["candidates"];
-  REQUIRE(c.size() == ref.candidates.size());
-  CHECK(c != ref.candidates);
+  // phi* fixed, and phi* from each candidate blend's fines
+  for (auto [option, value] : {std::pair{"--fines-jamming", "0.7473"}, {"--fines-packing-ratio", "1.031214"}}) {
+    const auto res = run_mixtool(tiny({"--jobs", "1", "--format", "json", option, value}));
+    INFO(option << ": " << res.err);
+    REQUIRE(res.code == 0);
+    const auto c = nlohmann::json::parse(res.out)["candidates"];
+    REQUIRE(c.size() == ref.candidates.size());
+    CHECK(c != ref.candidates);
+  }
 }
 
 TEST_CASE("design --resume after a kill gives the same table and re-runs no finished task", "[cli][design]") {
