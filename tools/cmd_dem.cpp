@@ -425,7 +425,7 @@ void run_predict(const DemOptions& o) {
                                      o.gradation, o.pb, o.gsb, o.gb, o.gmm, o.replicates, o.seed, o.seed + o.replicates - 1));
   if (s.fines_jamming_fraction > 0 || s.fines_packing_ratio > 0) {
     const auto v = dem::mix_volumes(mix);
-    const double jam = s.fines_jamming_fraction > 0 ? s.fines_jamming_fraction : s.fines_packing_ratio * v.fines_packing;
+    const double jam = dem::fines_jamming_in_use(v, s);
     doc.preamble.push_back(
         s.fines_jamming_fraction > 0
             ? fmt::format("FAM composition law: fines jam at φ* = {:.6g} (V_fines/V_FAM of this mix {:.6g})", jam,

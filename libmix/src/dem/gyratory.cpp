@@ -215,24 +215,24 @@ MixVolumes mix_volumes(const MixDesign& mix) {
   v.v_fines = ps * (1.0 - v.coarse_fraction_of_aggregate) / mix.gsb;
   v.fines_fraction_of_fam = v.v_fines / v.v_fam;
   // only for a gradation the rest of the DEM accepts (validated elsewhere, named there)
-  bool has_cut = false, sound = mix.gradation.size_mm.size() == mix.gradation.percent_passing.size();
-  for (double d : mix.gradation.size_mm) {
-    has_cut = has_cut || gradation::same_sieve(d, mix.coarse_cut_mm);
-    sound = sound && d > 0 && std::isfinite(d);
-  }
-  for (double p : mix.gradation.percent_passing) sound = sound && p >= 0 && p <= 100;
-  if (has_cut && sound) {
+  bool has_cut = false;
+  for (double d : mix.gradation.size_mm) has_cut = has_cut || gradation::same_sieve(d, mix.coarse_cut_mm);
+  if (has_cut && gradation::check_gradation(mix.gradation.size_mm, mix.gradation.percent_passing).empty()) {
     const auto classes = packing::classes_passing(mix.gradation, mix.coarse_cut_mm, kFinesResidualPacking, kFinesPanSizeRatio);
     if (!classes.empty()) v.fines_packing = packing::compressible_packing(classes, kFinesCompactionIndex).packing;
   }
   return v;
 }
 
+double fines_jamming_in_use(const MixVolumes& v, const GyratorySettings& st) {
+  return st.fines_jamming_fraction > 0 ? st.fines_jamming_fraction
+         : st.fines_packing_ratio > 0  ? st.fines_packing_ratio * v.fines_packing
+                                       : 0.0;
+}
+
 double fam_air_dilation(const MixVolumes& v, const GyratorySettings& st, double air_per_fam) {
   const double a = std::max(air_per_fam, 0.0);
-  const double jam = st.fines_jamming_fraction > 0 ? st.fines_jamming_fraction
-                     : st.fines_packing_ratio > 0  ? st.fines_packing_ratio * v.fines_packing
-                                                   : 0.0;
+  const double jam = fines_jamming_in_use(v, st);
   if (!(jam > 0)) return st.air_dilation * a;
   if (!(v.fines_fraction_of_fam > 0)) return 0.0;  // no fines: nothing to jam
   // Eq 3.12's x = (φc − φ)/φ with φ = V_fines/(V_FAM + V_air), φc = φ*

@@ -12,6 +12,7 @@
 
 #include "mix/dem/types.hpp"
 #include "mix/gradation.hpp"
+#include "mix/packing.hpp"
 
 namespace mix::dem {
 
@@ -31,7 +32,7 @@ struct MixDesign {
 // The fines (aggregate passing the cut sieve) V_fines = Ps·P_cut/Gsb, so that
 // V_FAM − V_fines is the effective (unabsorbed) binder.
 // The CPM settings of MixVolumes::fines_packing (one source for the library and docs).
-inline constexpr double kFinesCompactionIndex = 9.0;    // de Larrard's vibration + compression
+inline constexpr double kFinesCompactionIndex = packing::kCompactionIndexVibrationCompression;
 inline constexpr double kFinesResidualPacking = 0.60;   // β of a crushed sand size class
 inline constexpr double kFinesPanSizeRatio = 0.4;       // the pan's class size / smallest sieve
 struct MixVolumes {
@@ -222,6 +223,9 @@ struct GyratoryResult {
 // Throws InputError naming the option when a setting is non-finite or out of its range
 // (simulate_gyratory calls it; callers may check before starting long work).
 void validate_settings(const MixDesign& mix, const GyratorySettings& settings);
+// The φ* a run uses: fines_jamming_fraction when set, else fines_packing_ratio × the mix's
+// fines packing; 0 when neither is set (x_air = β V_air/V_FAM).
+double fines_jamming_in_use(const MixVolumes& volumes, const GyratorySettings& settings);
 // The FAM's air dilation x_air (fines_jamming_fraction above) at air voids V_air = a V_FAM.
 double fam_air_dilation(const MixVolumes& volumes, const GyratorySettings& settings, double air_per_fam);
 GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& settings);
