@@ -670,3 +670,32 @@ TEST_CASE("a simulated mould in d_max: the specimen and the 1/D extrapolation us
   CHECK(a.percent_gmm == b.percent_gmm);
   CHECK(a.particles == r.mould_runs[1].particles);
 }
+
+TEST_CASE("an extrapolation runs its largest moulds first; results keep their order and do not depend on threads",
+          "[dem][gyratory]") {
+  // Longest processing time first: the large moulds start first, so no worker is left with
+  // one at the end. The order of the results (replicate-major, moulds as given) is kept.
+  const auto mix = indiana_n50();
+  auto s = small(1);
+  s.particles = 0;
+  s.extrapolation.diameters_dmax = {2.0, 2.5};
+  s.extrapolation.target_diameter_mm = 150;
+  std::vector<std::string> phases;
+  s.progress = [&](double, const std::string& p) {
+    if (phases.empty() || phases.back() != p) phases.push_back(p);
+  };
+  const auto one = simulate_replicates(mix, s, 2);
+  REQUIRE(phases.size() >= 4);
+  // one worker: both 2.5 d_max specimens, then both 2.0 d_max ones
+  CHECK(phases.front() == "settling (2.5 d_max)");
+  CHECK(phases.back() == "compaction (2 d_max)");
+  REQUIRE(one.mould_runs.size() == 4);
+  for (std::size_t i = 0; i < 4; ++i)
+    CHECK(one.mould_runs[i].diameter_mm == Approx((i % 2 == 0 ? 2.0 : 2.5) * 12.5).epsilon(1e-14));
+  s.progress = {};
+  s.threads = 2;
+  const auto two = simulate_replicates(mix, s, 2);
+  REQUIRE(two.mould_runs.size() == 4);
+  for (std::size_t i = 0; i < 4; ++i) CHECK(two.mould_runs[i].percent_gmm == one.mould_runs[i].percent_gmm);
+  for (std::size_t r = 0; r < 2; ++r) CHECK(two.runs[r].percent_gmm == one.runs[r].percent_gmm);
+}

@@ -930,12 +930,20 @@ ReplicateSummary simulate_replicates(const MixDesign& mix, const GyratorySetting
         settings.snapshot(c);
       };
   }
+  // Largest specimens first (longest processing time first): with an extrapolation the
+  // large moulds take 3-5 times as long as the small ones, and started last they would
+  // leave a worker idle at the end. Each specimen is independent, so the order changes
+  // only the wall time.
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return weight[a] > weight[b]; });
   std::vector<GyratoryResult> out(n);
   std::vector<std::exception_ptr> err(n);
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   auto work = [&] {
-    for (std::size_t i; !failed && (i = next++) < n;) {
+    for (std::size_t k; !failed && (k = next++) < n;) {
+      const std::size_t i = order[k];
       try {
         out[i] = simulate_gyratory(mix, spec[i]);
       } catch (...) {
