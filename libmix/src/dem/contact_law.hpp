@@ -61,26 +61,37 @@ struct MindlinTangential {
 };
 
 // Drag coefficients of one FAM bridge for the implicit solve: F = −C v_rel with
-// C = c_n n nᵀ + c_t (1 − n nᵀ), and c_r on the relative rotation.
-struct BridgeDrag {
-  double cn = 0, ct = 0, cr = 0;
+// C = c_n n nᵀ + c_t (1 − n nᵀ), and c_r on the relative rotation; for one pair
+// (T = double) or kLanes pairs (T = VD).
+template <class T>
+struct BridgeDragT {
+  T cn{}, ct{}, cr{};
+};
+struct BridgeDrag : BridgeDragT<double> {
   bool active() const { return cn != 0 || ct != 0; }
 };
 struct FamBridge {
   // c = 1/mobility, capped at 1e12 kg/s: beyond it c dt ≫ m already arrests the relative
   // motion in one step, and the cap keeps the operator's condition number finite.
   static constexpr double kMaxDrag = 1e12;
+  template <class T>
+  static BridgeDragT<T> drag(const LubricationLaw& law, T inv_cn, T inv_ct, T reff, T gap) {
+    constexpr double cmax = kMaxDrag;
+    BridgeDragT<T> d;
+    d.cn = sel(finite(inv_cn), sel(inv_cn > 1.0 / cmax, 1.0 / inv_cn, T{} + cmax), T{});
+    d.ct = sel(finite(inv_ct), sel(inv_ct > 1.0 / cmax, 1.0 / inv_ct, T{} + cmax), T{});
+    // Relative rotation shears the FAM bridge too (not in Eqs 3.17–3.18, which act at
+    // one point): a film of radius a, a² = 2 R_eff h, resists with torque c_t a² Δω.
+    const double two_t = 2.0 * law.roughness;
+    const T heff = sel(gap < two_t, T{} + two_t, gap);  // std::max(gap, 2t)
+    d.cr = law.rolling ? d.ct * 2.0 * reff * heff : T{};
+    return d;
+  }
   static BridgeDrag drag(const LubricationLaw& law, const PairMobility& mob, double reff, double gap) {
     BridgeDrag d;
     if (!mob.active) return d;
-    const double cmax = kMaxDrag;
-    d.cn = std::isfinite(mob.inv_cn) ? (mob.inv_cn > 1.0 / cmax ? 1.0 / mob.inv_cn : cmax) : 0.0;
-    d.ct = std::isfinite(mob.inv_ct) ? (mob.inv_ct > 1.0 / cmax ? 1.0 / mob.inv_ct : cmax) : 0.0;
-    if (!d.active()) return d;
-    // Relative rotation shears the FAM bridge too (not in Eqs 3.17–3.18, which act at
-    // one point): a film of radius a, a² = 2 R_eff h, resists with torque c_t a² Δω.
-    const double heff = std::max(gap, 2.0 * law.roughness);
-    d.cr = law.rolling ? d.ct * 2.0 * reff * heff : 0.0;
+    static_cast<BridgeDragT<double>&>(d) = drag<double>(law, mob.inv_cn, mob.inv_ct, reff, gap);
+    if (!d.active()) d.cr = 0;
     return d;
   }
 };

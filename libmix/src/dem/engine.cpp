@@ -43,11 +43,17 @@ std::size_t Engine::add_composite(const std::array<double, 3>& x, const std::arr
   fz_.push_back(rho * g.volume * cfg_.gravity[2]);
   const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
   q0_.push_back(q[0] / qn); q1_.push_back(q[1] / qn); q2_.push_back(q[2] / qn); q3_.push_back(q[3] / qn);
+  {
+    const V3 a = rotate(q0_.back(), q1_.back(), q2_.back(), q3_.back(), {0, 0, 1});
+    ax_.push_back(a.x); ay_.push_back(a.y); az_.push_back(a.z);
+  }
   mass_.push_back(rho * g.volume);
   inv_mass_.push_back(1.0 / (rho * g.volume));
   i_axial_.push_back(rho * g.inertia_axial);
   i_trans_.push_back(rho * g.inertia_transverse);
   inv_iso_.push_back(g.inertia_axial == g.inertia_transverse ? 1.0 / (rho * g.inertia_transverse) : 0.0);
+  inv_it_.push_back(1.0 / i_trans_.back());
+  inv_da_.push_back(1.0 / i_axial_.back() - 1.0 / i_trans_.back());
   id_.push_back(std::uint32_t(b));
   first_sphere_.push_back(std::uint32_t(rad_.size()));
   auto add = [&](double oz, double r) {
@@ -108,9 +114,9 @@ void Engine::update_omega(std::size_t b) {
     return;
   }
   // ω = I⁻¹L with I⁻¹ = (1/I_t)(1 − a aᵀ) + (1/I_a) a aᵀ, a the body axis in world axes
-  const V3 a = rotate(q0_[b], q1_[b], q2_[b], q3_[b], {0, 0, 1});
+  const V3 a{ax_[b], ay_[b], az_[b]};
   const V3 l{lx_[b], ly_[b], lz_[b]};
-  const V3 w = (1.0 / it) * l + ((1.0 / ia - 1.0 / it) * dot(a, l)) * a;
+  const V3 w = inv_it_[b] * l + (inv_da_[b] * dot(a, l)) * a;  // (1/I_t) L + (1/I_a − 1/I_t)(a·L) a
   wx_[b] = w.x; wy_[b] = w.y; wz_[b] = w.z;
 }
 
@@ -154,7 +160,8 @@ void Engine::sort_bodies() {
     for (std::size_t b = 0; b < nb; ++b) v[b] = old[key[b].second];
   };
   for (auto* v : {&px_, &py_, &pz_, &vx_, &vy_, &vz_, &fx_, &fy_, &fz_, &lx_, &ly_, &lz_, &wx_, &wy_, &wz_,
-                  &tx_, &ty_, &tz_, &q0_, &q1_, &q2_, &q3_, &mass_, &inv_mass_, &i_axial_, &i_trans_, &inv_iso_})
+                  &tx_, &ty_, &tz_, &q0_, &q1_, &q2_, &q3_, &mass_, &inv_mass_, &i_axial_, &i_trans_, &inv_iso_, &inv_it_, &inv_da_,
+                  &ax_, &ay_, &az_})
     permute(*v);
   permute(id_);
   permute(nsph_);

@@ -133,6 +133,8 @@ class Engine {
   // its last loop, whose non-finite velocities lubrication_failed reports after the
   // step's next barrier).
   void solve_lubrication(int thread);
+  void assemble_mean_field(const std::uint32_t* cand, std::size_t n, const FamState& fam, std::size_t p0,
+                           std::uint32_t& n_act);
   bool lubrication_failed() const;
 
   EngineConfig cfg_;
@@ -146,8 +148,10 @@ class Engine {
   std::vector<double> px_, py_, pz_, vx_, vy_, vz_, fx_, fy_, fz_;
   std::vector<double> lx_, ly_, lz_, wx_, wy_, wz_, tx_, ty_, tz_;  // angular momentum, ω, torque
   std::vector<double> q0_, q1_, q2_, q3_;
+  std::vector<double> ax_, ay_, az_;  // body axis in world axes, rotate(q, e_z), kept with q
   std::vector<double> mass_, inv_mass_, i_axial_, i_trans_;
   std::vector<double> inv_iso_;  // 1/I of isotropic bodies (I_axial = I_trans), else 0
+  std::vector<double> inv_it_, inv_da_;  // 1/I_trans and 1/I_axial − 1/I_trans (update_omega)
   std::vector<std::uint32_t> id_, first_sphere_, nsph_;
   // spheres
   std::vector<double> ox_, oy_, oz_, rad_, rad0_, sx_, sy_, sz_;

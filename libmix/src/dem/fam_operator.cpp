@@ -43,7 +43,7 @@ struct Engine::FamOperator {
     return s;
   }
   V3 inertia(std::size_t i, V3 om) const {  // world inertia: I_t ω + (I_a − I_t)(a·ω) a
-    const V3 a{w.axis[3 * i], w.axis[3 * i + 1], w.axis[3 * i + 2]};
+    const V3 a{e.ax_[i], e.ay_[i], e.az_[i]};
     return e.i_trans_[i] * om + ((e.i_axial_[i] - e.i_trans_[i]) * dot(a, om)) * a;
   }
   // Pair part of the operator on u for this thread's pairs, kept per pair.
@@ -146,6 +146,56 @@ struct Engine::FamOperator {
   }
 };
 
+// Drags of the candidate pairs cand[0, n) under the mean-field FAM law, kLanes at a time:
+// the same templates as the scalar path (lubrication_geometry, fam_mobility,
+// FamBridge::drag), so a drag does not depend on the lane it was computed in. Appends the
+// active pairs at slots p0 + n_act, … in candidate order.
+void Engine::assemble_mean_field(const std::uint32_t* cand, std::size_t n, const FamState& fam,
+                                 std::size_t p0, std::uint32_t& n_act) {
+  const auto& law = cfg_.lubrication;
+  const Pair* const pr = list_.pairs.data();
+  const double *const sx = sx_.data(), *const sy = sy_.data(), *const sz = sz_.data(), *const rad = rad_.data();
+  const double *const px = px_.data(), *const py = py_.data(), *const pz = pz_.data();
+  const std::uint32_t* const sb = sbody_.data();
+  for (std::size_t j = 0; j < n; j += kLanes) {
+    const std::size_t m = std::min<std::size_t>(kLanes, n - j);  // live lanes; the rest repeat the last
+    std::size_t kk[kLanes], ia[kLanes], ib[kLanes], A[kLanes], B[kLanes];
+    for (int l = 0; l < kLanes; ++l) {
+      kk[l] = cand[j + std::min<std::size_t>(std::size_t(l), m - 1)];
+      ia[l] = pr[kk[l]].a;
+      ib[l] = pr[kk[l]].b;
+      A[l] = sb[ia[l]];
+      B[l] = sb[ib[l]];
+    }
+    const V3L d{lanes([&](int l) { return sx[ib[l]] - sx[ia[l]]; }), lanes([&](int l) { return sy[ib[l]] - sy[ia[l]]; }),
+                lanes([&](int l) { return sz[ib[l]] - sz[ia[l]]; })};
+    const VD d2 = dot(d, d);
+    const VD ra = lanes([&](int l) { return rad[ia[l]]; }), rb = lanes([&](int l) { return rad[ib[l]]; });
+    const VD dist = vsqrt(d2);
+    const V3L nv = (1.0 / dist) * d;
+    const VD gap = dist - ra - rb;
+    const V3L sa{lanes([&](int l) { return sx[ia[l]]; }), lanes([&](int l) { return sy[ia[l]]; }),
+                 lanes([&](int l) { return sz[ia[l]]; })};
+    const V3L c = sa + (ra + 0.5 * gap) * nv;
+    const V3L ca = c - V3L{lanes([&](int l) { return px[A[l]]; }), lanes([&](int l) { return py[A[l]]; }),
+                           lanes([&](int l) { return pz[A[l]]; })};
+    const V3L cb = c - V3L{lanes([&](int l) { return px[B[l]]; }), lanes([&](int l) { return py[B[l]]; }),
+                           lanes([&](int l) { return pz[B[l]]; })};
+    const VD reff = ra * rb / (ra + rb);
+    const LubGeometryT<VD> geo = lubrication_geometry<VD>(law, reff, gap);
+    const FamMobilityT<VD> mob = fam_mobility<VD>(law, reff, geo, fam);
+    const BridgeDragT<VD> drag = FamBridge::drag<VD>(law, mob.inv_cn, mob.inv_ct, reff, gap);
+    const VM active = geo.active & ((drag.cn != 0.0) | (drag.ct != 0.0));
+    for (std::size_t l = 0; l < m; ++l) {
+      if (!active[l]) continue;
+      const std::size_t slot = p0 + n_act++;
+      fam_.pair[slot] = {std::uint32_t(A[l]), std::uint32_t(B[l]), {nv.x[l], nv.y[l], nv.z[l]},
+                         {ca.x[l], ca.y[l], ca.z[l]}, {cb.x[l], cb.y[l], cb.z[l]}, drag.cn[l], drag.ct[l], drag.cr[l]};
+      fam_.slot[kk[l]] = std::uint32_t(slot);
+    }
+  }
+}
+
 void Engine::solve_lubrication(int thread) {
   // The FAM damping time m/c falls to ~1e-8 s ≪ dt, so the drag is integrated implicitly:
   //   (M/dt + Σ_p J_pᵀ C_p J_p) u = (M/dt) u*,
@@ -193,7 +243,10 @@ void Engine::solve_lubrication(int thread) {
     cand[n_cand] = std::uint32_t(k);
     n_cand += d2 < lim * lim;
   }
-  for (std::size_t j = 0; j < n_cand; ++j) {
+  // the mean-field FAM law (the default) kLanes pairs at a time; the velocity-dependent
+  // laws pair by pair
+  if (mean_field) assemble_mean_field(cand.data(), n_cand, fam, p0, n_act);
+  for (std::size_t j = 0; !mean_field && j < n_cand; ++j) {
     const std::size_t k = cand[j];
     const Pair& p = list_.pairs[k];
     const std::size_t a = p.a, b = p.b;
@@ -207,17 +260,12 @@ void Engine::solve_lubrication(int thread) {
     const V3 c = V3{sx_[a], sy_[a], sz_[a]} + (ra + 0.5 * gap) * n;
     const V3 ca = c - V3{px_[A], py_[A], pz_[A]}, cb = c - V3{px_[B], py_[B], pz_[B]};
     const double reff = ra * rb / (ra + rb);
-    PairMobility mob;
-    if (mean_field) {
-      mob = lubrication_mobility(law, reff, gap, fam);
-    } else {
-      const V3 va = V3{vx_[A], vy_[A], vz_[A]} + cross(V3{wx_[A], wy_[A], wz_[A]}, ca);
-      const V3 vb = V3{vx_[B], vy_[B], vz_[B]} + cross(V3{wx_[B], wy_[B], wz_[B]}, cb);
-      const V3 vr = vb - va;
-      const double vn = dot(vr, n);
-      const V3 vt = vr - vn * n;
-      mob = lubrication_mobility(law, reff, gap, std::fabs(vn), std::sqrt(dot(vt, vt)), sigma);
-    }
+    const V3 va = V3{vx_[A], vy_[A], vz_[A]} + cross(V3{wx_[A], wy_[A], wz_[A]}, ca);
+    const V3 vb = V3{vx_[B], vy_[B], vz_[B]} + cross(V3{wx_[B], wy_[B], wz_[B]}, cb);
+    const V3 vr = vb - va;
+    const double vn = dot(vr, n);
+    const V3 vt = vr - vn * n;
+    const PairMobility mob = lubrication_mobility(law, reff, gap, std::fabs(vn), std::sqrt(dot(vt, vt)), sigma);
     const BridgeDrag drag = PairLaw::bridge::drag(law, mob, reff, gap);
     if (!drag.active()) continue;
     const std::size_t slot = p0 + n_act++;
@@ -257,8 +305,7 @@ void Engine::solve_lubrication(int thread) {
       }
       fam_.inc_count[i] = c;
     }
-    const V3 a = rotate(q0_[i], q1_[i], q2_[i], q3_[i], {0, 0, 1});
-    fam_.axis[3 * i] = a.x; fam_.axis[3 * i + 1] = a.y; fam_.axis[3 * i + 2] = a.z;
+    const V3 a{ax_[i], ay_[i], az_[i]};
     // b = (M/dt) u*; warm start at the velocities before this step's two half kicks,
     // x0 = u* − dt M⁻¹F (the previous solution, as both half kicks use the same F):
     // then r0 = F − C x0 is the force imbalance, and the tolerance is taken relative to
@@ -272,8 +319,7 @@ void Engine::solve_lubrication(int thread) {
     {
       // ω0 = I⁻¹ (L* − dt τ)
       const V3 l0{lx_[i] - dt * tx_[i], ly_[i] - dt * ty_[i], lz_[i] - dt * tz_[i]};
-      const double it = i_trans_[i], ia = i_axial_[i];
-      const V3 w0 = (1.0 / it) * l0 + ((1.0 / ia - 1.0 / it) * dot(a, l0)) * a;
+      const V3 w0 = inv_it_[i] * l0 + (inv_da_[i] * dot(a, l0)) * a;
       xi[3] = w0.x; xi[4] = w0.y; xi[5] = w0.z;
     }
     f2 += fx_[i] * fx_[i] + fy_[i] * fy_[i] + fz_[i] * fz_[i] + tx_[i] * tx_[i] + ty_[i] * ty_[i] + tz_[i] * tz_[i];
@@ -306,7 +352,7 @@ void Engine::solve_lubrication(int thread) {
       Eigen::Matrix3d it = Eigen::Matrix3d::Zero();
       for (std::size_t i = 0; i < nb; ++i) {
         const Eigen::Vector3d d(px_[i] - c[0], py_[i] - c[1], pz_[i] - c[2]);
-        const Eigen::Vector3d ax(fam_.axis[3 * i], fam_.axis[3 * i + 1], fam_.axis[3 * i + 2]);
+        const Eigen::Vector3d ax(ax_[i], ay_[i], az_[i]);
         it += i_trans_[i] * Eigen::Matrix3d::Identity() + (i_axial_[i] - i_trans_[i]) * ax * ax.transpose();
         it += mass_[i] * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
       }

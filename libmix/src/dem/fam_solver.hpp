@@ -197,7 +197,6 @@ struct FamWorkspace {
   static constexpr std::uint32_t kOff = 0xffffffffu;
   std::vector<std::vector<std::uint32_t>> cand;  // per thread: its chunk's pairs within range
   CgVectors v;
-  std::vector<double> axis;       // body axes (3 per body)
   std::vector<double> pinv;       // per body: inverse of its 6×6 block (block-Jacobi preconditioner)
   std::vector<double> red;        // per-thread counts and flags
   std::vector<double> block_red;  // per-block partial sums

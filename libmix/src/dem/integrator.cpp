@@ -43,7 +43,6 @@ void Engine::run(std::size_t steps) {
     for (auto* v : {&fam_.v.x, &fam_.v.r, &fam_.v.z, &fam_.v.p, &fam_.v.b}) v->resize(nd);
     if (fam_.pinv.size() != nb * 36) fam_.pinv_valid = false;
     fam_.pinv.resize(nb * 36);
-    fam_.axis.resize(3 * nb);
     fam_.red.resize(std::size_t(nt) * kRed);
     fam_.block_red.resize(fam_.blocks(nb) * kRed);
     fam_.resize_pairs(list_.size());
@@ -129,6 +128,8 @@ void Engine::step(int t, StepState& st) {
         double nz = dw * d + dx * cq - dy * bq + dz * a;
         const double inv = 1.0 / std::sqrt(nw * nw + nx * nx + ny * ny + nz * nz);
         q0_[b] = nw * inv; q1_[b] = nx * inv; q2_[b] = ny * inv; q3_[b] = nz * inv;
+        const V3 ax = rotate(q0_[b], q1_[b], q2_[b], q3_[b], {0, 0, 1});
+        ax_[b] = ax.x; ay_[b] = ax.y; az_[b] = ax.z;
       }
     }
     bhot[b] = {{vx[b], vy[b], vz[b]}, {wx[b], wy[b], wz[b]}};
@@ -208,12 +209,13 @@ void Engine::step(int t, StepState& st) {
       for (std::uint32_t e = bstart[b]; e < bstart[b + 1]; ++e) {
         const std::uint32_t en = bentry[e], k = en >> 1;
         if (!touch[k]) continue;
+        // the pair's b: +f and its torque q[6..8]; its a: −f and −q[3..5]. Branch-free
+        // on the side: x + (−y) is x − y exactly.
         const double* q = pf + 9 * std::size_t(k);
-        if (en & 1u) {  // the pair's b: +f, its own torque
-          f[0] += q[0]; f[1] += q[1]; f[2] += q[2]; f[3] += q[6]; f[4] += q[7]; f[5] += q[8];
-        } else {
-          f[0] -= q[0]; f[1] -= q[1]; f[2] -= q[2]; f[3] -= q[3]; f[4] -= q[4]; f[5] -= q[5];
-        }
+        const std::uint32_t side = en & 1u;
+        const double sg = side ? 1.0 : -1.0;
+        const double* tq = q + 3 + 3 * side;
+        f[0] += sg * q[0]; f[1] += sg * q[1]; f[2] += sg * q[2]; f[3] += sg * tq[0]; f[4] += sg * tq[1]; f[5] += sg * tq[2];
       }
       for (std::uint32_t s = first_sphere_[b], s1 = s + nsph_[b]; s < s1; ++s) {
         const double* w = walls_.sphere_force(s);

@@ -73,7 +73,7 @@ PairMobility lubrication_mobility(const LubricationLaw& law, double r_eff, doubl
                                   double v_t, double pressure) {
   PairMobility m;
   m.inv_cn = m.inv_ct = inf;
-  const detail::LubGeometry geo = detail::lubrication_geometry(law, r_eff, gap);
+  const detail::LubGeometry geo = detail::lubrication_geometry<double>(law, r_eff, gap);
   if (!geo.active) return m;
   m.active = true;
   if (law.model == LubricationModel::newtonian) {

@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "mix/dem/types.hpp"
+#include "vec.hpp"
 
 namespace mix::dem {
 
@@ -90,44 +91,65 @@ PairMobility lubrication_mobility(const LubricationLaw& law, double r_eff, doubl
                                   double v_t, double pressure);
 
 namespace detail {
-// Gap geometry of one bridge, Eqs 3.3–3.4 / 3.17–3.18 (inline: evaluated for every
-// lubricated pair at every step).
-struct LubGeometry {
-  double h = 0;       // effective gap (roughness cut-off applied)
-  double g = 0;       // 1 − 1/√(1 + V/(π R h²)), Eqs 3.3/3.17
-  double ln_t = 0;    // 8/15 ln(R/h) + 0.9588, Eqs 3.4/3.18
-  bool active = false;
+// Gap geometry of one bridge, Eqs 3.3–3.4 / 3.17–3.18, for one pair (T = double) or
+// kLanes pairs (T = VD) with the same operations (inline: evaluated for every lubricated
+// pair at every step). Only `active` is meaningful where it is false.
+template <class T>
+struct LubGeometryT {
+  T h{};             // effective gap (roughness cut-off applied)
+  T g{};             // 1 − 1/√(1 + V/(π R h²)), Eqs 3.3/3.17
+  T ln_t{};          // 8/15 ln(R/h) + 0.9588, Eqs 3.4/3.18
+  mask_t<T> active{};
 };
-inline LubGeometry lubrication_geometry(const LubricationLaw& law, double r_eff, double gap) {
-  LubGeometry o;
-  if (law.model == LubricationModel::none || gap > 2.0 * law.h_max) return o;  // Fig 3.2: zero beyond 2 H_max
-  o.h = std::max(gap, 2.0 * law.roughness);  // Fig 3.2: gap-independent below 2t
-  if (o.h <= 0) o.h = 1e-3 * r_eff;
-  o.g = 1.0 - 1.0 / std::sqrt(1.0 + law.fluid_volume / (std::numbers::pi * r_eff * o.h * o.h));
-  o.ln_t = std::max(8.0 / 15.0 * std::log(r_eff / o.h) + 0.9588, 0.0);
-  o.active = o.g > 0 || o.ln_t > 0;
+using LubGeometry = LubGeometryT<double>;
+template <class T>
+inline LubGeometryT<T> lubrication_geometry(const LubricationLaw& law, T r_eff, T gap) {
+  LubGeometryT<T> o;
+  const double two_t = 2.0 * law.roughness;
+  o.h = sel(gap < two_t, T{} + two_t, gap);  // Fig 3.2: gap-independent below 2t
+  o.h = sel(o.h <= 0.0, 1e-3 * r_eff, o.h);
+  o.g = 1.0 - 1.0 / vsqrt(1.0 + law.fluid_volume / (std::numbers::pi * r_eff * o.h * o.h));
+  const T ln_t = 8.0 / 15.0 * vlog(r_eff / o.h) + 0.9588;
+  o.ln_t = sel(ln_t < 0.0, T{}, ln_t);
+  // Fig 3.2: zero beyond 2 H_max
+  o.active = (gap <= 2.0 * law.h_max) & ((o.g > 0.0) | (o.ln_t > 0.0));
+  if (law.model == LubricationModel::none) o.active = mask_t<T>{};
   return o;
 }
-inline PairMobility fam_mobility(const LubricationLaw& law, double r_eff, const LubGeometry& geo, const FamState& fam) {
+// Eqs 3.15–3.18 as mobilities 1/c (+inf: no force) at the FAM state of the step.
+template <class T>
+struct FamMobilityT {
+  T inv_cn{}, inv_ct{};
+};
+template <class T>
+inline FamMobilityT<T> fam_mobility(const LubricationLaw& law, T r_eff, const LubGeometryT<T>& geo,
+                                    const FamState& fam) {
   constexpr double pi = std::numbers::pi, inf = std::numeric_limits<double>::infinity();
+  FamMobilityT<T> m;
+  const double s = law.scale * law.eta_f;
+  // Eq 3.15 σ_n = η_eff,n η_f v_n/h into Eq 3.17: F_n = 6π R² σ_n g  →  1/c_n
+  const T an = 6.0 * pi * r_eff * r_eff * geo.g * s / geo.h;
+  m.inv_cn = sel(an > 0.0, fam.inv_eta_n / an, T{} + inf);
+  // Eq 3.16 τ = η_eff,t η_f v_t/h into Eq 3.18: F_t = 6π R h τ [..] →  1/c_t
+  const T at = 6.0 * pi * r_eff * geo.ln_t * s;
+  m.inv_ct = sel(at > 0.0, fam.inv_eta_t / at, T{} + inf);
+  return m;
+}
+inline PairMobility fam_mobility(const LubricationLaw& law, double r_eff, const LubGeometry& geo, const FamState& fam) {
+  const FamMobilityT<double> f = fam_mobility<double>(law, r_eff, geo, fam);
   PairMobility m;
   m.active = true;
   m.inertial = fam.inertial;
   m.viscous = fam.viscous;
-  const double s = law.scale * law.eta_f;
-  // Eq 3.15 σ_n = η_eff,n η_f v_n/h into Eq 3.17: F_n = 6π R² σ_n g  →  1/c_n
-  const double an = 6.0 * pi * r_eff * r_eff * geo.g * s / geo.h;
-  m.inv_cn = an > 0 ? fam.inv_eta_n / an : inf;
-  // Eq 3.16 τ = η_eff,t η_f v_t/h into Eq 3.18: F_t = 6π R h τ [..] →  1/c_t
-  const double at = 6.0 * pi * r_eff * geo.ln_t * s;
-  m.inv_ct = at > 0 ? fam.inv_eta_t / at : inf;
+  m.inv_cn = f.inv_cn;
+  m.inv_ct = f.inv_ct;
   return m;
 }
 }  // namespace detail
 
 // The same with the FAM state precomputed (law.shear_rate > 0, one state per step).
 inline PairMobility lubrication_mobility(const LubricationLaw& law, double r_eff, double gap, const FamState& fam) {
-  const detail::LubGeometry geo = detail::lubrication_geometry(law, r_eff, gap);
+  const detail::LubGeometry geo = detail::lubrication_geometry<double>(law, r_eff, gap);
   if (!geo.active || law.model != LubricationModel::fam) return lubrication_mobility(law, r_eff, gap, 0.0, 0.0, 1.0);
   return detail::fam_mobility(law, r_eff, geo, fam);
 }

@@ -70,6 +70,32 @@ inline VD lanes(F f) {
   return r;
 }
 
+// The same formula for one value (double, bool masks) or kLanes values (VD, VM masks):
+// selection, square root, logarithm (one libm call per lane), finiteness.
+template <class T>
+struct MaskOf {
+  using type = bool;
+};
+template <>
+struct MaskOf<VD> {
+  using type = VM;
+};
+template <class T>
+using mask_t = typename MaskOf<T>::type;
+inline double sel(bool m, double a, double b) { return m ? a : b; }
+inline VD sel(VM m, VD a, VD b) { return m ? a : b; }
+inline double vsqrt(double x) { return std::sqrt(x); }
+inline double vlog(double x) { return std::log(x); }
+inline VD vlog(VD x) {
+  for (int l = 0; l < kLanes; ++l) x[l] = std::log(x[l]);
+  return x;
+}
+inline bool finite(double x) { return std::isfinite(x); }
+inline VM finite(VD x) {
+  constexpr double inf = __builtin_inf();
+  return (x == x) & (x < inf) & (x > -inf);
+}
+
 // Hot copies of the state for the contact loops, refreshed every step (the engine's
 // structure-of-arrays stay the state).
 struct alignas(32) SphHot {
