@@ -744,7 +744,8 @@ void register_dem(CLI::App& app) {
   predict->add_option("--vtk", po->vtk, "Directory for per-gyration VTP particle snapshots (ParaView)");
   predict->add_option("--jobs", po->jobs,
                       "Replicates at once on this machine, --threads split between them (default: min(replicates, "
-                      "threads)); under mpirun/srun rank 0 hands replicates to the other ranks");
+                      "threads), or all replicates, one thread each, when there are more than threads but fewer than "
+                      "twice as many); under mpirun/srun rank 0 hands replicates to the other ranks");
   predict->add_option("--state", po->state, "State file: each finished replicate is appended as it completes");
   predict->add_flag("--resume", po->resume,
                     "Continue the run of --state FILE (finished replicates are not run again); starts it when the file "
@@ -765,7 +766,8 @@ void register_dem(CLI::App& app) {
       ->capture_default_str();
   cal->add_option("--jobs", co->jobs,
                   "Specimens of an evaluation at once on this machine, --threads split between them (default: "
-                  "min(replicates, threads)); under mpirun/srun rank 0 runs the search and hands the specimens to the "
+                  "min(replicates, threads), or all, one thread each, with more than threads but fewer than twice as "
+                  "many); under mpirun/srun rank 0 runs the search and hands the specimens to the "
                   "other ranks");
   cal->add_option("--state", co->state, "State file: each finished specimen of each evaluation is appended as it completes");
   cal->add_flag("--resume", co->resume,

@@ -110,11 +110,21 @@ TEST_CASE("dem tasks: predict_replicates gives simulate_replicates' numbers on a
   same_runs(run->summary, direct);
   CHECK(run->ran == 3);
   CHECK(run->jobs == 1);  // min(replicates, threads = 1)
-  r.settings.threads = 2;  // two at once, one thread each
+  r.settings.threads = 2;  // 3 replicates on 2 threads: all three at once, one thread each
   run = predict_replicates(r, local);
   REQUIRE(run);
-  CHECK(run->jobs == 2);
+  CHECK(run->jobs == 3);
   same_runs(run->summary, direct);
+  {
+    ReplicateRequest two = r, four = r;  // as many as threads; twice as many: as many as threads
+    two.on_finished = four.on_finished = {};
+    two.replicates = 2;
+    four.replicates = 4;
+    CHECK(predict_replicates(two, local)->jobs == 2);
+    CHECK(predict_replicates(four, local)->jobs == 2);
+    four.jobs = 4;  // asked for: as asked
+    CHECK(predict_replicates(four, local)->jobs == 4);
+  }
   keys.clear();
   ReversedRunner reversed;
   run = predict_replicates(r, reversed);

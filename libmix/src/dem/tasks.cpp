@@ -69,13 +69,20 @@ GyratoryResult unpack(const std::vector<double>& v, std::size_t& at) {
 }
 
 // Tasks at once here and threads per task: the machine's threads split between the
-// tasks (docs/design.md, Tasks); a distributed runner's tasks each use all of them.
+// tasks (docs/design.md, Tasks); a distributed runner's tasks each use all of them. By
+// default as many tasks as threads, one thread each — and with more tasks than threads
+// but fewer than twice as many, all of them at once, one thread each: the cores are then
+// shared by the scheduler and the last task does not run alone (3 replicates on 2 cores
+// end after 1.5 replicate-times instead of 2; a task has no barriers, so sharing a core
+// costs only its time slices).
 std::pair<int, int> split_threads(const tasks::Runner& runner, int jobs, std::size_t todo, int threads) {
   if (jobs < 0) throw InputError(fmt::format("jobs {}: must be at least 1 (0 = as many as threads)", jobs));
   threads = std::max(1, threads);
+  const std::size_t t = std::size_t(threads), n = std::max<std::size_t>(1, todo);
   const int at_once = runner.processes() > 1 ? 1
                       : jobs > 0             ? jobs
-                                             : int(std::min<std::size_t>(std::max<std::size_t>(1, todo), std::size_t(threads)));
+                      : n > t && n < 2 * t   ? int(n)
+                                             : int(std::min(n, t));
   return {at_once, std::max(1, threads / at_once)};
 }
 

@@ -33,7 +33,8 @@ struct ReplicateRequest {
   // snapshot as in simulate_replicates (progress on this machine only).
   GyratorySettings settings;
   int replicates = 3;
-  int jobs = 0;                // replicates at once here; 0 = min(replicates to run, threads)
+  int jobs = 0;                // replicates at once here; 0 = min(replicates to run, threads), or all of
+                               // them, one thread each, when there are more than threads but fewer than twice as many
   std::string state_path;      // tasks::StateFile of finished replicates; empty = none
   bool resume = false;         // continue state_path (see tasks::StateFile)
   // Per finished replicate, on the coordinator: tasks finished (with those read back),
