@@ -158,12 +158,11 @@ void Engine::assemble_mean_field(const std::uint32_t* cand, std::size_t n, const
   const double *const px = px_.data(), *const py = py_.data(), *const pz = pz_.data();
   const std::uint32_t* const sb = sbody_.data();
   for (std::size_t j = 0; j < n; j += kLanes) {
-    const std::size_t m = std::min<std::size_t>(kLanes, n - j);  // live lanes; the rest repeat the last
-    std::size_t kk[kLanes], ia[kLanes], ib[kLanes], A[kLanes], B[kLanes];
+    const PairLanes pl = pair_lanes(cand, j, n, pr);
+    const std::size_t m = pl.live;
+    const auto &kk = pl.k, &ia = pl.a, &ib = pl.b;
+    std::size_t A[kLanes], B[kLanes];
     for (int l = 0; l < kLanes; ++l) {
-      kk[l] = cand[j + std::min<std::size_t>(std::size_t(l), m - 1)];
-      ia[l] = pr[kk[l]].a;
-      ib[l] = pr[kk[l]].b;
       A[l] = sb[ia[l]];
       B[l] = sb[ib[l]];
     }

@@ -258,12 +258,11 @@ void Engine::pair_forces(int t) {
     touch[k] &= std::uint8_t(in);  // a pair that separates forgets its history
   }
   for (std::size_t i = 0; i < nc; i += kLanes) {
-    const std::size_t m = std::min<std::size_t>(kLanes, nc - i);  // live lanes; the rest repeat the last
-    std::size_t kk[kLanes], ia[kLanes], ib[kLanes], A[kLanes], B[kLanes];
+    const PairLanes pl = pair_lanes(cl, i, nc, pr);
+    const std::size_t m = pl.live;
+    const auto &kk = pl.k, &ia = pl.a, &ib = pl.b;
+    std::size_t A[kLanes], B[kLanes];
     for (int l = 0; l < kLanes; ++l) {
-      kk[l] = cl[i + std::min<std::size_t>(std::size_t(l), m - 1)];
-      ia[l] = pr[kk[l]].a;
-      ib[l] = pr[kk[l]].b;
       A[l] = Single ? ia[l] : aux[ia[l]].body;
       B[l] = Single ? ib[l] : aux[ib[l]].body;
     }

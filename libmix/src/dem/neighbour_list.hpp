@@ -2,6 +2,7 @@
 // Verlet neighbour list of the DEM engine (implementation header): sphere pairs within
 // 2 r + lubrication range + skin, found on a cell grid, ordered by (a, b), with the
 // per-pair contact constants and Mindlin histories; contiguous pair chunks per thread.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -15,6 +16,24 @@ namespace mix::dem::detail {
 struct Pair {
   std::uint32_t a, b;  // sphere indices, a < b
 };
+// kLanes pairs of a list of pair indices, from position i of n on: the pair index and its
+// two spheres per lane; the lanes past the end repeat the last pair (their results are
+// not stored).
+struct PairLanes {
+  std::size_t live;  // lanes holding a pair of their own
+  std::size_t k[kLanes], a[kLanes], b[kLanes];
+};
+inline PairLanes pair_lanes(const std::uint32_t* list, std::size_t i, std::size_t n, const Pair* pairs) {
+  PairLanes p;
+  p.live = std::min<std::size_t>(kLanes, n - i);
+  for (int l = 0; l < kLanes; ++l) {
+    p.k[l] = list[i + std::min<std::size_t>(std::size_t(l), p.live - 1)];
+    p.a[l] = pairs[p.k[l]].a;
+    p.b[l] = pairs[p.k[l]].b;
+  }
+  return p;
+}
+
 struct alignas(64) PairData {
   double ht[3];  // Mindlin tangential displacement history (valid while touching)
   // per-pair constants of Eqs 3.1–3.2, set at the list build
