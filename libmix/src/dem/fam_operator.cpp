@@ -158,14 +158,9 @@ void Engine::assemble_mean_field(const std::uint32_t* cand, std::size_t n, const
   const double *const px = px_.data(), *const py = py_.data(), *const pz = pz_.data();
   const std::uint32_t* const sb = sbody_.data();
   for (std::size_t j = 0; j < n; j += kLanes) {
-    const PairLanes pl = pair_lanes(cand, j, n, pr);
+    const PairLanes pl = pair_lanes(cand, j, n, pr, [sb](std::size_t s) { return std::size_t(sb[s]); });
     const std::size_t m = pl.live;
-    const auto &kk = pl.k, &ia = pl.a, &ib = pl.b;
-    std::size_t A[kLanes], B[kLanes];
-    for (int l = 0; l < kLanes; ++l) {
-      A[l] = sb[ia[l]];
-      B[l] = sb[ib[l]];
-    }
+    const auto &kk = pl.k, &ia = pl.a, &ib = pl.b, &A = pl.body_a, &B = pl.body_b;
     const V3L d{lanes([&](int l) { return sx[ib[l]] - sx[ia[l]]; }), lanes([&](int l) { return sy[ib[l]] - sy[ia[l]]; }),
                 lanes([&](int l) { return sz[ib[l]] - sz[ia[l]]; })};
     const VD d2 = dot(d, d);

@@ -258,14 +258,10 @@ void Engine::pair_forces(int t) {
     touch[k] &= std::uint8_t(in);  // a pair that separates forgets its history
   }
   for (std::size_t i = 0; i < nc; i += kLanes) {
-    const PairLanes pl = pair_lanes(cl, i, nc, pr);
+    const PairLanes pl =
+        pair_lanes(cl, i, nc, pr, [aux](std::size_t s) { return Single ? s : std::size_t(aux[s].body); });
     const std::size_t m = pl.live;
-    const auto &kk = pl.k, &ia = pl.a, &ib = pl.b;
-    std::size_t A[kLanes], B[kLanes];
-    for (int l = 0; l < kLanes; ++l) {
-      A[l] = Single ? ia[l] : aux[ia[l]].body;
-      B[l] = Single ? ib[l] : aux[ib[l]].body;
-    }
+    const auto &kk = pl.k, &ia = pl.a, &ib = pl.b, &A = pl.body_a, &B = pl.body_b;
     const V3L d{lanes([&](int l) { return sp[ib[l]].x - sp[ia[l]].x; }),
                 lanes([&](int l) { return sp[ib[l]].y - sp[ia[l]].y; }),
                 lanes([&](int l) { return sp[ib[l]].z - sp[ia[l]].z; })};

@@ -16,20 +16,23 @@ namespace mix::dem::detail {
 struct Pair {
   std::uint32_t a, b;  // sphere indices, a < b
 };
-// kLanes pairs of a list of pair indices, from position i of n on: the pair index and its
-// two spheres per lane; the lanes past the end repeat the last pair (their results are
-// not stored).
+// kLanes pairs of a list of pair indices, from position i of n on: per lane the pair
+// index, its two spheres and their bodies (body_of: sphere → body); the lanes past the end
+// repeat the last pair (their results are not stored).
 struct PairLanes {
   std::size_t live;  // lanes holding a pair of their own
-  std::size_t k[kLanes], a[kLanes], b[kLanes];
+  std::size_t k[kLanes], a[kLanes], b[kLanes], body_a[kLanes], body_b[kLanes];
 };
-inline PairLanes pair_lanes(const std::uint32_t* list, std::size_t i, std::size_t n, const Pair* pairs) {
+template <class BodyOf>
+inline PairLanes pair_lanes(const std::uint32_t* list, std::size_t i, std::size_t n, const Pair* pairs, BodyOf body_of) {
   PairLanes p;
   p.live = std::min<std::size_t>(kLanes, n - i);
   for (int l = 0; l < kLanes; ++l) {
     p.k[l] = list[i + std::min<std::size_t>(std::size_t(l), p.live - 1)];
     p.a[l] = pairs[p.k[l]].a;
     p.b[l] = pairs[p.k[l]].b;
+    p.body_a[l] = body_of(p.a[l]);
+    p.body_b[l] = body_of(p.b[l]);
   }
   return p;
 }
