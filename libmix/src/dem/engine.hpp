@@ -135,6 +135,7 @@ class Engine {
   void solve_lubrication(int thread);
   void assemble_mean_field(const std::uint32_t* cand, std::size_t n, const FamState& fam, std::size_t p0,
                            std::uint32_t& n_act);
+  void assemble_by_pair(const std::uint32_t* cand, std::size_t n, double sigma, std::size_t p0, std::uint32_t& n_act);
   bool lubrication_failed() const;
 
   EngineConfig cfg_;

@@ -190,6 +190,40 @@ void Engine::assemble_mean_field(const std::uint32_t* cand, std::size_t n, const
   }
 }
 
+// The same for the velocity-dependent laws (the FAM law with the gap's own shear rate, the
+// Newtonian law), pair by pair at the local pressure sigma.
+void Engine::assemble_by_pair(const std::uint32_t* cand, std::size_t n, double sigma, std::size_t p0,
+                              std::uint32_t& n_act) {
+  const auto& law = cfg_.lubrication;
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t k = cand[j];
+    const Pair& p = list_.pairs[k];
+    const std::size_t a = p.a, b = p.b;
+    const V3 d{sx_[b] - sx_[a], sy_[b] - sy_[a], sz_[b] - sz_[a]};
+    const double d2 = dot(d, d);
+    const double ra = rad_[a], rb = rad_[b];
+    const double dist = std::sqrt(d2);
+    const V3 n = (1.0 / dist) * d;
+    const double gap = dist - ra - rb;
+    const std::size_t A = sbody_[a], B = sbody_[b];
+    const V3 c = V3{sx_[a], sy_[a], sz_[a]} + (ra + 0.5 * gap) * n;
+    const V3 ca = c - V3{px_[A], py_[A], pz_[A]}, cb = c - V3{px_[B], py_[B], pz_[B]};
+    const double reff = ra * rb / (ra + rb);
+    const V3 va = V3{vx_[A], vy_[A], vz_[A]} + cross(V3{wx_[A], wy_[A], wz_[A]}, ca);
+    const V3 vb = V3{vx_[B], vy_[B], vz_[B]} + cross(V3{wx_[B], wy_[B], wz_[B]}, cb);
+    const V3 vr = vb - va;
+    const double vn = dot(vr, n);
+    const V3 vt = vr - vn * n;
+    const PairMobility mob = lubrication_mobility(law, reff, gap, std::fabs(vn), std::sqrt(dot(vt, vt)), sigma);
+    const BridgeDrag drag = PairLaw::bridge::drag(law, mob, reff, gap);
+    if (!drag.active()) continue;
+    const std::size_t slot = p0 + n_act++;
+    fam_.pair[slot] = {std::uint32_t(A), std::uint32_t(B), {n.x, n.y, n.z}, {ca.x, ca.y, ca.z}, {cb.x, cb.y, cb.z},
+                       drag.cn, drag.ct, drag.cr};
+    fam_.slot[k] = std::uint32_t(slot);
+  }
+}
+
 void Engine::solve_lubrication(int thread) {
   // The FAM damping time m/c falls to ~1e-8 s ≪ dt, so the drag is integrated implicitly:
   //   (M/dt + Σ_p J_pᵀ C_p J_p) u = (M/dt) u*,
@@ -240,33 +274,7 @@ void Engine::solve_lubrication(int thread) {
   // the mean-field FAM law (the default) kLanes pairs at a time; the velocity-dependent
   // laws pair by pair
   if (mean_field) assemble_mean_field(cand.data(), n_cand, fam, p0, n_act);
-  for (std::size_t j = 0; !mean_field && j < n_cand; ++j) {
-    const std::size_t k = cand[j];
-    const Pair& p = list_.pairs[k];
-    const std::size_t a = p.a, b = p.b;
-    const V3 d{sx_[b] - sx_[a], sy_[b] - sy_[a], sz_[b] - sz_[a]};
-    const double d2 = dot(d, d);
-    const double ra = rad_[a], rb = rad_[b];
-    const double dist = std::sqrt(d2);
-    const V3 n = (1.0 / dist) * d;
-    const double gap = dist - ra - rb;
-    const std::size_t A = sbody_[a], B = sbody_[b];
-    const V3 c = V3{sx_[a], sy_[a], sz_[a]} + (ra + 0.5 * gap) * n;
-    const V3 ca = c - V3{px_[A], py_[A], pz_[A]}, cb = c - V3{px_[B], py_[B], pz_[B]};
-    const double reff = ra * rb / (ra + rb);
-    const V3 va = V3{vx_[A], vy_[A], vz_[A]} + cross(V3{wx_[A], wy_[A], wz_[A]}, ca);
-    const V3 vb = V3{vx_[B], vy_[B], vz_[B]} + cross(V3{wx_[B], wy_[B], wz_[B]}, cb);
-    const V3 vr = vb - va;
-    const double vn = dot(vr, n);
-    const V3 vt = vr - vn * n;
-    const PairMobility mob = lubrication_mobility(law, reff, gap, std::fabs(vn), std::sqrt(dot(vt, vt)), sigma);
-    const BridgeDrag drag = PairLaw::bridge::drag(law, mob, reff, gap);
-    if (!drag.active()) continue;
-    const std::size_t slot = p0 + n_act++;
-    fam_.pair[slot] = {std::uint32_t(A), std::uint32_t(B), {n.x, n.y, n.z}, {ca.x, ca.y, ca.z}, {cb.x, cb.y, cb.z},
-                       drag.cn, drag.ct, drag.cr};
-    fam_.slot[k] = std::uint32_t(slot);
-  }
+  else assemble_by_pair(cand.data(), n_cand, sigma, p0, n_act);
   FamOperator op{*this, fam_, p0, p0 + n_act, fam_.red.data() + std::size_t(thread) * kRed, nt, nb, nd, dt};
   double* const red = op.red;
 

@@ -147,13 +147,6 @@ inline PairMobility fam_mobility(const LubricationLaw& law, double r_eff, const 
 }
 }  // namespace detail
 
-// The same with the FAM state precomputed (law.shear_rate > 0, one state per step).
-inline PairMobility lubrication_mobility(const LubricationLaw& law, double r_eff, double gap, const FamState& fam) {
-  const detail::LubGeometry geo = detail::lubrication_geometry<double>(law, r_eff, gap);
-  if (!geo.active || law.model != LubricationModel::fam) return lubrication_mobility(law, r_eff, gap, 0.0, 0.0, 1.0);
-  return detail::fam_mobility(law, r_eff, geo, fam);
-}
-
 // Force magnitudes of Eqs 3.17/3.18 (FAM) or 3.3/3.4 (Newtonian) for given velocities,
 // explicit evaluation (for tests and diagnostics): returns {F_n, F_t} opposing v.
 struct PairForce {
