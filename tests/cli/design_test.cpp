@@ -62,8 +62,11 @@ std::size_t task_lines(const std::string& path) {
   while (std::getline(s, line)) n += line.rfind("task ", 0) == 0;
   return n;
 }
+// Waits until the state file holds n tasks (at most 5 minutes: a busy CI machine can take
+// more than the 30 s this once allowed, and the test then killed the run too early).
 void wait_for_tasks(const std::string& state, std::size_t n) {
-  for (int i = 0; i < 3000 && task_lines(state) < n; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int i = 0; i < 30000 && task_lines(state) < n; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  REQUIRE(task_lines(state) >= n);
 }
 
 // The pid of the MPI rank `rank` whose command line mentions `marker`.

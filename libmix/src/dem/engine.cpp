@@ -155,6 +155,7 @@ void Engine::sort_bodies() {
   bool identity = true;
   for (std::size_t b = 0; b < nb; ++b) identity = identity && key[b].second == b;
   if (identity) return;
+  fam_.x_prev_valid = false;  // per body in the old order
   auto permute = [&](auto& v) {
     auto old = v;
     for (std::size_t b = 0; b < nb; ++b) v[b] = old[key[b].second];

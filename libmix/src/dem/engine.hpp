@@ -32,6 +32,9 @@ struct EngineConfig {
   int threads = 1;
   double lubrication_tolerance = 1e-2;   // CG relative residual of the implicit solve
   int lubrication_max_iterations = 40;
+  // warm start of the FAM solve: the previous step's solution extrapolated linearly from
+  // the last two (GyratorySettings::fam_warm_start), instead of the previous one
+  bool lubrication_extrapolated_start = false;
 };
 
 struct EnergyBreakdown {
@@ -75,6 +78,7 @@ class Engine {
   void set_air_dilation(double x_air) { cfg_.lubrication.air_dilation = x_air; }
   void set_threads(int threads);
   void set_lubrication_max_iterations(int n) { cfg_.lubrication_max_iterations = n < 1 ? 1 : n; }
+  void set_lubrication_extrapolated_start(bool on) { cfg_.lubrication_extrapolated_start = on; }
 
   std::size_t bodies() const { return mass_.size(); }
   std::size_t spheres() const { return rad_.size(); }

@@ -284,6 +284,10 @@ void Engine::solve_lubrication(int thread) {
   // The preconditioner only has to be SPD and close: it is refactored every 32 steps
   // and after every list rebuild (the pairs and the body order change there).
   const bool refactor = !fam_.pinv_valid || rebuilds_ != fam_.pinv_rebuild || steps_ >= fam_.pinv_step + 32;
+  // the extrapolated warm start needs the solution of the step before the last one in
+  // this body order (no sort since, and a solve in every step between)
+  const bool extrapolate = cfg_.lubrication_extrapolated_start;
+  const bool extrapolate_now = extrapolate && fam_.x_prev_valid && fam_.x_prev_step + 1 == steps_;
   red[kRedActive] = double(n_act);
 #pragma omp barrier
   const std::size_t active_total = std::size_t(op.count(kRedActive));
@@ -323,6 +327,14 @@ void Engine::solve_lubrication(int thread) {
       const V3 l0{lx_[i] - dt * tx_[i], ly_[i] - dt * ty_[i], lz_[i] - dt * tz_[i]};
       const V3 w0 = inv_it_[i] * l0 + (inv_da_[i] * dot(a, l0)) * a;
       xi[3] = w0.x; xi[4] = w0.y; xi[5] = w0.z;
+    }
+    if (extrapolate) {  // x0 = 2 u(n−1) − u(n−2); u(n−1) kept for the next step
+      double* xp = &fam_.x_prev[6 * i];
+      for (int c = 0; c < 6; ++c) {
+        const double last = xi[c];
+        if (extrapolate_now) xi[c] = 2.0 * last - xp[c];
+        xp[c] = last;
+      }
     }
     f2 += fx_[i] * fx_[i] + fy_[i] * fy_[i] + fz_[i] * fz_[i] + tx_[i] * tx_[i] + ty_[i] * ty_[i] + tz_[i] * tz_[i];
     if (!refactor) continue;
@@ -400,6 +412,10 @@ void Engine::solve_lubrication(int thread) {
       case CgSummary::Termination::breakdown: ++fam_stats_.breakdown; break;
     }
     fam_.last = summary;
+    if (extrapolate) {
+      fam_.x_prev_valid = true;
+      fam_.x_prev_step = steps_;
+    }
     lubricated_count_ = active_total;
     if (refactor) {
       fam_.pinv_valid = true;

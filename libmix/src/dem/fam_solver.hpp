@@ -204,6 +204,11 @@ struct FamWorkspace {
   bool pinv_valid = false;
   double coarse_com[3] = {0, 0, 0}, coarse_mtot = 0, coarse_iinv[9] = {};  // coarse space, refactored with pinv
   CgSummary last;  // the last step's solve
+  // the extrapolated warm start: the solution before the last, per body (6), valid when
+  // saved at step x_prev_step in the current body order
+  std::vector<double> x_prev;
+  std::size_t x_prev_step = 0;
+  bool x_prev_valid = false;
 
   static std::size_t blocks(std::size_t bodies) { return (bodies + kBlock - 1) / kBlock; }
   void resize_pairs(std::size_t n) {  // every slot is set by the step's assembly

@@ -628,6 +628,9 @@ CompactionSums compact(Engine& eng, const Specimen& sp, const Numerics& nu, cons
   law.shear_rate = shear_rate;
   eng.set_lubrication(law);
   eng.set_lubrication_max_iterations(st.fam_max_iterations);
+  eng.set_lubrication_extrapolated_start(st.fam_warm_start == FamWarmStart::extrapolated ||
+                                         (st.fam_warm_start == FamWarmStart::automatic &&
+                                          n >= kExtrapolatedWarmStartParticles));
 
   double plate_mass = 0;
   for (std::size_t b = 0; b < eng.bodies(); ++b) plate_mass += eng.mass(b);

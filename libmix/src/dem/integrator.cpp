@@ -40,6 +40,10 @@ void Engine::run(std::size_t steps) {
     const std::size_t nd = 6 * nb;
     fam_.inc_count.resize(nb);
     fam_.cand.resize(std::size_t(nt));
+    if (cfg_.lubrication_extrapolated_start && fam_.x_prev.size() != nd) {
+      fam_.x_prev.assign(nd, 0.0);
+      fam_.x_prev_valid = false;
+    }
     for (auto* v : {&fam_.v.x, &fam_.v.r, &fam_.v.z, &fam_.v.p, &fam_.v.b}) v->resize(nd);
     if (fam_.pinv.size() != nb * 36) fam_.pinv_valid = false;
     fam_.pinv.resize(nb * 36);

@@ -131,6 +131,7 @@ std::string replicates_canonical_text(const MixDesign& mix, const GyratorySettin
   t += fmt::format("-> {:a}\nseed {} replicates {}\n", s.extrapolation.target_diameter_mm, s.seed, replicates);
   // only when set, so that the state files of runs without it keep their fingerprints
   if (s.fines_packing_ratio != 0) t += fmt::format("fines_packing_ratio {:a}\n", s.fines_packing_ratio);
+  if (s.fam_warm_start != FamWarmStart::automatic) t += fmt::format("fam_warm_start {}\n", int(s.fam_warm_start));
   // only when it sizes a mould, so that a run whose mould is set otherwise keeps the
   // fingerprint it had before moulds in d_max existed
   if (uses_mould_dmax(s) || !s.extrapolation.diameters_dmax.empty()) {

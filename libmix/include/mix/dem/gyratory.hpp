@@ -106,6 +106,17 @@ struct RunChecks {
 
 // The mould the defaults (fam_scale, material.friction) were calibrated in, in d_max.
 inline constexpr double kCalibrationMouldDmax = 2.79;
+
+// The first iterate of each step's FAM conjugate-gradient solve. previous: the last step's
+// solution. extrapolated: its linear extrapolation from the last two steps, 2 u(n−1) −
+// u(n−2), which starts nearer on a smooth trajectory — measured on a 100 mm specimen, the
+// iterations per step fell from 2.1 to 1.0 (docs/dem/validation.md, Performance). Both
+// converge to the same tolerance; the trajectories then differ within the seed scatter.
+enum class FamWarmStart { automatic, previous, extrapolated };
+// automatic = extrapolated from this many particles on: below it a solve needs about one
+// iteration anyway, and the moulds the constants were calibrated and validated in (2.79 to
+// 7 d_max) keep their curves bit for bit.
+inline constexpr std::size_t kExtrapolatedWarmStartParticles = 4000;
 // GyratorySettings::fines_packing_ratio for which Indiana Cat 3 N50 (calibration_mix())
 // keeps the φ* = V_fines/V_FAM = 0.747314 of its calibration: 0.747314 over its fines'
 // CPM packing (MixVolumes::fines_packing, 0.724694): the fines jam 3 % above their packing
@@ -158,12 +169,15 @@ struct GyratorySettings {
   std::uint64_t seed = 1;
   // Threads: simulate_gyratory uses them within the specimen; simulate_replicates runs
   // its specimens in parallel, one thread each (at most one worker per specimen), and
-  // gives spare threads to the specimens only from 20 000 particles on (below that a
+  // gives spare threads to the specimens only from 4000 particles on (below that a
   // second thread inside a specimen was measured slower). Results are bitwise the same
   // for every thread count (fixed-order sums).
   int threads = 1;
   RunChecks checks;
   int fam_max_iterations = 40;    // conjugate-gradient iterations per FAM solve (1..1000)
+  // The first iterate of each step's FAM solve (see FamWarmStart). automatic:
+  // extrapolated from kExtrapolatedWarmStartParticles particles on, previous below.
+  FamWarmStart fam_warm_start = FamWarmStart::automatic;
   MouldExtrapolation extrapolation;  // used by simulate_replicates (and so by calibrate)
   // Progress (fraction 0..1 of the run, phase name) and per-gyration snapshots.
   std::function<void(double, const std::string&)> progress;
