@@ -404,7 +404,9 @@ void run_predict(const DemOptions& o) {
       std::cerr << fmt::format("mixtool dem predict: replicate {}/{} ({}) done ({:.1f} s); {:.0f} s elapsed\n", k, n, key,
                                seconds, el);
     };
+  const auto started = std::chrono::steady_clock::now();
   const auto run = dem::predict_replicates(request, *runner);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (!run) return;  // an MPI worker rank: rank 0 reports
   if (run->from_state > 0)
     std::cerr << fmt::format("mixtool dem predict: {} of {} replicates from the state file {}\n", run->from_state,
@@ -453,9 +455,11 @@ void run_predict(const DemOptions& o) {
         fmt::join(ds, " / "), s.extrapolation.target_diameter_mm, rs.runs.front().particles));
     add_diagnostics(doc, *largest, s);
   }
+  // the specimens' own run times summed (the JSON's wall_seconds) exceed the elapsed time
+  // when specimens run at once, and include those read back from a state file
   doc.preamble.push_back(fmt::format("loose (settled, coated) {:.2f} %Gmm; under {:g} kPa before gyrating (N = 0) {:.2f} %Gmm; "
-                                     "wall time {:.1f} s",
-                                     loose, 600.0, init, wall));
+                                     "wall time {:.1f} s (the specimens' own times summed: {:.1f} s)",
+                                     loose, 600.0, init, elapsed, wall));
   mix::io::TextTable t;
   t.title = "Predicted gyratory compaction curve (%Gmm = 100 φ_vf, Eq 4.6)";
   t.id = "dem_curve";

@@ -496,6 +496,27 @@ TEST_CASE("dem predict --replicates as tasks: serial, --jobs 2, mpirun -np 3 and
   std::filesystem::remove(err);
 }
 
+// The text preamble's wall time is the run's elapsed time; it once printed the specimens'
+// own times summed, which with specimens at once exceeds the time the run took. Three
+// replicates at once: the printed wall time is at most what the caller measured, and the
+// summed time stands beside it, named.
+TEST_CASE("dem predict: the wall time printed is the run's, the specimens' summed time beside it", "[cli][dem]") {
+  const auto args = base({"--particles", "40", "--gyrations", "3", "--shape", "sphere", "--replicates", "3",
+                          "--jobs", "3", "--threads", "2"});
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = run_mixtool(args);
+  const double outer = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  INFO(r.out << r.err);
+  REQUIRE(r.code == 0);
+  const auto at = r.out.find("wall time ");
+  REQUIRE(at != std::string::npos);
+  double wall = 0, summed = 0;
+  REQUIRE(std::sscanf(r.out.c_str() + at, "wall time %lf s (the specimens' own times summed: %lf s)", &wall, &summed) == 2);
+  CHECK(wall > 0);
+  CHECK(wall <= outer + 0.05);  // printed to 0.1 s
+  CHECK(summed > 0);
+}
+
 TEST_CASE("dem predict --extrapolate-from: replicates as tasks give the serial run's JSON", "[cli][dem]") {
   const auto args = base({"--gyrations", "2", "--extrapolate-from", "60,30", "--diameter-mm", "150", "--replicates", "2",
                           "--shape", "sphere", "--format", "json"});

@@ -135,7 +135,7 @@ for f in fig/* figs/* rep_umn/*/* rep_umn/*.* rep_lab/*/* rep_lab/*.*; do
   [ -f "$f" ] && cp "$f" "$out/file_$(echo "$f" | tr / _)"
 done
 # wall times are not outputs
-sed -i -E 's/wall time [0-9.]+ s/wall time X s/; s/"wall_seconds": [0-9.e+-]+/"wall_seconds": X/' "$out"/dem_* 2>/dev/null
+sed -i -E 's/wall time [0-9.]+ s/wall time X s/; s/own times summed: [0-9.]+ s/own times summed: X s/; s/"wall_seconds": [0-9.e+-]+/"wall_seconds": X/' "$out"/dem_* 2>/dev/null
 # nor are the report's build commit and date
 sed -i -E 's#\(commit [^)]*\)(</strong>)? on [0-9-]+ [0-9:]+ UTC#(commit X)\1 on DATE UTC#' "$out"/file_rep_* 2>/dev/null
 echo "$n runs into $out"
