@@ -114,8 +114,9 @@ inline constexpr double kCalibrationMouldDmax = 2.79;
 // converge to the same tolerance; the trajectories then differ within the seed scatter.
 enum class FamWarmStart { automatic, previous, extrapolated };
 // automatic = extrapolated from this many particles on: below it a solve needs about one
-// iteration anyway, and the moulds the constants were calibrated and validated in (2.79 to
-// 7 d_max) keep their curves bit for bit.
+// iteration anyway, and the moulds the constants were calibrated and validated in (2.79
+// d_max, 200–300 particles; the 1/D route's 3 and 4.5 d_max, up to 1260) keep their curves
+// bit for bit.
 inline constexpr std::size_t kExtrapolatedWarmStartParticles = 4000;
 // GyratorySettings::fines_packing_ratio for which Indiana Cat 3 N50 (calibration_mix())
 // keeps the φ* = V_fines/V_FAM = 0.747314 of its calibration: 0.747314 over its fines'
