@@ -190,6 +190,12 @@ void Engine::sort_bodies() {
 
 
 void Engine::rebuild() {
+  rebuild_prepare();
+  list_.search();
+  rebuild_finish();
+}
+
+void Engine::rebuild_prepare() {
   const std::size_t ns = spheres();
   // carry the tangential histories of touching pairs over by stable sphere ids
   NeighbourList::Carry carry = list_.take_histories(sid_.data(), ns);
@@ -214,7 +220,12 @@ void Engine::rebuild() {
   view.id = sid_.data();
   view.body_mass = mass_.data();
   view.bodies = bodies();
-  list_.build(view, range, cfg_.skin, cfg_.material, damping_c_, std::move(carry));
+  list_.prepare(view, range, cfg_.skin, cfg_.material, damping_c_, std::move(carry), cfg_.threads);
+}
+
+void Engine::rebuild_finish() {
+  const std::size_t ns = spheres();
+  list_.finish();
   refresh_hot(0, ns);
   walls_.refresh_constants(rad_.data(), sbody_.data(), mass_.data(), ns, cfg_.material, damping_c_);
   list_.partition(cfg_.threads);

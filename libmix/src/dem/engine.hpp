@@ -125,7 +125,11 @@ class Engine {
   using BodyHot = detail::BodyHot;
   struct StepState;
   struct FamOperator;  // the implicit FAM drag operator of one step (fam_operator.cpp)
+  // the neighbour-list build on the calling thread; inside a step, its team runs the
+  // three parts (prepare and finish on one thread, the pair search shared)
   void rebuild();
+  void rebuild_prepare();
+  void rebuild_finish();
   void sort_bodies();
   void update_sphere_positions(std::size_t s0, std::size_t s1);
   void refresh_hot(std::size_t s0, std::size_t s1);

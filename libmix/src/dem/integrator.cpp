@@ -176,14 +176,26 @@ void Engine::step(int t, StepState& st) {
     double m2 = 0.0;
     for (int u = 0; u < nt; ++u) m2 = std::max(m2, tmax_[std::size_t(u) * kLoad]);
     if (m2 > 0.25 * cfg_.skin * cfg_.skin && !st.failed) {
+      // the list build: the team shares the pair search between a serial prepare and
+      // finish (each single ends in a barrier, so every thread reads the same st.failed)
 #pragma omp single
       {
         try {
-          rebuild();
+          rebuild_prepare();
         } catch (const std::exception& e) {
           st.failed = true;
           st.error = e.what();
         }
+      }
+      if (!st.failed) list_.search();
+#pragma omp single
+      {
+        if (!st.failed) try {
+            rebuild_finish();
+          } catch (const std::exception& e) {
+            st.failed = true;
+            st.error = e.what();
+          }
       }
     }
   }

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
+
+#include <omp.h>
 
 #include "mix/error.hpp"
 
@@ -31,12 +34,17 @@ NeighbourList::Carry NeighbourList::take_histories(const std::uint32_t* sid, std
   return c;
 }
 
-void NeighbourList::build(const SphereView& sv, double range, double skin, const Material& m, double damping,
-                          Carry carry) {
+void NeighbourList::prepare(const SphereView& sv, double range, double skin, const Material& m, double damping,
+                            Carry carry, int threads) {
+  Grid& g = grid_;
+  g.view = sv;
+  g.carry = std::move(carry);
+  g.damping = damping;
+  g.e_star = effective_youngs(m);
+  g.g_star = effective_shear(m);
   const std::size_t ns = sv.n;
   const double *const sx = sv.x, *const sy = sv.y, *const sz = sv.z, *const rad = sv.r;
-  const std::uint32_t *const sbody = sv.body, *const sid = sv.id;
-  const double pad = range + skin;
+  g.pad = range + skin;
   double rmax = 0, rsum = 0;
   for (std::size_t s = 0; s < ns; ++s) { rmax = std::max(rmax, rad[s]); rsum += rad[s]; }
   double lo[3] = {sx[0], sy[0], sz[0]}, hi[3] = {sx[0], sy[0], sz[0]};
@@ -46,7 +54,7 @@ void NeighbourList::build(const SphereView& sv, double range, double skin, const
     lo[2] = std::min(lo[2], sz[s]); hi[2] = std::max(hi[2], sz[s]);
   }
   {
-    const double coarse = 2.0 * rmax + pad;
+    const double coarse = 2.0 * rmax + g.pad;
     double cells = 1;
     for (int k = 0; k < 3; ++k) cells *= std::floor((hi[k] - lo[k]) / coarse) + 1;
     if (cells > 5e7) throw NumericalError("DEM: particles spread over an implausibly large region (escaped the mould)");
@@ -54,59 +62,83 @@ void NeighbourList::build(const SphereView& sv, double range, double skin, const
   // Each pair is found once, from its larger sphere (order: radius, then index), which
   // searches the cells within 2 r + range + skin of its centre. Cells are sized for the
   // mean sphere, so that polydisperse packings do not scan large cells.
-  double cell = 2.0 * rsum / double(ns) + pad;
+  double cell = 2.0 * rsum / double(ns) + g.pad;
   {
     const double vol = (hi[0] - lo[0] + cell) * (hi[1] - lo[1] + cell) * (hi[2] - lo[2] + cell);
     cell = std::max(cell, std::cbrt(vol / (4.0 * double(ns))));  // at most ~4 cells per sphere
   }
-  const long n[3] = {long((hi[0] - lo[0]) / cell) + 1, long((hi[1] - lo[1]) / cell) + 1,
-                     long((hi[2] - lo[2]) / cell) + 1};
-  const std::size_t ncell = std::size_t(n[0] * n[1] * n[2]);
-  std::vector<std::uint32_t> start(ncell + 1, 0), item(ns), cellof(ns);
-  auto cell_index = [&](double x, int k) { return std::clamp(long((x - lo[k]) / cell), 0L, n[k] - 1); };
-  for (std::size_t s = 0; s < ns; ++s) {
-    const long c = (cell_index(sz[s], 2) * n[1] + cell_index(sy[s], 1)) * n[0] + cell_index(sx[s], 0);
-    cellof[s] = std::uint32_t(c);
-    ++start[std::size_t(c) + 1];
+  g.cell = cell;
+  for (int k = 0; k < 3; ++k) {
+    g.lo[k] = lo[k];
+    g.n[k] = long((hi[k] - lo[k]) / cell) + 1;
   }
-  for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
+  const std::size_t ncell = std::size_t(g.n[0] * g.n[1] * g.n[2]);
+  g.start.assign(ncell + 1, 0);
+  g.item.resize(ns);
+  std::vector<std::uint32_t> cellof(ns);
+  auto cell_index = [&](double x, int k) { return std::clamp(long((x - lo[k]) / cell), 0L, g.n[k] - 1); };
+  for (std::size_t s = 0; s < ns; ++s) {
+    const long c = (cell_index(sz[s], 2) * g.n[1] + cell_index(sy[s], 1)) * g.n[0] + cell_index(sx[s], 0);
+    cellof[s] = std::uint32_t(c);
+    ++g.start[std::size_t(c) + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) g.start[c + 1] += g.start[c];
   {
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t s = 0; s < ns; ++s) item[fill[cellof[s]]++] = std::uint32_t(s);
+    std::vector<std::uint32_t> fill(g.start.begin(), g.start.end() - 1);
+    for (std::size_t s = 0; s < ns; ++s) g.item[fill[cellof[s]]++] = std::uint32_t(s);
   }
   // by (radius, index) within each cell, so that a search stops at the first larger sphere
   auto before = [&](std::uint32_t u, std::uint32_t s) { return rad[u] < rad[s] || (rad[u] == rad[s] && u < s); };
   for (std::size_t c = 0; c < ncell; ++c)
-    std::sort(item.begin() + start[c], item.begin() + start[c + 1], before);
-  std::vector<SphHot> cpos(ns);
-  for (std::size_t i = 0; i < ns; ++i) cpos[i] = {sx[item[i]], sy[item[i]], sz[item[i]], rad[item[i]]};
+    std::sort(g.item.begin() + g.start[c], g.item.begin() + g.start[c + 1], before);
+  g.pos.resize(ns);
+  for (std::size_t i = 0; i < ns; ++i) g.pos[i] = {sx[g.item[i]], sy[g.item[i]], sz[g.item[i]], rad[g.item[i]]};
+  found_.resize(std::size_t(std::max(threads, 1)));
+  for (Found& f : found_) {
+    f.pairs.clear();
+    f.data.clear();
+    f.touch.clear();
+    f.out_of_memory = false;
+  }
+}
 
-  const double e_star = effective_youngs(m), g_star = effective_shear(m);
-  pairs.clear();
-  touch.clear();
-  for (std::size_t s = 0; s < ns; ++s) {
-    const double xs = sx[s], ys = sy[s], zs = sz[s], rs = rad[s], reach = 2.0 * rs + pad;
+void NeighbourList::search() {
+  const Grid& g = grid_;
+  const SphereView& sv = g.view;
+  const double *const sx = sv.x, *const sy = sv.y, *const sz = sv.z, *const rad = sv.r;
+  const std::uint32_t *const sbody = sv.body, *const sid = sv.id;
+  const std::uint32_t *const start = g.start.data(), *const item = g.item.data();
+  const SphHot* const cpos = g.pos.data();
+  const Carry& carry = g.carry;
+  const long n0 = g.n[0], n1 = g.n[1];
+  auto cell_index = [&](double x, int k) { return std::clamp(long((x - g.lo[k]) / g.cell), 0L, g.n[k] - 1); };
+  // the caller's share: found_ holds one buffer per thread of the team (prepare's threads)
+  Found& f = found_[std::size_t(omp_get_thread_num())];
+  // dynamic: a thread on a busy core takes fewer chunks; the order found does not matter
+#pragma omp for schedule(dynamic, 512)
+  for (std::size_t s = 0; s < sv.n; ++s) try {
+    const double xs = sx[s], ys = sy[s], zs = sz[s], rs = rad[s], reach = 2.0 * rs + g.pad;
     const long x0 = cell_index(xs - reach, 0), x1 = cell_index(xs + reach, 0);
     const long y0 = cell_index(ys - reach, 1), y1 = cell_index(ys + reach, 1);
     const long z0 = cell_index(zs - reach, 2), z1 = cell_index(zs + reach, 2);
     for (long jz = z0; jz <= z1; ++jz)
       for (long jy = y0; jy <= y1; ++jy)
         for (long jx = x0; jx <= x1; ++jx) {
-          const std::size_t c = std::size_t((jz * n[1] + jy) * n[0] + jx);
+          const std::size_t c = std::size_t((jz * n1 + jy) * n0 + jx);
           for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
             const std::uint32_t u = item[i];
             const SphHot& q = cpos[i];
             if (q.r > rs || (q.r == rs && u >= s)) break;
             const double ddx = q.x - xs, ddy = q.y - ys, ddz = q.z - zs;
-            const double lim = rs + q.r + pad;
+            const double lim = rs + q.r + g.pad;
             if (ddx * ddx + ddy * ddy + ddz * ddz >= lim * lim || sbody[u] == sbody[s]) continue;
             const std::uint32_t pa = std::min(std::uint32_t(s), u), pb = std::max(std::uint32_t(s), u);
-            pairs.push_back({pa, pb});
+            f.pairs.push_back({pa, pb});
             PairData p{};
             {
               const double sr = std::sqrt(rad[pa] * rad[pb] / (rad[pa] + rad[pb]));
               const double ma = sv.body_mass[sbody[pa]], mb = sv.body_mass[sbody[pb]], mstar = ma * mb / (ma + mb);
-              const ContactConstants k = PairLaw::constants(sr, mstar, e_star, g_star, damping);
+              const ContactConstants k = PairLaw::constants(sr, mstar, g.e_star, g.g_star, g.damping);
               p.kn = k.kn;
               p.kt = k.kt;
               p.dn = k.dn;
@@ -114,39 +146,63 @@ void NeighbourList::build(const SphereView& sv, double range, double skin, const
             }
             const std::uint32_t ia = sid[s], ib = sid[u], key_lo = std::min(ia, ib), key_hi = std::max(ia, ib);
             std::uint8_t carried = 0;
-            for (std::uint32_t h = carry.start[key_lo]; h < carry.start[key_lo + 1]; ++h)
-              if (carry.key[h] == key_hi) {
-                const PairData& o = carry.old[carry.src[h]];
-                p.ht[0] = o.ht[0]; p.ht[1] = o.ht[1]; p.ht[2] = o.ht[2];
-                carried = 1;
-                break;
-              }
-            data.push_back(p);
-            touch.push_back(carried);
+            if (key_lo + 1 < carry.start.size())  // an empty carry (the first build) has no histories
+              for (std::uint32_t h = carry.start[key_lo]; h < carry.start[key_lo + 1]; ++h)
+                if (carry.key[h] == key_hi) {
+                  const PairData& o = carry.old[carry.src[h]];
+                  p.ht[0] = o.ht[0]; p.ht[1] = o.ht[1]; p.ht[2] = o.ht[2];
+                  carried = 1;
+                  break;
+                }
+            f.data.push_back(p);
+            f.touch.push_back(carried);
           }
         }
+  } catch (const std::bad_alloc&) {  // no exception may leave the worksharing loop
+    f.out_of_memory = true;
   }
+}
+
+void NeighbourList::finish() {
+  const SphereView& sv = grid_.view;
+  const std::size_t ns = sv.n;
+  const std::uint32_t* const sbody = sv.body;
+  // by (a, b): pairs of a spatially sorted list then touch nearby memory in order, and
+  // equal-count chunks share the threads' work evenly. A counting sort by a, then each
+  // a's few pairs by b (unique within it); entries are b << 32 | index in the found order.
+  for (const Found& f : found_)
+    if (f.out_of_memory) throw NumericalError("DEM: out of memory building the neighbour list");
+  std::size_t total = 0;
+  std::vector<std::size_t> offset(found_.size() + 1, 0);
+  for (std::size_t t = 0; t < found_.size(); ++t) offset[t + 1] = offset[t] + found_[t].pairs.size();
+  total = offset.back();
+  std::vector<std::uint32_t> at(ns + 1, 0);
+  for (const Found& f : found_)
+    for (const Pair& p : f.pairs) ++at[p.a + 1];
+  for (std::size_t s = 0; s < ns; ++s) at[s + 1] += at[s];
+  std::vector<std::uint64_t> entry(total);
   {
-    // by (a, b) (two stable counting sorts): pairs of a spatially sorted list then touch
-    // nearby memory in order, and equal-count chunks share the threads' work evenly
-    std::vector<Pair> sp(pairs.size());
-    std::vector<PairData> sd(pairs.size());
-    std::vector<std::uint8_t> st(pairs.size());
-    std::vector<std::uint32_t> at(ns + 1);
-    for (int pass = 0; pass < 2; ++pass) {
-      auto key = [&](const Pair& p) { return pass == 0 ? p.b : p.a; };
-      std::fill(at.begin(), at.end(), 0u);
-      for (const Pair& p : pairs) ++at[key(p) + 1];
-      for (std::size_t s = 0; s < ns; ++s) at[s + 1] += at[s];
-      for (std::size_t k = 0; k < pairs.size(); ++k) {
-        const std::uint32_t j = at[key(pairs[k])]++;
-        sp[j] = pairs[k];
-        sd[j] = data[k];
-        st[j] = touch[k];
-      }
-      pairs.swap(sp);
-      data.swap(sd);
-      touch.swap(st);
+    std::vector<std::uint32_t> fill(at.begin(), at.end() - 1);
+    for (std::size_t t = 0; t < found_.size(); ++t) {
+      const std::vector<Pair>& fp = found_[t].pairs;
+      for (std::size_t k = 0; k < fp.size(); ++k)
+        entry[fill[fp[k].a]++] = (std::uint64_t(fp[k].b) << 32) | std::uint64_t(offset[t] + k);
+    }
+  }
+  for (std::size_t s = 0; s < ns; ++s) std::sort(entry.begin() + at[s], entry.begin() + at[s + 1]);
+  pairs.resize(total);
+  data.resize(total);
+  touch.resize(total);
+  {
+    std::size_t t = 0;
+    for (std::size_t j = 0; j < total; ++j) {
+      const std::size_t src = std::size_t(entry[j] & 0xffffffffu);
+      t = 0;
+      while (src >= offset[t + 1]) ++t;
+      const std::size_t k = src - offset[t];
+      pairs[j] = found_[t].pairs[k];
+      data[j] = found_[t].data[k];
+      touch[j] = found_[t].touch[k];
     }
   }
   // incidence by body, in ascending pair order (counting sort by body)
@@ -166,9 +222,10 @@ void NeighbourList::build(const SphereView& sv, double range, double skin, const
   }
   force.resize(9 * pairs.size());
   overlap.resize(pairs.size());
-  ref_x.assign(sx, sx + ns);
-  ref_y.assign(sy, sy + ns);
-  ref_z.assign(sz, sz + ns);
+  ref_x.assign(sv.x, sv.x + ns);
+  ref_y.assign(sv.y, sv.y + ns);
+  ref_z.assign(sv.z, sv.z + ns);
+  grid_.carry = Carry{};
 }
 
 void NeighbourList::partition(int threads) {

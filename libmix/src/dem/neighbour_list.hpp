@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "contact_law.hpp"
@@ -61,8 +62,21 @@ class NeighbourList {
     std::vector<PairData> old;
   };
   Carry take_histories(const std::uint32_t* sphere_id, std::size_t spheres);
-  // Throws NumericalError when the spheres spread over an implausibly large region.
-  void build(const SphereView& s, double range, double skin, const Material& m, double damping, Carry carry);
+  // A build in three parts, so that a team of threads shares the pair search: prepare
+  // (one thread; threads = the team's size), search (every thread of the team, or the
+  // caller alone: orphaned worksharing), finish (one thread). The list does not depend on
+  // the team's size or schedule: the pairs end sorted by (a, b), a total order.
+  // prepare throws NumericalError when the spheres spread over an implausibly large region.
+  void prepare(const SphereView& s, double range, double skin, const Material& m, double damping, Carry carry,
+               int threads);
+  void search();
+  void finish();
+  // the three parts on the calling thread
+  void build(const SphereView& s, double range, double skin, const Material& m, double damping, Carry carry) {
+    prepare(s, range, skin, m, damping, std::move(carry), 1);
+    search();
+    finish();
+  }
   // contiguous chunks of equal pair count, one per thread (deterministic)
   void partition(int threads);
 
@@ -82,6 +96,24 @@ class NeighbourList {
   // and the overlap ratio δ/(r_a + r_b); valid where touch is set
   std::vector<double> force;
   std::vector<double> overlap;
+
+ private:
+  // the cell grid of a build, its inputs, and what each thread of the search found
+  struct Grid {
+    SphereView view;
+    double pad = 0, cell = 0, lo[3] = {0, 0, 0}, e_star = 0, g_star = 0, damping = 0;
+    long n[3] = {0, 0, 0};
+    std::vector<std::uint32_t> start, item;  // spheres by cell, by (radius, index) within one
+    std::vector<SphHot> pos;                 // their positions and radii, in that order
+    Carry carry;
+  } grid_;
+  struct alignas(64) Found {  // a cache line of its own: the threads push back at once
+    std::vector<Pair> pairs;
+    std::vector<PairData> data;
+    std::vector<std::uint8_t> touch;
+    bool out_of_memory = false;
+  };
+  std::vector<Found> found_;
 };
 
 }  // namespace mix::dem::detail
