@@ -68,7 +68,10 @@ void build_with_team(NeighbourList& list, const Cloud& c, NeighbourList::Carry c
   list.prepare(c.view(), kRange, kSkin, Material{}, kDamping, std::move(carry), threads);
 #pragma omp parallel num_threads(threads)
   list.search();
-  list.finish();
+  list.merge();
+#pragma omp parallel num_threads(threads)
+  list.fill();
+  list.index();
 }
 
 }  // namespace

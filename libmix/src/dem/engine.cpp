@@ -192,6 +192,8 @@ void Engine::sort_bodies() {
 void Engine::rebuild() {
   rebuild_prepare();
   list_.search();
+  list_.merge();
+  list_.fill();
   rebuild_finish();
 }
 
@@ -225,7 +227,7 @@ void Engine::rebuild_prepare() {
 
 void Engine::rebuild_finish() {
   const std::size_t ns = spheres();
-  list_.finish();
+  list_.index();
   refresh_hot(0, ns);
   walls_.refresh_constants(rad_.data(), sbody_.data(), mass_.data(), ns, cfg_.material, damping_c_);
   list_.partition(cfg_.threads);

@@ -126,7 +126,8 @@ class Engine {
   struct StepState;
   struct FamOperator;  // the implicit FAM drag operator of one step (fam_operator.cpp)
   // the neighbour-list build on the calling thread; inside a step, its team runs the
-  // three parts (prepare and finish on one thread, the pair search shared)
+  // parts (prepare, the list's merge and rebuild_finish on one thread; the pair search
+  // and the list's fill shared)
   void rebuild();
   void rebuild_prepare();
   void rebuild_finish();

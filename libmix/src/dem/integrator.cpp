@@ -16,6 +16,9 @@ namespace mix::dem {
 
 using namespace detail;
 
+// entries of a body's pairs gathered at a time in its force sum
+constexpr std::uint32_t kBodyRun = 64;
+
 // Shared by the threads of one step.
 struct Engine::StepState {
   Mould mo;
@@ -176,8 +179,9 @@ void Engine::step(int t, StepState& st) {
     double m2 = 0.0;
     for (int u = 0; u < nt; ++u) m2 = std::max(m2, tmax_[std::size_t(u) * kLoad]);
     if (m2 > 0.25 * cfg_.skin * cfg_.skin && !st.failed) {
-      // the list build: the team shares the pair search between a serial prepare and
-      // finish (each single ends in a barrier, so every thread reads the same st.failed)
+      // the list build: the team shares the pair search and the list's fill between
+      // serial parts (each single ends in a barrier, so every thread reads the same
+      // st.failed)
 #pragma omp single
       {
         try {
@@ -188,6 +192,16 @@ void Engine::step(int t, StepState& st) {
         }
       }
       if (!st.failed) list_.search();
+#pragma omp single
+      {
+        if (!st.failed) try {
+            list_.merge();
+          } catch (const std::exception& e) {
+            st.failed = true;
+            st.error = e.what();
+          }
+      }
+      if (!st.failed) list_.fill();
 #pragma omp single
       {
         if (!st.failed) try {
@@ -219,19 +233,28 @@ void Engine::step(int t, StepState& st) {
     const std::uint32_t *const bstart = list_.body_start.data(), *const bentry = list_.body_entry.data();
     const std::uint8_t* const touch = list_.touch.data();
     const double* const pf = list_.force.data();
+    // the pair's b: +f and its torque q[6..8]; its a: −f and −q[3..5]. Branch-free on
+    // the side: x + (−y) is x − y exactly.
+    auto add_pair = [&](double* f, std::uint32_t en, const double* q) {
+      const std::uint32_t side = en & 1u;
+      const double sg = side ? 1.0 : -1.0;
+      const double* tq = q + 3 + 3 * side;
+      f[0] += sg * q[0]; f[1] += sg * q[1]; f[2] += sg * q[2]; f[3] += sg * tq[0]; f[4] += sg * tq[1]; f[5] += sg * tq[2];
+    };
+    // The touching entries of each body, kBodyRun at a time, are first gathered without
+    // a branch (which would mispredict: touching and not alternate at random), then
+    // summed in their order: the same sums, without the stalls.
 #pragma omp for schedule(static) nowait
     for (std::size_t b = 0; b < nb; ++b) {
       double f[kBuf] = {mass[b] * gx, mass[b] * gy, mass[b] * gz, 0, 0, 0};
-      for (std::uint32_t e = bstart[b]; e < bstart[b + 1]; ++e) {
-        const std::uint32_t en = bentry[e], k = en >> 1;
-        if (!touch[k]) continue;
-        // the pair's b: +f and its torque q[6..8]; its a: −f and −q[3..5]. Branch-free
-        // on the side: x + (−y) is x − y exactly.
-        const double* q = pf + 9 * std::size_t(k);
-        const std::uint32_t side = en & 1u;
-        const double sg = side ? 1.0 : -1.0;
-        const double* tq = q + 3 + 3 * side;
-        f[0] += sg * q[0]; f[1] += sg * q[1]; f[2] += sg * q[2]; f[3] += sg * tq[0]; f[4] += sg * tq[1]; f[5] += sg * tq[2];
+      for (std::uint32_t e0 = bstart[b], e1 = bstart[b + 1]; e0 < e1; e0 += kBodyRun) {
+        std::uint32_t run[kBodyRun], c = 0;
+        for (std::uint32_t e = e0, e_end = std::min(e1, e0 + kBodyRun); e < e_end; ++e) {
+          const std::uint32_t en = bentry[e];
+          run[c] = en;
+          c += touch[en >> 1];  // 0 or 1
+        }
+        for (std::uint32_t i = 0; i < c; ++i) add_pair(f, run[i], pf + 9 * std::size_t(run[i] >> 1));
       }
       for (std::uint32_t s = first_sphere_[b], s1 = s + nsph_[b]; s < s1; ++s) {
         const double* w = walls_.sphere_force(s);

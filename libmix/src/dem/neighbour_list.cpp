@@ -96,8 +96,6 @@ void NeighbourList::prepare(const SphereView& sv, double range, double skin, con
   found_.resize(std::size_t(std::max(threads, 1)));
   for (Found& f : found_) {
     f.pairs.clear();
-    f.data.clear();
-    f.touch.clear();
     f.out_of_memory = false;
   }
 }
@@ -106,10 +104,9 @@ void NeighbourList::search() {
   const Grid& g = grid_;
   const SphereView& sv = g.view;
   const double *const sx = sv.x, *const sy = sv.y, *const sz = sv.z, *const rad = sv.r;
-  const std::uint32_t *const sbody = sv.body, *const sid = sv.id;
+  const std::uint32_t* const sbody = sv.body;
   const std::uint32_t *const start = g.start.data(), *const item = g.item.data();
   const SphHot* const cpos = g.pos.data();
-  const Carry& carry = g.carry;
   const long n0 = g.n[0], n1 = g.n[1];
   auto cell_index = [&](double x, int k) { return std::clamp(long((x - g.lo[k]) / g.cell), 0L, g.n[k] - 1); };
   // the caller's share: found_ holds one buffer per thread of the team (prepare's threads)
@@ -132,30 +129,7 @@ void NeighbourList::search() {
             const double ddx = q.x - xs, ddy = q.y - ys, ddz = q.z - zs;
             const double lim = rs + q.r + g.pad;
             if (ddx * ddx + ddy * ddy + ddz * ddz >= lim * lim || sbody[u] == sbody[s]) continue;
-            const std::uint32_t pa = std::min(std::uint32_t(s), u), pb = std::max(std::uint32_t(s), u);
-            f.pairs.push_back({pa, pb});
-            PairData p{};
-            {
-              const double sr = std::sqrt(rad[pa] * rad[pb] / (rad[pa] + rad[pb]));
-              const double ma = sv.body_mass[sbody[pa]], mb = sv.body_mass[sbody[pb]], mstar = ma * mb / (ma + mb);
-              const ContactConstants k = PairLaw::constants(sr, mstar, g.e_star, g.g_star, g.damping);
-              p.kn = k.kn;
-              p.kt = k.kt;
-              p.dn = k.dn;
-              p.dt = k.dt;
-            }
-            const std::uint32_t ia = sid[s], ib = sid[u], key_lo = std::min(ia, ib), key_hi = std::max(ia, ib);
-            std::uint8_t carried = 0;
-            if (key_lo + 1 < carry.start.size())  // an empty carry (the first build) has no histories
-              for (std::uint32_t h = carry.start[key_lo]; h < carry.start[key_lo + 1]; ++h)
-                if (carry.key[h] == key_hi) {
-                  const PairData& o = carry.old[carry.src[h]];
-                  p.ht[0] = o.ht[0]; p.ht[1] = o.ht[1]; p.ht[2] = o.ht[2];
-                  carried = 1;
-                  break;
-                }
-            f.data.push_back(p);
-            f.touch.push_back(carried);
+            f.pairs.push_back({std::min(std::uint32_t(s), u), std::max(std::uint32_t(s), u)});
           }
         }
   } catch (const std::bad_alloc&) {  // no exception may leave the worksharing loop
@@ -163,48 +137,77 @@ void NeighbourList::search() {
   }
 }
 
-void NeighbourList::finish() {
-  const SphereView& sv = grid_.view;
-  const std::size_t ns = sv.n;
-  const std::uint32_t* const sbody = sv.body;
-  // by (a, b): pairs of a spatially sorted list then touch nearby memory in order, and
-  // equal-count chunks share the threads' work evenly. A counting sort by a, then each
-  // a's few pairs by b (unique within it); entries are b << 32 | index in the found order.
+void NeighbourList::merge() {
   for (const Found& f : found_)
     if (f.out_of_memory) throw NumericalError("DEM: out of memory building the neighbour list");
-  std::size_t total = 0;
-  std::vector<std::size_t> offset(found_.size() + 1, 0);
-  for (std::size_t t = 0; t < found_.size(); ++t) offset[t + 1] = offset[t] + found_[t].pairs.size();
-  total = offset.back();
-  std::vector<std::uint32_t> at(ns + 1, 0);
+  // by (a, b): pairs of a spatially sorted list then touch nearby memory in order, and
+  // equal-count chunks share the threads' work evenly. A counting sort by a here (each
+  // a's partners b, in the order found); fill sorts each a's few partners (unique).
+  const std::size_t ns = grid_.view.n;
+  std::vector<std::uint32_t>& at = grid_.at;
+  at.assign(ns + 1, 0);
   for (const Found& f : found_)
     for (const Pair& p : f.pairs) ++at[p.a + 1];
   for (std::size_t s = 0; s < ns; ++s) at[s + 1] += at[s];
-  std::vector<std::uint64_t> entry(total);
+  const std::size_t total = at[ns];
+  std::vector<std::uint32_t>& partner = grid_.partner;
+  partner.resize(total);
   {
     std::vector<std::uint32_t> fill(at.begin(), at.end() - 1);
-    for (std::size_t t = 0; t < found_.size(); ++t) {
-      const std::vector<Pair>& fp = found_[t].pairs;
-      for (std::size_t k = 0; k < fp.size(); ++k)
-        entry[fill[fp[k].a]++] = (std::uint64_t(fp[k].b) << 32) | std::uint64_t(offset[t] + k);
-    }
+    for (const Found& f : found_)
+      for (const Pair& p : f.pairs) partner[fill[p.a]++] = p.b;
   }
-  for (std::size_t s = 0; s < ns; ++s) std::sort(entry.begin() + at[s], entry.begin() + at[s + 1]);
   pairs.resize(total);
   data.resize(total);
   touch.resize(total);
-  {
-    std::size_t t = 0;
-    for (std::size_t j = 0; j < total; ++j) {
-      const std::size_t src = std::size_t(entry[j] & 0xffffffffu);
-      t = 0;
-      while (src >= offset[t + 1]) ++t;
-      const std::size_t k = src - offset[t];
-      pairs[j] = found_[t].pairs[k];
-      data[j] = found_[t].data[k];
-      touch[j] = found_[t].touch[k];
+}
+
+void NeighbourList::fill() {
+  // per sphere a: its partners in ascending order, and each pair's contact constants
+  // (Eqs 3.1–3.2) and carried Mindlin history, written in the list's final order
+  const Grid& g = grid_;
+  const SphereView& sv = g.view;
+  const double* const rad = sv.r;
+  const std::uint32_t *const sbody = sv.body, *const sid = sv.id;
+  const Carry& carry = g.carry;
+  const std::uint32_t* const at = g.at.data();
+  std::uint32_t* const partner = grid_.partner.data();
+#pragma omp for schedule(dynamic, 256)
+  for (std::size_t a = 0; a < sv.n; ++a) {
+    std::sort(partner + at[a], partner + at[a + 1]);
+    for (std::uint32_t j = at[a]; j < at[a + 1]; ++j) {
+      const std::uint32_t pa = std::uint32_t(a), pb = partner[j];
+      pairs[j] = {pa, pb};
+      PairData p{};
+      {
+        const double sr = std::sqrt(rad[pa] * rad[pb] / (rad[pa] + rad[pb]));
+        const double ma = sv.body_mass[sbody[pa]], mb = sv.body_mass[sbody[pb]], mstar = ma * mb / (ma + mb);
+        const ContactConstants k = PairLaw::constants(sr, mstar, g.e_star, g.g_star, g.damping);
+        p.kn = k.kn;
+        p.kt = k.kt;
+        p.dn = k.dn;
+        p.dt = k.dt;
+      }
+      const std::uint32_t ia = sid[pa], ib = sid[pb], key_lo = std::min(ia, ib), key_hi = std::max(ia, ib);
+      std::uint8_t carried = 0;
+      if (key_lo + 1 < carry.start.size())  // an empty carry (the first build) has no histories
+        for (std::uint32_t h = carry.start[key_lo]; h < carry.start[key_lo + 1]; ++h)
+          if (carry.key[h] == key_hi) {
+            const PairData& o = carry.old[carry.src[h]];
+            p.ht[0] = o.ht[0]; p.ht[1] = o.ht[1]; p.ht[2] = o.ht[2];
+            carried = 1;
+            break;
+          }
+      data[j] = p;
+      touch[j] = carried;
     }
   }
+}
+
+void NeighbourList::index() {
+  const SphereView& sv = grid_.view;
+  const std::size_t ns = sv.n;
+  const std::uint32_t* const sbody = sv.body;
   // incidence by body, in ascending pair order (counting sort by body)
   body_start.assign(sv.bodies + 1, 0);
   for (const Pair& p : pairs) {

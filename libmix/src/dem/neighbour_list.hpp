@@ -62,20 +62,26 @@ class NeighbourList {
     std::vector<PairData> old;
   };
   Carry take_histories(const std::uint32_t* sphere_id, std::size_t spheres);
-  // A build in three parts, so that a team of threads shares the pair search: prepare
-  // (one thread; threads = the team's size), search (every thread of the team, or the
-  // caller alone: orphaned worksharing), finish (one thread). The list does not depend on
+  // A build in parts, so that a team of threads shares the pair search and the filling of
+  // the list: prepare and merge on one thread (prepare's threads = the team's size),
+  // search and fill by every thread of the team or by the caller alone (orphaned
+  // worksharing; each ends in a barrier), index on one thread. The list does not depend on
   // the team's size or schedule: the pairs end sorted by (a, b), a total order.
-  // prepare throws NumericalError when the spheres spread over an implausibly large region.
+  // prepare throws NumericalError when the spheres spread over an implausibly large
+  // region, merge when the search ran out of memory.
   void prepare(const SphereView& s, double range, double skin, const Material& m, double damping, Carry carry,
                int threads);
   void search();
-  void finish();
-  // the three parts on the calling thread
+  void merge();
+  void fill();
+  void index();
+  // every part on the calling thread
   void build(const SphereView& s, double range, double skin, const Material& m, double damping, Carry carry) {
     prepare(s, range, skin, m, damping, std::move(carry), 1);
     search();
-    finish();
+    merge();
+    fill();
+    index();
   }
   // contiguous chunks of equal pair count, one per thread (deterministic)
   void partition(int threads);
@@ -106,11 +112,10 @@ class NeighbourList {
     std::vector<std::uint32_t> start, item;  // spheres by cell, by (radius, index) within one
     std::vector<SphHot> pos;                 // their positions and radii, in that order
     Carry carry;
+    std::vector<std::uint32_t> at, partner;  // merge: the pairs by a (at[a] ..), their b
   } grid_;
   struct alignas(64) Found {  // a cache line of its own: the threads push back at once
     std::vector<Pair> pairs;
-    std::vector<PairData> data;
-    std::vector<std::uint8_t> touch;
     bool out_of_memory = false;
   };
   std::vector<Found> found_;
