@@ -8,12 +8,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <string>
 #include <numeric>
 #include <random>
 #include <utility>
 #include <vector>
 
+#include "dem/engine.hpp"          // private header (libmix/src)
 #include "dem/neighbour_list.hpp"  // private header (libmix/src)
+#include "mix/error.hpp"
 
 using namespace mix::dem;
 using namespace mix::dem::detail;
@@ -161,4 +165,35 @@ TEST_CASE("the neighbour list carries the tangential histories of touching pairs
   }
   CHECK(carried == touching);
   CHECK(wrong == 0);
+}
+
+// A build inside a step fails on one thread (its serial part); the whole team must leave
+// the step and run() report the error, on one thread as on two. (Before the build had a
+// failure flag of its own, a thread arriving late read the flag its partner had just set,
+// skipped the build's barriers, and the team hung: about 1 run in 20, every run beside a
+// busy core.)
+TEST_CASE("a list build that fails inside a step stops the run with its error", "[dem][neighbour]") {
+  for (int round = 0; round < 20; ++round)
+    for (int threads : {1, 2}) {
+      EngineConfig cfg;
+      cfg.gravity = {0, 0, 0};
+      cfg.dt = 1e-7;
+      cfg.threads = threads;
+      cfg.lubrication.model = LubricationModel::none;
+      Engine eng(cfg);
+      eng.mould().cylinder = false;
+      eng.mould().bottom = false;
+      eng.mould().top = false;
+      for (int k = 0; k < 20; ++k) eng.add_sphere({0.003 * k, 0, 0}, 0.001);
+      eng.run(2);  // a sound start: the first build and two steps
+      eng.set_velocity(7, {std::numeric_limits<double>::quiet_NaN(), 0, 0});
+      std::string what;
+      try {
+        eng.run(5);
+      } catch (const mix::NumericalError& e) {
+        what = e.what();
+      }
+      INFO(threads << " thread(s): " << what);
+      REQUIRE(what.find("not finite") != std::string::npos);
+    }
 }

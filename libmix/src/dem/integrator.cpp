@@ -23,6 +23,10 @@ constexpr std::uint32_t kBodyRun = 64;
 struct Engine::StepState {
   Mould mo;
   bool failed = false;
+  // a failed list build: its own flag, since st.failed is read by threads that may still
+  // be entering the build (a late thread reading failed = true would skip the build's
+  // barriers and the team would hang)
+  bool list_failed = false;
   std::string error;
 };
 
@@ -67,7 +71,7 @@ void Engine::run(std::size_t steps) {
 #pragma omp parallel num_threads(nt)
       step(omp_get_thread_num(), st);
     }
-    if (st.failed) throw NumericalError(st.error);
+    if (st.failed || st.list_failed) throw NumericalError(st.error);
     loads_ = walls_.loads(spheres());  // summed over the spheres in order: independent of the threads
     lubricated_last_ = lub ? lubricated_count_ : 0;
     time_ += cfg_.dt;
@@ -178,7 +182,7 @@ void Engine::step(int t, StepState& st) {
     // every thread finds the same maximum, so all or none enter the single
     double m2 = 0.0;
     for (int u = 0; u < nt; ++u) m2 = std::max(m2, tmax_[std::size_t(u) * kLoad]);
-    if (m2 > 0.25 * cfg_.skin * cfg_.skin && !st.failed) {
+    if (m2 > 0.25 * cfg_.skin * cfg_.skin && !st.failed) {  // st.failed: set behind the single's barrier above
       // the list build: the team shares the pair search and the list's fill between
       // serial parts (each single ends in a barrier, so every thread reads the same
       // st.failed)
@@ -187,33 +191,33 @@ void Engine::step(int t, StepState& st) {
         try {
           rebuild_prepare();
         } catch (const std::exception& e) {
-          st.failed = true;
+          st.list_failed = true;
           st.error = e.what();
         }
       }
-      if (!st.failed) list_.search();
+      if (!st.list_failed) list_.search();
 #pragma omp single
       {
-        if (!st.failed) try {
+        if (!st.list_failed) try {
             list_.merge();
           } catch (const std::exception& e) {
-            st.failed = true;
+            st.list_failed = true;
             st.error = e.what();
           }
       }
-      if (!st.failed) list_.fill();
+      if (!st.list_failed) list_.fill();
 #pragma omp single
       {
-        if (!st.failed) try {
+        if (!st.list_failed) try {
             rebuild_finish();
           } catch (const std::exception& e) {
-            st.failed = true;
+            st.list_failed = true;
             st.error = e.what();
           }
       }
     }
   }
-  if (!st.failed) {
+  if (!st.failed && !st.list_failed) {
     // 3. contact forces, Eqs 3.1–3.2, kept per pair and per sphere (this thread's pair
     // chunk and sphere share)
     if (single) {
@@ -225,7 +229,7 @@ void Engine::step(int t, StepState& st) {
     }
   }
 #pragma omp barrier
-  if (!st.failed) {
+  if (!st.failed && !st.list_failed) {
     // per body: gravity, then its pairs in ascending pair order, then its spheres' wall
     // forces — a fixed order, so the sums do not depend on the thread count; second half
     // kick. The end of the parallel region is the barrier.
