@@ -182,10 +182,11 @@ void Engine::step(int t, StepState& st) {
     // every thread finds the same maximum, so all or none enter the single
     double m2 = 0.0;
     for (int u = 0; u < nt; ++u) m2 = std::max(m2, tmax_[std::size_t(u) * kLoad]);
-    if (m2 > 0.25 * cfg_.skin * cfg_.skin && !st.failed) {  // st.failed: set behind the single's barrier above
+    // (st.failed here was set, if at all, behind the lubrication check's barrier above)
+    if (m2 > 0.25 * cfg_.skin * cfg_.skin && !st.failed) {
       // the list build: the team shares the pair search and the list's fill between
-      // serial parts (each single ends in a barrier, so every thread reads the same
-      // st.failed)
+      // serial parts; each single ends in a barrier, so every thread reads the same
+      // st.list_failed
 #pragma omp single
       {
         try {
