@@ -187,35 +187,22 @@ void Engine::step(int t, StepState& st) {
       // the list build: the team shares the pair search and the list's fill between
       // serial parts; each single ends in a barrier, so every thread reads the same
       // st.list_failed
+      auto serial = [&st](auto&& part) {
 #pragma omp single
-      {
-        try {
-          rebuild_prepare();
-        } catch (const std::exception& e) {
-          st.list_failed = true;
-          st.error = e.what();
+        {
+          if (!st.list_failed) try {
+              part();
+            } catch (const std::exception& e) {
+              st.list_failed = true;
+              st.error = e.what();
+            }
         }
-      }
+      };
+      serial([this] { rebuild_prepare(); });
       if (!st.list_failed) list_.search();
-#pragma omp single
-      {
-        if (!st.list_failed) try {
-            list_.merge();
-          } catch (const std::exception& e) {
-            st.list_failed = true;
-            st.error = e.what();
-          }
-      }
+      serial([this] { list_.merge(); });
       if (!st.list_failed) list_.fill();
-#pragma omp single
-      {
-        if (!st.list_failed) try {
-            rebuild_finish();
-          } catch (const std::exception& e) {
-            st.list_failed = true;
-            st.error = e.what();
-          }
-      }
+      serial([this] { rebuild_finish(); });
     }
   }
   if (!st.failed && !st.list_failed) {
