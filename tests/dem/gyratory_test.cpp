@@ -269,6 +269,22 @@ TEST_CASE("runs that cannot be trusted stop with the check that failed", "[dem][
   auto s = small(1);
   s.pressure_kPa = 5;
   expect(s, "inertial number");
+  // from a replicate run, the error names the specimen (seed and mould) and keeps its kind
+  {
+    auto r = s;
+    r.threads = 1;
+    r.seed = 7;
+    try {
+      (void)simulate_replicates(mix, r, 2);
+      FAIL("the run was expected to stop");
+    } catch (const mix::NumericalError& e) {
+      const std::string msg = e.what();
+      CHECK_THAT(msg, Catch::StartsWith("specimen of seed 7 (") && Catch::Contains(" mm mould, ") &&
+                          Catch::Contains(" d_max, ") && Catch::Contains("DEM check failed") &&
+                          Catch::Contains("inertial number"));
+      CHECK(msg.find('\n') == std::string::npos);
+    }
+  }
   // overlaps: these 80-sphere E/100 specimens stay below the prediction limits (1.5 % of d
   // mean, 8 % max; the 300-particle composites of the README's stiffness study reach 2 %),
   // so the run is built to trip a limit below the overlaps every packing has

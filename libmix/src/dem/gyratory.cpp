@@ -944,11 +944,30 @@ ReplicateSummary simulate_replicates(const MixDesign& mix, const GyratorySetting
   std::vector<std::exception_ptr> err(n);
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
+  // a specimen's error names the specimen (its seed and mould), keeping the error's kind
+  auto labelled = [&](std::size_t i, const Error& e) -> std::exception_ptr {
+    std::string where;
+    try {  // the mould may be what failed
+      const auto [dm, count] = mould_and_count(volumes, spec[i], d_max, classes);
+      where = fmt::format(" ({:.1f} mm mould, {:.2f} d_max, {} particles)", dm * 1e3, dm * 1e3 / d_max, count);
+    } catch (const std::exception&) {
+    }
+    const std::string msg = fmt::format("specimen of seed {}{}: {}", spec[i].seed, where, e.what());
+    switch (e.code()) {
+      case ExitCode::numerical: return std::make_exception_ptr(NumericalError(msg));
+      case ExitCode::bad_input: return std::make_exception_ptr(InputError(msg));
+      case ExitCode::io: return std::make_exception_ptr(IoError(msg));
+      default: return std::make_exception_ptr(Error(msg, e.code()));
+    }
+  };
   auto work = [&] {
     for (std::size_t k; !failed && (k = next++) < n;) {
       const std::size_t i = order[k];
       try {
         out[i] = simulate_gyratory(mix, spec[i]);
+      } catch (const Error& e) {
+        err[i] = labelled(i, e);
+        failed = true;
       } catch (...) {
         err[i] = std::current_exception();
         failed = true;
