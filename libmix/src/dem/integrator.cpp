@@ -28,6 +28,7 @@ struct Engine::StepState {
   // barriers and the team would hang)
   bool list_failed = false;
   std::string error;
+  bool stopped() const { return failed || list_failed; }  // after the list build's barriers
 };
 
 void Engine::run(std::size_t steps) {
@@ -71,7 +72,7 @@ void Engine::run(std::size_t steps) {
 #pragma omp parallel num_threads(nt)
       step(omp_get_thread_num(), st);
     }
-    if (st.failed || st.list_failed) throw NumericalError(st.error);
+    if (st.stopped()) throw NumericalError(st.error);
     loads_ = walls_.loads(spheres());  // summed over the spheres in order: independent of the threads
     lubricated_last_ = lub ? lubricated_count_ : 0;
     time_ += cfg_.dt;
@@ -205,7 +206,7 @@ void Engine::step(int t, StepState& st) {
       serial([this] { rebuild_finish(); });
     }
   }
-  if (!st.failed && !st.list_failed) {
+  if (!st.stopped()) {
     // 3. contact forces, Eqs 3.1–3.2, kept per pair and per sphere (this thread's pair
     // chunk and sphere share)
     if (single) {
@@ -217,7 +218,7 @@ void Engine::step(int t, StepState& st) {
     }
   }
 #pragma omp barrier
-  if (!st.failed && !st.list_failed) {
+  if (!st.stopped()) {
     // per body: gravity, then its pairs in ascending pair order, then its spheres' wall
     // forces — a fixed order, so the sums do not depend on the thread count; second half
     // kick. The end of the parallel region is the barrier.
