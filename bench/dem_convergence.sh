@@ -5,7 +5,7 @@
 # dt/t_R halved in turn; the script prints the largest and the RMS change of the mean
 # predicted %Gmm over N = 1..GYRATIONS. Target: < 0.3 %Gmm.
 # Usage: bench/dem_convergence.sh [mixtool] [particles=300] [gyrations=50] [replicates=2] [threads=2]
-# Base numerics from the environment (defaults = mixtool's): K=400 SR=5 DTF=0.3
+# Base numerics from the environment (defaults = mixtool's): K=400 SR=5 DTF=0.6
 set -euo pipefail
 mixtool=${1:-build/release/tools/mixtool}
 particles=${2:-300}
@@ -28,7 +28,7 @@ run() {  # name, extra options...
 }
 K=${K:-400}
 SR=${SR:-5}
-DTF=${DTF:-0.3}
+DTF=${DTF:-0.6}
 half() { awk -v x="$1" 'BEGIN { print x / 2 }'; }
 run base --time-compression "$K" --stiffness-reduction "$SR" --dt-fraction "$DTF"
 run half_k --time-compression "$(half "$K")" --stiffness-reduction "$SR" --dt-fraction "$DTF"

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   st.shape = shape == "sphere" ? Shape::sphere : Shape::composite;
   st.threads = threads;
   st.stiffness_reduction = 100;  // the numerics of the issue's 60 s target (E/100), not the prediction default
+  st.dt_fraction = 0.3;          // the step of that target and of the LAMMPS deck (bench/dem_lammps.sh)
   st.fam_scale = fam_scale;
   // a speed measurement, not a prediction: E/100 overlaps 1.8 % of d on average and the
   // FAM-less skeleton packs past 100 %Gmm, so the run checks (issue 22) are off here

@@ -14,6 +14,7 @@
 #include <string_view>
 #include <utility>
 
+#include "mix/dem/gyratory.hpp"
 #include "mix/error.hpp"
 #include "mix/io/output.hpp"
 
@@ -259,6 +260,12 @@ std::string with_setting_flags(const std::string& msg) {
 }
 
 }  // namespace
+
+std::string dt_fraction_help() {
+  return fmt::format("Time step as a fraction of the Rayleigh time; 0 = the law's largest stable step ({:g} under fam, "
+                     "{:g} under newtonian and none)",
+                     mix::dem::kMaxDtFractionFam, mix::dem::kMaxDtFractionOther);
+}
 
 std::string with_flags(std::string message, FlagTerms terms) {
   if (terms == FlagTerms::settings) return with_setting_flags(message);

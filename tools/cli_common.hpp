@@ -91,6 +91,9 @@ std::optional<std::string> unknown_option(const CLI::App& cmd, int argc, const c
 enum class FlagTerms { phrases, settings };
 std::string with_flags(std::string message, FlagTerms terms = FlagTerms::phrases);
 
+// The help of the DEM commands' --dt-fraction (its default, 0, is each law's largest stable step).
+std::string dt_fraction_help();
+
 // Wraps a subcommand body: sets the process exit code from mix::Error codes.
 void run_guarded(const std::function<void()>& body);
 // A command that wrote its output but could not do all of it (an analysis skipped):

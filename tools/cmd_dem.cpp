@@ -364,8 +364,8 @@ void add_diagnostics(mix::io::Document& doc, const dem::GyratoryResult& r, const
   doc.preamble.push_back(fmt::format(
       "numerics: dt = {:.3g} s = {} t_R (t_R = {:.3g} s, E/{:g}), time compression k = {:g} (one gyration = {:.3g} s), "
       "{} steps ({} settling); FAM scale {:.4g}, friction {:.4g}",
-      r.dt_s, s.dt_fraction, r.rayleigh_time_s, s.stiffness_reduction, s.time_compression, r.gyration_time_s, r.steps,
-      r.settle_steps, s.fam_scale, s.material.friction));
+      r.dt_s, dem::effective_dt_fraction(s), r.rayleigh_time_s, s.stiffness_reduction, s.time_compression,
+      r.gyration_time_s, r.steps, r.settle_steps, s.fam_scale, s.material.friction));
   doc.preamble.push_back(fmt::format(
       "quasi-static check: inertial number I = {:.2e}, viscous number Iv = {:.2e}, mean overlap = {:.2f} % of d "
       "(max {:.1f} %), {:.1f} CG iterations/step",
@@ -725,7 +725,7 @@ void add_common(CLI::App* cmd, DemOptions& o) {
   cmd->add_option("--time-compression", o.time_compression, "Time compression factor k (viscosity divided by k)")
       ->capture_default_str();
   cmd->add_option("--stiffness-reduction", o.stiffness_reduction, "Young's modulus divided by this")->capture_default_str();
-  cmd->add_option("--dt-fraction", o.dt_fraction, "Time step as a fraction of the Rayleigh time")->capture_default_str();
+  cmd->add_option("--dt-fraction", o.dt_fraction, dt_fraction_help())->capture_default_str();
   cmd->add_option("--seed", o.seed, "Random seed of the first specimen")->capture_default_str();
   cmd->add_option("--replicates", o.replicates, "Random specimens (seeds seed, seed+1, ...)")->capture_default_str();
   cmd->add_option("--threads", o.threads,

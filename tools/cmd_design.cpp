@@ -262,7 +262,7 @@ void register_design(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--time-compression", o->time_compression, "Time compression factor k")->capture_default_str();
   cmd->add_option("--stiffness-reduction", o->stiffness_reduction, "Young's modulus divided by this")->capture_default_str();
-  cmd->add_option("--dt-fraction", o->dt_fraction, "Time step as a fraction of the Rayleigh time")->capture_default_str();
+  cmd->add_option("--dt-fraction", o->dt_fraction, dt_fraction_help())->capture_default_str();
   cmd->add_option("--viscosity-cP", o->viscosity_cp, "Binder viscosity at compaction temperature, cP")->capture_default_str();
   cmd->add_option("--cut-mm", o->cut_mm, "Sieve separating explicit particles from the FAM, mm")->capture_default_str();
   cmd->add_option("--threads", o->threads, "OpenMP threads per task (results do not depend on it)")->capture_default_str();

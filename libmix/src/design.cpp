@@ -350,8 +350,8 @@ std::string canonical_text(const Request& r, const Plan& p, const std::vector<Ca
   const auto& d = r.dem;
   s += fmt::format("\ndem {} {:a} {} {:a} {:a} {} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {}", d.particles,
                    d.diameter_mm, int(d.shape), d.shape_ratio, d.viscosity_cP, int(d.lubrication), d.fam_scale,
-                   d.air_dilation, d.roughness_fraction, d.time_compression, d.stiffness_reduction, d.dt_fraction,
-                   d.pressure_kPa, d.tilt_deg, d.rpm, d.height_ratio, d.fam_max_iterations);
+                   d.air_dilation, d.roughness_fraction, d.time_compression, d.stiffness_reduction,
+                   dem::effective_dt_fraction(d), d.pressure_kPa, d.tilt_deg, d.rpm, d.height_ratio, d.fam_max_iterations);
   const auto& m = d.material;
   s += fmt::format(" material {:a} {:a} {:a} {:a} {:a} {:a}", m.density, m.youngs, m.poisson, m.restitution, m.friction,
                    m.wall_friction);

@@ -83,9 +83,10 @@ TEST_CASE("dem predict rejects bad inputs with exit code 2", "[cli][dem]") {
   // run forever; --time-compression inf printed an empty curve with exit 0).
   for (auto [option, value] : {std::pair{"--time-compression", "inf"}, {"--cut-mm", "0"}, {"--wall-friction", "nan"},
                                {"--fam-scale", "1e308"}, {"--stiffness-reduction", "inf"},
-                               // beyond the convergence study's ranges, and a step above 0.3 t_R (issue 22)
+                               // beyond the convergence study's ranges, and a step above the FAM law's
+                               // stable 0.6 t_R (issue 22; docs/dem/validation.md, Time step)
                                {"--time-compression", "1e5"}, {"--stiffness-reduction", "1000"},
-                               {"--dt-fraction", "0.9"}, {"--fines-packing-ratio", "2"}}) {
+                               {"--dt-fraction", "0.7"}, {"--dt-fraction", "-0.1"}, {"--fines-packing-ratio", "2"}}) {
     auto e = base({"--particles", "20", "--gyrations", "1", "--replicates", "1"});
     e.push_back(option);
     e.push_back(value);
@@ -95,6 +96,13 @@ TEST_CASE("dem predict rejects bad inputs with exit code 2", "[cli][dem]") {
     CHECK(r.err.rfind(std::string("mixtool: error: ") + option, 0) == 0);
     CHECK(r.out.empty());
   }
+  // the FAM law's 0.6 t_R is refused without its implicit drag: the Newtonian law's contacts diverge there
+  r = run_mixtool(base({"--particles", "20", "--gyrations", "1", "--replicates", "1", "--lubrication", "newtonian",
+                        "--dt-fraction", "0.6"}));
+  CHECK(r.code == 2);
+  CHECK(r.err ==
+        "mixtool: error: --dt-fraction 0.6: the time step must be in (0, 0.3] of the Rayleigh time under the newtonian "
+        "law (0 = that largest stable step)\n");
   // --vtk under a path that is a file: an I/O error (exit 4), not an uncaught filesystem error
   r = run_mixtool(base({"--particles", "20", "--gyrations", "1", "--replicates", "1", "--vtk", "datasets/README.md/vtk"}));
   CHECK(r.code == 4);

@@ -25,7 +25,7 @@ MixDesign rep_sp5() {  // Table 5.9 Rep. SP5 gradation, Table 5.11 volumetrics
   return mix;
 }
 GyratorySettings base_settings() {
-  GyratorySettings s;  // the prediction defaults (E/5, k = 400, dt = 0.3 t_R), a small specimen
+  GyratorySettings s;  // the prediction defaults (E/5, k = 400, dt = 0.6 t_R), a small specimen
   s.particles = 150;
   s.gyrations = 20;
   s.seed = 1;
@@ -54,15 +54,18 @@ TEST_CASE("halving k, the stiffness reduction or dt changes the curve by < 0.3 %
   auto half_stiffness = base;
   half_stiffness.stiffness_reduction /= 2;
   auto half_dt = base;
-  half_dt.dt_fraction /= 2;
+  half_dt.dt_fraction = effective_dt_fraction(base) / 2;  // 0.3 t_R: half the FAM law's default step
   for (const auto* s : {&half_k, &half_stiffness, &half_dt}) {
     const auto r = simulate_replicates(mix, *s, kSpecimens);
     // the loose specimens are prepared with fixed numerics, so only the compaction differs
     for (int i = 0; i < kSpecimens; ++i) CHECK(r.runs[std::size_t(i)].loose_percent_gmm == ref.runs[std::size_t(i)].loose_percent_gmm);
     const double change = max_change(r, ref);
-    INFO("k " << s->time_compression << ", E/" << s->stiffness_reduction << ", dt " << s->dt_fraction
+    INFO("k " << s->time_compression << ", E/" << s->stiffness_reduction << ", dt " << effective_dt_fraction(*s)
               << " t_R: max change " << change << " %Gmm");
     CHECK(change < 0.3);
+    // the step is far inside its convergence (0.6 -> 0.3 t_R moved 300-particle specimens by
+    // at most 0.03 %Gmm, docs/dem/validation.md, Time step): a default past it would show here
+    if (s == &half_dt) CHECK(change < 0.1);
   }
 }
 

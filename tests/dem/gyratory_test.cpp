@@ -220,29 +220,27 @@ TEST_CASE("1 and 2 threads give the same curve bit for bit", "[dem][gyratory]") 
   CHECK(serial.runs[1].percent_gmm == parallel.runs[1].percent_gmm);
 }
 
-// The extrapolated warm start of the FAM solve (GyratorySettings::fam_warm_start): it
-// starts CG nearer the solution, so fewer iterations; it converges to the same tolerance,
-// so the same curve within what a different trajectory of one specimen moves; its sums
-// are per body, so still bitwise over threads; and automatic below the threshold is the
-// previous-solution start bit for bit (the calibrated moulds keep their curves).
+// The extrapolated warm start of the FAM solve (GyratorySettings::fam_warm_start; the
+// default under the FAM law): it starts CG nearer the solution, so fewer iterations; it
+// converges to the same tolerance, so the same curve within what a different trajectory of
+// one specimen moves; its sums are per body, so still bitwise over threads.
 TEST_CASE("the extrapolated FAM warm start: fewer iterations, the same curve, bitwise over threads",
           "[dem][gyratory]") {
   GyratorySettings s;  // the prediction's numerics and constants (E/5)
   s.particles = 300;
   s.gyrations = 2;
   s.threads = 1;
-  REQUIRE(s.particles < kExtrapolatedWarmStartParticles);
+  REQUIRE(effective_fam_warm_start(s) == FamWarmStart::extrapolated);
+  auto newtonian = s;  // whose sphere trials are sensitive to the start: they keep the previous one
+  newtonian.lubrication = LubricationModel::newtonian;
+  CHECK(effective_fam_warm_start(newtonian) == FamWarmStart::previous);
+  const auto ext = simulate_gyratory(indiana_n50(), s);  // the default start under the FAM law
   s.fam_warm_start = FamWarmStart::previous;
   const auto prev = simulate_gyratory(indiana_n50(), s);
-  s.fam_warm_start = FamWarmStart::automatic;
-  const auto autom = simulate_gyratory(indiana_n50(), s);
-  CHECK(autom.percent_gmm == prev.percent_gmm);  // bitwise
-  CHECK(autom.lubrication_iterations == prev.lubrication_iterations);
   s.fam_warm_start = FamWarmStart::extrapolated;
-  const auto ext = simulate_gyratory(indiana_n50(), s);
   INFO("CG iterations per step: previous " << prev.lubrication_iterations << ", extrapolated "
                                            << ext.lubrication_iterations);
-  CHECK(ext.lubrication_iterations < 0.85 * prev.lubrication_iterations);  // measured 0.66 against 0.86
+  CHECK(ext.lubrication_iterations < 0.85 * prev.lubrication_iterations);  // measured 0.90 against 1.22 (0.6 t_R)
   REQUIRE(ext.percent_gmm.size() == prev.percent_gmm.size());
   CHECK(ext.percent_gmm != prev.percent_gmm);  // the option reaches the solver
   for (std::size_t i = 0; i < ext.percent_gmm.size(); ++i) CHECK(std::fabs(ext.percent_gmm[i] - prev.percent_gmm[i]) < 0.5);

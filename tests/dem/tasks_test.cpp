@@ -176,11 +176,11 @@ TEST_CASE("dem tasks: a state file keeps finished replicates and a resume runs o
   CHECK(plain != with);
   CHECK(plain.find("fines_packing_ratio") == std::string::npos);
   CHECK(with.find("fines_packing_ratio") != std::string::npos);
-  // so is the FAM warm start: in it when not automatic
+  // the FAM warm start always (the default changed under runs of an unchanged step)
   auto ws = s;
   ws.fam_warm_start = FamWarmStart::previous;
-  CHECK(plain.find("fam_warm_start") == std::string::npos);
-  CHECK(replicates_canonical_text(mix, ws, 2).find("fam_warm_start 1") != std::string::npos);
+  CHECK(plain.find("fam_start extrapolated\n") != std::string::npos);
+  CHECK(replicates_canonical_text(mix, ws, 2).find("fam_start previous\n") != std::string::npos);
 }
 
 TEST_CASE("dem tasks: calibrate with specimens as tasks is the serial search, parameters in the payloads",

@@ -288,7 +288,28 @@ double largest_mould_dmax(const MixVolumes& vol, const GyratorySettings& st, con
                           double d_max_mm) {
   return std::cbrt(kMaxParticles / expected_particles(vol, st, classes, d_max_mm * 1e-3));
 }
+const char* lubrication_name(LubricationModel law) {
+  switch (law) {
+    case LubricationModel::fam: return "fam";
+    case LubricationModel::newtonian: return "newtonian";
+    case LubricationModel::none: return "none";
+  }
+  return "?";
+}
 }  // namespace
+
+double max_dt_fraction(LubricationModel law) {
+  return law == LubricationModel::fam ? kMaxDtFractionFam : kMaxDtFractionOther;
+}
+
+double effective_dt_fraction(const GyratorySettings& st) {
+  return st.dt_fraction != 0 ? st.dt_fraction : max_dt_fraction(st.lubrication);
+}
+
+FamWarmStart effective_fam_warm_start(const GyratorySettings& st) {
+  if (st.fam_warm_start != FamWarmStart::automatic) return st.fam_warm_start;
+  return st.lubrication == LubricationModel::fam ? FamWarmStart::extrapolated : FamWarmStart::previous;
+}
 
 void validate_settings(const MixDesign& mix, const GyratorySettings& st) {
   // Every bound is also a finiteness check (NaN fails each comparison).
@@ -324,8 +345,10 @@ void validate_settings(const MixDesign& mix, const GyratorySettings& st) {
     throw InputError(fmt::format("shape_ratio {}: the composite's R2/R1 must be in (0, 1]", st.shape_ratio));
   if (st.fam_max_iterations < 1 || st.fam_max_iterations > 1000)
     throw InputError(fmt::format("fam_max_iterations {}: need 1..1000", st.fam_max_iterations));
-  if (!(st.dt_fraction > 0 && st.dt_fraction <= 0.3))
-    throw InputError(fmt::format("dt_fraction {}: the time step must be in (0, 0.3] of the Rayleigh time", st.dt_fraction));
+  if (st.dt_fraction != 0 && !(st.dt_fraction > 0 && st.dt_fraction <= max_dt_fraction(st.lubrication)))
+    throw InputError(fmt::format("dt_fraction {}: the time step must be in (0, {:g}] of the Rayleigh time under the {} "
+                                 "law (0 = that largest stable step)",
+                                 st.dt_fraction, max_dt_fraction(st.lubrication), lubrication_name(st.lubrication)));
   if (!in(st.material.friction, 0, 2)) throw InputError(fmt::format("material.friction {}: must be in [0, 2]", st.material.friction));
   if (!in(st.material.wall_friction, 0, 2))
     throw InputError(fmt::format("material.wall_friction {}: must be in [0, 2]", st.material.wall_friction));
@@ -492,7 +515,7 @@ Numerics set_numerics(const GyratorySettings& st, const Specimen& sp, GyratoryRe
   mat_prep.youngs /= 100.0;
   const double dt_prep = 0.2 * rayleigh_time(0.5 * dmin, mat_prep);
   res.rayleigh_time_s = rayleigh_time(0.5 * dmin, mat);
-  const double dt = st.dt_fraction * res.rayleigh_time_s;
+  const double dt = effective_dt_fraction(st) * res.rayleigh_time_s;
   res.dt_s = dt;
   const double t_gyr = 60.0 / st.rpm / st.time_compression;
   res.gyration_time_s = t_gyr;
@@ -628,9 +651,7 @@ CompactionSums compact(Engine& eng, const Specimen& sp, const Numerics& nu, cons
   law.shear_rate = shear_rate;
   eng.set_lubrication(law);
   eng.set_lubrication_max_iterations(st.fam_max_iterations);
-  eng.set_lubrication_extrapolated_start(st.fam_warm_start == FamWarmStart::extrapolated ||
-                                         (st.fam_warm_start == FamWarmStart::automatic &&
-                                          n >= kExtrapolatedWarmStartParticles));
+  eng.set_lubrication_extrapolated_start(effective_fam_warm_start(st) == FamWarmStart::extrapolated);
 
   double plate_mass = 0;
   for (std::size_t b = 0; b < eng.bodies(); ++b) plate_mass += eng.mass(b);

@@ -119,7 +119,7 @@ std::string replicates_canonical_text(const MixDesign& mix, const GyratorySettin
   t += fmt::format("{} {} {:a} {} {:a} {:a} {} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a}\n", s.gyrations,
                    s.particles, s.diameter_mm, int(s.shape), s.shape_ratio, s.viscosity_cP, int(s.lubrication), s.fam_scale,
                    s.air_dilation, s.fines_jamming_fraction, s.roughness_fraction, s.time_compression,
-                   s.stiffness_reduction, s.dt_fraction, s.pressure_kPa, s.tilt_deg, s.rpm, s.height_ratio);
+                   s.stiffness_reduction, effective_dt_fraction(s), s.pressure_kPa, s.tilt_deg, s.rpm, s.height_ratio);
   const auto& m = s.material;
   t += fmt::format("{:a} {:a} {:a} {:a} {:a} {:a}\n", m.density, m.youngs, m.poisson, m.restitution, m.friction,
                    m.wall_friction);
@@ -131,7 +131,10 @@ std::string replicates_canonical_text(const MixDesign& mix, const GyratorySettin
   t += fmt::format("-> {:a}\nseed {} replicates {}\n", s.extrapolation.target_diameter_mm, s.seed, replicates);
   // only when set, so that the state files of runs without it keep their fingerprints
   if (s.fines_packing_ratio != 0) t += fmt::format("fines_packing_ratio {:a}\n", s.fines_packing_ratio);
-  if (s.fam_warm_start != FamWarmStart::automatic) t += fmt::format("fam_warm_start {}\n", int(s.fam_warm_start));
+  // always: a run of the 0.3 t_R step is computed differently since the extrapolated start
+  // became the default in every mould, so its state files must not be resumed
+  const bool extrapolated = effective_fam_warm_start(s) == FamWarmStart::extrapolated;
+  t += fmt::format("fam_start {}\n", extrapolated ? "extrapolated" : "previous");
   // only when it sizes a mould, so that a run whose mould is set otherwise keeps the
   // fingerprint it had before moulds in d_max existed
   if (uses_mould_dmax(s) || !s.extrapolation.diameters_dmax.empty()) {

@@ -107,17 +107,24 @@ struct RunChecks {
 // The mould the defaults (fam_scale, material.friction) were calibrated in, in d_max.
 inline constexpr double kCalibrationMouldDmax = 2.79;
 
+// The largest accepted GyratorySettings::dt_fraction, and the default, per non-contact law.
+// Under the FAM law the implicit drag overdamps the contacts: 0.6 t_R is stable and within
+// 0.03 %Gmm of 0.15 t_R (composites, spheres, E/1–E/100, 200 to 16 000 particles). Without
+// it (newtonian, none) the contacts are undamped but for their restitution, and specimens
+// diverge at 0.6 t_R: they keep 0.3 (docs/dem/validation.md, Time step).
+inline constexpr double kMaxDtFractionFam = 0.6;
+inline constexpr double kMaxDtFractionOther = 0.3;
+
 // The first iterate of each step's FAM conjugate-gradient solve. previous: the last step's
 // solution. extrapolated: its linear extrapolation from the last two steps, 2 u(n−1) −
-// u(n−2), which starts nearer on a smooth trajectory — measured on a 100 mm specimen, the
-// iterations per step fell from 2.1 to 1.0 (docs/dem/validation.md, Performance). Both
-// converge to the same tolerance; the trajectories then differ within the seed scatter.
+// u(n−2), which starts nearer on a smooth trajectory — at the 0.6 t_R step the iterations
+// per step fall from 1.6 to 1.0 in the 2.79 d_max mould, and from 2.1 to 1.0 at 100 mm
+// (docs/dem/validation.md, Time step and Performance). Both converge to the same tolerance;
+// under the FAM law the curves then differ by less than 0.04 %Gmm. automatic (the
+// default): extrapolated under the FAM law, previous under newtonian and none, whose
+// sphere trials of Section 3.2 move by up to 0.4 %Gmm with the start (their trajectories
+// are that sensitive to the solve's tolerance), so they keep the start they were set up with.
 enum class FamWarmStart { automatic, previous, extrapolated };
-// automatic = extrapolated from this many particles on: below it a solve needs about one
-// iteration anyway, and the moulds the constants were calibrated and validated in (2.79
-// d_max, 200–300 particles; the 1/D route's 3 and 4.5 d_max, up to 1260) keep their curves
-// bit for bit.
-inline constexpr std::size_t kExtrapolatedWarmStartParticles = 4000;
 // GyratorySettings::fines_packing_ratio for which Indiana Cat 3 N50 (calibration_mix())
 // keeps the φ* = V_fines/V_FAM = 0.747314 of its calibration: 0.747314 over its fines'
 // CPM packing (MixVolumes::fines_packing, 0.724694): the fines jam 3 % above their packing
@@ -159,7 +166,9 @@ struct GyratorySettings {
   double roughness_fraction = 0.05;  // roughness t as a fraction of the coating thickness
   double time_compression = 400;  // k: a 2 s gyration lasts 2/k s; η_f ÷ k keeps Iv
   double stiffness_reduction = 5;    // E ÷ this (E/5: within ~0.3 %Gmm of the full modulus; README)
-  double dt_fraction = 0.3;       // dt = fraction × Rayleigh time of the smallest particle
+  // dt = fraction × Rayleigh time of the smallest particle; 0 = the law's largest stable
+  // step (max_dt_fraction: 0.6 under the FAM law, 0.3 under newtonian and none)
+  double dt_fraction = 0;
   double pressure_kPa = 600;
   double tilt_deg = 1.25;
   double rpm = 30;
@@ -176,9 +185,7 @@ struct GyratorySettings {
   int threads = 1;
   RunChecks checks;
   int fam_max_iterations = 40;    // conjugate-gradient iterations per FAM solve (1..1000)
-  // The first iterate of each step's FAM solve (see FamWarmStart). automatic:
-  // extrapolated from kExtrapolatedWarmStartParticles particles on, previous below.
-  FamWarmStart fam_warm_start = FamWarmStart::automatic;
+  FamWarmStart fam_warm_start = FamWarmStart::automatic;  // the first iterate of each step's FAM solve
   MouldExtrapolation extrapolation;  // used by simulate_replicates (and so by calibrate)
   // Progress (fraction 0..1 of the run, phase name) and per-gyration snapshots.
   std::function<void(double, const std::string&)> progress;
@@ -194,6 +201,15 @@ inline bool uses_mould_dmax(const GyratorySettings& s) { return s.diameter_mm ==
 // a calibration holds only for the mould it was made in; the mean-overlap limit is raised to
 // the 2.5 % of d that E/100 needs (RunChecks). Other settings as `base`.
 GyratorySettings full_size_settings(GyratorySettings base = {});
+
+// The largest stable dt_fraction of a non-contact law (kMaxDtFractionFam or kMaxDtFractionOther).
+double max_dt_fraction(LubricationModel law);
+// The step a run of `settings` takes, as a fraction of the Rayleigh time: dt_fraction, or
+// max_dt_fraction(lubrication) when it is 0.
+double effective_dt_fraction(const GyratorySettings& settings);
+// The warm start a run of `settings` uses: fam_warm_start, or for automatic, extrapolated
+// under the FAM law and previous under the others.
+FamWarmStart effective_fam_warm_start(const GyratorySettings& settings);
 
 // The mould `settings` asks for (mould_diameter_dmax, diameter_mm or particles) and the
 // particle count it holds, as simulate_gyratory sizes it: the voidless specimen π/4
