@@ -300,4 +300,7 @@ TEST_CASE("a tiny design end to end: serial and concurrent give identical result
   r2 = r;  // and so does phi* from the fines' packing
   r2.dem.fines_packing_ratio = mix::dem::kFinesPackingRatioCat3;
   CHECK(ds::canonical_text(r, p, c) != ds::canonical_text(r2, p, c));
+  r2 = r;  // and the FAM solve's warm start (its iterate within the tolerance)
+  r2.dem.fam_warm_start = mix::dem::FamWarmStart::previous;
+  CHECK(ds::canonical_text(r, p, c) != ds::canonical_text(r2, p, c));
 }

@@ -362,6 +362,10 @@ std::string canonical_text(const Request& r, const Plan& p, const std::vector<Ca
   if (d.fines_jamming_fraction != 0) s += fmt::format(" fines_jamming {:a}", d.fines_jamming_fraction);
   if (d.fines_packing_ratio != 0) s += fmt::format(" fines_packing_ratio {:a}", d.fines_packing_ratio);
   for (double k : d.extrapolation.diameters_dmax) s += fmt::format(" dmax {:a}", k);
+  // always, as the replicates' fingerprint (dem/tasks.cpp): the automatic start changed
+  // under runs of an unchanged step
+  const bool extrapolated = dem::effective_fam_warm_start(d) == dem::FamWarmStart::extrapolated;
+  s += fmt::format(" fam_start {}", extrapolated ? "extrapolated" : "previous");
   return s + "\n";
 }
 
