@@ -10,6 +10,7 @@
 #include <map>
 #include <random>
 
+#include "mix/dem/tasks.hpp"
 #include "mix/error.hpp"
 #include "mix/volumetrics.hpp"
 
@@ -336,7 +337,7 @@ tasks::Output run_task(const Request& r, const Plan& p, const std::vector<Candid
 }
 
 std::string canonical_text(const Request& r, const Plan& p, const std::vector<Candidate>& c) {
-  std::string s = "design v1\n";
+  std::string s = "design v2\n";
   for (const auto& k : c) {
     s += k.name;
     for (double v : k.proportions_pct) s += fmt::format(" {:a}", v);
@@ -347,26 +348,8 @@ std::string canonical_text(const Request& r, const Plan& p, const std::vector<Ca
   s += fmt::format("gb {:a} gse {:a} cut {:a} levels {} {} {} seed {} specimens {}\npb", r.gb, p.gse, r.coarse_cut_mm,
                    p.levels.ninitial, p.levels.ndesign, p.levels.nmax, r.seed, r.specimens);
   for (double v : p.pb_levels_pct) s += fmt::format(" {:a}", v);
-  const auto& d = r.dem;
-  s += fmt::format("\ndem {} {:a} {} {:a} {:a} {} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {}", d.particles,
-                   d.diameter_mm, int(d.shape), d.shape_ratio, d.viscosity_cP, int(d.lubrication), d.fam_scale,
-                   d.air_dilation, d.roughness_fraction, d.time_compression, d.stiffness_reduction,
-                   dem::effective_dt_fraction(d), d.pressure_kPa, d.tilt_deg, d.rpm, d.height_ratio, d.fam_max_iterations);
-  const auto& m = d.material;
-  s += fmt::format(" material {:a} {:a} {:a} {:a} {:a} {:a}", m.density, m.youngs, m.poisson, m.restitution, m.friction,
-                   m.wall_friction);
-  s += fmt::format(" extrapolation {:a}", d.extrapolation.target_diameter_mm);
-  for (auto q : d.extrapolation.particles) s += fmt::format(" {}", q);
-  // moulds in d_max (written only when used, so earlier state files keep their fingerprint)
-  if (mix::dem::uses_mould_dmax(d)) s += fmt::format(" mould_dmax {:a}", d.mould_diameter_dmax);
-  if (d.fines_jamming_fraction != 0) s += fmt::format(" fines_jamming {:a}", d.fines_jamming_fraction);
-  if (d.fines_packing_ratio != 0) s += fmt::format(" fines_packing_ratio {:a}", d.fines_packing_ratio);
-  for (double k : d.extrapolation.diameters_dmax) s += fmt::format(" dmax {:a}", k);
-  // always, as the replicates' fingerprint (dem/tasks.cpp): the automatic start changed
-  // under runs of an unchanged step
-  const bool extrapolated = dem::effective_fam_warm_start(d) == dem::FamWarmStart::extrapolated;
-  s += fmt::format(" fam_start {}", extrapolated ? "extrapolated" : "previous");
-  return s + "\n";
+  s += "\n" + dem::settings_canonical_text(r.dem);
+  return s;
 }
 
 std::optional<Crossing> interpolate_crossing(const std::vector<double>& x, const std::vector<double>& y, double target) {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -160,27 +161,96 @@ TEST_CASE("dem tasks: a state file keeps finished replicates and a resume runs o
   r.state_path.clear();  // resume without a file to continue is refused, naming the fields
   r.resume = true;
   CHECK_THROWS_WITH(predict_replicates(r, local), Catch::Contains("resume: needs state_path"));
-  // the mould in d_max is part of the fingerprint only when it sizes the mould
-  auto s = tiny();
-  REQUIRE(s.particles > 0);
-  auto other = s;
-  other.mould_diameter_dmax = 4;
-  CHECK(replicates_canonical_text(mix, s, 2) == replicates_canonical_text(mix, other, 2));
-  s.particles = other.particles = 0;
-  s.diameter_mm = other.diameter_mm = 0;
-  CHECK(replicates_canonical_text(mix, s, 2) != replicates_canonical_text(mix, other, 2));
-  // the fines-packing law: in the fingerprint when set, absent (the old text) when 0
-  auto cpm = s;
-  cpm.fines_packing_ratio = 1.031214;
-  const auto plain = replicates_canonical_text(mix, s, 2), with = replicates_canonical_text(mix, cpm, 2);
-  CHECK(plain != with);
-  CHECK(plain.find("fines_packing_ratio") == std::string::npos);
-  CHECK(with.find("fines_packing_ratio") != std::string::npos);
-  // the FAM warm start always (the default changed under runs of an unchanged step)
-  auto ws = s;
-  ws.fam_warm_start = FamWarmStart::previous;
-  CHECK(plain.find("fam_start extrapolated\n") != std::string::npos);
-  CHECK(replicates_canonical_text(mix, ws, 2).find("fam_start previous\n") != std::string::npos);
+  // a replicates' fingerprint adds the mix, gyrations, seed and count to the settings' text
+  auto more = r.settings;
+  more.gyrations += 1;
+  CHECK(replicates_canonical_text(mix, r.settings, 2) != replicates_canonical_text(mix, more, 2));
+  CHECK(replicates_canonical_text(mix, r.settings, 2) != replicates_canonical_text(mix, r.settings, 3));
+  auto richer = mix;
+  richer.pb_pct += 0.1;
+  CHECK(replicates_canonical_text(mix, r.settings, 2) != replicates_canonical_text(richer, r.settings, 2));
+}
+
+TEST_CASE("dem tasks: the settings' fingerprint text names every field that changes a curve, and only those",
+          "[dem][tasks]") {
+  using Edit = std::function<void(GyratorySettings&)>;
+  const GyratorySettings base;  // the defaults: a mould of mould_diameter_dmax, the FAM law
+  REQUIRE(uses_mould_dmax(base));
+  const auto text = settings_canonical_text(base);
+  const std::vector<std::pair<const char*, Edit>> changing{
+      {"mould_diameter_dmax", [](auto& s) { s.mould_diameter_dmax = 4; }},
+      {"particles", [](auto& s) { s.particles = 300; }},
+      {"diameter_mm", [](auto& s) { s.diameter_mm = 40; }},
+      {"shape", [](auto& s) { s.shape = Shape::sphere; }},
+      {"shape_ratio", [](auto& s) { s.shape_ratio = 0.4; }},
+      {"viscosity_cP", [](auto& s) { s.viscosity_cP = 300; }},
+      {"lubrication", [](auto& s) { s.lubrication = LubricationModel::newtonian; }},
+      {"fam_scale", [](auto& s) { s.fam_scale *= 2; }},
+      {"air_dilation", [](auto& s) { s.air_dilation = 0.9; }},
+      {"fines_jamming_fraction", [](auto& s) { s.fines_jamming_fraction = 0.7473; }},
+      {"fines_packing_ratio", [](auto& s) { s.fines_packing_ratio = kFinesPackingRatioCat3; }},
+      {"roughness_fraction", [](auto& s) { s.roughness_fraction = 0.04; }},
+      {"time_compression", [](auto& s) { s.time_compression = 200; }},
+      {"stiffness_reduction", [](auto& s) { s.stiffness_reduction = 4; }},
+      {"dt_fraction", [](auto& s) { s.dt_fraction = 0.3; }},
+      {"pressure_kPa", [](auto& s) { s.pressure_kPa = 500; }},
+      {"tilt_deg", [](auto& s) { s.tilt_deg = 1.16; }},
+      {"rpm", [](auto& s) { s.rpm = 60; }},
+      {"height_ratio", [](auto& s) { s.height_ratio = 0.8; }},
+      {"material.density", [](auto& s) { s.material.density = 2700; }},
+      {"material.youngs", [](auto& s) { s.material.youngs = 30e9; }},
+      {"material.poisson", [](auto& s) { s.material.poisson = 0.25; }},
+      {"material.restitution", [](auto& s) { s.material.restitution = 0.3; }},
+      {"material.friction", [](auto& s) { s.material.friction = 0.36; }},
+      {"material.wall_friction", [](auto& s) { s.material.wall_friction = 0.2; }},
+      {"checks.pressure_tolerance", [](auto& s) { s.checks.pressure_tolerance = 0.2; }},
+      {"checks.max_inertial_number", [](auto& s) { s.checks.max_inertial_number = 0.02; }},
+      {"checks.max_mean_overlap", [](auto& s) { s.checks.max_mean_overlap = 0.025; }},
+      {"checks.max_overlap", [](auto& s) { s.checks.max_overlap = 0.1; }},
+      {"checks.max_percent_gmm", [](auto& s) { s.checks.max_percent_gmm = 99; }},
+      {"checks.max_solver_limit_fraction", [](auto& s) { s.checks.max_solver_limit_fraction = 0.05; }},
+      {"fam_max_iterations", [](auto& s) { s.fam_max_iterations = 80; }},
+      {"fam_warm_start", [](auto& s) { s.fam_warm_start = FamWarmStart::previous; }},
+      {"extrapolation.particles", [](auto& s) { s.extrapolation.particles = {300, 1000}; }},
+      {"extrapolation.diameters_dmax", [](auto& s) { s.extrapolation.diameters_dmax = {3.5, 5}; }},
+  };
+  for (const auto& [field, edit] : changing) {
+    auto s = base;
+    edit(s);
+    INFO(field);
+    CHECK(settings_canonical_text(s) != text);
+  }
+  // the extrapolation's target, once there are moulds to extrapolate from
+  auto route = base;
+  route.extrapolation.diameters_dmax = {3.5, 5};
+  auto wider = route;
+  wider.extrapolation.target_diameter_mm = 100;
+  CHECK(settings_canonical_text(route) != settings_canonical_text(wider));
+  // what does not change a curve does not change the text: threads, callbacks, the
+  // effective step and start spelled out, a mould field the moulds do not use
+  const std::vector<std::pair<const char*, Edit>> same{
+      {"threads", [](auto& s) { s.threads = 2; }},
+      {"gyrations (the replicates' text has it)", [](auto& s) { s.gyrations = 10; }},
+      {"seed (the replicates' text has it)", [](auto& s) { s.seed = 7; }},
+      {"progress", [](auto& s) { s.progress = [](double, const std::string&) {}; }},
+      {"dt_fraction = the law's step", [](auto& s) { s.dt_fraction = kMaxDtFractionFam; }},
+      {"fam_warm_start = the law's start", [](auto& s) { s.fam_warm_start = FamWarmStart::extrapolated; }},
+      {"target_diameter_mm of a single mould", [](auto& s) { s.extrapolation.target_diameter_mm = 100; }},
+  };
+  for (const auto& [field, edit] : same) {
+    auto s = base;
+    edit(s);
+    INFO(field);
+    CHECK(settings_canonical_text(s) == text);
+  }
+  auto counted = base;
+  counted.particles = 300;
+  auto counted_dmax = counted;
+  counted_dmax.mould_diameter_dmax = 4;  // unused: the count sizes the mould
+  CHECK(settings_canonical_text(counted) == settings_canonical_text(counted_dmax));
+  auto moulds = route;
+  moulds.particles = 300;  // unused: the extrapolation's moulds are simulated
+  CHECK(settings_canonical_text(route) == settings_canonical_text(moulds));
 }
 
 TEST_CASE("dem tasks: calibrate with specimens as tasks is the serial search, parameters in the payloads",

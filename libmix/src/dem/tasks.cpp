@@ -111,37 +111,54 @@ void add_replicate(const tasks::Output& output, std::size_t moulds, ReplicateSum
   if (at != output.values.size()) throw InputError("a replicate's record in the state file is malformed");
 }
 
+std::string settings_canonical_text(const GyratorySettings& s) {
+  std::string t;
+  // the moulds as they are sized (simulate_replicates: the extrapolation's moulds, else
+  // diameter_mm, else particles, else mould_diameter_dmax), so an unused field does not count
+  const auto& ex = s.extrapolation;
+  if (!ex.particles.empty()) {
+    t += "moulds particles";
+    for (std::size_t p : ex.particles) t += fmt::format(" {}", p);
+    t += fmt::format(" -> {:a}\n", ex.target_diameter_mm);
+  } else if (!ex.diameters_dmax.empty()) {
+    t += "moulds dmax";
+    for (double k : ex.diameters_dmax) t += fmt::format(" {:a}", k);
+    t += fmt::format(" -> {:a}\n", ex.target_diameter_mm);
+  } else if (s.diameter_mm > 0)
+    t += fmt::format("mould diameter_mm {:a}\n", s.diameter_mm);
+  else if (s.particles > 0)
+    t += fmt::format("mould particles {}\n", s.particles);
+  else
+    t += fmt::format("mould dmax {:a}\n", s.mould_diameter_dmax);
+  t += fmt::format("particle shape {} ratio {:a}\n", int(s.shape), s.shape_ratio);
+  t += fmt::format("fam law {} viscosity_cP {:a} scale {:a} air_dilation {:a} fines_jamming {:a} fines_packing {:a} "
+                   "roughness {:a}\n",
+                   int(s.lubrication), s.viscosity_cP, s.fam_scale, s.air_dilation, s.fines_jamming_fraction,
+                   s.fines_packing_ratio, s.roughness_fraction);
+  const bool extrapolated = effective_fam_warm_start(s) == FamWarmStart::extrapolated;
+  t += fmt::format("numerics time_compression {:a} stiffness_reduction {:a} dt_fraction {:a} fam_iterations {} "
+                   "fam_start {}\n",
+                   s.time_compression, s.stiffness_reduction, effective_dt_fraction(s), s.fam_max_iterations,
+                   extrapolated ? "extrapolated" : "previous");
+  t += fmt::format("gyratory pressure_kPa {:a} tilt_deg {:a} rpm {:a} height_ratio {:a}\n", s.pressure_kPa, s.tilt_deg,
+                   s.rpm, s.height_ratio);
+  const auto& m = s.material;
+  t += fmt::format("material {:a} {:a} {:a} {:a} {:a} {:a}\n", m.density, m.youngs, m.poisson, m.restitution,
+                   m.friction, m.wall_friction);
+  // a check stops or flags a run, so a record finished under other limits is not this run's
+  const auto& c = s.checks;
+  t += fmt::format("checks {:a} {:a} {:a} {:a} {:a} {:a}\n", c.pressure_tolerance, c.max_inertial_number,
+                   c.max_mean_overlap, c.max_overlap, c.max_percent_gmm, c.max_solver_limit_fraction);
+  return t;
+}
+
 std::string replicates_canonical_text(const MixDesign& mix, const GyratorySettings& s, int replicates) {
-  std::string t = "dem replicates v2\n";
+  std::string t = "dem replicates v3\n";
   for (std::size_t i = 0; i < mix.gradation.size_mm.size(); ++i)
     t += fmt::format("{:a}:{:a} ", mix.gradation.size_mm[i], mix.gradation.percent_passing[i]);
   t += fmt::format("\n{:a} {:a} {:a} {:a} {:a}\n", mix.pb_pct, mix.gsb, mix.gb, mix.gmm, mix.coarse_cut_mm);
-  t += fmt::format("{} {} {:a} {} {:a} {:a} {} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a} {:a}\n", s.gyrations,
-                   s.particles, s.diameter_mm, int(s.shape), s.shape_ratio, s.viscosity_cP, int(s.lubrication), s.fam_scale,
-                   s.air_dilation, s.fines_jamming_fraction, s.roughness_fraction, s.time_compression,
-                   s.stiffness_reduction, effective_dt_fraction(s), s.pressure_kPa, s.tilt_deg, s.rpm, s.height_ratio);
-  const auto& m = s.material;
-  t += fmt::format("{:a} {:a} {:a} {:a} {:a} {:a}\n", m.density, m.youngs, m.poisson, m.restitution, m.friction,
-                   m.wall_friction);
-  const auto& c = s.checks;
-  t += fmt::format("{:a} {:a} {:a} {:a} {:a} {:a} {}\n", c.pressure_tolerance, c.max_inertial_number,
-                   c.max_mean_overlap, c.max_overlap, c.max_percent_gmm, c.max_solver_limit_fraction,
-                   s.fam_max_iterations);
-  for (std::size_t p : s.extrapolation.particles) t += fmt::format("{} ", p);
-  t += fmt::format("-> {:a}\nseed {} replicates {}\n", s.extrapolation.target_diameter_mm, s.seed, replicates);
-  // only when set, so that the state files of runs without it keep their fingerprints
-  if (s.fines_packing_ratio != 0) t += fmt::format("fines_packing_ratio {:a}\n", s.fines_packing_ratio);
-  // always: a run of the 0.3 t_R step is computed differently since the extrapolated start
-  // became the default in every mould, so its state files must not be resumed
-  const bool extrapolated = effective_fam_warm_start(s) == FamWarmStart::extrapolated;
-  t += fmt::format("fam_start {}\n", extrapolated ? "extrapolated" : "previous");
-  // only when it sizes a mould, so that a run whose mould is set otherwise keeps the
-  // fingerprint it had before moulds in d_max existed
-  if (uses_mould_dmax(s) || !s.extrapolation.diameters_dmax.empty()) {
-    t += fmt::format("mould_dmax {:a} extrapolate_dmax", s.mould_diameter_dmax);
-    for (double d : s.extrapolation.diameters_dmax) t += fmt::format(" {:a}", d);
-    t += "\n";
-  }
+  t += settings_canonical_text(s);
+  t += fmt::format("gyrations {} seed {} replicates {}\n", s.gyrations, s.seed, replicates);
   return t;
 }
 

@@ -22,6 +22,11 @@ namespace mix::dem {
 tasks::Output replicate_output(const ReplicateSummary& one);
 void add_replicate(const tasks::Output& output, std::size_t moulds, ReplicateSummary& into);
 
+// The settings that decide a specimen's curve, as the text a state file's fingerprint is
+// made of: every field of GyratorySettings but gyrations, seed, threads and the callbacks
+// (the one serializer of the settings; `mixtool dem` and `mixtool design` both use it).
+std::string settings_canonical_text(const GyratorySettings& settings);
+
 // What decides the replicates' results (not threads, callbacks): the fingerprint text of
 // a state file.
 std::string replicates_canonical_text(const MixDesign& mix, const GyratorySettings& settings, int replicates);
