@@ -40,6 +40,7 @@ endfunction()
 find_package(Threads REQUIRED)  # the CSV reader and Brown-Forsythe use std::thread on large inputs
 # The numerical modules take plain data; their table adapters (io/gradation_table,
 # io/mastercurve_table, io/volumetrics_table, io/compaction_table) live in mix_io.
+mix_module(error)      # header only: mix/error.hpp (the error kinds and their exit codes)
 mix_module(io          SOURCES src/io/*.cpp          DEPS fmt::fmt nlohmann_json::nlohmann_json Threads::Threads mix_stats
                                                           mix_gradation mix_mastercurve mix_volumetrics)
 mix_module(stats       SOURCES src/stats/*.cpp       DEPS Boost::boost Eigen3::Eigen fmt::fmt Threads::Threads)

@@ -170,7 +170,7 @@ void run_factorial(const StatsOptions& o, const FactorialCliOptions& f) {
     try {
       a = mix::stats::factorial_anova(y, factors, {type, !f.additive, o.alpha}, col.offset);
     } catch (const mix::Error& e) {
-      throw mix::Error(fmt::format("{}: {}: {}", t.source, col.name, e.what()), e.code());
+      mix::rethrow_with_message(e, fmt::format("{}: {}: {}", t.source, col.name, e.what()));
     }
     const auto sw = mix::stats::shapiro_wilk(a.residuals);
     mix::io::TextTable table;

@@ -222,7 +222,7 @@ void add_predictions(mix::io::Document& doc, const std::vector<Named>& curves, b
         try {
           return mc::predict(n.curve, T, x);
         } catch (const mix::Error& e) {
-          throw mix::Error(fmt::format("--predict {:g},{:g}: mix '{}': {}", T, x, n.mix, e.what()), e.code());
+          mix::rethrow_with_message(e, fmt::format("--predict {:g},{:g}: mix '{}': {}", T, x, n.mix, e.what()));
         }
       }();
       std::vector<Cell> row{n.mix, Cell::sig(T, 6), Cell::sig(x, 6), Cell::fixed(p.log10_aT, 3), Cell::sig(p.reduced_x, 4),

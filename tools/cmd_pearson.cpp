@@ -64,7 +64,7 @@ void run(const PearsonOptions& o) {
     try {
       return mix::stats::correlation_matrix(vars, names, method, o.conf_level);
     } catch (const mix::Error& e) {
-      throw mix::Error(fmt::format("{}: {}", t.source, e.what()), e.code());
+      mix::rethrow_with_message(e, fmt::format("{}: {}", t.source, e.what()));
     }
   }();
   const std::size_t k = names.size();

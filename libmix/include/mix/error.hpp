@@ -1,6 +1,7 @@
 #pragma once
 // Errors raised by libmix. Messages are meant for the user: they name the file,
 // line, field or specimen at fault and say what would be acceptable.
+#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -36,5 +37,19 @@ class IoError : public Error {
  public:
   explicit IoError(const std::string& message) : Error(message, ExitCode::io) {}
 };
+
+// The same kind of error with another message, for a caller that adds where it happened
+// (a project file's key, a table's column, a specimen): an InputError stays an InputError,
+// and so on, and the exit code is kept.
+inline std::exception_ptr with_message(const Error& e, const std::string& message) {
+  if (dynamic_cast<const InputError*>(&e)) return std::make_exception_ptr(InputError(message));
+  if (dynamic_cast<const NumericalError*>(&e)) return std::make_exception_ptr(NumericalError(message));
+  if (dynamic_cast<const IoError*>(&e)) return std::make_exception_ptr(IoError(message));
+  return std::make_exception_ptr(Error(message, e.code()));
+}
+
+[[noreturn]] inline void rethrow_with_message(const Error& e, const std::string& message) {
+  std::rethrow_exception(with_message(e, message));
+}
 
 }  // namespace mix

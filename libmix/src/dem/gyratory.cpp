@@ -973,13 +973,7 @@ ReplicateSummary simulate_replicates(const MixDesign& mix, const GyratorySetting
       where = fmt::format(" ({:.1f} mm mould, {:.2f} d_max, {} particles)", dm * 1e3, dm * 1e3 / d_max, count);
     } catch (const std::exception&) {
     }
-    const std::string msg = fmt::format("specimen of seed {}{}: {}", spec[i].seed, where, e.what());
-    switch (e.code()) {
-      case ExitCode::numerical: return std::make_exception_ptr(NumericalError(msg));
-      case ExitCode::bad_input: return std::make_exception_ptr(InputError(msg));
-      case ExitCode::io: return std::make_exception_ptr(IoError(msg));
-      default: return std::make_exception_ptr(Error(msg, e.code()));
-    }
+    return with_message(e, fmt::format("specimen of seed {}{}: {}", spec[i].seed, where, e.what()));
   };
   auto work = [&] {
     for (std::size_t k; !failed && (k = next++) < n;) {

@@ -89,7 +89,7 @@ auto with_context(const StudyInput& in, const std::string& what, F&& f) {
   try {
     return f();
   } catch (const Error& e) {
-    throw Error(fmt::format("{} ({}): {}", in.p.where(in.s.line), what, e.what()), e.code());
+    rethrow_with_message(e, fmt::format("{} ({}): {}", in.p.where(in.s.line), what, e.what()));
   }
 }
 
@@ -1081,8 +1081,8 @@ void design_study(SectionWriter& w) {
     } catch (const Error& e) {
       const std::string m = e.what();
       for (const auto& [field, key] : fields)
-        if (m.rfind(field + ":", 0) == 0 && s.has(key)) throw Error(fmt::format("{}: {}", p.where(s, key), m), e.code());
-      throw Error(fmt::format("{} (design): {}", p.where(s.line), m), e.code());
+        if (m.rfind(field + ":", 0) == 0 && s.has(key)) rethrow_with_message(e, fmt::format("{}: {}", p.where(s, key), m));
+      rethrow_with_message(e, fmt::format("{} (design): {}", p.where(s.line), m));
     }
   }();
   report::DesignRunInfo info;
