@@ -763,3 +763,21 @@ TEST_CASE("Eq 4.4 with Table 4.2 Cat3:N50 reaches about 95 % at N = 50 (Section 
   CHECK(phi50 == Approx(0.95).margin(0.005));
   CHECK(mix::compaction::eq44_percent_gmm(0, 0.7585, 4.571, 42.06) == Approx(75.85).epsilon(1e-12));
 }
+
+TEST_CASE("the compaction slope: least squares of %Gmm on log10 N", "[compaction]") {
+  using mix::compaction::compaction_slope;
+  // N = 1, 10, 100 (x = 0, 1, 2) and 80, 89, 96: slope (96 − 80)/2 = 8, intercept 88.333 − 8,
+  // residuals −1/3, 2/3, −1/3, so SE = sqrt((2/3)/(3 − 2)/2) = sqrt(1/3)
+  const auto a = compaction_slope({1, 10, 100}, {80, 89, 96});
+  CHECK(a.slope == Approx(8.0).epsilon(1e-12));
+  CHECK(a.intercept == Approx(80.0 + 1.0 / 3.0).epsilon(1e-12));
+  CHECK(a.slope_se == Approx(std::sqrt(1.0 / 3.0)).epsilon(1e-12));
+  // two points: the line through them, no SE
+  const auto b = compaction_slope({2, 20}, {85, 91});
+  CHECK(b.slope == Approx(6.0).epsilon(1e-12));
+  CHECK(std::isnan(b.slope_se));
+  CHECK_THROWS_WITH(compaction_slope({1}, {80}), Catch::Contains("at least two gyrations"));
+  CHECK_THROWS_WITH(compaction_slope({1, 2}, {80}), Catch::Contains("2 gyrations but 1 %Gmm values"));
+  CHECK_THROWS_WITH(compaction_slope({0, 2}, {80, 81}), Catch::Contains("N must be positive"));
+  CHECK_THROWS_WITH(compaction_slope({5, 5}, {80, 81}), Catch::Contains("all the same"));
+}

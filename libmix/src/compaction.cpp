@@ -470,32 +470,44 @@ double area_above_start(const std::vector<double>& x, const std::vector<double>&
 
 }  // namespace
 
+CompactionSlope compaction_slope(const std::vector<double>& nv, const std::vector<double>& percent_gmm) {
+  const std::size_t n = nv.size();
+  if (n != percent_gmm.size())
+    throw InputError(fmt::format("compaction_slope: {} gyrations but {} %Gmm values", n, percent_gmm.size()));
+  if (n < 2) throw InputError("compaction_slope: needs at least two gyrations");
+  for (double x : nv)
+    if (!(x > 0)) throw InputError(fmt::format("compaction_slope: gyration {}: N must be positive", x));
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < n; ++i) mx += std::log10(nv[i]), my += percent_gmm[i];
+  mx /= double(n);
+  my /= double(n);
+  double sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = std::log10(nv[i]) - mx;
+    sxx += dx * dx;
+    sxy += dx * (percent_gmm[i] - my);
+  }
+  if (!(sxx > 0)) throw InputError("compaction_slope: the gyrations are all the same");
+  CompactionSlope out;
+  out.slope = sxy / sxx;
+  out.intercept = my - out.slope * mx;
+  if (n > 2) {
+    double ssr = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = percent_gmm[i] - out.intercept - out.slope * std::log10(nv[i]);
+      ssr += r * r;
+    }
+    out.slope_se = std::sqrt(ssr / static_cast<double>(n - 2) / sxx);
+  }
+  return out;
+}
+
 Indices densification_indices(const Curve& c, int ninitial, const ModelFit* extend) {
   Indices out;
-  // Slope of %Gmm against log10 N.
-  const std::size_t n = c.N.size();
-  {
-    double mx = 0, my = 0;
-    for (std::size_t i = 0; i < n; ++i) mx += std::log10(c.N[i]), my += c.percent_gmm[i];
-    mx /= n;
-    my /= n;
-    double sxx = 0, sxy = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double dx = std::log10(c.N[i]) - mx;
-      sxx += dx * dx;
-      sxy += dx * (c.percent_gmm[i] - my);
-    }
-    out.slope = sxy / sxx;
-    out.intercept = my - out.slope * mx;
-    if (n > 2) {
-      double ssr = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        const double r = c.percent_gmm[i] - out.intercept - out.slope * std::log10(c.N[i]);
-        ssr += r * r;
-      }
-      out.slope_se = std::sqrt(ssr / static_cast<double>(n - 2) / sxx);
-    }
-  }
+  const CompactionSlope line = compaction_slope(c.N, c.percent_gmm);
+  out.slope = line.slope;
+  out.slope_se = line.slope_se;
+  out.intercept = line.intercept;
   const double data_n92 = gyrations_to_reach(c, 92.0), data_n98 = gyrations_to_reach(c, 98.0);
   auto data_value = [&c](double x) { return percent_gmm_at(c, x); };
   const bool use_model = extend && extend->ok;

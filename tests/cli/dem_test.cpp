@@ -52,6 +52,33 @@ TEST_CASE("dem predict runs end to end and reports the RMSE against Table 5.10",
   CHECK(j["diagnostics"]["stiffness_reduction"].get<double>() == 5.0);  // the default numerics: E/5
 }
 
+TEST_CASE("dem predict --measured: the compaction slope of the prediction and of the measurement", "[cli][dem]") {
+  // a measured curve exactly 80 + 8 log10 N: its slope is 8 %Gmm per log10 N
+  std::string body = "gyration,percent_gmm\n";
+  for (int n : {1, 2, 3}) body += fmt::format("{},{:.17g}\n", n, 80.0 + 8.0 * std::log10(double(n)));
+  const std::string path = cli_temp_file(body);
+  const auto j = run_json(base({"--gyrations", "3", "--particles", "60", "--replicates", "1", "--threads", "1", "--shape",
+                                "sphere", "--measured", path.c_str(), "--format", "json"}));
+  std::remove(path.c_str());
+  REQUIRE(j.contains("compaction_slope"));
+  CHECK(j["compaction_slope"]["measured_percent_gmm_per_log10_n"].get<double>() == Approx(8.0).epsilon(1e-12));
+  CHECK(j["compaction_slope"]["gyrations"] == 3);
+  // the predicted one is the least-squares line through the printed mean curve
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (const auto& row : j["curve"]) {
+    const double x = std::log10(row["gyration"].get<double>()), y = row["percent_gmm_mean"].get<double>();
+    sx += x, sy += y, sxx += x * x, sxy += x * y;
+  }
+  const double slope = (3 * sxy - sx * sy) / (3 * sxx - sx * sx);
+  CHECK(j["compaction_slope"]["predicted_percent_gmm_per_log10_n"].get<double>() == Approx(slope).epsilon(1e-9));
+  // one common gyration has no slope: the field is left out, not a made-up number
+  const std::string one = cli_temp_file("gyration,percent_gmm\n1,80\n");
+  const auto k = run_json(base({"--gyrations", "1", "--particles", "60", "--replicates", "1", "--threads", "1", "--shape",
+                                "sphere", "--measured", one.c_str(), "--format", "json"}));
+  std::remove(one.c_str());
+  CHECK_FALSE(k.contains("compaction_slope"));
+}
+
 TEST_CASE("dem predict rejects bad inputs with exit code 2", "[cli][dem]") {
   auto a = base();
   a.push_back("--shape");

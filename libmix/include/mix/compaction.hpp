@@ -187,6 +187,15 @@ struct LockingPoint {
 LockingPoint locking_point(const Curve& c, const LockingOptions& options = {});
 double detect_resolution(const std::vector<double>& heights_mm);
 
+// ---- compaction slope --------------------------------------------------------------------
+// Least squares of %Gmm on log10 N (the compaction slope, %Gmm per log10 N) with the
+// slope's SE (NaN below three points). InputError for fewer than two points, lengths that
+// differ, N ≤ 0 or all N equal.
+struct CompactionSlope {
+  double slope = NAN, slope_se = NAN, intercept = NAN;  // %Gmm = intercept + slope log10 N
+};
+CompactionSlope compaction_slope(const std::vector<double>& n, const std::vector<double>& percent_gmm);
+
 // ---- densification indices -------------------------------------------------------------
 // Areas under the %Gmm–N curve (linear N, trapezoids on the recorded points, the ends
 // interpolated in log N), above the horizontal line through the curve's value at the
