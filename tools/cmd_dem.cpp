@@ -562,20 +562,13 @@ void run_predict(const DemOptions& o) {
     t.notes.push_back(fmt::format("RMSE against {} over the common gyrations: {:.2f} %Gmm", meas.label, rmse));
     // the rate of compaction, which a calibration on one mix does not carry to another
     // (docs/dem/validation.md, What limits the blind prediction)
-    std::vector<double> n_common, predicted, measured;
-    for (std::size_t i = 0; i < meas.n.size(); ++i) {
-      const auto it = std::find(rs.gyration.begin(), rs.gyration.end(), meas.n[i]);
-      if (it == rs.gyration.end()) continue;
-      n_common.push_back(meas.n[i]);
-      predicted.push_back(rs.mean[std::size_t(it - rs.gyration.begin())]);
-      measured.push_back(meas.percent_gmm[i]);
-    }
-    if (n_common.size() >= 2) {
-      const auto p = mix::compaction::compaction_slope(n_common, predicted);
-      const auto m = mix::compaction::compaction_slope(n_common, measured);
+    const auto common = dem::common_gyrations(rs.gyration, rs.mean, meas.n, meas.percent_gmm);
+    if (common.n.size() >= 2) {
+      const auto p = mix::compaction::compaction_slope(common.n, common.predicted);
+      const auto m = mix::compaction::compaction_slope(common.n, common.measured);
       doc.json["compaction_slope"] = {{"predicted_percent_gmm_per_log10_n", p.slope},
                                       {"measured_percent_gmm_per_log10_n", m.slope},
-                                      {"gyrations", n_common.size()}};
+                                      {"gyrations", common.n.size()}};
       t.notes.push_back(fmt::format("Compaction slope over the common gyrations (%Gmm per log10 N): predicted {:.2f}, "
                                     "measured {:.2f}",
                                     p.slope, m.slope));

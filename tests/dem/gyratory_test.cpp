@@ -497,6 +497,11 @@ TEST_CASE("calibrate rejects an empty fit and a bad initial step", "[dem][gyrato
 TEST_CASE("curve RMSE over common gyrations", "[dem][gyratory]") {
   CHECK(curve_rmse({1, 2, 3}, {80, 82, 84}, {1, 3, 5}, {81, 83, 90}) == Approx(1.0).epsilon(1e-12));
   CHECK_THROWS(curve_rmse({1}, {80}, {2}, {81}));
+  // the pairs it is computed over: N = 1 and 3, in the measured curve's order (N = 0 is not a gyration)
+  const auto c = common_gyrations({0, 1, 2, 3}, {70, 80, 82, 84}, {3, 0, 1, 5}, {83, 71, 81, 90});
+  CHECK(c.n == std::vector<double>{3, 1});
+  CHECK(c.predicted == std::vector<double>{84, 80});
+  CHECK(c.measured == std::vector<double>{83, 81});
 }
 
 TEST_CASE("FAM volume conservation: the curve stays below 100 %Gmm and decelerates", "[dem][gyratory]") {

@@ -239,18 +239,26 @@ double fam_air_dilation(const MixVolumes& v, const GyratorySettings& st, double 
   return st.air_dilation * std::max(0.0, jam * (1.0 + a) / v.fines_fraction_of_fam - 1.0);
 }
 
-double curve_rmse(const std::vector<int>& n_pred, const std::vector<double>& pred, const std::vector<int>& n_meas,
-                  const std::vector<double>& meas) {
-  double s = 0;
-  std::size_t k = 0;
+CommonGyrations common_gyrations(const std::vector<int>& n_pred, const std::vector<double>& pred,
+                                 const std::vector<int>& n_meas, const std::vector<double>& meas) {
+  CommonGyrations c;
   for (std::size_t i = 0; i < n_meas.size(); ++i)
     for (std::size_t j = 0; j < n_pred.size(); ++j)
       if (n_pred[j] == n_meas[i] && n_meas[i] >= 1) {
-        s += (pred[j] - meas[i]) * (pred[j] - meas[i]);
-        ++k;
+        c.n.push_back(n_meas[i]);
+        c.predicted.push_back(pred[j]);
+        c.measured.push_back(meas[i]);
       }
-  if (k == 0) throw InputError("no gyration of the measured curve is in the prediction");
-  return std::sqrt(s / double(k));
+  return c;
+}
+
+double curve_rmse(const std::vector<int>& n_pred, const std::vector<double>& pred, const std::vector<int>& n_meas,
+                  const std::vector<double>& meas) {
+  const CommonGyrations c = common_gyrations(n_pred, pred, n_meas, meas);
+  if (c.n.empty()) throw InputError("no gyration of the measured curve is in the prediction");
+  double s = 0;
+  for (std::size_t k = 0; k < c.n.size(); ++k) s += (c.predicted[k] - c.measured[k]) * (c.predicted[k] - c.measured[k]);
+  return std::sqrt(s / double(c.n.size()));
 }
 
 double maximum_size_mm(const MixDesign& mix) {

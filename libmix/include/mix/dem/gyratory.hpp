@@ -266,6 +266,14 @@ GyratoryResult simulate_gyratory(const MixDesign& mix, const GyratorySettings& s
 // scaled from the largest mould (h ∝ D/φ), pressures averaged, run costs summed.
 GyratoryResult extrapolate_in_diameter(const std::vector<GyratoryResult>& runs, double target_diameter_mm);
 
+// A predicted and a measured curve at the gyrations present in both (N ≥ 1), in the
+// measured curve's order.
+struct CommonGyrations {
+  std::vector<double> n, predicted, measured;
+};
+CommonGyrations common_gyrations(const std::vector<int>& n_pred, const std::vector<double>& pred,
+                                 const std::vector<int>& n_meas, const std::vector<double>& meas);
+
 // Root-mean-square difference over the gyrations present in both (N ≥ 1).
 double curve_rmse(const std::vector<int>& n_pred, const std::vector<double>& pred,
                   const std::vector<int>& n_meas, const std::vector<double>& meas);
