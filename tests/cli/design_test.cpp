@@ -193,20 +193,32 @@ TEST_CASE("design under MPI: a worker killed with SIGKILL ends the run naming it
   }
   const auto& ref = reference();
   const auto state = temp_path("design_mpistate_"), out = temp_path("design_mpiout_"), err = temp_path("design_mpierr_");
-  std::filesystem::remove(state);
   auto args = tiny({"--format", "json", "--state"});
   args.push_back(state);
-  const pid_t pid = cli_spawn(mpirun_argv(args), out, err);
-  wait_for_tasks(state, 1);
-  const pid_t worker = find_rank(2, state);
-  REQUIRE(worker > 0);
-  kill(worker, SIGKILL);
-  const int code = wait_code(pid);
-  const std::string e = cli_slurp(err);
+  // Rank 0 writes its message when mpirun's SIGTERM reaches it, and exits. mpirun reads
+  // rank 0's stderr pipe only after its kill sequence, and on a loaded machine it has
+  // ended the job without reading it (OpenMPI 4.1's I/O forwarding on abort). So up to
+  // three runs: a message that is never printed fails.
+  std::string e;
+  const std::string said = "the MPI job was ended while tasks ran";
+  for (int attempt = 0; attempt < 3 && e.find(said) == std::string::npos; ++attempt) {
+    if (attempt > 0) WARN("mpirun did not forward rank 0's message; run " << attempt + 1 << " of 3");
+    std::filesystem::remove(state);
+    const pid_t pid = cli_spawn(mpirun_argv(args), out, err);
+    wait_for_tasks(state, 1);
+    const pid_t worker = find_rank(2, state);
+    REQUIRE(worker > 0);
+    kill(worker, SIGKILL);
+    const int code = wait_code(pid);
+    e = cli_slurp(err);
+    INFO(e);
+    REQUIRE(code != 0);
+    // mpirun names the rank that died
+    CHECK(e.find("rank 2 with PID") != std::string::npos);
+  }
   INFO(e);
-  CHECK(code != 0);
-  // rank 0's message names what each rank was running, mpirun's the rank that died
-  CHECK(e.find("the MPI job was ended while tasks ran") != std::string::npos);
+  // rank 0's message names what each rank was running
+  CHECK(e.find(said) != std::string::npos);
   // the killed rank's task is named unless the kill fell in the millisecond between two
   // of its tasks; then the other rank's is
   if (e.find("rank 2 ran task") == std::string::npos) WARN("rank 2 was between tasks when killed");
