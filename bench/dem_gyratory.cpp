@@ -37,7 +37,6 @@ int main(int argc, char** argv) {
   st.particles = particles;
   st.diameter_mm = diameter;
   st.gyrations = gyrations;
-  st.shape = shape == "sphere" ? Shape::sphere : Shape::composite;
   st.threads = threads;
   st.stiffness_reduction = 100;  // the numerics of the 60 s target (E/100), not the prediction default
   st.dt_fraction = 0.3;          // the step of that target and of the LAMMPS deck (bench/dem_lammps.sh)
@@ -57,9 +56,9 @@ int main(int argc, char** argv) {
   st.progress = [&](double, const std::string& phase) {
     if (cpu_compaction == std::clock_t(-1) && phase == "compaction") cpu_compaction = std::clock();
   };
-  st.lubrication = lub == "none" ? LubricationModel::none
-                   : lub == "newtonian" ? LubricationModel::newtonian : LubricationModel::fam;
   try {
+    st.shape = parse_shape(shape);
+    st.lubrication = parse_lubrication(lub);
     const auto r = simulate_gyratory(mix, st);
     const double cpu_c = double(std::clock() - cpu_compaction) / CLOCKS_PER_SEC;
     const double ps = double(r.particles) * double(r.steps) / r.wall_seconds;

@@ -161,13 +161,8 @@ dem::GyratorySettings settings_from(const DemOptions& o) {
   s.particles = o.particles;
   s.diameter_mm = o.diameter_mm;
   s.mould_diameter_dmax = o.mould_dmax;
-  if (o.shape == "sphere") s.shape = dem::Shape::sphere;
-  else if (o.shape == "composite") s.shape = dem::Shape::composite;
-  else throw mix::InputError(fmt::format("--shape '{}': use sphere or composite", o.shape));
-  if (o.lubrication == "fam") s.lubrication = dem::LubricationModel::fam;
-  else if (o.lubrication == "newtonian") s.lubrication = dem::LubricationModel::newtonian;
-  else if (o.lubrication == "none") s.lubrication = dem::LubricationModel::none;
-  else throw mix::InputError(fmt::format("--lubrication '{}': use fam, newtonian or none", o.lubrication));
+  s.shape = dem::parse_shape(o.shape, "--shape");
+  s.lubrication = dem::parse_lubrication(o.lubrication, "--lubrication");
   s.shape_ratio = o.shape_ratio;
   s.viscosity_cP = o.viscosity_cp;
   s.fam_scale = o.fam_scale;

@@ -132,9 +132,7 @@ ds::Request request_from(const Options& o) {
   r.coarse_cut_mm = o.cut_mm;
   auto& d = r.dem;
   d.particles = o.particles;
-  if (o.shape == "sphere") d.shape = mix::dem::Shape::sphere;
-  else if (o.shape == "composite") d.shape = mix::dem::Shape::composite;
-  else throw mix::InputError(fmt::format("--shape '{}': use sphere or composite", o.shape));
+  d.shape = mix::dem::parse_shape(o.shape, "--shape");
   d.shape_ratio = o.shape_ratio;
   d.fam_scale = o.fam_scale;
   d.fines_jamming_fraction = o.fines_jamming;

@@ -494,6 +494,19 @@ TEST_CASE("calibrate rejects an empty fit and a bad initial step", "[dem][gyrato
   }
 }
 
+TEST_CASE("shape and non-contact law names: each parses back to itself; others are refused naming the value",
+          "[dem][gyratory]") {
+  for (const Shape s : {Shape::sphere, Shape::composite}) CHECK(parse_shape(shape_name(s)) == s);
+  for (const auto law : {LubricationModel::none, LubricationModel::fam, LubricationModel::newtonian})
+    CHECK(parse_lubrication(lubrication_name(law)) == law);
+  CHECK(std::string(shape_name(Shape::sphere)) == "sphere");
+  CHECK(std::string(lubrication_name(LubricationModel::newtonian)) == "newtonian");
+  CHECK_THROWS_WITH(parse_shape("spheres"), "shape 'spheres': use sphere or composite");
+  CHECK_THROWS_WITH(parse_shape("cube", "--shape"), "--shape 'cube': use sphere or composite");
+  CHECK_THROWS_WITH(parse_lubrication("FAM", "--lubrication"), "--lubrication 'FAM': use fam, newtonian or none");
+  CHECK_THROWS_AS(parse_lubrication(""), mix::InputError);
+}
+
 TEST_CASE("curve RMSE over common gyrations", "[dem][gyratory]") {
   CHECK(curve_rmse({1, 2, 3}, {80, 82, 84}, {1, 3, 5}, {81, 83, 90}) == Approx(1.0).epsilon(1e-12));
   CHECK_THROWS(curve_rmse({1}, {80}, {2}, {81}));

@@ -296,15 +296,30 @@ double largest_mould_dmax(const MixVolumes& vol, const GyratorySettings& st, con
                           double d_max_mm) {
   return std::cbrt(kMaxParticles / expected_particles(vol, st, classes, d_max_mm * 1e-3));
 }
+}  // namespace
+
+const char* shape_name(Shape shape) { return shape == Shape::sphere ? "sphere" : "composite"; }
+
+Shape parse_shape(const std::string& name, const std::string& what) {
+  for (const Shape s : {Shape::sphere, Shape::composite})
+    if (name == shape_name(s)) return s;
+  throw InputError(fmt::format("{} '{}': use sphere or composite", what, name));
+}
+
 const char* lubrication_name(LubricationModel law) {
   switch (law) {
     case LubricationModel::fam: return "fam";
     case LubricationModel::newtonian: return "newtonian";
-    case LubricationModel::none: return "none";
+    case LubricationModel::none: break;
   }
-  return "?";
+  return "none";
 }
-}  // namespace
+
+LubricationModel parse_lubrication(const std::string& name, const std::string& what) {
+  for (const auto law : {LubricationModel::fam, LubricationModel::newtonian, LubricationModel::none})
+    if (name == lubrication_name(law)) return law;
+  throw InputError(fmt::format("{} '{}': use fam, newtonian or none", what, name));
+}
 
 double max_dt_fraction(LubricationModel law) {
   return law == LubricationModel::fam ? kMaxDtFractionFam : kMaxDtFractionOther;

@@ -1057,7 +1057,7 @@ void design_study(SectionWriter& w) {
     r.dem.particles = static_cast<std::size_t>(*v);
   }
   const std::string shape = choice(in, "shape", {"composite", "sphere"});
-  r.dem.shape = shape == "sphere" ? dem::Shape::sphere : dem::Shape::composite;
+  r.dem.shape = dem::parse_shape(shape);
 
   // The library names the request's fields: point at the project file's key instead.
   static const std::vector<std::pair<std::string, std::string>> fields = {

@@ -202,6 +202,14 @@ inline bool uses_mould_dmax(const GyratorySettings& s) { return s.diameter_mm ==
 // the 2.5 % of d that E/100 needs (RunChecks). Other settings as `base`.
 GyratorySettings full_size_settings(GyratorySettings base = {});
 
+// The names of the particle shapes and non-contact laws ("sphere", "composite"; "fam",
+// "newtonian", "none"), and their inverses. A parse error is an InputError that calls the
+// value `what` ("shape", or a caller's own name for it, such as a command-line option).
+const char* shape_name(Shape shape);
+Shape parse_shape(const std::string& name, const std::string& what = "shape");
+const char* lubrication_name(LubricationModel law);
+LubricationModel parse_lubrication(const std::string& name, const std::string& what = "lubrication");
+
 // The largest stable dt_fraction of a non-contact law (kMaxDtFractionFam or kMaxDtFractionOther).
 double max_dt_fraction(LubricationModel law);
 // The step a run of `settings` takes, as a fraction of the Rayleigh time: dt_fraction, or
