@@ -218,6 +218,7 @@ constexpr FieldFlag field_flags[] = {
     {"fines_packing_ratio", "--fines-packing-ratio", kSetting},
     {"material.friction", "--friction", kSetting},
     {"material.wall_friction", "--wall-friction", kSetting},
+    {"tilt_deg", "--angle-deg", kSetting},
     {"time_compression", "--time-compression", kSetting},
     {"stiffness_reduction", "--stiffness-reduction", kSetting},
     {"dt_fraction", "--dt-fraction", kSetting},

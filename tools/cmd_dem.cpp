@@ -69,6 +69,7 @@ struct DemOptions {
   double wall_friction = kDefaults.material.wall_friction, restitution = kDefaults.material.restitution;
   double time_compression = kDefaults.time_compression, stiffness_reduction = kDefaults.stiffness_reduction;
   double dt_fraction = kDefaults.dt_fraction;
+  double angle_deg = kDefaults.tilt_deg;
   std::uint64_t seed = 1;
   int replicates = 3;
   int threads = 2;
@@ -171,6 +172,7 @@ dem::GyratorySettings settings_from(const DemOptions& o) {
   s.fines_packing_ratio = o.fines_packing_ratio;
   s.material.friction = o.friction;
   s.material.wall_friction = o.wall_friction;
+  s.tilt_deg = o.angle_deg;
   s.material.restitution = o.restitution;
   s.time_compression = o.time_compression;
   s.stiffness_reduction = o.stiffness_reduction;
@@ -730,6 +732,9 @@ void add_common(CLI::App* cmd, DemOptions& o) {
   cmd->add_option("--friction", o.friction, "Particle-particle friction coefficient")->capture_default_str();
   cmd->add_option("--wall-friction", o.wall_friction, "Particle-wall friction coefficient")->capture_default_str();
   cmd->add_option("--restitution", o.restitution, "Coefficient of restitution")->capture_default_str();
+  cmd->add_option("--angle-deg", o.angle_deg,
+                  "Angle of gyration, degrees: the mould axis's tilt (AASHTO T 312: 1.16 internal)")
+      ->capture_default_str();
   cmd->add_option("--time-compression", o.time_compression, "Time compression factor k (viscosity divided by k)")
       ->capture_default_str();
   cmd->add_option("--stiffness-reduction", o.stiffness_reduction, "Young's modulus divided by this")->capture_default_str();

@@ -52,6 +52,21 @@ TEST_CASE("dem predict runs end to end and reports the RMSE against Table 5.10",
   CHECK(j["diagnostics"]["stiffness_reduction"].get<double>() == 5.0);  // the default numerics: E/5
 }
 
+TEST_CASE("dem predict --angle-deg sets the angle of gyration", "[cli][dem]") {
+  auto curve = [](const char* angle) {
+    const auto j = run_json(base({"--gyrations", "2", "--particles", "60", "--replicates", "1", "--threads", "1", "--shape",
+                                  "sphere", "--angle-deg", angle, "--format", "json"}));
+    REQUIRE(j["curve"].size() == 2);
+    return j["curve"][1]["percent_gmm_mean"].get<double>();
+  };
+  // the default is 1.25°: the same specimen; another angle moves the mould another way
+  const double given = curve("1.25"), other = curve("3");
+  CHECK(run_json(base({"--gyrations", "2", "--particles", "60", "--replicates", "1", "--threads", "1", "--shape",
+                       "sphere", "--format", "json"}))["curve"][1]["percent_gmm_mean"]
+            .get<double>() == given);
+  CHECK(other != given);
+}
+
 TEST_CASE("dem predict --measured: the compaction slope of the prediction and of the measurement", "[cli][dem]") {
   // a measured curve exactly 80 + 8 log10 N: its slope is 8 %Gmm per log10 N
   std::string body = "gyration,percent_gmm\n";
@@ -113,7 +128,8 @@ TEST_CASE("dem predict rejects bad inputs with exit code 2", "[cli][dem]") {
                                // beyond the convergence study's ranges, and a step above the FAM law's
                                // stable 0.6 t_R (issue 22; docs/dem/validation.md, Time step)
                                {"--time-compression", "1e5"}, {"--stiffness-reduction", "1000"},
-                               {"--dt-fraction", "0.7"}, {"--dt-fraction", "-0.1"}, {"--fines-packing-ratio", "2"}}) {
+                               {"--dt-fraction", "0.7"}, {"--dt-fraction", "-0.1"}, {"--fines-packing-ratio", "2"},
+                               {"--angle-deg", "0.05"}, {"--angle-deg", "nan"}}) {
     auto e = base({"--particles", "20", "--gyrations", "1", "--replicates", "1"});
     e.push_back(option);
     e.push_back(value);
