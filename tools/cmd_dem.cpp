@@ -69,7 +69,8 @@ struct DemOptions {
   double wall_friction = kDefaults.material.wall_friction, restitution = kDefaults.material.restitution;
   double time_compression = kDefaults.time_compression, stiffness_reduction = kDefaults.stiffness_reduction;
   double dt_fraction = kDefaults.dt_fraction;
-  double angle_deg = kDefaults.tilt_deg;
+  double angle_deg = kDefaults.tilt_deg, rpm = kDefaults.rpm;
+  double fam_bingham = kDefaults.fam_bingham_number;
   std::uint64_t seed = 1;
   int replicates = 3;
   int threads = 2;
@@ -173,6 +174,8 @@ dem::GyratorySettings settings_from(const DemOptions& o) {
   s.material.friction = o.friction;
   s.material.wall_friction = o.wall_friction;
   s.tilt_deg = o.angle_deg;
+  s.rpm = o.rpm;
+  s.fam_bingham_number = o.fam_bingham;
   s.material.restitution = o.restitution;
   s.time_compression = o.time_compression;
   s.stiffness_reduction = o.stiffness_reduction;
@@ -363,6 +366,10 @@ void add_diagnostics(mix::io::Document& doc, const dem::GyratoryResult& r, const
       "{} steps ({} settling); FAM scale {:.4g}, friction {:.4g}",
       r.dt_s, dem::effective_dt_fraction(s), r.rayleigh_time_s, s.stiffness_reduction, s.time_compression,
       r.gyration_time_s, r.steps, r.settle_steps, s.fam_scale, s.material.friction));
+  if (s.tilt_deg != kDefaults.tilt_deg || s.rpm != kDefaults.rpm || s.fam_bingham_number != 0)
+    doc.preamble.push_back(fmt::format("compactor: angle {:g} degrees, {:g} rpm; FAM Bingham number {:g}{}", s.tilt_deg,
+                                       s.rpm, s.fam_bingham_number,
+                                       s.fam_bingham_number != 0 ? " (a yield stress; not calibrated)" : ""));
   doc.preamble.push_back(fmt::format(
       "quasi-static check: inertial number I = {:.2e}, viscous number Iv = {:.2e}, mean overlap = {:.2f} % of d "
       "(max {:.1f} %), {:.1f} CG iterations/step",
@@ -550,7 +557,8 @@ void run_predict(const DemOptions& o) {
                              {"max_overlap_ratio", f.max_overlap_ratio},
                              {"steps", f.steps}, {"wall_seconds", wall}, {"replicates", o.replicates}, {"seed", o.seed},
                              {"fam_scale", s.fam_scale}, {"friction", s.material.friction},
-                             {"stiffness_reduction", s.stiffness_reduction}};
+                             {"stiffness_reduction", s.stiffness_reduction}, {"angle_deg", s.tilt_deg},
+                             {"rpm", s.rpm}, {"fam_bingham_number", s.fam_bingham_number}};
   doc.json["diagnostics"]["max_size_mm"] = d_max;  // the gradation's d_max (--mould-dmax's unit)
   if (!meas.n.empty()) {
     const double rmse = dem::curve_rmse(rs.gyration, rs.mean, meas.n, meas.percent_gmm);
@@ -729,12 +737,17 @@ void add_common(CLI::App* cmd, DemOptions& o) {
                               "K = 9); {:.6g} gives Indiana Cat 3 N50 its calibrated phi*; 0 = off",
                               mix::dem::kFinesPackingRatioCat3))
       ->capture_default_str();
+  cmd->add_option("--fam-bingham", o.fam_bingham,
+                  "Bingham number of the FAM at a 1.25 degree gyration at 30 rpm (yield stress over viscous stress): "
+                  "its viscosity follows the gyration's shear rate; 0 = a Newtonian FAM")
+      ->capture_default_str();
   cmd->add_option("--friction", o.friction, "Particle-particle friction coefficient")->capture_default_str();
   cmd->add_option("--wall-friction", o.wall_friction, "Particle-wall friction coefficient")->capture_default_str();
   cmd->add_option("--restitution", o.restitution, "Coefficient of restitution")->capture_default_str();
   cmd->add_option("--angle-deg", o.angle_deg,
                   "Angle of gyration, degrees: the mould axis's tilt (AASHTO T 312: 1.16 internal)")
       ->capture_default_str();
+  cmd->add_option("--rpm", o.rpm, "Speed of gyration, gyrations per minute (AASHTO T 312: 30)")->capture_default_str();
   cmd->add_option("--time-compression", o.time_compression, "Time compression factor k (viscosity divided by k)")
       ->capture_default_str();
   cmd->add_option("--stiffness-reduction", o.stiffness_reduction, "Young's modulus divided by this")->capture_default_str();

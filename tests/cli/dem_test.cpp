@@ -52,11 +52,14 @@ TEST_CASE("dem predict runs end to end and reports the RMSE against Table 5.10",
   CHECK(j["diagnostics"]["stiffness_reduction"].get<double>() == 5.0);  // the default numerics: E/5
 }
 
-TEST_CASE("dem predict --angle-deg sets the angle of gyration", "[cli][dem]") {
+TEST_CASE("dem predict --angle-deg sets the angle of gyration; the JSON names the compactor", "[cli][dem]") {
   auto curve = [](const char* angle) {
     const auto j = run_json(base({"--gyrations", "2", "--particles", "60", "--replicates", "1", "--threads", "1", "--shape",
                                   "sphere", "--angle-deg", angle, "--format", "json"}));
     REQUIRE(j["curve"].size() == 2);
+    CHECK(j["diagnostics"]["angle_deg"].get<double>() == std::stod(angle));
+    CHECK(j["diagnostics"]["rpm"].get<double>() == 30.0);
+    CHECK(j["diagnostics"]["fam_bingham_number"].get<double>() == 0.0);
     return j["curve"][1]["percent_gmm_mean"].get<double>();
   };
   // the default is 1.25°: the same specimen; another angle moves the mould another way
@@ -129,7 +132,8 @@ TEST_CASE("dem predict rejects bad inputs with exit code 2", "[cli][dem]") {
                                // stable 0.6 t_R (issue 22; docs/dem/validation.md, Time step)
                                {"--time-compression", "1e5"}, {"--stiffness-reduction", "1000"},
                                {"--dt-fraction", "0.7"}, {"--dt-fraction", "-0.1"}, {"--fines-packing-ratio", "2"},
-                               {"--angle-deg", "0.05"}, {"--angle-deg", "nan"}}) {
+                               {"--angle-deg", "0.05"}, {"--angle-deg", "nan"}, {"--rpm", "0"},
+                               {"--fam-bingham", "-1"}, {"--fam-bingham", "inf"}}) {
     auto e = base({"--particles", "20", "--gyrations", "1", "--replicates", "1"});
     e.push_back(option);
     e.push_back(value);

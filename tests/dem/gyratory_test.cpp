@@ -494,6 +494,42 @@ TEST_CASE("calibrate rejects an empty fit and a bad initial step", "[dem][gyrato
   }
 }
 
+// A Newtonian FAM's drag is viscous, so under the ram the specimen creeps with time: half
+// the speed of gyration compacts further per gyration, and the angle barely matters. With
+// a yield stress (fam_bingham_number) the FAM's viscosity follows the gyration's shear
+// rate, so what a gyration compacts no longer depends on its duration, and a larger angle
+// compacts further (docs/dem/model.md, FAM yield stress).
+TEST_CASE("a Bingham FAM compacts per gyration, not per second; a Newtonian one creeps", "[dem][gyratory]") {
+  auto run = [](double bingham, double rpm, double tilt) {
+    auto s = small(4);
+    s.particles = 60;
+    s.shape = Shape::composite;
+    s.fam_bingham_number = bingham;
+    s.fam_scale = 2e6 / (1.0 + bingham);  // the same FAM stress at a 1.25° gyration at 30 rpm
+    s.rpm = rpm;
+    s.tilt_deg = tilt;
+    const auto r = simulate_gyratory(indiana_n50(), s);
+    REQUIRE(r.percent_gmm.size() == 4);
+    return r.percent_gmm.back();
+  };
+  const double n30 = run(0, 30, 1.25), n15 = run(0, 15, 1.25), n25 = run(0, 30, 2.5);
+  const double b30 = run(20, 30, 1.25), b15 = run(20, 15, 1.25), b25 = run(20, 30, 2.5);
+  INFO("Newtonian: 30 rpm " << n30 << ", 15 rpm " << n15 << ", 2.5 deg " << n25);
+  INFO("Bingham 20: 30 rpm " << b30 << ", 15 rpm " << b15 << ", 2.5 deg " << b25);
+  const double newtonian_time = n15 - n30, bingham_time = std::fabs(b15 - b30);
+  CHECK(newtonian_time > 0.5);
+  CHECK(bingham_time < 0.25 * newtonian_time);
+  const double newtonian_angle = std::fabs(n25 - n30), bingham_angle = b25 - b30;
+  CHECK(bingham_angle > 0.5);
+  CHECK(newtonian_angle < 0.5 * bingham_angle);
+  // off is off: B = 0 is the Newtonian FAM's curve to the bit
+  auto s = small(2);
+  s.particles = 40;
+  const auto a = simulate_gyratory(indiana_n50(), s);
+  s.fam_bingham_number = 0;
+  CHECK(simulate_gyratory(indiana_n50(), s).percent_gmm == a.percent_gmm);
+}
+
 TEST_CASE("shape and non-contact law names: each parses back to itself; others are refused naming the value",
           "[dem][gyratory]") {
   for (const Shape s : {Shape::sphere, Shape::composite}) CHECK(parse_shape(shape_name(s)) == s);

@@ -189,6 +189,7 @@ TEST_CASE("dem tasks: the settings' fingerprint text names every field that chan
       {"air_dilation", [](auto& s) { s.air_dilation = 0.9; }},
       {"fines_jamming_fraction", [](auto& s) { s.fines_jamming_fraction = 0.7473; }},
       {"fines_packing_ratio", [](auto& s) { s.fines_packing_ratio = kFinesPackingRatioCat3; }},
+      {"fam_bingham_number", [](auto& s) { s.fam_bingham_number = 20; }},
       {"roughness_fraction", [](auto& s) { s.roughness_fraction = 0.04; }},
       {"time_compression", [](auto& s) { s.time_compression = 200; }},
       {"stiffness_reduction", [](auto& s) { s.stiffness_reduction = 4; }},

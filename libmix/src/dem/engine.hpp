@@ -76,6 +76,7 @@ class Engine {
   void set_lubrication(const LubricationLaw& law) { cfg_.lubrication = law; }
   void set_lubrication_pressure(double sigma) { cfg_.lubrication_pressure = sigma; }
   void set_air_dilation(double x_air) { cfg_.lubrication.air_dilation = x_air; }
+  void set_lubrication_scale(double scale) { cfg_.lubrication.scale = scale; }
   void set_threads(int threads);
   void set_lubrication_max_iterations(int n) { cfg_.lubrication_max_iterations = n < 1 ? 1 : n; }
   void set_lubrication_extrapolated_start(bool on) { cfg_.lubrication_extrapolated_start = on; }

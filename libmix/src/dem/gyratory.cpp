@@ -352,6 +352,8 @@ void validate_settings(const MixDesign& mix, const GyratorySettings& st) {
     throw InputError(fmt::format("viscosity_cP {}: must be in (0, 1e9] cP", st.viscosity_cP));
   if (!(st.fam_scale > 0 && st.fam_scale <= 1e12))
     throw InputError(fmt::format("fam_scale {}: must be in (0, 1e12]", st.fam_scale));
+  if (!(st.fam_bingham_number >= 0 && st.fam_bingham_number <= 1e4))
+    throw InputError(fmt::format("fam_bingham_number {}: must be in [0, 1e4]", st.fam_bingham_number));
   if (!in(st.air_dilation, 0, 100)) throw InputError(fmt::format("air_dilation {}: must be in [0, 100]", st.air_dilation));
   if (!(st.fines_jamming_fraction == 0 || in(st.fines_jamming_fraction, 0.3, 0.95)))
     throw InputError(fmt::format("fines_jamming_fraction {}: the fines' jamming solid fraction must be in [0.3, 0.95] "
@@ -695,6 +697,9 @@ CompactionSums compact(Engine& eng, const Specimen& sp, const Numerics& nu, cons
   const std::size_t steps_pre = std::size_t((t_ramp + t_hold) / dt);
   const std::size_t steps_gyr = std::size_t(std::ceil(t_gyr / dt));
   double psi = 0;
+  // γ̇₀ of fam_bingham_number, in this run's compressed time
+  const double bingham = st.lubrication == LubricationModel::fam ? st.fam_bingham_number : 0.0;
+  const double ref_rate = kBinghamTiltDeg * pi / 180.0 * 2.0 * pi / (60.0 / kBinghamRpm / st.time_compression);
   std::size_t done = 0;
   const std::size_t total_steps = steps_pre + steps_gyr * std::size_t(st.gyrations);
   double p_sum = 0, p_sq = 0, ov_sum = 0, ov_max = 0, cpp_sum = 0;
@@ -719,6 +724,11 @@ CompactionSums compact(Engine& eng, const Specimen& sp, const Numerics& nu, cons
                 axis[0] * adot[1] - axis[1] * adot[0]};
     mo.pivot = {0.0, 0.0, 0.5 * (mo.z_bottom + mo.z_top)};
     eng.set_lubrication_pressure(std::max(p_now, 1e3));
+    if (bingham > 0) {
+      // Bingham FAM: η_f (1 + B γ̇₀/γ̇) at the current gyratory shear rate (settings' comment)
+      const double rate = std::max(tilt * 2.0 * pi / t_gyr, 0.05 * ref_rate);
+      eng.set_lubrication_scale(st.fam_scale * (1.0 + bingham * ref_rate / rate));
+    }
     // FAM air dilation from the current specimen volume (Eq 4.6 volumes)
     const double v_air = pi * rc * rc / std::cos(tilt) * (mo.z_top - mo.z_bottom) - (v_ca + v_fam);
     eng.set_air_dilation(fam_air_dilation(vol, st, v_air / v_fam));

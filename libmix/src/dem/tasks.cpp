@@ -135,6 +135,8 @@ std::string settings_canonical_text(const GyratorySettings& s) {
                    "roughness {:a}\n",
                    int(s.lubrication), s.viscosity_cP, s.fam_scale, s.air_dilation, s.fines_jamming_fraction,
                    s.fines_packing_ratio, s.roughness_fraction);
+  // written only when on, so that the text of every run without it stays as it was
+  if (s.fam_bingham_number != 0) t += fmt::format("fam bingham {:a}\n", s.fam_bingham_number);
   const bool extrapolated = effective_fam_warm_start(s) == FamWarmStart::extrapolated;
   t += fmt::format("numerics time_compression {:a} stiffness_reduction {:a} dt_fraction {:a} fam_iterations {} "
                    "fam_start {}\n",

@@ -131,6 +131,10 @@ enum class FamWarmStart { automatic, previous, extrapolated };
 // at K = 9, the FAM under the gyratory being compacted harder than vibration under 10 kPa.
 inline constexpr double kFinesPackingRatioCat3 = 1.031214;
 
+// The gyration of fam_bingham_number's reference shear rate γ̇₀ (AASHTO T 312's speed and
+// the report's angle).
+inline constexpr double kBinghamTiltDeg = 1.25, kBinghamRpm = 30;
+
 struct GyratorySettings {
   int gyrations = 50;
   // The mould, the first of these that is set: diameter_mm (> 0), particles (> 0), else
@@ -163,6 +167,13 @@ struct GyratorySettings {
   // exclusive with fines_jamming_fraction. kFinesPackingRatioCat3 gives the Cat 3 N50
   // calibration its φ* = 0.747314 (docs/dem/model.md, FAM composition).
   double fines_packing_ratio = 0;
+  // Bingham number B = σ_y/(η_f γ̇₀) of the FAM, γ̇₀ the shear rate of a 1.25° gyration at
+  // 30 rpm: the FAM's viscosity becomes η_f (1 + B γ̇₀/γ̇) at the current gyratory shear
+  // rate γ̇ (at least 5 % of γ̇₀, before and as the tilt sets in), so that a FAM with a
+  // yield stress flows as far per gyration whatever its duration and flows further at a
+  // larger angle. 0 = off (a Newtonian FAM, whose specimen creeps with time under the ram;
+  // docs/dem/model.md, FAM yield stress).
+  double fam_bingham_number = 0;  // γ̇₀ at kBinghamTiltDeg and kBinghamRpm
   double roughness_fraction = 0.05;  // roughness t as a fraction of the coating thickness
   double time_compression = 400;  // k: a 2 s gyration lasts 2/k s; η_f ÷ k keeps Iv
   double stiffness_reduction = 5;    // E ÷ this (E/5: within ~0.3 %Gmm of the full modulus; README)
