@@ -168,9 +168,10 @@ struct GyratorySettings {
   // calibration its φ* = 0.747314 (docs/dem/model.md, FAM composition).
   double fines_packing_ratio = 0;
   // Bingham number B = σ_y/(η_f γ̇₀) of the FAM, γ̇₀ the shear rate of a 1.25° gyration at
-  // 30 rpm: the FAM's viscosity becomes η_f (1 + B γ̇₀/γ̇) at the current gyratory shear
-  // rate γ̇ (at least 5 % of γ̇₀, before and as the tilt sets in), so that a FAM with a
-  // yield stress flows as far per gyration whatever its duration and flows further at a
+  // 30 rpm: the FAM's viscosity becomes η_f (1 + B γ̇₀/γ̇) at the specimen's current
+  // deformation rate γ̇ (the gyration's shear rate, or the ram's axial compression rate
+  // where that is larger, as before the tilt; at least 0.1 % of γ̇₀), so that a FAM with
+  // a yield stress flows as far per gyration whatever its duration and flows further at a
   // larger angle. 0 = off (a Newtonian FAM, whose specimen creeps with time under the ram;
   // docs/dem/model.md, FAM yield stress).
   double fam_bingham_number = 0;  // γ̇₀ at kBinghamTiltDeg and kBinghamRpm
