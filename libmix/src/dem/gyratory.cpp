@@ -725,10 +725,9 @@ CompactionSums compact(Engine& eng, const Specimen& sp, const Numerics& nu, cons
     mo.pivot = {0.0, 0.0, 0.5 * (mo.z_bottom + mo.z_top)};
     eng.set_lubrication_pressure(std::max(p_now, 1e3));
     if (bingham > 0) {
-      // Bingham FAM: η_f (1 + B γ̇₀/γ̇) at the current gyratory shear rate (settings' comment)
-      // the specimen's deformation rate: the gyration's shear, or while it has not set in
-      // the axial rate at which the ram compresses it (a FAM with a yield stress flows as
-      // fast as the specimen deforms); floored at 0.1 % of γ̇₀
+      // Bingham FAM: η_f (1 + B γ̇₀/γ̇), γ̇ the specimen's deformation rate — the gyration's
+      // shear, or the axial rate at which the ram compresses it where that is larger (as
+      // before the tilt) — at least 0.1 % of γ̇₀ (GyratorySettings::fam_bingham_number)
       const double axial = std::fabs(v_plate) / (mo.z_top - mo.z_bottom);
       const double rate = std::max({tilt * 2.0 * pi / t_gyr, axial, 1e-3 * ref_rate});
       eng.set_lubrication_scale(st.fam_scale * (1.0 + bingham * ref_rate / rate));
