@@ -58,10 +58,10 @@ struct DemOptions {
   double diameter_mm = 0;
   double mould_dmax = kDefaults.mould_diameter_dmax;  // mould diameter in multiples of d_max (the calibration's)
   std::string extrapolate_dmax;                       // the moulds of a 1/D extrapolation in multiples of d_max
-  std::string shape = "composite";
+  std::string shape = dem::shape_name(kDefaults.shape);
   double shape_ratio = kDefaults.shape_ratio;
   double viscosity_cp = kDefaults.viscosity_cP;
-  std::string lubrication = "fam";
+  std::string lubrication = dem::lubrication_name(kDefaults.lubrication);
   double air_dilation = kDefaults.air_dilation;
   double fines_jamming = kDefaults.fines_jamming_fraction;
   double fines_packing_ratio = kDefaults.fines_packing_ratio;
@@ -369,7 +369,7 @@ void add_diagnostics(mix::io::Document& doc, const dem::GyratoryResult& r, const
   if (s.tilt_deg != kDefaults.tilt_deg || s.rpm != kDefaults.rpm || s.fam_bingham_number != 0)
     doc.preamble.push_back(fmt::format("compactor: angle {:g} degrees, {:g} rpm; FAM Bingham number {:g}{}", s.tilt_deg,
                                        s.rpm, s.fam_bingham_number,
-                                       s.fam_bingham_number != 0 ? " (a yield stress; not calibrated)" : ""));
+                                       s.fam_bingham_number != 0 ? " (a FAM with a yield stress; docs/dem/model.md)" : ""));
   doc.preamble.push_back(fmt::format(
       "quasi-static check: inertial number I = {:.2e}, viscous number Iv = {:.2e}, mean overlap = {:.2f} % of d "
       "(max {:.1f} %), {:.1f} CG iterations/step",

@@ -43,7 +43,7 @@ struct Options {
   std::uint64_t seed = 1, sample_seed = 1;
   // DEM
   std::size_t particles = 0;  // 0 = the DEM's default mould (the calibration's, in d_max)
-  std::string shape = "composite";
+  std::string shape = mix::dem::shape_name(kDem.shape);
   double shape_ratio = kDem.shape_ratio, fam_scale = kDem.fam_scale, friction = kDem.material.friction;
   double time_compression = kDem.time_compression, stiffness_reduction = kDem.stiffness_reduction;
   double dt_fraction = kDem.dt_fraction, viscosity_cp = kDem.viscosity_cP, cut_mm = 2.36;

@@ -24,6 +24,12 @@ namespace mix::dem {
 namespace {
 constexpr double pi = std::numbers::pi;
 
+// One gyration's duration in the run's compressed time (a 60/rpm s gyration lasts 1/k of
+// it), and the specimen's gyratory shear rate θ·2π/T_gyr at tilt θ (rad): the mean field
+// of Eqs 3.7 and 3.9.
+double gyration_time_s(double rpm, double time_compression) { return 60.0 / rpm / time_compression; }
+double gyratory_shear_rate(double tilt_rad, double gyration_s) { return tilt_rad * 2.0 * pi / gyration_s; }
+
 std::array<double, 4> random_quaternion(std::mt19937_64& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
   std::array<double, 4> q{n(rng), n(rng), n(rng), n(rng)};
@@ -542,12 +548,12 @@ Numerics set_numerics(const GyratorySettings& st, const Specimen& sp, GyratoryRe
   res.rayleigh_time_s = rayleigh_time(0.5 * dmin, mat);
   const double dt = effective_dt_fraction(st) * res.rayleigh_time_s;
   res.dt_s = dt;
-  const double t_gyr = 60.0 / st.rpm / st.time_compression;
+  const double t_gyr = gyration_time_s(st.rpm, st.time_compression);
   res.gyration_time_s = t_gyr;
   const double p_target = st.pressure_kPa * 1e3;
   const double theta = st.tilt_deg * pi / 180.0;
   const double eta_f = st.viscosity_cP * 1e-3 / st.time_compression;
-  const double shear_rate = theta * 2.0 * pi / t_gyr;  // gyratory shear rate
+  const double shear_rate = gyratory_shear_rate(theta, t_gyr);
   res.inertial_number = inertial_number(shear_rate, d_mean, p_target, mat.density);
   res.viscous_number = viscous_number(eta_f, shear_rate, p_target);
   const RunChecks& chk = st.checks;
@@ -699,7 +705,8 @@ CompactionSums compact(Engine& eng, const Specimen& sp, const Numerics& nu, cons
   double psi = 0;
   // γ̇₀ of fam_bingham_number, in this run's compressed time
   const double bingham = st.lubrication == LubricationModel::fam ? st.fam_bingham_number : 0.0;
-  const double ref_rate = kBinghamTiltDeg * pi / 180.0 * 2.0 * pi / (60.0 / kBinghamRpm / st.time_compression);
+  const double ref_rate =
+      gyratory_shear_rate(kBinghamTiltDeg * pi / 180.0, gyration_time_s(kBinghamRpm, st.time_compression));
   std::size_t done = 0;
   const std::size_t total_steps = steps_pre + steps_gyr * std::size_t(st.gyrations);
   double p_sum = 0, p_sq = 0, ov_sum = 0, ov_max = 0, cpp_sum = 0;
@@ -729,7 +736,7 @@ CompactionSums compact(Engine& eng, const Specimen& sp, const Numerics& nu, cons
       // shear, or the axial rate at which the ram compresses it where that is larger (as
       // before the tilt) — at least 0.1 % of γ̇₀ (GyratorySettings::fam_bingham_number)
       const double axial = std::fabs(v_plate) / (mo.z_top - mo.z_bottom);
-      const double rate = std::max({tilt * 2.0 * pi / t_gyr, axial, 1e-3 * ref_rate});
+      const double rate = std::max({gyratory_shear_rate(tilt, t_gyr), axial, 1e-3 * ref_rate});
       eng.set_lubrication_scale(st.fam_scale * (1.0 + bingham * ref_rate / rate));
     }
     // FAM air dilation from the current specimen volume (Eq 4.6 volumes)
