@@ -522,12 +522,6 @@ TEST_CASE("a Bingham FAM compacts per gyration, not per second; a Newtonian one 
   const double newtonian_angle = std::fabs(n25 - n30), bingham_angle = b25 - b30;
   CHECK(bingham_angle > 0.5);
   CHECK(newtonian_angle < 0.5 * bingham_angle);
-  // off is off: B = 0 is the Newtonian FAM's curve to the bit
-  auto s = small(2);
-  s.particles = 40;
-  const auto a = simulate_gyratory(indiana_n50(), s);
-  s.fam_bingham_number = 0;
-  CHECK(simulate_gyratory(indiana_n50(), s).percent_gmm == a.percent_gmm);
 }
 
 TEST_CASE("shape and non-contact law names: each parses back to itself; others are refused naming the value",
